@@ -1,0 +1,60 @@
+# Fight: top-level build. Every executable lands in build/bin/.
+cmake_minimum_required(VERSION 3.25)
+project(fight VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(FIGHT_WERROR "Treat warnings as errors" OFF)
+option(FIGHT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FIGHT_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
+option(FIGHT_BUILD_TESTS "Build the unit, integration and fuzz tests" ON)
+option(FIGHT_BUILD_BENCH "Build fight-bench" ON)
+option(FIGHT_BUILD_CLIENT "Build the graphical client (needs GLFW and libepoxy)" ON)
+
+# The flags STYLE.md asks for, on every target of ours.
+set(FIGHT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+if(FIGHT_WERROR)
+    list(APPEND FIGHT_WARNINGS -Werror)
+endif()
+add_compile_options(${FIGHT_WARNINGS})
+# The same source must give the same floats on server and client: no fused
+# multiply-add contraction, no fast-math reassociation, anywhere.
+add_compile_options(-ffp-contract=off -fno-fast-math)
+
+if(FIGHT_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                        -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(FIGHT_FUZZ)
+    if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+        message(FATAL_ERROR "FIGHT_FUZZ needs clang: configure with -DCMAKE_C_COMPILER=clang")
+    endif()
+    add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+
+set(FIGHT_DATA_DIR ${CMAKE_SOURCE_DIR}/data)
+
+enable_testing()
+
+add_subdirectory(common)
+add_subdirectory(server)
+add_subdirectory(client)
+if(FIGHT_BUILD_TESTS)
+    add_subdirectory(tests)
+endif()
+if(FIGHT_BUILD_BENCH)
+    add_subdirectory(tests/bench)
+endif()

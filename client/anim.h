@@ -1,0 +1,32 @@
+/* anim: the fight-anim command-line tool's commands.
+ *
+ * Each command takes the arguments after its name and returns the process exit
+ * status (0 success, 1 bad input or a failed check, 2 bad usage). Output goes to
+ * stdout, errors to stderr, numbers with 9 significant digits.
+ */
+#ifndef FIGHT_ANIM_H
+#define FIGHT_ANIM_H
+
+#include <stdio.h>
+
+typedef struct AnimCommand {
+    const char *name;
+    const char *summary;
+    const char *usage; /* the full --help text */
+    int (*run)(int argc, char **argv);
+} AnimCommand;
+
+/* The math commands: euler2quat, slerp, nlerp, axis-angle (anim_math.c). */
+extern const AnimCommand anim_cmd_euler2quat, anim_cmd_slerp, anim_cmd_nlerp,
+    anim_cmd_axis_angle;
+/* The attack command (anim_attack.c). */
+extern const AnimCommand anim_cmd_attack;
+
+/* Parses a whole argument as a finite number; 0 or -1 with a message on stderr
+ * naming the argument. */
+int anim_parse_number(const char *arg, const char *what, double *out);
+
+/* 1 if argv holds -h or --help. */
+int anim_wants_help(int argc, char **argv);
+
+#endif

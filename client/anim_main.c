@@ -1,0 +1,74 @@
+/* fight-anim: the command-line animation tool. Dispatches to the commands
+ * declared in anim.h; every command has its own --help. */
+#include "anim.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const AnimCommand *const anim_commands[] = {
+    &anim_cmd_euler2quat, &anim_cmd_slerp,  &anim_cmd_nlerp,
+    &anim_cmd_axis_angle, &anim_cmd_attack,
+};
+#define ANIM_COMMAND_COUNT (sizeof anim_commands / sizeof anim_commands[0])
+
+int anim_parse_number(const char *arg, const char *what, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(arg, &end);
+    if (end == arg || *end != '\0') {
+        fprintf(stderr, "fight-anim: %s: \"%s\" is not a number\n", what, arg);
+        return -1;
+    }
+    if (!isfinite(v) || errno == ERANGE) {
+        fprintf(stderr, "fight-anim: %s: \"%s\" is not a finite number\n", what, arg);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+int anim_wants_help(int argc, char **argv)
+{
+    for (int i = 0; i < argc; i++)
+        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0)
+            return 1;
+    return 0;
+}
+
+static void anim_usage(FILE *out)
+{
+    fprintf(out, "usage: fight-anim COMMAND [ARGS...]\n"
+                 "       fight-anim COMMAND --help\n\n"
+                 "Animation tools for Fight: quaternion math, attack stats.\n"
+                 "Angles are degrees; quaternions are x y z w.\n\ncommands:\n");
+    for (size_t i = 0; i < ANIM_COMMAND_COUNT; i++)
+        fprintf(out, "  %-12s %s\n", anim_commands[i]->name, anim_commands[i]->summary);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        anim_usage(stderr);
+        return 2;
+    }
+    if (strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0 ||
+        strcmp(argv[1], "help") == 0) {
+        anim_usage(stdout);
+        return 0;
+    }
+    for (size_t i = 0; i < ANIM_COMMAND_COUNT; i++) {
+        const AnimCommand *c = anim_commands[i];
+        if (strcmp(argv[1], c->name) == 0) {
+            if (anim_wants_help(argc - 2, argv + 2)) {
+                fputs(c->usage, stdout);
+                return 0;
+            }
+            return c->run(argc - 2, argv + 2);
+        }
+    }
+    fprintf(stderr, "fight-anim: unknown command \"%s\" (try fight-anim --help)\n", argv[1]);
+    return 2;
+}

@@ -1,0 +1,240 @@
+/* attack: the attack file format, validation and derived stats (see attack.h). */
+#include "attack.h"
+
+#include "json.h"
+#include "mem.h"
+#include "rules.h"
+#include "swing.h"
+#include "text.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+int attack_check(const Rig *rig, const Attack *a, Err *e)
+{
+    int rc = text_check_name(a->name, ATTACK_NAME_MAX, "attack name", e);
+    if (rc)
+        return rc;
+    if (a->interp != INTERP_SLERP && a->interp != INTERP_NLERP)
+        return err_set(e, ERR_INVALID, "interp must be slerp or nlerp");
+    if ((rc = pose_check(rig, &a->start, "start", NULL, e)) ||
+        (rc = pose_check(rig, &a->end, "end", NULL, e)))
+        return rc;
+    return ERR_OK;
+}
+
+static int attack_read_pose(const Rig *rig, const JsonDoc *doc, const char *key, ArmPose *pose,
+                            Err *e)
+{
+    static const char *const bones[] = {"upper_arm", "lower_arm", "hand", NULL};
+    const cJSON *obj = cJSON_GetObjectItemCaseSensitive(doc->root, key);
+    int rc = json_check_object(doc, obj, key, bones, bones, e);
+    if (rc)
+        return rc;
+    char path[JSON_PATH_MAX];
+    for (int b = 0; b < ARM_BONES; b++) {
+        json_path_key(path, key, bones[b]);
+        if ((rc = json_get_vec3(doc, cJSON_GetObjectItemCaseSensitive(obj, bones[b]), path,
+                                &pose->deg[b], e)))
+            return rc;
+    }
+    int bad = 0;
+    if ((rc = pose_check(rig, pose, key, &bad, e))) {
+        /* Point at the offending number's line. */
+        json_path_key(path, key, bones[bad / 3]);
+        char item[JSON_PATH_MAX];
+        json_path_index(item, path, bad % 3);
+        int line = json_line_of(doc->text, doc->len, item);
+        if (line > 0)
+            err_prefix(e, "%s:%d", doc->source, line);
+        else
+            err_prefix(e, "%s", doc->source);
+    }
+    return rc;
+}
+
+int attack_parse(const Rig *rig, const char *text, size_t len, const char *source, Attack *out,
+                 Err *e)
+{
+    static const char *const keys[] = {"format", "name", "interp", "start", "end", NULL};
+    memset(out, 0, sizeof *out);
+    JsonDoc doc;
+    int rc = json_doc_parse(&doc, text, len, source, e);
+    if (rc)
+        return rc;
+    const cJSON *root = doc.root;
+    char buf[64];
+    if ((rc = json_check_object(&doc, root, "", keys, keys, e)))
+        goto done;
+    if ((rc = json_get_string(&doc, cJSON_GetObjectItemCaseSensitive(root, "format"), "format",
+                              buf, sizeof buf - 1, e)))
+        goto done;
+    if (strcmp(buf, ATTACK_FORMAT) != 0) {
+        rc = json_fail(&doc, "format", e, ERR_VERSION, "\"%s\" is not \"%s\"", buf,
+                       ATTACK_FORMAT);
+        goto done;
+    }
+    if ((rc = json_get_string(&doc, cJSON_GetObjectItemCaseSensitive(root, "name"), "name",
+                              out->name, ATTACK_NAME_MAX, e)))
+        goto done;
+    {
+        Err name_err;
+        if ((rc = text_check_name(out->name, ATTACK_NAME_MAX, "attack name", &name_err))) {
+            rc = json_fail(&doc, "name", e, rc, "%s", name_err.msg);
+            goto done;
+        }
+    }
+    if ((rc = json_get_string(&doc, cJSON_GetObjectItemCaseSensitive(root, "interp"), "interp",
+                              buf, sizeof buf - 1, e)))
+        goto done;
+    if (pose_interp_find(buf, &out->interp)) {
+        rc = json_fail(&doc, "interp", e, ERR_INVALID, "\"%s\" is not \"slerp\" or \"nlerp\"",
+                       buf);
+        goto done;
+    }
+    if ((rc = attack_read_pose(rig, &doc, "start", &out->start, e)) ||
+        (rc = attack_read_pose(rig, &doc, "end", &out->end, e)))
+        goto done;
+done:
+    json_doc_free(&doc);
+    return rc;
+}
+
+int attack_load_file(const Rig *rig, const char *path, Attack *out, Err *e)
+{
+    char *text;
+    size_t len;
+    int rc = json_read_file(path, &text, &len, e);
+    if (rc)
+        return rc;
+    rc = attack_parse(rig, text, len, path, out, e);
+    mem_free(text);
+    return rc;
+}
+
+static cJSON *attack_pose_json(const ArmPose *p)
+{
+    cJSON *obj = cJSON_CreateObject();
+    if (!obj)
+        return NULL;
+    for (int b = 0; b < ARM_BONES; b++) {
+        char x[JSON_FLOAT_MAX], y[JSON_FLOAT_MAX], z[JSON_FLOAT_MAX], raw[3 * JSON_FLOAT_MAX + 8];
+        snprintf(raw, sizeof raw, "[%s, %s, %s]", json_format_float(x, p->deg[b].x),
+                 json_format_float(y, p->deg[b].y), json_format_float(z, p->deg[b].z));
+        if (!cJSON_AddRawToObject(obj, pose_bone_name(b), raw)) {
+            cJSON_Delete(obj);
+            return NULL;
+        }
+    }
+    return obj;
+}
+
+char *attack_to_json(const Attack *a)
+{
+    mem_init();
+    cJSON *root = cJSON_CreateObject();
+    cJSON *start = attack_pose_json(&a->start);
+    cJSON *end = attack_pose_json(&a->end);
+    char *text = NULL;
+    if (root && start && end && cJSON_AddStringToObject(root, "format", ATTACK_FORMAT) &&
+        cJSON_AddStringToObject(root, "name", a->name) &&
+        cJSON_AddStringToObject(root, "interp", pose_interp_name(a->interp))) {
+        cJSON_AddItemToObject(root, "start", start);
+        cJSON_AddItemToObject(root, "end", end);
+        start = end = NULL;
+        text = cJSON_Print(root);
+    }
+    cJSON_Delete(start);
+    cJSON_Delete(end);
+    cJSON_Delete(root);
+    return text;
+}
+
+void attack_stats(const Rig *rig, const Attack *a, const ArmPose *from, AttackStats *out)
+{
+    ArmRot from_rot, start, end, opp_rest;
+    pose_to_rot(from ? from : &rig->rest, &from_rot);
+    pose_to_rot(&a->start, &start);
+    pose_to_rot(&a->end, &end);
+    pose_to_rot(&rig->rest, &opp_rest);
+
+    memset(out, 0, sizeof *out);
+    out->startup_ticks =
+        swing_ticks(rig, &from_rot, &start, RULES_STARTUP_MIN_TICKS, RULES_STARTUP_MAX_TICKS);
+    out->active_ticks =
+        swing_ticks(rig, &start, &end, RULES_ACTIVE_MIN_TICKS, RULES_ACTIVE_MAX_TICKS);
+    long recovery = RULES_RECOVERY_BASE_TICKS +
+                    lroundf((float)out->active_ticks * RULES_RECOVERY_PER_ACTIVE);
+    out->recovery_ticks = (int)(recovery > RULES_RECOVERY_MAX_TICKS ? RULES_RECOVERY_MAX_TICKS
+                                                                    : recovery);
+    out->contact_zone = -1;
+    out->contact_tick = -1;
+
+    Mat4 opp_body = swing_opponent_body(RULES_STANDARD_DISTANCE_M);
+    Capsule hurt[HURT_COUNT];
+    rig_hurt_capsules(rig, &opp_body, &opp_rest, hurt);
+
+    int steps = out->active_ticks * RULES_SWING_SUBSTEPS;
+    float per_second = (float)(RULES_TICK_HZ * RULES_SWING_SUBSTEPS);
+    Vec3 prev_tip = vec3_make(0, 0, 0);
+    for (int k = 0; k <= steps; k++) {
+        Vec3 base, tip;
+        swing_blade_at(rig, NULL, &start, &end, a->interp, (float)k / (float)steps, &base, &tip);
+        float reach = vec3_distance(tip, rig->shoulder);
+        if (reach > out->reach_m)
+            out->reach_m = reach;
+        if (k == 0) {
+            prev_tip = tip;
+            continue;
+        }
+        float speed = vec3_distance(tip, prev_tip) * per_second;
+        if (speed > out->peak_tip_speed_mps)
+            out->peak_tip_speed_mps = speed;
+        if (out->contact_zone < 0) {
+            for (int z = 0; z < HURT_COUNT; z++) {
+                if (hit_segment_capsule(base, tip, &hurt[z]) ||
+                    hit_segment_capsule(prev_tip, tip, &hurt[z])) {
+                    out->contact_zone = z;
+                    out->contact_tick = (k - 1) / RULES_SWING_SUBSTEPS;
+                    out->contact_speed_mps = speed;
+                    break;
+                }
+            }
+        }
+        prev_tip = tip;
+    }
+    if (out->contact_zone >= 0) {
+        long d = lroundf(out->contact_speed_mps * RULES_DAMAGE_PER_MPS);
+        out->damage = (int)(d < RULES_DAMAGE_MIN ? RULES_DAMAGE_MIN
+                                                 : (d > RULES_DAMAGE_MAX ? RULES_DAMAGE_MAX : d));
+    }
+}
+
+/* Stats are printed with 9 significant digits, like every number fight-anim prints. */
+static int attack_add_float9(cJSON *o, const char *key, float v)
+{
+    char buf[JSON_FLOAT_MAX];
+    snprintf(buf, sizeof buf, "%.9g", (double)v);
+    return cJSON_AddRawToObject(o, key, buf) ? ERR_OK : ERR_NOMEM;
+}
+
+char *attack_stats_to_json(const AttackStats *s)
+{
+    mem_init();
+    cJSON *o = cJSON_CreateObject();
+    char *text = NULL;
+    if (o && cJSON_AddNumberToObject(o, "startup_ticks", s->startup_ticks) &&
+        cJSON_AddNumberToObject(o, "active_ticks", s->active_ticks) &&
+        cJSON_AddNumberToObject(o, "recovery_ticks", s->recovery_ticks) &&
+        !attack_add_float9(o, "reach_m", s->reach_m) &&
+        !attack_add_float9(o, "peak_tip_speed_mps", s->peak_tip_speed_mps) &&
+        cJSON_AddNumberToObject(o, "damage", s->damage) &&
+        (s->contact_zone >= 0 ? cJSON_AddStringToObject(o, "contact", rig_hurt_name(s->contact_zone))
+                              : cJSON_AddNullToObject(o, "contact")) &&
+        cJSON_AddNumberToObject(o, "contact_tick", s->contact_tick) &&
+        !attack_add_float9(o, "contact_speed_mps", s->contact_speed_mps))
+        text = cJSON_PrintUnformatted(o);
+    cJSON_Delete(o);
+    return text;
+}

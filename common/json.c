@@ -1,0 +1,361 @@
+/* json: strict reading helpers over cJSON and error location (see json.h). */
+#include "json.h"
+
+#include "mem.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void json_line_col(const char *text, size_t upto, int *line, int *col)
+{
+    int l = 1, c = 1;
+    for (size_t i = 0; i < upto; i++) {
+        if (text[i] == '\n') {
+            l++;
+            c = 1;
+        } else {
+            c++;
+        }
+    }
+    *line = l;
+    *col = c;
+}
+
+int json_doc_parse(JsonDoc *doc, const char *text, size_t len, const char *source, Err *e)
+{
+    memset(doc, 0, sizeof *doc);
+    doc->text = text;
+    doc->len = len;
+    doc->source = source;
+    if (len > JSON_MAX_TEXT)
+        return err_set(e, ERR_LIMIT, "%s: %zu bytes is over the limit of %u", source, len,
+                       JSON_MAX_TEXT);
+    if (memchr(text, '\0', len))
+        return err_set(e, ERR_INVALID, "%s: contains a zero byte", source);
+    mem_init();
+    const char *end = NULL;
+    doc->root = cJSON_ParseWithLengthOpts(text, len, &end, 0);
+    if (!doc->root) {
+        size_t at = end && end >= text && end <= text + len ? (size_t)(end - text) : 0;
+        /* cJSON reports the position where it gave up; past the end means the
+         * document stopped early. */
+        int line, col;
+        json_line_col(text, at, &line, &col);
+        if (at >= len)
+            return err_set(e, ERR_INVALID, "%s:%d:%d: JSON ends early (missing a value, '}' or ']')",
+                           source, line, col);
+        return err_set(e, ERR_INVALID, "%s:%d:%d: JSON syntax error near '%.12s'", source, line,
+                       col, text + at);
+    }
+    /* Anything but whitespace after the value is an error. */
+    size_t at = (size_t)(end - text);
+    while (at < len && (text[at] == ' ' || text[at] == '\t' || text[at] == '\r' || text[at] == '\n'))
+        at++;
+    if (at < len) {
+        int line, col;
+        json_line_col(text, at, &line, &col);
+        cJSON_Delete(doc->root);
+        doc->root = NULL;
+        return err_set(e, ERR_INVALID, "%s:%d:%d: unexpected text after the JSON value", source,
+                       line, col);
+    }
+    return ERR_OK;
+}
+
+void json_doc_free(JsonDoc *doc)
+{
+    if (doc->root)
+        cJSON_Delete(doc->root);
+    doc->root = NULL;
+}
+
+/* A scanner over text that cJSON has already accepted: it only has to follow the
+ * structure, track lines, and spot the moment the wanted path begins. */
+typedef struct JsonScan {
+    const char *p, *end;
+    int line;
+    const char *want;
+    int found;
+    int depth;
+} JsonScan;
+
+static void json_scan_ws(JsonScan *s)
+{
+    while (s->p < s->end && (*s->p == ' ' || *s->p == '\t' || *s->p == '\r' || *s->p == '\n')) {
+        if (*s->p == '\n')
+            s->line++;
+        s->p++;
+    }
+}
+
+/* Copies the string's raw bytes (escapes left as they are) into out. */
+static void json_scan_string(JsonScan *s, char *out, size_t out_size)
+{
+    size_t n = 0;
+    s->p++; /* opening quote */
+    while (s->p < s->end && *s->p != '"') {
+        if (*s->p == '\\' && s->p + 1 < s->end) {
+            if (out && n + 1 < out_size)
+                out[n++] = *s->p;
+            s->p++;
+        }
+        if (out && n + 1 < out_size)
+            out[n++] = *s->p;
+        s->p++;
+    }
+    if (s->p < s->end)
+        s->p++;
+    if (out)
+        out[n] = '\0';
+}
+
+static void json_scan_value(JsonScan *s, const char *path)
+{
+    json_scan_ws(s);
+    if (s->found || s->p >= s->end)
+        return;
+    if (strcmp(path, s->want) == 0) {
+        s->found = s->line;
+        return;
+    }
+    if (++s->depth > JSON_MAX_DEPTH) {
+        s->p = s->end;
+        return;
+    }
+    char child[JSON_PATH_MAX];
+    if (*s->p == '{') {
+        s->p++;
+        for (;;) {
+            json_scan_ws(s);
+            if (s->p >= s->end || *s->p == '}')
+                break;
+            char key[JSON_PATH_MAX];
+            json_scan_string(s, key, sizeof key);
+            json_scan_ws(s);
+            if (s->p < s->end && *s->p == ':')
+                s->p++;
+            json_path_key(child, path, key);
+            json_scan_value(s, child);
+            if (s->found)
+                return;
+            json_scan_ws(s);
+            if (s->p < s->end && *s->p == ',')
+                s->p++;
+        }
+        if (s->p < s->end)
+            s->p++;
+    } else if (*s->p == '[') {
+        s->p++;
+        for (int i = 0;; i++) {
+            json_scan_ws(s);
+            if (s->p >= s->end || *s->p == ']')
+                break;
+            json_path_index(child, path, i);
+            json_scan_value(s, child);
+            if (s->found)
+                return;
+            json_scan_ws(s);
+            if (s->p < s->end && *s->p == ',')
+                s->p++;
+        }
+        if (s->p < s->end)
+            s->p++;
+    } else if (*s->p == '"') {
+        json_scan_string(s, NULL, 0);
+    } else {
+        while (s->p < s->end && !strchr(",]} \t\r\n", *s->p))
+            s->p++;
+    }
+    s->depth--;
+}
+
+int json_line_of(const char *text, size_t len, const char *path)
+{
+    JsonScan s = {text, text + len, 1, path, 0, 0};
+    json_scan_value(&s, "");
+    return s.found;
+}
+
+int json_fail(const JsonDoc *doc, const char *path, Err *e, int code, const char *fmt, ...)
+{
+    if (!e)
+        return code;
+    char what[ERR_MSG_MAX];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    int line = doc->text ? json_line_of(doc->text, doc->len, path) : 0;
+    const char *p = path[0] ? path : "(top level)";
+    if (line > 0)
+        return err_set(e, code, "%s:%d: %s: %s", doc->source, line, p, what);
+    return err_set(e, code, "%s: %s: %s", doc->source, p, what);
+}
+
+/* Paths longer than JSON_PATH_MAX are cut short; they only ever name things in
+ * messages. */
+void json_path_key(char *out, const char *path, const char *key)
+{
+    int n = path[0] ? snprintf(out, JSON_PATH_MAX, "%s.%s", path, key)
+                    : snprintf(out, JSON_PATH_MAX, "%s", key);
+    if (n < 0)
+        out[0] = '\0';
+}
+
+void json_path_index(char *out, const char *path, int index)
+{
+    if (snprintf(out, JSON_PATH_MAX, "%s[%d]", path, index) < 0)
+        out[0] = '\0';
+}
+
+static const char *json_type_name(const cJSON *item)
+{
+    if (cJSON_IsObject(item)) return "an object";
+    if (cJSON_IsArray(item)) return "an array";
+    if (cJSON_IsString(item)) return "a string";
+    if (cJSON_IsNumber(item)) return "a number";
+    if (cJSON_IsBool(item)) return "a boolean";
+    if (cJSON_IsNull(item)) return "null";
+    return "not a value";
+}
+
+static int json_in_list(const char *key, const char *const *list)
+{
+    for (; list && *list; list++)
+        if (strcmp(key, *list) == 0)
+            return 1;
+    return 0;
+}
+
+int json_check_object(const JsonDoc *doc, const cJSON *obj, const char *path,
+                      const char *const *allowed, const char *const *required, Err *e)
+{
+    if (!cJSON_IsObject(obj))
+        return json_fail(doc, path, e, ERR_INVALID, "expected an object, found %s",
+                         json_type_name(obj));
+    char child[JSON_PATH_MAX];
+    for (const cJSON *it = obj->child; it; it = it->next) {
+        json_path_key(child, path, it->string);
+        if (!json_in_list(it->string, allowed)) {
+            char list[256] = "";
+            for (const char *const *a = allowed; a && *a; a++) {
+                size_t used = strlen(list);
+                snprintf(list + used, sizeof list - used, "%s%s", used ? ", " : "", *a);
+            }
+            return json_fail(doc, child, e, ERR_INVALID, "unknown key (expected one of: %s)",
+                             list);
+        }
+        for (const cJSON *prev = obj->child; prev != it; prev = prev->next)
+            if (strcmp(prev->string, it->string) == 0)
+                return json_fail(doc, child, e, ERR_INVALID, "key appears twice");
+    }
+    for (; required && *required; required++) {
+        if (!cJSON_GetObjectItemCaseSensitive(obj, *required))
+            return json_fail(doc, path, e, ERR_INVALID, "missing key \"%s\"", *required);
+    }
+    return ERR_OK;
+}
+
+int json_get_number(const JsonDoc *doc, const cJSON *item, const char *path, double *out,
+                    Err *e)
+{
+    if (!cJSON_IsNumber(item))
+        return json_fail(doc, path, e, ERR_INVALID, "expected a number, found %s",
+                         json_type_name(item));
+    if (!isfinite(item->valuedouble) || fabs(item->valuedouble) > 3.0e38)
+        return json_fail(doc, path, e, ERR_RANGE, "number is not finite in single precision");
+    *out = item->valuedouble;
+    return ERR_OK;
+}
+
+int json_get_vec3(const JsonDoc *doc, const cJSON *item, const char *path, Vec3 *out, Err *e)
+{
+    if (!cJSON_IsArray(item))
+        return json_fail(doc, path, e, ERR_INVALID, "expected an array [x, y, z], found %s",
+                         json_type_name(item));
+    int n = cJSON_GetArraySize(item);
+    if (n != 3)
+        return json_fail(doc, path, e, ERR_INVALID, "expected 3 numbers [x, y, z], found %d", n);
+    float v[3];
+    char child[JSON_PATH_MAX];
+    int i = 0;
+    for (const cJSON *it = item->child; it; it = it->next, i++) {
+        double d;
+        json_path_index(child, path, i);
+        int rc = json_get_number(doc, it, child, &d, e);
+        if (rc)
+            return rc;
+        v[i] = (float)d;
+    }
+    *out = vec3_make(v[0], v[1], v[2]);
+    return ERR_OK;
+}
+
+int json_get_string(const JsonDoc *doc, const cJSON *item, const char *path, char *out,
+                    size_t max_bytes, Err *e)
+{
+    if (!cJSON_IsString(item))
+        return json_fail(doc, path, e, ERR_INVALID, "expected a string, found %s",
+                         json_type_name(item));
+    size_t len = strlen(item->valuestring);
+    if (len > max_bytes)
+        return json_fail(doc, path, e, ERR_LIMIT, "%zu bytes is longer than the limit of %zu",
+                         len, max_bytes);
+    memcpy(out, item->valuestring, len + 1);
+    return ERR_OK;
+}
+
+int json_read_file(const char *path, char **text, size_t *len, Err *e)
+{
+    *text = NULL;
+    *len = 0;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return err_set(e, ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    char *buf = mem_alloc(JSON_MAX_TEXT + 2);
+    if (!buf) {
+        fclose(f);
+        return err_set(e, ERR_NOMEM, "%s: out of memory", path);
+    }
+    size_t n = fread(buf, 1, JSON_MAX_TEXT + 1, f);
+    int failed = ferror(f) ? errno : 0;
+    fclose(f);
+    if (failed) {
+        mem_free(buf);
+        return err_set(e, ERR_IO, "%s: cannot read: %s", path, strerror(failed));
+    }
+    if (n > JSON_MAX_TEXT) {
+        mem_free(buf);
+        return err_set(e, ERR_LIMIT, "%s: larger than the limit of %u bytes", path, JSON_MAX_TEXT);
+    }
+    buf[n] = '\0';
+    *text = buf;
+    *len = n;
+    return ERR_OK;
+}
+
+const char *json_format_float(char *buf, float v)
+{
+    if (!isfinite(v)) {
+        snprintf(buf, JSON_FLOAT_MAX, "null");
+        return buf;
+    }
+    for (int digits = 1; digits <= 9; digits++) {
+        snprintf(buf, JSON_FLOAT_MAX, "%.*g", digits, (double)v);
+        if (strtof(buf, NULL) == v)
+            break;
+    }
+    if (strcmp(buf, "-0") == 0)
+        snprintf(buf, JSON_FLOAT_MAX, "0");
+    return buf;
+}
+
+int json_add_float(cJSON *obj, const char *key, float v)
+{
+    char buf[JSON_FLOAT_MAX];
+    return cJSON_AddRawToObject(obj, key, json_format_float(buf, v)) ? ERR_OK : ERR_NOMEM;
+}

@@ -1,0 +1,69 @@
+/* text: name validation (see text.h). */
+#include "text.h"
+
+#include <string.h>
+
+int text_is_utf8(const char *str, size_t len, size_t *bad)
+{
+    const unsigned char *s = (const unsigned char *)str;
+    size_t i = 0;
+    while (i < len) {
+        unsigned c = s[i];
+        size_t n;
+        unsigned cp;
+        if (c < 0x80) {
+            i++;
+            continue;
+        } else if (c >= 0xC2 && c <= 0xDF) {
+            n = 1;
+            cp = c & 0x1F;
+        } else if (c >= 0xE0 && c <= 0xEF) {
+            n = 2;
+            cp = c & 0x0F;
+        } else if (c >= 0xF0 && c <= 0xF4) {
+            n = 3;
+            cp = c & 0x07;
+        } else {
+            goto fail;
+        }
+        if (i + n >= len)
+            goto fail;
+        for (size_t k = 1; k <= n; k++) {
+            if ((s[i + k] & 0xC0) != 0x80)
+                goto fail;
+            cp = (cp << 6) | (s[i + k] & 0x3F);
+        }
+        if ((n == 2 && cp < 0x800) || (n == 3 && cp < 0x10000) || cp > 0x10FFFF ||
+            (cp >= 0xD800 && cp <= 0xDFFF))
+            goto fail;
+        i += n + 1;
+    }
+    return 1;
+fail:
+    if (bad)
+        *bad = i;
+    return 0;
+}
+
+int text_check_name(const char *name, size_t max_bytes, const char *what, Err *e)
+{
+    size_t len = strlen(name);
+    if (len == 0)
+        return err_set(e, ERR_INVALID, "%s is empty", what);
+    if (len > max_bytes)
+        return err_set(e, ERR_LIMIT, "%s is %zu bytes, longer than the limit of %zu", what, len,
+                       max_bytes);
+    size_t bad = 0;
+    if (!text_is_utf8(name, len, &bad))
+        return err_set(e, ERR_INVALID, "%s is not valid UTF-8 at byte %zu", what, bad);
+    const unsigned char *s = (const unsigned char *)name;
+    for (size_t i = 0; i < len; i++) {
+        /* C1 controls are U+0080..U+009F, encoded as C2 80..C2 9F. */
+        int c1 = s[i] == 0xC2 && i + 1 < len && s[i + 1] >= 0x80 && s[i + 1] <= 0x9F;
+        if (s[i] < 0x20 || s[i] == 0x7F || c1)
+            return err_set(e, ERR_INVALID, "%s has a control character at byte %zu", what, i);
+    }
+    if (s[0] == ' ' || s[len - 1] == ' ')
+        return err_set(e, ERR_INVALID, "%s starts or ends with a space", what);
+    return ERR_OK;
+}

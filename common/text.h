@@ -1,0 +1,22 @@
+/* text: the rules for names people give things (attacks, players, loadouts).
+ *
+ * A name is 1 to max_bytes bytes of valid UTF-8 (no overlong forms, no
+ * surrogates), with no control characters (C0, DEL, C1), and no space at either
+ * end. These are checked wherever a name enters: files, the wire, the database.
+ */
+#ifndef FIGHT_TEXT_H
+#define FIGHT_TEXT_H
+
+#include "err.h"
+
+#include <stddef.h>
+
+/* 0, or ERR_INVALID / ERR_LIMIT with a message naming what (e.g. "attack name")
+ * and the byte offset of the problem. */
+int text_check_name(const char *name, size_t max_bytes, const char *what, Err *e);
+
+/* 1 if s[0..len) is valid UTF-8 (no overlongs, surrogates or code points past
+ * U+10FFFF); sets *bad to the offset of the first bad byte otherwise. */
+int text_is_utf8(const char *s, size_t len, size_t *bad);
+
+#endif

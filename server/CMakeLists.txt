@@ -1,0 +1,1 @@
+# server/: fightd (see the server issue). Nothing here yet.

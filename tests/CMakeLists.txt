@@ -1,0 +1,37 @@
+# tests/: unit tests (cmocka) for every module, CLI tests against the real
+# programs, and libFuzzer harnesses (FIGHT_FUZZ=ON with clang).
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+pkg_check_modules(CGLM REQUIRED IMPORTED_TARGET cglm)
+
+# fight_test(NAME SOURCES... [LIBS ...]): a cmocka test linked with common/.
+function(fight_test name)
+    cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+    add_executable(${name} ${T_UNPARSED_ARGUMENTS} unit/test_util.c)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+    target_link_libraries(${name} PRIVATE fight_common PkgConfig::CMOCKA ${T_LIBS})
+    target_compile_definitions(${name} PRIVATE
+        FIGHT_DATA_DIR="${FIGHT_DATA_DIR}"
+        FIGHT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+        FIGHT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
+endfunction()
+
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+
+fight_test(test_quat unit/test_quat.c LIBS PkgConfig::CGLM)
+fight_test(test_mat4 unit/test_mat4.c LIBS PkgConfig::CGLM)
+fight_test(test_skel unit/test_skel.c)
+fight_test(test_rig unit/test_rig.c)
+fight_test(test_pose unit/test_pose.c)
+fight_test(test_attack unit/test_attack.c)
+fight_test(test_json unit/test_json.c)
+fight_test(test_text unit/test_text.c)
+fight_test(test_hit unit/test_hit.c)
+fight_test(test_anim_cli unit/test_anim_cli.c)
+add_dependencies(test_anim_cli fight-anim)
+
+if(FIGHT_FUZZ)
+    add_subdirectory(fuzz)
+endif()

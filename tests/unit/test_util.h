@@ -1,0 +1,53 @@
+/* test_util: helpers shared by the unit tests: a seeded random source for
+ * property tests, quaternion comparisons, temporary files, running programs. */
+#ifndef FIGHT_TEST_UTIL_H
+#define FIGHT_TEST_UTIL_H
+
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "quat.h"
+#include "rig.h"
+
+/* xorshift64*: deterministic, so a failing property case can be replayed. */
+typedef struct TestRng {
+    uint64_t s;
+} TestRng;
+
+void test_rng_seed(TestRng *r, uint64_t seed);
+uint64_t test_rng_next(TestRng *r);
+/* Uniform in [lo, hi). */
+float test_rng_float(TestRng *r, float lo, float hi);
+/* A uniformly distributed random unit quaternion. */
+Quat test_rng_quat(TestRng *r);
+
+/* Largest component difference between two rotations, up to the sign of q. */
+float test_quat_diff(Quat a, Quat b);
+
+/* Loads the built-in rig or fails the test. */
+void test_load_rig(Rig *rig);
+
+/* A path under the test's scratch folder (build/tests/tmp), unique per name. */
+const char *test_tmp_path(char *buf, size_t size, const char *name);
+/* Writes text to path or fails the test. */
+void test_write_file(const char *path, const char *text);
+
+/* Runs a shell command with stdin_text on its standard input (NULL: empty),
+ * captures stdout and stderr (each up to out_size - 1 bytes) and returns the
+ * exit status (or -1 if it did not exit normally). */
+int test_run(const char *cmd, const char *stdin_text, char *out, size_t out_size, char *err,
+             size_t err_size);
+
+#define assert_float_near(a, b, eps)                                                     \
+    do {                                                                                 \
+        double test_a_ = (double)(a), test_b_ = (double)(b);                             \
+        if (!(test_a_ - test_b_ <= (eps) && test_b_ - test_a_ <= (eps)))                 \
+            fail_msg("%s = %.9g, expected %.9g within %g", #a, test_a_, test_b_,        \
+                     (double)(eps));                                                     \
+    } while (0)
+
+#endif
