@@ -26,8 +26,11 @@ if(FIGHT_WERROR)
 endif()
 add_compile_options(${FIGHT_WARNINGS})
 # The same source must give the same floats on server and client: no fused
-# multiply-add contraction, no fast-math reassociation, anywhere.
-add_compile_options(-ffp-contract=off -fno-fast-math)
+# multiply-add contraction, no fast-math reassociation, anywhere. (errno from
+# libm is never read, so sqrtf can be one instruction, and floating-point
+# exceptions are never trapped, so selects can be if-converted and vectorised;
+# neither changes a single result bit.)
+add_compile_options(-ffp-contract=off -fno-fast-math -fno-math-errno -fno-trapping-math)
 
 if(FIGHT_SANITIZE)
     add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined

@@ -11,6 +11,7 @@ add_custom_command(
 add_library(fight_common STATIC
     attack.c
     err.c
+    fmath.c
     hit.c
     json.c
     mat4.c
@@ -26,3 +27,6 @@ target_include_directories(fight_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fight_common PUBLIC PkgConfig::CJSON m)
 # The generated table is not ours to lint.
 set_source_files_properties(${RIG_C} PROPERTIES COMPILE_OPTIONS "-Wno-overlength-strings")
+# The batch loops are written to vectorise; -O3 lets GCC do it whatever the
+# build type (results are the same bits: no contraction, no reassociation).
+set_source_files_properties(quat.c PROPERTIES COMPILE_OPTIONS "-O3")

@@ -1,6 +1,8 @@
 /* quat: rotations, Euler conversions and interpolation (see quat.h). */
 #include "quat.h"
 
+#include "fmath.h"
+
 #include <math.h>
 
 #define QUAT_PI 3.14159265358979323846
@@ -73,30 +75,26 @@ void quat_to_axis_angle(Quat q, Vec3 *axis, float *angle)
     *axis = vec3_make((float)(q.x / s), (float)(q.y / s), (float)(q.z / s));
 }
 
-Quat quat_from_euler(Vec3 xyz)
-{
-    /* q = qz * qy * qx, each a half-angle rotation about its fixed axis. */
-    double hx = 0.5 * xyz.x, hy = 0.5 * xyz.y, hz = 0.5 * xyz.z;
-    double sx = sin(hx), cx = cos(hx);
-    double sy = sin(hy), cy = cos(hy);
-    double sz = sin(hz), cz = cos(hz);
-    return quat_make((float)(cz * cy * sx - sz * sy * cx), (float)(cz * sy * cx + sz * cy * sx),
-                (float)(sz * cy * cx - cz * sy * sx), (float)(cz * cy * cx + sz * sy * sx));
-}
-
-static double quat_deg_to_rad(double d) { return d * (QUAT_PI / 180.0); }
-static double quat_rad_to_deg(double r) { return r * (180.0 / QUAT_PI); }
-
 Quat quat_from_euler_deg(Vec3 d)
 {
-    double hx = 0.5 * quat_deg_to_rad(d.x), hy = 0.5 * quat_deg_to_rad(d.y),
-           hz = 0.5 * quat_deg_to_rad(d.z);
-    double sx = sin(hx), cx = cos(hx);
-    double sy = sin(hy), cy = cos(hy);
-    double sz = sin(hz), cz = cos(hz);
-    return quat_make((float)(cz * cy * sx - sz * sy * cx), (float)(cz * sy * cx + sz * cy * sx),
-                (float)(sz * cy * cx - cz * sy * sx), (float)(cz * cy * cx + sz * sy * sx));
+    /* q = qz * qy * qx, each a half-angle rotation about its fixed axis. The
+     * half angles are exact (a division by two) and fmath reduces degrees
+     * exactly, so equal rotations written as -332 and 28 give the same bits. */
+    float sx, cx, sy, cy, sz, cz;
+    fm_sincos_deg(0.5f * d.x, &sx, &cx);
+    fm_sincos_deg(0.5f * d.y, &sy, &cy);
+    fm_sincos_deg(0.5f * d.z, &sz, &cz);
+    return quat_make(cz * cy * sx - sz * sy * cx, cz * sy * cx + sz * cy * sx,
+                     sz * cy * cx - cz * sy * sx, cz * cy * cx + sz * sy * sx);
 }
+
+Quat quat_from_euler(Vec3 xyz)
+{
+    const float to_deg = (float)(180.0 / QUAT_PI);
+    return quat_from_euler_deg(vec3_scale(xyz, to_deg));
+}
+
+static double quat_rad_to_deg(double r) { return r * (180.0 / QUAT_PI); }
 
 /* Extraction in double from the rotation matrix of q. With R = Rz(c) Ry(b) Rx(a):
  * R20 = -sin b, R21 = sin a cos b, R22 = cos a cos b, R10 = cos b sin c,
@@ -148,81 +146,11 @@ Vec3 quat_to_euler_deg(Quat q)
 
 float quat_angle_between(Quat a, Quat b)
 {
+    /* atan2 of the half-angle's sine and cosine keeps small angles precise,
+     * where acos of a dot product near 1 would not. */
     Quat r = quat_mul(quat_conjugate(a), b);
-    double s = sqrt((double)r.x * r.x + (double)r.y * r.y + (double)r.z * r.z);
-    return (float)(2.0 * atan2(s, fabs((double)r.w)));
-}
-
-/* acos(x) = sqrt(1 - x) * P(x) on [0, 1]; P fitted (Lawson-weighted least squares
- * on Chebyshev nodes) for relative error 1.5e-8. */
-static inline float quat_acos01(float x)
-{
-    float p = -0.001253456569880955f;
-    p = p * x + 0.006638616678668115f;
-    p = p * x - 0.017045099836624278f;
-    p = p * x + 0.03086275010982415f;
-    p = p * x - 0.050164188066718005f;
-    p = p * x + 0.08897731215688215f;
-    p = p * x - 0.21459869661424147f;
-    p = p * x + 1.5707963039210375f;
-    return sqrtf(1.0f - x) * p;
-}
-
-/* sin(x) = x + x^3 Q(x^2) on [0, pi/2]; relative error 6e-9. */
-static inline float quat_sin_half_pi(float x)
-{
-    float u = x * x;
-    float q = 2.605782148890068e-06f;
-    q = q * u - 0.00019809603572737552f;
-    q = q * u + 0.008333066255005357f;
-    q = q * u - 0.16666659550762136f;
-    return x + x * u * q;
-}
-
-static inline float quat_clamp01(float t)
-{
-    /* fmaxf(NaN, 0) is 0: a non-finite t gives the start rotation. */
-    return fminf(fmaxf(t, 0.0f), 1.0f);
-}
-
-/* The weights of a and of the sign-corrected b. Shared by the scalar and batched
- * forms so that both give the same bits. d is |dot| clamped to [0, 1]. */
-static inline void quat_slerp_weights(float d, float t, float *wa, float *wb)
-{
-    float theta = quat_acos01(d);
-    float sin_theta = quat_sin_half_pi(theta);
-    float inv = 1.0f / fmaxf(sin_theta, 1e-30f);
-    float sa = quat_sin_half_pi((1.0f - t) * theta) * inv;
-    float sb = quat_sin_half_pi(t * theta) * inv;
-    int near = d > QUAT_SLERP_NLERP_DOT;
-    *wa = near ? 1.0f - t : sa;
-    *wb = near ? t : sb;
-}
-
-static inline Quat quat_blend_normalized(Quat a, Quat b, float wa, float wb)
-{
-    float x = wa * a.x + wb * b.x, y = wa * a.y + wb * b.y;
-    float z = wa * a.z + wb * b.z, w = wa * a.w + wb * b.w;
-    float len2 = x * x + y * y + z * z + w * w;
-    float inv = 1.0f / sqrtf(fmaxf(len2, 1e-30f));
-    return quat_make(x * inv, y * inv, z * inv, w * inv);
-}
-
-Quat quat_slerp(Quat a, Quat b, float t)
-{
-    t = quat_clamp01(t);
-    float d = quat_dot(a, b);
-    float s = d < 0.0f ? -1.0f : 1.0f;
-    float wa, wb;
-    quat_slerp_weights(fminf(d * s, 1.0f), t, &wa, &wb);
-    return quat_blend_normalized(a, b, wa, wb * s);
-}
-
-Quat quat_nlerp(Quat a, Quat b, float t)
-{
-    t = quat_clamp01(t);
-    float s = quat_dot(a, b) < 0.0f ? -1.0f : 1.0f;
-    return quat_blend_normalized(a, b, 1.0f - t, t * s);
+    float s = sqrtf(r.x * r.x + r.y * r.y + r.z * r.z);
+    return 2.0f * fm_atan2(s, fabsf(r.w));
 }
 
 Quat quat_lerp(Quat a, Quat b, float t)
@@ -232,27 +160,70 @@ Quat quat_lerp(Quat a, Quat b, float t)
     return quat_make(u * a.x + t * b.x, u * a.y + t * b.y, u * a.z + t * b.z, u * a.w + t * b.w);
 }
 
-/* The batch loops are the scalar bodies with every branch a select, so the
- * compiler vectorises them across quaternions. */
+/* The batch loops gather QUAT_BLOCK quaternions into arrays of components,
+ * compute with every branch a select (the vectoriser's favourite shape), and
+ * scatter back. Each lane does exactly the scalar form's operations, so the
+ * bits are the same as quat_slerp's and quat_nlerp's. */
+#define QUAT_BLOCK 16
+
+/* Built twice where the compiler can: for AVX2 (8 lanes) and for the baseline
+ * (SSE2, 4 lanes); the loader picks one at run time. Same operations, same
+ * bits: there is no FMA in either (-ffp-contract=off). */
+#if defined(__x86_64__) && defined(__has_attribute)
+#if __has_attribute(target_clones) && !defined(__SANITIZE_ADDRESS__)
+#define QUAT_CLONES __attribute__((target_clones("avx2", "default")))
+#endif
+#endif
+#ifndef QUAT_CLONES
+#define QUAT_CLONES
+#endif
+
+QUAT_CLONES
 void quat_slerp_batch(const Quat *a, const Quat *b, float t, Quat *out, int n)
 {
     t = quat_clamp01(t);
-    for (int i = 0; i < n; i++) {
-        Quat qa = a[i], qb = b[i];
-        float d = quat_dot(qa, qb);
-        float s = d < 0.0f ? -1.0f : 1.0f;
-        float wa, wb;
-        quat_slerp_weights(fminf(d * s, 1.0f), t, &wa, &wb);
-        out[i] = quat_blend_normalized(qa, qb, wa, wb * s);
+    for (int i0 = 0; i0 < n; i0 += QUAT_BLOCK) {
+        int m = n - i0 < QUAT_BLOCK ? n - i0 : QUAT_BLOCK;
+        float ax[QUAT_BLOCK] = {0}, ay[QUAT_BLOCK] = {0}, az[QUAT_BLOCK] = {0},
+              aw[QUAT_BLOCK] = {0};
+        float bx[QUAT_BLOCK] = {0}, by[QUAT_BLOCK] = {0}, bz[QUAT_BLOCK] = {0},
+              bw[QUAT_BLOCK] = {0};
+        for (int k = 0; k < m; k++) {
+            ax[k] = a[i0 + k].x, ay[k] = a[i0 + k].y, az[k] = a[i0 + k].z, aw[k] = a[i0 + k].w;
+            bx[k] = b[i0 + k].x, by[k] = b[i0 + k].y, bz[k] = b[i0 + k].z, bw[k] = b[i0 + k].w;
+        }
+        float ox[QUAT_BLOCK], oy[QUAT_BLOCK], oz[QUAT_BLOCK], ow[QUAT_BLOCK];
+        for (int k = 0; k < QUAT_BLOCK; k++) {
+            float d = ax[k] * bx[k] + ay[k] * by[k] + az[k] * bz[k] + aw[k] * bw[k];
+            float s = copysignf(1.0f, d);
+            d = quat_min(d * s, 1.0f);
+            int near = d > QUAT_SLERP_NLERP_DOT;
+            float wa, wb;
+            quat_slerp_weights(d, t, &wa, &wb);
+            wa = near ? 1.0f - t : wa;
+            wb = (near ? t : wb) * s;
+            float x = wa * ax[k] + wb * bx[k], y = wa * ay[k] + wb * by[k];
+            float z = wa * az[k] + wb * bz[k], w = wa * aw[k] + wb * bw[k];
+            float len2 = x * x + y * y + z * z + w * w;
+            float inv = 1.0f / sqrtf(quat_max(len2, 1e-30f));
+            inv = near ? inv : 1.0f;
+            ox[k] = near ? x * inv : x;
+            oy[k] = near ? y * inv : y;
+            oz[k] = near ? z * inv : z;
+            ow[k] = near ? w * inv : w;
+        }
+        for (int k = 0; k < m; k++)
+            out[i0 + k] = quat_make(ox[k], oy[k], oz[k], ow[k]);
     }
 }
 
+QUAT_CLONES
 void quat_nlerp_batch(const Quat *a, const Quat *b, float t, Quat *out, int n)
 {
     t = quat_clamp01(t);
     for (int i = 0; i < n; i++) {
         Quat qa = a[i], qb = b[i];
-        float s = quat_dot(qa, qb) < 0.0f ? -1.0f : 1.0f;
+        float s = copysignf(1.0f, quat_dot(qa, qb));
         out[i] = quat_blend_normalized(qa, qb, 1.0f - t, t * s);
     }
 }

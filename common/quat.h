@@ -20,8 +20,14 @@
  * The slerp here evaluates acos and sin with polynomials fitted for [0, pi/2]
  * (max error about 2e-7 against double precision, see tests/unit/test_quat.c and
  * fight-bench), so it has no library calls, no branches but one select, and
- * vectorises in the batch form. The simulation uses the scalar form only, so
- * server and client compute the same bits.
+ * vectorises in the batch form, with the same bits as the scalar form.
+ *
+ * Determinism: quat_from_euler(_deg), quat_angle_between, the interpolations,
+ * and the inline products use only exact IEEE operations and fmath's
+ * polynomials, never libm's transcendental functions, so the simulation built
+ * on them gives the same bits on every machine. The conversions back to Euler
+ * and axis-angle use libm in double precision: they are for people, not for
+ * the simulation.
  */
 #ifndef FIGHT_QUAT_H
 #define FIGHT_QUAT_H
@@ -96,8 +102,8 @@ Vec3 quat_to_euler_deg(Quat q);
 /* Angle in [0, pi] of the rotation taking a to b: how far a joint travels. */
 float quat_angle_between(Quat a, Quat b);
 
-Quat quat_slerp(Quat a, Quat b, float t);
-Quat quat_nlerp(Quat a, Quat b, float t);
+static inline Quat quat_slerp(Quat a, Quat b, float t);
+static inline Quat quat_nlerp(Quat a, Quat b, float t);
 Quat quat_lerp(Quat a, Quat b, float t);
 
 /* Batched forms: out[i] = interp(a[i], b[i], t) for i < n, one t for all (every
@@ -108,5 +114,93 @@ void quat_nlerp_batch(const Quat *a, const Quat *b, float t, Quat *out, int n);
 /* Plain double-precision slerp, no approximations: the reference the fast path
  * is tested and benchmarked against. */
 void quat_slerp_ref(const double a[4], const double b[4], double t, double out[4]);
+
+/* ---- The interpolation fast paths, inline so that loops over poses and
+ * batches compile without calls. Internal helpers carry the quat_ prefix too
+ * but are not part of the interface. ---- */
+
+/* acos(x) = sqrt(1 - x) * P(x) on [0, 1]: P is a degree-7 fit (Lawson-weighted
+ * least squares, relative error 1.5e-8), evaluated by Estrin's scheme so that
+ * its dependency chain is short. */
+static inline float quat_acos_poly(float x)
+{
+    float x2 = x * x, x4 = x2 * x2;
+    float p01 = 1.5707963039210375f - 0.21459869661424147f * x;
+    float p23 = 0.08897731215688215f - 0.050164188066718005f * x;
+    float p45 = 0.03086275010982415f - 0.017045099836624278f * x;
+    float p67 = 0.006638616678668115f - 0.001253456569880955f * x;
+    return (p01 + p23 * x2) + (p45 + p67 * x2) * x4;
+}
+
+/* sin(x) = x + x^3 Q(x^2) on [0, pi/2], relative error 6e-9. */
+static inline float quat_sin_half_pi(float x)
+{
+    float u = x * x;
+    float q = (-0.16666659550762136f + 0.008333066255005357f * u) +
+              (u * u) * (-0.00019809603572737552f + 2.605782148890068e-06f * u);
+    return x + (x * u) * q;
+}
+
+/* Comparisons rather than fminf/fmaxf: without -ffinite-math-only those are
+ * library calls, and these compile to single min/max instructions. */
+static inline float quat_min(float a, float b) { return a < b ? a : b; }
+static inline float quat_max(float a, float b) { return a > b ? a : b; }
+
+static inline float quat_clamp01(float t)
+{
+    /* NaN fails t > 0: a non-finite t gives the start rotation. */
+    return t > 0.0f ? quat_min(t, 1.0f) : 0.0f;
+}
+
+/* The slerp weights of a and of b for d = |dot| in [0, QUAT_SLERP_NLERP_DOT]:
+ * sin((1-t) theta) / sin theta and sin(t theta) / sin theta. sin theta comes
+ * from sqrt(1 - d) sqrt(1 + d), exact to rounding and off the critical path,
+ * instead of a third polynomial. Shared by the scalar and the batched forms so
+ * that both give the same bits. */
+static inline void quat_slerp_weights(float d, float t, float *wa, float *wb)
+{
+    float r = sqrtf(1.0f - d);
+    float theta = r * quat_acos_poly(d);
+    float inv = 1.0f / quat_max(r * sqrtf(1.0f + d), 1e-30f);
+    *wa = quat_sin_half_pi((1.0f - t) * theta) * inv;
+    *wb = quat_sin_half_pi(t * theta) * inv;
+}
+
+static inline Quat quat_blend(Quat a, Quat b, float wa, float wb)
+{
+    return quat_make(wa * a.x + wb * b.x, wa * a.y + wb * b.y, wa * a.z + wb * b.z,
+                     wa * a.w + wb * b.w);
+}
+
+static inline Quat quat_blend_normalized(Quat a, Quat b, float wa, float wb)
+{
+    Quat q = quat_blend(a, b, wa, wb);
+    float len2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
+    float inv = 1.0f / sqrtf(quat_max(len2, 1e-30f));
+    return quat_make(q.x * inv, q.y * inv, q.z * inv, q.w * inv);
+}
+
+static inline Quat quat_slerp(Quat a, Quat b, float t)
+{
+    t = quat_clamp01(t);
+    float d = quat_dot(a, b);
+    float s = copysignf(1.0f, d); /* a sign-bit copy, not a branch */
+    d = quat_min(d * s, 1.0f);
+    /* Nearly equal rotations are rare and predictable: a branch is cheaper
+     * here than computing both paths. The slerp path is unit length by
+     * construction (to about 3e-7) and needs no normalisation. */
+    if (d > QUAT_SLERP_NLERP_DOT)
+        return quat_blend_normalized(a, b, 1.0f - t, t * s);
+    float wa, wb;
+    quat_slerp_weights(d, t, &wa, &wb);
+    return quat_blend(a, b, wa, wb * s);
+}
+
+static inline Quat quat_nlerp(Quat a, Quat b, float t)
+{
+    t = quat_clamp01(t);
+    float s = copysignf(1.0f, quat_dot(a, b));
+    return quat_blend_normalized(a, b, 1.0f - t, t * s);
+}
 
 #endif
