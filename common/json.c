@@ -34,8 +34,17 @@ int json_doc_parse(JsonDoc *doc, const char *text, size_t len, const char *sourc
     if (len > JSON_MAX_TEXT)
         return err_set(e, ERR_LIMIT, "%s: %zu bytes is over the limit of %u", source, len,
                        JSON_MAX_TEXT);
-    if (memchr(text, '\0', len))
-        return err_set(e, ERR_INVALID, "%s: contains a zero byte", source);
+    /* JSON allows no raw control characters (cJSON would take them as
+     * whitespace); a zero byte would also cut the text short. */
+    for (size_t i = 0; i < len; i++) {
+        unsigned char c = (unsigned char)text[i];
+        if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') {
+            int line, col;
+            json_line_col(text, i, &line, &col);
+            return err_set(e, ERR_INVALID, "%s:%d:%d: control character 0x%02x is not allowed",
+                           source, line, col, c);
+        }
+    }
     mem_init();
     const char *end = NULL;
     doc->root = cJSON_ParseWithLengthOpts(text, len, &end, 0);
@@ -48,8 +57,10 @@ int json_doc_parse(JsonDoc *doc, const char *text, size_t len, const char *sourc
         if (at >= len)
             return err_set(e, ERR_INVALID, "%s:%d:%d: JSON ends early (missing a value, '}' or ']')",
                            source, line, col);
-        return err_set(e, ERR_INVALID, "%s:%d:%d: JSON syntax error near '%.12s'", source, line,
-                       col, text + at);
+        /* text need not be zero-terminated: quote at most what is left. */
+        int shown = len - at < 12 ? (int)(len - at) : 12;
+        return err_set(e, ERR_INVALID, "%s:%d:%d: JSON syntax error near '%.*s'", source, line,
+                       col, shown, text + at);
     }
     /* Anything but whitespace after the value is an error. */
     size_t at = (size_t)(end - text);
@@ -133,6 +144,7 @@ static void json_scan_value(JsonScan *s, const char *path)
             json_scan_ws(s);
             if (s->p >= s->end || *s->p == '}')
                 break;
+            const char *before = s->p;
             char key[JSON_PATH_MAX];
             json_scan_string(s, key, sizeof key);
             json_scan_ws(s);
@@ -145,6 +157,8 @@ static void json_scan_value(JsonScan *s, const char *path)
             json_scan_ws(s);
             if (s->p < s->end && *s->p == ',')
                 s->p++;
+            if (s->p == before)
+                break; /* not JSON after all: give up rather than spin */
         }
         if (s->p < s->end)
             s->p++;
@@ -154,6 +168,7 @@ static void json_scan_value(JsonScan *s, const char *path)
             json_scan_ws(s);
             if (s->p >= s->end || *s->p == ']')
                 break;
+            const char *before = s->p;
             json_path_index(child, path, i);
             json_scan_value(s, child);
             if (s->found)
@@ -161,6 +176,8 @@ static void json_scan_value(JsonScan *s, const char *path)
             json_scan_ws(s);
             if (s->p < s->end && *s->p == ',')
                 s->p++;
+            if (s->p == before)
+                break;
         }
         if (s->p < s->end)
             s->p++;
@@ -289,7 +306,7 @@ int json_get_vec3(const JsonDoc *doc, const cJSON *item, const char *path, Vec3 
         int rc = json_get_number(doc, it, child, &d, e);
         if (rc)
             return rc;
-        v[i] = (float)d;
+        v[i] = (float)d + 0.0f; /* -0 becomes 0: one spelling per value */
     }
     *out = vec3_make(v[0], v[1], v[2]);
     return ERR_OK;

@@ -166,11 +166,11 @@ Quat quat_lerp(Quat a, Quat b, float t)
  * bits are the same as quat_slerp's and quat_nlerp's. */
 #define QUAT_BLOCK 16
 
-/* Built twice where the compiler can: for AVX2 (8 lanes) and for the baseline
+/* Built twice where the compiler can (GCC; clang 14 cannot link it): for AVX2 (8 lanes) and for the baseline
  * (SSE2, 4 lanes); the loader picks one at run time. Same operations, same
  * bits: there is no FMA in either (-ffp-contract=off). */
 #if defined(__x86_64__) && defined(__has_attribute)
-#if __has_attribute(target_clones) && !defined(__SANITIZE_ADDRESS__)
+#if __has_attribute(target_clones) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 #define QUAT_CLONES __attribute__((target_clones("avx2", "default")))
 #endif
 #endif

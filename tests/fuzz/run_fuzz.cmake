@@ -1,0 +1,20 @@
+# Runs one libFuzzer harness for SECONDS on a fresh corpus seeded from SEEDS
+# (a ;-separated list of folders). Fails if the fuzzer finds a crash.
+file(REMOVE_RECURSE ${CORPUS})
+file(MAKE_DIRECTORY ${CORPUS})
+foreach(dir ${SEEDS})
+    file(GLOB seeds ${dir}/*)
+    foreach(seed ${seeds})
+        if(NOT IS_DIRECTORY ${seed})
+            file(COPY ${seed} DESTINATION ${CORPUS})
+        endif()
+    endforeach()
+endforeach()
+execute_process(
+    COMMAND ${FUZZER} -max_total_time=${SECONDS} -timeout=10 -rss_limit_mb=2048
+            -print_final_stats=1 ${CORPUS}
+    WORKING_DIRECTORY ${CORPUS}/..
+    RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${FUZZER} failed (exit ${rc}); the crashing input is in ${CORPUS}/..")
+endif()
