@@ -96,37 +96,47 @@ Quat quat_from_euler(Vec3 xyz)
 
 static double quat_rad_to_deg(double r) { return r * (180.0 / QUAT_PI); }
 
-/* Extraction in double from the rotation matrix of q. With R = Rz(c) Ry(b) Rx(a):
- * R20 = -sin b, R21 = sin a cos b, R22 = cos a cos b, R10 = cos b sin c,
- * R00 = cos b cos c. At cos b = 0 only a - c (b = +90) or a + c (b = -90) is
- * defined; we put it all in a. */
+/* Extraction in double straight from the quaternion. With half angles
+ * P = (c + a) / 2 and M = (c - a) / 2 of R = Rz(c) Ry(b) Rx(a), q = qz qy qx
+ * expands to
+ *   w + y = cos M (cos hb + sin hb)    z - x = sin M (cos hb + sin hb)
+ *   w - y = cos P (cos hb - sin hb)    z + x = sin P (cos hb - sin hb)
+ * so M and P are two atan2s and b comes from the two lengths. Near gimbal lock
+ * (b = +-90 degrees) one of P, M loses its precision but the other, which alone
+ * decides the rotation there, keeps it: the round trip stays exact where
+ * separate atan2s of matrix entries would not. At the lock itself only a - c
+ * (b = +90) or a + c (b = -90) exists; we put it all in a and set c = 0. */
+static double quat_wrap_pi(double r)
+{
+    while (r > QUAT_PI)
+        r -= 2.0 * QUAT_PI;
+    while (r <= -QUAT_PI)
+        r += 2.0 * QUAT_PI;
+    return r;
+}
+
 static void quat_euler_rad(Quat qf, double out[3])
 {
     Quat qn = quat_normalize(qf);
     double x = qn.x, y = qn.y, z = qn.z, w = qn.w;
-    double r00 = 1.0 - 2.0 * (y * y + z * z);
-    double r10 = 2.0 * (x * y + w * z);
-    double r20 = 2.0 * (x * z - w * y);
-    double r21 = 2.0 * (y * z + w * x);
-    double r22 = 1.0 - 2.0 * (x * x + y * y);
-    double r01 = 2.0 * (x * y - w * z);
-    double r02 = 2.0 * (x * z + w * y);
-    double cb = sqrt(r00 * r00 + r10 * r10);
-    double b = atan2(-r20, cb);
+    double a2 = (w + y) * (w + y) + (z - x) * (z - x);
+    double b2 = (w - y) * (w - y) + (z + x) * (z + x);
+    double m = atan2(z - x, w + y), p = atan2(z + x, w - y);
+    double b = atan2(a2 - b2, 2.0 * sqrt(a2 * b2));
     double a, c;
-    if (cb < 1e-6) {
+    if (b2 < 1e-12) {
+        a = -2.0 * m;
         c = 0.0;
-        if (r20 < 0.0)
-            a = atan2(r01, r02); /* b = +90: R01 = sin(a - c), R02 = cos(a - c) */
-        else
-            a = atan2(-r01, -r02); /* b = -90: R01 = -sin(a + c), R02 = -cos(a + c) */
+    } else if (a2 < 1e-12) {
+        a = 2.0 * p;
+        c = 0.0;
     } else {
-        a = atan2(r21, r22);
-        c = atan2(r10, r00);
+        a = p - m;
+        c = p + m;
     }
-    out[0] = a;
+    out[0] = quat_wrap_pi(a);
     out[1] = b;
-    out[2] = c;
+    out[2] = quat_wrap_pi(c);
 }
 
 Vec3 quat_to_euler(Quat q)

@@ -173,7 +173,7 @@ static void test_euler_round_trip(void **state)
             worst = d;
     }
     print_message("euler round trip: worst rotation difference %.3g\n", (double)worst);
-    assert_true(worst < 1e-5f);
+    assert_true(worst < 1e-6f);
 }
 
 static void test_euler_gimbal_lock(void **state)
@@ -190,7 +190,7 @@ static void test_euler_gimbal_lock(void **state)
         assert_float_near(back.y, y, 1e-2);
         /* X and Z turn about one axis here: the split is ours to choose (all in
          * X), the rotation must be the same. */
-        assert_true(test_quat_diff(quat_from_euler_deg(back), q) < 1e-5f);
+        assert_true(test_quat_diff(quat_from_euler_deg(back), q) < 1e-6f);
     }
     Vec3 back = quat_to_euler_deg(quat_from_euler_deg(vec3_make(30, 90, 20)));
     assert_float_near(back.z, 0.0f, 1e-4);

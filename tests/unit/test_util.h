@@ -3,14 +3,19 @@
 #ifndef FIGHT_TEST_UTIL_H
 #define FIGHT_TEST_UTIL_H
 
+#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include <cmocka.h>
 
 #include "quat.h"
+#include "json.h"
 #include "rig.h"
 
 /* xorshift64*: deterministic, so a failing property case can be replayed. */
