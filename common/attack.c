@@ -113,41 +113,42 @@ int attack_load_file(const Rig *rig, const char *path, Attack *out, Err *e)
     return rc;
 }
 
-static cJSON *attack_pose_json(const ArmPose *p)
+/* Writes `"key": { "upper_arm": [x, y, z], ... }` with the shortest exact numbers. */
+static int attack_format_pose(char *out, size_t size, const char *key, const char *pad,
+                              const ArmPose *p)
 {
-    cJSON *obj = cJSON_CreateObject();
-    if (!obj)
-        return NULL;
+    char v[ARM_BONES][3][JSON_FLOAT_MAX];
     for (int b = 0; b < ARM_BONES; b++) {
-        char x[JSON_FLOAT_MAX], y[JSON_FLOAT_MAX], z[JSON_FLOAT_MAX], raw[3 * JSON_FLOAT_MAX + 8];
-        snprintf(raw, sizeof raw, "[%s, %s, %s]", json_format_float(x, p->deg[b].x),
-                 json_format_float(y, p->deg[b].y), json_format_float(z, p->deg[b].z));
-        if (!cJSON_AddRawToObject(obj, pose_bone_name(b), raw)) {
-            cJSON_Delete(obj);
-            return NULL;
-        }
+        json_format_float(v[b][0], p->deg[b].x);
+        json_format_float(v[b][1], p->deg[b].y);
+        json_format_float(v[b][2], p->deg[b].z);
     }
-    return obj;
+    return snprintf(out, size,
+                    "  \"%s\":%s { \"upper_arm\": [%s, %s, %s], \"lower_arm\": [%s, %s, %s], "
+                    "\"hand\": [%s, %s, %s] }",
+                    key, pad, v[0][0], v[0][1], v[0][2], v[1][0], v[1][1], v[1][2], v[2][0],
+                    v[2][1], v[2][2]);
 }
 
 char *attack_to_json(const Attack *a)
 {
+    /* Laid out as in the design, one pose a line; the name escaped by cJSON. */
     mem_init();
-    cJSON *root = cJSON_CreateObject();
-    cJSON *start = attack_pose_json(&a->start);
-    cJSON *end = attack_pose_json(&a->end);
-    char *text = NULL;
-    if (root && start && end && cJSON_AddStringToObject(root, "format", ATTACK_FORMAT) &&
-        cJSON_AddStringToObject(root, "name", a->name) &&
-        cJSON_AddStringToObject(root, "interp", pose_interp_name(a->interp))) {
-        cJSON_AddItemToObject(root, "start", start);
-        cJSON_AddItemToObject(root, "end", end);
-        start = end = NULL;
-        text = cJSON_Print(root);
-    }
-    cJSON_Delete(start);
-    cJSON_Delete(end);
-    cJSON_Delete(root);
+    cJSON *name = cJSON_CreateString(a->name);
+    char *quoted = name ? cJSON_PrintUnformatted(name) : NULL;
+    cJSON_Delete(name);
+    if (!quoted)
+        return NULL;
+    char start[512], end[512];
+    attack_format_pose(start, sizeof start, "start", "", &a->start);
+    attack_format_pose(end, sizeof end, "end", "  ", &a->end);
+    size_t size = strlen(quoted) + sizeof start + sizeof end + 128;
+    char *text = mem_alloc(size);
+    if (text)
+        snprintf(text, size,
+                 "{\n  \"format\": \"%s\",\n  \"name\": %s,\n  \"interp\": \"%s\",\n%s,\n%s\n}\n",
+                 ATTACK_FORMAT, quoted, pose_interp_name(a->interp), start, end);
+    mem_free(quoted);
     return text;
 }
 

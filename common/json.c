@@ -90,6 +90,7 @@ typedef struct JsonScan {
     const char *p, *end;
     int line;
     const char *want;
+    int skip; /* matches of want to pass over before the one we report */
     int found;
     int depth;
 } JsonScan;
@@ -129,7 +130,7 @@ static void json_scan_value(JsonScan *s, const char *path)
     json_scan_ws(s);
     if (s->found || s->p >= s->end)
         return;
-    if (strcmp(path, s->want) == 0) {
+    if (strcmp(path, s->want) == 0 && s->skip-- == 0) {
         s->found = s->line;
         return;
     }
@@ -190,11 +191,26 @@ static void json_scan_value(JsonScan *s, const char *path)
     s->depth--;
 }
 
-int json_line_of(const char *text, size_t len, const char *path)
+int json_line_of_nth(const char *text, size_t len, const char *path, int nth)
 {
-    JsonScan s = {text, text + len, 1, path, 0, 0};
+    JsonScan s = {text, text + len, 1, path, nth, 0, 0};
     json_scan_value(&s, "");
     return s.found;
+}
+
+int json_line_of(const char *text, size_t len, const char *path)
+{
+    return json_line_of_nth(text, len, path, 0);
+}
+
+static int json_fail_at(const JsonDoc *doc, const char *path, int nth, Err *e, int code,
+                        const char *what)
+{
+    int line = doc->text ? json_line_of_nth(doc->text, doc->len, path, nth) : 0;
+    const char *p = path[0] ? path : "(top level)";
+    if (line > 0)
+        return err_set(e, code, "%s:%d: %s: %s", doc->source, line, p, what);
+    return err_set(e, code, "%s: %s: %s", doc->source, p, what);
 }
 
 int json_fail(const JsonDoc *doc, const char *path, Err *e, int code, const char *fmt, ...)
@@ -206,11 +222,7 @@ int json_fail(const JsonDoc *doc, const char *path, Err *e, int code, const char
     va_start(ap, fmt);
     vsnprintf(what, sizeof what, fmt, ap);
     va_end(ap);
-    int line = doc->text ? json_line_of(doc->text, doc->len, path) : 0;
-    const char *p = path[0] ? path : "(top level)";
-    if (line > 0)
-        return err_set(e, code, "%s:%d: %s: %s", doc->source, line, p, what);
-    return err_set(e, code, "%s: %s: %s", doc->source, p, what);
+    return json_fail_at(doc, path, 0, e, code, what);
 }
 
 /* Paths longer than JSON_PATH_MAX are cut short; they only ever name things in
@@ -266,9 +278,12 @@ int json_check_object(const JsonDoc *doc, const cJSON *obj, const char *path,
             return json_fail(doc, child, e, ERR_INVALID, "unknown key (expected one of: %s)",
                              list);
         }
+        int earlier = 0;
         for (const cJSON *prev = obj->child; prev != it; prev = prev->next)
-            if (strcmp(prev->string, it->string) == 0)
-                return json_fail(doc, child, e, ERR_INVALID, "key appears twice");
+            earlier += strcmp(prev->string, it->string) == 0;
+        if (earlier)
+            return e ? json_fail_at(doc, child, earlier, e, ERR_INVALID, "key appears twice")
+                     : ERR_INVALID;
     }
     for (; required && *required; required++) {
         if (!cJSON_GetObjectItemCaseSensitive(obj, *required))
@@ -361,11 +376,22 @@ const char *json_format_float(char *buf, float v)
         snprintf(buf, JSON_FLOAT_MAX, "null");
         return buf;
     }
+    /* Fixed notation with the fewest decimals that read back exactly, where
+     * that is short; otherwise the fewest significant digits. */
+    float mag = fabsf(v);
+    if (mag == 0.0f || (mag >= 1e-4f && mag < 1e9f)) {
+        for (int decimals = 0; decimals <= 12; decimals++) {
+            snprintf(buf, JSON_FLOAT_MAX, "%.*f", decimals, (double)v);
+            if (strtof(buf, NULL) == v)
+                goto done;
+        }
+    }
     for (int digits = 1; digits <= 9; digits++) {
         snprintf(buf, JSON_FLOAT_MAX, "%.*g", digits, (double)v);
         if (strtof(buf, NULL) == v)
             break;
     }
+done:
     if (strcmp(buf, "-0") == 0)
         snprintf(buf, JSON_FLOAT_MAX, "0");
     return buf;

@@ -33,8 +33,10 @@ typedef struct JsonDoc {
 int json_doc_parse(JsonDoc *doc, const char *text, size_t len, const char *source, Err *e);
 void json_doc_free(JsonDoc *doc);
 
-/* 1-based line where the value at path starts, or 0 if there is none. */
+/* 1-based line where the value at path starts, or 0 if there is none;
+ * _nth counts repeats of the same path (a duplicated key) from 0. */
 int json_line_of(const char *text, size_t len, const char *path);
+int json_line_of_nth(const char *text, size_t len, const char *path, int nth);
 
 /* Records "source:line: path: message" (line omitted when unknown). Returns code. */
 int json_fail(const JsonDoc *doc, const char *path, Err *e, int code, const char *fmt, ...)
