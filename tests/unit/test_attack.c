@@ -98,7 +98,7 @@ static void test_parse_errors(void **state)
                  "attack.json:3: name: expected a string, found a number");
     expect_error("\"start\": {", "\"start\": [", ERR_INVALID,
                  "attack.json:5:25: JSON syntax error near ': [90, -40, '");
-    expect_error("}\n", "}\n}", ERR_INVALID, "attack.json:8:1: unexpected text after the JSON value");
+    expect_error("}\n", "}\n}", ERR_INVALID, "attack.json:7:2: unexpected text after the JSON value");
     expect_error("  \"end\"", "\t\x01\"end\"", ERR_INVALID,
                  "attack.json:6:2: control character 0x01 is not allowed");
     Attack a;
