@@ -106,7 +106,7 @@ static void test_parse_errors(void **state)
     assert_int_equal(parse_text("", &a, &e), ERR_INVALID);
     assert_string_equal(e.msg, "attack.json:1:1: JSON ends early (missing a value, '}' or ']')");
     assert_int_equal(parse_text("[1, 2]", &a, &e), ERR_INVALID);
-    assert_string_equal(e.msg, "attack.json: (top level): expected an object, found an array");
+    assert_string_equal(e.msg, "attack.json:1: (top level): expected an object, found an array");
     Rig rig;
     test_load_rig(&rig);
     assert_int_equal(attack_load_file(&rig, "/nonexistent.json", &a, &e), ERR_IO);
