@@ -15,7 +15,9 @@ add_library(fight_common STATIC
     json.c
     mat4.c
     mem.c
+    path.c
     pose.c
+    proto.c
     quat.c
     rig.c
     skel.c

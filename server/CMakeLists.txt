@@ -1,1 +1,14 @@
-# server/: fightd (see the server issue). Nothing here yet.
+# server/: fightd. The loop and the store are a library so the tests can drive
+# the store directly; fightd is sv_main.c on top.
+pkg_check_modules(ENET REQUIRED IMPORTED_TARGET libenet)
+pkg_check_modules(SQLITE REQUIRED IMPORTED_TARGET sqlite3)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+
+add_library(fight_server STATIC db.c sv.c)
+target_include_directories(fight_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fight_server PUBLIC fight_common PkgConfig::ENET PkgConfig::SQLITE
+                      PkgConfig::SODIUM)
+target_compile_definitions(fight_server PRIVATE FIGHT_VERSION="${PROJECT_VERSION}")
+
+add_executable(fightd sv_main.c)
+target_link_libraries(fightd PRIVATE fight_server)

@@ -1,0 +1,622 @@
+/* proto: the codec of the wire protocol (see proto.h and docs/protocol.md).
+ *
+ * A ProtoWriter and a ProtoReader walk a byte buffer; each records the first
+ * failure and turns every later call into a no-op, so an encoder or decoder is a
+ * straight list of fields with one check at the end. The reader checks that
+ * every length it is about to read lies inside the buffer before touching it.
+ */
+#include "proto.h"
+
+#include <math.h>
+#include <string.h>
+
+typedef struct ProtoWriter {
+    uint8_t *buf;
+    size_t cap, len;
+    int rc;
+    Err *e;
+} ProtoWriter;
+
+typedef struct ProtoReader {
+    const uint8_t *buf;
+    size_t len, pos;
+    int rc;
+    Err *e;
+} ProtoReader;
+
+/* ---- writing ---- */
+
+static uint8_t *proto_w_room(ProtoWriter *w, size_t n, const char *field)
+{
+    if (w->rc)
+        return NULL;
+    if (n > w->cap - w->len) {
+        w->rc = err_set(w->e, ERR_LIMIT, "%s: message does not fit in %zu bytes", field, w->cap);
+        return NULL;
+    }
+    uint8_t *p = w->buf + w->len;
+    w->len += n;
+    return p;
+}
+
+static void proto_w_uint(ProtoWriter *w, uint64_t v, size_t bytes, const char *field)
+{
+    uint8_t *p = proto_w_room(w, bytes, field);
+    for (size_t i = 0; p && i < bytes; i++)
+        p[i] = (uint8_t)(v >> (8 * i));
+}
+
+static void proto_w_u8(ProtoWriter *w, unsigned v, const char *f) { proto_w_uint(w, v, 1, f); }
+static void proto_w_u16(ProtoWriter *w, unsigned v, const char *f) { proto_w_uint(w, v, 2, f); }
+static void proto_w_u32(ProtoWriter *w, uint32_t v, const char *f) { proto_w_uint(w, v, 4, f); }
+static void proto_w_u64(ProtoWriter *w, uint64_t v, const char *f) { proto_w_uint(w, v, 8, f); }
+static void proto_w_i32(ProtoWriter *w, int v, const char *f)
+{
+    proto_w_uint(w, (uint32_t)v, 4, f);
+}
+
+static void proto_w_f32(ProtoWriter *w, float v, const char *field)
+{
+    if (!w->rc && !isfinite(v)) {
+        w->rc = err_set(w->e, ERR_INVALID, "%s: not a finite number", field);
+        return;
+    }
+    uint32_t bits;
+    memcpy(&bits, &v, sizeof bits);
+    proto_w_u32(w, bits, field);
+}
+
+static void proto_w_str(ProtoWriter *w, const char *s, size_t cap, const char *field)
+{
+    size_t n = 0;
+    while (n <= cap && s[n])
+        n++;
+    if (!w->rc && n > cap) {
+        w->rc = err_set(w->e, ERR_INVALID, "%s: longer than %zu bytes", field, cap);
+        return;
+    }
+    proto_w_u8(w, (unsigned)n, field);
+    uint8_t *p = proto_w_room(w, n, field);
+    if (p)
+        memcpy(p, s, n);
+}
+
+static void proto_w_bytes(ProtoWriter *w, const uint8_t *b, size_t n, const char *field)
+{
+    uint8_t *p = proto_w_room(w, n, field);
+    if (p)
+        memcpy(p, b, n);
+}
+
+/* ---- reading ---- */
+
+static const uint8_t *proto_r_take(ProtoReader *r, size_t n, const char *field)
+{
+    if (r->rc)
+        return NULL;
+    if (n > r->len - r->pos) {
+        r->rc = err_set(r->e, ERR_INVALID, "%s at byte %zu: truncated (%zu bytes needed, %zu left)",
+                        field, r->pos, n, r->len - r->pos);
+        return NULL;
+    }
+    const uint8_t *p = r->buf + r->pos;
+    r->pos += n;
+    return p;
+}
+
+static uint64_t proto_r_uint(ProtoReader *r, size_t bytes, const char *field)
+{
+    const uint8_t *p = proto_r_take(r, bytes, field);
+    uint64_t v = 0;
+    for (size_t i = 0; p && i < bytes; i++)
+        v |= (uint64_t)p[i] << (8 * i);
+    return v;
+}
+
+static uint8_t proto_r_u8(ProtoReader *r, const char *f) { return (uint8_t)proto_r_uint(r, 1, f); }
+static uint16_t proto_r_u16(ProtoReader *r, const char *f)
+{
+    return (uint16_t)proto_r_uint(r, 2, f);
+}
+static uint32_t proto_r_u32(ProtoReader *r, const char *f)
+{
+    return (uint32_t)proto_r_uint(r, 4, f);
+}
+static int proto_r_i32(ProtoReader *r, const char *f)
+{
+    uint32_t u = proto_r_u32(r, f);
+    /* Two's complement without implementation-defined conversion. */
+    return u <= INT32_MAX ? (int)u : -(int)(UINT32_MAX - u) - 1;
+}
+
+/* Fails unless cond holds; the message names the field at the current offset. */
+static int proto_r_check(ProtoReader *r, int cond, int code, const char *field, const char *what)
+{
+    if (r->rc || cond)
+        return !r->rc;
+    r->rc = err_set(r->e, code, "%s before byte %zu: %s", field, r->pos, what);
+    return 0;
+}
+
+/* Ids are SQLite rowids on the server: positive and below 2^63. */
+static uint64_t proto_r_id(ProtoReader *r, const char *field)
+{
+    uint64_t v = proto_r_uint(r, 8, field);
+    proto_r_check(r, v <= INT64_MAX, ERR_INVALID, field, "id above 2^63 - 1");
+    return v;
+}
+
+static uint8_t proto_r_flag(ProtoReader *r, const char *field)
+{
+    uint8_t v = proto_r_u8(r, field);
+    proto_r_check(r, v <= 1, ERR_INVALID, field, "must be 0 or 1");
+    return v;
+}
+
+static float proto_f32_bits(uint32_t bits)
+{
+    float v;
+    memcpy(&v, &bits, sizeof v);
+    return v;
+}
+
+static float proto_r_f32(ProtoReader *r, const char *field)
+{
+    float v = proto_f32_bits(proto_r_u32(r, field));
+    if (!proto_r_check(r, isfinite(v), ERR_RANGE, field, "not a finite number"))
+        return 0.0f;
+    return v;
+}
+
+/* A string into out (cap + 1 bytes): no zero byte inside, at most cap bytes. */
+static void proto_r_str(ProtoReader *r, char *out, size_t cap, const char *field)
+{
+    out[0] = '\0';
+    size_t n = proto_r_u8(r, field);
+    if (!proto_r_check(r, n <= cap, ERR_LIMIT, field, "string longer than its cap"))
+        return;
+    const uint8_t *p = proto_r_take(r, n, field);
+    if (!p)
+        return;
+    if (!proto_r_check(r, memchr(p, 0, n) == NULL, ERR_INVALID, field, "zero byte in string"))
+        return;
+    memcpy(out, p, n);
+    out[n] = '\0';
+}
+
+static void proto_r_bytes(ProtoReader *r, uint8_t *out, size_t n, const char *field)
+{
+    const uint8_t *p = proto_r_take(r, n, field);
+    if (p)
+        memcpy(out, p, n);
+}
+
+/* ---- the shared pieces ---- */
+
+void proto_pose_pack(const ArmPose *start, const ArmPose *end, uint8_t out[PROTO_POSE_BYTES])
+{
+    ProtoWriter w = {out, PROTO_POSE_BYTES, 0, 0, NULL};
+    const ArmPose *pose[2] = {start, end};
+    for (int k = 0; k < 2; k++)
+        for (int b = 0; b < ARM_BONES; b++) {
+            /* Raw bits: packing never fails, unpacking checks. */
+            uint32_t bits[3];
+            memcpy(&bits[0], &pose[k]->deg[b].x, 4);
+            memcpy(&bits[1], &pose[k]->deg[b].y, 4);
+            memcpy(&bits[2], &pose[k]->deg[b].z, 4);
+            for (int a = 0; a < 3; a++)
+                proto_w_u32(&w, bits[a], "pose");
+        }
+}
+
+static void proto_r_poses(ProtoReader *r, ArmPose *start, ArmPose *end)
+{
+    static const char *const field[2][ARM_BONES] = {
+        {"start.upper_arm", "start.lower_arm", "start.hand"},
+        {"end.upper_arm", "end.lower_arm", "end.hand"}};
+    ArmPose *pose[2] = {start, end};
+    for (int k = 0; k < 2; k++)
+        for (int b = 0; b < ARM_BONES; b++) {
+            pose[k]->deg[b].x = proto_r_f32(r, field[k][b]);
+            pose[k]->deg[b].y = proto_r_f32(r, field[k][b]);
+            pose[k]->deg[b].z = proto_r_f32(r, field[k][b]);
+        }
+}
+
+int proto_pose_unpack(const uint8_t in[PROTO_POSE_BYTES], ArmPose *start, ArmPose *end, Err *e)
+{
+    ProtoReader r = {in, PROTO_POSE_BYTES, 0, 0, e};
+    proto_r_poses(&r, start, end);
+    return r.rc;
+}
+
+static void proto_w_attack(ProtoWriter *w, const Attack *a)
+{
+    proto_w_str(w, a->name, PROTO_MAX_ATTACK_NAME, "attack.name");
+    if (!w->rc && a->interp != INTERP_SLERP && a->interp != INTERP_NLERP)
+        w->rc = err_set(w->e, ERR_INVALID, "attack.interp: %d is not slerp or nlerp",
+                        (int)a->interp);
+    proto_w_u8(w, (unsigned)a->interp, "attack.interp");
+    const ArmPose *pose[2] = {&a->start, &a->end};
+    for (int k = 0; k < 2; k++)
+        for (int b = 0; b < ARM_BONES; b++) {
+            proto_w_f32(w, pose[k]->deg[b].x, "attack pose");
+            proto_w_f32(w, pose[k]->deg[b].y, "attack pose");
+            proto_w_f32(w, pose[k]->deg[b].z, "attack pose");
+        }
+}
+
+static void proto_r_attack(ProtoReader *r, Attack *a)
+{
+    proto_r_str(r, a->name, PROTO_MAX_ATTACK_NAME, "attack.name");
+    uint8_t interp = proto_r_u8(r, "attack.interp");
+    proto_r_check(r, interp <= INTERP_NLERP, ERR_INVALID, "attack.interp",
+                  "must be 0 (slerp) or 1 (nlerp)");
+    a->interp = interp == INTERP_NLERP ? INTERP_NLERP : INTERP_SLERP;
+    proto_r_poses(r, &a->start, &a->end);
+}
+
+/* Stats travel as the server computed them; contact_zone is -1 or a HURT_*. */
+static void proto_w_stats(ProtoWriter *w, const AttackStats *s)
+{
+    proto_w_i32(w, s->startup_ticks, "stats.startup_ticks");
+    proto_w_i32(w, s->active_ticks, "stats.active_ticks");
+    proto_w_i32(w, s->recovery_ticks, "stats.recovery_ticks");
+    proto_w_f32(w, s->reach_m, "stats.reach_m");
+    proto_w_f32(w, s->peak_tip_speed_mps, "stats.peak_tip_speed_mps");
+    proto_w_i32(w, s->damage, "stats.damage");
+    proto_w_i32(w, s->contact_zone, "stats.contact_zone");
+    proto_w_i32(w, s->contact_tick, "stats.contact_tick");
+    proto_w_f32(w, s->contact_speed_mps, "stats.contact_speed_mps");
+}
+
+static void proto_r_stats(ProtoReader *r, AttackStats *s)
+{
+    s->startup_ticks = proto_r_i32(r, "stats.startup_ticks");
+    s->active_ticks = proto_r_i32(r, "stats.active_ticks");
+    s->recovery_ticks = proto_r_i32(r, "stats.recovery_ticks");
+    s->reach_m = proto_r_f32(r, "stats.reach_m");
+    s->peak_tip_speed_mps = proto_r_f32(r, "stats.peak_tip_speed_mps");
+    s->damage = proto_r_i32(r, "stats.damage");
+    s->contact_zone = proto_r_i32(r, "stats.contact_zone");
+    proto_r_check(r, s->contact_zone >= -1 && s->contact_zone < HURT_COUNT, ERR_INVALID,
+                  "stats.contact_zone", "not -1 or a hurt zone");
+    s->contact_tick = proto_r_i32(r, "stats.contact_tick");
+    s->contact_speed_mps = proto_r_f32(r, "stats.contact_speed_mps");
+}
+
+static void proto_w_loadout(ProtoWriter *w, const ProtoLoadout *l)
+{
+    if (!w->rc && l->count > PROTO_LOADOUT_MAX)
+        w->rc = err_set(w->e, ERR_INVALID, "loadout.count: %u is over %d", l->count,
+                        PROTO_LOADOUT_MAX);
+    proto_w_u8(w, l->count, "loadout.count");
+    for (unsigned i = 0; !w->rc && i < l->count; i++)
+        proto_w_u64(w, l->attack_id[i], "loadout.attack_id");
+}
+
+static void proto_r_loadout(ProtoReader *r, ProtoLoadout *l)
+{
+    l->count = proto_r_u8(r, "loadout.count");
+    if (!proto_r_check(r, l->count <= PROTO_LOADOUT_MAX, ERR_LIMIT, "loadout.count",
+                       "more attacks than a loadout holds"))
+        return;
+    for (unsigned i = 0; i < l->count; i++)
+        l->attack_id[i] = proto_r_id(r, "loadout.attack_id");
+}
+
+/* ---- messages ---- */
+
+int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *e)
+{
+    ProtoWriter w = {buf, cap, 0, 0, e};
+    *len = 0;
+    proto_w_u8(&w, m->type, "type");
+    proto_w_u32(&w, m->request_id, "request_id");
+    switch (m->type) {
+    case PROTO_HELLO:
+    case PROTO_HELLO_OK:
+        proto_w_u16(&w, m->u.hello.version, "hello.version");
+        proto_w_str(&w, m->u.hello.software, PROTO_MAX_SOFTWARE, "hello.software");
+        proto_w_str(&w, m->u.hello.software_version, PROTO_MAX_SOFTWARE,
+                    "hello.software_version");
+        break;
+    case PROTO_ERROR:
+        if (!w.rc && (m->u.error.code == 0 || m->u.error.code >= PROTO_CODE_COUNT))
+            w.rc = err_set(e, ERR_INVALID, "error.code: %u is not a code", m->u.error.code);
+        proto_w_u8(&w, m->u.error.code, "error.code");
+        proto_w_u8(&w, m->u.error.request_type, "error.request_type");
+        proto_w_str(&w, m->u.error.text, PROTO_MAX_TEXT, "error.text");
+        break;
+    case PROTO_REGISTER:
+        proto_w_str(&w, m->u.login.name, PROTO_MAX_NAME, "register.name");
+        break;
+    case PROTO_LOGIN:
+        proto_w_str(&w, m->u.login.name, PROTO_MAX_NAME, "login.name");
+        proto_w_bytes(&w, m->u.login.token, PROTO_TOKEN_BYTES, "login.token");
+        break;
+    case PROTO_REGISTER_OK:
+    case PROTO_LOGIN_OK:
+        proto_w_u64(&w, m->u.player.player_id, "player_id");
+        if (m->type == PROTO_REGISTER_OK)
+            proto_w_bytes(&w, m->u.player.token, PROTO_TOKEN_BYTES, "register_ok.token");
+        break;
+    case PROTO_ATTACK_SAVE:
+        proto_w_u64(&w, m->u.save.attack_id, "save.attack_id");
+        proto_w_u8(&w, m->u.save.shared ? 1u : 0u, "save.shared");
+        proto_w_attack(&w, &m->u.save.attack);
+        break;
+    case PROTO_ATTACK_SAVED:
+        proto_w_u64(&w, m->u.saved.attack_id, "saved.attack_id");
+        proto_w_stats(&w, &m->u.saved.stats);
+        break;
+    case PROTO_ATTACK_GET:
+    case PROTO_ATTACK_DELETE:
+        proto_w_u64(&w, m->u.id.id, "attack_id");
+        break;
+    case PROTO_ATTACK:
+        proto_w_u64(&w, m->u.attack.attack_id, "attack.attack_id");
+        proto_w_str(&w, m->u.attack.owner, PROTO_MAX_NAME, "attack.owner");
+        proto_w_u8(&w, m->u.attack.shared ? 1u : 0u, "attack.shared");
+        proto_w_attack(&w, &m->u.attack.attack);
+        proto_w_stats(&w, &m->u.attack.stats);
+        break;
+    case PROTO_ATTACK_LIST:
+        if (!w.rc && (m->u.list.which > PROTO_LIST_SHARED || m->u.list.limit == 0 ||
+                      m->u.list.limit > PROTO_LIST_MAX))
+            w.rc = err_set(e, ERR_INVALID, "list: which %u or limit %u out of range",
+                           m->u.list.which, m->u.list.limit);
+        proto_w_u8(&w, m->u.list.which, "list.which");
+        proto_w_u64(&w, m->u.list.after_id, "list.after_id");
+        proto_w_u8(&w, m->u.list.limit, "list.limit");
+        break;
+    case PROTO_ATTACK_LIST_OK:
+        if (!w.rc && m->u.list_ok.count > PROTO_LIST_MAX)
+            w.rc = err_set(e, ERR_INVALID, "list_ok.count: %u is over %d", m->u.list_ok.count,
+                           PROTO_LIST_MAX);
+        proto_w_u64(&w, m->u.list_ok.next_after, "list_ok.next_after");
+        proto_w_u8(&w, m->u.list_ok.count, "list_ok.count");
+        for (unsigned i = 0; !w.rc && i < m->u.list_ok.count; i++) {
+            const ProtoListEntry *en = &m->u.list_ok.entry[i];
+            proto_w_u64(&w, en->attack_id, "entry.attack_id");
+            proto_w_str(&w, en->name, PROTO_MAX_ATTACK_NAME, "entry.name");
+            proto_w_str(&w, en->owner, PROTO_MAX_NAME, "entry.owner");
+            proto_w_u8(&w, en->shared ? 1u : 0u, "entry.shared");
+        }
+        break;
+    case PROTO_OK:
+    case PROTO_LOADOUT_GET:
+        break;
+    case PROTO_LOADOUT_SET:
+    case PROTO_LOADOUT:
+        proto_w_loadout(&w, &m->u.loadout);
+        break;
+    case PROTO_INPUT:
+        if (!w.rc && (m->u.input.count == 0 || m->u.input.count > PROTO_INPUT_HISTORY))
+            w.rc = err_set(e, ERR_INVALID, "input.count: %u is not 1 .. %d", m->u.input.count,
+                           PROTO_INPUT_HISTORY);
+        proto_w_u32(&w, m->u.input.tick, "input.tick");
+        proto_w_u8(&w, m->u.input.count, "input.count");
+        for (unsigned i = 0; !w.rc && i < m->u.input.count; i++) {
+            if (m->u.input.input[i] & ~PROTO_IN_ALL)
+                w.rc = err_set(e, ERR_INVALID, "input.input[%u]: reserved bit set", i);
+            proto_w_u8(&w, m->u.input.input[i], "input.input");
+        }
+        break;
+    default:
+        if (!w.rc)
+            w.rc = err_set(e, ERR_INVALID, "type %u has no encoding", m->type);
+    }
+    if (!w.rc)
+        *len = w.len;
+    return w.rc;
+}
+
+int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
+{
+    ProtoReader r = {buf, len, 0, 0, e};
+    memset(m, 0, sizeof *m);
+    if (len > PROTO_MAX_MESSAGE)
+        return err_set(e, ERR_LIMIT, "message of %zu bytes is over the limit of %d", len,
+                       PROTO_MAX_MESSAGE);
+    m->type = proto_r_u8(&r, "type");
+    m->request_id = proto_r_u32(&r, "request_id");
+    if (r.rc)
+        return r.rc;
+    switch (m->type) {
+    case PROTO_HELLO:
+    case PROTO_HELLO_OK:
+        m->u.hello.version = proto_r_u16(&r, "hello.version");
+        proto_r_str(&r, m->u.hello.software, PROTO_MAX_SOFTWARE, "hello.software");
+        proto_r_str(&r, m->u.hello.software_version, PROTO_MAX_SOFTWARE,
+                    "hello.software_version");
+        break;
+    case PROTO_ERROR:
+        m->u.error.code = proto_r_u8(&r, "error.code");
+        proto_r_check(&r, m->u.error.code > 0 && m->u.error.code < PROTO_CODE_COUNT,
+                      ERR_INVALID, "error.code", "not a known code");
+        m->u.error.request_type = proto_r_u8(&r, "error.request_type");
+        proto_r_str(&r, m->u.error.text, PROTO_MAX_TEXT, "error.text");
+        break;
+    case PROTO_REGISTER:
+        proto_r_str(&r, m->u.login.name, PROTO_MAX_NAME, "register.name");
+        break;
+    case PROTO_LOGIN:
+        proto_r_str(&r, m->u.login.name, PROTO_MAX_NAME, "login.name");
+        proto_r_bytes(&r, m->u.login.token, PROTO_TOKEN_BYTES, "login.token");
+        break;
+    case PROTO_REGISTER_OK:
+    case PROTO_LOGIN_OK:
+        m->u.player.player_id = proto_r_id(&r, "player_id");
+        if (m->type == PROTO_REGISTER_OK)
+            proto_r_bytes(&r, m->u.player.token, PROTO_TOKEN_BYTES, "register_ok.token");
+        break;
+    case PROTO_ATTACK_SAVE:
+        m->u.save.attack_id = proto_r_id(&r, "save.attack_id");
+        m->u.save.shared = proto_r_flag(&r, "save.shared");
+        proto_r_attack(&r, &m->u.save.attack);
+        break;
+    case PROTO_ATTACK_SAVED:
+        m->u.saved.attack_id = proto_r_id(&r, "saved.attack_id");
+        proto_r_stats(&r, &m->u.saved.stats);
+        break;
+    case PROTO_ATTACK_GET:
+    case PROTO_ATTACK_DELETE:
+        m->u.id.id = proto_r_id(&r, "attack_id");
+        break;
+    case PROTO_ATTACK:
+        m->u.attack.attack_id = proto_r_id(&r, "attack.attack_id");
+        proto_r_str(&r, m->u.attack.owner, PROTO_MAX_NAME, "attack.owner");
+        m->u.attack.shared = proto_r_flag(&r, "attack.shared");
+        proto_r_attack(&r, &m->u.attack.attack);
+        proto_r_stats(&r, &m->u.attack.stats);
+        break;
+    case PROTO_ATTACK_LIST:
+        m->u.list.which = proto_r_u8(&r, "list.which");
+        proto_r_check(&r, m->u.list.which <= PROTO_LIST_SHARED, ERR_INVALID, "list.which",
+                      "must be 0 (mine) or 1 (shared)");
+        m->u.list.after_id = proto_r_id(&r, "list.after_id");
+        m->u.list.limit = proto_r_u8(&r, "list.limit");
+        proto_r_check(&r, m->u.list.limit >= 1, ERR_INVALID, "list.limit", "must be at least 1");
+        proto_r_check(&r, m->u.list.limit <= PROTO_LIST_MAX, ERR_LIMIT, "list.limit",
+                      "over the page size cap");
+        break;
+    case PROTO_ATTACK_LIST_OK:
+        m->u.list_ok.next_after = proto_r_id(&r, "list_ok.next_after");
+        m->u.list_ok.count = proto_r_u8(&r, "list_ok.count");
+        if (!proto_r_check(&r, m->u.list_ok.count <= PROTO_LIST_MAX, ERR_LIMIT, "list_ok.count",
+                           "over the page size cap"))
+            break;
+        for (unsigned i = 0; i < m->u.list_ok.count; i++) {
+            ProtoListEntry *en = &m->u.list_ok.entry[i];
+            en->attack_id = proto_r_id(&r, "entry.attack_id");
+            proto_r_str(&r, en->name, PROTO_MAX_ATTACK_NAME, "entry.name");
+            proto_r_str(&r, en->owner, PROTO_MAX_NAME, "entry.owner");
+            en->shared = proto_r_flag(&r, "entry.shared");
+        }
+        break;
+    case PROTO_OK:
+    case PROTO_LOADOUT_GET:
+        break;
+    case PROTO_LOADOUT_SET:
+    case PROTO_LOADOUT:
+        proto_r_loadout(&r, &m->u.loadout);
+        break;
+    case PROTO_INPUT:
+        m->u.input.tick = proto_r_u32(&r, "input.tick");
+        m->u.input.count = proto_r_u8(&r, "input.count");
+        proto_r_check(&r, m->u.input.count >= 1, ERR_INVALID, "input.count", "must be at least 1");
+        if (!proto_r_check(&r, m->u.input.count <= PROTO_INPUT_HISTORY, ERR_LIMIT,
+                           "input.count", "over the history cap"))
+            break;
+        for (unsigned i = 0; i < m->u.input.count; i++) {
+            m->u.input.input[i] = proto_r_u8(&r, "input.input");
+            proto_r_check(&r, (m->u.input.input[i] & ~PROTO_IN_ALL) == 0, ERR_INVALID,
+                          "input.input", "reserved bit 7 set");
+        }
+        break;
+    default:
+        return err_set(e, ERR_NOTFOUND, "type %u is not a message this protocol defines",
+                       m->type);
+    }
+    if (!r.rc && r.pos != len)
+        r.rc = err_set(e, ERR_INVALID, "%s: %zu trailing bytes after byte %zu",
+                       proto_type_name(m->type), len - r.pos, r.pos);
+    return r.rc;
+}
+
+/* ---- names ---- */
+
+const char *proto_type_name(int type)
+{
+    switch (type) {
+    case PROTO_HELLO: return "hello";
+    case PROTO_HELLO_OK: return "hello_ok";
+    case PROTO_ERROR: return "error";
+    case PROTO_REGISTER: return "register";
+    case PROTO_REGISTER_OK: return "register_ok";
+    case PROTO_LOGIN: return "login";
+    case PROTO_LOGIN_OK: return "login_ok";
+    case PROTO_ATTACK_SAVE: return "attack_save";
+    case PROTO_ATTACK_SAVED: return "attack_saved";
+    case PROTO_ATTACK_GET: return "attack_get";
+    case PROTO_ATTACK: return "attack";
+    case PROTO_ATTACK_LIST: return "attack_list";
+    case PROTO_ATTACK_LIST_OK: return "attack_list_ok";
+    case PROTO_ATTACK_DELETE: return "attack_delete";
+    case PROTO_OK: return "ok";
+    case PROTO_LOADOUT_SET: return "loadout_set";
+    case PROTO_LOADOUT_GET: return "loadout_get";
+    case PROTO_LOADOUT: return "loadout";
+    case PROTO_QUEUE: return "queue";
+    case PROTO_MATCH_START: return "match_start";
+    case PROTO_INPUT: return "input";
+    case PROTO_SNAPSHOT: return "snapshot";
+    case PROTO_MATCH_END: return "match_end";
+    case PROTO_REPLAY_GET: return "replay_get";
+    case PROTO_REPLAY: return "replay";
+    default: return "unknown";
+    }
+}
+
+const char *proto_code_name(int code)
+{
+    static const char *const names[PROTO_CODE_COUNT] = {
+        "unknown",   "malformed", "version", "unknown_type", "state",   "not_logged_in",
+        "bad_login", "name_taken", "invalid", "range",       "limit",   "not_found",
+        "denied",    "rate",      "storage", "internal"};
+    return code > 0 && code < PROTO_CODE_COUNT ? names[code] : "unknown";
+}
+
+uint8_t proto_code_from_err(int err_code)
+{
+    switch (err_code) {
+    case ERR_INVALID: return PROTO_E_INVALID;
+    case ERR_RANGE: return PROTO_E_RANGE;
+    case ERR_LIMIT: return PROTO_E_LIMIT;
+    case ERR_NOTFOUND: return PROTO_E_NOT_FOUND;
+    case ERR_DENIED: return PROTO_E_DENIED;
+    case ERR_VERSION: return PROTO_E_VERSION;
+    case ERR_STATE: return PROTO_E_STATE;
+    case ERR_IO:
+    case ERR_NOMEM: return PROTO_E_STORAGE;
+    default: return PROTO_E_INTERNAL;
+    }
+}
+
+int proto_code_to_err(int code)
+{
+    switch (code) {
+    case PROTO_E_MALFORMED:
+    case PROTO_E_UNKNOWN_TYPE:
+    case PROTO_E_INVALID: return ERR_INVALID;
+    case PROTO_E_VERSION: return ERR_VERSION;
+    case PROTO_E_STATE:
+    case PROTO_E_NOT_LOGGED_IN:
+    case PROTO_E_RATE: return ERR_STATE;
+    case PROTO_E_BAD_LOGIN:
+    case PROTO_E_DENIED: return ERR_DENIED;
+    case PROTO_E_NAME_TAKEN: return ERR_LIMIT;
+    case PROTO_E_RANGE: return ERR_RANGE;
+    case PROTO_E_LIMIT: return ERR_LIMIT;
+    case PROTO_E_NOT_FOUND: return ERR_NOTFOUND;
+    case PROTO_E_STORAGE: return ERR_IO;
+    default: return ERR_INTERNAL;
+    }
+}
+
+int proto_is_request(int type)
+{
+    switch (type) {
+    case PROTO_HELLO:
+    case PROTO_REGISTER:
+    case PROTO_LOGIN:
+    case PROTO_ATTACK_SAVE:
+    case PROTO_ATTACK_GET:
+    case PROTO_ATTACK_LIST:
+    case PROTO_ATTACK_DELETE:
+    case PROTO_LOADOUT_SET:
+    case PROTO_LOADOUT_GET: return 1;
+    default: return 0;
+    }
+}

@@ -1,0 +1,881 @@
+/* db: the SQLite store (see db.h). Statements are prepared once in db_open and
+ * indexed by DbStmt; every write runs between db_write_begin and db_write_end,
+ * which wrap it in a savepoint. */
+#include "db.h"
+
+#include "mem.h"
+#include "rig.h"
+#include "text.h"
+
+#include <sodium.h>
+#include <sqlite3.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+typedef enum DbStmt {
+    S_SAVEPOINT,
+    S_RELEASE,
+    S_ROLLBACK_TO,
+    S_BEGIN,
+    S_COMMIT,
+    S_ROLLBACK,
+    S_PLAYER_INSERT,
+    S_PLAYER_BY_NAME,
+    S_ATTACK_COUNT,
+    S_ATTACK_INSERT,
+    S_ATTACK_OWNER,
+    S_ATTACK_UPDATE,
+    S_ATTACK_GET,
+    S_LIST_MINE,
+    S_LIST_SHARED,
+    S_ATTACK_DELETE,
+    S_LOADOUT_CLEAR,
+    S_LOADOUT_INSERT,
+    S_LOADOUT_GET,
+    S_ATTACK_ALL,
+    S_COUNT
+} DbStmt;
+
+/* The columns every attack-reading statement returns, in this order. */
+#define DB_ATTACK_COLUMNS "a.id, a.owner, p.name, a.shared, a.name, a.interp, a.poses"
+
+static const char *const db_sql[S_COUNT] = {
+    [S_SAVEPOINT] = "SAVEPOINT w",
+    [S_RELEASE] = "RELEASE w",
+    [S_ROLLBACK_TO] = "ROLLBACK TO w",
+    [S_BEGIN] = "BEGIN IMMEDIATE",
+    [S_COMMIT] = "COMMIT",
+    [S_ROLLBACK] = "ROLLBACK",
+    [S_PLAYER_INSERT] =
+        "INSERT INTO players (name, token_salt, token_hash, created_at) VALUES (?1, ?2, ?3, ?4)",
+    [S_PLAYER_BY_NAME] = "SELECT id, token_salt, token_hash FROM players WHERE name = ?1",
+    [S_ATTACK_COUNT] = "SELECT count(*) FROM attacks WHERE owner = ?1",
+    [S_ATTACK_INSERT] = "INSERT INTO attacks (owner, name, shared, interp, poses, updated_at) "
+                        "VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+    [S_ATTACK_OWNER] = "SELECT owner FROM attacks WHERE id = ?1",
+    [S_ATTACK_UPDATE] = "UPDATE attacks SET name = ?2, shared = ?3, interp = ?4, poses = ?5, "
+                        "updated_at = ?6 WHERE id = ?1",
+    [S_ATTACK_GET] = "SELECT " DB_ATTACK_COLUMNS
+                     " FROM attacks a LEFT JOIN players p ON p.id = a.owner WHERE a.id = ?1",
+    [S_LIST_MINE] = "SELECT a.id, a.name, p.name, a.shared FROM attacks a "
+                    "JOIN players p ON p.id = a.owner "
+                    "WHERE a.owner = ?1 AND a.id > ?2 ORDER BY a.id LIMIT ?3",
+    [S_LIST_SHARED] = "SELECT a.id, a.name, p.name, a.shared FROM attacks a "
+                      "JOIN players p ON p.id = a.owner "
+                      "WHERE a.shared = 1 AND a.owner <> ?1 AND a.id > ?2 ORDER BY a.id LIMIT ?3",
+    [S_ATTACK_DELETE] = "DELETE FROM attacks WHERE id = ?1",
+    [S_LOADOUT_CLEAR] = "DELETE FROM loadouts WHERE player = ?1",
+    [S_LOADOUT_INSERT] = "INSERT INTO loadouts (player, slot, attack) VALUES (?1, ?2, ?3)",
+    [S_LOADOUT_GET] = "SELECT attack FROM loadouts WHERE player = ?1 ORDER BY slot",
+    [S_ATTACK_ALL] = "SELECT " DB_ATTACK_COLUMNS
+                     " FROM attacks a LEFT JOIN players p ON p.id = a.owner ORDER BY a.id",
+};
+
+struct Db {
+    sqlite3 *sql;
+    sqlite3_stmt *stmt[S_COUNT]; /* NULL when the schema is not current (read-only check) */
+    char path[512];
+    int version;
+    int read_only;
+    int batch;      /* inside db_begin .. db_commit */
+    int batch_lost; /* SQLite rolled the batch back; every write refuses until db_commit */
+    char batch_err[ERR_MSG_MAX];
+    Rig rig;
+};
+
+/* ---- plumbing ---- */
+
+static int db_fail(Db *db, Err *e, const char *what)
+{
+    int rc = sqlite3_extended_errcode(db->sql);
+    int code = ERR_IO;
+    if ((rc & 0xFF) == SQLITE_CONSTRAINT)
+        code = ERR_INVALID;
+    else if ((rc & 0xFF) == SQLITE_NOMEM)
+        code = ERR_NOMEM;
+    return err_set(e, code, "%s: %s: %s", db->path, what, sqlite3_errmsg(db->sql));
+}
+
+/* Resets and clears a statement for its next use. */
+static sqlite3_stmt *db_stmt(Db *db, DbStmt s)
+{
+    sqlite3_stmt *st = db->stmt[s];
+    sqlite3_reset(st);
+    sqlite3_clear_bindings(st);
+    return st;
+}
+
+/* Runs a statement that returns no rows. */
+static int db_run(Db *db, DbStmt s, Err *e, const char *what)
+{
+    sqlite3_stmt *st = db->stmt[s];
+    int rc = sqlite3_step(st);
+    sqlite3_reset(st);
+    return rc == SQLITE_DONE ? ERR_OK : db_fail(db, e, what);
+}
+
+static int db_exec(Db *db, const char *sql, Err *e, const char *what)
+{
+    char *msg = NULL;
+    if (sqlite3_exec(db->sql, sql, NULL, NULL, &msg) == SQLITE_OK)
+        return ERR_OK;
+    int rc = err_set(e, ERR_IO, "%s: %s: %s", db->path, what, msg ? msg : sqlite3_errmsg(db->sql));
+    sqlite3_free(msg);
+    return rc;
+}
+
+static int db_pragma_int(Db *db, const char *sql, int *out, Err *e)
+{
+    sqlite3_stmt *st = NULL;
+    int rc = sqlite3_prepare_v2(db->sql, sql, -1, &st, NULL);
+    if (rc == SQLITE_OK && (rc = sqlite3_step(st)) == SQLITE_ROW) {
+        *out = sqlite3_column_int(st, 0);
+        rc = SQLITE_OK;
+    }
+    int code = rc == SQLITE_OK ? ERR_OK : db_fail(db, e, sql);
+    sqlite3_finalize(st);
+    return code;
+}
+
+static int db_ready(Db *db, Err *e)
+{
+    if (!db->stmt[0])
+        return err_set(e, ERR_VERSION, "%s: schema version %d is not the current %d", db->path,
+                       db->version, DB_SCHEMA_VERSION);
+    if (db->batch_lost)
+        return err_set(e, ERR_IO, "%s: the transaction was rolled back (%s)", db->path,
+                       db->batch_err);
+    return ERR_OK;
+}
+
+static int db_write_begin(Db *db, Err *e)
+{
+    int rc = db_ready(db, e);
+    if (rc)
+        return rc;
+    if (db->read_only)
+        return err_set(e, ERR_DENIED, "%s: opened read-only", db->path);
+    return db_run(db, S_SAVEPOINT, e, "savepoint");
+}
+
+/* Ends a write: keeps it (committing, outside a batch) or undoes it. When SQLite
+ * has rolled back the whole transaction on its own, a batch is marked lost. */
+static int db_write_end(Db *db, int rc, Err *e)
+{
+    if (rc == ERR_OK) {
+        rc = db_run(db, S_RELEASE, e, db->batch ? "release" : "commit");
+        if (rc && !sqlite3_get_autocommit(db->sql))
+            db_exec(db, "ROLLBACK", NULL, "rollback");
+        return rc;
+    }
+    if (!sqlite3_get_autocommit(db->sql)) {
+        db_run(db, S_ROLLBACK_TO, NULL, "rollback to");
+        db_run(db, S_RELEASE, NULL, "release");
+        if (!db->batch && !sqlite3_get_autocommit(db->sql))
+            db_exec(db, "ROLLBACK", NULL, "rollback");
+    } else if (db->batch) {
+        db->batch_lost = 1;
+        snprintf(db->batch_err, sizeof db->batch_err, "%s", e ? e->msg : "a write failed");
+    }
+    return rc;
+}
+
+/* ---- schema and migrations ---- */
+
+/* Version 1: an attack kept as its JSON file form. Only migrated from now. */
+static const char db_schema_v1[] =
+    "CREATE TABLE players (id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE,"
+    " token_salt BLOB NOT NULL, token_hash BLOB NOT NULL);"
+    "CREATE TABLE attacks (id INTEGER PRIMARY KEY,"
+    " owner INTEGER NOT NULL REFERENCES players(id), name TEXT NOT NULL, json TEXT NOT NULL);"
+    "CREATE TABLE loadouts (player INTEGER NOT NULL REFERENCES players(id),"
+    " slot INTEGER NOT NULL, attack INTEGER NOT NULL REFERENCES attacks(id),"
+    " PRIMARY KEY (player, slot));";
+
+static int db_migrate_to_1(Db *db, Err *e) { return db_exec(db, db_schema_v1, e, "schema 1"); }
+
+/* Version 2: poses as a blob (decoded without a JSON parser, checked by size),
+ * the shared flag, timestamps, cascading deletes, and the matches table. */
+static const char db_schema_v2_tables[] =
+    "ALTER TABLE players ADD COLUMN created_at INTEGER NOT NULL DEFAULT 0;"
+    "CREATE TABLE attacks_v2 (id INTEGER PRIMARY KEY,"
+    " owner INTEGER NOT NULL REFERENCES players(id) ON DELETE CASCADE,"
+    " name TEXT NOT NULL, shared INTEGER NOT NULL DEFAULT 1 CHECK (shared IN (0, 1)),"
+    " interp INTEGER NOT NULL CHECK (interp IN (0, 1)),"
+    " poses BLOB NOT NULL CHECK (length(poses) = 72),"
+    " updated_at INTEGER NOT NULL DEFAULT 0);";
+
+static const char db_schema_v2_finish[] =
+    "CREATE TABLE loadouts_v2 (player INTEGER NOT NULL REFERENCES players(id) ON DELETE CASCADE,"
+    " slot INTEGER NOT NULL CHECK (slot BETWEEN 0 AND 3),"
+    " attack INTEGER NOT NULL REFERENCES attacks(id) ON DELETE CASCADE,"
+    " PRIMARY KEY (player, slot));"
+    "INSERT INTO loadouts_v2 (player, slot, attack)"
+    " SELECT player, slot, attack FROM loadouts WHERE slot BETWEEN 0 AND 3"
+    " AND attack IN (SELECT id FROM attacks_v2);"
+    "DROP TABLE loadouts; DROP TABLE attacks;"
+    "ALTER TABLE attacks_v2 RENAME TO attacks;"
+    "ALTER TABLE loadouts_v2 RENAME TO loadouts;"
+    "CREATE INDEX attacks_by_owner ON attacks (owner, id);"
+    "CREATE INDEX attacks_by_shared ON attacks (shared, id);"
+    "CREATE TABLE matches (id INTEGER PRIMARY KEY,"
+    " player_a INTEGER REFERENCES players(id) ON DELETE SET NULL,"
+    " player_b INTEGER REFERENCES players(id) ON DELETE SET NULL,"
+    " winner INTEGER CHECK (winner IN (0, 1, 2)),"
+    " started_at INTEGER NOT NULL, ended_at INTEGER NOT NULL,"
+    " sim_version INTEGER NOT NULL, replay BLOB NOT NULL, final_hash INTEGER NOT NULL);"
+    "CREATE INDEX matches_by_player_a ON matches (player_a);"
+    "CREATE INDEX matches_by_player_b ON matches (player_b);";
+
+static int db_migrate_to_2(Db *db, Err *e)
+{
+    int rc = db_exec(db, db_schema_v2_tables, e, "schema 2");
+    if (rc)
+        return rc;
+    sqlite3_stmt *rd = NULL, *wr = NULL;
+    if (sqlite3_prepare_v2(db->sql, "SELECT id, owner, json FROM attacks ORDER BY id", -1, &rd,
+                           NULL) != SQLITE_OK ||
+        sqlite3_prepare_v2(db->sql,
+                           "INSERT INTO attacks_v2 (id, owner, name, shared, interp, poses)"
+                           " VALUES (?1, ?2, ?3, 1, ?4, ?5)",
+                           -1, &wr, NULL) != SQLITE_OK) {
+        rc = db_fail(db, e, "migration to 2");
+        goto done;
+    }
+    int step;
+    while ((step = sqlite3_step(rd)) == SQLITE_ROW) {
+        sqlite3_int64 id = sqlite3_column_int64(rd, 0);
+        const char *json = (const char *)sqlite3_column_text(rd, 2);
+        size_t len = (size_t)sqlite3_column_bytes(rd, 2);
+        Attack a;
+        char where[64];
+        snprintf(where, sizeof where, "attack %lld", (long long)id);
+        if ((rc = attack_parse(&db->rig, json ? json : "", json ? len : 0, where, &a, e))) {
+            err_prefix(e, "%s: migration to schema 2", db->path);
+            goto done;
+        }
+        uint8_t poses[PROTO_POSE_BYTES];
+        proto_pose_pack(&a.start, &a.end, poses);
+        sqlite3_reset(wr);
+        sqlite3_bind_int64(wr, 1, id);
+        sqlite3_bind_int64(wr, 2, sqlite3_column_int64(rd, 1));
+        sqlite3_bind_text(wr, 3, a.name, -1, SQLITE_TRANSIENT);
+        sqlite3_bind_int(wr, 4, (int)a.interp);
+        sqlite3_bind_blob(wr, 5, poses, sizeof poses, SQLITE_TRANSIENT);
+        if (sqlite3_step(wr) != SQLITE_DONE) {
+            rc = db_fail(db, e, "migration to 2: copying an attack");
+            goto done;
+        }
+    }
+    if (step != SQLITE_DONE) {
+        rc = db_fail(db, e, "migration to 2: reading attacks");
+        goto done;
+    }
+    rc = db_exec(db, db_schema_v2_finish, e, "schema 2");
+done:
+    sqlite3_finalize(rd);
+    sqlite3_finalize(wr);
+    return rc;
+}
+
+typedef struct DbMigration {
+    int to;
+    int (*run)(Db *db, Err *e);
+} DbMigration;
+
+static const DbMigration db_migrations[] = {{1, db_migrate_to_1}, {2, db_migrate_to_2}};
+
+/* Each step runs in its own transaction with foreign keys off (tables are
+ * rebuilt), then foreign_key_check proves the result consistent. */
+static int db_migrate(Db *db, Err *e)
+{
+    for (size_t i = 0; i < sizeof db_migrations / sizeof db_migrations[0]; i++) {
+        const DbMigration *m = &db_migrations[i];
+        if (db->version >= m->to)
+            continue;
+        int rc = db_exec(db, "PRAGMA foreign_keys = OFF; BEGIN IMMEDIATE", e, "migration");
+        if (rc)
+            return rc;
+        rc = m->run(db, e);
+        if (!rc) {
+            int bad = 0;
+            sqlite3_stmt *st = NULL;
+            if (sqlite3_prepare_v2(db->sql, "PRAGMA foreign_key_check", -1, &st, NULL) ==
+                SQLITE_OK)
+                bad = sqlite3_step(st) == SQLITE_ROW;
+            else
+                rc = db_fail(db, e, "foreign_key_check");
+            sqlite3_finalize(st);
+            if (!rc && bad)
+                rc = err_set(e, ERR_IO, "%s: migration to schema %d leaves dangling references",
+                             db->path, m->to);
+        }
+        if (!rc) {
+            char sql[64];
+            snprintf(sql, sizeof sql, "PRAGMA user_version = %d", m->to);
+            rc = db_exec(db, sql, e, "user_version");
+        }
+        if (!rc)
+            rc = db_exec(db, "COMMIT", e, "migration commit");
+        if (rc) {
+            db_exec(db, "ROLLBACK", NULL, "rollback");
+            db_exec(db, "PRAGMA foreign_keys = ON", NULL, "foreign_keys");
+            return rc;
+        }
+        db->version = m->to;
+        if ((rc = db_exec(db, "PRAGMA foreign_keys = ON", e, "foreign_keys")))
+            return rc;
+    }
+    return ERR_OK;
+}
+
+/* ---- open and close ---- */
+
+int db_open(Db **out, const char *path, const DbOptions *opt, Err *e)
+{
+    *out = NULL;
+    if (sodium_init() < 0)
+        return err_set(e, ERR_INTERNAL, "libsodium failed to initialise");
+    Db *db = mem_calloc(1, sizeof *db);
+    if (!db)
+        return err_set(e, ERR_NOMEM, "%s: out of memory", path);
+    snprintf(db->path, sizeof db->path, "%s", path);
+    db->read_only = opt && opt->read_only;
+    int rc = rig_load_builtin(&db->rig, e);
+    if (rc)
+        goto fail;
+    int flags = db->read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+    if (sqlite3_open_v2(path, &db->sql, flags, NULL) != SQLITE_OK) {
+        rc = db->sql ? db_fail(db, e, "cannot open")
+                     : err_set(e, ERR_NOMEM, "%s: out of memory", path);
+        goto fail;
+    }
+    sqlite3_extended_result_codes(db->sql, 1);
+    sqlite3_busy_timeout(db->sql, DB_BUSY_TIMEOUT_MS);
+    /* Reading the version is the first real access: a file that is not a
+     * database fails here. */
+    if ((rc = db_pragma_int(db, "PRAGMA user_version", &db->version, e)))
+        goto fail;
+    if (!db->read_only && sqlite3_db_readonly(db->sql, "main") == 1) {
+        rc = err_set(e, ERR_IO, "%s: the file is read-only; fightd needs to write it", path);
+        goto fail;
+    }
+    if (db->version > DB_SCHEMA_VERSION || db->version < 0) {
+        rc = err_set(e, ERR_VERSION,
+                     "%s: schema version %d is newer than this fightd's %d: use a newer fightd",
+                     path, db->version, DB_SCHEMA_VERSION);
+        goto fail;
+    }
+    if (!db->read_only) {
+        int mode_ok = 0;
+        sqlite3_stmt *st = NULL;
+        if (sqlite3_prepare_v2(db->sql, "PRAGMA journal_mode = WAL", -1, &st, NULL) ==
+                SQLITE_OK &&
+            sqlite3_step(st) == SQLITE_ROW)
+            mode_ok = sqlite3_stricmp((const char *)sqlite3_column_text(st, 0), "wal") == 0;
+        sqlite3_finalize(st);
+        if (!mode_ok) {
+            rc = db_fail(db, e, "cannot switch to WAL");
+            goto fail;
+        }
+    }
+    if ((rc = db_exec(db, "PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON", e, "pragmas")))
+        goto fail;
+    if (opt && opt->max_pages > 0) {
+        char sql[64];
+        snprintf(sql, sizeof sql, "PRAGMA max_page_count = %ld", opt->max_pages);
+        if ((rc = db_exec(db, sql, e, "max_page_count")))
+            goto fail;
+    }
+    if (!db->read_only && (rc = db_migrate(db, e)))
+        goto fail;
+    if (db->version == DB_SCHEMA_VERSION) {
+        for (int s = 0; s < S_COUNT; s++)
+            if (sqlite3_prepare_v3(db->sql, db_sql[s], -1, SQLITE_PREPARE_PERSISTENT,
+                                   &db->stmt[s], NULL) != SQLITE_OK) {
+                rc = db_fail(db, e, "preparing a statement");
+                goto fail;
+            }
+    }
+    *out = db;
+    return ERR_OK;
+fail:
+    db_close(db);
+    return rc;
+}
+
+void db_close(Db *db)
+{
+    if (!db)
+        return;
+    if (db->batch)
+        db_rollback(db);
+    for (int s = 0; s < S_COUNT; s++)
+        sqlite3_finalize(db->stmt[s]);
+    sqlite3_close(db->sql);
+    mem_free(db);
+}
+
+int db_schema_version(Db *db) { return db->version; }
+
+/* ---- transactions ---- */
+
+int db_begin(Db *db, Err *e)
+{
+    int rc = db_ready(db, e);
+    if (rc)
+        return rc;
+    if (db->batch)
+        return ERR_OK;
+    if ((rc = db_run(db, S_BEGIN, e, "begin")))
+        return rc;
+    db->batch = 1;
+    return ERR_OK;
+}
+
+int db_commit(Db *db, Err *e)
+{
+    if (!db->batch)
+        return ERR_OK;
+    db->batch = 0;
+    if (db->batch_lost) {
+        db->batch_lost = 0;
+        return err_set(e, ERR_IO, "%s: the transaction was rolled back (%s)", db->path,
+                       db->batch_err);
+    }
+    int rc = db_run(db, S_COMMIT, e, "commit");
+    if (rc && !sqlite3_get_autocommit(db->sql))
+        db_run(db, S_ROLLBACK, NULL, "rollback");
+    return rc;
+}
+
+void db_rollback(Db *db)
+{
+    if (db->batch && !sqlite3_get_autocommit(db->sql))
+        db_run(db, S_ROLLBACK, NULL, "rollback");
+    db->batch = 0;
+    db->batch_lost = 0;
+}
+
+int db_in_transaction(Db *db) { return db->batch; }
+
+/* ---- players ---- */
+
+static void db_token_hash(const uint8_t token[PROTO_TOKEN_BYTES], const uint8_t *salt,
+                          uint8_t hash[DB_HASH_BYTES])
+{
+    crypto_generichash(hash, DB_HASH_BYTES, token, PROTO_TOKEN_BYTES, salt, DB_SALT_BYTES);
+}
+
+int db_player_create(Db *db, const char *name, uint8_t token[PROTO_TOKEN_BYTES], int64_t *id,
+                     Err *e)
+{
+    int rc = text_check_name(name, PROTO_MAX_NAME, "player name", e);
+    if (rc || (rc = db_write_begin(db, e)))
+        return rc;
+    uint8_t salt[DB_SALT_BYTES], hash[DB_HASH_BYTES];
+    randombytes_buf(token, PROTO_TOKEN_BYTES);
+    randombytes_buf(salt, sizeof salt);
+    db_token_hash(token, salt, hash);
+    sqlite3_stmt *st = db_stmt(db, S_PLAYER_INSERT);
+    sqlite3_bind_text(st, 1, name, -1, SQLITE_STATIC);
+    sqlite3_bind_blob(st, 2, salt, sizeof salt, SQLITE_STATIC);
+    sqlite3_bind_blob(st, 3, hash, sizeof hash, SQLITE_STATIC);
+    sqlite3_bind_int64(st, 4, (sqlite3_int64)time(NULL));
+    int step = sqlite3_step(st);
+    if (step == SQLITE_DONE) {
+        *id = sqlite3_last_insert_rowid(db->sql);
+    } else if (step == SQLITE_CONSTRAINT) {
+        rc = err_set(e, ERR_STATE, "the player name \"%s\" is taken", name);
+    } else {
+        rc = db_fail(db, e, "registering a player");
+    }
+    sqlite3_reset(st);
+    sodium_memzero(hash, sizeof hash);
+    rc = db_write_end(db, rc, e);
+    if (rc)
+        sodium_memzero(token, PROTO_TOKEN_BYTES);
+    return rc;
+}
+
+int db_player_login(Db *db, const char *name, const uint8_t token[PROTO_TOKEN_BYTES],
+                    int64_t *id, Err *e)
+{
+    int rc = db_ready(db, e);
+    if (rc)
+        return rc;
+    sqlite3_stmt *st = db_stmt(db, S_PLAYER_BY_NAME);
+    sqlite3_bind_text(st, 1, name, -1, SQLITE_STATIC);
+    int step = sqlite3_step(st);
+    if (step != SQLITE_ROW && step != SQLITE_DONE) {
+        rc = db_fail(db, e, "looking up a player");
+        sqlite3_reset(st);
+        return rc;
+    }
+    /* An unknown name costs the same hash as a known one. */
+    uint8_t salt[DB_SALT_BYTES] = {0}, stored[DB_HASH_BYTES] = {0}, hash[DB_HASH_BYTES];
+    int found = 0;
+    if (step == SQLITE_ROW) {
+        if (sqlite3_column_bytes(st, 1) != DB_SALT_BYTES ||
+            sqlite3_column_bytes(st, 2) != DB_HASH_BYTES) {
+            rc = err_set(e, ERR_INVALID, "%s: player \"%s\" has a corrupt token record", db->path,
+                         name);
+            sqlite3_reset(st);
+            return rc;
+        }
+        memcpy(salt, sqlite3_column_blob(st, 1), DB_SALT_BYTES);
+        memcpy(stored, sqlite3_column_blob(st, 2), DB_HASH_BYTES);
+        *id = sqlite3_column_int64(st, 0);
+        found = 1;
+    }
+    sqlite3_reset(st);
+    db_token_hash(token, salt, hash);
+    int match = sodium_memcmp(hash, stored, DB_HASH_BYTES) == 0;
+    sodium_memzero(hash, sizeof hash);
+    if (!found || !match)
+        return err_set(e, ERR_DENIED, "unknown player name or wrong token");
+    return ERR_OK;
+}
+
+/* ---- attacks ---- */
+
+static int db_text_column(sqlite3_stmt *st, int col, char *out, size_t cap, const char *what,
+                          int64_t id, const char *path, Err *e)
+{
+    const unsigned char *s = sqlite3_column_text(st, col);
+    size_t n = (size_t)sqlite3_column_bytes(st, col);
+    if (sqlite3_column_type(st, col) != SQLITE_TEXT || !s || n > cap || memchr(s, 0, n))
+        return err_set(e, ERR_INVALID, "%s: attack %lld: the %s is not a text of at most %zu bytes",
+                       path, (long long)id, what, cap);
+    memcpy(out, s, n);
+    out[n] = '\0';
+    return ERR_OK;
+}
+
+/* Reads DB_ATTACK_COLUMNS into out and checks it by the same rules as a save. */
+static int db_row_attack(Db *db, sqlite3_stmt *st, DbAttack *out, Err *e)
+{
+    memset(out, 0, sizeof *out);
+    out->id = sqlite3_column_int64(st, 0);
+    out->owner_id = sqlite3_column_int64(st, 1);
+    int rc;
+    if (sqlite3_column_type(st, 2) == SQLITE_NULL)
+        return err_set(e, ERR_INVALID, "%s: attack %lld: owner %lld does not exist", db->path,
+                       (long long)out->id, (long long)out->owner_id);
+    if ((rc = db_text_column(st, 2, out->owner, PROTO_MAX_NAME, "owner's name", out->id, db->path,
+                             e)) ||
+        (rc = db_text_column(st, 4, out->attack.name, ATTACK_NAME_MAX, "name", out->id, db->path,
+                             e)))
+        return rc;
+    int shared = sqlite3_column_int(st, 3), interp = sqlite3_column_int(st, 5);
+    if ((shared != 0 && shared != 1) || (interp != INTERP_SLERP && interp != INTERP_NLERP))
+        return err_set(e, ERR_INVALID, "%s: attack %lld: shared %d or interp %d is not 0 or 1",
+                       db->path, (long long)out->id, shared, interp);
+    out->shared = shared;
+    out->attack.interp = interp == INTERP_NLERP ? INTERP_NLERP : INTERP_SLERP;
+    if (sqlite3_column_type(st, 6) != SQLITE_BLOB ||
+        sqlite3_column_bytes(st, 6) != PROTO_POSE_BYTES)
+        return err_set(e, ERR_INVALID, "%s: attack %lld: poses are not a %d-byte blob", db->path,
+                       (long long)out->id, PROTO_POSE_BYTES);
+    uint8_t poses[PROTO_POSE_BYTES];
+    memcpy(poses, sqlite3_column_blob(st, 6), PROTO_POSE_BYTES);
+    if ((rc = proto_pose_unpack(poses, &out->attack.start, &out->attack.end, e)) ||
+        (rc = attack_check(&db->rig, &out->attack, e))) {
+        err_prefix(e, "%s: attack %lld is corrupt", db->path, (long long)out->id);
+        return ERR_INVALID;
+    }
+    return ERR_OK;
+}
+
+/* The owner of attack id: ERR_NOTFOUND, or ERR_DENIED when it is not owner's. */
+static int db_attack_owned(Db *db, int64_t owner, int64_t id, Err *e)
+{
+    sqlite3_stmt *st = db_stmt(db, S_ATTACK_OWNER);
+    sqlite3_bind_int64(st, 1, id);
+    int step = sqlite3_step(st);
+    int rc = ERR_OK;
+    if (step == SQLITE_DONE)
+        rc = err_set(e, ERR_NOTFOUND, "there is no attack %lld", (long long)id);
+    else if (step != SQLITE_ROW)
+        rc = db_fail(db, e, "looking up an attack");
+    else if (sqlite3_column_int64(st, 0) != owner)
+        rc = err_set(e, ERR_DENIED, "attack %lld belongs to another player", (long long)id);
+    sqlite3_reset(st);
+    return rc;
+}
+
+static int db_attack_count(Db *db, int64_t owner, int *count, Err *e)
+{
+    sqlite3_stmt *st = db_stmt(db, S_ATTACK_COUNT);
+    sqlite3_bind_int64(st, 1, owner);
+    int rc = ERR_OK;
+    if (sqlite3_step(st) == SQLITE_ROW)
+        *count = sqlite3_column_int(st, 0);
+    else
+        rc = db_fail(db, e, "counting attacks");
+    sqlite3_reset(st);
+    return rc;
+}
+
+int db_attack_put(Db *db, int64_t owner, int shared, const Attack *a, int64_t *id, Err *e)
+{
+    int rc = attack_check(&db->rig, a, e);
+    if (rc || (rc = db_write_begin(db, e)))
+        return rc;
+    int count = 0;
+    if (*id > 0) {
+        rc = db_attack_owned(db, owner, *id, e);
+    } else if (!(rc = db_attack_count(db, owner, &count, e)) &&
+               count >= DB_MAX_ATTACKS_PER_PLAYER) {
+        rc = err_set(e, ERR_LIMIT, "a player keeps at most %d attacks: delete one first",
+                     DB_MAX_ATTACKS_PER_PLAYER);
+    }
+    if (!rc) {
+        uint8_t poses[PROTO_POSE_BYTES];
+        proto_pose_pack(&a->start, &a->end, poses);
+        sqlite3_stmt *st = db_stmt(db, *id > 0 ? S_ATTACK_UPDATE : S_ATTACK_INSERT);
+        sqlite3_bind_int64(st, 1, *id > 0 ? *id : owner);
+        sqlite3_bind_text(st, 2, a->name, -1, SQLITE_STATIC);
+        sqlite3_bind_int(st, 3, shared ? 1 : 0);
+        sqlite3_bind_int(st, 4, (int)a->interp);
+        sqlite3_bind_blob(st, 5, poses, sizeof poses, SQLITE_STATIC);
+        sqlite3_bind_int64(st, 6, (sqlite3_int64)time(NULL));
+        if (sqlite3_step(st) != SQLITE_DONE)
+            rc = db_fail(db, e, "saving an attack");
+        else if (*id <= 0)
+            *id = sqlite3_last_insert_rowid(db->sql);
+        sqlite3_reset(st);
+    }
+    return db_write_end(db, rc, e);
+}
+
+int db_attack_get(Db *db, int64_t id, DbAttack *out, Err *e)
+{
+    int rc = db_ready(db, e);
+    if (rc)
+        return rc;
+    sqlite3_stmt *st = db_stmt(db, S_ATTACK_GET);
+    sqlite3_bind_int64(st, 1, id);
+    int step = sqlite3_step(st);
+    if (step == SQLITE_ROW)
+        rc = db_row_attack(db, st, out, e);
+    else if (step == SQLITE_DONE)
+        rc = err_set(e, ERR_NOTFOUND, "there is no attack %lld", (long long)id);
+    else
+        rc = db_fail(db, e, "reading an attack");
+    sqlite3_reset(st);
+    return rc;
+}
+
+int db_attack_list(Db *db, int64_t viewer, int which, int64_t after, int limit,
+                   ProtoAttackListOk *out, Err *e)
+{
+    memset(out, 0, sizeof *out);
+    int rc = db_ready(db, e);
+    if (rc)
+        return rc;
+    if (limit < 1 || limit > PROTO_LIST_MAX)
+        return err_set(e, ERR_LIMIT, "a page holds 1 to %d attacks, not %d", PROTO_LIST_MAX,
+                       limit);
+    sqlite3_stmt *st = db_stmt(db, which == PROTO_LIST_MINE ? S_LIST_MINE : S_LIST_SHARED);
+    sqlite3_bind_int64(st, 1, viewer);
+    sqlite3_bind_int64(st, 2, after);
+    sqlite3_bind_int(st, 3, limit + 1); /* one more says whether a next page exists */
+    int step;
+    while ((step = sqlite3_step(st)) == SQLITE_ROW) {
+        if (out->count == limit) {
+            out->next_after = out->entry[limit - 1].attack_id;
+            break;
+        }
+        ProtoListEntry *en = &out->entry[out->count];
+        int64_t id = sqlite3_column_int64(st, 0);
+        en->attack_id = (uint64_t)id;
+        int shared = sqlite3_column_int(st, 3);
+        if ((rc = db_text_column(st, 1, en->name, PROTO_MAX_ATTACK_NAME, "name", id, db->path,
+                                 e)) ||
+            (rc = db_text_column(st, 2, en->owner, PROTO_MAX_NAME, "owner's name", id, db->path,
+                                 e)))
+            break;
+        if (shared != 0 && shared != 1) {
+            rc = err_set(e, ERR_INVALID, "%s: attack %lld: shared is %d", db->path,
+                         (long long)id, shared);
+            break;
+        }
+        en->shared = (uint8_t)shared;
+        out->count++;
+    }
+    if (!rc && step != SQLITE_ROW && step != SQLITE_DONE)
+        rc = db_fail(db, e, "listing attacks");
+    sqlite3_reset(st);
+    return rc;
+}
+
+int db_attack_delete(Db *db, int64_t owner, int64_t id, Err *e)
+{
+    int rc = db_write_begin(db, e);
+    if (rc)
+        return rc;
+    if (!(rc = db_attack_owned(db, owner, id, e))) {
+        sqlite3_stmt *st = db_stmt(db, S_ATTACK_DELETE);
+        sqlite3_bind_int64(st, 1, id);
+        rc = db_run(db, S_ATTACK_DELETE, e, "deleting an attack");
+    }
+    return db_write_end(db, rc, e);
+}
+
+/* ---- loadouts ---- */
+
+int db_loadout_set(Db *db, int64_t player, const int64_t *ids, int n, Err *e)
+{
+    if (n < 0 || n > PROTO_LOADOUT_MAX)
+        return err_set(e, ERR_LIMIT, "a loadout holds at most %d attacks, not %d",
+                       PROTO_LOADOUT_MAX, n);
+    int rc = db_write_begin(db, e);
+    if (rc)
+        return rc;
+    for (int i = 0; !rc && i < n; i++)
+        if ((rc = db_attack_owned(db, player, ids[i], e)))
+            err_prefix(e, "loadout slot %d", i + 1);
+    if (!rc) {
+        sqlite3_bind_int64(db_stmt(db, S_LOADOUT_CLEAR), 1, player);
+        rc = db_run(db, S_LOADOUT_CLEAR, e, "clearing a loadout");
+    }
+    for (int i = 0; !rc && i < n; i++) {
+        sqlite3_stmt *st = db_stmt(db, S_LOADOUT_INSERT);
+        sqlite3_bind_int64(st, 1, player);
+        sqlite3_bind_int(st, 2, i);
+        sqlite3_bind_int64(st, 3, ids[i]);
+        rc = db_run(db, S_LOADOUT_INSERT, e, "saving a loadout");
+    }
+    return db_write_end(db, rc, e);
+}
+
+int db_loadout_get(Db *db, int64_t player, int64_t ids[PROTO_LOADOUT_MAX], int *n, Err *e)
+{
+    *n = 0;
+    int rc = db_ready(db, e);
+    if (rc)
+        return rc;
+    sqlite3_stmt *st = db_stmt(db, S_LOADOUT_GET);
+    sqlite3_bind_int64(st, 1, player);
+    int step;
+    while ((step = sqlite3_step(st)) == SQLITE_ROW) {
+        if (*n == PROTO_LOADOUT_MAX) {
+            rc = err_set(e, ERR_INVALID, "%s: player %lld has more than %d loadout slots",
+                         db->path, (long long)player, PROTO_LOADOUT_MAX);
+            break;
+        }
+        ids[(*n)++] = sqlite3_column_int64(st, 0);
+    }
+    if (!rc && step != SQLITE_DONE && step != SQLITE_ROW)
+        rc = db_fail(db, e, "reading a loadout");
+    sqlite3_reset(st);
+    return rc;
+}
+
+/* ---- operator commands ---- */
+
+static void db_say(DbReport report, void *ctx, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+static void db_say(DbReport report, void *ctx, const char *fmt, ...)
+{
+    if (!report)
+        return;
+    char line[ERR_MSG_MAX + 64];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(line, sizeof line, fmt, ap);
+    va_end(ap);
+    report(ctx, line);
+}
+
+/* Runs a pragma whose rows are findings; "ok" alone means none. */
+static int db_check_pragma(Db *db, const char *sql, int ok_row, DbReport report, void *ctx,
+                           int *problems, Err *e)
+{
+    sqlite3_stmt *st = NULL;
+    if (sqlite3_prepare_v2(db->sql, sql, -1, &st, NULL) != SQLITE_OK)
+        return db_fail(db, e, sql);
+    int step;
+    while ((step = sqlite3_step(st)) == SQLITE_ROW) {
+        const char *first = (const char *)sqlite3_column_text(st, 0);
+        if (ok_row && first && strcmp(first, "ok") == 0)
+            continue;
+        (*problems)++;
+        char row[256] = "";
+        for (int c = 0; c < sqlite3_column_count(st); c++) {
+            const char *v = (const char *)sqlite3_column_text(st, c);
+            size_t used = strlen(row);
+            snprintf(row + used, sizeof row - used, "%s%s", c ? " " : "", v ? v : "NULL");
+        }
+        db_say(report, ctx, "%s: %s", sql, row);
+    }
+    int rc = step == SQLITE_DONE ? ERR_OK : db_fail(db, e, sql);
+    sqlite3_finalize(st);
+    return rc;
+}
+
+typedef struct DbCheckCtx {
+    DbReport report;
+    void *ctx;
+    int problems;
+} DbCheckCtx;
+
+static void db_check_attack(void *ctx, const DbAttack *a, const char *bad)
+{
+    DbCheckCtx *c = ctx;
+    (void)a;
+    if (bad) {
+        c->problems++;
+        db_say(c->report, c->ctx, "%s", bad);
+    }
+}
+
+int db_check(Db *db, DbReport report, void *ctx, Err *e)
+{
+    int problems = 0;
+    int rc = db_check_pragma(db, "PRAGMA integrity_check", 1, report, ctx, &problems, e);
+    if (!rc)
+        rc = db_check_pragma(db, "PRAGMA foreign_key_check", 0, report, ctx, &problems, e);
+    if (rc)
+        return rc;
+    db_say(report, ctx, "schema version %d (this fightd: %d)", db->version, DB_SCHEMA_VERSION);
+    if (db->version < DB_SCHEMA_VERSION) {
+        db_say(report, ctx, "fightd migrates it to version %d when it opens the file",
+               DB_SCHEMA_VERSION);
+    } else {
+        DbCheckCtx c = {report, ctx, 0};
+        if ((rc = db_attack_each(db, db_check_attack, &c, e)))
+            return rc;
+        problems += c.problems;
+    }
+    if (problems)
+        return err_set(e, ERR_INVALID, "%s: %d problem%s found", db->path, problems,
+                       problems == 1 ? "" : "s");
+    return ERR_OK;
+}
+
+int db_attack_each(Db *db, DbEachAttack each, void *ctx, Err *e)
+{
+    int rc = db_ready(db, e);
+    if (rc)
+        return rc;
+    sqlite3_stmt *st = db_stmt(db, S_ATTACK_ALL);
+    int step;
+    while ((step = sqlite3_step(st)) == SQLITE_ROW) {
+        DbAttack a;
+        Err row_err;
+        int bad = db_row_attack(db, st, &a, &row_err);
+        each(ctx, &a, bad ? row_err.msg : NULL);
+    }
+    if (step != SQLITE_DONE)
+        rc = db_fail(db, e, "reading attacks");
+    sqlite3_reset(st);
+    return rc;
+}

@@ -1,0 +1,112 @@
+/* db: fightd's store, one SQLite file: players, attacks, loadouts, matches.
+ *
+ * The schema's version lives in PRAGMA user_version and db_open migrates an
+ * older file forward in code, one step per version, each in a transaction
+ * (version 1 kept an attack as its JSON text; version 2 keeps the two poses as a
+ * 72-byte blob, a shared flag, and adds the matches table). The connection runs
+ * in WAL mode with synchronous=FULL, foreign keys on and a busy timeout; every
+ * statement is prepared once and bound, never formatted.
+ *
+ * Writes and durability: every write function runs inside a savepoint, so a
+ * write that fails changes nothing. Outside db_begin .. db_commit a write
+ * commits on its own before it returns 0; inside, several writes share one
+ * transaction (the server's group commit) and nothing is durable until
+ * db_commit returns 0. A failed write may make SQLite roll the whole
+ * transaction back (a full disk): db_commit then fails, and so must every reply
+ * that was waiting for it.
+ *
+ * Tokens: a player's login token is 32 random bytes (libsodium randombytes),
+ * returned once by db_player_create. The file keeps a random 16-byte salt and
+ * BLAKE2b(key = salt, token) per player, compared in constant time. A slow
+ * password hash would buy nothing: the token has 256 bits of entropy, so there is
+ * nothing to guess, and logins stay cheap.
+ *
+ * Rows are untrusted on the way out: an attack whose blob, name or angles break
+ * the rules gives ERR_INVALID naming the row, never a crash. Errors name the
+ * file and what SQLite said. Db is opaque; db_open allocates it, db_close frees.
+ */
+#ifndef FIGHT_DB_H
+#define FIGHT_DB_H
+
+#include "attack.h"
+#include "err.h"
+#include "proto.h"
+
+#include <stdint.h>
+
+#define DB_SCHEMA_VERSION 2
+#define DB_MAX_ATTACKS_PER_PLAYER 256
+#define DB_BUSY_TIMEOUT_MS 5000
+#define DB_SALT_BYTES 16
+#define DB_HASH_BYTES 32
+
+typedef struct Db Db;
+
+typedef struct DbOptions {
+    int read_only;      /* open without writing: no create, no migration (operator commands) */
+    long max_pages;     /* > 0: PRAGMA max_page_count, to simulate a full disk in tests */
+} DbOptions;
+
+typedef struct DbAttack {
+    int64_t id;
+    int64_t owner_id;
+    char owner[PROTO_MAX_NAME + 1];
+    int shared;
+    Attack attack;
+} DbAttack;
+
+/* Opens (creating it and its folder's file if needed, unless read_only) and
+ * migrates path. opt may be NULL. ERR_IO for a file that cannot be opened, is
+ * not a database, is corrupt or read-only; ERR_VERSION for a schema newer than
+ * DB_SCHEMA_VERSION. */
+int db_open(Db **out, const char *path, const DbOptions *opt, Err *e);
+void db_close(Db *db);
+
+/* The file's schema version (after migration, DB_SCHEMA_VERSION). */
+int db_schema_version(Db *db);
+
+/* Group commit: writes between these share one transaction. db_commit on no
+ * open transaction is a no-op returning 0. db_rollback discards. */
+int db_begin(Db *db, Err *e);
+int db_commit(Db *db, Err *e);
+void db_rollback(Db *db);
+int db_in_transaction(Db *db);
+
+/* A new player named name (the name rules of text.h, PROTO_MAX_NAME bytes).
+ * ERR_STATE when the name is taken. token receives the only copy of the token. */
+int db_player_create(Db *db, const char *name, uint8_t token[PROTO_TOKEN_BYTES], int64_t *id,
+                     Err *e);
+/* ERR_DENIED for an unknown name or a wrong token (the same answer, on purpose). */
+int db_player_login(Db *db, const char *name, const uint8_t token[PROTO_TOKEN_BYTES],
+                    int64_t *id, Err *e);
+
+/* Creates (*id == 0) or updates (*id > 0) an attack of owner's; a is checked
+ * (attack_check). ERR_NOTFOUND: no attack *id; ERR_DENIED: not owner's;
+ * ERR_LIMIT: owner has DB_MAX_ATTACKS_PER_PLAYER. On success *id is the id. */
+int db_attack_put(Db *db, int64_t owner, int shared, const Attack *a, int64_t *id, Err *e);
+/* Any attack by id, validated; visibility is the caller's rule. */
+int db_attack_get(Db *db, int64_t id, DbAttack *out, Err *e);
+/* One page of viewer's own attacks (PROTO_LIST_MINE) or of everyone else's
+ * shared ones (PROTO_LIST_SHARED), ids above after, ascending, at most limit. */
+int db_attack_list(Db *db, int64_t viewer, int which, int64_t after, int limit,
+                   ProtoAttackListOk *out, Err *e);
+/* ERR_NOTFOUND / ERR_DENIED as for put. Removes it from loadouts too. */
+int db_attack_delete(Db *db, int64_t owner, int64_t id, Err *e);
+
+/* A player's chain: n <= PROTO_LOADOUT_MAX of their own attacks, in order
+ * (repeats allowed). ERR_NOTFOUND / ERR_DENIED name the offending id. */
+int db_loadout_set(Db *db, int64_t player, const int64_t *ids, int n, Err *e);
+int db_loadout_get(Db *db, int64_t player, int64_t ids[PROTO_LOADOUT_MAX], int *n, Err *e);
+
+/* The operator's check: PRAGMA integrity_check, foreign_key_check, the schema
+ * version and every attack row validated. Writes one line per finding to report
+ * (a callback, may be NULL) and returns 0 only when all is sound. */
+typedef void (*DbReport)(void *ctx, const char *line);
+int db_check(Db *db, DbReport report, void *ctx, Err *e);
+
+/* Calls each(ctx, attack) for every attack in id order; a corrupt row is passed
+ * with bad != NULL holding its message. */
+typedef void (*DbEachAttack)(void *ctx, const DbAttack *a, const char *bad);
+int db_attack_each(Db *db, DbEachAttack each, void *ctx, Err *e);
+
+#endif

@@ -1,0 +1,210 @@
+/* fightd: the server program. Parses the command line, runs the network loop
+ * until SIGINT or SIGTERM, and serves the operator commands `check` and
+ * `attacks` on a database file. The stop flag is the one global, as signals
+ * need. */
+#define _POSIX_C_SOURCE 200809L
+#include "sv.h"
+
+#include "mem.h"
+#include "path.h"
+
+#include <errno.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+
+static volatile sig_atomic_t sv_stop_signal;
+
+static void sv_on_signal(int sig) { sv_stop_signal = sig; }
+
+static const char sv_usage[] =
+    "usage: fightd [--port N] [--bind ADDR] [--db PATH] [--rate N]\n"
+    "       fightd [--db PATH] check\n"
+    "       fightd [--db PATH] attacks\n\n"
+    "Serves Fight's players, attacks and loadouts over ENet (UDP).\n\n"
+    "  --port N     UDP port, default 7777; 0 takes a free port. The first line on\n"
+    "               standard output is always \"listening on ADDR:PORT\".\n"
+    "  --bind ADDR  IPv4 address to listen on, default 127.0.0.1 (0.0.0.0: every\n"
+    "               interface, to host on a LAN)\n"
+    "  --db PATH    the SQLite file, default $XDG_DATA_HOME/fight/fight.db or\n"
+    "               ~/.local/share/fight/fight.db (the folder is created)\n"
+    "  --rate N     requests per second allowed per connection, default 100\n\n"
+    "Operator commands (they only read the file):\n"
+    "  check        integrity check, schema version, every attack validated;\n"
+    "               exit status 0 only when the database is sound\n"
+    "  attacks      a table of the stored attacks with their derived stats\n\n"
+    "The log (one line per event: UTC time, peer, what happened) goes to standard\n"
+    "error. SIGINT or SIGTERM ends the current frame's transaction, closes the\n"
+    "database and exits 0.\n";
+
+static int sv_parse_int(const char *opt, const char *arg, long lo, long hi, int *out)
+{
+    char *end = NULL;
+    errno = 0;
+    long v = arg ? strtol(arg, &end, 10) : 0;
+    if (!arg || end == arg || *end != '\0' || errno || v < lo || v > hi) {
+        fprintf(stderr, "fightd: %s needs a whole number in %ld .. %ld, not \"%s\"\n", opt, lo,
+                hi, arg ? arg : "");
+        return -1;
+    }
+    *out = (int)v;
+    return 0;
+}
+
+static void sv_print_line(void *ctx, const char *line)
+{
+    (void)ctx;
+    printf("%s\n", line);
+}
+
+static int sv_cmd_check(const char *path)
+{
+    Db *db;
+    Err e;
+    DbOptions opt = {1, 0};
+    if (db_open(&db, path, &opt, &e)) {
+        fprintf(stderr, "fightd check: %s\n", e.msg);
+        return 1;
+    }
+    int rc = db_check(db, sv_print_line, NULL, &e);
+    db_close(db);
+    if (rc) {
+        fprintf(stderr, "fightd check: %s\n", e.msg);
+        return 1;
+    }
+    printf("%s: ok\n", path);
+    return 0;
+}
+
+typedef struct SvTable {
+    Rig rig;
+    int bad;
+} SvTable;
+
+static void sv_table_row(void *ctx, const DbAttack *a, const char *bad)
+{
+    SvTable *t = ctx;
+    if (bad) {
+        t->bad++;
+        printf("%-6lld CORRUPT %s\n", (long long)a->id, bad);
+        return;
+    }
+    AttackStats s;
+    attack_stats(&t->rig, &a->attack, NULL, &s);
+    printf("%-6lld %-24s %-6s %-5s %3d %3d %3d %6.3f %3d  %s\n", (long long)a->id, a->owner,
+           a->shared ? "yes" : "no", pose_interp_name(a->attack.interp), s.startup_ticks,
+           s.active_ticks, s.recovery_ticks, (double)s.reach_m, s.damage, a->attack.name);
+}
+
+static int sv_cmd_attacks(const char *path)
+{
+    Db *db;
+    Err e;
+    DbOptions opt = {1, 0};
+    SvTable t;
+    memset(&t, 0, sizeof t);
+    if (rig_load_builtin(&t.rig, &e) || db_open(&db, path, &opt, &e)) {
+        fprintf(stderr, "fightd attacks: %s\n", e.msg);
+        return 1;
+    }
+    printf("%-6s %-24s %-6s %-5s %3s %3s %3s %6s %3s  %s\n", "ID", "OWNER", "SHARED", "INTERP",
+           "SU", "ACT", "REC", "REACH", "DMG", "NAME");
+    int rc = db_attack_each(db, sv_table_row, &t, &e);
+    db_close(db);
+    if (rc) {
+        fprintf(stderr, "fightd attacks: %s\n", e.msg);
+        return 1;
+    }
+    if (t.bad) {
+        fprintf(stderr, "fightd attacks: %d corrupt row%s\n", t.bad, t.bad == 1 ? "" : "s");
+        return 1;
+    }
+    return 0;
+}
+
+static int sv_serve(const SvConfig *cfg)
+{
+    static Sv sv; /* large (queues, buffers): not on the stack */
+    Err e;
+    if (sv_init(&sv, cfg, &e)) {
+        fprintf(stderr, "fightd: %s\n", e.msg);
+        return 1;
+    }
+    printf("listening on %s\n", sv.addr);
+    fflush(stdout);
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = sv_on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    signal(SIGPIPE, SIG_IGN);
+    int status = 0;
+    /* A frame's transaction is committed before sv_frame returns, so stopping
+     * between frames never leaves one half done. */
+    while (!sv_stop_signal) {
+        if (sv_frame(&sv, 50, &e)) {
+            sv_log(&sv, NULL, "%s", e.msg);
+            status = 1;
+            break;
+        }
+    }
+    if (sv_stop_signal)
+        sv_log(&sv, NULL, "signal %d: shutting down", (int)sv_stop_signal);
+    sv_shutdown(&sv);
+    return status;
+}
+
+int main(int argc, char **argv)
+{
+    SvConfig cfg;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.port = SV_DEFAULT_PORT;
+    const char *command = NULL;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *next = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+            fputs(sv_usage, stdout);
+            return 0;
+        } else if (strcmp(a, "--port") == 0) {
+            if (sv_parse_int(a, next, 0, 65535, &cfg.port))
+                return 2;
+            i++;
+        } else if (strcmp(a, "--rate") == 0) {
+            if (sv_parse_int(a, next, 1, 1000000, &cfg.rate))
+                return 2;
+            i++;
+        } else if (strcmp(a, "--bind") == 0 || strcmp(a, "--db") == 0) {
+            if (!next || !next[0]) {
+                fprintf(stderr, "fightd: %s needs a value\n", a);
+                return 2;
+            }
+            if (a[2] == 'b')
+                cfg.bind = next;
+            else
+                cfg.db_path = next;
+            i++;
+        } else if ((strcmp(a, "check") == 0 || strcmp(a, "attacks") == 0) && !command) {
+            command = a;
+        } else {
+            fprintf(stderr, "fightd: unknown argument \"%s\" (see fightd --help)\n", a);
+            return 2;
+        }
+    }
+    char path[PATH_MAX_LEN];
+    if (!cfg.db_path) {
+        Err e;
+        /* The server creates its folder; an operator command only looks. */
+        if (path_user_dir(PATH_DATA, "fight", command == NULL, path, sizeof path - 16, &e)) {
+            fprintf(stderr, "fightd: no --db and no default: %s\n", e.msg);
+            return 1;
+        }
+        strcat(path, "/fight.db");
+        cfg.db_path = path;
+    }
+    if (command && strcmp(command, "check") == 0)
+        return sv_cmd_check(cfg.db_path);
+    if (command)
+        return sv_cmd_attacks(cfg.db_path);
+    return sv_serve(&cfg);
+}
