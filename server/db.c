@@ -252,8 +252,9 @@ static int db_migrate_to_2(Db *db, Err *e)
         Attack a;
         char where[64];
         snprintf(where, sizeof where, "attack %lld", (long long)id);
-        if ((rc = attack_parse(&db->rig, json ? json : "", json ? len : 0, where, &a, e))) {
+        if (attack_parse(&db->rig, json ? json : "", json ? len : 0, where, &a, e)) {
             err_prefix(e, "%s: migration to schema 2", db->path);
+            rc = ERR_INVALID;
             goto done;
         }
         uint8_t poses[PROTO_POSE_BYTES];
@@ -354,14 +355,16 @@ int db_open(Db **out, const char *path, const DbOptions *opt, Err *e)
     }
     sqlite3_extended_result_codes(db->sql, 1);
     sqlite3_busy_timeout(db->sql, DB_BUSY_TIMEOUT_MS);
-    /* Reading the version is the first real access: a file that is not a
-     * database fails here. */
-    if ((rc = db_pragma_int(db, "PRAGMA user_version", &db->version, e)))
-        goto fail;
+    /* SQLite falls back to read-only on a file it may not write: say so before
+     * anything else fails for that reason. */
     if (!db->read_only && sqlite3_db_readonly(db->sql, "main") == 1) {
         rc = err_set(e, ERR_IO, "%s: the file is read-only; fightd needs to write it", path);
         goto fail;
     }
+    /* Reading the version is the first real access: a file that is not a
+     * database fails here. */
+    if ((rc = db_pragma_int(db, "PRAGMA user_version", &db->version, e)))
+        goto fail;
     if (db->version > DB_SCHEMA_VERSION || db->version < 0) {
         rc = err_set(e, ERR_VERSION,
                      "%s: schema version %d is newer than this fightd's %d: use a newer fightd",
@@ -414,6 +417,10 @@ void db_close(Db *db)
         db_rollback(db);
     for (int s = 0; s < S_COUNT; s++)
         sqlite3_finalize(db->stmt[s]);
+    /* At rest the file is in rollback-journal mode, so an operator can read a
+     * copy that is read-only to them (WAL would need a -shm file beside it). */
+    if (db->sql && !db->read_only && sqlite3_db_readonly(db->sql, "main") == 0)
+        sqlite3_exec(db->sql, "PRAGMA journal_mode = DELETE", NULL, NULL, NULL);
     sqlite3_close(db->sql);
     mem_free(db);
 }
@@ -487,7 +494,7 @@ int db_player_create(Db *db, const char *name, uint8_t token[PROTO_TOKEN_BYTES],
     int step = sqlite3_step(st);
     if (step == SQLITE_DONE) {
         *id = sqlite3_last_insert_rowid(db->sql);
-    } else if (step == SQLITE_CONSTRAINT) {
+    } else if ((step & 0xFF) == SQLITE_CONSTRAINT) {
         rc = err_set(e, ERR_STATE, "the player name \"%s\" is taken", name);
     } else {
         rc = db_fail(db, e, "registering a player");

@@ -4,8 +4,9 @@
  * older file forward in code, one step per version, each in a transaction
  * (version 1 kept an attack as its JSON text; version 2 keeps the two poses as a
  * 72-byte blob, a shared flag, and adds the matches table). The connection runs
- * in WAL mode with synchronous=FULL, foreign keys on and a busy timeout; every
- * statement is prepared once and bound, never formatted.
+ * in WAL mode with synchronous=FULL, foreign keys on and a busy timeout (db_close
+ * returns the file to rollback-journal mode, so a copy at rest reads without a
+ * -shm file); every statement is prepared once and bound, never formatted.
  *
  * Writes and durability: every write function runs inside a savepoint, so a
  * write that fails changes nothing. Outside db_begin .. db_commit a write

@@ -31,6 +31,8 @@ fight_test(test_text unit/test_text.c)
 fight_test(test_hit unit/test_hit.c)
 fight_test(test_anim_cli unit/test_anim_cli.c)
 add_dependencies(test_anim_cli fight-anim)
+fight_test(test_proto unit/test_proto.c unit/proto_samples.c)
+fight_test(test_db unit/test_db.c LIBS fight_server)
 
 if(FIGHT_FUZZ)
     add_subdirectory(fuzz)

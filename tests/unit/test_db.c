@@ -1,0 +1,667 @@
+/* test_db: the SQLite store on real files: CRUD, ownership, limits, group
+ * commit, the migration from schema 1, and hostile files (not a database,
+ * corrupt pages, corrupt rows, read-only, a full disk). */
+#define _POSIX_C_SOURCE 200809L
+#include "test_util.h"
+
+#include "db.h"
+#include "mem.h"
+
+#include <sodium.h>
+#include <sqlite3.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+static Rig rig;
+static Attack stock[4];
+static const char *const stock_files[4] = {"overhead_cleave", "horizontal_slash", "thrust",
+                                           "rising_cut"};
+
+static void load_stock(void)
+{
+    for (int i = 0; i < 4; i++) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/attacks/%s.json", FIGHT_DATA_DIR, stock_files[i]);
+        Err e;
+        if (attack_load_file(&rig, path, &stock[i], &e))
+            fail_msg("%s", e.msg);
+    }
+}
+
+/* A fresh file path (old files and their -wal/-shm removed). */
+static const char *fresh(char *buf, size_t size, const char *name)
+{
+    test_tmp_path(buf, size, name);
+    char side[600];
+    remove(buf);
+    snprintf(side, sizeof side, "%s-wal", buf);
+    remove(side);
+    snprintf(side, sizeof side, "%s-shm", buf);
+    remove(side);
+    return buf;
+}
+
+static Db *open_or_fail(const char *path, const DbOptions *opt)
+{
+    Db *db = NULL;
+    Err e;
+    if (db_open(&db, path, opt, &e))
+        fail_msg("db_open %s: %s", path, e.msg);
+    return db;
+}
+
+static int64_t player_or_fail(Db *db, const char *name, uint8_t token[PROTO_TOKEN_BYTES])
+{
+    int64_t id = 0;
+    Err e;
+    if (db_player_create(db, name, token, &id, &e))
+        fail_msg("register %s: %s", name, e.msg);
+    assert_true(id > 0);
+    return id;
+}
+
+static int64_t put_or_fail(Db *db, int64_t owner, const Attack *a)
+{
+    int64_t id = 0;
+    Err e;
+    if (db_attack_put(db, owner, 1, a, &id, &e))
+        fail_msg("put: %s", e.msg);
+    return id;
+}
+
+static void test_players(void **state)
+{
+    (void)state;
+    char path[512];
+    Db *db = open_or_fail(fresh(path, sizeof path, "players.db"), NULL);
+    assert_int_equal(db_schema_version(db), DB_SCHEMA_VERSION);
+    uint8_t t1[PROTO_TOKEN_BYTES], t2[PROTO_TOKEN_BYTES], wrong[PROTO_TOKEN_BYTES];
+    int64_t alice = player_or_fail(db, "alice", t1);
+    int64_t bob = player_or_fail(db, "x');DROP TABLE players--", t2);
+    assert_true(alice != bob);
+    assert_memory_not_equal(t1, t2, sizeof t1);
+    Err e;
+    int64_t id = 0;
+    assert_int_equal(db_player_create(db, "alice", wrong, &id, &e), ERR_STATE);
+    assert_non_null(strstr(e.msg, "taken"));
+    assert_int_equal(db_player_create(db, "", wrong, &id, &e), ERR_INVALID);
+    assert_int_equal(db_player_create(db, " alice", wrong, &id, &e), ERR_INVALID);
+    assert_int_equal(db_player_create(db, "a-name-that-is-much-too-long", wrong, &id, &e),
+                     ERR_LIMIT);
+    assert_int_equal(db_player_login(db, "alice", t1, &id, &e), 0);
+    assert_int_equal(id, alice);
+    assert_int_equal(db_player_login(db, "x');DROP TABLE players--", t2, &id, &e), 0);
+    assert_int_equal(id, bob);
+    memcpy(wrong, t1, sizeof wrong);
+    wrong[31] ^= 1;
+    assert_int_equal(db_player_login(db, "alice", wrong, &id, &e), ERR_DENIED);
+    assert_int_equal(db_player_login(db, "alice", t2, &id, &e), ERR_DENIED);
+    assert_int_equal(db_player_login(db, "nobody", t1, &id, &e), ERR_DENIED);
+    db_close(db);
+
+    /* Only a salted hash is on disk: the token's bytes appear nowhere in the file. */
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    static uint8_t file[1 << 20];
+    size_t n = fread(file, 1, sizeof file, f);
+    fclose(f);
+    for (size_t i = 0; i + PROTO_TOKEN_BYTES <= n; i++)
+        assert_false(memcmp(file + i, t1, PROTO_TOKEN_BYTES) == 0);
+}
+
+static void test_attack_crud_and_ownership(void **state)
+{
+    (void)state;
+    char path[512];
+    Db *db = open_or_fail(fresh(path, sizeof path, "crud.db"), NULL);
+    uint8_t tok[PROTO_TOKEN_BYTES];
+    int64_t alice = player_or_fail(db, "alice", tok), bob = player_or_fail(db, "bob", tok);
+    int64_t a1 = put_or_fail(db, alice, &stock[0]);
+    int64_t a2 = put_or_fail(db, alice, &stock[1]);
+    int64_t private_id = 0;
+    Err e;
+    assert_int_equal(db_attack_put(db, alice, 0, &stock[2], &private_id, &e), 0);
+    int64_t b1 = put_or_fail(db, bob, &stock[3]);
+
+    DbAttack got;
+    assert_int_equal(db_attack_get(db, a1, &got, &e), 0);
+    assert_string_equal(got.attack.name, stock[0].name);
+    assert_string_equal(got.owner, "alice");
+    assert_int_equal(got.owner_id, alice);
+    assert_memory_equal(&got.attack.start, &stock[0].start, sizeof got.attack.start);
+    assert_memory_equal(&got.attack.end, &stock[0].end, sizeof got.attack.end);
+    assert_int_equal(got.attack.interp, stock[0].interp);
+
+    /* Update by the owner. */
+    Attack renamed = stock[0];
+    snprintf(renamed.name, sizeof renamed.name, "Cleave v2");
+    renamed.end.deg[ARM_HAND].x = -70.0f;
+    int64_t id = a1;
+    assert_int_equal(db_attack_put(db, alice, 1, &renamed, &id, &e), 0);
+    assert_int_equal(id, a1);
+    assert_int_equal(db_attack_get(db, a1, &got, &e), 0);
+    assert_string_equal(got.attack.name, "Cleave v2");
+    assert_float_near(got.attack.end.deg[ARM_HAND].x, -70.0f, 0.0);
+
+    /* Others may not update or delete it; nothing changes. */
+    id = a1;
+    assert_int_equal(db_attack_put(db, bob, 1, &stock[3], &id, &e), ERR_DENIED);
+    assert_int_equal(db_attack_delete(db, bob, a1, &e), ERR_DENIED);
+    assert_int_equal(db_attack_get(db, a1, &got, &e), 0);
+    assert_string_equal(got.attack.name, "Cleave v2");
+    id = 9999;
+    assert_int_equal(db_attack_put(db, alice, 1, &stock[0], &id, &e), ERR_NOTFOUND);
+    assert_int_equal(db_attack_delete(db, alice, 9999, &e), ERR_NOTFOUND);
+    assert_int_equal(db_attack_get(db, 9999, &got, &e), ERR_NOTFOUND);
+
+    /* A bad attack is refused by the store as well. */
+    Attack bad = stock[0];
+    bad.start.deg[ARM_LOWER].x = -10.0f; /* the elbow does not bend backwards */
+    id = 0;
+    assert_int_equal(db_attack_put(db, alice, 1, &bad, &id, &e), ERR_RANGE);
+
+    /* Lists: mine holds private ones, shared holds only others' shared ones. */
+    ProtoAttackListOk page;
+    assert_int_equal(db_attack_list(db, alice, PROTO_LIST_MINE, 0, PROTO_LIST_MAX, &page, &e), 0);
+    assert_int_equal(page.count, 3);
+    assert_int_equal(page.next_after, 0);
+    assert_int_equal(page.entry[0].attack_id, a1);
+    assert_int_equal(page.entry[2].attack_id, private_id);
+    assert_int_equal(page.entry[2].shared, 0);
+    assert_int_equal(db_attack_list(db, bob, PROTO_LIST_SHARED, 0, PROTO_LIST_MAX, &page, &e), 0);
+    assert_int_equal(page.count, 2); /* a1, a2; not the private one, not bob's own */
+    assert_int_equal(page.entry[1].attack_id, a2);
+    assert_string_equal(page.entry[1].owner, "alice");
+    assert_int_equal(db_attack_list(db, alice, PROTO_LIST_SHARED, 0, PROTO_LIST_MAX, &page, &e),
+                     0);
+    assert_int_equal(page.count, 1);
+    assert_int_equal(page.entry[0].attack_id, b1);
+    /* Paging. */
+    assert_int_equal(db_attack_list(db, alice, PROTO_LIST_MINE, 0, 2, &page, &e), 0);
+    assert_int_equal(page.count, 2);
+    assert_int_equal(page.next_after, a2);
+    assert_int_equal(db_attack_list(db, alice, PROTO_LIST_MINE, (int64_t)page.next_after, 2, &page,
+                                    &e),
+                     0);
+    assert_int_equal(page.count, 1);
+    assert_int_equal(page.next_after, 0);
+    assert_int_equal(db_attack_list(db, alice, PROTO_LIST_MINE, 0, 0, &page, &e), ERR_LIMIT);
+
+    /* Loadouts: own attacks only, in order, cleaned up on delete. */
+    int64_t chain[3] = {a2, a1, a2}, back[PROTO_LOADOUT_MAX];
+    int n = 0;
+    assert_int_equal(db_loadout_set(db, alice, chain, 3, &e), 0);
+    assert_int_equal(db_loadout_get(db, alice, back, &n, &e), 0);
+    assert_int_equal(n, 3);
+    assert_memory_equal(back, chain, sizeof chain);
+    int64_t theirs[2] = {a1, b1};
+    assert_int_equal(db_loadout_set(db, alice, theirs, 2, &e), ERR_DENIED);
+    assert_non_null(strstr(e.msg, "slot 2"));
+    int64_t five[5] = {a1, a1, a1, a1, a1};
+    assert_int_equal(db_loadout_set(db, alice, five, 5, &e), ERR_LIMIT);
+    assert_int_equal(db_loadout_get(db, alice, back, &n, &e), 0);
+    assert_int_equal(n, 3); /* unchanged by the refused sets */
+    assert_int_equal(db_attack_delete(db, alice, a1, &e), 0);
+    assert_int_equal(db_attack_get(db, a1, &got, &e), ERR_NOTFOUND);
+    assert_int_equal(db_loadout_get(db, alice, back, &n, &e), 0);
+    assert_int_equal(n, 2);
+    assert_int_equal(back[0], a2);
+    assert_int_equal(back[1], a2);
+    db_close(db);
+
+    /* Everything is still there after closing. */
+    db = open_or_fail(path, NULL);
+    assert_int_equal(db_attack_get(db, a2, &got, &e), 0);
+    assert_int_equal(db_attack_get(db, b1, &got, &e), 0);
+    assert_string_equal(got.owner, "bob");
+    DbOptions ro = {1, 0};
+    Db *check = open_or_fail(path, &ro);
+    assert_int_equal(db_check(check, NULL, NULL, &e), 0);
+    db_close(check);
+    db_close(db);
+}
+
+static void test_limit_and_group_commit(void **state)
+{
+    (void)state;
+    char path[512];
+    Db *db = open_or_fail(fresh(path, sizeof path, "limit.db"), NULL);
+    uint8_t tok[PROTO_TOKEN_BYTES];
+    int64_t p = player_or_fail(db, "hoarder", tok);
+    Err e;
+    assert_int_equal(db_begin(db, &e), 0);
+    assert_true(db_in_transaction(db));
+    for (int i = 0; i < DB_MAX_ATTACKS_PER_PLAYER; i++)
+        put_or_fail(db, p, &stock[i % 4]);
+    int64_t id = 0;
+    assert_int_equal(db_attack_put(db, p, 1, &stock[0], &id, &e), ERR_LIMIT);
+    assert_int_equal(db_commit(db, &e), 0); /* the refused one did not spoil the batch */
+    assert_false(db_in_transaction(db));
+    ProtoAttackListOk page;
+    int total = 0;
+    int64_t after = 0;
+    do {
+        assert_int_equal(db_attack_list(db, p, PROTO_LIST_MINE, after, PROTO_LIST_MAX, &page, &e),
+                         0);
+        total += page.count;
+        after = (int64_t)page.next_after;
+    } while (after);
+    assert_int_equal(total, DB_MAX_ATTACKS_PER_PLAYER);
+
+    /* A rolled back batch leaves nothing behind. */
+    int64_t q = player_or_fail(db, "undecided", tok);
+    assert_int_equal(db_begin(db, &e), 0);
+    int64_t gone = put_or_fail(db, q, &stock[1]);
+    db_rollback(db);
+    DbAttack got;
+    assert_int_equal(db_attack_get(db, gone, &got, &e), ERR_NOTFOUND);
+    db_close(db);
+}
+
+/* ---- migration ---- */
+
+/* Schema 1 as the first fightd wrote it: kept here on its own, not shared with
+ * db.c, so a change there cannot quietly change what is being migrated. */
+static const char schema_v1[] =
+    "CREATE TABLE players (id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE,"
+    " token_salt BLOB NOT NULL, token_hash BLOB NOT NULL);"
+    "CREATE TABLE attacks (id INTEGER PRIMARY KEY,"
+    " owner INTEGER NOT NULL REFERENCES players(id), name TEXT NOT NULL, json TEXT NOT NULL);"
+    "CREATE TABLE loadouts (player INTEGER NOT NULL REFERENCES players(id),"
+    " slot INTEGER NOT NULL, attack INTEGER NOT NULL REFERENCES attacks(id),"
+    " PRIMARY KEY (player, slot));"
+    "PRAGMA user_version = 1;";
+
+static void raw_exec(sqlite3 *s, const char *sql)
+{
+    char *msg = NULL;
+    if (sqlite3_exec(s, sql, NULL, NULL, &msg) != SQLITE_OK)
+        fail_msg("%s: %s", sql, msg);
+}
+
+/* Writes a version-1 file with one player (token returned), the four stock
+ * attacks as JSON, and a loadout; bad_json adds an attack that does not parse. */
+static void write_v1(const char *path, uint8_t token[PROTO_TOKEN_BYTES], int bad_json)
+{
+    sqlite3 *s = NULL;
+    assert_int_equal(sqlite3_open(path, &s), SQLITE_OK);
+    raw_exec(s, schema_v1);
+    uint8_t salt[DB_SALT_BYTES], hash[DB_HASH_BYTES];
+    assert_true(sodium_init() >= 0);
+    randombytes_buf(token, PROTO_TOKEN_BYTES);
+    randombytes_buf(salt, sizeof salt);
+    crypto_generichash(hash, sizeof hash, token, PROTO_TOKEN_BYTES, salt, sizeof salt);
+    sqlite3_stmt *st = NULL;
+    assert_int_equal(sqlite3_prepare_v2(s, "INSERT INTO players VALUES (1, 'veteran', ?1, ?2)",
+                                        -1, &st, NULL),
+                     SQLITE_OK);
+    sqlite3_bind_blob(st, 1, salt, sizeof salt, SQLITE_STATIC);
+    sqlite3_bind_blob(st, 2, hash, sizeof hash, SQLITE_STATIC);
+    assert_int_equal(sqlite3_step(st), SQLITE_DONE);
+    sqlite3_finalize(st);
+    assert_int_equal(sqlite3_prepare_v2(s, "INSERT INTO attacks VALUES (?1, 1, ?2, ?3)", -1, &st,
+                                        NULL),
+                     SQLITE_OK);
+    for (int i = 0; i < 4 + (bad_json ? 1 : 0); i++) {
+        char *json = i < 4 ? attack_to_json(&stock[i]) : mem_strdup("{\"format\": \"nope\"}");
+        assert_non_null(json);
+        sqlite3_reset(st);
+        sqlite3_bind_int(st, 1, 10 + i);
+        sqlite3_bind_text(st, 2, i < 4 ? stock[i].name : "broken", -1, SQLITE_STATIC);
+        sqlite3_bind_text(st, 3, json, -1, SQLITE_TRANSIENT);
+        assert_int_equal(sqlite3_step(st), SQLITE_DONE);
+        mem_free(json);
+    }
+    sqlite3_finalize(st);
+    raw_exec(s, "INSERT INTO loadouts VALUES (1, 0, 12), (1, 1, 10)");
+    sqlite3_close(s);
+}
+
+static void test_migration_from_v1(void **state)
+{
+    (void)state;
+    char path[512];
+    uint8_t token[PROTO_TOKEN_BYTES];
+    write_v1(fresh(path, sizeof path, "v1.db"), token, 0);
+
+    /* check on the old file: sound, and says it will be migrated. */
+    DbOptions ro = {1, 0};
+    Db *db = open_or_fail(path, &ro);
+    assert_int_equal(db_schema_version(db), 1);
+    Err e;
+    assert_int_equal(db_check(db, NULL, NULL, &e), 0);
+    db_close(db);
+
+    db = open_or_fail(path, NULL);
+    assert_int_equal(db_schema_version(db), DB_SCHEMA_VERSION);
+    int64_t id = 0;
+    assert_int_equal(db_player_login(db, "veteran", token, &id, &e), 0);
+    assert_int_equal(id, 1);
+    for (int i = 0; i < 4; i++) {
+        DbAttack got;
+        if (db_attack_get(db, 10 + i, &got, &e))
+            fail_msg("attack %d after migration: %s", 10 + i, e.msg);
+        assert_string_equal(got.attack.name, stock[i].name);
+        assert_int_equal(got.attack.interp, stock[i].interp);
+        assert_memory_equal(&got.attack.start, &stock[i].start, sizeof got.attack.start);
+        assert_memory_equal(&got.attack.end, &stock[i].end, sizeof got.attack.end);
+        assert_int_equal(got.shared, 1);
+    }
+    int64_t chain[PROTO_LOADOUT_MAX];
+    int n = 0;
+    assert_int_equal(db_loadout_get(db, 1, chain, &n, &e), 0);
+    assert_int_equal(n, 2);
+    assert_int_equal(chain[0], 12);
+    assert_int_equal(chain[1], 10);
+    /* The new schema works: cascading delete from loadouts, new saves. */
+    assert_int_equal(db_attack_delete(db, 1, 12, &e), 0);
+    assert_int_equal(db_loadout_get(db, 1, chain, &n, &e), 0);
+    assert_int_equal(n, 1);
+    put_or_fail(db, 1, &stock[0]);
+    db_close(db);
+    db = open_or_fail(path, &ro);
+    assert_int_equal(db_check(db, NULL, NULL, &e), 0);
+    db_close(db);
+}
+
+static void test_failed_migration_changes_nothing(void **state)
+{
+    (void)state;
+    char path[512];
+    uint8_t token[PROTO_TOKEN_BYTES];
+    write_v1(fresh(path, sizeof path, "v1bad.db"), token, 1);
+    Db *db = NULL;
+    Err e;
+    assert_int_equal(db_open(&db, path, NULL, &e), ERR_INVALID);
+    assert_null(db);
+    assert_non_null(strstr(e.msg, "attack 14"));
+    assert_non_null(strstr(e.msg, "migration"));
+    DbOptions ro = {1, 0};
+    db = open_or_fail(path, &ro);
+    assert_int_equal(db_schema_version(db), 1); /* still the old file, untouched */
+    db_close(db);
+}
+
+static void test_newer_schema_is_refused(void **state)
+{
+    (void)state;
+    char path[512];
+    sqlite3 *s = NULL;
+    assert_int_equal(sqlite3_open(fresh(path, sizeof path, "future.db"), &s), SQLITE_OK);
+    raw_exec(s, "PRAGMA user_version = 99");
+    sqlite3_close(s);
+    Db *db = NULL;
+    Err e;
+    assert_int_equal(db_open(&db, path, NULL, &e), ERR_VERSION);
+    assert_non_null(strstr(e.msg, "99"));
+}
+
+/* ---- hostile files ---- */
+
+static void test_not_a_database(void **state)
+{
+    (void)state;
+    char path[512];
+    fresh(path, sizeof path, "text.db");
+    test_write_file(path, "this is a text file, long enough to look like something. "
+                          "SQLite format 2 it is not; it has no header at all.\n");
+    Db *db = NULL;
+    Err e;
+    assert_int_equal(db_open(&db, path, NULL, &e), ERR_IO);
+    assert_non_null(strstr(e.msg, "not a database"));
+    assert_non_null(strstr(e.msg, path));
+    DbOptions ro = {1, 0};
+    assert_int_equal(db_open(&db, path, &ro, &e), ERR_IO);
+}
+
+static void test_corrupt_pages(void **state)
+{
+    (void)state;
+    char path[512];
+    Db *db = open_or_fail(fresh(path, sizeof path, "corrupt.db"), NULL);
+    uint8_t tok[PROTO_TOKEN_BYTES];
+    int64_t p = player_or_fail(db, "victim", tok);
+    Err e;
+    assert_int_equal(db_begin(db, &e), 0);
+    for (int i = 0; i < 200; i++)
+        put_or_fail(db, p, &stock[i % 4]);
+    assert_int_equal(db_commit(db, &e), 0);
+    db_close(db); /* checkpoints the WAL into the file */
+
+    /* Scribble over the middle of the file, past the schema page. */
+    FILE *f = fopen(path, "r+b");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    long size = ftell(f);
+    assert_true(size > 4 * 4096);
+    fseek(f, 3 * 4096, SEEK_SET);
+    for (int i = 0; i < 4096; i++)
+        fputc(0xA5 ^ (i & 0x0F), f);
+    fclose(f);
+
+    DbOptions ro = {1, 0};
+    Db *check = NULL;
+    int rc = db_open(&check, path, &ro, &e);
+    if (rc == 0) {
+        assert_true(db_check(check, NULL, NULL, &e) < 0);
+        assert_true(e.msg[0] != '\0');
+        db_close(check);
+    } else {
+        assert_non_null(strstr(e.msg, path));
+    }
+    /* The server's operations fail with messages, never crash. */
+    if (db_open(&db, path, NULL, &e) == 0) {
+        ProtoAttackListOk page;
+        int64_t after = 0, failures = 0;
+        for (int i = 0; i < 10; i++) {
+            if (db_attack_list(db, p, PROTO_LIST_MINE, after, PROTO_LIST_MAX, &page, &e)) {
+                failures++;
+                assert_true(e.msg[0] != '\0');
+                break;
+            }
+            after = (int64_t)page.next_after;
+        }
+        for (int64_t id = 1; id <= 200; id++) {
+            DbAttack got;
+            if (db_attack_get(db, id, &got, &e))
+                assert_true(e.msg[0] != '\0');
+        }
+        (void)failures;
+        db_close(db);
+    }
+}
+
+static void set_poses(sqlite3 *s, int64_t id, const uint8_t blob[PROTO_POSE_BYTES])
+{
+    sqlite3_stmt *st = NULL;
+    assert_int_equal(sqlite3_prepare_v2(s, "UPDATE attacks SET poses = ?1 WHERE id = ?2", -1, &st,
+                                        NULL),
+                     SQLITE_OK);
+    sqlite3_bind_blob(st, 1, blob, PROTO_POSE_BYTES, SQLITE_STATIC);
+    sqlite3_bind_int64(st, 2, id);
+    assert_int_equal(sqlite3_step(st), SQLITE_DONE);
+    sqlite3_finalize(st);
+}
+
+static void test_corrupt_row(void **state)
+{
+    (void)state;
+    char path[512];
+    Db *db = open_or_fail(fresh(path, sizeof path, "badrow.db"), NULL);
+    uint8_t tok[PROTO_TOKEN_BYTES];
+    int64_t p = player_or_fail(db, "owner", tok);
+    int64_t good = put_or_fail(db, p, &stock[0]);
+    int64_t bad = put_or_fail(db, p, &stock[1]);
+    int64_t wild = put_or_fail(db, p, &stock[2]);
+    db_close(db);
+    /* Someone edits the file by hand: a NaN angle, and an elbow bent backwards. */
+    sqlite3 *s = NULL;
+    assert_int_equal(sqlite3_open(path, &s), SQLITE_OK);
+    uint8_t blob[PROTO_POSE_BYTES];
+    proto_pose_pack(&stock[1].start, &stock[1].end, blob);
+    static const uint8_t nan_bits[4] = {0x00, 0x00, 0xC0, 0x7F};
+    memcpy(blob, nan_bits, 4);
+    set_poses(s, bad, blob);
+    ArmPose start = stock[2].start;
+    start.deg[ARM_LOWER].x = -45.0f;
+    proto_pose_pack(&start, &stock[2].end, blob);
+    set_poses(s, wild, blob);
+    sqlite3_close(s);
+
+    db = open_or_fail(path, NULL);
+    DbAttack got;
+    Err e;
+    assert_int_equal(db_attack_get(db, good, &got, &e), 0);
+    assert_int_equal(db_attack_get(db, bad, &got, &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "corrupt"));
+    assert_int_equal(db_attack_get(db, wild, &got, &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "lower_arm"));
+    ProtoAttackListOk page;
+    assert_int_equal(db_attack_list(db, p, PROTO_LIST_MINE, 0, PROTO_LIST_MAX, &page, &e), 0);
+    assert_int_equal(page.count, 3);
+    db_close(db);
+    DbOptions ro = {1, 0};
+    db = open_or_fail(path, &ro);
+    assert_int_equal(db_check(db, NULL, NULL, &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "2 problems"));
+    db_close(db);
+}
+
+static void test_read_only_file(void **state)
+{
+    (void)state;
+    char path[512];
+    Db *db = open_or_fail(fresh(path, sizeof path, "ro.db"), NULL);
+    uint8_t tok[PROTO_TOKEN_BYTES];
+    int64_t p = player_or_fail(db, "reader", tok);
+    int64_t id = put_or_fail(db, p, &stock[0]);
+    db_close(db);
+    assert_int_equal(chmod(path, 0444), 0);
+
+    /* Root writes anything: drop to an unprivileged user in a child first. */
+    fflush(NULL);
+    pid_t child = fork();
+    assert_true(child >= 0);
+    if (child == 0) {
+        if (geteuid() == 0 && (setgid(65534) != 0 || setuid(65534) != 0))
+            _exit(10);
+        Db *w = NULL;
+        Err e;
+        int rc = db_open(&w, path, NULL, &e);
+        if (rc != ERR_IO || !strstr(e.msg, "read-only"))
+            _exit(11);
+        DbOptions ro = {1, 0};
+        if (db_open(&w, path, &ro, &e))
+            _exit(12);
+        DbAttack got;
+        int ok = db_attack_get(w, id, &got, &e) == 0 && strcmp(got.attack.name, stock[0].name) == 0;
+        int64_t nid = 0;
+        int refused = db_attack_put(w, p, 1, &stock[1], &nid, &e) == ERR_DENIED;
+        db_close(w);
+        _exit(ok && refused ? 0 : 13);
+    }
+    int status = 0;
+    assert_int_equal(waitpid(child, &status, 0), child);
+    assert_true(WIFEXITED(status));
+    assert_int_equal(WEXITSTATUS(status), 0);
+    chmod(path, 0644);
+}
+
+static void test_full_disk(void **state)
+{
+    (void)state;
+    char path[512];
+    fresh(path, sizeof path, "full.db");
+    Db *db = open_or_fail(path, NULL);
+    db_close(db);
+    DbOptions small = {0, 24};
+    db = open_or_fail(path, &small);
+    uint8_t tok[PROTO_TOKEN_BYTES];
+    static int64_t saved[4096];
+    int nsaved = 0, full = 0;
+    Err e;
+    int64_t owner = 0;
+    for (int i = 0; i < 4096 && !full; i++) {
+        if (i % 200 == 0) {
+            char name[32];
+            snprintf(name, sizeof name, "filler%d", i / 200);
+            int64_t pid = 0;
+            if (db_player_create(db, name, tok, &pid, &e)) {
+                full = 1;
+                break;
+            }
+            owner = pid;
+        }
+        int64_t id = 0;
+        int rc = db_attack_put(db, owner, 1, &stock[i % 4], &id, &e);
+        if (rc) {
+            assert_int_equal(rc, ERR_IO);
+            full = 1;
+            break;
+        }
+        saved[nsaved++] = id;
+    }
+    assert_true(full);
+    assert_non_null(strstr(e.msg, "full"));
+    assert_true(nsaved > 10);
+
+    /* A batch that hits the wall: either it all commits or none of it does. */
+    assert_int_equal(db_begin(db, &e), 0);
+    int64_t batch[8];
+    int nbatch = 0, failed = 0;
+    for (int i = 0; i < 8; i++) {
+        int64_t id = 0;
+        if (db_attack_put(db, owner, 1, &stock[0], &id, &e))
+            failed = 1;
+        else
+            batch[nbatch++] = id;
+    }
+    assert_true(failed);
+    int committed = db_commit(db, &e) == 0;
+    /* Reads still work on the full file. */
+    DbAttack got;
+    assert_int_equal(db_attack_get(db, saved[0], &got, &e), 0);
+    db_close(db);
+
+    /* Nothing acknowledged was lost. */
+    db = open_or_fail(path, NULL);
+    for (int i = 0; i < nsaved; i++)
+        if (db_attack_get(db, saved[i], &got, &e))
+            fail_msg("saved attack %lld lost: %s", (long long)saved[i], e.msg);
+    for (int i = 0; i < nbatch; i++) {
+        int rc = db_attack_get(db, batch[i], &got, &e);
+        if (committed)
+            assert_int_equal(rc, 0);
+    }
+    int64_t id = 0;
+    assert_int_equal(db_attack_put(db, owner, 1, &stock[1], &id, &e), 0); /* room again */
+    db_close(db);
+    DbOptions ro = {1, 0};
+    db = open_or_fail(path, &ro);
+    assert_int_equal(db_check(db, NULL, NULL, &e), 0);
+    db_close(db);
+}
+
+int main(void)
+{
+    mem_init();
+    test_load_rig(&rig);
+    load_stock();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_players),
+        cmocka_unit_test(test_attack_crud_and_ownership),
+        cmocka_unit_test(test_limit_and_group_commit),
+        cmocka_unit_test(test_migration_from_v1),
+        cmocka_unit_test(test_failed_migration_changes_nothing),
+        cmocka_unit_test(test_newer_schema_is_refused),
+        cmocka_unit_test(test_not_a_database),
+        cmocka_unit_test(test_corrupt_pages),
+        cmocka_unit_test(test_corrupt_row),
+        cmocka_unit_test(test_read_only_file),
+        cmocka_unit_test(test_full_disk),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

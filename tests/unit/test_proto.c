@@ -1,0 +1,348 @@
+/* test_proto: the wire codec. Every message round-trips; every truncation and
+ * every single-byte corruption of every message is either rejected with a
+ * message or decodes to a message whose encoding is exactly the corrupted bytes
+ * (so the decoder accepts only canonical encodings). Decoding reads from a heap
+ * copy of exactly the packet's size, so ASan catches any read past it. */
+#include "test_util.h"
+
+#include "mem.h"
+#include "proto.h"
+#include "proto_samples.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static ProtoMsg samples[PROTO_SAMPLES_MAX];
+static int nsamples;
+
+static size_t encode_or_fail(const ProtoMsg *m, uint8_t *buf)
+{
+    size_t len = 0;
+    Err e;
+    if (proto_encode(m, buf, PROTO_MAX_MESSAGE, &len, &e))
+        fail_msg("%s does not encode: %s", proto_type_name(m->type), e.msg);
+    return len;
+}
+
+/* Decodes bytes[0..len) from an exact-size heap copy. */
+static int decode_exact(const uint8_t *bytes, size_t len, ProtoMsg *m, Err *e)
+{
+    uint8_t *copy = malloc(len ? len : 1);
+    assert_non_null(copy);
+    memcpy(copy, bytes, len);
+    int rc = proto_decode(copy, len, m, e);
+    free(copy);
+    return rc;
+}
+
+static void test_every_type_has_a_sample(void **state)
+{
+    (void)state;
+    static const int types[] = {PROTO_HELLO,        PROTO_HELLO_OK,    PROTO_ERROR,
+                                PROTO_REGISTER,     PROTO_REGISTER_OK, PROTO_LOGIN,
+                                PROTO_LOGIN_OK,     PROTO_ATTACK_SAVE, PROTO_ATTACK_SAVED,
+                                PROTO_ATTACK_GET,   PROTO_ATTACK,      PROTO_ATTACK_LIST,
+                                PROTO_ATTACK_LIST_OK, PROTO_ATTACK_DELETE, PROTO_OK,
+                                PROTO_LOADOUT_SET,  PROTO_LOADOUT_GET, PROTO_LOADOUT,
+                                PROTO_INPUT};
+    for (size_t t = 0; t < sizeof types / sizeof types[0]; t++) {
+        int found = 0;
+        for (int i = 0; i < nsamples; i++)
+            found |= samples[i].type == types[t];
+        if (!found)
+            fail_msg("no sample of %s", proto_type_name(types[t]));
+    }
+}
+
+static void test_round_trip(void **state)
+{
+    (void)state;
+    uint8_t a[PROTO_MAX_MESSAGE], b[PROTO_MAX_MESSAGE];
+    for (int i = 0; i < nsamples; i++) {
+        size_t la = encode_or_fail(&samples[i], a);
+        ProtoMsg back;
+        Err e;
+        if (decode_exact(a, la, &back, &e))
+            fail_msg("%s does not decode: %s", proto_type_name(samples[i].type), e.msg);
+        assert_int_equal(back.type, samples[i].type);
+        assert_int_equal(back.request_id, samples[i].request_id);
+        size_t lb = encode_or_fail(&back, b);
+        assert_int_equal(la, lb);
+        assert_memory_equal(a, b, la);
+    }
+    /* Spot checks of fields through the round trip. */
+    for (int i = 0; i < nsamples; i++) {
+        size_t la = encode_or_fail(&samples[i], a);
+        ProtoMsg back;
+        assert_int_equal(decode_exact(a, la, &back, NULL), 0);
+        if (back.type == PROTO_ATTACK_SAVE) {
+            assert_string_equal(back.u.save.attack.name, "Overhead Cleave");
+            assert_int_equal(back.u.save.attack.interp, INTERP_NLERP);
+            assert_float_near(back.u.save.attack.start.deg[2].x, 31.5f, 0.0);
+            assert_true(signbit(back.u.save.attack.end.deg[0].z)); /* -0 keeps its sign */
+        } else if (back.type == PROTO_REGISTER) {
+            assert_string_equal(back.u.login.name, "Zoë");
+        } else if (back.type == PROTO_ATTACK) {
+            assert_int_equal(back.u.attack.stats.contact_zone, HURT_HEAD);
+            assert_int_equal(back.u.attack.stats.startup_ticks, 12);
+        } else if (back.type == PROTO_LOGIN_OK) {
+            assert_true(back.u.player.player_id == 0x7FFFFFFFFFFFFFFFull);
+        }
+    }
+}
+
+static void test_little_endian_header(void **state)
+{
+    (void)state;
+    uint8_t buf[PROTO_MAX_MESSAGE];
+    ProtoMsg m;
+    memset(&m, 0, sizeof m);
+    m.type = PROTO_ATTACK_GET;
+    m.request_id = 0x11223344u;
+    m.u.id.id = 0x0102030405060708ull;
+    size_t len = encode_or_fail(&m, buf);
+    static const uint8_t want[] = {PROTO_ATTACK_GET, 0x44, 0x33, 0x22, 0x11, 8, 7, 6, 5, 4, 3, 2, 1};
+    assert_int_equal(len, sizeof want);
+    assert_memory_equal(buf, want, sizeof want);
+}
+
+static void test_every_truncation_is_rejected(void **state)
+{
+    (void)state;
+    uint8_t buf[PROTO_MAX_MESSAGE];
+    for (int i = 0; i < nsamples; i++) {
+        size_t len = encode_or_fail(&samples[i], buf);
+        for (size_t cut = 0; cut < len; cut++) {
+            ProtoMsg m;
+            Err e;
+            err_clear(&e);
+            int rc = decode_exact(buf, cut, &m, &e);
+            if (rc >= 0)
+                fail_msg("%s cut to %zu of %zu bytes decoded", proto_type_name(samples[i].type),
+                         cut, len);
+            assert_true(e.msg[0] != '\0');
+        }
+    }
+}
+
+static void test_trailing_bytes_are_rejected(void **state)
+{
+    (void)state;
+    uint8_t buf[PROTO_MAX_MESSAGE];
+    for (int i = 0; i < nsamples; i++) {
+        size_t len = encode_or_fail(&samples[i], buf);
+        buf[len] = 0;
+        ProtoMsg m;
+        Err e;
+        assert_int_equal(decode_exact(buf, len + 1, &m, &e), ERR_INVALID);
+        assert_non_null(strstr(e.msg, "trailing"));
+    }
+}
+
+static void test_every_corruption_is_clean(void **state)
+{
+    (void)state;
+    uint8_t buf[PROTO_MAX_MESSAGE], again[PROTO_MAX_MESSAGE];
+    long accepted = 0, rejected = 0;
+    for (int i = 0; i < nsamples; i++) {
+        size_t len = encode_or_fail(&samples[i], buf);
+        for (size_t pos = 0; pos < len; pos++) {
+            uint8_t orig = buf[pos];
+            for (int v = 0; v < 256; v++) {
+                if (v == orig)
+                    continue;
+                buf[pos] = (uint8_t)v;
+                ProtoMsg m;
+                Err e;
+                err_clear(&e);
+                int rc = decode_exact(buf, len, &m, &e);
+                if (rc) {
+                    assert_true(rc == ERR_INVALID || rc == ERR_RANGE || rc == ERR_LIMIT ||
+                                rc == ERR_NOTFOUND);
+                    assert_true(e.msg[0] != '\0');
+                    rejected++;
+                    continue;
+                }
+                /* Accepted: it must be a canonical encoding of what it decoded to. */
+                size_t l2 = 0;
+                if (proto_encode(&m, again, sizeof again, &l2, &e))
+                    fail_msg("%s byte %zu = %d decoded but does not re-encode: %s",
+                             proto_type_name(samples[i].type), pos, v, e.msg);
+                assert_int_equal(l2, len);
+                assert_memory_equal(again, buf, len);
+                accepted++;
+            }
+            buf[pos] = orig;
+        }
+    }
+    assert_true(rejected > 0 && accepted > 0);
+}
+
+static size_t sample_bytes(int type, uint8_t *buf, ProtoMsg *m)
+{
+    for (int i = 0; i < nsamples; i++)
+        if (samples[i].type == type) {
+            *m = samples[i];
+            return encode_or_fail(m, buf);
+        }
+    fail_msg("no sample of %d", type);
+    return 0;
+}
+
+static void test_specific_rejections(void **state)
+{
+    (void)state;
+    uint8_t buf[PROTO_MAX_MESSAGE];
+    ProtoMsg m, out;
+    Err e;
+    /* A NaN angle: the first float of the poses after id, shared, name, interp. */
+    size_t len = sample_bytes(PROTO_ATTACK_SAVE, buf, &m);
+    size_t at = PROTO_HEADER_BYTES + 8 + 1 + 1 + strlen(m.u.save.attack.name) + 1;
+    static const uint8_t nan_bits[4] = {0x00, 0x00, 0xC0, 0x7F};
+    memcpy(buf + at, nan_bits, 4);
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_RANGE);
+    assert_non_null(strstr(e.msg, "start.upper_arm"));
+    static const uint8_t inf_bits[4] = {0x00, 0x00, 0x80, 0xFF};
+    memcpy(buf + at, inf_bits, 4);
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_RANGE);
+    /* The header survives a failed decode, to name the request in the reply. */
+    assert_int_equal(out.type, PROTO_ATTACK_SAVE);
+    assert_int_equal(out.request_id, m.request_id);
+
+    /* A string length over its cap. */
+    len = sample_bytes(PROTO_REGISTER, buf, &m);
+    buf[PROTO_HEADER_BYTES] = PROTO_MAX_NAME + 1;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_LIMIT);
+    /* A zero inside a string. */
+    len = sample_bytes(PROTO_REGISTER, buf, &m);
+    buf[PROTO_HEADER_BYTES + 1] = 0;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+
+    /* Unknown and reserved types. */
+    uint8_t unknown[PROTO_HEADER_BYTES] = {200, 1, 0, 0, 0};
+    assert_int_equal(decode_exact(unknown, sizeof unknown, &out, &e), ERR_NOTFOUND);
+    uint8_t reserved[PROTO_HEADER_BYTES] = {PROTO_SNAPSHOT, 1, 0, 0, 0};
+    assert_int_equal(decode_exact(reserved, sizeof reserved, &out, &e), ERR_NOTFOUND);
+    uint8_t zero[PROTO_HEADER_BYTES] = {0, 1, 0, 0, 0};
+    assert_int_equal(decode_exact(zero, sizeof zero, &out, &e), ERR_NOTFOUND);
+
+    /* An id of 2^63 or more. */
+    len = sample_bytes(PROTO_ATTACK_GET, buf, &m);
+    buf[PROTO_HEADER_BYTES + 7] = 0x80;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+
+    /* Input bit 7, an empty history, a too long one. */
+    len = sample_bytes(PROTO_INPUT, buf, &m);
+    buf[PROTO_HEADER_BYTES + 5] = 0x80;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    len = sample_bytes(PROTO_INPUT, buf, &m);
+    buf[PROTO_HEADER_BYTES + 4] = 0;
+    assert_true(decode_exact(buf, len, &out, &e) < 0);
+    buf[PROTO_HEADER_BYTES + 4] = PROTO_INPUT_HISTORY + 1;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_LIMIT);
+
+    /* A loadout of five, a page of zero or too many. */
+    len = sample_bytes(PROTO_LOADOUT_SET, buf, &m);
+    buf[PROTO_HEADER_BYTES] = PROTO_LOADOUT_MAX + 1;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_LIMIT);
+    len = sample_bytes(PROTO_ATTACK_LIST, buf, &m);
+    buf[len - 1] = 0;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    buf[len - 1] = PROTO_LIST_MAX + 1;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_LIMIT);
+
+    /* An oversized packet is refused before anything is read. */
+    uint8_t *big = calloc(1, PROTO_MAX_MESSAGE + 1);
+    assert_non_null(big);
+    assert_int_equal(proto_decode(big, PROTO_MAX_MESSAGE + 1, &out, &e), ERR_LIMIT);
+    free(big);
+    assert_int_equal(decode_exact(buf, 0, &out, &e), ERR_INVALID);
+}
+
+static void test_encoder_refuses_what_decoder_would(void **state)
+{
+    (void)state;
+    uint8_t buf[PROTO_MAX_MESSAGE];
+    size_t len;
+    ProtoMsg m;
+    Err e;
+    memset(&m, 0, sizeof m);
+    m.type = PROTO_REGISTER;
+    memset(m.u.login.name, 'a', PROTO_MAX_NAME + 1); /* one over, unterminated within cap */
+    assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
+    m.type = PROTO_ERROR;
+    m.u.error.code = 0;
+    assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
+    memset(&m, 0, sizeof m);
+    m.type = PROTO_ATTACK_SAVE;
+    snprintf(m.u.save.attack.name, sizeof m.u.save.attack.name, "x");
+    m.u.save.attack.end.deg[1].y = NAN;
+    assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
+    m.type = PROTO_SNAPSHOT;
+    assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
+    /* A buffer too small. */
+    memset(&m, 0, sizeof m);
+    m.type = PROTO_ATTACK_GET;
+    assert_int_equal(proto_encode(&m, buf, 6, &len, &e), ERR_LIMIT);
+    assert_int_equal(len, 0);
+}
+
+static void test_pose_blob(void **state)
+{
+    (void)state;
+    ArmPose a, b, a2, b2;
+    for (int k = 0; k < ARM_BONES; k++) {
+        a.deg[k] = vec3_make((float)k, -1.5f * (float)k, 90.0f);
+        b.deg[k] = vec3_make(-0.0f, 1e-7f, -180.0f);
+    }
+    uint8_t blob[PROTO_POSE_BYTES];
+    proto_pose_pack(&a, &b, blob);
+    assert_int_equal(proto_pose_unpack(blob, &a2, &b2, NULL), 0);
+    assert_memory_equal(&a, &a2, sizeof a);
+    assert_memory_equal(&b, &b2, sizeof b);
+    blob[PROTO_POSE_BYTES - 1] = 0x7F; /* the last float's exponent all ones */
+    blob[PROTO_POSE_BYTES - 2] = 0xFF;
+    Err e;
+    assert_int_equal(proto_pose_unpack(blob, &a2, &b2, &e), ERR_RANGE);
+    assert_non_null(strstr(e.msg, "end.hand"));
+}
+
+static void test_names_and_codes(void **state)
+{
+    (void)state;
+    for (int c = 1; c < PROTO_CODE_COUNT; c++) {
+        assert_string_not_equal(proto_code_name(c), "unknown");
+        for (int d = c + 1; d < PROTO_CODE_COUNT; d++)
+            assert_string_not_equal(proto_code_name(c), proto_code_name(d));
+        assert_true(proto_code_to_err(c) < 0);
+    }
+    assert_string_equal(proto_code_name(0), "unknown");
+    assert_string_equal(proto_code_name(PROTO_CODE_COUNT), "unknown");
+    assert_int_equal(proto_code_from_err(ERR_RANGE), PROTO_E_RANGE);
+    assert_int_equal(proto_code_from_err(ERR_DENIED), PROTO_E_DENIED);
+    for (int i = 0; i < nsamples; i++)
+        assert_string_not_equal(proto_type_name(samples[i].type), "unknown");
+    assert_true(proto_is_request(PROTO_ATTACK_SAVE));
+    assert_false(proto_is_request(PROTO_ATTACK_SAVED));
+    assert_false(proto_is_request(PROTO_INPUT));
+}
+
+int main(void)
+{
+    nsamples = proto_samples(samples, PROTO_SAMPLES_MAX);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_type_has_a_sample),
+        cmocka_unit_test(test_round_trip),
+        cmocka_unit_test(test_little_endian_header),
+        cmocka_unit_test(test_every_truncation_is_rejected),
+        cmocka_unit_test(test_trailing_bytes_are_rejected),
+        cmocka_unit_test(test_every_corruption_is_clean),
+        cmocka_unit_test(test_specific_rejections),
+        cmocka_unit_test(test_encoder_refuses_what_decoder_would),
+        cmocka_unit_test(test_pose_blob),
+        cmocka_unit_test(test_names_and_codes),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
