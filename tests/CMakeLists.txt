@@ -34,6 +34,15 @@ add_dependencies(test_anim_cli fight-anim)
 fight_test(test_proto unit/test_proto.c unit/proto_samples.c)
 fight_test(test_db unit/test_db.c LIBS fight_server)
 
+# Integration tests: the real fightd (harness.c starts it on a free port) and
+# the real client library.
+function(fight_integration_test name)
+    fight_test(${name} integration/${name}.c integration/harness.c ${ARGN} LIBS fight_client)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+    add_dependencies(${name} fightd fight-bot)
+endfunction()
+fight_integration_test(test_server)
+
 if(FIGHT_FUZZ)
     add_subdirectory(fuzz)
 endif()

@@ -1,0 +1,46 @@
+/* harness: the real fightd in a child process, for integration tests.
+ *
+ * harness_start runs build/bin/fightd --port 0 --db PATH (plus extra
+ * arguments) with its log (standard error) in a file, waits for the
+ * "listening on ADDR:PORT" line on its standard output and fills h->server
+ * with "127.0.0.1:PORT" for cl_connect. harness_stop sends SIGTERM and waits;
+ * harness_kill sends SIGKILL (a crash). Each test also gets a private
+ * XDG_CONFIG_HOME (harness_private_config) so token files never mix between
+ * tests. Later issues (combat, replays) reuse this for their own tests.
+ */
+#ifndef FIGHT_HARNESS_H
+#define FIGHT_HARNESS_H
+
+#include <sys/types.h>
+
+#define HARNESS_START_TIMEOUT_MS 10000
+#define HARNESS_STOP_TIMEOUT_MS 10000
+
+typedef struct Harness {
+    pid_t pid; /* 0 when not running */
+    int port;
+    char server[64]; /* "127.0.0.1:PORT" */
+    char db[512];
+    char log[512]; /* the server's standard error */
+} Harness;
+
+/* Starts fightd on db_path; extra is a NULL-terminated list of more arguments
+ * (may be NULL). Returns 0, or -1 with the reason on standard error. */
+int harness_start(Harness *h, const char *db_path, const char *const *extra);
+/* Starts fightd again on the same database and port as the last run of h (a
+ * restart: clients' token files are keyed by the address, so it must stay). */
+int harness_restart(Harness *h, const char *const *extra);
+/* SIGTERM, then waits; returns fightd's exit status, or -1 if it did not exit
+ * normally within HARNESS_STOP_TIMEOUT_MS (it is then killed). */
+int harness_stop(Harness *h);
+/* SIGKILL and reap. */
+void harness_kill(Harness *h);
+/* 1 if the server's log contains text. */
+int harness_log_has(const Harness *h, const char *text);
+
+/* A fresh db path under the tests' scratch folder (old files removed). */
+const char *harness_db_path(char *buf, size_t size, const char *name);
+/* Points XDG_CONFIG_HOME at a fresh folder named after name; returns it. */
+const char *harness_private_config(const char *name);
+
+#endif
