@@ -42,6 +42,7 @@ function(fight_integration_test name)
     add_dependencies(${name} fightd fight-bot)
 endfunction()
 fight_integration_test(test_server)
+fight_integration_test(test_hostile)
 
 if(FIGHT_FUZZ)
     add_subdirectory(fuzz)
