@@ -43,6 +43,7 @@ function(fight_integration_test name)
 endfunction()
 fight_integration_test(test_server)
 fight_integration_test(test_hostile)
+fight_integration_test(test_bot_cli)
 
 if(FIGHT_FUZZ)
     add_subdirectory(fuzz)
