@@ -1,6 +1,14 @@
 # fight-bench: benchmarks with side-by-side peers (see README "Benchmarks").
 pkg_check_modules(BENCH_CGLM REQUIRED IMPORTED_TARGET cglm)
-add_executable(fight-bench bench_main.c bench.c bench_slerp.c)
-target_link_libraries(fight-bench PRIVATE fight_common PkgConfig::BENCH_CGLM m)
+add_executable(fight-bench bench_main.c bench.c bench_slerp.c bench_server.c
+               ${CMAKE_SOURCE_DIR}/tests/integration/harness.c)
+target_link_libraries(fight-bench PRIVATE fight_common fight_client PkgConfig::BENCH_CGLM m)
+# The server group starts the real fightd with the integration tests' harness.
+target_include_directories(fight-bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/integration)
+set(BENCH_TMP ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+file(MAKE_DIRECTORY ${BENCH_TMP})
+target_compile_definitions(fight-bench PRIVATE FIGHT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+                           FIGHT_TEST_TMP="${BENCH_TMP}")
+add_dependencies(fight-bench fightd)
 # A smoke run keeps the benchmarks from rotting; it measures nothing.
 add_test(NAME bench_smoke COMMAND fight-bench --quick)

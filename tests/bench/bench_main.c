@@ -6,10 +6,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-extern const BenchGroup bench_group_slerp;
+extern const BenchGroup bench_group_slerp, bench_group_server;
 
 static const BenchGroup *const bench_groups[] = {
     &bench_group_slerp,
+    &bench_group_server,
 };
 #define BENCH_GROUP_COUNT (sizeof bench_groups / sizeof bench_groups[0])
 

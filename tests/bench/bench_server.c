@@ -1,0 +1,287 @@
+/* bench_server: fightd on loopback, driven by the real client library: durable
+ * saves acknowledged per second (pipelined, so group commit can batch them,
+ * beside one save at a time and beside the disk's own fsync rate), the
+ * latency of listing with 10,000 stored attacks (beside a request that touches
+ * no table), and connection setup. The server is the real build/bin/fightd,
+ * started by the integration tests' harness on a fresh database. */
+#define _POSIX_C_SOURCE 200809L
+#include "bench.h"
+
+#include "cl_net.h"
+#include "harness.h"
+
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define BENCH_SAVE_WINDOW 64 /* saves in flight on the pipelined connection */
+
+static ClNet bench_net;
+static int bench_players;
+
+static int bench_fail(const char *what, const Err *e)
+{
+    fprintf(stderr, "fight-bench server: %s: %s\n", what, e->msg);
+    return -1;
+}
+
+static Attack bench_attack(int i)
+{
+    Attack a;
+    memset(&a, 0, sizeof a);
+    snprintf(a.name, sizeof a.name, "bench %d", i);
+    a.interp = INTERP_SLERP;
+    a.start.deg[ARM_UPPER] = vec3_make(150.0f, (float)(i % 50), 0.0f);
+    a.start.deg[ARM_LOWER] = vec3_make(90.0f, 0.0f, 0.0f);
+    a.end.deg[ARM_UPPER] = vec3_make(40.0f, 0.0f, 10.0f);
+    a.end.deg[ARM_LOWER] = vec3_make(10.0f, 0.0f, 0.0f);
+    a.end.deg[ARM_HAND] = vec3_make(-30.0f, 0.0f, 0.0f);
+    return a;
+}
+
+/* Registers a fresh player on c (every run saves as a new one: the store keeps
+ * at most DB_MAX_ATTACKS_PER_PLAYER per player). */
+static int bench_new_player(ClNet *c)
+{
+    char name[PROTO_MAX_NAME + 1], server[CL_SERVER_MAX + 1];
+    snprintf(name, sizeof name, "bench%d", bench_players++);
+    snprintf(server, sizeof server, "%s", c->server);
+    uint8_t token[PROTO_TOKEN_BYTES];
+    int64_t id;
+    Err e;
+    cl_close(c);
+    if (cl_connect(c, server, "fight-bench", 0, &e) || cl_register(c, name, token, &id, &e))
+        return bench_fail("register", &e);
+    return 0;
+}
+
+/* n saves with up to window in flight; returns the seconds it took. */
+static double bench_saves(ClNet *c, int n, int window)
+{
+    int sent = 0, acked = 0;
+    double t0 = bench_now_ns();
+    Err e;
+    while (acked < n) {
+        while (sent < n && sent - acked < window) {
+            ProtoMsg m;
+            memset(&m, 0, sizeof m);
+            m.type = PROTO_ATTACK_SAVE;
+            m.u.save.shared = 1;
+            m.u.save.attack = bench_attack(sent);
+            if (cl_send(c, &m, &e))
+                return bench_fail("send", &e);
+            sent++;
+        }
+        ProtoMsg r;
+        if (cl_recv(c, &r, 10000, &e))
+            return bench_fail("recv", &e);
+        if (r.type != PROTO_ATTACK_SAVED) {
+            fprintf(stderr, "fight-bench server: save refused: %s\n", r.u.error.text);
+            return -1;
+        }
+        acked++;
+    }
+    return (bench_now_ns() - t0) * 1e-9;
+}
+
+/* The disk's own rate of small durable writes: 4 KiB written and fsynced. */
+static double bench_fsync_per_s(Bench *b, const char *dir)
+{
+    char path[600];
+    snprintf(path, sizeof path, "%s/fsync.bin", dir);
+    int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    if (fd < 0)
+        return 0.0;
+    static char block[4096];
+    int n = b->quick ? 20 : 200;
+    double rates[64];
+    int runs = b->runs > 64 ? 64 : b->runs;
+    for (int r = 0; r < runs; r++) {
+        double t0 = bench_now_ns();
+        for (int i = 0; i < n; i++)
+            if (pwrite(fd, block, sizeof block, (off_t)(i % 16) * 4096) < 0 || fsync(fd) != 0)
+                break;
+        rates[r] = n / ((bench_now_ns() - t0) * 1e-9);
+    }
+    close(fd);
+    unlink(path);
+    return bench_median(rates, runs);
+}
+
+static double bench_percentile(double *v, int n, double p)
+{
+    bench_median(v, n); /* sorts */
+    int k = (int)(p * (n - 1) + 0.5);
+    return v[k < 0 ? 0 : (k >= n ? n - 1 : k)];
+}
+
+/* Round-trip times of n requests made by make(i); p50 and p99 in microseconds. */
+static int bench_latency(ClNet *c, int n, int list, int64_t max_id, double *p50, double *p99)
+{
+    double *us = malloc((size_t)n * sizeof *us);
+    if (!us)
+        return -1;
+    uint64_t rng = 0x9E3779B97F4A7C15ull;
+    for (int i = 0; i < n; i++) {
+        ProtoMsg req, reply;
+        memset(&req, 0, sizeof req);
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        if (list) {
+            req.type = PROTO_ATTACK_LIST;
+            req.u.list.which = PROTO_LIST_SHARED;
+            req.u.list.after_id = (uint64_t)(rng % (uint64_t)(max_id > 50 ? max_id - 50 : 1));
+            req.u.list.limit = PROTO_LIST_MAX;
+        } else {
+            req.type = PROTO_LOADOUT_GET;
+        }
+        Err e;
+        double t0 = bench_now_ns();
+        if (cl_call(c, &req, list ? PROTO_ATTACK_LIST_OK : PROTO_LOADOUT, &reply, &e)) {
+            free(us);
+            return bench_fail("latency request", &e);
+        }
+        us[i] = (bench_now_ns() - t0) * 1e-3;
+        if (list && reply.u.list_ok.count != PROTO_LIST_MAX) {
+            free(us);
+            fprintf(stderr, "fight-bench server: a list page held %u attacks\n",
+                    reply.u.list_ok.count);
+            return -1;
+        }
+    }
+    *p50 = bench_percentile(us, n, 0.50);
+    *p99 = bench_percentile(us, n, 0.99);
+    free(us);
+    return 0;
+}
+
+static void server_run(Bench *b)
+{
+    char dir[512], db[600];
+    snprintf(dir, sizeof dir, "%s", FIGHT_TEST_TMP);
+    harness_db_path(db, sizeof db, "bench-server.db");
+    harness_private_config("bench");
+    Harness h;
+    static const char *const fast[] = {"--rate", "1000000", NULL};
+    if (harness_start(&h, db, fast)) {
+        bench_note(b, "fightd did not start: no figures");
+        return;
+    }
+    Err e;
+    if (cl_connect(&bench_net, h.server, "fight-bench", 0, &e)) {
+        bench_fail("connect", &e);
+        harness_kill(&h);
+        return;
+    }
+    int runs = b->runs > 64 ? 64 : b->runs;
+    int per_run = b->quick ? 40 : 250;
+    bench_note(b, "fightd and this client on loopback; %d saves per run, new player each run, "
+                  "median of %d runs; the database in %s",
+               per_run, runs, dir);
+
+    /* Durable saves, pipelined and one at a time. */
+    double piped[64], single[64];
+    int ok = 1;
+    for (int r = 0; r < runs && ok; r++) {
+        double s;
+        ok = bench_new_player(&bench_net) == 0 &&
+             (s = bench_saves(&bench_net, per_run, BENCH_SAVE_WINDOW)) > 0;
+        if (ok)
+            piped[r] = per_run / s;
+    }
+    int single_n = b->quick ? 10 : 50;
+    for (int r = 0; r < runs && ok; r++) {
+        double s;
+        ok = bench_new_player(&bench_net) == 0 && (s = bench_saves(&bench_net, single_n, 1)) > 0;
+        if (ok)
+            single[r] = single_n / s;
+    }
+    if (!ok) {
+        bench_note(b, "a save failed: no figures");
+        cl_close(&bench_net);
+        harness_kill(&h);
+        return;
+    }
+    bench_add(b, "saves_per_s", bench_median(piped, runs), "/s",
+              "durable saves acknowledged, 64 in flight on one connection (group commit)");
+    bench_add(b, "saves_one_at_a_time_per_s", bench_median(single, runs), "/s",
+              "durable saves acknowledged, one in flight (a commit each)");
+    bench_add(b, "disk_fsync_per_s", bench_fsync_per_s(b, dir), "/s",
+              "the disk's limit: 4 KiB pwrite + fsync, same folder");
+
+    /* Fill up to 10,000 attacks, then time list pages across them. */
+    int target = b->quick ? 600 : 10000;
+    int stored = per_run * runs + single_n * runs;
+    while (stored < target && ok) {
+        int n = target - stored > 250 ? 250 : target - stored;
+        ok = bench_new_player(&bench_net) == 0 &&
+             bench_saves(&bench_net, n, BENCH_SAVE_WINDOW) > 0;
+        stored += n;
+    }
+    /* A player with no attacks of their own sees every stored one as shared. */
+    ok = ok && bench_new_player(&bench_net) == 0;
+    int lists = b->quick ? 100 : 1000;
+    double l50[64], l99[64], n50[64], n99[64];
+    for (int r = 0; r < runs && ok; r++)
+        ok = bench_latency(&bench_net, lists, 1, stored, &l50[r], &l99[r]) == 0 &&
+             bench_latency(&bench_net, lists, 0, stored, &n50[r], &n99[r]) == 0;
+    if (ok) {
+        bench_note(b, "%d attacks stored; %d requests per run, one in flight", stored, lists);
+        bench_add(b, "list_p50_us", bench_median(l50, runs), "us",
+                  "list a page of 50 shared attacks at a random offset, median");
+        bench_add(b, "list_p99_us", bench_median(l99, runs), "us", "the same, 99th percentile");
+        bench_add(b, "rtt_p50_us", bench_median(n50, runs), "us",
+                  "loadout_get (one tiny read), median: the round-trip floor");
+        bench_add(b, "rtt_p99_us", bench_median(n99, runs), "us", "the same, 99th percentile");
+    }
+    cl_close(&bench_net);
+    if (!ok) {
+        bench_note(b, "a list failed: no further figures");
+        harness_kill(&h);
+        return;
+    }
+
+    /* Connection setup: ENet connect + hello, and + login. */
+    int connects = b->quick ? 5 : 30;
+    double conn[64], login[64];
+    static ClNet c;
+    uint8_t token[PROTO_TOKEN_BYTES];
+    int64_t player = 0;
+    if (cl_connect(&c, h.server, "fight-bench", 0, &e) ||
+        cl_register(&c, "bench connect", token, &player, &e)) {
+        bench_fail("register", &e);
+        ok = 0;
+    }
+    cl_close(&c);
+    for (int r = 0; r < runs && ok; r++) {
+        double t[64], tl[64];
+        int n = connects > 64 ? 64 : connects;
+        for (int i = 0; i < n && ok; i++) {
+            double t0 = bench_now_ns();
+            ok = cl_connect(&c, h.server, "fight-bench", 0, &e) == 0;
+            t[i] = (bench_now_ns() - t0) * 1e-3;
+            ok = ok && cl_login(&c, "bench connect", token, &player, &e) == 0;
+            tl[i] = (bench_now_ns() - t0) * 1e-3;
+            cl_close(&c);
+        }
+        conn[r] = bench_median(t, n);
+        login[r] = bench_median(tl, n);
+    }
+    if (ok) {
+        bench_add(b, "connect_us", bench_median(conn, runs), "us",
+                  "ENet connect + hello/hello_ok, median");
+        bench_add(b, "connect_login_us", bench_median(login, runs), "us",
+                  "connect + hello + login, median");
+    } else {
+        bench_fail("connect or login", &e);
+    }
+    if (harness_stop(&h) != 0)
+        bench_note(b, "fightd did not stop cleanly");
+}
+
+const BenchGroup bench_group_server = {"server",
+                                       "fightd on loopback: durable saves/s, list latency, connects",
+                                       server_run};
