@@ -192,8 +192,7 @@ const BotCommand bot_cmd_delete = {
 static int bot_run_loadout(Bot *bot, int argc, char **argv)
 {
     if (argc > PROTO_LOADOUT_MAX) {
-        fprintf(stderr, "fight-bot loadout: at most %d attacks, not %d\n", PROTO_LOADOUT_MAX,
-                argc);
+        fprintf(stderr, "fight-bot loadout: at most %d attacks, not %d\n", PROTO_LOADOUT_MAX, argc);
         return 2;
     }
     int64_t ids[PROTO_LOADOUT_MAX];

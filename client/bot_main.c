@@ -19,8 +19,8 @@ int64_t bot_parse_id(const char *arg, const char *what)
     errno = 0;
     long long v = strtoll(arg, &end, 10);
     if (end == arg || *end != '\0' || errno || v < 1) {
-        fprintf(stderr, "fight-bot: %s \"%s\" is not an attack id (a whole number from 1)\n",
-                what, arg);
+        fprintf(stderr, "fight-bot: %s \"%s\" is not an attack id (a whole number from 1)\n", what,
+                arg);
         return -1;
     }
     return (int64_t)v;

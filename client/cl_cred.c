@@ -34,8 +34,7 @@ static int cl_cred_escape(char *out, size_t size, size_t *used, const char *s)
     return 0;
 }
 
-int cl_cred_path(const char *server, const char *name, int create, char *path, size_t size,
-                 Err *e)
+int cl_cred_path(const char *server, const char *name, int create, char *path, size_t size, Err *e)
 {
     char dir[PATH_MAX_LEN];
     int rc = path_user_dir(PATH_CONFIG, "fight/tokens", create, dir, sizeof dir, e);
@@ -62,21 +61,22 @@ static int cl_hex_value(int c)
     return -1;
 }
 
-int cl_cred_load(const char *server, const char *name, uint8_t token[PROTO_TOKEN_BYTES],
-                 char *path, size_t size, Err *e)
+int cl_cred_load(const char *server, const char *name, uint8_t token[PROTO_TOKEN_BYTES], char *path,
+                 size_t size, Err *e)
 {
     int rc = cl_cred_path(server, name, 0, path, size, e);
     if (rc)
         return rc;
     int fd = open(path, O_RDONLY);
     if (fd < 0)
-        return err_set(e, errno == ENOENT ? ERR_NOTFOUND : ERR_IO, "%s: %s", path,
-                       strerror(errno));
+        return err_set(e, errno == ENOENT ? ERR_NOTFOUND : ERR_IO, "%s: %s", path, strerror(errno));
     struct stat st;
     if (fstat(fd, &st) != 0 || (st.st_mode & 077)) {
         close(fd);
-        return err_set(e, ERR_DENIED, "%s: others may read this token file (mode %03o): "
-                       "chmod 600 it", path, (unsigned)(st.st_mode & 0777));
+        return err_set(e, ERR_DENIED,
+                       "%s: others may read this token file (mode %03o): "
+                       "chmod 600 it",
+                       path, (unsigned)(st.st_mode & 0777));
     }
     char text[1024];
     ssize_t n = read(fd, text, sizeof text - 1);
@@ -89,8 +89,8 @@ int cl_cred_load(const char *server, const char *name, uint8_t token[PROTO_TOKEN
     snprintf(want, sizeof want, "%s\nserver %s\nname %s\nplayer ", CL_CRED_FORMAT, server, name);
     size_t wl = strlen(want);
     if (strncmp(text, want, wl) != 0)
-        return err_set(e, ERR_INVALID, "%s: not a %s file for \"%s\" on %s", path,
-                       CL_CRED_FORMAT, name, server);
+        return err_set(e, ERR_INVALID, "%s: not a %s file for \"%s\" on %s", path, CL_CRED_FORMAT,
+                       name, server);
     const char *p = text + wl;
     while (*p >= '0' && *p <= '9')
         p++;
@@ -117,8 +117,7 @@ int cl_cred_save(const char *server, const char *name, const uint8_t token[PROTO
     snprintf(tmp, sizeof tmp, "%s.XXXXXX", path);
     int fd = mkstemp(tmp); /* mode 0600 */
     if (fd < 0)
-        return err_set(e, ERR_IO, "%s: cannot create a temporary file: %s", path,
-                       strerror(errno));
+        return err_set(e, ERR_IO, "%s: cannot create a temporary file: %s", path, strerror(errno));
     char text[512];
     int len = snprintf(text, sizeof text, "%s\nserver %s\nname %s\nplayer %lld\ntoken ",
                        CL_CRED_FORMAT, server, name, (long long)player);

@@ -28,13 +28,12 @@
 #define CL_CRED_PATH_MAX 1024
 
 /* The file for (server, name); creates the folders when create is set. */
-int cl_cred_path(const char *server, const char *name, int create, char *path, size_t size,
-                 Err *e);
+int cl_cred_path(const char *server, const char *name, int create, char *path, size_t size, Err *e);
 /* ERR_NOTFOUND when there is no file; ERR_DENIED when its mode lets others read
  * it; ERR_INVALID when it is not a token file for (server, name). path receives
  * the file's name either way. */
-int cl_cred_load(const char *server, const char *name, uint8_t token[PROTO_TOKEN_BYTES],
-                 char *path, size_t size, Err *e);
+int cl_cred_load(const char *server, const char *name, uint8_t token[PROTO_TOKEN_BYTES], char *path,
+                 size_t size, Err *e);
 int cl_cred_save(const char *server, const char *name, const uint8_t token[PROTO_TOKEN_BYTES],
                  int64_t player, char *path, size_t size, Err *e);
 

@@ -72,8 +72,8 @@ int cl_connect(ClNet *c, const char *server, const char *software, int timeout_m
         return err_set(e, ERR_IO, "cannot start a connection to %s", server);
     }
     enet_peer_timeout(c->peer, 0, CL_PEER_TIMEOUT_MS / 3, CL_PEER_TIMEOUT_MS);
-    enet_uint32 deadline = enet_time_get() + (enet_uint32)(timeout_ms > 0 ? timeout_ms
-                                                                          : CL_CONNECT_TIMEOUT_MS);
+    enet_uint32 deadline =
+        enet_time_get() + (enet_uint32)(timeout_ms > 0 ? timeout_ms : CL_CONNECT_TIMEOUT_MS);
     ENetEvent ev;
     while (!c->connected) {
         enet_uint32 left = cl_left(deadline);
@@ -136,10 +136,8 @@ int cl_send_raw(ClNet *c, const uint8_t *bytes, size_t len, int channel, Err *e)
 {
     if (!c->connected)
         return err_set(e, ERR_IO, "not connected to %s", c->server);
-    ENetPacket *pk = enet_packet_create(bytes, len,
-                                        channel == PROTO_CHANNEL_RELIABLE
-                                            ? ENET_PACKET_FLAG_RELIABLE
-                                            : 0);
+    ENetPacket *pk = enet_packet_create(
+        bytes, len, channel == PROTO_CHANNEL_RELIABLE ? ENET_PACKET_FLAG_RELIABLE : 0);
     if (!pk)
         return err_set(e, ERR_NOMEM, "out of memory for a packet");
     if (enet_peer_send(c->peer, (enet_uint8)channel, pk) < 0) {
@@ -173,8 +171,7 @@ int cl_recv(ClNet *c, ProtoMsg *out, int timeout_ms, Err *e)
             return err_set(e, ERR_IO, "network error talking to %s", c->server);
         if (r == 0) {
             if (cl_left(deadline) == 0)
-                return err_set(e, ERR_IO, "no reply from %s within %d ms", c->server,
-                               timeout_ms);
+                return err_set(e, ERR_IO, "no reply from %s within %d ms", c->server, timeout_ms);
             continue;
         }
         if (ev.type == ENET_EVENT_TYPE_DISCONNECT) {

@@ -22,19 +22,19 @@
 #include <stdint.h>
 
 #define CL_DEFAULT_SERVER "127.0.0.1:7777"
-#define CL_SERVER_MAX 96            /* "host:port" */
+#define CL_SERVER_MAX 96 /* "host:port" */
 #define CL_CONNECT_TIMEOUT_MS 3000
 #define CL_REQUEST_TIMEOUT_MS 5000
-#define CL_PEER_TIMEOUT_MS 3000     /* ENet drops a silent server after this */
+#define CL_PEER_TIMEOUT_MS 3000 /* ENet drops a silent server after this */
 
 typedef struct ClNet {
     ENetHost *host;
     ENetPeer *peer;
     char server[CL_SERVER_MAX + 1];
     int connected;
-    int timeout_ms;       /* per reply; CL_REQUEST_TIMEOUT_MS after cl_connect */
+    int timeout_ms; /* per reply; CL_REQUEST_TIMEOUT_MS after cl_connect */
     uint32_t next_id;
-    uint8_t last_code;    /* PROTO_E_* of the last error reply, or 0 */
+    uint8_t last_code; /* PROTO_E_* of the last error reply, or 0 */
     ProtoHello server_hello;
     uint8_t buf[PROTO_MAX_MESSAGE];
 } ClNet;

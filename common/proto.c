@@ -46,10 +46,22 @@ static void proto_w_uint(ProtoWriter *w, uint64_t v, size_t bytes, const char *f
         p[i] = (uint8_t)(v >> (8 * i));
 }
 
-static void proto_w_u8(ProtoWriter *w, unsigned v, const char *f) { proto_w_uint(w, v, 1, f); }
-static void proto_w_u16(ProtoWriter *w, unsigned v, const char *f) { proto_w_uint(w, v, 2, f); }
-static void proto_w_u32(ProtoWriter *w, uint32_t v, const char *f) { proto_w_uint(w, v, 4, f); }
-static void proto_w_u64(ProtoWriter *w, uint64_t v, const char *f) { proto_w_uint(w, v, 8, f); }
+static void proto_w_u8(ProtoWriter *w, unsigned v, const char *f)
+{
+    proto_w_uint(w, v, 1, f);
+}
+static void proto_w_u16(ProtoWriter *w, unsigned v, const char *f)
+{
+    proto_w_uint(w, v, 2, f);
+}
+static void proto_w_u32(ProtoWriter *w, uint32_t v, const char *f)
+{
+    proto_w_uint(w, v, 4, f);
+}
+static void proto_w_u64(ProtoWriter *w, uint64_t v, const char *f)
+{
+    proto_w_uint(w, v, 8, f);
+}
 static void proto_w_i32(ProtoWriter *w, int v, const char *f)
 {
     proto_w_uint(w, (uint32_t)v, 4, f);
@@ -113,7 +125,10 @@ static uint64_t proto_r_uint(ProtoReader *r, size_t bytes, const char *field)
     return v;
 }
 
-static uint8_t proto_r_u8(ProtoReader *r, const char *f) { return (uint8_t)proto_r_uint(r, 1, f); }
+static uint8_t proto_r_u8(ProtoReader *r, const char *f)
+{
+    return (uint8_t)proto_r_uint(r, 1, f);
+}
 static uint16_t proto_r_u16(ProtoReader *r, const char *f)
 {
     return (uint16_t)proto_r_uint(r, 2, f);
@@ -234,8 +249,8 @@ static void proto_w_attack(ProtoWriter *w, const Attack *a)
 {
     proto_w_str(w, a->name, PROTO_MAX_ATTACK_NAME, "attack.name");
     if (!w->rc && a->interp != INTERP_SLERP && a->interp != INTERP_NLERP)
-        w->rc = err_set(w->e, ERR_INVALID, "attack.interp: %d is not slerp or nlerp",
-                        (int)a->interp);
+        w->rc =
+            err_set(w->e, ERR_INVALID, "attack.interp: %d is not slerp or nlerp", (int)a->interp);
     proto_w_u8(w, (unsigned)a->interp, "attack.interp");
     const ArmPose *pose[2] = {&a->start, &a->end};
     for (int k = 0; k < 2; k++)
@@ -288,8 +303,8 @@ static void proto_r_stats(ProtoReader *r, AttackStats *s)
 static void proto_w_loadout(ProtoWriter *w, const ProtoLoadout *l)
 {
     if (!w->rc && l->count > PROTO_LOADOUT_MAX)
-        w->rc = err_set(w->e, ERR_INVALID, "loadout.count: %u is over %d", l->count,
-                        PROTO_LOADOUT_MAX);
+        w->rc =
+            err_set(w->e, ERR_INVALID, "loadout.count: %u is over %d", l->count, PROTO_LOADOUT_MAX);
     proto_w_u8(w, l->count, "loadout.count");
     for (unsigned i = 0; !w->rc && i < l->count; i++)
         proto_w_u64(w, l->attack_id[i], "loadout.attack_id");
@@ -318,8 +333,7 @@ int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *
     case PROTO_HELLO_OK:
         proto_w_u16(&w, m->u.hello.version, "hello.version");
         proto_w_str(&w, m->u.hello.software, PROTO_MAX_SOFTWARE, "hello.software");
-        proto_w_str(&w, m->u.hello.software_version, PROTO_MAX_SOFTWARE,
-                    "hello.software_version");
+        proto_w_str(&w, m->u.hello.software_version, PROTO_MAX_SOFTWARE, "hello.software_version");
         break;
     case PROTO_ERROR:
         if (!w.rc && (m->u.error.code == 0 || m->u.error.code >= PROTO_CODE_COUNT))
@@ -328,9 +342,7 @@ int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *
         proto_w_u8(&w, m->u.error.request_type, "error.request_type");
         proto_w_str(&w, m->u.error.text, PROTO_MAX_TEXT, "error.text");
         break;
-    case PROTO_REGISTER:
-        proto_w_str(&w, m->u.login.name, PROTO_MAX_NAME, "register.name");
-        break;
+    case PROTO_REGISTER: proto_w_str(&w, m->u.login.name, PROTO_MAX_NAME, "register.name"); break;
     case PROTO_LOGIN:
         proto_w_str(&w, m->u.login.name, PROTO_MAX_NAME, "login.name");
         proto_w_bytes(&w, m->u.login.token, PROTO_TOKEN_BYTES, "login.token");
@@ -351,9 +363,7 @@ int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *
         proto_w_stats(&w, &m->u.saved.stats);
         break;
     case PROTO_ATTACK_GET:
-    case PROTO_ATTACK_DELETE:
-        proto_w_u64(&w, m->u.id.id, "attack_id");
-        break;
+    case PROTO_ATTACK_DELETE: proto_w_u64(&w, m->u.id.id, "attack_id"); break;
     case PROTO_ATTACK:
         proto_w_u64(&w, m->u.attack.attack_id, "attack.attack_id");
         proto_w_str(&w, m->u.attack.owner, PROTO_MAX_NAME, "attack.owner");
@@ -385,12 +395,9 @@ int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *
         }
         break;
     case PROTO_OK:
-    case PROTO_LOADOUT_GET:
-        break;
+    case PROTO_LOADOUT_GET: break;
     case PROTO_LOADOUT_SET:
-    case PROTO_LOADOUT:
-        proto_w_loadout(&w, &m->u.loadout);
-        break;
+    case PROTO_LOADOUT: proto_w_loadout(&w, &m->u.loadout); break;
     case PROTO_INPUT:
         if (!w.rc && (m->u.input.count == 0 || m->u.input.count > PROTO_INPUT_HISTORY))
             w.rc = err_set(e, ERR_INVALID, "input.count: %u is not 1 .. %d", m->u.input.count,
@@ -428,19 +435,16 @@ int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
     case PROTO_HELLO_OK:
         m->u.hello.version = proto_r_u16(&r, "hello.version");
         proto_r_str(&r, m->u.hello.software, PROTO_MAX_SOFTWARE, "hello.software");
-        proto_r_str(&r, m->u.hello.software_version, PROTO_MAX_SOFTWARE,
-                    "hello.software_version");
+        proto_r_str(&r, m->u.hello.software_version, PROTO_MAX_SOFTWARE, "hello.software_version");
         break;
     case PROTO_ERROR:
         m->u.error.code = proto_r_u8(&r, "error.code");
-        proto_r_check(&r, m->u.error.code > 0 && m->u.error.code < PROTO_CODE_COUNT,
-                      ERR_INVALID, "error.code", "not a known code");
+        proto_r_check(&r, m->u.error.code > 0 && m->u.error.code < PROTO_CODE_COUNT, ERR_INVALID,
+                      "error.code", "not a known code");
         m->u.error.request_type = proto_r_u8(&r, "error.request_type");
         proto_r_str(&r, m->u.error.text, PROTO_MAX_TEXT, "error.text");
         break;
-    case PROTO_REGISTER:
-        proto_r_str(&r, m->u.login.name, PROTO_MAX_NAME, "register.name");
-        break;
+    case PROTO_REGISTER: proto_r_str(&r, m->u.login.name, PROTO_MAX_NAME, "register.name"); break;
     case PROTO_LOGIN:
         proto_r_str(&r, m->u.login.name, PROTO_MAX_NAME, "login.name");
         proto_r_bytes(&r, m->u.login.token, PROTO_TOKEN_BYTES, "login.token");
@@ -461,9 +465,7 @@ int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
         proto_r_stats(&r, &m->u.saved.stats);
         break;
     case PROTO_ATTACK_GET:
-    case PROTO_ATTACK_DELETE:
-        m->u.id.id = proto_r_id(&r, "attack_id");
-        break;
+    case PROTO_ATTACK_DELETE: m->u.id.id = proto_r_id(&r, "attack_id"); break;
     case PROTO_ATTACK:
         m->u.attack.attack_id = proto_r_id(&r, "attack.attack_id");
         proto_r_str(&r, m->u.attack.owner, PROTO_MAX_NAME, "attack.owner");
@@ -496,18 +498,15 @@ int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
         }
         break;
     case PROTO_OK:
-    case PROTO_LOADOUT_GET:
-        break;
+    case PROTO_LOADOUT_GET: break;
     case PROTO_LOADOUT_SET:
-    case PROTO_LOADOUT:
-        proto_r_loadout(&r, &m->u.loadout);
-        break;
+    case PROTO_LOADOUT: proto_r_loadout(&r, &m->u.loadout); break;
     case PROTO_INPUT:
         m->u.input.tick = proto_r_u32(&r, "input.tick");
         m->u.input.count = proto_r_u8(&r, "input.count");
         proto_r_check(&r, m->u.input.count >= 1, ERR_INVALID, "input.count", "must be at least 1");
-        if (!proto_r_check(&r, m->u.input.count <= PROTO_INPUT_HISTORY, ERR_LIMIT,
-                           "input.count", "over the history cap"))
+        if (!proto_r_check(&r, m->u.input.count <= PROTO_INPUT_HISTORY, ERR_LIMIT, "input.count",
+                           "over the history cap"))
             break;
         for (unsigned i = 0; i < m->u.input.count; i++) {
             m->u.input.input[i] = proto_r_u8(&r, "input.input");
@@ -516,8 +515,7 @@ int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
         }
         break;
     default:
-        return err_set(e, ERR_NOTFOUND, "type %u is not a message this protocol defines",
-                       m->type);
+        return err_set(e, ERR_NOTFOUND, "type %u is not a message this protocol defines", m->type);
     }
     if (!r.rc && r.pos != len)
         r.rc = err_set(e, ERR_INVALID, "%s: %zu trailing bytes after byte %zu",
@@ -562,9 +560,9 @@ const char *proto_type_name(int type)
 const char *proto_code_name(int code)
 {
     static const char *const names[PROTO_CODE_COUNT] = {
-        "unknown",   "malformed", "version", "unknown_type", "state",   "not_logged_in",
-        "bad_login", "name_taken", "invalid", "range",       "limit",   "not_found",
-        "denied",    "rate",      "storage", "internal"};
+        "unknown",   "malformed",  "version", "unknown_type", "state", "not_logged_in",
+        "bad_login", "name_taken", "invalid", "range",        "limit", "not_found",
+        "denied",    "rate",       "storage", "internal"};
     return code > 0 && code < PROTO_CODE_COUNT ? names[code] : "unknown";
 }
 

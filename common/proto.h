@@ -34,16 +34,16 @@
 #define PROTO_CHANNELS 2
 
 /* Hard caps, in bytes of UTF-8 unless said otherwise. */
-#define PROTO_MAX_MESSAGE 8192  /* a whole packet */
-#define PROTO_HEADER_BYTES 5    /* type u8 + request id u32 */
-#define PROTO_MAX_NAME 24       /* a player's name */
+#define PROTO_MAX_MESSAGE 8192 /* a whole packet */
+#define PROTO_HEADER_BYTES 5   /* type u8 + request id u32 */
+#define PROTO_MAX_NAME 24      /* a player's name */
 #define PROTO_MAX_ATTACK_NAME ATTACK_NAME_MAX
-#define PROTO_MAX_SOFTWARE 32   /* client or server program name / version */
-#define PROTO_MAX_TEXT 255      /* an error's text */
-#define PROTO_TOKEN_BYTES 32    /* a login token (random, binary) */
-#define PROTO_LIST_MAX 50       /* attacks in one list page */
-#define PROTO_LOADOUT_MAX 4     /* attacks in a loadout's chain */
-#define PROTO_INPUT_HISTORY 8   /* inputs in one input message, newest first */
+#define PROTO_MAX_SOFTWARE 32 /* client or server program name / version */
+#define PROTO_MAX_TEXT 255    /* an error's text */
+#define PROTO_TOKEN_BYTES 32  /* a login token (random, binary) */
+#define PROTO_LIST_MAX 50     /* attacks in one list page */
+#define PROTO_LOADOUT_MAX 4   /* attacks in a loadout's chain */
+#define PROTO_INPUT_HISTORY 8 /* inputs in one input message, newest first */
 
 /* One attack's poses on the wire and in the database: 2 poses x 3 bones x 3
  * f32 (degrees), start pose first, bones in chain order, axes x y z. */
@@ -103,8 +103,8 @@ typedef enum ProtoCode {
 
 /* Which attacks a list asks for. */
 typedef enum ProtoListWhich {
-    PROTO_LIST_MINE = 0,   /* the caller's own, shared or not */
-    PROTO_LIST_SHARED = 1  /* the shared attacks of every other player */
+    PROTO_LIST_MINE = 0,  /* the caller's own, shared or not */
+    PROTO_LIST_SHARED = 1 /* the shared attacks of every other player */
 } ProtoListWhich;
 
 /* Input bits, one byte per tick. */
@@ -126,7 +126,7 @@ typedef struct ProtoHello {
 } ProtoHello; /* PROTO_HELLO and PROTO_HELLO_OK */
 
 typedef struct ProtoError {
-    uint8_t code; /* ProtoCode */
+    uint8_t code;         /* ProtoCode */
     uint8_t request_type; /* the type of the message answered, 0 if unknown */
     char text[PROTO_MAX_TEXT + 1];
 } ProtoError;
@@ -134,12 +134,12 @@ typedef struct ProtoError {
 typedef struct ProtoLogin {
     char name[PROTO_MAX_NAME + 1];
     uint8_t token[PROTO_TOKEN_BYTES]; /* PROTO_LOGIN only */
-} ProtoLogin; /* PROTO_REGISTER and PROTO_LOGIN */
+} ProtoLogin;                         /* PROTO_REGISTER and PROTO_LOGIN */
 
 typedef struct ProtoPlayer {
     uint64_t player_id;
     uint8_t token[PROTO_TOKEN_BYTES]; /* PROTO_REGISTER_OK only: shown once */
-} ProtoPlayer; /* PROTO_REGISTER_OK and PROTO_LOGIN_OK */
+} ProtoPlayer;                        /* PROTO_REGISTER_OK and PROTO_LOGIN_OK */
 
 typedef struct ProtoAttackSave {
     uint64_t attack_id; /* 0: create; else update that attack */
@@ -189,8 +189,8 @@ typedef struct ProtoLoadout {
 } ProtoLoadout; /* PROTO_LOADOUT_SET and PROTO_LOADOUT */
 
 typedef struct ProtoInput {
-    uint32_t tick;  /* the tick of input[0] */
-    uint8_t count;  /* 1 .. PROTO_INPUT_HISTORY */
+    uint32_t tick;                      /* the tick of input[0] */
+    uint8_t count;                      /* 1 .. PROTO_INPUT_HISTORY */
     uint8_t input[PROTO_INPUT_HISTORY]; /* input[k] is for tick - k; PROTO_IN_* bits */
 } ProtoInput;
 

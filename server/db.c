@@ -194,7 +194,10 @@ static const char db_schema_v1[] =
     " slot INTEGER NOT NULL, attack INTEGER NOT NULL REFERENCES attacks(id),"
     " PRIMARY KEY (player, slot));";
 
-static int db_migrate_to_1(Db *db, Err *e) { return db_exec(db, db_schema_v1, e, "schema 1"); }
+static int db_migrate_to_1(Db *db, Err *e)
+{
+    return db_exec(db, db_schema_v1, e, "schema 1");
+}
 
 /* Version 2: poses as a blob (decoded without a JSON parser, checked by size),
  * the shared flag, timestamps, cascading deletes, and the matches table. */
@@ -303,8 +306,7 @@ static int db_migrate(Db *db, Err *e)
         if (!rc) {
             int bad = 0;
             sqlite3_stmt *st = NULL;
-            if (sqlite3_prepare_v2(db->sql, "PRAGMA foreign_key_check", -1, &st, NULL) ==
-                SQLITE_OK)
+            if (sqlite3_prepare_v2(db->sql, "PRAGMA foreign_key_check", -1, &st, NULL) == SQLITE_OK)
                 bad = sqlite3_step(st) == SQLITE_ROW;
             else
                 rc = db_fail(db, e, "foreign_key_check");
@@ -374,8 +376,7 @@ int db_open(Db **out, const char *path, const DbOptions *opt, Err *e)
     if (!db->read_only) {
         int mode_ok = 0;
         sqlite3_stmt *st = NULL;
-        if (sqlite3_prepare_v2(db->sql, "PRAGMA journal_mode = WAL", -1, &st, NULL) ==
-                SQLITE_OK &&
+        if (sqlite3_prepare_v2(db->sql, "PRAGMA journal_mode = WAL", -1, &st, NULL) == SQLITE_OK &&
             sqlite3_step(st) == SQLITE_ROW)
             mode_ok = sqlite3_stricmp((const char *)sqlite3_column_text(st, 0), "wal") == 0;
         sqlite3_finalize(st);
@@ -396,8 +397,8 @@ int db_open(Db **out, const char *path, const DbOptions *opt, Err *e)
         goto fail;
     if (db->version == DB_SCHEMA_VERSION) {
         for (int s = 0; s < S_COUNT; s++)
-            if (sqlite3_prepare_v3(db->sql, db_sql[s], -1, SQLITE_PREPARE_PERSISTENT,
-                                   &db->stmt[s], NULL) != SQLITE_OK) {
+            if (sqlite3_prepare_v3(db->sql, db_sql[s], -1, SQLITE_PREPARE_PERSISTENT, &db->stmt[s],
+                                   NULL) != SQLITE_OK) {
                 rc = db_fail(db, e, "preparing a statement");
                 goto fail;
             }
@@ -425,7 +426,10 @@ void db_close(Db *db)
     mem_free(db);
 }
 
-int db_schema_version(Db *db) { return db->version; }
+int db_schema_version(Db *db)
+{
+    return db->version;
+}
 
 /* ---- transactions ---- */
 
@@ -466,7 +470,10 @@ void db_rollback(Db *db)
     db->batch_lost = 0;
 }
 
-int db_in_transaction(Db *db) { return db->batch; }
+int db_in_transaction(Db *db)
+{
+    return db->batch;
+}
 
 /* ---- players ---- */
 
@@ -507,8 +514,8 @@ int db_player_create(Db *db, const char *name, uint8_t token[PROTO_TOKEN_BYTES],
     return rc;
 }
 
-int db_player_login(Db *db, const char *name, const uint8_t token[PROTO_TOKEN_BYTES],
-                    int64_t *id, Err *e)
+int db_player_login(Db *db, const char *name, const uint8_t token[PROTO_TOKEN_BYTES], int64_t *id,
+                    Err *e)
 {
     int rc = db_ready(db, e);
     if (rc)
@@ -684,8 +691,7 @@ int db_attack_list(Db *db, int64_t viewer, int which, int64_t after, int limit,
     if (rc)
         return rc;
     if (limit < 1 || limit > PROTO_LIST_MAX)
-        return err_set(e, ERR_LIMIT, "a page holds 1 to %d attacks, not %d", PROTO_LIST_MAX,
-                       limit);
+        return err_set(e, ERR_LIMIT, "a page holds 1 to %d attacks, not %d", PROTO_LIST_MAX, limit);
     sqlite3_stmt *st = db_stmt(db, which == PROTO_LIST_MINE ? S_LIST_MINE : S_LIST_SHARED);
     sqlite3_bind_int64(st, 1, viewer);
     sqlite3_bind_int64(st, 2, after);
@@ -700,14 +706,14 @@ int db_attack_list(Db *db, int64_t viewer, int which, int64_t after, int limit,
         int64_t id = sqlite3_column_int64(st, 0);
         en->attack_id = (uint64_t)id;
         int shared = sqlite3_column_int(st, 3);
-        if ((rc = db_text_column(st, 1, en->name, PROTO_MAX_ATTACK_NAME, "name", id, db->path,
-                                 e)) ||
-            (rc = db_text_column(st, 2, en->owner, PROTO_MAX_NAME, "owner's name", id, db->path,
-                                 e)))
+        if ((rc =
+                 db_text_column(st, 1, en->name, PROTO_MAX_ATTACK_NAME, "name", id, db->path, e)) ||
+            (rc =
+                 db_text_column(st, 2, en->owner, PROTO_MAX_NAME, "owner's name", id, db->path, e)))
             break;
         if (shared != 0 && shared != 1) {
-            rc = err_set(e, ERR_INVALID, "%s: attack %lld: shared is %d", db->path,
-                         (long long)id, shared);
+            rc = err_set(e, ERR_INVALID, "%s: attack %lld: shared is %d", db->path, (long long)id,
+                         shared);
             break;
         }
         en->shared = (uint8_t)shared;
@@ -770,8 +776,8 @@ int db_loadout_get(Db *db, int64_t player, int64_t ids[PROTO_LOADOUT_MAX], int *
     int step;
     while ((step = sqlite3_step(st)) == SQLITE_ROW) {
         if (*n == PROTO_LOADOUT_MAX) {
-            rc = err_set(e, ERR_INVALID, "%s: player %lld has more than %d loadout slots",
-                         db->path, (long long)player, PROTO_LOADOUT_MAX);
+            rc = err_set(e, ERR_INVALID, "%s: player %lld has more than %d loadout slots", db->path,
+                         (long long)player, PROTO_LOADOUT_MAX);
             break;
         }
         ids[(*n)++] = sqlite3_column_int64(st, 0);

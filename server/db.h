@@ -44,8 +44,8 @@
 typedef struct Db Db;
 
 typedef struct DbOptions {
-    int read_only;      /* open without writing: no create, no migration (operator commands) */
-    long max_pages;     /* > 0: PRAGMA max_page_count, to simulate a full disk in tests */
+    int read_only;  /* open without writing: no create, no migration (operator commands) */
+    long max_pages; /* > 0: PRAGMA max_page_count, to simulate a full disk in tests */
 } DbOptions;
 
 typedef struct DbAttack {
@@ -78,8 +78,8 @@ int db_in_transaction(Db *db);
 int db_player_create(Db *db, const char *name, uint8_t token[PROTO_TOKEN_BYTES], int64_t *id,
                      Err *e);
 /* ERR_DENIED for an unknown name or a wrong token (the same answer, on purpose). */
-int db_player_login(Db *db, const char *name, const uint8_t token[PROTO_TOKEN_BYTES],
-                    int64_t *id, Err *e);
+int db_player_login(Db *db, const char *name, const uint8_t token[PROTO_TOKEN_BYTES], int64_t *id,
+                    Err *e);
 
 /* Creates (*id == 0) or updates (*id > 0) an attack of owner's; a is checked
  * (attack_check). ERR_NOTFOUND: no attack *id; ERR_DENIED: not owner's;

@@ -189,8 +189,8 @@ static void sv_on_hello(Sv *sv, SvPeer *p)
     }
     if (h->version != PROTO_VERSION) {
         sv_error(sv, p, PROTO_E_VERSION,
-                 "client speaks protocol version %u, this server speaks %d: update %s",
-                 h->version, PROTO_VERSION, h->version < PROTO_VERSION ? "the client" : "fightd");
+                 "client speaks protocol version %u, this server speaks %d: update %s", h->version,
+                 PROTO_VERSION, h->version < PROTO_VERSION ? "the client" : "fightd");
         sv_commit(sv); /* the error must be queued before the disconnect */
         enet_peer_disconnect_later(p->peer, 0);
         return;
@@ -490,8 +490,8 @@ static void sv_on_packet(Sv *sv, SvPeer *p, const ENetPacket *pk, int channel)
     case PROTO_ATTACK_DELETE: sv_on_delete(sv, p); break;
     case PROTO_LOADOUT_SET: sv_on_loadout_set(sv, p); break;
     case PROTO_LOADOUT_GET: sv_on_loadout_get(sv, p); break;
-    default: sv_error(sv, p, PROTO_E_UNKNOWN_TYPE, "%s is not served yet",
-                      proto_type_name(sv->in.type));
+    default:
+        sv_error(sv, p, PROTO_E_UNKNOWN_TYPE, "%s is not served yet", proto_type_name(sv->in.type));
     }
 }
 

@@ -31,13 +31,13 @@
 #define SV_DEFAULT_PORT 7777
 #define SV_DEFAULT_BIND "127.0.0.1"
 #define SV_MAX_PEERS 128
-#define SV_BATCH_MAX 64          /* replies waiting for one commit */
+#define SV_BATCH_MAX 64 /* replies waiting for one commit */
 #define SV_EVENTS_PER_FRAME 256
-#define SV_DEFAULT_RATE 100      /* requests per second per connection */
-#define SV_BURST_SECONDS 2       /* a full bucket holds this many seconds of requests */
-#define SV_MAX_MALFORMED 16      /* malformed messages before a peer is dropped */
-#define SV_MAX_REGISTER 4        /* registrations per connection */
-#define SV_PEER_TIMEOUT_MS 10000 /* a silent peer is dropped after this */
+#define SV_DEFAULT_RATE 100            /* requests per second per connection */
+#define SV_BURST_SECONDS 2             /* a full bucket holds this many seconds of requests */
+#define SV_MAX_MALFORMED 16            /* malformed messages before a peer is dropped */
+#define SV_MAX_REGISTER 4              /* registrations per connection */
+#define SV_PEER_TIMEOUT_MS 10000       /* a silent peer is dropped after this */
 #define SV_MAX_WAITING_DATA (1u << 20) /* bytes a peer may have in flight */
 
 typedef struct SvConfig {
@@ -49,7 +49,7 @@ typedef struct SvConfig {
 } SvConfig;
 
 typedef struct SvPeer {
-    ENetPeer *peer; /* NULL: free slot */
+    ENetPeer *peer;  /* NULL: free slot */
     uint32_t serial; /* tells a reused slot from the connection a queued reply was for */
     char addr[48];
     int hello;

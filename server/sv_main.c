@@ -15,7 +15,10 @@
 
 static volatile sig_atomic_t sv_stop_signal;
 
-static void sv_on_signal(int sig) { sv_stop_signal = sig; }
+static void sv_on_signal(int sig)
+{
+    sv_stop_signal = sig;
+}
 
 static const char sv_usage[] =
     "usage: fightd [--port N] [--bind ADDR] [--db PATH] [--rate N]\n"
@@ -43,8 +46,8 @@ static int sv_parse_int(const char *opt, const char *arg, long lo, long hi, int 
     errno = 0;
     long v = arg ? strtol(arg, &end, 10) : 0;
     if (!arg || end == arg || *end != '\0' || errno || v < lo || v > hi) {
-        fprintf(stderr, "fightd: %s needs a whole number in %ld .. %ld, not \"%s\"\n", opt, lo,
-                hi, arg ? arg : "");
+        fprintf(stderr, "fightd: %s needs a whole number in %ld .. %ld, not \"%s\"\n", opt, lo, hi,
+                arg ? arg : "");
         return -1;
     }
     *out = (int)v;

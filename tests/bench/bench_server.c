@@ -178,8 +178,9 @@ static void server_run(Bench *b)
     }
     int runs = b->runs > 64 ? 64 : b->runs;
     int per_run = b->quick ? 40 : 250;
-    bench_note(b, "fightd and this client on loopback; %d saves per run, new player each run, "
-                  "median of %d runs; the database in %s",
+    bench_note(b,
+               "fightd and this client on loopback; %d saves per run, new player each run, "
+               "median of %d runs; the database in %s",
                per_run, runs, dir);
 
     /* Durable saves, pipelined and one at a time. */
@@ -217,8 +218,7 @@ static void server_run(Bench *b)
     int stored = per_run * runs + single_n * runs;
     while (stored < target && ok) {
         int n = target - stored > 250 ? 250 : target - stored;
-        ok = bench_new_player(&bench_net) == 0 &&
-             bench_saves(&bench_net, n, BENCH_SAVE_WINDOW) > 0;
+        ok = bench_new_player(&bench_net) == 0 && bench_saves(&bench_net, n, BENCH_SAVE_WINDOW) > 0;
         stored += n;
     }
     /* A player with no attacks of their own sees every stored one as shared. */
@@ -282,6 +282,5 @@ static void server_run(Bench *b)
         bench_note(b, "fightd did not stop cleanly");
 }
 
-const BenchGroup bench_group_server = {"server",
-                                       "fightd on loopback: durable saves/s, list latency, connects",
-                                       server_run};
+const BenchGroup bench_group_server = {
+    "server", "fightd on loopback: durable saves/s, list latency, connects", server_run};

@@ -21,7 +21,8 @@ int main(int argc, char **argv)
             return 1;
         }
         char path[1024];
-        snprintf(path, sizeof path, "%s/seed-%02d-%s", argv[1], i, proto_type_name(samples[i].type));
+        snprintf(path, sizeof path, "%s/seed-%02d-%s", argv[1], i,
+                 proto_type_name(samples[i].type));
         FILE *f = fopen(path, "wb");
         if (!f || fwrite(buf, 1, len, f) != len || fclose(f) != 0) {
             fprintf(stderr, "fuzz_proto_seeds: cannot write %s\n", path);

@@ -117,8 +117,8 @@ static int harness_spawn(Harness *h, int port, const char *const *extra)
     unsigned bound = 0;
     char addr[64];
     if (sscanf(line, "listening on %63[^:]:%u", addr, &bound) != 2 || bound == 0) {
-        fprintf(stderr, "harness: fightd did not say where it listens (got \"%s\"); log %s\n",
-                line, h->log);
+        fprintf(stderr, "harness: fightd did not say where it listens (got \"%s\"); log %s\n", line,
+                h->log);
         harness_kill(h);
         return -1;
     }

@@ -20,8 +20,8 @@ static char out[1 << 16], err[1 << 14];
 static int bot(const char *name, const char *args)
 {
     char cmd[4096];
-    snprintf(cmd, sizeof cmd, "%s/fight-bot --server %s --as '%s' %s", FIGHT_BIN_DIR,
-             server.server, name, args);
+    snprintf(cmd, sizeof cmd, "%s/fight-bot --server %s --as '%s' %s", FIGHT_BIN_DIR, server.server,
+             name, args);
     return test_run(cmd, NULL, out, sizeof out, err, sizeof err);
 }
 
@@ -34,8 +34,8 @@ static long first_id(const char *text, const char *prefix)
 static void test_save_list_get_delete(void **state)
 {
     (void)state;
-    assert_int_equal(bot("tester one", "save " FIGHT_DATA_DIR "/attacks/thrust.json "
-                                       FIGHT_DATA_DIR "/attacks/rising_cut.json"),
+    assert_int_equal(bot("tester one", "save " FIGHT_DATA_DIR "/attacks/thrust.json " FIGHT_DATA_DIR
+                                       "/attacks/rising_cut.json"),
                      0);
     assert_non_null(strstr(out, "saved "));
     assert_non_null(strstr(out, " Thrust\n"));

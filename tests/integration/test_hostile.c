@@ -488,10 +488,8 @@ int main(void)
         return 1;
     setup_players();
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_session_rules),
-        cmocka_unit_test(test_wrong_version),
-        cmocka_unit_test(test_bad_attacks),
-        cmocka_unit_test(test_garbage),
+        cmocka_unit_test(test_session_rules), cmocka_unit_test(test_wrong_version),
+        cmocka_unit_test(test_bad_attacks),   cmocka_unit_test(test_garbage),
         cmocka_unit_test(test_flood),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);

@@ -123,8 +123,9 @@ int proto_samples(ProtoMsg *out, int max)
     m[n].u.input.tick = 600;
     m[n].u.input.count = PROTO_INPUT_HISTORY;
     for (int i = 0; i < PROTO_INPUT_HISTORY; i++)
-        m[n].u.input.input[i] = (uint8_t)((PROTO_IN_SLOT1 << (i % 4)) | (i & 1 ? PROTO_IN_GUARD : 0) |
-                                          (i == 7 ? PROTO_IN_FORWARD | PROTO_IN_BACK : 0));
+        m[n].u.input.input[i] =
+            (uint8_t)((PROTO_IN_SLOT1 << (i % 4)) | (i & 1 ? PROTO_IN_GUARD : 0) |
+                      (i == 7 ? PROTO_IN_FORWARD | PROTO_IN_BACK : 0));
     n++;
     if (n > max)
         n = max;

@@ -175,17 +175,15 @@ static void test_attack_crud_and_ownership(void **state)
     assert_int_equal(page.count, 2); /* a1, a2; not the private one, not bob's own */
     assert_int_equal(page.entry[1].attack_id, a2);
     assert_string_equal(page.entry[1].owner, "alice");
-    assert_int_equal(db_attack_list(db, alice, PROTO_LIST_SHARED, 0, PROTO_LIST_MAX, &page, &e),
-                     0);
+    assert_int_equal(db_attack_list(db, alice, PROTO_LIST_SHARED, 0, PROTO_LIST_MAX, &page, &e), 0);
     assert_int_equal(page.count, 1);
     assert_int_equal(page.entry[0].attack_id, b1);
     /* Paging. */
     assert_int_equal(db_attack_list(db, alice, PROTO_LIST_MINE, 0, 2, &page, &e), 0);
     assert_int_equal(page.count, 2);
     assert_int_equal(page.next_after, a2);
-    assert_int_equal(db_attack_list(db, alice, PROTO_LIST_MINE, (int64_t)page.next_after, 2, &page,
-                                    &e),
-                     0);
+    assert_int_equal(
+        db_attack_list(db, alice, PROTO_LIST_MINE, (int64_t)page.next_after, 2, &page, &e), 0);
     assert_int_equal(page.count, 1);
     assert_int_equal(page.next_after, 0);
     assert_int_equal(db_attack_list(db, alice, PROTO_LIST_MINE, 0, 0, &page, &e), ERR_LIMIT);
@@ -295,16 +293,16 @@ static void write_v1(const char *path, uint8_t token[PROTO_TOKEN_BYTES], int bad
     randombytes_buf(salt, sizeof salt);
     crypto_generichash(hash, sizeof hash, token, PROTO_TOKEN_BYTES, salt, sizeof salt);
     sqlite3_stmt *st = NULL;
-    assert_int_equal(sqlite3_prepare_v2(s, "INSERT INTO players VALUES (1, 'veteran', ?1, ?2)",
-                                        -1, &st, NULL),
-                     SQLITE_OK);
+    assert_int_equal(
+        sqlite3_prepare_v2(s, "INSERT INTO players VALUES (1, 'veteran', ?1, ?2)", -1, &st, NULL),
+        SQLITE_OK);
     sqlite3_bind_blob(st, 1, salt, sizeof salt, SQLITE_STATIC);
     sqlite3_bind_blob(st, 2, hash, sizeof hash, SQLITE_STATIC);
     assert_int_equal(sqlite3_step(st), SQLITE_DONE);
     sqlite3_finalize(st);
-    assert_int_equal(sqlite3_prepare_v2(s, "INSERT INTO attacks VALUES (?1, 1, ?2, ?3)", -1, &st,
-                                        NULL),
-                     SQLITE_OK);
+    assert_int_equal(
+        sqlite3_prepare_v2(s, "INSERT INTO attacks VALUES (?1, 1, ?2, ?3)", -1, &st, NULL),
+        SQLITE_OK);
     for (int i = 0; i < 4 + (bad_json ? 1 : 0); i++) {
         char *json = i < 4 ? attack_to_json(&stock[i]) : mem_strdup("{\"format\": \"nope\"}");
         assert_non_null(json);
@@ -477,9 +475,9 @@ static void test_corrupt_pages(void **state)
 static void set_poses(sqlite3 *s, int64_t id, const uint8_t blob[PROTO_POSE_BYTES])
 {
     sqlite3_stmt *st = NULL;
-    assert_int_equal(sqlite3_prepare_v2(s, "UPDATE attacks SET poses = ?1 WHERE id = ?2", -1, &st,
-                                        NULL),
-                     SQLITE_OK);
+    assert_int_equal(
+        sqlite3_prepare_v2(s, "UPDATE attacks SET poses = ?1 WHERE id = ?2", -1, &st, NULL),
+        SQLITE_OK);
     sqlite3_bind_blob(st, 1, blob, PROTO_POSE_BYTES, SQLITE_STATIC);
     sqlite3_bind_int64(st, 2, id);
     assert_int_equal(sqlite3_step(st), SQLITE_DONE);

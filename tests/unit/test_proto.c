@@ -40,13 +40,12 @@ static int decode_exact(const uint8_t *bytes, size_t len, ProtoMsg *m, Err *e)
 static void test_every_type_has_a_sample(void **state)
 {
     (void)state;
-    static const int types[] = {PROTO_HELLO,        PROTO_HELLO_OK,    PROTO_ERROR,
-                                PROTO_REGISTER,     PROTO_REGISTER_OK, PROTO_LOGIN,
-                                PROTO_LOGIN_OK,     PROTO_ATTACK_SAVE, PROTO_ATTACK_SAVED,
-                                PROTO_ATTACK_GET,   PROTO_ATTACK,      PROTO_ATTACK_LIST,
-                                PROTO_ATTACK_LIST_OK, PROTO_ATTACK_DELETE, PROTO_OK,
-                                PROTO_LOADOUT_SET,  PROTO_LOADOUT_GET, PROTO_LOADOUT,
-                                PROTO_INPUT};
+    static const int types[] = {
+        PROTO_HELLO,          PROTO_HELLO_OK,      PROTO_ERROR,    PROTO_REGISTER,
+        PROTO_REGISTER_OK,    PROTO_LOGIN,         PROTO_LOGIN_OK, PROTO_ATTACK_SAVE,
+        PROTO_ATTACK_SAVED,   PROTO_ATTACK_GET,    PROTO_ATTACK,   PROTO_ATTACK_LIST,
+        PROTO_ATTACK_LIST_OK, PROTO_ATTACK_DELETE, PROTO_OK,       PROTO_LOADOUT_SET,
+        PROTO_LOADOUT_GET,    PROTO_LOADOUT,       PROTO_INPUT};
     for (size_t t = 0; t < sizeof types / sizeof types[0]; t++) {
         int found = 0;
         for (int i = 0; i < nsamples; i++)
@@ -103,7 +102,8 @@ static void test_little_endian_header(void **state)
     m.request_id = 0x11223344u;
     m.u.id.id = 0x0102030405060708ull;
     size_t len = encode_or_fail(&m, buf);
-    static const uint8_t want[] = {PROTO_ATTACK_GET, 0x44, 0x33, 0x22, 0x11, 8, 7, 6, 5, 4, 3, 2, 1};
+    static const uint8_t want[] = {
+        PROTO_ATTACK_GET, 0x44, 0x33, 0x22, 0x11, 8, 7, 6, 5, 4, 3, 2, 1};
     assert_int_equal(len, sizeof want);
     assert_memory_equal(buf, want, sizeof want);
 }
