@@ -170,7 +170,9 @@ Quat quat_lerp(Quat a, Quat b, float t)
  * (SSE2, 4 lanes); the loader picks one at run time. Same operations, same
  * bits: there is no FMA in either (-ffp-contract=off). */
 #if defined(__x86_64__) && defined(__has_attribute)
-#if __has_attribute(target_clones) && !defined(__SANITIZE_ADDRESS__)
+/* clang 14 emits only the ".ifunc" symbol for target_clones, so calls from
+ * other files do not link: clones with GCC only. */
+#if __has_attribute(target_clones) && !defined(__SANITIZE_ADDRESS__) && !defined(__clang__)
 #define QUAT_CLONES __attribute__((target_clones("avx2", "default")))
 #endif
 #endif
