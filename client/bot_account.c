@@ -191,6 +191,9 @@ const BotCommand bot_cmd_delete = {
 
 static int bot_run_loadout(Bot *bot, int argc, char **argv)
 {
+    int clear = argc == 1 && strcmp(argv[0], "--clear") == 0;
+    if (clear)
+        argc = 0;
     if (argc > PROTO_LOADOUT_MAX) {
         fprintf(stderr, "fight-bot loadout: at most %d attacks, not %d\n", PROTO_LOADOUT_MAX, argc);
         return 2;
@@ -203,7 +206,7 @@ static int bot_run_loadout(Bot *bot, int argc, char **argv)
         return 1;
     Err e;
     int n = argc;
-    if (argc > 0 && cl_loadout_set(&bot->net, ids, n, &e))
+    if ((argc > 0 || clear) && cl_loadout_set(&bot->net, ids, n, &e))
         return bot_fail("loadout", &e);
     if (cl_loadout_get(&bot->net, ids, &n, &e))
         return bot_fail("loadout", &e);
@@ -216,8 +219,9 @@ static int bot_run_loadout(Bot *bot, int argc, char **argv)
 
 const BotCommand bot_cmd_loadout = {
     "loadout", "set or show your chain of attacks",
-    "usage: fight-bot loadout [ID...]\n\n"
+    "usage: fight-bot loadout [ID... | --clear]\n\n"
     "With IDs (1 to 4 of your own attacks, in chain order, repeats allowed) sets\n"
-    "your loadout; with none shows it. Prints the loadout as the server keeps it:\n"
+    "your loadout; --clear empties it; with neither shows it. Prints the loadout\n"
+    "as the server keeps it:\n"
     "  loadout ID ID...\n",
     bot_run_loadout};

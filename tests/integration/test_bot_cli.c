@@ -98,6 +98,8 @@ static void test_save_list_get_delete(void **state)
     assert_string_equal(out, line);
     assert_int_equal(bot("tester one", "loadout"), 0);
     assert_string_equal(out, line);
+    assert_int_equal(bot("tester one", "loadout --clear"), 0);
+    assert_string_equal(out, "loadout\n");
     assert_int_equal(bot("tester one", "loadout 1 2 3 4 5"), 2);
     assert_int_equal(bot("tester one", "loadout banana"), 2);
     assert_non_null(strstr(err, "banana"));
@@ -131,6 +133,13 @@ static void test_parallel_bots_keep_their_own_tokens(void **state)
     snprintf(file, sizeof file, "%s/swarm%%203%%40127.0.0.1%%3A%d.token", dir, server.port);
     assert_int_equal(stat(file, &st), 0);
     assert_int_equal(st.st_mode & 0777, 0600);
+
+    /* A token file that others can read is refused, with the fix in the message. */
+    assert_int_equal(chmod(file, 0644), 0);
+    assert_int_equal(bot("swarm 3", "list --mine"), 1);
+    assert_non_null(strstr(err, "chmod 600"));
+    assert_int_equal(chmod(file, 0600), 0);
+    assert_int_equal(bot("swarm 3", "list --mine"), 0);
 }
 
 static void test_usage_and_unreachable_server(void **state)

@@ -9,6 +9,7 @@
 #include "mem.h"
 
 #include <signal.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/wait.h>
@@ -315,6 +316,33 @@ static void test_sigint_and_operator_commands(void **state)
     assert_non_null(strstr(out, "--bind"));
 }
 
+/* Without --db the file goes under the user's data folder, which is created. */
+static void test_default_database_path(void **state)
+{
+    (void)state;
+    char home[512], cmd[4096], out[4096], err[4096];
+    test_tmp_path(home, sizeof home, "home");
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", home, home);
+    assert_int_equal(system(cmd), 0);
+    static const char *const xdg[2] = {"", "/xdg"};
+    for (int k = 0; k < 2; k++) {
+        /* Start, wait for the listening line, stop: the file must exist. */
+        snprintf(
+            cmd, sizeof cmd,
+            "cd '%s' && env -u XDG_DATA_HOME %s%s%s HOME='%s' %s/fightd --port 0 > out 2> log & "
+            "pid=$!; for i in $(seq 200); do grep -q listening '%s/out' && break; "
+            "sleep 0.05; done; kill $pid; wait $pid",
+            home, k ? "XDG_DATA_HOME='" : "", k ? home : "", k ? "/xdg'" : "", home, FIGHT_BIN_DIR,
+            home);
+        assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 0);
+        char db[700];
+        snprintf(db, sizeof db, "%s%s/%sfight/fight.db", home, xdg[k], k ? "" : ".local/share/");
+        snprintf(cmd, sizeof cmd, "%s/fightd --db '%s' check", FIGHT_BIN_DIR, db);
+        if (test_run(cmd, NULL, out, sizeof out, err, sizeof err) != 0)
+            fail_msg("no sound database at %s: %s", db, err);
+    }
+}
+
 int main(void)
 {
     mem_init();
@@ -325,6 +353,7 @@ int main(void)
         cmocka_unit_test(test_kill9_loses_no_acknowledged_save),
         cmocka_unit_test(test_vanished_server_is_reported_quickly),
         cmocka_unit_test(test_sigint_and_operator_commands),
+        cmocka_unit_test(test_default_database_path),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
