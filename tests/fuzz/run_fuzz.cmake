@@ -1,5 +1,6 @@
 # Runs one libFuzzer harness for SECONDS on a fresh corpus seeded from SEEDS
-# (a ;-separated list of folders). Fails if the fuzzer finds a crash.
+# (a ;-separated list of folders) and, if SEEDER is set, by that program
+# (given the corpus folder). Fails if the fuzzer finds a crash.
 file(REMOVE_RECURSE ${CORPUS})
 file(MAKE_DIRECTORY ${CORPUS})
 foreach(dir ${SEEDS})
@@ -10,6 +11,12 @@ foreach(dir ${SEEDS})
         endif()
     endforeach()
 endforeach()
+if(SEEDER)
+    execute_process(COMMAND ${SEEDER} ${CORPUS} RESULT_VARIABLE seeded)
+    if(NOT seeded EQUAL 0)
+        message(FATAL_ERROR "${SEEDER} could not write the seed corpus (exit ${seeded})")
+    endif()
+endif()
 execute_process(
     COMMAND ${FUZZER} -max_total_time=${SECONDS} -timeout=10 -rss_limit_mb=2048
             -print_final_stats=1 ${CORPUS}
