@@ -54,9 +54,17 @@ int json_doc_parse(JsonDoc *doc, const char *text, size_t len, const char *sourc
          * document stopped early. */
         int line, col;
         json_line_col(text, at, &line, &col);
-        if (at >= len)
+        /* Nothing but whitespace after where cJSON stopped: the document is cut
+         * short, which deserves a plainer message than a syntax error. */
+        size_t rest = at < len ? at + 1 : len;
+        while (rest < len && (text[rest] == ' ' || text[rest] == '\t' || text[rest] == '\r' ||
+                              text[rest] == '\n'))
+            rest++;
+        if (rest >= len) {
+            json_line_col(text, len, &line, &col);
             return err_set(e, ERR_INVALID, "%s:%d:%d: JSON ends early (missing a value, '}' or ']')",
                            source, line, col);
+        }
         /* text need not be zero-terminated: quote at most what is left. */
         int shown = len - at < 12 ? (int)(len - at) : 12;
         return err_set(e, ERR_INVALID, "%s:%d:%d: JSON syntax error near '%.*s'", source, line,

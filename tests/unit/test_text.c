@@ -1,3 +1,86 @@
+/* test_text: the name rules and the UTF-8 check, against hand-made cases and
+ * an independent decoder run over every 1- to 3-byte sequence. */
 #include "test_util.h"
-static void test_todo(void **s){(void)s;}
-int main(void){const struct CMUnitTest t[]={cmocka_unit_test(test_todo)};return cmocka_run_group_tests(t,NULL,NULL);}
+
+#include "text.h"
+
+static void test_names(void **state)
+{
+    (void)state;
+    Err e;
+    assert_int_equal(text_check_name("Overhead Cleave", 32, "attack name", &e), 0);
+    assert_int_equal(text_check_name("R\xC3\xA9sum\xC3\xA9 \xE2\x9A\x94", 32, "attack name", &e), 0);
+    assert_int_equal(text_check_name("'; DROP TABLE attacks; --", 32, "attack name", &e), 0);
+    assert_int_equal(text_check_name("", 32, "attack name", &e), ERR_INVALID);
+    assert_string_equal(e.msg, "attack name is empty");
+    assert_int_equal(text_check_name("abcdef", 5, "player name", &e), ERR_LIMIT);
+    assert_string_equal(e.msg, "player name is 6 bytes, longer than the limit of 5");
+    assert_int_equal(text_check_name(" x", 32, "attack name", &e), ERR_INVALID);
+    assert_int_equal(text_check_name("x ", 32, "attack name", &e), ERR_INVALID);
+    assert_int_equal(text_check_name("a\tb", 32, "attack name", &e), ERR_INVALID);
+    assert_string_equal(e.msg, "attack name has a control character at byte 1");
+    assert_int_equal(text_check_name("a\x7f", 32, "attack name", &e), ERR_INVALID);
+    assert_int_equal(text_check_name("a\xC2\x85", 32, "attack name", &e), ERR_INVALID); /* NEL */
+    assert_int_equal(text_check_name("a\xC2\xA0", 32, "attack name", &e), 0);          /* NBSP */
+    assert_int_equal(text_check_name("\xFF", 32, "attack name", &e), ERR_INVALID);
+    assert_string_equal(e.msg, "attack name is not valid UTF-8 at byte 0");
+}
+
+/* Independent decoder: the code point of a well-formed sequence, or -1. */
+static long decode(const unsigned char *s, size_t n)
+{
+    if (n == 1)
+        return s[0] < 0x80 ? s[0] : -1;
+    unsigned lead_bits = n == 2 ? 0x1F : (n == 3 ? 0x0F : 0x07);
+    unsigned lead_tag = n == 2 ? 0xC0 : (n == 3 ? 0xE0 : 0xF0);
+    if ((s[0] & ~lead_bits & 0xFF) != lead_tag)
+        return -1;
+    long cp = s[0] & lead_bits;
+    for (size_t i = 1; i < n; i++) {
+        if ((s[i] & 0xC0) != 0x80)
+            return -1;
+        cp = (cp << 6) | (s[i] & 0x3F);
+    }
+    long min = n == 2 ? 0x80 : (n == 3 ? 0x800 : 0x10000);
+    if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF))
+        return -1;
+    return cp;
+}
+
+static void test_utf8_exhaustive(void **state)
+{
+    (void)state;
+    unsigned char s[4];
+    for (unsigned a = 0; a < 256; a++) {
+        s[0] = (unsigned char)a;
+        assert_int_equal(text_is_utf8((char *)s, 1, NULL), decode(s, 1) >= 0);
+        for (unsigned b = 0; b < 256; b++) {
+            s[1] = (unsigned char)b;
+            int ok2 = decode(s, 2) >= 0 || (decode(s, 1) >= 0 && decode(s + 1, 1) >= 0);
+            assert_int_equal(text_is_utf8((char *)s, 2, NULL), ok2);
+            if (a < 0xE0 || a > 0xEF || b < 0x80 || b > 0xBF)
+                continue;
+            for (unsigned c = 0; c < 256; c++) {
+                s[2] = (unsigned char)c;
+                assert_int_equal(text_is_utf8((char *)s, 3, NULL), decode(s, 3) >= 0);
+            }
+        }
+    }
+    /* Four bytes: the edges. */
+    assert_true(text_is_utf8("\xF0\x90\x80\x80", 4, NULL));  /* U+10000 */
+    assert_true(text_is_utf8("\xF4\x8F\xBF\xBF", 4, NULL));  /* U+10FFFF */
+    assert_false(text_is_utf8("\xF4\x90\x80\x80", 4, NULL)); /* past U+10FFFF */
+    assert_false(text_is_utf8("\xF0\x8F\xBF\xBF", 4, NULL)); /* overlong */
+    size_t bad = 99;
+    assert_false(text_is_utf8("ab\xF0\x90\x80", 5, &bad));   /* truncated */
+    assert_int_equal(bad, 2);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_names),
+        cmocka_unit_test(test_utf8_exhaustive),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -14,6 +14,7 @@
 
 #include <cmocka.h>
 
+#include "attack.h"
 #include "quat.h"
 #include "json.h"
 #include "rig.h"
