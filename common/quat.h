@@ -162,8 +162,11 @@ static inline void quat_slerp_weights(float d, float t, float *wa, float *wb)
     float r = sqrtf(1.0f - d);
     float theta = r * quat_acos_poly(d);
     float inv = 1.0f / quat_max(r * sqrtf(1.0f + d), 1e-30f);
-    *wa = quat_sin_half_pi((1.0f - t) * theta) * inv;
-    *wb = quat_sin_half_pi(t * theta) * inv;
+    float x[2] = {(1.0f - t) * theta, t * theta}, w[2];
+    for (int k = 0; k < 2; k++)
+        w[k] = quat_sin_half_pi(x[k]) * inv;
+    *wa = w[0];
+    *wb = w[1];
 }
 
 static inline Quat quat_blend(Quat a, Quat b, float wa, float wb)
