@@ -423,13 +423,15 @@ int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
 {
     ProtoReader r = {buf, len, 0, 0, e};
     memset(m, 0, sizeof *m);
-    if (len > PROTO_MAX_MESSAGE)
-        return err_set(e, ERR_LIMIT, "message of %zu bytes is over the limit of %d", len,
-                       PROTO_MAX_MESSAGE);
     m->type = proto_r_u8(&r, "type");
     m->request_id = proto_r_u32(&r, "request_id");
     if (r.rc)
         return r.rc;
+    /* The header is read first even for an oversized message, so that the
+     * error reply can name the request it answers. */
+    if (len > PROTO_MAX_MESSAGE)
+        return err_set(e, ERR_LIMIT, "message of %zu bytes is over the limit of %d", len,
+                       PROTO_MAX_MESSAGE);
     switch (m->type) {
     case PROTO_HELLO:
     case PROTO_HELLO_OK:

@@ -599,7 +599,7 @@ int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
                      sv->cfg.bind, cfg->port);
         goto fail_enet;
     }
-    sv->host->maximumPacketSize = PROTO_MAX_MESSAGE;
+    sv->host->maximumPacketSize = SV_MAX_PACKET;
     sv->host->maximumWaitingData = SV_MAX_WAITING_DATA;
     struct sockaddr_in sin;
     socklen_t sl = sizeof sin;

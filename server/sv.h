@@ -36,6 +36,10 @@
 #define SV_DEFAULT_RATE 100            /* requests per second per connection */
 #define SV_BURST_SECONDS 2             /* a full bucket holds this many seconds of requests */
 #define SV_MAX_MALFORMED 16            /* malformed messages before a peer is dropped */
+/* The largest packet ENet reassembles for us. Bigger than PROTO_MAX_MESSAGE on
+ * purpose: an oversized message reaches the codec and gets a limit error
+ * naming its size, instead of vanishing unacknowledged. */
+#define SV_MAX_PACKET (64 * 1024)
 #define SV_MAX_REGISTER 4              /* registrations per connection */
 #define SV_PEER_TIMEOUT_MS 10000       /* a silent peer is dropped after this */
 #define SV_MAX_WAITING_DATA (1u << 20) /* bytes a peer may have in flight */

@@ -412,13 +412,17 @@ static void test_garbage(void **state)
     cases++;
     cl_close(&bad);
 
-    /* A packet over the message cap never reaches the codec: the server's
-     * ENet refuses it (maximumPacketSize) and never acknowledges it, so the
-     * sender's connection times out; nothing else is disturbed. */
+    /* A message over the cap gets a limit error naming its size... */
     open_client(&bad, NULL);
     bad.host->maximumPacketSize = 1u << 20;
-    static uint8_t huge[PROTO_MAX_MESSAGE * 2];
-    memset(huge, PROTO_ATTACK_GET, sizeof huge);
+    static uint8_t huge[256 * 1024]; /* past the server's SV_MAX_PACKET (64 KiB) */
+    memset(huge, 0, sizeof huge);
+    huge[0] = PROTO_ATTACK_GET;
+    huge[1] = 0x01;
+    huge[2] = 0x90; /* request id 0x9001 */
+    expect_bytes(&bad, "oversized message", huge, PROTO_MAX_MESSAGE + 1, 0x9001, PROTO_E_LIMIT);
+    /* ...and one over what ENet reassembles is refused unacknowledged: that
+     * connection times out, nothing else is disturbed. */
     assert_int_equal(cl_send_raw(&bad, huge, sizeof huge, PROTO_CHANNEL_RELIABLE, &e), 0);
     assert_int_equal(cl_call(&bad, &m, PROTO_LOADOUT, &r, &e), ERR_IO);
     cl_close(&bad);
