@@ -27,23 +27,14 @@ int attack_check(const Rig *rig, const Attack *a, Err *e)
 static int attack_read_pose(const Rig *rig, const JsonDoc *doc, const char *key, ArmPose *pose,
                             Err *e)
 {
-    static const char *const bones[] = {"upper_arm", "lower_arm", "hand", NULL};
-    const cJSON *obj = cJSON_GetObjectItemCaseSensitive(doc->root, key);
-    int rc = json_check_object(doc, obj, key, bones, bones, e);
+    int rc = pose_read_json(doc, cJSON_GetObjectItemCaseSensitive(doc->root, key), key, pose, e);
     if (rc)
         return rc;
-    char path[JSON_PATH_MAX];
-    for (int b = 0; b < ARM_BONES; b++) {
-        json_path_key(path, key, bones[b]);
-        if ((rc = json_get_vec3(doc, cJSON_GetObjectItemCaseSensitive(obj, bones[b]), path,
-                                &pose->deg[b], e)))
-            return rc;
-    }
     int bad = 0;
     if ((rc = pose_check(rig, pose, key, &bad, e))) {
         /* Point at the offending number's line. */
-        json_path_key(path, key, bones[bad / 3]);
-        char item[JSON_PATH_MAX];
+        char path[JSON_PATH_MAX], item[JSON_PATH_MAX];
+        json_path_key(path, key, pose_bone_name(bad / 3));
         json_path_index(item, path, bad % 3);
         int line = json_line_of(doc->text, doc->len, item);
         if (line > 0)
@@ -65,16 +56,9 @@ int attack_parse(const Rig *rig, const char *text, size_t len, const char *sourc
         return rc;
     const cJSON *root = doc.root;
     char buf[64];
-    if ((rc = json_check_object(&doc, root, "", keys, keys, e)))
+    if ((rc = json_check_object(&doc, root, "", keys, keys, e)) ||
+        (rc = json_check_format(&doc, ATTACK_FORMAT, e)))
         goto done;
-    if ((rc = json_get_string(&doc, cJSON_GetObjectItemCaseSensitive(root, "format"), "format",
-                              buf, sizeof buf - 1, e)))
-        goto done;
-    if (strcmp(buf, ATTACK_FORMAT) != 0) {
-        rc = json_fail(&doc, "format", e, ERR_VERSION, "\"%s\" is not \"%s\"", buf,
-                       ATTACK_FORMAT);
-        goto done;
-    }
     if ((rc = json_get_string(&doc, cJSON_GetObjectItemCaseSensitive(root, "name"), "name",
                               out->name, ATTACK_NAME_MAX, e)))
         goto done;

@@ -147,19 +147,24 @@ static void json_scan_value(JsonScan *s, const char *path)
         return;
     }
     char child[JSON_PATH_MAX];
-    if (*s->p == '{') {
+    if (*s->p == '{' || *s->p == '[') {
+        char close = *s->p == '{' ? '}' : ']';
         s->p++;
-        for (;;) {
+        for (int i = 0;; i++) {
             json_scan_ws(s);
-            if (s->p >= s->end || *s->p == '}')
+            if (s->p >= s->end || *s->p == close)
                 break;
             const char *before = s->p;
-            char key[JSON_PATH_MAX];
-            json_scan_string(s, key, sizeof key);
-            json_scan_ws(s);
-            if (s->p < s->end && *s->p == ':')
-                s->p++;
-            json_path_key(child, path, key);
+            if (close == '}') {
+                char key[JSON_PATH_MAX];
+                json_scan_string(s, key, sizeof key);
+                json_scan_ws(s);
+                if (s->p < s->end && *s->p == ':')
+                    s->p++;
+                json_path_key(child, path, key);
+            } else {
+                json_path_index(child, path, i);
+            }
             json_scan_value(s, child);
             if (s->found)
                 return;
@@ -168,25 +173,6 @@ static void json_scan_value(JsonScan *s, const char *path)
                 s->p++;
             if (s->p == before)
                 break; /* not JSON after all: give up rather than spin */
-        }
-        if (s->p < s->end)
-            s->p++;
-    } else if (*s->p == '[') {
-        s->p++;
-        for (int i = 0;; i++) {
-            json_scan_ws(s);
-            if (s->p >= s->end || *s->p == ']')
-                break;
-            const char *before = s->p;
-            json_path_index(child, path, i);
-            json_scan_value(s, child);
-            if (s->found)
-                return;
-            json_scan_ws(s);
-            if (s->p < s->end && *s->p == ',')
-                s->p++;
-            if (s->p == before)
-                break;
         }
         if (s->p < s->end)
             s->p++;
@@ -375,6 +361,18 @@ int json_read_file(const char *path, char **text, size_t *len, Err *e)
     buf[n] = '\0';
     *text = buf;
     *len = n;
+    return ERR_OK;
+}
+
+int json_check_format(const JsonDoc *doc, const char *expected, Err *e)
+{
+    char got[64];
+    int rc = json_get_string(doc, cJSON_GetObjectItemCaseSensitive(doc->root, "format"), "format",
+                             got, sizeof got - 1, e);
+    if (rc)
+        return rc;
+    if (strcmp(got, expected) != 0)
+        return json_fail(doc, "format", e, ERR_VERSION, "\"%s\" is not \"%s\"", got, expected);
     return ERR_OK;
 }
 

@@ -63,6 +63,10 @@ int json_get_vec3(const JsonDoc *doc, const cJSON *item, const char *path, Vec3 
 int json_get_string(const JsonDoc *doc, const cJSON *item, const char *path, char *out,
                     size_t max_bytes, Err *e);
 
+/* The document's top-level "format" is the string expected, else ERR_VERSION
+ * (or ERR_INVALID when it is not a string). */
+int json_check_format(const JsonDoc *doc, const char *expected, Err *e);
+
 /* The shortest decimal form of v that reads back as the same float ("0.3", not
  * "0.30000001192092896"); buf holds at least JSON_FLOAT_MAX bytes. */
 #define JSON_FLOAT_MAX 32

@@ -1,6 +1,7 @@
 /* pose: joint limits, conversions and blending of arm poses (see pose.h). */
 #include "pose.h"
 
+#include "json.h"
 #include "rig.h"
 
 #include <math.h>
@@ -87,6 +88,23 @@ int pose_clamp(const Rig *rig, ArmPose *pose, int changed[ARM_BONES * 3])
         }
     }
     return count;
+}
+
+int pose_read_json(const JsonDoc *doc, const cJSON *obj, const char *path, ArmPose *pose, Err *e)
+{
+    static const char *const bones[] = {"upper_arm", "lower_arm", "hand", NULL};
+    int rc = json_check_object(doc, obj, path, bones, bones, e);
+    if (rc)
+        return rc;
+    char child[JSON_PATH_MAX];
+    for (int b = 0; b < ARM_BONES; b++) {
+        json_path_key(child, path, bones[b]);
+        rc = json_get_vec3(doc, cJSON_GetObjectItemCaseSensitive(obj, bones[b]), child,
+                           &pose->deg[b], e);
+        if (rc)
+            return rc;
+    }
+    return ERR_OK;
 }
 
 void pose_to_rot(const ArmPose *pose, ArmRot *rot)

@@ -26,6 +26,8 @@ typedef struct ArmRot {
 } ArmRot;
 
 struct Rig;
+struct JsonDoc;
+struct cJSON;
 
 /* "upper_arm", "lower_arm", "hand"; the names used in files and messages. */
 const char *pose_bone_name(int bone);
@@ -43,6 +45,11 @@ int pose_check(const struct Rig *rig, const ArmPose *pose, const char *where, in
 /* Clamps every angle into the rig's limits; returns how many were changed and
  * lists them in changed[bone * 3 + axis] if changed is not NULL. */
 int pose_clamp(const struct Rig *rig, ArmPose *pose, int changed[ARM_BONES * 3]);
+
+/* Reads { "upper_arm": [x, y, z], "lower_arm": [...], "hand": [...] } (every
+ * bone, no other key) at path in a JSON document; limits are not checked here. */
+int pose_read_json(const struct JsonDoc *doc, const struct cJSON *obj, const char *path,
+                   ArmPose *pose, Err *e);
 
 void pose_to_rot(const ArmPose *pose, ArmRot *rot);
 /* Euler angles of each bone's rotation (the inverse of pose_to_rot up to the

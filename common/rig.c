@@ -10,24 +10,6 @@
 extern const char rig_builtin_json[];
 extern const unsigned long rig_builtin_json_len;
 
-static int rig_read_pose(const JsonDoc *doc, const cJSON *obj, const char *path, ArmPose *pose,
-                         Err *e)
-{
-    static const char *const bones[] = {"upper_arm", "lower_arm", "hand", NULL};
-    int rc = json_check_object(doc, obj, path, bones, bones, e);
-    if (rc)
-        return rc;
-    char child[JSON_PATH_MAX];
-    for (int b = 0; b < ARM_BONES; b++) {
-        json_path_key(child, path, bones[b]);
-        rc = json_get_vec3(doc, cJSON_GetObjectItemCaseSensitive(obj, bones[b]), child,
-                           &pose->deg[b], e);
-        if (rc)
-            return rc;
-    }
-    return ERR_OK;
-}
-
 static int rig_read_positive(const JsonDoc *doc, const cJSON *obj, const char *path,
                              const char *key, float max, float *out, Err *e)
 {
@@ -140,17 +122,10 @@ int rig_parse(Rig *rig, const char *text, size_t len, const char *source, Err *e
     if (rc)
         return rc;
     const cJSON *root = doc.root;
-    char fmt[32];
     const cJSON *bones, *weapon, *body;
-    if ((rc = json_check_object(&doc, root, "", keys, keys, e)))
+    if ((rc = json_check_object(&doc, root, "", keys, keys, e)) ||
+        (rc = json_check_format(&doc, RIG_FORMAT, e)))
         goto done;
-    if ((rc = json_get_string(&doc, cJSON_GetObjectItemCaseSensitive(root, "format"), "format",
-                              fmt, sizeof fmt - 1, e)))
-        goto done;
-    if (strcmp(fmt, RIG_FORMAT) != 0) {
-        rc = json_fail(&doc, "format", e, ERR_VERSION, "\"%s\" is not \"%s\"", fmt, RIG_FORMAT);
-        goto done;
-    }
     if ((rc = json_get_vec3(&doc, cJSON_GetObjectItemCaseSensitive(root, "shoulder"), "shoulder",
                             &rig->shoulder, e)))
         goto done;
@@ -189,9 +164,9 @@ int rig_parse(Rig *rig, const char *text, size_t len, const char *source, Err *e
                                &rig->head, e)) ||
         (rc = rig_read_positive(&doc, body, "body", "arm_radius", 1.0f, &rig->arm_radius_m, e)))
         goto done;
-    if ((rc = rig_read_pose(&doc, cJSON_GetObjectItemCaseSensitive(root, "rest"), "rest",
+    if ((rc = pose_read_json(&doc, cJSON_GetObjectItemCaseSensitive(root, "rest"), "rest",
                             &rig->rest, e)) ||
-        (rc = rig_read_pose(&doc, cJSON_GetObjectItemCaseSensitive(root, "guard"), "guard",
+        (rc = pose_read_json(&doc, cJSON_GetObjectItemCaseSensitive(root, "guard"), "guard",
                             &rig->guard, e)))
         goto done;
     if ((rc = pose_check(rig, &rig->rest, "rest", NULL, e)) ||
