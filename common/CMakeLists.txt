@@ -10,6 +10,7 @@ add_custom_command(
 
 add_library(fight_common STATIC
     attack.c
+    dquat.c
     err.c
     fmath.c
     hit.c
@@ -20,6 +21,8 @@ add_library(fight_common STATIC
     quat.c
     rig.c
     skel.c
+    skin.c
+    skin_base.c
     swing.c
     text.c
     ${RIG_C})
@@ -30,3 +33,13 @@ set_source_files_properties(${RIG_C} PROPERTIES COMPILE_OPTIONS "-Wno-overlength
 # The batch loops are written to vectorise; -O3 lets GCC do it whatever the
 # build type (results are the same bits: no contraction, no reassociation).
 set_source_files_properties(quat.c PROPERTIES COMPILE_OPTIONS "-O3")
+# Skinning: the portable path vectorises at -O3 (no contraction either way);
+# the AVX2 + FMA path is its own file, built for those instructions and run
+# only when the CPU has them (skin_kernels checks), so binaries stay portable.
+set_source_files_properties(skin_base.c PROPERTIES COMPILE_OPTIONS "-O3")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+    target_sources(fight_common PRIVATE skin_avx2.c)
+    set_source_files_properties(skin_avx2.c PROPERTIES COMPILE_OPTIONS "-O3;-mavx2;-mfma")
+    set_source_files_properties(skin.c PROPERTIES COMPILE_DEFINITIONS SKIN_HAVE_AVX2=1)
+    set_source_files_properties(skin_avx2.c PROPERTIES COMPILE_DEFINITIONS SKIN_HAVE_AVX2=1)
+endif()
