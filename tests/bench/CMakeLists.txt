@@ -1,6 +1,6 @@
 # fight-bench: benchmarks with side-by-side peers (see README "Benchmarks").
 pkg_check_modules(BENCH_CGLM REQUIRED IMPORTED_TARGET cglm)
-add_executable(fight-bench bench_main.c bench.c bench_slerp.c)
+add_executable(fight-bench bench_main.c bench.c bench_slerp.c bench_skin.c)
 target_link_libraries(fight-bench PRIVATE fight_common PkgConfig::BENCH_CGLM m)
 # A smoke run keeps the benchmarks from rotting; it measures nothing.
 add_test(NAME bench_smoke COMMAND fight-bench --quick)

@@ -84,6 +84,16 @@ void bench_consume(const void *p, size_t bytes)
     sink ^= x;
 }
 
+double bench_uniform(uint64_t *state)
+{
+    uint64_t x = *state;
+    x ^= x >> 12;
+    x ^= x << 25;
+    x ^= x >> 27;
+    *state = x;
+    return (double)((x * 0x2545F4914F6CDD1Dull) >> 11) * (1.0 / 9007199254740992.0);
+}
+
 double bench_copy_bandwidth_gbps(Bench *b, size_t bytes)
 {
     unsigned char *src = bench_alloc(bytes), *dst = bench_alloc(bytes);

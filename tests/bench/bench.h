@@ -60,6 +60,10 @@ void bench_free(void *p);
 /* Keeps a value alive so the compiler cannot drop the work that made it. */
 void bench_consume(const void *p, size_t bytes);
 
+/* xorshift64* uniform in [0, 1) from *state (seed it non-zero): the same
+ * numbers on every machine, so every run measures the same data. */
+double bench_uniform(uint64_t *state);
+
 /* Memory bandwidth of a streaming copy of bytes bytes (GB/s, median of runs). */
 double bench_copy_bandwidth_gbps(Bench *b, size_t bytes);
 

@@ -19,17 +19,11 @@ typedef struct SlerpData {
 
 static uint64_t bench_rng = 0x2545F4914F6CDD1Dull;
 
-static double bench_uniform(void)
-{
-    bench_rng ^= bench_rng >> 12;
-    bench_rng ^= bench_rng << 25;
-    bench_rng ^= bench_rng >> 27;
-    return (double)((bench_rng * 0x2545F4914F6CDD1Dull) >> 11) * (1.0 / 9007199254740992.0);
-}
+static double slerp_uniform(void) { return bench_uniform(&bench_rng); }
 
 static Quat bench_random_quat(void)
 {
-    double u1 = bench_uniform(), u2 = bench_uniform(), u3 = bench_uniform();
+    double u1 = slerp_uniform(), u2 = slerp_uniform(), u3 = slerp_uniform();
     double s1 = sqrt(1.0 - u1), s2 = sqrt(u1), tau = 6.283185307179586;
     return quat_normalize(quat_make((float)(s1 * sin(tau * u2)), (float)(s1 * cos(tau * u2)),
                                     (float)(s2 * sin(tau * u3)), (float)(s2 * cos(tau * u3))));
@@ -167,10 +161,10 @@ static void slerp_run(Bench *b)
     for (int i = 0; i < d.n; i++) {
         d.a[i] = bench_random_quat();
         d.b[i] = bench_random_quat();
-        d.t[i] = (float)bench_uniform();
-        d.euler[i] = vec3_make((float)(bench_uniform() * 720.0 - 360.0),
-                               (float)(bench_uniform() * 720.0 - 360.0),
-                               (float)(bench_uniform() * 720.0 - 360.0));
+        d.t[i] = (float)slerp_uniform();
+        d.euler[i] = vec3_make((float)(slerp_uniform() * 720.0 - 360.0),
+                               (float)(slerp_uniform() * 720.0 - 360.0),
+                               (float)(slerp_uniform() * 720.0 - 360.0));
     }
     bench_note(b, "%d random unit pairs, random t per pair, one thread, median of %d runs", d.n,
                b->runs);
