@@ -9,6 +9,7 @@ add_custom_command(
     COMMENT "Embedding data/rig/arm.json")
 
 add_library(fight_common STATIC
+    armmesh.c
     attack.c
     dquat.c
     err.c

@@ -30,6 +30,7 @@ fight_test(test_json unit/test_json.c)
 fight_test(test_text unit/test_text.c)
 fight_test(test_hit unit/test_hit.c)
 fight_test(test_skin unit/test_skin.c LIBS PkgConfig::CGLM)
+fight_test(test_armmesh unit/test_armmesh.c)
 fight_test(test_anim_cli unit/test_anim_cli.c)
 add_dependencies(test_anim_cli fight-anim)
 
