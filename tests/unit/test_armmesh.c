@@ -231,13 +231,12 @@ static void test_caps_closed_and_outward(void **state)
         assert_float_near(mesh_volume(s->position, s->index, blade->first_index,
                                       blade->index_count), box, 1e-3 * box);
         if (kind == ARMMESH_WEIGHTED) {
-            double frustums = 0.0, s0 = 0.0;
+            double frustums = 0.0;
             float r[4] = {ARMMESH_RADIUS_SHOULDER, ARMMESH_RADIUS_ELBOW, ARMMESH_RADIUS_WRIST,
                           ARMMESH_RADIUS_HAND_END};
             for (int b = 0; b < ARM_BONES; b++) {
                 double r0 = r[b] * rig.arm_radius_m, r1 = r[b + 1] * rig.arm_radius_m;
                 frustums += 3.14159265358979 * rig.bone[b].length_m * (r0 * r0 + r0 * r1 + r1 * r1) / 3.0;
-                s0 += rig.bone[b].length_m;
             }
             double arm = mesh_volume(s->position, s->index, 0, s->part[0].index_count);
             double polygon = 24.0 * sin(2.0 * 3.14159265358979 / 24.0) / (2.0 * 3.14159265358979);
