@@ -15,8 +15,10 @@
  *
  * The loops are bound by instruction count (about 45 a vertex for LBS with
  * normals, at close to four a cycle), so the code counts instructions: two
- * vertices share each reduction and renormalisation, and x86 has no cheap
- * gathers here, so the palette is read with plain loads by joint index.
+ * vertices share each weight conversion, reduction and renormalisation, the
+ * weights stay unorm16 integers (one multiply of the positions undoes that;
+ * normals and DQS normalise it away), and x86 has no cheap gathers here, so
+ * the palette is read with plain loads by joint index.
  *
  * Vec3 streams are read and written 16 bytes at a time: a load takes the next
  * vertex's x along (ignored), a store writes junk into the next vertex's x,
@@ -30,10 +32,12 @@
 
 #define SKIN_AVX2_ALWAYS_INLINE inline __attribute__((always_inline))
 
-static SKIN_AVX2_ALWAYS_INLINE __m128 skin_avx2_weights(const uint16_t *w)
+/* A vertex's four weights as floats, left SKIN_WEIGHT_ONE times too large:
+ * DQS normalises the blend anyway (k = 2 / |r|^2 is scale-free), so the
+ * scale would be a multiply for nothing. */
+static SKIN_AVX2_ALWAYS_INLINE __m128 skin_avx2_weights_unorm(const uint16_t *w)
 {
-    __m128i wi = _mm_cvtepu16_epi32(_mm_loadl_epi64((const __m128i *)(const void *)w));
-    return _mm_mul_ps(_mm_cvtepi32_ps(wi), _mm_set1_ps(SKIN_WEIGHT_SCALE));
+    return _mm_cvtepi32_ps(_mm_cvtepu16_epi32(_mm_loadl_epi64((const __m128i *)(const void *)w)));
 }
 
 /* Lane k of w in all eight lanes. */
@@ -142,9 +146,11 @@ static inline void skin_avx2_unpad(const SkinAvx2Pad *pad, Vec3 *out_position,
 
 /* Rigid and LBS for eight vertices: blend (a tree, not a chain), transform,
  * renormalise the normals in lanes. */
-/* The blended matrix of one vertex as [c0 | c1], [c2 | c3]. */
+/* The blended matrix of one vertex as [c0 | c1], [c2 | c3]; w holds its four
+ * weights in lanes first .. first + 3 (raw unorm16 values, see
+ * skin_avx2_mat_block). */
 static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_blend_mat(const Mat4 *restrict palette,
-                                                        const uint8_t *j, const uint16_t *w,
+                                                        const uint8_t *j, __m256 w, int first,
                                                         int influences, __m256 *a01, __m256 *a23)
 {
     const float *m0 = palette[j[0]].m;
@@ -154,17 +160,16 @@ static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_blend_mat(const Mat4 *restrict pal
         return;
     }
     const float *m1 = palette[j[1]].m, *m2 = palette[j[2]].m, *m3 = palette[j[3]].m;
-    __m128 wv = skin_avx2_weights(w);
-    __m256 wk = skin_avx2_lane(wv, 0);
+    __m256 wk = _mm256_permutevar8x32_ps(w, _mm256_set1_epi32(first));
     __m256 lo = _mm256_mul_ps(wk, _mm256_loadu_ps(m0));
     __m256 hi = _mm256_mul_ps(wk, _mm256_loadu_ps(m0 + 8));
-    wk = skin_avx2_lane(wv, 1);
+    wk = _mm256_permutevar8x32_ps(w, _mm256_set1_epi32(first + 1));
     lo = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m1), lo);
     hi = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m1 + 8), hi);
-    wk = skin_avx2_lane(wv, 2);
+    wk = _mm256_permutevar8x32_ps(w, _mm256_set1_epi32(first + 2));
     lo = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m2), lo);
     hi = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m2 + 8), hi);
-    wk = skin_avx2_lane(wv, 3);
+    wk = _mm256_permutevar8x32_ps(w, _mm256_set1_epi32(first + 3));
     *a01 = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m3), lo);
     *a23 = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m3 + 8), hi);
 }
@@ -194,12 +199,21 @@ static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_mat_block(const Mat4 *restrict pal
 {
     for (int i = 0; i < SKIN_AVX2_LANES; i += 2) {
         const int k = SKIN_MAX_INFLUENCES;
+        /* Both vertices' weights at once, left as unorm16 integers: the
+         * blended matrices come out SKIN_WEIGHT_ONE times too large, which
+         * one multiply of the two positions undoes and the normals'
+         * renormalisation ignores. */
+        __m256 w = _mm256_setzero_ps();
+        if (influences > 1)
+            w = _mm256_cvtepi32_ps(_mm256_cvtepu16_epi32(
+                _mm_loadu_si128((const __m128i *)(const void *)(b.weights + k * i))));
         __m256 a01, a23, b01, b23;
-        skin_avx2_blend_mat(palette, b.joints + k * i, b.weights + k * i, influences, &a01, &a23);
-        skin_avx2_blend_mat(palette, b.joints + k * (i + 1), b.weights + k * (i + 1), influences,
-                            &b01, &b23);
+        skin_avx2_blend_mat(palette, b.joints + k * i, w, 0, influences, &a01, &a23);
+        skin_avx2_blend_mat(palette, b.joints + k * (i + 1), w, 4, influences, &b01, &b23);
         __m256 p = skin_avx2_apply2(a01, a23, b01, b23, b.position + 3 * i,
                                     b.position + 3 * (i + 1), _mm_set1_ps(1.0f));
+        if (influences > 1)
+            p = _mm256_mul_ps(p, _mm256_set1_ps(SKIN_WEIGHT_SCALE));
         _mm_storeu_ps(b.out_position + 3 * i, _mm256_castps256_ps128(p));
         _mm_storeu_ps(b.out_position + 3 * (i + 1), _mm256_extractf128_ps(p, 1));
         if (normals) {
@@ -255,7 +269,7 @@ static SKIN_AVX2_ALWAYS_INLINE __m256 skin_avx2_dq_blend(const DQuat *restrict p
                                           _mm_mul_ps(r0, _mm256_castps256_ps128(q1))),
                               _mm_hadd_ps(_mm_mul_ps(r0, _mm256_castps256_ps128(q2)),
                                           _mm_mul_ps(r0, _mm256_castps256_ps128(q3))));
-    __m128 wv = skin_avx2_weights(w);
+    __m128 wv = skin_avx2_weights_unorm(w);
     wv = _mm_xor_ps(wv, _mm_and_ps(dots, _mm_set1_ps(-0.0f)));
     __m256 lo = _mm256_fmadd_ps(skin_avx2_lane(wv, 1), q1, _mm256_mul_ps(skin_avx2_lane(wv, 0), q0));
     __m256 hi = _mm256_fmadd_ps(skin_avx2_lane(wv, 3), q3, _mm256_mul_ps(skin_avx2_lane(wv, 2), q2));
