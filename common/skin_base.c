@@ -1,9 +1,8 @@
 /* skin_base: the portable fast skinning path (plain C, any CPU).
  *
  * Blend first, then transform once: a vertex's four palette matrices are
- * blended into one (16 contiguous floats per influence, a loop the compiler
- * turns into four SSE multiply-adds) and applied to the position and the
- * normal. DQS gathers the blended dual quaternions of SKIN_BASE_BLOCK vertices
+ * blended into one, column by column in four-float vectors, and applied to
+ * the position and the normal. DQS gathers the blended dual quaternions of SKIN_BASE_BLOCK vertices
  * into structure-of-arrays form and then runs the normalise-and-transform
  * arithmetic as one branch-free loop over the block, which vectorises. Same
  * contracts as skin.h; compiled -O3 (see common/CMakeLists.txt).
@@ -20,24 +19,20 @@ static inline float skin_base_weight(const uint16_t *w, int k)
     return (float)w[k] * SKIN_WEIGHT_SCALE;
 }
 
-/* out = sum_k w_k palette[j_k] over the first `influences` influences. */
-static inline void skin_base_blend_mat(const Mat4 *restrict palette, const uint8_t *j,
-                                       const uint16_t *w, int influences, float *restrict out)
+/* Four floats as one value, in whatever SIMD the target has (SSE2 on x86-64)
+ * or in scalars where it has none: GCC's and clang's generic vectors. */
+typedef float SkinV4 __attribute__((vector_size(16)));
+
+static inline SkinV4 skin_base_load4(const float *p)
 {
-    const float *a = palette[j[0]].m;
-    float w0 = influences == 1 ? 1.0f : skin_base_weight(w, 0);
-    for (int e = 0; e < 16; e++)
-        out[e] = w0 * a[e];
-    for (int k = 1; k < influences; k++) {
-        const float *b = palette[j[k]].m;
-        float wk = skin_base_weight(w, k);
-        for (int e = 0; e < 16; e++)
-            out[e] += wk * b[e];
-    }
+    SkinV4 v;
+    memcpy(&v, p, sizeof v);
+    return v;
 }
 
 /* One routine for rigid (influences 1) and LBS (4), positions with or without
- * normals; the callers pass constants, so each becomes its own loop. */
+ * normals; the callers pass constants, so each becomes its own loop. The
+ * blended matrix is its four columns c0..c3; M p = c0 x + c1 y + c2 z + c3. */
 static inline void skin_base_mat(const Skin *s, const Mat4 *restrict palette,
                                  Vec3 *restrict out_position, Vec3 *restrict out_normal,
                                  int influences, int normals)
@@ -48,19 +43,26 @@ static inline void skin_base_mat(const Skin *s, const Mat4 *restrict palette,
     const uint16_t *restrict weights = s->weights;
     int n = s->vertex_count;
     for (int v = 0; v < n; v++) {
-        float m[16];
         const uint8_t *j = joints + (size_t)v * SKIN_MAX_INFLUENCES;
-        skin_base_blend_mat(palette, j, weights + (size_t)v * SKIN_MAX_INFLUENCES, influences,
-                            m);
+        const uint16_t *w = weights + (size_t)v * SKIN_MAX_INFLUENCES;
+        const float *m = palette[j[0]].m;
+        float w0 = influences == 1 ? 1.0f : skin_base_weight(w, 0);
+        SkinV4 c0 = skin_base_load4(m) * w0, c1 = skin_base_load4(m + 4) * w0;
+        SkinV4 c2 = skin_base_load4(m + 8) * w0, c3 = skin_base_load4(m + 12) * w0;
+        for (int k = 1; k < influences; k++) {
+            m = palette[j[k]].m;
+            float wk = skin_base_weight(w, k);
+            c0 += skin_base_load4(m) * wk;
+            c1 += skin_base_load4(m + 4) * wk;
+            c2 += skin_base_load4(m + 8) * wk;
+            c3 += skin_base_load4(m + 12) * wk;
+        }
         Vec3 p = pos[v];
-        float r[4];
-        for (int c = 0; c < 4; c++)
-            r[c] = m[c] * p.x + m[4 + c] * p.y + m[8 + c] * p.z + m[12 + c];
+        SkinV4 r = c0 * p.x + c1 * p.y + c2 * p.z + c3;
         out_position[v] = vec3_make(r[0], r[1], r[2]);
         if (normals) {
             Vec3 q = nrm[v];
-            for (int c = 0; c < 4; c++)
-                r[c] = m[c] * q.x + m[4 + c] * q.y + m[8 + c] * q.z;
+            r = c0 * q.x + c1 * q.y + c2 * q.z;
             float len2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
             float inv = 1.0f / sqrtf(len2 > 1e-30f ? len2 : 1e-30f);
             out_normal[v] = vec3_make(r[0] * inv, r[1] * inv, r[2] * inv);
@@ -80,19 +82,21 @@ typedef struct SkinBaseDqBlock {
 /* The blend of one vertex's dual quaternions, each flipped to the first one's
  * hemisphere (a sign-bit flip of the weight, not a branch). */
 static inline void skin_base_blend_dq(const DQuat *restrict palette, const uint8_t *j,
-                                      const uint16_t *w, float out[8])
+                                      const uint16_t *w, SkinV4 *real, SkinV4 *dual)
 {
     const float *q0 = &palette[j[0]].real.x;
+    SkinV4 r0 = skin_base_load4(q0);
     float w0 = skin_base_weight(w, 0);
-    for (int e = 0; e < 8; e++)
-        out[e] = w0 * q0[e];
+    SkinV4 r = r0 * w0, d = skin_base_load4(q0 + 4) * w0;
     for (int k = 1; k < SKIN_MAX_INFLUENCES; k++) {
         const float *q = &palette[j[k]].real.x;
-        float d = q0[0] * q[0] + q0[1] * q[1] + q0[2] * q[2] + q0[3] * q[3];
-        float wk = copysignf(skin_base_weight(w, k), d);
-        for (int e = 0; e < 8; e++)
-            out[e] += wk * q[e];
+        SkinV4 rk = skin_base_load4(q), dot = r0 * rk;
+        float wk = copysignf(skin_base_weight(w, k), (dot[0] + dot[1]) + (dot[2] + dot[3]));
+        r += rk * wk;
+        d += skin_base_load4(q + 4) * wk;
     }
+    *real = r;
+    *dual = d;
 }
 
 /* For an unnormalised real part r, with k = 2 / |r|^2:
@@ -140,11 +144,11 @@ static inline void skin_base_dq(const Skin *s, const DQuat *restrict palette,
             memset(&b, 0, sizeof b); /* the unused lanes compute harmless zeros */
         for (int i = 0; i < m; i++) {
             size_t v = (size_t)(i0 + i);
-            float q[8];
+            SkinV4 r, d;
             skin_base_blend_dq(palette, s->joints + v * SKIN_MAX_INFLUENCES,
-                               s->weights + v * SKIN_MAX_INFLUENCES, q);
-            b.rx[i] = q[0], b.ry[i] = q[1], b.rz[i] = q[2], b.rw[i] = q[3];
-            b.dx[i] = q[4], b.dy[i] = q[5], b.dz[i] = q[6], b.dw[i] = q[7];
+                               s->weights + v * SKIN_MAX_INFLUENCES, &r, &d);
+            b.rx[i] = r[0], b.ry[i] = r[1], b.rz[i] = r[2], b.rw[i] = r[3];
+            b.dx[i] = d[0], b.dy[i] = d[1], b.dz[i] = d[2], b.dw[i] = d[3];
             b.px[i] = s->position[v].x, b.py[i] = s->position[v].y, b.pz[i] = s->position[v].z;
             if (normals)
                 b.nx[i] = s->normal[v].x, b.ny[i] = s->normal[v].y, b.nz[i] = s->normal[v].z;
