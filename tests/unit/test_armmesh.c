@@ -132,7 +132,8 @@ static void test_figure4_weights(void **state)
 }
 
 /* Every vertex's weights add up to one over the joints (the heat map's
- * invariant), and the rigid kinds have exactly one joint per vertex. */
+ * invariant), no vertex has more than two, and the rigid kinds have exactly
+ * one joint per vertex. */
 static void test_weights_per_kind(void **state)
 {
     (void)state;
@@ -152,6 +153,11 @@ static void test_weights_per_kind(void **state)
             }
             assert_float_near(sum, 1.0, 1e-6);
             assert_float_near(skin_weight_of(s, v, RIG_SHOULDER), 0.0, 0.0);
+            /* at most SKIN_MAX_INFLUENCES by the format; the arm needs two */
+            int used = 0;
+            for (int k = 0; k < SKIN_MAX_INFLUENCES; k++)
+                used += s->weights[(size_t)v * SKIN_MAX_INFLUENCES + (size_t)k] > 0;
+            assert_true(used >= 1 && used <= 2);
             blended += top < 1.0f;
         }
         if (kind == ARMMESH_WEIGHTED)
