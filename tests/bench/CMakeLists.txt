@@ -1,6 +1,6 @@
 # fight-bench: benchmarks with side-by-side peers (see README "Benchmarks").
 pkg_check_modules(BENCH_CGLM REQUIRED IMPORTED_TARGET cglm)
-add_executable(fight-bench bench_main.c bench.c bench_slerp.c bench_server.c
+add_executable(fight-bench bench_main.c bench.c bench_slerp.c bench_skin.c bench_server.c
                ${CMAKE_SOURCE_DIR}/tests/integration/harness.c)
 target_link_libraries(fight-bench PRIVATE fight_common fight_client PkgConfig::BENCH_CGLM m)
 # The server group starts the real fightd with the integration tests' harness.
