@@ -16,6 +16,7 @@ add_library(fight_common STATIC
     json.c
     mat4.c
     mem.c
+    num.c
     pose.c
     quat.c
     rig.c

@@ -31,6 +31,7 @@ fight_test(test_text unit/test_text.c)
 fight_test(test_hit unit/test_hit.c)
 fight_test(test_anim_cli unit/test_anim_cli.c)
 add_dependencies(test_anim_cli fight-anim)
+fight_test(test_num unit/test_num.c)
 
 if(FIGHT_FUZZ)
     add_subdirectory(fuzz)
