@@ -49,6 +49,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 
 set(FIGHT_DATA_DIR ${CMAKE_SOURCE_DIR}/data)
+# The real CMU motion capture takes of Debian's assimp-testmodels: the BVH
+# tests, the stock mocap attack and fight-bench's bvh group read them.
+set(FIGHT_CMU_BVH_DIR /usr/share/assimp/models/BVH CACHE PATH "Folder of 01_01.bvh, 01_03.bvh, Boxing_Toes.bvh")
 
 enable_testing()
 

@@ -10,6 +10,7 @@ add_custom_command(
 
 add_library(fight_common STATIC
     attack.c
+    bvh.c
     err.c
     fmath.c
     hit.c

@@ -31,7 +31,14 @@ fight_test(test_text unit/test_text.c)
 fight_test(test_hit unit/test_hit.c)
 fight_test(test_anim_cli unit/test_anim_cli.c)
 add_dependencies(test_anim_cli fight-anim)
+
+# Motion capture: assimp's BVH importer is the independent reference, linked
+# into the tests only.
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 fight_test(test_num unit/test_num.c)
+fight_test(test_bvh unit/test_bvh.c LIBS PkgConfig::ASSIMP)
+target_compile_definitions(test_bvh PRIVATE FIGHT_CMU_BVH_DIR="${FIGHT_CMU_BVH_DIR}"
+                           FIGHT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 if(FIGHT_FUZZ)
     add_subdirectory(fuzz)
