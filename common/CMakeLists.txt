@@ -20,6 +20,7 @@ add_library(fight_common STATIC
     num.c
     pose.c
     quat.c
+    retarget.c
     rig.c
     skel.c
     swing.c

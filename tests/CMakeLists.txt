@@ -39,6 +39,7 @@ fight_test(test_num unit/test_num.c)
 fight_test(test_bvh unit/test_bvh.c LIBS PkgConfig::ASSIMP)
 target_compile_definitions(test_bvh PRIVATE FIGHT_CMU_BVH_DIR="${FIGHT_CMU_BVH_DIR}"
                            FIGHT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+fight_test(test_retarget unit/test_retarget.c)
 
 if(FIGHT_FUZZ)
     add_subdirectory(fuzz)

@@ -116,13 +116,6 @@ static Vec3 world_pos(const Bvh *bvh, int frame, const char *name)
     return world.position[n];
 }
 
-#define assert_vec3_near(v, X, Y, Z, eps)                                                          \
-    do {                                                                                           \
-        Vec3 v_ = (v);                                                                             \
-        assert_float_near(v_.x, X, eps);                                                           \
-        assert_float_near(v_.y, Y, eps);                                                           \
-        assert_float_near(v_.z, Z, eps);                                                           \
-    } while (0)
 
 /* A small valid file; its line numbers are what the malformed cases edit. */
 static const char *const minimal = "HIERARCHY\n"                                  /* 1 */

@@ -50,4 +50,12 @@ int test_run(const char *cmd, const char *stdin_text, char *out, size_t out_size
                      (double)(eps));                                                     \
     } while (0)
 
+#define assert_vec3_near(v, X, Y, Z, eps)                                                \
+    do {                                                                                 \
+        Vec3 test_v_ = (v);                                                              \
+        assert_float_near(test_v_.x, X, eps);                                            \
+        assert_float_near(test_v_.y, Y, eps);                                            \
+        assert_float_near(test_v_.z, Z, eps);                                            \
+    } while (0)
+
 #endif
