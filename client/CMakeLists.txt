@@ -1,3 +1,3 @@
 # client/: fight (the game), fight-bot (the testers' tool), fight-anim (animation CLI).
-add_executable(fight-anim anim_main.c anim_math.c anim_attack.c)
+add_executable(fight-anim anim_main.c anim_math.c anim_attack.c anim_bvh.c)
 target_link_libraries(fight-anim PRIVATE fight_common)

@@ -21,6 +21,8 @@ extern const AnimCommand anim_cmd_euler2quat, anim_cmd_slerp, anim_cmd_nlerp,
     anim_cmd_axis_angle;
 /* The attack command (anim_attack.c). */
 extern const AnimCommand anim_cmd_attack;
+/* The motion capture commands: bvh, import-bvh (anim_bvh.c). */
+extern const AnimCommand anim_cmd_bvh, anim_cmd_import_bvh;
 
 /* Parses a whole argument as a finite number; 0 or -1 with a message on stderr
  * naming the argument. */

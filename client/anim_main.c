@@ -9,7 +9,8 @@
 
 static const AnimCommand *const anim_commands[] = {
     &anim_cmd_euler2quat, &anim_cmd_slerp,  &anim_cmd_nlerp,
-    &anim_cmd_axis_angle, &anim_cmd_attack,
+    &anim_cmd_axis_angle, &anim_cmd_attack, &anim_cmd_bvh,
+    &anim_cmd_import_bvh,
 };
 #define ANIM_COMMAND_COUNT (sizeof anim_commands / sizeof anim_commands[0])
 
@@ -42,7 +43,7 @@ static void anim_usage(FILE *out)
 {
     fprintf(out, "usage: fight-anim COMMAND [ARGS...]\n"
                  "       fight-anim COMMAND --help\n\n"
-                 "Animation tools for Fight: quaternion math, attack stats.\n"
+                 "Animation tools for Fight: quaternion math, attack stats, motion capture.\n"
                  "Angles are degrees; quaternions are x y z w.\n\ncommands:\n");
     for (size_t i = 0; i < ANIM_COMMAND_COUNT; i++)
         fprintf(out, "  %-12s %s\n", anim_commands[i]->name, anim_commands[i]->summary);

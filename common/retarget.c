@@ -149,7 +149,12 @@ void retarget_pose_from_rot(const Rig *rig, const ArmRot *rot, ArmPose *out)
                 cand[c][a] = retarget_wrap_near(cand[c][a], rb->min_deg[a], rb->max_deg[a]);
                 cost[c] += retarget_excess(cand[c][a], rb->min_deg[a], rb->max_deg[a]);
             }
-        const float *pick = cost[1] < cost[0] ? cand[1] : cand[0];
+        float *pick = cost[1] < cost[0] ? cand[1] : cand[0];
+        for (int a = 0; a < 3; a++) {
+            float over = retarget_excess(pick[a], rb->min_deg[a], rb->max_deg[a]);
+            if (over > 0.0f && over <= RETARGET_LIMIT_SLACK_DEG)
+                pick[a] = pick[a] < rb->min_deg[a] ? rb->min_deg[a] : rb->max_deg[a];
+        }
         out->deg[b] = vec3_make(pick[0], pick[1], pick[2]);
     }
 }

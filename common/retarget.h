@@ -57,8 +57,14 @@ Quat retarget_heading(const BvhPose *world);
  * frame given by heading. */
 void retarget_arm_rot(const RetargetArm *arm, const BvhPose *world, Quat heading, ArmRot *out);
 
+/* An angle this close outside a limit is float noise of the conversions
+ * (an elbow that does not bend sideways comes out at 1e-6 degrees), put on the
+ * limit rather than reported as a clamp. */
+#define RETARGET_LIMIT_SLACK_DEG 1e-3f
+
 /* Euler angles (degrees) of each bone's rotation: of the two triples that give
- * it, the one that lies closer to the rig's limits (the first on a tie). */
+ * it, the one that lies closer to the rig's limits (the first on a tie); an
+ * angle within RETARGET_LIMIT_SLACK_DEG outside a limit is put on it. */
 void retarget_pose_from_rot(const Rig *rig, const ArmRot *rot, ArmPose *out);
 
 #endif

@@ -37,9 +37,13 @@ add_dependencies(test_anim_cli fight-anim)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 fight_test(test_num unit/test_num.c)
 fight_test(test_bvh unit/test_bvh.c LIBS PkgConfig::ASSIMP)
-target_compile_definitions(test_bvh PRIVATE FIGHT_CMU_BVH_DIR="${FIGHT_CMU_BVH_DIR}"
-                           FIGHT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 fight_test(test_retarget unit/test_retarget.c)
+fight_test(test_bvh_cli unit/test_bvh_cli.c)
+add_dependencies(test_bvh_cli fight-anim)
+foreach(t test_bvh test_bvh_cli)
+    target_compile_definitions(${t} PRIVATE FIGHT_CMU_BVH_DIR="${FIGHT_CMU_BVH_DIR}"
+                               FIGHT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+endforeach()
 
 if(FIGHT_FUZZ)
     add_subdirectory(fuzz)

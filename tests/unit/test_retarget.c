@@ -331,6 +331,12 @@ static void test_euler_choice(void **state)
     retarget_pose_from_rot(&rig, &rot, &pose);
     assert_vec3_near_deg(pose.deg[ARM_UPPER], 80, 95, 180);
     assert_vec3_near_deg(pose.deg[ARM_LOWER], 30, 10, 0);
+    /* Float noise just past a limit goes onto it; more is left for the clamp. */
+    rot.q[ARM_LOWER] = quat_from_euler_deg(vec3_make(30, 0, -2e-4f));
+    rot.q[ARM_HAND] = quat_from_euler_deg(vec3_make(0, 0, 45));
+    retarget_pose_from_rot(&rig, &rot, &pose);
+    assert_true(pose.deg[ARM_LOWER].z == 0.0f);
+    assert_float_near(pose.deg[ARM_HAND].z, 45, 1e-3);
     /* Whatever triple is chosen, it is the same rotation. */
     TestRng rng;
     test_rng_seed(&rng, 0xE01);
