@@ -47,6 +47,29 @@ static int num_slow(const char *s, size_t len, float *out)
     return ERR_OK;
 }
 
+/* The mantissa of a decimal with more than NUM_MANTISSA_DIGITS digits: its
+ * first significant ones in *m and the scale of the rest in *exp10; *lost is
+ * nonzero if a dropped digit was not zero. */
+static void num_long_mantissa(const char *digits, size_t n_int, const char *frac, size_t n_frac,
+                              uint64_t *m, int *exp10, unsigned *lost)
+{
+    int kept = 0; /* significant digits in m: leading zeros are not */
+    *m = 0;
+    *exp10 = 0;
+    *lost = 0;
+    for (size_t i = 0; i < n_int + n_frac; i++) {
+        unsigned d = num_digit(i < n_int ? digits + i : frac + (i - n_int));
+        if (kept < NUM_MANTISSA_DIGITS) {
+            *m = *m * 10u + d;
+            kept += *m != 0;
+            *exp10 -= i >= n_int;
+        } else {
+            *exp10 += i < n_int;
+            *lost |= d;
+        }
+    }
+}
+
 int num_parse_float(const char *s, const char *end, float *out, const char **stop)
 {
     const char *p = s;
@@ -56,33 +79,27 @@ int num_parse_float(const char *s, const char *end, float *out, const char **sto
         neg = *p == '-';
         p++;
     }
+    /* The common case, 19 digits or fewer, accumulates without a check per
+     * digit; longer numbers are read again by num_long_mantissa. */
     uint64_t m = 0;
-    int kept = 0;      /* significant digits in m (leading zeros are not) */
-    int exp10 = 0;     /* the value is m * 10^exp10 (plus dropped digits) */
-    unsigned lost = 0; /* nonzero if a nonzero digit did not fit in m */
     const char *digits = p;
-    for (; p < end && num_digit(p) < 10; p++) {
-        if (kept < NUM_MANTISSA_DIGITS) {
-            m = m * 10u + num_digit(p);
-            kept += m != 0;
-        } else {
-            exp10++;
-            lost |= num_digit(p);
-        }
-    }
-    size_t n_digits = (size_t)(p - digits);
+    for (; p < end && num_digit(p) < 10; p++)
+        m = m * 10u + num_digit(p);
+    size_t n_int = (size_t)(p - digits), n_frac = 0;
+    const char *frac = p;
     if (p < end && *p == '.') {
-        const char *frac = ++p;
-        for (; p < end && num_digit(p) < 10; p++) {
-            if (kept < NUM_MANTISSA_DIGITS) {
-                m = m * 10u + num_digit(p);
-                kept += m != 0;
-                exp10--;
-            } else {
-                lost |= num_digit(p);
-            }
-        }
-        n_digits += (size_t)(p - frac);
+        frac = ++p;
+        for (; p < end && num_digit(p) < 10; p++)
+            m = m * 10u + num_digit(p);
+        n_frac = (size_t)(p - frac);
+    }
+    size_t n_digits = n_int + n_frac;
+    int exp10 = -(int)n_frac; /* the value is m * 10^exp10 (plus lost digits) */
+    unsigned lost = 0;
+    if (n_digits > NUM_MANTISSA_DIGITS) {
+        if (p - s > NUM_TEXT_MAX)
+            return ERR_LIMIT;
+        num_long_mantissa(digits, n_int, frac, n_frac, &m, &exp10, &lost);
     }
     if (n_digits == 0)
         return ERR_INVALID;
