@@ -235,6 +235,7 @@ static int bvh_open_node(BvhReader *r, Bvh *b, int parent, int end_site, const B
     j->parent = parent;
     j->end_site = end_site;
     j->line = line;
+    j->first_channel = b->channel_count; /* where its channels, if any, begin */
     if (end_site) {
         /* The parent's name has room for the suffix (see the name check below). */
         size_t n = strlen(b->joint[parent].name);

@@ -62,7 +62,7 @@ typedef struct BvhJoint {
     int line;     /* where the file declares it */
     Vec3 offset;  /* from the parent, file units */
     int channel_count;
-    int first_channel;                       /* column of its first channel in a frame */
+    int first_channel; /* column of its first channel in a frame (the next node's if none) */
     unsigned char channel[BVH_MAX_CHANNELS]; /* BvhChannel, in file order */
 } BvhJoint;
 

@@ -116,7 +116,6 @@ static Vec3 world_pos(const Bvh *bvh, int frame, const char *name)
     return world.position[n];
 }
 
-
 /* A small valid file; its line numbers are what the malformed cases edit. */
 static const char *const minimal = "HIERARCHY\n"                                  /* 1 */
                                    "ROOT Hips\n"                                  /* 2 */
@@ -152,7 +151,8 @@ static const char *edit_line(int line, const char *with)
         const char *piece = n == line ? with : p;
         size_t plen = n == line ? (with ? strlen(with) : 0) : len;
         assert_true(used + plen < sizeof out);
-        memcpy(out + used, piece, plen);
+        if (plen)
+            memcpy(out + used, piece, plen);
         used += plen;
         p += len;
     }
@@ -189,6 +189,7 @@ static void test_minimal_parses(void **state)
     assert_float_near(bvh.frame_time, 0.1f, 0.0);
     assert_float_near(bvh.motion[7], 8.0f, 0.0);
     assert_int_equal(bvh.joint[1].first_channel, 3);
+    assert_int_equal(bvh.joint[2].first_channel, 4); /* an End Site: after the last column */
     assert_int_equal(bvh.joint[1].line, 6);
     assert_int_equal(warnings.count, 0);
     bvh_free(&bvh);

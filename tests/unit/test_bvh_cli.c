@@ -129,16 +129,15 @@ static void test_positions_real_take(void **state)
 static const char *info_value(const char *key)
 {
     static char value[128];
-    char pattern[64];
-    snprintf(pattern, sizeof pattern, "\n%s: ", key);
-    const char *at = strstr(out, pattern);
-    if (!at && strncmp(out, pattern + 1, strlen(pattern + 1)) == 0)
-        at = out - 1;
-    if (!at)
-        fail_msg("no %s in \"%s\"", key, out);
-    at += strlen(pattern);
-    snprintf(value, sizeof value, "%.*s", (int)strcspn(at, "\n"), at);
-    return value;
+    size_t n = strlen(key);
+    for (const char *p = out; *p; p += strcspn(p, "\n") + (p[strcspn(p, "\n")] != '\0')) {
+        if (strncmp(p, key, n) == 0 && strncmp(p + n, ": ", 2) == 0) {
+            snprintf(value, sizeof value, "%.*s", (int)strcspn(p + n + 2, "\n"), p + n + 2);
+            return value;
+        }
+    }
+    fail_msg("no %s in \"%s\"", key, out);
+    return NULL;
 }
 
 static int count_lines_starting(const char *prefix)
