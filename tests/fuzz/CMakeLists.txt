@@ -21,3 +21,5 @@ endfunction()
 
 fight_fuzz(fuzz_attack fuzz_attack.c SEEDS ${FIGHT_DATA_DIR}/attacks ${FIGHT_DATA_DIR}/rig
            ${CMAKE_CURRENT_SOURCE_DIR}/seeds/attack)
+fight_fuzz(fuzz_bvh fuzz_bvh.c SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/../data/bvh
+           ${CMAKE_CURRENT_SOURCE_DIR}/seeds/bvh)
