@@ -7,9 +7,11 @@
 #include <string.h>
 
 extern const BenchGroup bench_group_slerp;
+extern const BenchGroup bench_group_bvh;
 
 static const BenchGroup *const bench_groups[] = {
     &bench_group_slerp,
+    &bench_group_bvh,
 };
 #define BENCH_GROUP_COUNT (sizeof bench_groups / sizeof bench_groups[0])
 
