@@ -17,10 +17,11 @@
  *    order the file lists them: "Zrotation Xrotation Yrotation" is
  *    R = Rz * Rx * Ry (the last listed is applied first).
  *  - A position channel replaces that component of the node's OFFSET; the
- *    components without one keep the OFFSET's. This is assimp's reading (and
- *    Blender's); it differs from "OFFSET + channels" only when a node with
- *    position channels has a non-zero OFFSET, as in files that give every
- *    joint six channels and repeat its offset in them.
+ *    components without one keep the OFFSET's. This is assimp's reading
+ *    (tested against it); it differs from "OFFSET + channels" only when a node
+ *    with position channels has a non-zero OFFSET, as in files that give every
+ *    joint six channels and repeat its offset in them (adding would double
+ *    every bone of those).
  *  - world(node) = world(parent) * T(translation) * R(rotation).
  *  - Frames are numbered from 0; frame i is at time i * frame_time, and the
  *    take lasts (frames - 1) * frame_time.
