@@ -26,6 +26,10 @@
  *  - Frames are numbered from 0; frame i is at time i * frame_time, and the
  *    take lasts (frames - 1) * frame_time.
  *
+ * Forward kinematics is its own rather than skel.h's: real takes outgrow
+ * SKEL_MAX_BONES and SKEL_NAME_MAX once finger joints and End Sites count, and
+ * retargeting wants world rotations as quaternions, not matrices.
+ *
  * Memory: bvh_parse allocates the motion (one float array, frames x channels,
  * its size checked against overflow and BVH_MAX_VALUES); bvh_free releases it.
  * Poses are plain fixed-size structs owned by the caller.

@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #define CMU(name) FIGHT_CMU_BVH_DIR "/" name
 #define TEST_BVH(name) FIGHT_TEST_DATA_DIR "/bvh/" name
@@ -533,7 +534,7 @@ static void test_err_too_many_joints(void **state)
     (void)state;
     /* A flat ROOT with 300 leaf joints: the 256th node is the last allowed. */
     size_t cap = 64 * 1024, n = 0;
-    char *text = malloc(cap);
+    char *text = mem_alloc(cap);
     assert_non_null(text);
     n += (size_t)snprintf(text + n, cap - n,
                           "HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n");
@@ -543,7 +544,7 @@ static void test_err_too_many_joints(void **state)
     snprintf(text + n, cap - n, "}\nMOTION\nFrames: 1\nFrame Time: 1\n0\n");
     /* Node 256 (index) is JOINT J256, declared on line 6 + 5 * 255. */
     expect_error(text, ERR_LIMIT, 6 + 5 * 255, "more than 256 nodes");
-    free(text);
+    mem_free(text);
 }
 
 static void test_err_absurd_counts(void **state)
@@ -570,6 +571,75 @@ static void test_err_absurd_counts(void **state)
                        "MOTION\nFrames: 10000000\nFrame Time: 1\n0 0 0 0 0 0 0\n";
     expect_error(wide, ERR_LIMIT, 13,
                  "10000000 frames of 7 channels are more than 67108864 values");
+}
+
+/* ---- Linear time ---- */
+
+/* Fills buf with head, then `body` repeated until `size` bytes, then tail. */
+static size_t build_input(char *buf, size_t size, const char *head, const char *body,
+                          const char *tail)
+{
+    size_t n = strlen(head), b = strlen(body), t = strlen(tail);
+    memcpy(buf, head, n);
+    while (n + b + t <= size) {
+        memcpy(buf + n, body, b);
+        n += b;
+    }
+    memcpy(buf + n, tail, t);
+    return n + t;
+}
+
+static double parse_seconds(const char *text, size_t len)
+{
+    double best = 1e30;
+    for (int run = 0; run < 3; run++) {
+        struct timespec a, b;
+        Bvh bvh;
+        Err e;
+        timespec_get(&a, TIME_UTC);
+        bvh_parse(&bvh, text, len, "big", NULL, &e);
+        timespec_get(&b, TIME_UTC);
+        bvh_free(&bvh);
+        double s = (double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec);
+        best = s < best ? s : best;
+    }
+    return best;
+}
+
+/* Inputs shaped to trip a reader into quadratic work (a frame line of a
+ * million values, a million lines after the frames, one huge number, one huge
+ * name, a long CHANNELS line) take eight times as long at eight times the
+ * size, give or take noise: far from the 64 of a quadratic. */
+static void test_parse_is_linear(void **state)
+{
+    (void)state;
+    const char *head = "HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\n"
+                       "MOTION\nFrames: 1\nFrame Time: 1\n";
+    struct {
+        const char *head, *body, *tail;
+    } shapes[] = {
+        {head, "1 ", "\n"},                 /* too many values, counted once */
+        {head, "", ""},                     /* (filled below: lines after the frames) */
+        {head, "1", "\n"},                  /* one number too long */
+        {"HIERARCHY\nROOT ", "N", "\n{\n"}, /* one name too long */
+        {"HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 0", " Xrotation", "\n"},
+    };
+    shapes[1].head = "HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\n"
+                     "MOTION\nFrames: 1\nFrame Time: 1\n0\n";
+    shapes[1].body = "x\n";
+    const size_t small = 1 << 18, big = 8 * small;
+    char *buf = mem_alloc(big + 256);
+    assert_non_null(buf);
+    for (size_t k = 0; k < sizeof shapes / sizeof shapes[0]; k++) {
+        size_t n = build_input(buf, small, shapes[k].head, shapes[k].body, shapes[k].tail);
+        double t_small = parse_seconds(buf, n);
+        n = build_input(buf, big, shapes[k].head, shapes[k].body, shapes[k].tail);
+        double t_big = parse_seconds(buf, n);
+        if (t_big > 30.0 * t_small + 2e-4)
+            fail_msg("shape %zu: %.3g s at %zu bytes, %.3g s at %zu", k, t_small, small, t_big,
+                     big);
+    }
+    mem_free(buf);
 }
 
 /* ---- Real files, against assimp ---- */
@@ -888,6 +958,7 @@ int main(void)
         cmocka_unit_test(test_err_nul_bytes),
         cmocka_unit_test(test_err_too_many_joints),
         cmocka_unit_test(test_err_absurd_counts),
+        cmocka_unit_test(test_parse_is_linear),
         cmocka_unit_test(test_cmu_01_01),
         cmocka_unit_test(test_cmu_01_03),
         cmocka_unit_test(test_cmu_boxing),
