@@ -65,7 +65,10 @@ static int anim_run_attack(int argc, char **argv)
         fprintf(stderr, "fight-anim: out of memory\n");
         return 1;
     }
-    puts(text);
+    /* The attack's file form ends with its newline; the stats line does not. */
+    fputs(text, stdout);
+    if (!print_attack)
+        fputc('\n', stdout);
     mem_free(text);
     return fflush(stdout) == 0 ? 0 : 1;
 }

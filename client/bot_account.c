@@ -156,7 +156,7 @@ static int bot_run_get(Bot *bot, int argc, char **argv)
         fprintf(stderr, "fight-bot: out of memory\n");
         return 1;
     }
-    puts(json);
+    fputs(json, stdout); /* the file form ends with its newline */
     mem_free(json);
     return 0;
 }

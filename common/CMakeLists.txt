@@ -11,6 +11,7 @@ add_custom_command(
 add_library(fight_common STATIC
     armmesh.c
     attack.c
+    bvh.c
     dquat.c
     err.c
     fmath.c
@@ -18,10 +19,12 @@ add_library(fight_common STATIC
     json.c
     mat4.c
     mem.c
+    num.c
     path.c
     pose.c
     proto.c
     quat.c
+    retarget.c
     rig.c
     skel.c
     skin.c

@@ -48,6 +48,19 @@ fight_integration_test(test_server)
 fight_integration_test(test_hostile)
 fight_integration_test(test_bot_cli)
 
+# Motion capture: assimp's BVH importer is the independent reference, linked
+# into the tests only.
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+fight_test(test_num unit/test_num.c)
+fight_test(test_bvh unit/test_bvh.c LIBS PkgConfig::ASSIMP)
+fight_test(test_retarget unit/test_retarget.c)
+fight_test(test_bvh_cli unit/test_bvh_cli.c)
+add_dependencies(test_bvh_cli fight-anim)
+foreach(t test_bvh test_bvh_cli)
+    target_compile_definitions(${t} PRIVATE FIGHT_CMU_BVH_DIR="${FIGHT_CMU_BVH_DIR}"
+                               FIGHT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+endforeach()
+
 if(FIGHT_FUZZ)
     add_subdirectory(fuzz)
 endif()

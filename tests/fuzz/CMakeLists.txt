@@ -32,3 +32,7 @@ add_executable(fuzz_proto_seeds fuzz_proto_seeds.c ../unit/proto_samples.c)
 target_include_directories(fuzz_proto_seeds PRIVATE ../unit)
 target_link_libraries(fuzz_proto_seeds PRIVATE fight_common)
 fight_fuzz(fuzz_proto fuzz_proto.c SEEDER fuzz_proto_seeds)
+
+# The BVH reader (and the number reader under it).
+fight_fuzz(fuzz_bvh fuzz_bvh.c SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/../data/bvh
+           ${CMAKE_CURRENT_SOURCE_DIR}/seeds/bvh)
