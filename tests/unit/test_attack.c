@@ -221,6 +221,9 @@ static const Pinned STOCK[] = {
     {"horizontal_slash.json", 8, 10, 14, 18, 1.4191f, 17.787f, "torso"},
     {"thrust.json", 3, 6, 11, 6, 1.4213f, 6.322f, "head"},
     {"rising_cut.json", 3, 13, 16, 16, 1.3767f, 16.266f, "torso"},
+    /* From the CMU boxing take: a punch holds the blade across the fist, so it
+     * falls short of the opponent (README, "Motion capture"). */
+    {"mocap_jab.json", 7, 6, 11, 0, 0.9971f, 11.846f, "none"},
 };
 
 static void test_stock_attacks(void **state)
