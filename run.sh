@@ -52,12 +52,16 @@ build() { # build DIR [cmake options...]
 
 cmd_play() {
     build build -DFIGHT_WERROR=ON
-    if [ -x build/bin/fight ] && [ -x build/bin/fightd ]; then
+    if [ -x build/bin/fight ]; then
+        # The client starts its own local fightd on the default database.
         exec build/bin/fight --local
     fi
-    say "the client and server are not built yet; here are the stock attacks' stats:"
+    say "the game client (fight) is not written yet. When it is, this command starts"
+    say "fightd on 127.0.0.1 with the default database and opens the game on it."
+    say "Until then: the server is build/bin/fightd, the account and attack tool is"
+    say "build/bin/fight-bot (README, 'fight-bot'), and here are the stock attacks:"
     for f in data/attacks/*.json; do
-        printf '%-28s ' "$(basename "$f")"
+        printf '%-24s ' "$(basename "$f")"
         build/bin/fight-anim attack "$f"
     done
 }
