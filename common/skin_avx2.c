@@ -23,12 +23,11 @@
  * Vec3 streams are read and written 16 bytes at a time: a load takes the next
  * vertex's x along (ignored), a store writes junk into the next vertex's x,
  * which the next store overwrites. So the last vertices go through padded
- * copies (SkinAvx2Pad), never past the end of a stream.
+ * copies (SKIN_FAST_FOR_BLOCKS), never past the end of a stream.
  */
 #include "skin_fast.h"
 
 #include <immintrin.h>
-#include <string.h>
 
 #define SKIN_AVX2_ALWAYS_INLINE inline __attribute__((always_inline))
 
@@ -91,61 +90,6 @@ static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_store_aos(float *p, __m256 x, __m2
     _mm_storeu_ps(p + 21, _mm256_extractf128_ps(v3, 1));
 }
 
-/* Eight vertices' inputs and outputs: joints and weights 32 each; positions
- * and normals 24 floats plus one readable (or writable) beyond. */
-typedef struct SkinAvx2Block {
-    const uint8_t *joints;
-    const uint16_t *weights;
-    const float *position, *normal;
-    float *out_position, *out_normal;
-} SkinAvx2Block;
-
-/* The last 1..8 vertices of a mesh, copied so that a block never reads or
- * writes past a stream; spare lanes repeat the last vertex, so they compute
- * ordinary numbers that are thrown away. */
-typedef struct SkinAvx2Pad {
-    uint8_t joints[SKIN_AVX2_LANES * SKIN_MAX_INFLUENCES];
-    uint16_t weights[SKIN_AVX2_LANES * SKIN_MAX_INFLUENCES];
-    float position[SKIN_AVX2_LANES * 3 + 1], normal[SKIN_AVX2_LANES * 3 + 1];
-    float out_position[SKIN_AVX2_LANES * 3 + 1], out_normal[SKIN_AVX2_LANES * 3 + 1];
-} SkinAvx2Pad;
-
-static inline SkinAvx2Block skin_avx2_block_at(const Skin *s, Vec3 *out_position,
-                                               Vec3 *out_normal, int v)
-{
-    size_t i = (size_t)v, k = (size_t)v * SKIN_MAX_INFLUENCES;
-    SkinAvx2Block b = {s->joints + k, s->weights + k, &s->position[i].x, &s->normal[i].x,
-                       &out_position[i].x, out_normal ? &out_normal[i].x : NULL};
-    return b;
-}
-
-static inline SkinAvx2Block skin_avx2_pad(SkinAvx2Pad *pad, const Skin *s, int v, int m)
-{
-    for (int i = 0; i < SKIN_AVX2_LANES; i++) {
-        size_t src = (size_t)(v + (i < m ? i : m - 1));
-        memcpy(pad->joints + SKIN_MAX_INFLUENCES * i, s->joints + src * SKIN_MAX_INFLUENCES,
-               SKIN_MAX_INFLUENCES);
-        memcpy(pad->weights + SKIN_MAX_INFLUENCES * i, s->weights + src * SKIN_MAX_INFLUENCES,
-               SKIN_MAX_INFLUENCES * sizeof *pad->weights);
-        memcpy(pad->position + 3 * i, &s->position[src], sizeof(Vec3));
-        memcpy(pad->normal + 3 * i, &s->normal[src], sizeof(Vec3));
-    }
-    pad->position[SKIN_AVX2_LANES * 3] = pad->normal[SKIN_AVX2_LANES * 3] = 0.0f;
-    SkinAvx2Block b = {pad->joints, pad->weights, pad->position, pad->normal,
-                       pad->out_position, pad->out_normal};
-    return b;
-}
-
-static inline void skin_avx2_unpad(const SkinAvx2Pad *pad, Vec3 *out_position,
-                                   Vec3 *out_normal, int v, int m)
-{
-    memcpy(&out_position[v], pad->out_position, (size_t)m * sizeof(Vec3));
-    if (out_normal)
-        memcpy(&out_normal[v], pad->out_normal, (size_t)m * sizeof(Vec3));
-}
-
-/* Rigid and LBS for eight vertices: blend (a tree, not a chain), transform,
- * renormalise the normals in lanes. */
 /* The blended matrix of one vertex as [c0 | c1], [c2 | c3]; w holds its four
  * weights in lanes first .. first + 3 (raw unorm16 values, see
  * skin_avx2_mat_block). */
@@ -194,7 +138,7 @@ static SKIN_AVX2_ALWAYS_INLINE __m256 skin_avx2_apply2(__m256 a01, __m256 a23, _
 /* Rigid and LBS for eight vertices, two at a time: both blends, then both
  * positions and both normals in one register each (renormalised there). */
 static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_mat_block(const Mat4 *restrict palette,
-                                                        SkinAvx2Block b, int influences,
+                                                        SkinFastBlock b, int influences,
                                                         int normals)
 {
     for (int i = 0; i < SKIN_AVX2_LANES; i += 2) {
@@ -240,16 +184,8 @@ static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_mat(const Skin *s, const Mat4 *res
                                                   Vec3 *restrict out_normal, int influences,
                                                   int normals)
 {
-    int n = s->vertex_count, v = 0;
-    /* Strictly fewer than n: a block reads and writes one float past it. */
-    for (; v + SKIN_AVX2_LANES < n; v += SKIN_AVX2_LANES)
-        skin_avx2_mat_block(palette, skin_avx2_block_at(s, out_position, out_normal, v),
-                            influences, normals);
-    if (v < n) {
-        SkinAvx2Pad pad;
-        skin_avx2_mat_block(palette, skin_avx2_pad(&pad, s, v, n - v), influences, normals);
-        skin_avx2_unpad(&pad, out_position, normals ? out_normal : NULL, v, n - v);
-    }
+    SKIN_FAST_FOR_BLOCKS(s, out_position, normals ? out_normal : NULL, SKIN_AVX2_LANES, b,
+                         skin_avx2_mat_block(palette, b, influences, normals));
 }
 
 /* ---- DQS ---- */
@@ -295,7 +231,7 @@ static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_rotate(__m256 rx, __m256 ry, __m25
 
 /* Eight vertices: blend each, transpose, then normalise and apply in lanes. */
 static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_dq_block(const DQuat *restrict palette,
-                                                       SkinAvx2Block blk, int normals)
+                                                       SkinFastBlock blk, int normals)
 {
     __m256 b[SKIN_AVX2_LANES];
     for (int i = 0; i < SKIN_AVX2_LANES; i++)
@@ -341,14 +277,8 @@ static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_dq(const Skin *s, const DQuat *res
                                                  Vec3 *restrict out_position,
                                                  Vec3 *restrict out_normal, int normals)
 {
-    int n = s->vertex_count, v = 0;
-    for (; v + SKIN_AVX2_LANES < n; v += SKIN_AVX2_LANES)
-        skin_avx2_dq_block(palette, skin_avx2_block_at(s, out_position, out_normal, v), normals);
-    if (v < n) {
-        SkinAvx2Pad pad;
-        skin_avx2_dq_block(palette, skin_avx2_pad(&pad, s, v, n - v), normals);
-        skin_avx2_unpad(&pad, out_position, normals ? out_normal : NULL, v, n - v);
-    }
+    SKIN_FAST_FOR_BLOCKS(s, out_position, normals ? out_normal : NULL, SKIN_AVX2_LANES, b,
+                         skin_avx2_dq_block(palette, b, normals));
 }
 
 SKIN_FAST_ENTRY_POINTS(avx2, skin_avx2_mat, skin_avx2_dq)

@@ -1,16 +1,102 @@
 /* skin_fast: the fast skinning paths behind skin.h (internal to common/).
  *
- * Each path is a file of its own so that only skin_avx2.c is compiled with
- * -mavx2 -mfma: nothing in it runs unless skin_kernels has checked the CPU.
- * The kernels share skin.h's contracts (SkinMatFn, SkinDqFn).
+ * Each path is a file of its own so that only that file is compiled for its
+ * instructions (skin_avx2.c with -mavx2 -mfma, skin_avx512.c with the AVX-512
+ * flags): nothing in it runs unless skin_kernels has checked the CPU. The
+ * kernels share skin.h's contracts (SkinMatFn, SkinDqFn), and the SIMD paths
+ * share the blocking below: whole blocks of vertices in place, the last few
+ * through a padded copy.
  */
 #ifndef FIGHT_SKIN_FAST_H
 #define FIGHT_SKIN_FAST_H
 
 #include "skin.h"
 
+#include <string.h>
+
 /* 1 / SKIN_WEIGHT_ONE: unorm16 weights to floats. */
 #define SKIN_WEIGHT_SCALE (1.0f / 65535.0f)
+
+/* The most vertices a SIMD path's block holds (AVX-512: 16). */
+#define SKIN_FAST_MAX_LANES 16
+
+/* A block of vertices' inputs and outputs, in the mesh or in a SkinFastPad:
+ * 4 joints and 4 weights a vertex, and the Vec3 streams as floats, each
+ * readable (and writable) for one float beyond the block's last vertex. */
+typedef struct SkinFastBlock {
+    const uint8_t *joints;
+    const uint16_t *weights;
+    const float *position, *normal;
+    float *out_position, *out_normal; /* out_normal NULL: positions only */
+} SkinFastBlock;
+
+/* The last 1..lanes vertices of a mesh, copied so that a block never reads or
+ * writes past a stream; spare lanes repeat the last vertex, so they compute
+ * ordinary numbers that are thrown away. */
+typedef struct SkinFastPad {
+    uint8_t joints[SKIN_FAST_MAX_LANES * SKIN_MAX_INFLUENCES];
+    uint16_t weights[SKIN_FAST_MAX_LANES * SKIN_MAX_INFLUENCES];
+    float position[SKIN_FAST_MAX_LANES * 3 + 1], normal[SKIN_FAST_MAX_LANES * 3 + 1];
+    float out_position[SKIN_FAST_MAX_LANES * 3 + 1], out_normal[SKIN_FAST_MAX_LANES * 3 + 1];
+} SkinFastPad;
+
+static inline SkinFastBlock skin_fast_block_at(const Skin *s, Vec3 *out_position,
+                                               Vec3 *out_normal, int v)
+{
+    size_t i = (size_t)v, k = (size_t)v * SKIN_MAX_INFLUENCES;
+    SkinFastBlock b = {s->joints + k, s->weights + k, &s->position[i].x, &s->normal[i].x,
+                       &out_position[i].x, out_normal ? &out_normal[i].x : NULL};
+    return b;
+}
+
+/* Vertices [v, v + m) of s, 1 <= m <= lanes <= SKIN_FAST_MAX_LANES, as a block
+ * of `lanes` in pad. */
+static inline SkinFastBlock skin_fast_pad(SkinFastPad *pad, const Skin *s, Vec3 *out_normal,
+                                          int v, int m, int lanes)
+{
+    for (int i = 0; i < lanes; i++) {
+        size_t src = (size_t)(v + (i < m ? i : m - 1));
+        memcpy(pad->joints + SKIN_MAX_INFLUENCES * i, s->joints + src * SKIN_MAX_INFLUENCES,
+               SKIN_MAX_INFLUENCES);
+        memcpy(pad->weights + SKIN_MAX_INFLUENCES * i, s->weights + src * SKIN_MAX_INFLUENCES,
+               SKIN_MAX_INFLUENCES * sizeof *pad->weights);
+        memcpy(pad->position + 3 * i, &s->position[src], sizeof(Vec3));
+        memcpy(pad->normal + 3 * i, &s->normal[src], sizeof(Vec3));
+    }
+    pad->position[3 * lanes] = pad->normal[3 * lanes] = 0.0f;
+    SkinFastBlock b = {pad->joints, pad->weights, pad->position, pad->normal,
+                       pad->out_position, out_normal ? pad->out_normal : NULL};
+    return b;
+}
+
+static inline void skin_fast_unpad(const SkinFastPad *pad, Vec3 *out_position, Vec3 *out_normal,
+                                   int v, int m)
+{
+    memcpy(&out_position[v], pad->out_position, (size_t)m * sizeof(Vec3));
+    if (out_normal)
+        memcpy(&out_normal[v], pad->out_normal, (size_t)m * sizeof(Vec3));
+}
+
+/* Runs `step` (a statement using the SkinFastBlock b) over s in blocks of
+ * `lanes` vertices: in place while a block and one float beyond it lie within
+ * the streams (strictly fewer than n), then the last 1..lanes vertices through
+ * a padded copy. out_normal NULL: positions only. */
+#define SKIN_FAST_FOR_BLOCKS(s, out_position, out_normal, lanes, b, step)                      \
+    do {                                                                                       \
+        int skin_n_ = (s)->vertex_count, skin_v_ = 0;                                          \
+        for (; skin_v_ + (lanes) < skin_n_; skin_v_ += (lanes)) {                              \
+            SkinFastBlock b = skin_fast_block_at((s), (out_position), (out_normal), skin_v_);  \
+            step;                                                                              \
+        }                                                                                      \
+        if (skin_v_ < skin_n_) {                                                               \
+            SkinFastPad skin_pad_;                                                             \
+            SkinFastBlock b = skin_fast_pad(&skin_pad_, (s), (out_normal), skin_v_,            \
+                                            skin_n_ - skin_v_, (lanes));                       \
+            step;                                                                              \
+            skin_fast_unpad(&skin_pad_, (out_position), (out_normal), skin_v_,                 \
+                            skin_n_ - skin_v_);                                                \
+        }                                                                                      \
+    } while (0)
 
 void skin_base_rigid(const Skin *s, const Mat4 *palette, Vec3 *out_position, Vec3 *out_normal);
 void skin_base_lbs(const Skin *s, const Mat4 *palette, Vec3 *out_position, Vec3 *out_normal);
