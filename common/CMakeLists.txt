@@ -37,12 +37,15 @@ set_source_files_properties(${RIG_C} PROPERTIES COMPILE_OPTIONS "-Wno-overlength
 # build type (results are the same bits: no contraction, no reassociation).
 set_source_files_properties(quat.c PROPERTIES COMPILE_OPTIONS "-O3")
 # Skinning: the portable path vectorises at -O3 (no contraction either way);
-# the AVX2 + FMA path is its own file, built for those instructions and run
-# only when the CPU has them (skin_kernels checks), so binaries stay portable.
+# the AVX2 + FMA and AVX-512 paths are files of their own, each built for its
+# instructions and run only when the CPU (and for AVX-512 the OS) has them
+# (skin_kernels checks), so binaries stay portable.
 set_source_files_properties(skin_base.c PROPERTIES COMPILE_OPTIONS "-O3")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-    target_sources(fight_common PRIVATE skin_avx2.c)
+    target_sources(fight_common PRIVATE skin_avx2.c skin_avx512.c)
     set_source_files_properties(skin_avx2.c PROPERTIES COMPILE_OPTIONS "-O3;-mavx2;-mfma")
-    set_source_files_properties(skin.c PROPERTIES COMPILE_DEFINITIONS SKIN_HAVE_AVX2=1)
-    set_source_files_properties(skin_avx2.c PROPERTIES COMPILE_DEFINITIONS SKIN_HAVE_AVX2=1)
+    set_source_files_properties(skin_avx512.c PROPERTIES COMPILE_OPTIONS
+        "-O3;-mavx512f;-mavx512dq;-mavx512vl;-mavx512bw;-mfma")
+    set_source_files_properties(skin.c skin_avx2.c skin_avx512.c PROPERTIES
+        COMPILE_DEFINITIONS "SKIN_HAVE_AVX2=1;SKIN_HAVE_AVX512=1")
 endif()

@@ -279,6 +279,10 @@ static const SkinKernels skin_kernels_base = {"baseline", skin_base_rigid, skin_
 static const SkinKernels skin_kernels_avx2 = {"avx2", skin_avx2_rigid, skin_avx2_lbs,
                                               skin_avx2_dqs};
 #endif
+#if defined(SKIN_HAVE_AVX512)
+static const SkinKernels skin_kernels_avx512 = {"avx512", skin_avx512_rigid, skin_avx512_lbs,
+                                                skin_avx512_dqs};
+#endif
 
 static int skin_cpu_has_avx2(void)
 {
@@ -290,7 +294,40 @@ static int skin_cpu_has_avx2(void)
 #endif
 }
 
-SkinPath skin_best_path(void) { return skin_cpu_has_avx2() ? SKIN_PATH_AVX2 : SKIN_PATH_BASELINE; }
+/* The CPU has the AVX-512 subsets skin_avx512.c is built for, and the OS
+ * saves their state. __builtin_cpu_supports reads CPUID once (the compiler's
+ * runtime caches it). libgcc and compiler-rt also test XCR0 before they
+ * report AVX-512, but their documentation does not promise it (and
+ * compiler-rt skips the test on Darwin, which saves zmm state lazily), so
+ * XCR0 is read here: bits 1, 2 (SSE, AVX state) and 5, 6, 7 (opmask, upper
+ * halves of zmm0-15, zmm16-31) must all be set. XGETBV faults unless CPUID
+ * says OSXSAVE; both runtimes report "avx" only after seeing OSXSAVE (they
+ * need XCR0 for it), and that is what this relies on. No CPUID of its own:
+ * in a virtual machine each one is a trip to the hypervisor (1-3 us here),
+ * and this runs at every skin_* call. */
+static int skin_cpu_has_avx512(void)
+{
+#if defined(SKIN_HAVE_AVX512)
+    __builtin_cpu_init();
+    if (!__builtin_cpu_supports("avx") || !__builtin_cpu_supports("fma") ||
+        !__builtin_cpu_supports("avx512f") || !__builtin_cpu_supports("avx512dq") ||
+        !__builtin_cpu_supports("avx512vl") || !__builtin_cpu_supports("avx512bw"))
+        return 0;
+    unsigned lo, hi;
+    __asm__ volatile("xgetbv" : "=a"(lo), "=d"(hi) : "c"(0));
+    (void)hi;
+    return (lo & 0xE6u) == 0xE6u;
+#else
+    return 0;
+#endif
+}
+
+SkinPath skin_best_path(void)
+{
+    if (skin_cpu_has_avx512())
+        return SKIN_PATH_AVX512;
+    return skin_cpu_has_avx2() ? SKIN_PATH_AVX2 : SKIN_PATH_BASELINE;
+}
 
 const SkinKernels *skin_kernels(SkinPath path)
 {
@@ -301,6 +338,9 @@ const SkinKernels *skin_kernels(SkinPath path)
     case SKIN_PATH_REF: return &skin_kernels_ref;
 #if defined(SKIN_HAVE_AVX2)
     case SKIN_PATH_AVX2: return skin_cpu_has_avx2() ? &skin_kernels_avx2 : NULL;
+#endif
+#if defined(SKIN_HAVE_AVX512)
+    case SKIN_PATH_AVX512: return skin_cpu_has_avx512() ? &skin_kernels_avx512 : NULL;
 #endif
     default: return NULL;
     }

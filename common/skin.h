@@ -44,15 +44,19 @@
  * Palettes, one entry per joint, ready for a std140 uniform block:
  *   Mat4  (column-major, 64 bytes)  `layout(std140) uniform SkinPalette { mat4 u_skin[64]; };`
  *   DQuat (real xyzw, dual xyzw, 32 bytes)  `... { vec4 u_skin_dq[2 * 64]; };`
+ * Any alignment works; 64-byte aligned palettes (`_Alignas(64)`) run the
+ * AVX-512 path about 10% faster (no load straddles two cache lines).
  *
  * Kernels: each mode has a plain reference (skin_*_ref: per influence,
  * transform then blend, with the Vec3/Quat helpers; obviously correct and
  * slow) and fast paths (blend first, whole mesh per call, no allocation):
- * SKIN_PATH_BASELINE is portable C; SKIN_PATH_AVX2 uses AVX2 and FMA and is
- * chosen at run time when the CPU has them. skin_rigid/skin_lbs/skin_dqs take
- * the best path; skin_kernels(path) gives one path's table (tests compare every
- * available path with the reference). Outputs hold vertex_count Vec3s and must
- * not alias the skin's streams; out_normal NULL skins positions only.
+ * SKIN_PATH_BASELINE is portable C; SKIN_PATH_AVX2 uses AVX2 and FMA and
+ * SKIN_PATH_AVX512 AVX-512 (F, DQ, VL, BW) and FMA, each chosen at run time
+ * when the CPU has them (and for AVX-512, the OS saves the zmm state), the
+ * widest first. skin_rigid/skin_lbs/skin_dqs take the best path;
+ * skin_kernels(path) gives one path's table (tests compare every available
+ * path with the reference). Outputs hold vertex_count Vec3s and must not
+ * alias the skin's streams; out_normal NULL skins positions only.
  *
  * Memory: skin_init allocates the streams (mem.h), skin_free releases them.
  */
@@ -139,6 +143,7 @@ typedef enum SkinPath {
     SKIN_PATH_AUTO = 0, /* the best this CPU runs */
     SKIN_PATH_BASELINE, /* portable C (SSE2 once the compiler vectorises it) */
     SKIN_PATH_AVX2,     /* AVX2 + FMA intrinsics, x86-64 only */
+    SKIN_PATH_AVX512,   /* AVX-512 F/DQ/VL/BW + FMA intrinsics, x86-64 only */
     SKIN_PATH_REF,      /* the plain references */
     SKIN_PATH_COUNT
 } SkinPath;
@@ -149,7 +154,7 @@ typedef void (*SkinDqFn)(const Skin *s, const DQuat *palette, Vec3 *out_position
                          Vec3 *out_normal);
 
 typedef struct SkinKernels {
-    const char *name; /* "baseline", "avx2", "ref" */
+    const char *name; /* "baseline", "avx2", "avx512", "ref" */
     SkinMatFn rigid;
     SkinMatFn lbs;
     SkinDqFn dqs;

@@ -184,8 +184,8 @@ static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_mat(const Skin *s, const Mat4 *res
                                                   Vec3 *restrict out_normal, int influences,
                                                   int normals)
 {
-    SKIN_FAST_FOR_BLOCKS(s, out_position, normals ? out_normal : NULL, SKIN_AVX2_LANES, b,
-                         skin_avx2_mat_block(palette, b, influences, normals));
+    SKIN_FAST_FOR_BLOCKS(s, out_position, normals ? out_normal : NULL, SKIN_AVX2_LANES, i, b,
+                         next, skin_avx2_mat_block(palette, b, influences, normals));
 }
 
 /* ---- DQS ---- */
@@ -277,8 +277,8 @@ static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_dq(const Skin *s, const DQuat *res
                                                  Vec3 *restrict out_position,
                                                  Vec3 *restrict out_normal, int normals)
 {
-    SKIN_FAST_FOR_BLOCKS(s, out_position, normals ? out_normal : NULL, SKIN_AVX2_LANES, b,
-                         skin_avx2_dq_block(palette, b, normals));
+    SKIN_FAST_FOR_BLOCKS(s, out_position, normals ? out_normal : NULL, SKIN_AVX2_LANES, i, b,
+                         next, skin_avx2_dq_block(palette, b, normals));
 }
 
 SKIN_FAST_ENTRY_POINTS(avx2, skin_avx2_mat, skin_avx2_dq)

@@ -77,25 +77,37 @@ static inline void skin_fast_unpad(const SkinFastPad *pad, Vec3 *out_position, V
         memcpy(&out_normal[v], pad->out_normal, (size_t)m * sizeof(Vec3));
 }
 
-/* Runs `step` (a statement using the SkinFastBlock b) over s in blocks of
- * `lanes` vertices: in place while a block and one float beyond it lie within
- * the streams (strictly fewer than n), then the last 1..lanes vertices through
- * a padded copy. out_normal NULL: positions only. */
-#define SKIN_FAST_FOR_BLOCKS(s, out_position, out_normal, lanes, b, step)                      \
+/* Runs `step` over s in blocks of `lanes` vertices, a statement that sees
+ * the block's index i, the SkinFastBlock b, and next, a pointer to the block
+ * after it (NULL for the last) for work prepared a block ahead. Blocks run in
+ * place while a block and one float beyond it lie within the streams
+ * (strictly fewer than n); the last block, 1..lanes vertices, always goes
+ * through a padded copy (made before the first block, so that next can point
+ * at it). out_normal NULL: positions only. */
+#define SKIN_FAST_FOR_BLOCKS(s, out_position, out_normal, lanes, i, b, next, step)              \
     do {                                                                                       \
-        int skin_n_ = (s)->vertex_count, skin_v_ = 0;                                          \
-        for (; skin_v_ + (lanes) < skin_n_; skin_v_ += (lanes)) {                              \
-            SkinFastBlock b = skin_fast_block_at((s), (out_position), (out_normal), skin_v_);  \
+        int skin_n_ = (s)->vertex_count;                                                       \
+        int skin_blocks_ = (skin_n_ + (lanes)-1) / (lanes);                                    \
+        int skin_last_ = (lanes) * (skin_blocks_ - 1);                                         \
+        SkinFastPad skin_pad_;                                                                 \
+        SkinFastBlock skin_tail_ = skin_fast_pad(&skin_pad_, (s), (out_normal), skin_last_,    \
+                                                 skin_n_ - skin_last_, (lanes));               \
+        SkinFastBlock skin_at_ = skin_blocks_ > 1                                              \
+                                     ? skin_fast_block_at((s), (out_position), (out_normal), 0) \
+                                     : skin_tail_;                                             \
+        for (int i = 0; i < skin_blocks_; i++) {                                               \
+            SkinFastBlock b = skin_at_;                                                        \
+            if (i + 1 < skin_blocks_)                                                          \
+                skin_at_ = i + 2 < skin_blocks_                                                \
+                               ? skin_fast_block_at((s), (out_position), (out_normal),         \
+                                                    (lanes) * (i + 1))                         \
+                               : skin_tail_;                                                   \
+            const SkinFastBlock *next = i + 1 < skin_blocks_ ? &skin_at_ : NULL;               \
+            (void)next;                                                                        \
             step;                                                                              \
         }                                                                                      \
-        if (skin_v_ < skin_n_) {                                                               \
-            SkinFastPad skin_pad_;                                                             \
-            SkinFastBlock b = skin_fast_pad(&skin_pad_, (s), (out_normal), skin_v_,            \
-                                            skin_n_ - skin_v_, (lanes));                       \
-            step;                                                                              \
-            skin_fast_unpad(&skin_pad_, (out_position), (out_normal), skin_v_,                 \
-                            skin_n_ - skin_v_);                                                \
-        }                                                                                      \
+        skin_fast_unpad(&skin_pad_, (out_position), (out_normal), skin_last_,                  \
+                        skin_n_ - skin_last_);                                                 \
     } while (0)
 
 void skin_base_rigid(const Skin *s, const Mat4 *palette, Vec3 *out_position, Vec3 *out_normal);
@@ -136,6 +148,11 @@ void skin_base_dqs(const Skin *s, const DQuat *palette, Vec3 *out_position, Vec3
 void skin_avx2_rigid(const Skin *s, const Mat4 *palette, Vec3 *out_position, Vec3 *out_normal);
 void skin_avx2_lbs(const Skin *s, const Mat4 *palette, Vec3 *out_position, Vec3 *out_normal);
 void skin_avx2_dqs(const Skin *s, const DQuat *palette, Vec3 *out_position, Vec3 *out_normal);
+#endif
+#if defined(SKIN_HAVE_AVX512)
+void skin_avx512_rigid(const Skin *s, const Mat4 *palette, Vec3 *out_position, Vec3 *out_normal);
+void skin_avx512_lbs(const Skin *s, const Mat4 *palette, Vec3 *out_position, Vec3 *out_normal);
+void skin_avx512_dqs(const Skin *s, const DQuat *palette, Vec3 *out_position, Vec3 *out_normal);
 #endif
 
 #endif

@@ -246,12 +246,15 @@ static void test_best_path_is_a_real_path(void **state)
 {
     (void)state;
     SkinPath best = skin_best_path();
-    assert_true(best == SKIN_PATH_BASELINE || best == SKIN_PATH_AVX2);
+    assert_true(best == SKIN_PATH_BASELINE || best == SKIN_PATH_AVX2 || best == SKIN_PATH_AVX512);
     assert_ptr_equal(skin_kernels(SKIN_PATH_AUTO), skin_kernels(best));
     assert_non_null(skin_kernels(SKIN_PATH_BASELINE));
     assert_null(skin_kernels(SKIN_PATH_COUNT));
+    /* The best is the widest path this CPU runs. */
     if (best == SKIN_PATH_BASELINE)
         assert_null(skin_kernels(SKIN_PATH_AVX2));
+    if (best != SKIN_PATH_AVX512)
+        assert_null(skin_kernels(SKIN_PATH_AVX512));
 }
 
 /* The hemisphere alignment: negating palette entries (the same transforms)
