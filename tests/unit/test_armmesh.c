@@ -1,7 +1,8 @@
 /* test_armmesh: the generated arm meshes (counts per resolution, weights,
  * closed caps, bind pose) and how they look at the extremes: the elbow bent to
  * its limit and the wrist twisted, under rigid, linear blend and dual
- * quaternion skinning.
+ * quaternion skinning, on every skinning path this CPU runs (the test says
+ * which) and the reference.
  *
  * "No vertex crosses its bone's axis", precisely: for every ring vertex, with
  * the ring's bone B (ArmMeshRing.bone), its bind offset o from B's axis (unit,
@@ -253,6 +254,18 @@ static void test_caps_closed_and_outward(void **state)
     }
 }
 
+/* Skins s with one path's kernel for mode 0 (rigid), 1 (LBS) or 2 (DQS). */
+static void skin_mode(const SkinKernels *k, int mode, const Skin *s, const Mat4 *pal,
+                      const DQuat *dq, Vec3 *p, Vec3 *n)
+{
+    if (mode == 0)
+        k->rigid(s, pal, p, n);
+    else if (mode == 1)
+        k->lbs(s, pal, p, n);
+    else
+        k->dqs(s, dq, p, n);
+}
+
 /* The bind pose's palette is the identity up to rounding: every mode gives
  * back the bind positions and normals. */
 static void test_bind_pose_is_exact(void **state)
@@ -260,6 +273,9 @@ static void test_bind_pose_is_exact(void **state)
     (void)state;
     Rig rig;
     test_load_rig(&rig);
+    SkinPath paths[SKIN_PATH_COUNT + 1];
+    int npaths = test_skin_paths("test_bind_pose_is_exact", paths);
+    paths[npaths++] = SKIN_PATH_REF;
     for (int kind = 0; kind < ARMMESH_KINDS; kind++) {
         ArmMesh m;
         build(&m, &rig, (ArmMeshKind)kind, 4, 16);
@@ -269,17 +285,10 @@ static void test_bind_pose_is_exact(void **state)
         posed(&rig, s, vec3_make(0, 0, 0), vec3_make(0, 0, 0), vec3_make(0, 0, 0), world, pal, dq);
         Vec3 *p = mem_calloc((size_t)s->vertex_count, sizeof(Vec3));
         Vec3 *n = mem_calloc((size_t)s->vertex_count, sizeof(Vec3));
-        for (int path = SKIN_PATH_BASELINE; path < SKIN_PATH_COUNT; path++) {
-            const SkinKernels *k = skin_kernels((SkinPath)path);
-            if (!k)
-                continue;
+        for (int pi = 0; pi < npaths; pi++) {
+            const SkinKernels *k = skin_kernels(paths[pi]);
             for (int mode = 0; mode < 3; mode++) {
-                if (mode == 0)
-                    k->rigid(s, pal, p, n);
-                else if (mode == 1)
-                    k->lbs(s, pal, p, n);
-                else
-                    k->dqs(s, dq, p, n);
+                skin_mode(k, mode, s, pal, dq, p, n);
                 for (int v = 0; v < s->vertex_count; v++) {
                     if (vec3_distance(p[v], s->position[v]) > BIND_TOL ||
                         vec3_distance(n[v], s->normal[v]) > BIND_TOL)
@@ -343,6 +352,10 @@ static void test_extremes_stay_off_the_axis(void **state)
         {{90, 30, 45}, {elbow_max, 90, 0}, {90, twist_max, 40}},
         {{-60, -90, 160}, {elbow_max, -90, 0}, {-90, twist_min, -40}},
     };
+    /* Every path the CPU runs, and the reference; least[] is over them all. */
+    SkinPath paths[SKIN_PATH_COUNT + 1];
+    int npaths = test_skin_paths("test_extremes_stay_off_the_axis", paths);
+    paths[npaths++] = SKIN_PATH_REF;
     float least[3] = {INFINITY, INFINITY, INFINITY};
     for (int kind = 0; kind < ARMMESH_KINDS; kind++) {
         for (int r = 1; r <= 6; r += 5) {
@@ -354,24 +367,22 @@ static void test_extremes_stay_off_the_axis(void **state)
                 Mat4 world[RIG_NODES], pal[RIG_NODES];
                 DQuat dq[RIG_NODES];
                 posed(&rig, s, poses[i][0], poses[i][1], poses[i][2], world, pal, dq);
-                for (int mode = 0; mode < 3; mode++) {
-                    if (mode == 0)
-                        skin_rigid(s, pal, p, NULL);
-                    else if (mode == 1)
-                        skin_lbs(s, pal, p, NULL);
-                    else
-                        skin_dqs(s, dq, p, NULL);
-                    int ring = -1;
-                    float margin = axis_margin(&m, world, pal, p, &ring);
-                    if (!(margin > 0.0f))
-                        fail_msg("%s R=%d pose %zu mode %d: ring %d crosses its axis (%g)",
-                                 armmesh_kind_name((ArmMeshKind)kind), r, i, mode, ring,
-                                 (double)margin);
-                    if (kind == ARMMESH_WEIGHTED)
-                        least[mode] = fminf(least[mode], margin);
-                    /* rigid motions of one bone keep every ring's full radius */
-                    if (kind != ARMMESH_WEIGHTED)
-                        assert_float_near(margin, 1.0, 1e-4);
+                for (int pi = 0; pi < npaths; pi++) {
+                    const SkinKernels *k = skin_kernels(paths[pi]);
+                    for (int mode = 0; mode < 3; mode++) {
+                        skin_mode(k, mode, s, pal, dq, p, NULL);
+                        int ring = -1;
+                        float margin = axis_margin(&m, world, pal, p, &ring);
+                        if (!(margin > 0.0f))
+                            fail_msg("%s R=%d pose %zu, %s mode %d: ring %d crosses its axis (%g)",
+                                     armmesh_kind_name((ArmMeshKind)kind), r, i, k->name, mode,
+                                     ring, (double)margin);
+                        if (kind == ARMMESH_WEIGHTED)
+                            least[mode] = fminf(least[mode], margin);
+                        /* rigid motions of one bone keep every ring's full radius */
+                        if (kind != ARMMESH_WEIGHTED)
+                            assert_float_near(margin, 1.0, 1e-4);
+                    }
                 }
             }
             mem_free(p);

@@ -186,22 +186,23 @@ static void test_init_reports_nomem(void **state)
 }
 
 /* Every available fast path, every mode, positions only and with normals, on
- * sizes that cover every tail length of the 8-vertex blocks. */
+ * every size from 1 to 48 (each tail length of the 8- and 16-vertex blocks,
+ * after zero, one and two whole blocks) and a few larger ones. */
 static void test_fast_matches_reference(void **state)
 {
     (void)state;
-    static const int sizes[] = {1, 2, 3, 7, 8, 9, 15, 16, 17, 23, 24, 25, 100, 1001};
+    static const int larger[] = {63, 64, 65, 100, 257, 1001};
+    const int small = 48, nsizes = small + (int)(sizeof larger / sizeof larger[0]);
     const SkinKernels *ref = skin_kernels(SKIN_PATH_REF);
-    int paths = 0;
-    for (int path = SKIN_PATH_BASELINE; path < SKIN_PATH_COUNT; path++) {
-        const SkinKernels *k = skin_kernels((SkinPath)path);
-        if (!k || path == SKIN_PATH_REF)
-            continue;
-        paths++;
+    SkinPath paths[SKIN_PATH_COUNT];
+    int npaths = test_skin_paths("test_fast_matches_reference", paths);
+    assert_true(npaths >= 1);
+    for (int pi = 0; pi < npaths; pi++) {
+        const SkinKernels *k = skin_kernels(paths[pi]);
         TestRng r;
-        test_rng_seed(&r, 1000 + (uint64_t)path);
-        for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
-            int n = sizes[si];
+        test_rng_seed(&r, 1000 + (uint64_t)paths[pi]);
+        for (int si = 0; si < nsizes; si++) {
+            int n = si < small ? si + 1 : larger[si - small];
             Skin s;
             random_skin(&s, &r, n, 4);
             Mat4 pal[JOINTS];
@@ -236,10 +237,51 @@ static void test_fast_matches_reference(void **state)
             skin_free(&s);
         }
     }
-    assert_true(paths >= 1);
-    /* This machine's CPU decides what runs; say what was tested. */
-    print_message("fast paths tested: %d (best here: %s)\n", paths,
-                  skin_kernels(SKIN_PATH_AUTO)->name);
+}
+
+/* A fast path writes exactly its vertices: the outputs sit between guard
+ * vertices that must come back untouched, for every size 1 to 40. (The
+ * skin's streams are exactly vertex_count long, so in the sanitizer build a
+ * read past them fails here and in every other test.) */
+static void test_fast_stays_within_streams(void **state)
+{
+    (void)state;
+    SkinPath paths[SKIN_PATH_COUNT];
+    int npaths = test_skin_paths("test_fast_stays_within_streams", paths);
+    TestRng r;
+    test_rng_seed(&r, 4242);
+    Mat4 pal[JOINTS];
+    DQuat dq[JOINTS];
+    random_palette(&r, pal);
+    random_palette_dq(&r, dq);
+    const float guard = 12345.0f;
+    for (int n = 1; n <= 40; n++) {
+        Skin s;
+        random_skin(&s, &r, n, 4);
+        Vec3 *op = mem_calloc((size_t)n + 2, sizeof(Vec3)), *on = mem_calloc((size_t)n + 2, sizeof(Vec3));
+        for (int pi = 0; pi < npaths; pi++) {
+            const SkinKernels *k = skin_kernels(paths[pi]);
+            for (int mode = 0; mode < 3; mode++) {
+                for (int i = 0; i < n + 2; i++)
+                    op[i] = on[i] = vec3_make(guard, guard, guard);
+                if (mode == 0)
+                    k->rigid(&s, pal, op + 1, on + 1);
+                else if (mode == 1)
+                    k->lbs(&s, pal, op + 1, on + 1);
+                else
+                    k->dqs(&s, dq, op + 1, on + 1);
+                for (int end = 0; end < 2; end++) {
+                    int i = end ? n + 1 : 0;
+                    if (op[i].x != guard || op[i].y != guard || op[i].z != guard ||
+                        on[i].x != guard || on[i].y != guard || on[i].z != guard)
+                        fail_msg("%s mode %d n %d: wrote %s the outputs", k->name, mode, n,
+                                 end ? "past" : "before");
+                }
+            }
+        }
+        mem_free(op), mem_free(on);
+        skin_free(&s);
+    }
 }
 
 static void test_best_path_is_a_real_path(void **state)
@@ -451,6 +493,7 @@ int main(void)
         cmocka_unit_test(test_check_catches_broken_skins),
         cmocka_unit_test(test_init_reports_nomem),
         cmocka_unit_test(test_fast_matches_reference),
+        cmocka_unit_test(test_fast_stays_within_streams),
         cmocka_unit_test(test_best_path_is_a_real_path),
         cmocka_unit_test(test_dqs_antipodal),
         cmocka_unit_test(test_lbs_matches_cglm),

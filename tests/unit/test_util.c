@@ -104,3 +104,68 @@ int test_run(const char *cmd, const char *stdin_text, char *out, size_t out_size
         return -1;
     return WEXITSTATUS(status);
 }
+
+/* Whether every space-separated word of `flags` is on the "flags" line of
+ * /proc/cpuinfo: -1 when there is none (not Linux on x86). */
+static int test_cpuinfo_has(const char *flags)
+{
+    FILE *f = fopen("/proc/cpuinfo", "r");
+    if (!f)
+        return -1;
+    static char line[8192];
+    int found = -1;
+    while (found < 0 && fgets(line, sizeof line, f))
+        if (strncmp(line, "flags", 5) == 0)
+            found = 1;
+    fclose(f);
+    if (found < 0)
+        return -1;
+    char want[128];
+    snprintf(want, sizeof want, "%s", flags);
+    for (char *w = strtok(want, " "); w; w = strtok(NULL, " ")) {
+        char word[64];
+        snprintf(word, sizeof word, " %s", w);
+        size_t n = strlen(word);
+        const char *p = line;
+        int seen = 0;
+        while (!seen && (p = strstr(p, word)) != NULL) {
+            seen = p[n] == ' ' || p[n] == '\n' || p[n] == '\0';
+            p += n;
+        }
+        if (!seen)
+            return 0;
+    }
+    return 1;
+}
+
+int test_skin_paths(const char *test, SkinPath *paths)
+{
+    /* What the kernel must list for a path to be expected (x86 only). */
+    static const char *const needs[SKIN_PATH_COUNT] = {
+        [SKIN_PATH_AVX2] = "avx2 fma",
+        [SKIN_PATH_AVX512] = "avx512f avx512dq avx512vl avx512bw fma",
+    };
+    static const char *const names[SKIN_PATH_COUNT] = {
+        [SKIN_PATH_BASELINE] = "baseline", [SKIN_PATH_AVX2] = "avx2",
+        [SKIN_PATH_AVX512] = "avx512"};
+    char ran[128] = "", skipped[256] = "";
+    int count = 0;
+    for (int path = SKIN_PATH_BASELINE; path < SKIN_PATH_COUNT; path++) {
+        if (path == SKIN_PATH_REF)
+            continue;
+        const SkinKernels *k = skin_kernels((SkinPath)path);
+        if (k) {
+            paths[count++] = (SkinPath)path;
+            snprintf(ran + strlen(ran), sizeof ran - strlen(ran), " %s", k->name);
+            continue;
+        }
+        int listed = needs[path] ? test_cpuinfo_has(needs[path]) : -1;
+        if (listed == 1)
+            fail_msg("%s: /proc/cpuinfo lists %s, yet skin_kernels refuses the %s path", test,
+                     needs[path], names[path]);
+        snprintf(skipped + strlen(skipped), sizeof skipped - strlen(skipped),
+                 " %s (this CPU or OS lacks %s)", names[path], needs[path] ? needs[path] : "it");
+    }
+    print_message("%s: paths tested:%s; skipped:%s\n", test, ran, skipped[0] ? skipped : " none");
+    return count;
+}

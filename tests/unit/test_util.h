@@ -18,6 +18,7 @@
 #include "quat.h"
 #include "json.h"
 #include "rig.h"
+#include "skin.h"
 
 /* xorshift64*: deterministic, so a failing property case can be replayed. */
 typedef struct TestRng {
@@ -47,6 +48,14 @@ void test_write_file(const char *path, const char *text);
  * exit status (or -1 if it did not exit normally). */
 int test_run(const char *cmd, const char *stdin_text, char *out, size_t out_size, char *err,
              size_t err_size);
+
+/* The fast skinning paths to test here (every SkinPath but AUTO and REF that
+ * this build and CPU run) into paths[SKIN_PATH_COUNT], and their count. Says
+ * on stdout which run and which are skipped because the CPU (or the OS) lacks
+ * them, headed by `test`. Fails the test if /proc/cpuinfo, the kernel's own
+ * list, shows everything a path needs but skin_kernels refuses it, so that a
+ * broken check cannot skip a path in silence. */
+int test_skin_paths(const char *test, SkinPath *paths);
 
 #define assert_float_near(a, b, eps)                                                     \
     do {                                                                                 \
