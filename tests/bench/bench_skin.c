@@ -1,6 +1,7 @@
 /* bench_skin: CPU skinning throughput, one thread: rigid, linear blend and
- * dual quaternion, positions only and positions + normals, the best path beside
- * the portable baseline and the plain reference, and each figure also as bytes
+ * dual quaternion, positions only and positions + normals, the best path (the
+ * headline) beside every other path this CPU runs (AVX-512, AVX2, the
+ * portable baseline) and the plain reference, and each figure also as bytes
  * moved against the machine's streaming-copy bandwidth measured in the same
  * run. */
 #include "bench.h"
@@ -18,8 +19,9 @@ typedef enum SkinBenchMode { SB_RIGID, SB_LBS, SB_DQS, SB_MODES } SkinBenchMode;
 
 typedef struct SkinBench {
     Skin skin;
-    Mat4 palette[SKIN_BENCH_JOINTS];
-    DQuat palette_dq[SKIN_BENCH_JOINTS];
+    /* 64-byte aligned, as skin.h advises (no palette load straddles lines). */
+    _Alignas(64) Mat4 palette[SKIN_BENCH_JOINTS];
+    _Alignas(64) DQuat palette_dq[SKIN_BENCH_JOINTS];
     Vec3 *out_position, *out_normal;
     int reps; /* kernel calls per timed run */
 } SkinBench;
@@ -120,6 +122,18 @@ static int skin_bench_bytes(SkinBenchMode mode, int normals)
     return (normals ? 4 : 2) * (int)sizeof(Vec3) + influences;
 }
 
+/* The fast paths in the order the table lists them, widest first, with
+ * their --json key part. */
+static const struct {
+    SkinPath path;
+    const char *key, *label;
+} skin_bench_paths[] = {
+    {SKIN_PATH_AVX512, "avx512", "AVX-512 path"},
+    {SKIN_PATH_AVX2, "avx2", "AVX2 path"},
+    {SKIN_PATH_BASELINE, "base", "portable baseline path"},
+};
+#define SKIN_BENCH_PATHS (int)(sizeof skin_bench_paths / sizeof skin_bench_paths[0])
+
 static void skin_run(Bench *b)
 {
     static const char *const mode_key[SB_MODES] = {"rigid", "lbs", "dqs"};
@@ -130,8 +144,8 @@ static void skin_run(Bench *b)
     if (skin_bench_setup(&sb, n))
         return;
     int reps = b->quick ? 1 : 20;
+    SkinPath best_path = skin_best_path();
     const SkinKernels *best = skin_kernels(SKIN_PATH_AUTO);
-    const SkinKernels *base = skin_kernels(SKIN_PATH_BASELINE);
     const SkinKernels *ref = skin_kernels(SKIN_PATH_REF);
     double bw = bench_copy_bandwidth_gbps(b, b->quick ? (8u << 20) : (256u << 20));
     size_t working_set = (size_t)n * (size_t)skin_bench_bytes(SB_LBS, 1);
@@ -141,6 +155,9 @@ static void skin_run(Bench *b)
                "median of %d runs of %d calls",
                n, SKIN_MAX_INFLUENCES, SKIN_BENCH_JOINTS, b->runs, reps);
     bench_note(b, "best path here: %s; Mvps = million vertices per second", best->name);
+    for (int p = 0; p < SKIN_BENCH_PATHS; p++)
+        if (!skin_kernels(skin_bench_paths[p].path))
+            bench_note(b, "no %s figures: this CPU (or OS) lacks it", skin_bench_paths[p].label);
     bench_add(b, "mem_bw_gbps", bw, "GB/s", "streaming copy of 256 MB (read + write), DRAM");
     bench_add(b, "skin_ws_copy_gbps", bw_ws, "GB/s",
               "streaming copy of the LBS p+n working set (it fits in L3)");
@@ -152,16 +169,29 @@ static void skin_run(Bench *b)
             const char *what = normals ? "pn" : "p";
             const char *with = normals ? "positions + normals" : "positions";
             int bytes = skin_bench_bytes((SkinBenchMode)mode, normals);
-            double mv = skin_bench_mvps(b, &sb, best, (SkinBenchMode)mode, normals, reps);
-            double mv_base = skin_bench_mvps(b, &sb, base, (SkinBenchMode)mode, normals, reps);
+            double mv_path[SKIN_BENCH_PATHS], mv = 0.0;
+            for (int p = 0; p < SKIN_BENCH_PATHS; p++) {
+                const SkinKernels *k = skin_kernels(skin_bench_paths[p].path);
+                mv_path[p] = k ? skin_bench_mvps(b, &sb, k, (SkinBenchMode)mode, normals, reps) : 0.0;
+                if (skin_bench_paths[p].path == best_path)
+                    mv = mv_path[p];
+            }
             double mv_ref = skin_bench_mvps(b, &sb, ref, (SkinBenchMode)mode, normals,
                                             reps > 4 ? reps / 4 : 1);
             double gbps = mv * bytes * 1e-3;
             snprintf(key, sizeof key, "skin_%s_%s_mvps", mode_key[mode], what);
-            snprintf(label, sizeof label, "%s, %s, %s path", mode_name[mode], with, best->name);
+            snprintf(label, sizeof label, "%s, %s, best path (%s)", mode_name[mode], with,
+                     best->name);
             bench_add(b, key, mv, "Mvps", label);
-            snprintf(key, sizeof key, "skin_base_%s_%s_mvps", mode_key[mode], what);
-            bench_add(b, key, mv_base, "Mvps", "  the same, portable baseline path");
+            for (int p = 0; p < SKIN_BENCH_PATHS; p++) {
+                if (!skin_kernels(skin_bench_paths[p].path))
+                    continue;
+                snprintf(key, sizeof key, "skin_%s_%s_%s_mvps", skin_bench_paths[p].key,
+                         mode_key[mode], what);
+                snprintf(label, sizeof label, "  the same, %s%s", skin_bench_paths[p].label,
+                         skin_bench_paths[p].path == best_path ? " (the best, as above)" : "");
+                bench_add(b, key, mv_path[p], "Mvps", label);
+            }
             snprintf(key, sizeof key, "skin_ref_%s_%s_mvps", mode_key[mode], what);
             bench_add(b, key, mv_ref, "Mvps", "  the same, plain reference");
             snprintf(key, sizeof key, "skin_%s_%s_gbps", mode_key[mode], what);
@@ -177,7 +207,7 @@ static void skin_run(Bench *b)
         }
     }
     bench_add(b, "skin_dqs_over_lbs_time", lbs_pn / dqs_pn, "x",
-              "DQS p+n time / LBS p+n time (target <= 1.5)");
+              "DQS p+n time / LBS p+n time, best path (target <= 1.5)");
     skin_free(&sb.skin);
     bench_free(sb.out_position);
     bench_free(sb.out_normal);
