@@ -43,9 +43,12 @@ set_source_files_properties(quat.c PROPERTIES COMPILE_OPTIONS "-O3")
 set_source_files_properties(skin_base.c PROPERTIES COMPILE_OPTIONS "-O3")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
     target_sources(fight_common PRIVATE skin_avx2.c skin_avx512.c)
-    set_source_files_properties(skin_avx2.c PROPERTIES COMPILE_OPTIONS "-O3;-mavx2;-mfma")
+    # Contraction on in these two (after the project's -ffp-contract=off): the
+    # DQS arithmetic they share with the baseline (skin_fast.h) becomes FMAs.
+    set_source_files_properties(skin_avx2.c PROPERTIES COMPILE_OPTIONS
+        "-O3;-mavx2;-mfma;-ffp-contract=fast")
     set_source_files_properties(skin_avx512.c PROPERTIES COMPILE_OPTIONS
-        "-O3;-mavx512f;-mavx512dq;-mavx512vl;-mavx512bw;-mfma")
+        "-O3;-mavx512f;-mavx512dq;-mavx512vl;-mavx512bw;-mfma;-ffp-contract=fast")
     set_source_files_properties(skin.c skin_avx2.c skin_avx512.c PROPERTIES
         COMPILE_DEFINITIONS "SKIN_HAVE_AVX2=1;SKIN_HAVE_AVX512=1")
 endif()

@@ -212,22 +212,7 @@ static SKIN_AVX2_ALWAYS_INLINE __m256 skin_avx2_dq_blend(const DQuat *restrict p
     return _mm256_add_ps(lo, hi);
 }
 
-/* v + k * rv x (rw v + rv x v): v rotated by the unnormalised rotation r, with
- * k = 2 / |r|^2. */
-static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_rotate(__m256 rx, __m256 ry, __m256 rz, __m256 rw,
-                                                     __m256 k, __m256 *x, __m256 *y, __m256 *z,
-                                                     __m256 tx, __m256 ty, __m256 tz)
-{
-    __m256 cx = _mm256_fmadd_ps(rw, *x, _mm256_fmsub_ps(ry, *z, _mm256_mul_ps(rz, *y)));
-    __m256 cy = _mm256_fmadd_ps(rw, *y, _mm256_fmsub_ps(rz, *x, _mm256_mul_ps(rx, *z)));
-    __m256 cz = _mm256_fmadd_ps(rw, *z, _mm256_fmsub_ps(rx, *y, _mm256_mul_ps(ry, *x)));
-    __m256 ex = _mm256_fmsub_ps(ry, cz, _mm256_mul_ps(rz, cy));
-    __m256 ey = _mm256_fmsub_ps(rz, cx, _mm256_mul_ps(rx, cz));
-    __m256 ez = _mm256_fmsub_ps(rx, cy, _mm256_mul_ps(ry, cx));
-    *x = _mm256_fmadd_ps(k, _mm256_add_ps(ex, tx), *x);
-    *y = _mm256_fmadd_ps(k, _mm256_add_ps(ey, ty), *y);
-    *z = _mm256_fmadd_ps(k, _mm256_add_ps(ez, tz), *z);
-}
+SKIN_FAST_DQ_APPLY(__m256, skin_avx2_dq_apply)
 
 /* Eight vertices: blend each, transpose, then normalise and apply in lanes. */
 static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_dq_block(const DQuat *restrict palette,
@@ -251,26 +236,14 @@ static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_dq_block(const DQuat *restrict pal
     __m256 rz = _mm256_permute2f128_ps(s2, s6, 0x20), dz = _mm256_permute2f128_ps(s2, s6, 0x31);
     __m256 rw = _mm256_permute2f128_ps(s3, s7, 0x20), dw = _mm256_permute2f128_ps(s3, s7, 0x31);
 
-    __m256 n2 = _mm256_fmadd_ps(rx, rx, _mm256_fmadd_ps(ry, ry, _mm256_fmadd_ps(rz, rz,
-                                                                         _mm256_mul_ps(rw, rw))));
-    __m256 k = _mm256_div_ps(_mm256_set1_ps(2.0f), _mm256_max_ps(n2, _mm256_set1_ps(1e-30f)));
-    /* t = rw dv - dw rv + rv x dv */
-    __m256 tx = _mm256_fmadd_ps(rw, dx, _mm256_fnmadd_ps(dw, rx, _mm256_fmsub_ps(ry, dz,
-                                                                     _mm256_mul_ps(rz, dy))));
-    __m256 ty = _mm256_fmadd_ps(rw, dy, _mm256_fnmadd_ps(dw, ry, _mm256_fmsub_ps(rz, dx,
-                                                                     _mm256_mul_ps(rx, dz))));
-    __m256 tz = _mm256_fmadd_ps(rw, dz, _mm256_fnmadd_ps(dw, rz, _mm256_fmsub_ps(rx, dy,
-                                                                     _mm256_mul_ps(ry, dx))));
-    __m256 x, y, z;
+    __m256 x, y, z, nx = _mm256_setzero_ps(), ny = nx, nz = nx;
     skin_avx2_load_soa(blk.position, &x, &y, &z);
-    skin_avx2_rotate(rx, ry, rz, rw, k, &x, &y, &z, tx, ty, tz);
+    if (normals)
+        skin_avx2_load_soa(blk.normal, &nx, &ny, &nz);
+    skin_avx2_dq_apply(rx, ry, rz, rw, dx, dy, dz, dw, &x, &y, &z, &nx, &ny, &nz, normals);
     skin_avx2_store_aos(blk.out_position, x, y, z);
-    if (normals) {
-        __m256 zero = _mm256_setzero_ps();
-        skin_avx2_load_soa(blk.normal, &x, &y, &z);
-        skin_avx2_rotate(rx, ry, rz, rw, k, &x, &y, &z, zero, zero, zero);
-        skin_avx2_store_aos(blk.out_normal, x, y, z);
-    }
+    if (normals)
+        skin_avx2_store_aos(blk.out_normal, nx, ny, nz);
 }
 
 static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_dq(const Skin *s, const DQuat *restrict palette,

@@ -314,22 +314,7 @@ static SKIN_AVX512_INLINE void skin_avx512_dq_group(const char *palette, const u
                                                                                 _mm512_mul_ps(w0, d[0]))));
 }
 
-/* v + k * rv x (rw v + rv x v) + k t: v rotated by the unnormalised rotation
- * r (k = 2 / |r|^2) and moved by t (zero for directions). */
-static SKIN_AVX512_INLINE void skin_avx512_rotate(__m512 rx, __m512 ry, __m512 rz, __m512 rw,
-                                                  __m512 k, __m512 *x, __m512 *y, __m512 *z,
-                                                  __m512 tx, __m512 ty, __m512 tz)
-{
-    __m512 cx = _mm512_fmadd_ps(rw, *x, _mm512_fmsub_ps(ry, *z, _mm512_mul_ps(rz, *y)));
-    __m512 cy = _mm512_fmadd_ps(rw, *y, _mm512_fmsub_ps(rz, *x, _mm512_mul_ps(rx, *z)));
-    __m512 cz = _mm512_fmadd_ps(rw, *z, _mm512_fmsub_ps(rx, *y, _mm512_mul_ps(ry, *x)));
-    __m512 ex = _mm512_fmsub_ps(ry, cz, _mm512_mul_ps(rz, cy));
-    __m512 ey = _mm512_fmsub_ps(rz, cx, _mm512_mul_ps(rx, cz));
-    __m512 ez = _mm512_fmsub_ps(rx, cy, _mm512_mul_ps(ry, cx));
-    *x = _mm512_fmadd_ps(k, _mm512_add_ps(ex, tx), *x);
-    *y = _mm512_fmadd_ps(k, _mm512_add_ps(ey, ty), *y);
-    *z = _mm512_fmadd_ps(k, _mm512_add_ps(ez, tz), *z);
-}
+SKIN_FAST_DQ_APPLY(__m512, skin_avx512_dq_apply)
 
 /* 16 vertices: blend by groups, transpose into 16 lanes, normalise and apply. */
 static SKIN_AVX512_INLINE void skin_avx512_dq_block(const DQuat *restrict palette,
@@ -346,26 +331,14 @@ static SKIN_AVX512_INLINE void skin_avx512_dq_block(const DQuat *restrict palett
     skin_avx512_transpose_lanes(real, &rx, &ry, &rz, &rw);
     skin_avx512_transpose_lanes(dual, &dx, &dy, &dz, &dw);
 
-    __m512 n2 = _mm512_fmadd_ps(rx, rx, _mm512_fmadd_ps(ry, ry, _mm512_fmadd_ps(rz, rz,
-                                                                         _mm512_mul_ps(rw, rw))));
-    __m512 k = _mm512_div_ps(_mm512_set1_ps(2.0f), _mm512_max_ps(n2, _mm512_set1_ps(1e-30f)));
-    /* t = rw dv - dw rv + rv x dv */
-    __m512 tx = _mm512_fmadd_ps(rw, dx, _mm512_fnmadd_ps(dw, rx, _mm512_fmsub_ps(ry, dz,
-                                                                     _mm512_mul_ps(rz, dy))));
-    __m512 ty = _mm512_fmadd_ps(rw, dy, _mm512_fnmadd_ps(dw, ry, _mm512_fmsub_ps(rz, dx,
-                                                                     _mm512_mul_ps(rx, dz))));
-    __m512 tz = _mm512_fmadd_ps(rw, dz, _mm512_fnmadd_ps(dw, rz, _mm512_fmsub_ps(rx, dy,
-                                                                     _mm512_mul_ps(ry, dx))));
-    __m512 x, y, z;
+    __m512 x, y, z, nx = _mm512_setzero_ps(), ny = nx, nz = nx;
     skin_avx512_load_soa(blk.position, &x, &y, &z);
-    skin_avx512_rotate(rx, ry, rz, rw, k, &x, &y, &z, tx, ty, tz);
+    if (normals)
+        skin_avx512_load_soa(blk.normal, &nx, &ny, &nz);
+    skin_avx512_dq_apply(rx, ry, rz, rw, dx, dy, dz, dw, &x, &y, &z, &nx, &ny, &nz, normals);
     skin_avx512_store_soa(blk.out_position, x, y, z);
-    if (normals) {
-        __m512 zero = _mm512_setzero_ps();
-        skin_avx512_load_soa(blk.normal, &x, &y, &z);
-        skin_avx512_rotate(rx, ry, rz, rw, k, &x, &y, &z, zero, zero, zero);
-        skin_avx512_store_soa(blk.out_normal, x, y, z);
-    }
+    if (normals)
+        skin_avx512_store_soa(blk.out_normal, nx, ny, nz);
 }
 
 static SKIN_AVX512_INLINE void skin_avx512_dq(const Skin *s, const DQuat *restrict palette,

@@ -2,10 +2,11 @@
  *
  * Blend first, then transform once: a vertex's four palette matrices are
  * blended into one, column by column in four-float vectors, and applied to
- * the position and the normal. DQS gathers the blended dual quaternions of SKIN_BASE_BLOCK vertices
- * into structure-of-arrays form and then runs the normalise-and-transform
- * arithmetic as one branch-free loop over the block, which vectorises. Same
- * contracts as skin.h; compiled -O3 (see common/CMakeLists.txt).
+ * the position and the normal. DQS gathers the blended dual quaternions of
+ * SKIN_BASE_BLOCK vertices into structure-of-arrays form and then runs the
+ * normalise-and-transform arithmetic the SIMD paths share (SKIN_FAST_DQ_APPLY)
+ * as one branch-free loop over the block, which vectorises. Same contracts as
+ * skin.h; compiled -O3 (see common/CMakeLists.txt).
  */
 #include "skin_fast.h"
 
@@ -99,37 +100,15 @@ static inline void skin_base_blend_dq(const DQuat *restrict palette, const uint8
     *dual = d;
 }
 
-/* For an unnormalised real part r, with k = 2 / |r|^2:
- *   rotation    v' = v + k * rv x (rw v + rv x v)
- *   translation t  = k * (rw dv - dw rv + rv x dv)
- * which is the unit dual quaternion's transform without a square root. */
+SKIN_FAST_DQ_APPLY(float, skin_base_dq_apply)
+
+/* The block's normalise-and-apply, one branch-free loop over its lanes. */
 static inline void skin_base_dq_lanes(SkinBaseDqBlock *restrict b, int normals)
 {
-    for (int i = 0; i < SKIN_BASE_BLOCK; i++) {
-        float rx = b->rx[i], ry = b->ry[i], rz = b->rz[i], rw = b->rw[i];
-        float n2 = rx * rx + ry * ry + rz * rz + rw * rw;
-        float k = 2.0f / (n2 > 1e-30f ? n2 : 1e-30f);
-        float dx = b->dx[i], dy = b->dy[i], dz = b->dz[i], dw = b->dw[i];
-        float tx = rw * dx - dw * rx + (ry * dz - rz * dy);
-        float ty = rw * dy - dw * ry + (rz * dx - rx * dz);
-        float tz = rw * dz - dw * rz + (rx * dy - ry * dx);
-        float px = b->px[i], py = b->py[i], pz = b->pz[i];
-        float cx = rw * px + (ry * pz - rz * py);
-        float cy = rw * py + (rz * px - rx * pz);
-        float cz = rw * pz + (rx * py - ry * px);
-        b->px[i] = px + k * ((ry * cz - rz * cy) + tx);
-        b->py[i] = py + k * ((rz * cx - rx * cz) + ty);
-        b->pz[i] = pz + k * ((rx * cy - ry * cx) + tz);
-        if (normals) {
-            float nx = b->nx[i], ny = b->ny[i], nz = b->nz[i];
-            float ax = rw * nx + (ry * nz - rz * ny);
-            float ay = rw * ny + (rz * nx - rx * nz);
-            float az = rw * nz + (rx * ny - ry * nx);
-            b->nx[i] = nx + k * (ry * az - rz * ay);
-            b->ny[i] = ny + k * (rz * ax - rx * az);
-            b->nz[i] = nz + k * (rx * ay - ry * ax);
-        }
-    }
+    for (int i = 0; i < SKIN_BASE_BLOCK; i++)
+        skin_base_dq_apply(b->rx[i], b->ry[i], b->rz[i], b->rw[i], b->dx[i], b->dy[i], b->dz[i],
+                           b->dw[i], &b->px[i], &b->py[i], &b->pz[i], &b->nx[i], &b->ny[i],
+                           &b->nz[i], normals);
 }
 
 static inline void skin_base_dq(const Skin *s, const DQuat *restrict palette,

@@ -110,6 +110,45 @@ static inline void skin_fast_unpad(const SkinFastPad *pad, Vec3 *out_position, V
                         skin_n_ - skin_last_);                                                 \
     } while (0)
 
+/* DQS's normalise-and-apply, the arithmetic every fast path shares, written
+ * once for any V that has + - * / (float, or a GCC/clang vector type such as
+ * __m256 or __m512; a scalar operand is broadcast): SKIN_FAST_DQ_APPLY(V,
+ * name) defines name() for one lane, or a register of lanes, of blended dual
+ * quaternions r + e d whose real part is not normalised. With k = 2 / |r|^2,
+ *   t  = rw dv - dw rv + rv x dv           (the translation, over k)
+ *   p' = p + k (rv x (rw p + rv x p) + t)
+ *   n' = n + k  rv x (rw n + rv x n)
+ * which is the unit dual quaternion's transform without a square root, and
+ * scale-free (the SIMD paths leave their weights unorm16). The 1e-30 keeps a
+ * zero blend finite. The SIMD files compile it with contraction on (FMAs);
+ * the baseline without. */
+#define SKIN_FAST_DQ_APPLY(V, name)                                                            \
+    static inline __attribute__((always_inline)) void name(                                    \
+        V rx, V ry, V rz, V rw, V dx, V dy, V dz, V dw, V *px, V *py, V *pz, V *nx, V *ny,     \
+        V *nz, int normals)                                                                    \
+    {                                                                                          \
+        V k = 2.0f / (rx * rx + ry * ry + rz * rz + rw * rw + 1e-30f);                         \
+        V tx = rw * dx - dw * rx + (ry * dz - rz * dy);                                        \
+        V ty = rw * dy - dw * ry + (rz * dx - rx * dz);                                        \
+        V tz = rw * dz - dw * rz + (rx * dy - ry * dx);                                        \
+        V x = *px, y = *py, z = *pz;                                                           \
+        V cx = rw * x + (ry * z - rz * y);                                                     \
+        V cy = rw * y + (rz * x - rx * z);                                                     \
+        V cz = rw * z + (rx * y - ry * x);                                                     \
+        *px = x + k * ((ry * cz - rz * cy) + tx);                                              \
+        *py = y + k * ((rz * cx - rx * cz) + ty);                                              \
+        *pz = z + k * ((rx * cy - ry * cx) + tz);                                              \
+        if (normals) {                                                                         \
+            x = *nx, y = *ny, z = *nz;                                                         \
+            cx = rw * x + (ry * z - rz * y);                                                   \
+            cy = rw * y + (rz * x - rx * z);                                                   \
+            cz = rw * z + (rx * y - ry * x);                                                   \
+            *nx = x + k * (ry * cz - rz * cy);                                                 \
+            *ny = y + k * (rz * cx - rx * cz);                                                 \
+            *nz = z + k * (rx * cy - ry * cx);                                                 \
+        }                                                                                      \
+    }
+
 void skin_base_rigid(const Skin *s, const Mat4 *palette, Vec3 *out_position, Vec3 *out_normal);
 void skin_base_lbs(const Skin *s, const Mat4 *palette, Vec3 *out_position, Vec3 *out_normal);
 void skin_base_dqs(const Skin *s, const DQuat *palette, Vec3 *out_position, Vec3 *out_normal);
