@@ -5,8 +5,9 @@
  * Tolerance, fast path against reference: 1e-5 absolute. Positions here are
  * below 3 m in magnitude, where a float's half ulp is 1.2e-7; each output is a
  * sum of about ten rounded products in either path, in another order (and with
- * fused multiply-adds on AVX2), so they can differ by about 10 * 2 * 1.2e-7 =
- * 2.4e-6; normals (unit) also carry the 2e-7 of rsqrt plus a Newton step.
+ * fused multiply-adds on AVX2 and AVX-512), so they can differ by about
+ * 10 * 2 * 1.2e-7 = 2.4e-6; normals (unit) also carry the 2e-7 of rsqrt (or
+ * rsqrt14) plus a Newton step.
  * 1e-5 keeps a margin of four over that, and is still 10 micrometres: any
  * real mistake (a wrong weight, joint, sign or column) is off by millimetres
  * or more.
