@@ -23,12 +23,11 @@
  * Vec3 streams are read and written 16 bytes at a time: a load takes the next
  * vertex's x along (ignored), a store writes junk into the next vertex's x,
  * which the next store overwrites. So the last vertices go through padded
- * copies (SkinAvx2Pad), never past the end of a stream.
+ * copies (SKIN_FAST_FOR_BLOCKS), never past the end of a stream.
  */
 #include "skin_fast.h"
 
 #include <immintrin.h>
-#include <string.h>
 
 #define SKIN_AVX2_ALWAYS_INLINE inline __attribute__((always_inline))
 
@@ -91,61 +90,6 @@ static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_store_aos(float *p, __m256 x, __m2
     _mm_storeu_ps(p + 21, _mm256_extractf128_ps(v3, 1));
 }
 
-/* Eight vertices' inputs and outputs: joints and weights 32 each; positions
- * and normals 24 floats plus one readable (or writable) beyond. */
-typedef struct SkinAvx2Block {
-    const uint8_t *joints;
-    const uint16_t *weights;
-    const float *position, *normal;
-    float *out_position, *out_normal;
-} SkinAvx2Block;
-
-/* The last 1..8 vertices of a mesh, copied so that a block never reads or
- * writes past a stream; spare lanes repeat the last vertex, so they compute
- * ordinary numbers that are thrown away. */
-typedef struct SkinAvx2Pad {
-    uint8_t joints[SKIN_AVX2_LANES * SKIN_MAX_INFLUENCES];
-    uint16_t weights[SKIN_AVX2_LANES * SKIN_MAX_INFLUENCES];
-    float position[SKIN_AVX2_LANES * 3 + 1], normal[SKIN_AVX2_LANES * 3 + 1];
-    float out_position[SKIN_AVX2_LANES * 3 + 1], out_normal[SKIN_AVX2_LANES * 3 + 1];
-} SkinAvx2Pad;
-
-static inline SkinAvx2Block skin_avx2_block_at(const Skin *s, Vec3 *out_position,
-                                               Vec3 *out_normal, int v)
-{
-    size_t i = (size_t)v, k = (size_t)v * SKIN_MAX_INFLUENCES;
-    SkinAvx2Block b = {s->joints + k, s->weights + k, &s->position[i].x, &s->normal[i].x,
-                       &out_position[i].x, out_normal ? &out_normal[i].x : NULL};
-    return b;
-}
-
-static inline SkinAvx2Block skin_avx2_pad(SkinAvx2Pad *pad, const Skin *s, int v, int m)
-{
-    for (int i = 0; i < SKIN_AVX2_LANES; i++) {
-        size_t src = (size_t)(v + (i < m ? i : m - 1));
-        memcpy(pad->joints + SKIN_MAX_INFLUENCES * i, s->joints + src * SKIN_MAX_INFLUENCES,
-               SKIN_MAX_INFLUENCES);
-        memcpy(pad->weights + SKIN_MAX_INFLUENCES * i, s->weights + src * SKIN_MAX_INFLUENCES,
-               SKIN_MAX_INFLUENCES * sizeof *pad->weights);
-        memcpy(pad->position + 3 * i, &s->position[src], sizeof(Vec3));
-        memcpy(pad->normal + 3 * i, &s->normal[src], sizeof(Vec3));
-    }
-    pad->position[SKIN_AVX2_LANES * 3] = pad->normal[SKIN_AVX2_LANES * 3] = 0.0f;
-    SkinAvx2Block b = {pad->joints, pad->weights, pad->position, pad->normal,
-                       pad->out_position, pad->out_normal};
-    return b;
-}
-
-static inline void skin_avx2_unpad(const SkinAvx2Pad *pad, Vec3 *out_position,
-                                   Vec3 *out_normal, int v, int m)
-{
-    memcpy(&out_position[v], pad->out_position, (size_t)m * sizeof(Vec3));
-    if (out_normal)
-        memcpy(&out_normal[v], pad->out_normal, (size_t)m * sizeof(Vec3));
-}
-
-/* Rigid and LBS for eight vertices: blend (a tree, not a chain), transform,
- * renormalise the normals in lanes. */
 /* The blended matrix of one vertex as [c0 | c1], [c2 | c3]; w holds its four
  * weights in lanes first .. first + 3 (raw unorm16 values, see
  * skin_avx2_mat_block). */
@@ -194,7 +138,7 @@ static SKIN_AVX2_ALWAYS_INLINE __m256 skin_avx2_apply2(__m256 a01, __m256 a23, _
 /* Rigid and LBS for eight vertices, two at a time: both blends, then both
  * positions and both normals in one register each (renormalised there). */
 static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_mat_block(const Mat4 *restrict palette,
-                                                        SkinAvx2Block b, int influences,
+                                                        SkinFastBlock b, int influences,
                                                         int normals)
 {
     for (int i = 0; i < SKIN_AVX2_LANES; i += 2) {
@@ -240,16 +184,8 @@ static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_mat(const Skin *s, const Mat4 *res
                                                   Vec3 *restrict out_normal, int influences,
                                                   int normals)
 {
-    int n = s->vertex_count, v = 0;
-    /* Strictly fewer than n: a block reads and writes one float past it. */
-    for (; v + SKIN_AVX2_LANES < n; v += SKIN_AVX2_LANES)
-        skin_avx2_mat_block(palette, skin_avx2_block_at(s, out_position, out_normal, v),
-                            influences, normals);
-    if (v < n) {
-        SkinAvx2Pad pad;
-        skin_avx2_mat_block(palette, skin_avx2_pad(&pad, s, v, n - v), influences, normals);
-        skin_avx2_unpad(&pad, out_position, normals ? out_normal : NULL, v, n - v);
-    }
+    SKIN_FAST_FOR_BLOCKS(s, out_position, normals ? out_normal : NULL, SKIN_AVX2_LANES, i, b,
+                         next, skin_avx2_mat_block(palette, b, influences, normals));
 }
 
 /* ---- DQS ---- */
@@ -276,26 +212,11 @@ static SKIN_AVX2_ALWAYS_INLINE __m256 skin_avx2_dq_blend(const DQuat *restrict p
     return _mm256_add_ps(lo, hi);
 }
 
-/* v + k * rv x (rw v + rv x v): v rotated by the unnormalised rotation r, with
- * k = 2 / |r|^2. */
-static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_rotate(__m256 rx, __m256 ry, __m256 rz, __m256 rw,
-                                                     __m256 k, __m256 *x, __m256 *y, __m256 *z,
-                                                     __m256 tx, __m256 ty, __m256 tz)
-{
-    __m256 cx = _mm256_fmadd_ps(rw, *x, _mm256_fmsub_ps(ry, *z, _mm256_mul_ps(rz, *y)));
-    __m256 cy = _mm256_fmadd_ps(rw, *y, _mm256_fmsub_ps(rz, *x, _mm256_mul_ps(rx, *z)));
-    __m256 cz = _mm256_fmadd_ps(rw, *z, _mm256_fmsub_ps(rx, *y, _mm256_mul_ps(ry, *x)));
-    __m256 ex = _mm256_fmsub_ps(ry, cz, _mm256_mul_ps(rz, cy));
-    __m256 ey = _mm256_fmsub_ps(rz, cx, _mm256_mul_ps(rx, cz));
-    __m256 ez = _mm256_fmsub_ps(rx, cy, _mm256_mul_ps(ry, cx));
-    *x = _mm256_fmadd_ps(k, _mm256_add_ps(ex, tx), *x);
-    *y = _mm256_fmadd_ps(k, _mm256_add_ps(ey, ty), *y);
-    *z = _mm256_fmadd_ps(k, _mm256_add_ps(ez, tz), *z);
-}
+SKIN_FAST_DQ_APPLY(__m256, skin_avx2_dq_apply)
 
 /* Eight vertices: blend each, transpose, then normalise and apply in lanes. */
 static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_dq_block(const DQuat *restrict palette,
-                                                       SkinAvx2Block blk, int normals)
+                                                       SkinFastBlock blk, int normals)
 {
     __m256 b[SKIN_AVX2_LANES];
     for (int i = 0; i < SKIN_AVX2_LANES; i++)
@@ -315,40 +236,22 @@ static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_dq_block(const DQuat *restrict pal
     __m256 rz = _mm256_permute2f128_ps(s2, s6, 0x20), dz = _mm256_permute2f128_ps(s2, s6, 0x31);
     __m256 rw = _mm256_permute2f128_ps(s3, s7, 0x20), dw = _mm256_permute2f128_ps(s3, s7, 0x31);
 
-    __m256 n2 = _mm256_fmadd_ps(rx, rx, _mm256_fmadd_ps(ry, ry, _mm256_fmadd_ps(rz, rz,
-                                                                         _mm256_mul_ps(rw, rw))));
-    __m256 k = _mm256_div_ps(_mm256_set1_ps(2.0f), _mm256_max_ps(n2, _mm256_set1_ps(1e-30f)));
-    /* t = rw dv - dw rv + rv x dv */
-    __m256 tx = _mm256_fmadd_ps(rw, dx, _mm256_fnmadd_ps(dw, rx, _mm256_fmsub_ps(ry, dz,
-                                                                     _mm256_mul_ps(rz, dy))));
-    __m256 ty = _mm256_fmadd_ps(rw, dy, _mm256_fnmadd_ps(dw, ry, _mm256_fmsub_ps(rz, dx,
-                                                                     _mm256_mul_ps(rx, dz))));
-    __m256 tz = _mm256_fmadd_ps(rw, dz, _mm256_fnmadd_ps(dw, rz, _mm256_fmsub_ps(rx, dy,
-                                                                     _mm256_mul_ps(ry, dx))));
-    __m256 x, y, z;
+    __m256 x, y, z, nx = _mm256_setzero_ps(), ny = nx, nz = nx;
     skin_avx2_load_soa(blk.position, &x, &y, &z);
-    skin_avx2_rotate(rx, ry, rz, rw, k, &x, &y, &z, tx, ty, tz);
+    if (normals)
+        skin_avx2_load_soa(blk.normal, &nx, &ny, &nz);
+    skin_avx2_dq_apply(rx, ry, rz, rw, dx, dy, dz, dw, &x, &y, &z, &nx, &ny, &nz, normals);
     skin_avx2_store_aos(blk.out_position, x, y, z);
-    if (normals) {
-        __m256 zero = _mm256_setzero_ps();
-        skin_avx2_load_soa(blk.normal, &x, &y, &z);
-        skin_avx2_rotate(rx, ry, rz, rw, k, &x, &y, &z, zero, zero, zero);
-        skin_avx2_store_aos(blk.out_normal, x, y, z);
-    }
+    if (normals)
+        skin_avx2_store_aos(blk.out_normal, nx, ny, nz);
 }
 
 static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_dq(const Skin *s, const DQuat *restrict palette,
                                                  Vec3 *restrict out_position,
                                                  Vec3 *restrict out_normal, int normals)
 {
-    int n = s->vertex_count, v = 0;
-    for (; v + SKIN_AVX2_LANES < n; v += SKIN_AVX2_LANES)
-        skin_avx2_dq_block(palette, skin_avx2_block_at(s, out_position, out_normal, v), normals);
-    if (v < n) {
-        SkinAvx2Pad pad;
-        skin_avx2_dq_block(palette, skin_avx2_pad(&pad, s, v, n - v), normals);
-        skin_avx2_unpad(&pad, out_position, normals ? out_normal : NULL, v, n - v);
-    }
+    SKIN_FAST_FOR_BLOCKS(s, out_position, normals ? out_normal : NULL, SKIN_AVX2_LANES, i, b,
+                         next, skin_avx2_dq_block(palette, b, normals));
 }
 
 SKIN_FAST_ENTRY_POINTS(avx2, skin_avx2_mat, skin_avx2_dq)
