@@ -17,8 +17,7 @@ typedef struct AnimCommand {
 } AnimCommand;
 
 /* The math commands: euler2quat, slerp, nlerp, axis-angle (anim_math.c). */
-extern const AnimCommand anim_cmd_euler2quat, anim_cmd_slerp, anim_cmd_nlerp,
-    anim_cmd_axis_angle;
+extern const AnimCommand anim_cmd_euler2quat, anim_cmd_slerp, anim_cmd_nlerp, anim_cmd_axis_angle;
 /* The attack command (anim_attack.c). */
 extern const AnimCommand anim_cmd_attack;
 /* The motion capture commands: bvh, import-bvh (anim_bvh.c). */

@@ -33,8 +33,8 @@ static int anim_parse_line(char *line, int n, double *v, const char *where, cons
             char *tok_end = p;
             while (*tok_end && !isspace((unsigned char)*tok_end))
                 tok_end++;
-            fprintf(stderr, "fight-anim: %s: \"%.*s\" is not a number\n", where,
-                    (int)(tok_end - p), p);
+            fprintf(stderr, "fight-anim: %s: \"%.*s\" is not a number\n", where, (int)(tok_end - p),
+                    p);
             return -1;
         }
         if (!isfinite(d) || errno == ERANGE) {
@@ -60,8 +60,8 @@ static int anim_run(int argc, char **argv, int n, const char *names, AnimCompute
     double v[ANIM_MAX_VALUES];
     if (argc > 0) {
         if (argc != n) {
-            fprintf(stderr, "fight-anim: expected %d numbers (%s), found %d arguments\n", n,
-                    names, argc);
+            fprintf(stderr, "fight-anim: expected %d numbers (%s), found %d arguments\n", n, names,
+                    argc);
             return 2;
         }
         for (int i = 0; i < n; i++) {
@@ -115,7 +115,7 @@ static int anim_quat_arg(const double *v, const char *where, const char *which, 
         return -1;
     }
     *out = quat_make((float)(v[0] / len), (float)(v[1] / len), (float)(v[2] / len),
-                (float)(v[3] / len));
+                     (float)(v[3] / len));
     return 0;
 }
 
@@ -136,8 +136,14 @@ static int anim_interp(const double *v, const char *where, int nlerp)
     return 0;
 }
 
-static int anim_slerp(const double *v, const char *where) { return anim_interp(v, where, 0); }
-static int anim_nlerp(const double *v, const char *where) { return anim_interp(v, where, 1); }
+static int anim_slerp(const double *v, const char *where)
+{
+    return anim_interp(v, where, 0);
+}
+static int anim_nlerp(const double *v, const char *where)
+{
+    return anim_interp(v, where, 1);
+}
 
 static int anim_axis_angle(const double *v, const char *where)
 {
@@ -169,9 +175,9 @@ static int anim_run_axis_angle(int argc, char **argv)
     return anim_run(argc, argv, 4, "x y z w", anim_axis_angle);
 }
 
-#define ANIM_BATCH_NOTE                                                                  \
-    "With no numbers, reads one set per line from standard input and prints one\n"     \
-    "result per line; blank lines and lines starting with # are skipped. The first\n" \
+#define ANIM_BATCH_NOTE                                                                            \
+    "With no numbers, reads one set per line from standard input and prints one\n"                 \
+    "result per line; blank lines and lines starting with # are skipped. The first\n"              \
     "bad line stops the run with a message naming it and exit status 1.\n"
 
 const AnimCommand anim_cmd_euler2quat = {
@@ -194,8 +200,8 @@ const AnimCommand anim_cmd_nlerp = {
     "nlerp", "normalised linear interpolation (the LERP mode)",
     "usage: fight-anim nlerp [x1 y1 z1 w1 x2 y2 z2 w2 t]\n\n"
     "Prints `x y z w`: the normalised lerp along the shortest path. Moves faster in\n"
-    "the middle of the arc than slerp. Inputs are normalised; t is clamped to [0, 1].\n\n"
-    ANIM_BATCH_NOTE,
+    "the middle of the arc than slerp. Inputs are normalised; t is clamped to [0, "
+    "1].\n\n" ANIM_BATCH_NOTE,
     anim_run_nlerp};
 
 const AnimCommand anim_cmd_axis_angle = {

@@ -208,11 +208,11 @@ static void armmesh_tube(ArmBuild *b)
             armmesh_ring_at(b, bone, 0.0f, 0, node, 0.5f, node - 1, 0.5f);
             armmesh_ring_at(b, bone, d[bone], 0, node, 2.0f / 3.0f, node - 1, 1.0f / 3.0f);
         }
-        float from = d[bone], to = bone + 1 < ARM_BONES ? b->length[bone] - d[bone + 1]
-                                                        : b->length[bone];
+        float from = d[bone],
+              to = bone + 1 < ARM_BONES ? b->length[bone] - d[bone + 1] : b->length[bone];
         for (int i = 1; i <= r; i++)
-            armmesh_ring_at(b, bone, from + (to - from) * (float)i / (float)(r + 1), 0, node,
-                            1.0f, node, 0.0f);
+            armmesh_ring_at(b, bone, from + (to - from) * (float)i / (float)(r + 1), 0, node, 1.0f,
+                            node, 0.0f);
         if (bone + 1 < ARM_BONES)
             armmesh_ring_at(b, bone, to, 0, node, 2.0f / 3.0f, node + 1, 1.0f / 3.0f);
         else
@@ -329,9 +329,10 @@ int armmesh_build(ArmMesh *m, const Rig *rig, const ArmMeshDesc *desc, Err *e)
     armmesh_part(&b, RIG_WEAPON, v0, i0);
     if (b.vertex != vertices || b.index != 3 * triangles || m->ring_count != rings) {
         armmesh_free(m);
-        return err_set(e, ERR_INTERNAL, "arm mesh: generated %d vertices, %d indices, %d rings; "
-                       "the table says %d, %d, %d", b.vertex, b.index, m->ring_count, vertices,
-                       3 * triangles, rings);
+        return err_set(e, ERR_INTERNAL,
+                       "arm mesh: generated %d vertices, %d indices, %d rings; "
+                       "the table says %d, %d, %d",
+                       b.vertex, b.index, m->ring_count, vertices, 3 * triangles, rings);
     }
     return ERR_OK;
 }

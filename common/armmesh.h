@@ -53,7 +53,7 @@
 #define ARMMESH_MAX_SEGMENTS 64
 #define ARMMESH_MAX_MESH_RINGS (3 * ARMMESH_MAX_RINGS + 8)
 
-#define ARMMESH_BLEND_M 0.03f /* the figure-4 rings' distance either side of a joint */
+#define ARMMESH_BLEND_M 0.03f        /* the figure-4 rings' distance either side of a joint */
 #define ARMMESH_RADIUS_SHOULDER 1.0f /* times rig->arm_radius_m */
 #define ARMMESH_RADIUS_ELBOW 0.8f
 #define ARMMESH_RADIUS_WRIST 0.6f

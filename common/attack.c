@@ -69,12 +69,11 @@ int attack_parse(const Rig *rig, const char *text, size_t len, const char *sourc
             goto done;
         }
     }
-    if ((rc = json_get_string(&doc, cJSON_GetObjectItemCaseSensitive(root, "interp"), "interp",
-                              buf, sizeof buf - 1, e)))
+    if ((rc = json_get_string(&doc, cJSON_GetObjectItemCaseSensitive(root, "interp"), "interp", buf,
+                              sizeof buf - 1, e)))
         goto done;
     if (pose_interp_find(buf, &out->interp)) {
-        rc = json_fail(&doc, "interp", e, ERR_INVALID, "\"%s\" is not \"slerp\" or \"nlerp\"",
-                       buf);
+        rc = json_fail(&doc, "interp", e, ERR_INVALID, "\"%s\" is not \"slerp\" or \"nlerp\"", buf);
         goto done;
     }
     if ((rc = attack_read_pose(rig, &doc, "start", &out->start, e)) ||
@@ -149,10 +148,10 @@ void attack_stats(const Rig *rig, const Attack *a, const ArmPose *from, AttackSt
         swing_ticks(rig, &from_rot, &start, RULES_STARTUP_MIN_TICKS, RULES_STARTUP_MAX_TICKS);
     out->active_ticks =
         swing_ticks(rig, &start, &end, RULES_ACTIVE_MIN_TICKS, RULES_ACTIVE_MAX_TICKS);
-    long recovery = RULES_RECOVERY_BASE_TICKS +
-                    lroundf((float)out->active_ticks * RULES_RECOVERY_PER_ACTIVE);
-    out->recovery_ticks = (int)(recovery > RULES_RECOVERY_MAX_TICKS ? RULES_RECOVERY_MAX_TICKS
-                                                                    : recovery);
+    long recovery =
+        RULES_RECOVERY_BASE_TICKS + lroundf((float)out->active_ticks * RULES_RECOVERY_PER_ACTIVE);
+    out->recovery_ticks =
+        (int)(recovery > RULES_RECOVERY_MAX_TICKS ? RULES_RECOVERY_MAX_TICKS : recovery);
     out->contact_zone = -1;
     out->contact_tick = -1;
 
@@ -215,8 +214,9 @@ char *attack_stats_to_json(const AttackStats *s)
         !attack_add_float9(o, "reach_m", s->reach_m) &&
         !attack_add_float9(o, "peak_tip_speed_mps", s->peak_tip_speed_mps) &&
         cJSON_AddNumberToObject(o, "damage", s->damage) &&
-        (s->contact_zone >= 0 ? cJSON_AddStringToObject(o, "contact", rig_hurt_name(s->contact_zone))
-                              : cJSON_AddNullToObject(o, "contact")) &&
+        (s->contact_zone >= 0
+             ? cJSON_AddStringToObject(o, "contact", rig_hurt_name(s->contact_zone))
+             : cJSON_AddNullToObject(o, "contact")) &&
         cJSON_AddNumberToObject(o, "contact_tick", s->contact_tick) &&
         !attack_add_float9(o, "contact_speed_mps", s->contact_speed_mps))
         text = cJSON_PrintUnformatted(o);

@@ -50,7 +50,10 @@ Vec3 dquat_transform_point(DQuat q, Vec3 p)
     return vec3_add(quat_rotate(q.real, p), dquat_translation(q));
 }
 
-Vec3 dquat_transform_dir(DQuat q, Vec3 d) { return quat_rotate(q.real, d); }
+Vec3 dquat_transform_dir(DQuat q, Vec3 d)
+{
+    return quat_rotate(q.real, d);
+}
 
 DQuat dquat_neg(DQuat q)
 {

@@ -16,7 +16,6 @@
 
 #define FM_PI 3.14159265358979323846f
 
-
 /* atan2(y, x) in radians, (-pi, pi]; atan2(0, 0) is 0. */
 float fm_atan2(float y, float x);
 
@@ -66,7 +65,7 @@ static inline void fm_sincos_deg(float deg, float *s, float *c)
     float r = deg;
     if (fabsf(r) >= 8388608.0f)
         r = fmodf(r, 360.0f); /* exact too; such angles never come from a pose */
-    r -= (float)(int)(r * (1.0f / 360.0f)) * 360.0f; /* about (-360, 360) */
+    r -= (float)(int)(r * (1.0f / 360.0f)) * 360.0f;               /* about (-360, 360) */
     int quadrant = (int)(r * (1.0f / 90.0f) + copysignf(0.5f, r)); /* -4 .. 4 */
     float x = (r - (float)quadrant * 90.0f) * (FM_PI / 180.0f);
     float sx = fm_sin_quarter(x), cx = fm_cos_quarter(x);

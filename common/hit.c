@@ -1,7 +1,10 @@
 /* hit: closest points of two segments (see hit.h). */
 #include "hit.h"
 
-static float hit_clamp01(float v) { return v < 0.0f ? 0.0f : (v > 1.0f ? 1.0f : v); }
+static float hit_clamp01(float v)
+{
+    return v < 0.0f ? 0.0f : (v > 1.0f ? 1.0f : v);
+}
 
 float hit_segment_distance2(Vec3 p0, Vec3 p1, Vec3 q0, Vec3 q1)
 {

@@ -62,17 +62,19 @@ int json_doc_parse(JsonDoc *doc, const char *text, size_t len, const char *sourc
             rest++;
         if (rest >= len) {
             json_line_col(text, len, &line, &col);
-            return err_set(e, ERR_INVALID, "%s:%d:%d: JSON ends early (missing a value, '}' or ']')",
-                           source, line, col);
+            return err_set(e, ERR_INVALID,
+                           "%s:%d:%d: JSON ends early (missing a value, '}' or ']')", source, line,
+                           col);
         }
         /* text need not be zero-terminated: quote at most what is left. */
         int shown = len - at < 12 ? (int)(len - at) : 12;
-        return err_set(e, ERR_INVALID, "%s:%d:%d: JSON syntax error near '%.*s'", source, line,
-                       col, shown, text + at);
+        return err_set(e, ERR_INVALID, "%s:%d:%d: JSON syntax error near '%.*s'", source, line, col,
+                       shown, text + at);
     }
     /* Anything but whitespace after the value is an error. */
     size_t at = (size_t)(end - text);
-    while (at < len && (text[at] == ' ' || text[at] == '\t' || text[at] == '\r' || text[at] == '\n'))
+    while (at < len &&
+           (text[at] == ' ' || text[at] == '\t' || text[at] == '\r' || text[at] == '\n'))
         at++;
     if (at < len) {
         int line, col;
@@ -237,12 +239,18 @@ void json_path_index(char *out, const char *path, int index)
 
 static const char *json_type_name(const cJSON *item)
 {
-    if (cJSON_IsObject(item)) return "an object";
-    if (cJSON_IsArray(item)) return "an array";
-    if (cJSON_IsString(item)) return "a string";
-    if (cJSON_IsNumber(item)) return "a number";
-    if (cJSON_IsBool(item)) return "a boolean";
-    if (cJSON_IsNull(item)) return "null";
+    if (cJSON_IsObject(item))
+        return "an object";
+    if (cJSON_IsArray(item))
+        return "an array";
+    if (cJSON_IsString(item))
+        return "a string";
+    if (cJSON_IsNumber(item))
+        return "a number";
+    if (cJSON_IsBool(item))
+        return "a boolean";
+    if (cJSON_IsNull(item))
+        return "null";
     return "not a value";
 }
 
@@ -269,8 +277,7 @@ int json_check_object(const JsonDoc *doc, const cJSON *obj, const char *path,
                 size_t used = strlen(list);
                 snprintf(list + used, sizeof list - used, "%s%s", used ? ", " : "", *a);
             }
-            return json_fail(doc, child, e, ERR_INVALID, "unknown key (expected one of: %s)",
-                             list);
+            return json_fail(doc, child, e, ERR_INVALID, "unknown key (expected one of: %s)", list);
         }
         int earlier = 0;
         for (const cJSON *prev = obj->child; prev != it; prev = prev->next)
@@ -286,8 +293,7 @@ int json_check_object(const JsonDoc *doc, const cJSON *obj, const char *path,
     return ERR_OK;
 }
 
-int json_get_number(const JsonDoc *doc, const cJSON *item, const char *path, double *out,
-                    Err *e)
+int json_get_number(const JsonDoc *doc, const cJSON *item, const char *path, double *out, Err *e)
 {
     if (!cJSON_IsNumber(item))
         return json_fail(doc, path, e, ERR_INVALID, "expected a number, found %s",
@@ -329,8 +335,8 @@ int json_get_string(const JsonDoc *doc, const cJSON *item, const char *path, cha
                          json_type_name(item));
     size_t len = strlen(item->valuestring);
     if (len > max_bytes)
-        return json_fail(doc, path, e, ERR_LIMIT, "%zu bytes is longer than the limit of %zu",
-                         len, max_bytes);
+        return json_fail(doc, path, e, ERR_LIMIT, "%zu bytes is longer than the limit of %zu", len,
+                         max_bytes);
     memcpy(out, item->valuestring, len + 1);
     return ERR_OK;
 }

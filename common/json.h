@@ -55,8 +55,7 @@ void json_path_key(char *out, const char *path, const char *key);
 void json_path_index(char *out, const char *path, int index);
 
 /* A finite number (ERR_INVALID if not a number, ERR_RANGE if not finite). */
-int json_get_number(const JsonDoc *doc, const cJSON *item, const char *path, double *out,
-                    Err *e);
+int json_get_number(const JsonDoc *doc, const cJSON *item, const char *path, double *out, Err *e);
 /* An array of exactly three finite numbers. */
 int json_get_vec3(const JsonDoc *doc, const cJSON *item, const char *path, Vec3 *out, Err *e);
 /* A string of at most max_bytes bytes, copied with its zero into out. */

@@ -6,7 +6,7 @@
 #include <math.h>
 #include <string.h>
 
-#define M(mat, r, c) ((mat).m[(c) * 4 + (r)])
+#define M(mat, r, c) ((mat).m[(c)*4 + (r)])
 
 Mat4 mat4_identity(void)
 {
@@ -110,18 +110,21 @@ Vec3 mat4_transform_point(const Mat4 *m, Vec3 p)
 {
     const float *a = m->m;
     return vec3_make(a[0] * p.x + a[4] * p.y + a[8] * p.z + a[12],
-                a[1] * p.x + a[5] * p.y + a[9] * p.z + a[13],
-                a[2] * p.x + a[6] * p.y + a[10] * p.z + a[14]);
+                     a[1] * p.x + a[5] * p.y + a[9] * p.z + a[13],
+                     a[2] * p.x + a[6] * p.y + a[10] * p.z + a[14]);
 }
 
 Vec3 mat4_transform_dir(const Mat4 *m, Vec3 d)
 {
     const float *a = m->m;
     return vec3_make(a[0] * d.x + a[4] * d.y + a[8] * d.z, a[1] * d.x + a[5] * d.y + a[9] * d.z,
-                a[2] * d.x + a[6] * d.y + a[10] * d.z);
+                     a[2] * d.x + a[6] * d.y + a[10] * d.z);
 }
 
-Vec3 mat4_get_translation(const Mat4 *m) { return vec3_make(m->m[12], m->m[13], m->m[14]); }
+Vec3 mat4_get_translation(const Mat4 *m)
+{
+    return vec3_make(m->m[12], m->m[13], m->m[14]);
+}
 
 int mat4_inverse(const Mat4 *mat, Mat4 *out)
 {

@@ -72,6 +72,12 @@ void mem_init(void)
     cJSON_InitHooks(&hooks);
 }
 
-long mem_live(void) { return mem_live_count; }
+long mem_live(void)
+{
+    return mem_live_count;
+}
 
-void mem_fail_after(long n) { mem_fail_countdown = n; }
+void mem_fail_after(long n)
+{
+    mem_fail_countdown = n;
+}

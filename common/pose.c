@@ -23,7 +23,10 @@ int pose_bone_find(const char *name)
     return ERR_NOTFOUND;
 }
 
-const char *pose_interp_name(Interp mode) { return mode == INTERP_NLERP ? "nlerp" : "slerp"; }
+const char *pose_interp_name(Interp mode)
+{
+    return mode == INTERP_NLERP ? "nlerp" : "slerp";
+}
 
 int pose_interp_find(const char *name, Interp *mode)
 {
@@ -36,7 +39,10 @@ int pose_interp_find(const char *name, Interp *mode)
     return ERR_OK;
 }
 
-static float pose_axis(Vec3 v, int axis) { return axis == 0 ? v.x : (axis == 1 ? v.y : v.z); }
+static float pose_axis(Vec3 v, int axis)
+{
+    return axis == 0 ? v.x : (axis == 1 ? v.y : v.z);
+}
 
 static void pose_set_axis(Vec3 *v, int axis, float value)
 {

@@ -53,7 +53,8 @@ Quat quat_from_to(Vec3 from, Vec3 to)
     float d = vec3_dot(a, b);
     if (d < -0.999999f) {
         /* Any axis perpendicular to a will do; take the one furthest from X. */
-        Vec3 axis = vec3_cross(fabsf(a.x) < 0.9f ? vec3_make(1.0f, 0.0f, 0.0f) : vec3_make(0.0f, 1.0f, 0.0f), a);
+        Vec3 axis = vec3_cross(
+            fabsf(a.x) < 0.9f ? vec3_make(1.0f, 0.0f, 0.0f) : vec3_make(0.0f, 1.0f, 0.0f), a);
         return quat_from_axis_angle(axis, (float)QUAT_PI);
     }
     Vec3 c = vec3_cross(a, b);
@@ -94,7 +95,10 @@ Quat quat_from_euler(Vec3 xyz)
     return quat_from_euler_deg(vec3_scale(xyz, to_deg));
 }
 
-static double quat_rad_to_deg(double r) { return r * (180.0 / QUAT_PI); }
+static double quat_rad_to_deg(double r)
+{
+    return r * (180.0 / QUAT_PI);
+}
 
 /* Extraction in double straight from the quaternion. With half angles
  * P = (c + a) / 2 and M = (c - a) / 2 of R = Rz(c) Ry(b) Rx(a), q = qz qy qx
@@ -151,7 +155,7 @@ Vec3 quat_to_euler_deg(Quat q)
     double e[3];
     quat_euler_rad(q, e);
     return vec3_make((float)quat_rad_to_deg(e[0]), (float)quat_rad_to_deg(e[1]),
-                (float)quat_rad_to_deg(e[2]));
+                     (float)quat_rad_to_deg(e[2]));
 }
 
 float quat_angle_between(Quat a, Quat b)

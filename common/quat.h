@@ -47,11 +47,26 @@ static inline Quat quat_make(float x, float y, float z, float w)
     Quat q = {x, y, z, w};
     return q;
 }
-static inline Quat quat_identity(void) { return quat_make(0.0f, 0.0f, 0.0f, 1.0f); }
-static inline float quat_dot(Quat a, Quat b) { return a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w; }
-static inline Quat quat_neg(Quat q) { return quat_make(-q.x, -q.y, -q.z, -q.w); }
-static inline Quat quat_conjugate(Quat q) { return quat_make(-q.x, -q.y, -q.z, q.w); }
-static inline float quat_length(Quat q) { return sqrtf(quat_dot(q, q)); }
+static inline Quat quat_identity(void)
+{
+    return quat_make(0.0f, 0.0f, 0.0f, 1.0f);
+}
+static inline float quat_dot(Quat a, Quat b)
+{
+    return a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w;
+}
+static inline Quat quat_neg(Quat q)
+{
+    return quat_make(-q.x, -q.y, -q.z, -q.w);
+}
+static inline Quat quat_conjugate(Quat q)
+{
+    return quat_make(-q.x, -q.y, -q.z, q.w);
+}
+static inline float quat_length(Quat q)
+{
+    return sqrtf(quat_dot(q, q));
+}
 static inline int quat_is_finite(Quat q)
 {
     return isfinite(q.x) && isfinite(q.y) && isfinite(q.z) && isfinite(q.w);
@@ -61,9 +76,9 @@ static inline int quat_is_finite(Quat q)
 static inline Quat quat_mul(Quat a, Quat b)
 {
     return quat_make(a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-                a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
-                a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w,
-                a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z);
+                     a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
+                     a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w,
+                     a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z);
 }
 
 /* Divides by the length (not its square). The zero quaternion, or one that is
@@ -143,8 +158,14 @@ static inline float quat_sin_half_pi(float x)
 
 /* Comparisons rather than fminf/fmaxf: without -ffinite-math-only those are
  * library calls, and these compile to single min/max instructions. */
-static inline float quat_min(float a, float b) { return a < b ? a : b; }
-static inline float quat_max(float a, float b) { return a > b ? a : b; }
+static inline float quat_min(float a, float b)
+{
+    return a < b ? a : b;
+}
+static inline float quat_max(float a, float b)
+{
+    return a > b ? a : b;
+}
 
 static inline float quat_clamp01(float t)
 {

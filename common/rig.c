@@ -40,8 +40,10 @@ static int rig_read_bone(const JsonDoc *doc, const cJSON *obj, const char *path,
     if (rc)
         return rc;
     if (strcmp(bone->name, pose_bone_name(index)) != 0)
-        return json_fail(doc, child, e, ERR_INVALID, "expected \"%s\" (bones go upper_arm, "
-                         "lower_arm, hand)", pose_bone_name(index));
+        return json_fail(doc, child, e, ERR_INVALID,
+                         "expected \"%s\" (bones go upper_arm, "
+                         "lower_arm, hand)",
+                         pose_bone_name(index));
     if ((rc = rig_read_positive(doc, obj, path, "length", 5.0f, &bone->length_m, e)) ||
         (rc = rig_read_positive(doc, obj, path, "top_speed_dps", 100000.0f, &bone->top_speed_dps,
                                 e)))
@@ -73,8 +75,8 @@ static int rig_read_bone(const JsonDoc *doc, const cJSON *obj, const char *path,
     return ERR_OK;
 }
 
-static int rig_read_capsule(const JsonDoc *doc, const cJSON *obj, const char *path,
-                            Capsule *c, Err *e)
+static int rig_read_capsule(const JsonDoc *doc, const cJSON *obj, const char *path, Capsule *c,
+                            Err *e)
 {
     static const char *const keys[] = {"from", "to", "radius", NULL};
     int rc = json_check_object(doc, obj, path, keys, keys, e);
@@ -97,7 +99,8 @@ static int rig_build_skeleton(Rig *rig, Err *e)
     Quat id = quat_identity();
     int rc;
     if ((rc = skel_add(s, "shoulder", -1, rig->shoulder, id, e)) < 0 ||
-        (rc = skel_add(s, rig->bone[ARM_UPPER].name, RIG_SHOULDER, vec3_make(0, 0, 0), id, e)) < 0 ||
+        (rc = skel_add(s, rig->bone[ARM_UPPER].name, RIG_SHOULDER, vec3_make(0, 0, 0), id, e)) <
+            0 ||
         (rc = skel_add(s, rig->bone[ARM_LOWER].name, RIG_UPPER_ARM,
                        vec3_make(0, -rig->bone[ARM_UPPER].length_m, 0), id, e)) < 0 ||
         (rc = skel_add(s, rig->bone[ARM_HAND].name, RIG_LOWER_ARM,
@@ -158,16 +161,16 @@ int rig_parse(Rig *rig, const char *text, size_t len, const char *source, Err *e
     rig->blade_dir = vec3_normalize(rig->blade_dir);
     body = cJSON_GetObjectItemCaseSensitive(root, "body");
     if ((rc = json_check_object(&doc, body, "body", body_keys, body_keys, e)) ||
-        (rc = rig_read_capsule(&doc, cJSON_GetObjectItemCaseSensitive(body, "torso"),
-                               "body.torso", &rig->torso, e)) ||
+        (rc = rig_read_capsule(&doc, cJSON_GetObjectItemCaseSensitive(body, "torso"), "body.torso",
+                               &rig->torso, e)) ||
         (rc = rig_read_capsule(&doc, cJSON_GetObjectItemCaseSensitive(body, "head"), "body.head",
                                &rig->head, e)) ||
         (rc = rig_read_positive(&doc, body, "body", "arm_radius", 1.0f, &rig->arm_radius_m, e)))
         goto done;
     if ((rc = pose_read_json(&doc, cJSON_GetObjectItemCaseSensitive(root, "rest"), "rest",
-                            &rig->rest, e)) ||
+                             &rig->rest, e)) ||
         (rc = pose_read_json(&doc, cJSON_GetObjectItemCaseSensitive(root, "guard"), "guard",
-                            &rig->guard, e)))
+                             &rig->guard, e)))
         goto done;
     if ((rc = pose_check(rig, &rig->rest, "rest", NULL, e)) ||
         (rc = pose_check(rig, &rig->guard, "guard", NULL, e))) {
@@ -193,7 +196,10 @@ int rig_load_file(Rig *rig, const char *path, Err *e)
     return rc;
 }
 
-const char *rig_builtin_text(void) { return rig_builtin_json; }
+const char *rig_builtin_text(void)
+{
+    return rig_builtin_json;
+}
 
 int rig_load_builtin(Rig *rig, Err *e)
 {

@@ -50,8 +50,8 @@ typedef struct Rig {
     Vec3 grip;      /* blade base, hand space */
     Vec3 blade_dir; /* unit, hand space */
     float blade_length_m;
-    ArmPose rest;  /* where a fresh attack starts from */
-    ArmPose guard; /* the guarding pose */
+    ArmPose rest;        /* where a fresh attack starts from */
+    ArmPose guard;       /* the guarding pose */
     Capsule torso, head; /* fighter space */
     float arm_radius_m;
     Skel skel; /* RIG_NODES bones, built from the above */

@@ -3,7 +3,10 @@
 
 #include <string.h>
 
-void skel_init(Skel *s) { memset(s, 0, sizeof *s); }
+void skel_init(Skel *s)
+{
+    memset(s, 0, sizeof *s);
+}
 
 int skel_add(Skel *s, const char *name, int parent, Vec3 offset, Quat bind_rotation, Err *e)
 {
@@ -11,16 +14,15 @@ int skel_add(Skel *s, const char *name, int parent, Vec3 offset, Quat bind_rotat
         return err_set(e, ERR_LIMIT, "skeleton: more than %d bones", SKEL_MAX_BONES);
     size_t len = strlen(name);
     if (len == 0 || len >= SKEL_NAME_MAX)
-        return err_set(e, ERR_INVALID, "skeleton: bone name \"%.40s\" must be 1 to %d bytes",
-                       name, SKEL_NAME_MAX - 1);
+        return err_set(e, ERR_INVALID, "skeleton: bone name \"%.40s\" must be 1 to %d bytes", name,
+                       SKEL_NAME_MAX - 1);
     if (parent < -1 || parent >= s->count)
         return err_set(e, ERR_INVALID, "skeleton: bone \"%s\" has parent %d, not an earlier bone",
                        name, parent);
     if (skel_find(s, name) >= 0)
         return err_set(e, ERR_INVALID, "skeleton: bone name \"%s\" is used twice", name);
     if (!vec3_is_finite(offset) || !quat_is_finite(bind_rotation))
-        return err_set(e, ERR_RANGE, "skeleton: bone \"%s\" has a non-finite bind transform",
-                       name);
+        return err_set(e, ERR_RANGE, "skeleton: bone \"%s\" has a non-finite bind transform", name);
     SkelBone *b = &s->bone[s->count];
     memcpy(b->name, name, len + 1);
     b->parent = parent;

@@ -119,8 +119,8 @@ int skin_set_influences(Skin *s, int v, const int *joints, const float *weights,
 
 int skin_check(const Skin *s, Err *e)
 {
-    if (s->vertex_count < 1 || s->vertex_count > SKIN_MAX_VERTICES || !s->position ||
-        !s->normal || !s->joints || !s->weights)
+    if (s->vertex_count < 1 || s->vertex_count > SKIN_MAX_VERTICES || !s->position || !s->normal ||
+        !s->joints || !s->weights)
         return err_set(e, ERR_INVALID, "skin: no vertices");
     if (s->joint_count < 1 || s->joint_count > SKIN_MAX_JOINTS)
         return err_set(e, ERR_RANGE, "skin: %d joints is outside [1, %d]", s->joint_count,
@@ -137,8 +137,8 @@ int skin_check(const Skin *s, Err *e)
                 return err_set(e, ERR_INVALID, "skin: vertex %d: weights are not sorted", v);
             if (w[k] == 0 && j[k] != j[0])
                 return err_set(e, ERR_INVALID,
-                               "skin: vertex %d: unused influence %d does not repeat joint %d",
-                               v, k, j[0]);
+                               "skin: vertex %d: unused influence %d does not repeat joint %d", v,
+                               k, j[0]);
             sum += w[k];
         }
         if (sum != SKIN_WEIGHT_ONE)

@@ -91,9 +91,9 @@ typedef struct SkinPart {
 
 typedef struct Skin {
     int vertex_count;
-    Vec3 *position;   /* bind pose, model space */
-    Vec3 *normal;     /* bind pose, unit */
-    uint8_t *joints;  /* 4 per vertex */
+    Vec3 *position;    /* bind pose, model space */
+    Vec3 *normal;      /* bind pose, unit */
+    uint8_t *joints;   /* 4 per vertex */
     uint16_t *weights; /* 4 per vertex, unorm16, summing to SKIN_WEIGHT_ONE */
     int index_count;
     uint32_t *index; /* triangles, counter-clockwise seen from outside */
@@ -148,10 +148,8 @@ typedef enum SkinPath {
     SKIN_PATH_COUNT
 } SkinPath;
 
-typedef void (*SkinMatFn)(const Skin *s, const Mat4 *palette, Vec3 *out_position,
-                          Vec3 *out_normal);
-typedef void (*SkinDqFn)(const Skin *s, const DQuat *palette, Vec3 *out_position,
-                         Vec3 *out_normal);
+typedef void (*SkinMatFn)(const Skin *s, const Mat4 *palette, Vec3 *out_position, Vec3 *out_normal);
+typedef void (*SkinDqFn)(const Skin *s, const DQuat *palette, Vec3 *out_position, Vec3 *out_normal);
 
 typedef struct SkinKernels {
     const char *name; /* "baseline", "avx2", "avx512", "ref" */

@@ -48,8 +48,7 @@ static SKIN_AVX2_ALWAYS_INLINE __m256 skin_avx2_lane(__m128 w, int k)
 #define SKIN_AVX2_LANES 8
 
 /* x, y, z lanes from eight [x y z ?] registers. */
-static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_soa(const __m128 *v, __m256 *x, __m256 *y,
-                                                  __m256 *z)
+static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_soa(const __m128 *v, __m256 *x, __m256 *y, __m256 *z)
 {
     __m256 t0 = _mm256_insertf128_ps(_mm256_castps128_ps256(v[0]), v[4], 1);
     __m256 t1 = _mm256_insertf128_ps(_mm256_castps128_ps256(v[1]), v[5], 1);
@@ -121,8 +120,8 @@ static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_blend_mat(const Mat4 *restrict pal
 /* M v for two vertices at once: [x'y'z'w' of the first | of the second].
  * v points at [x y z ?]; last is 1 for a point, 0 for a direction. */
 static SKIN_AVX2_ALWAYS_INLINE __m256 skin_avx2_apply2(__m256 a01, __m256 a23, __m256 b01,
-                                                       __m256 b23, const float *va,
-                                                       const float *vb, __m128 last)
+                                                       __m256 b23, const float *va, const float *vb,
+                                                       __m128 last)
 {
     const __m256i xy = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
     const __m256i zw = _mm256_setr_epi32(2, 2, 2, 2, 3, 3, 3, 3);
@@ -132,14 +131,14 @@ static SKIN_AVX2_ALWAYS_INLINE __m256 skin_avx2_apply2(__m256 a01, __m256 a23, _
                                 _mm256_mul_ps(a01, _mm256_permutevar8x32_ps(pa, xy)));
     __m256 rb = _mm256_fmadd_ps(b23, _mm256_permutevar8x32_ps(pb, zw),
                                 _mm256_mul_ps(b01, _mm256_permutevar8x32_ps(pb, xy)));
-    return _mm256_add_ps(_mm256_permute2f128_ps(ra, rb, 0x20), _mm256_permute2f128_ps(ra, rb, 0x31));
+    return _mm256_add_ps(_mm256_permute2f128_ps(ra, rb, 0x20),
+                         _mm256_permute2f128_ps(ra, rb, 0x31));
 }
 
 /* Rigid and LBS for eight vertices, two at a time: both blends, then both
  * positions and both normals in one register each (renormalised there). */
-static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_mat_block(const Mat4 *restrict palette,
-                                                        SkinFastBlock b, int influences,
-                                                        int normals)
+static SKIN_AVX2_ALWAYS_INLINE void
+skin_avx2_mat_block(const Mat4 *restrict palette, SkinFastBlock b, int influences, int normals)
 {
     for (int i = 0; i < SKIN_AVX2_LANES; i += 2) {
         const int k = SKIN_MAX_INFLUENCES;
@@ -184,8 +183,8 @@ static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_mat(const Skin *s, const Mat4 *res
                                                   Vec3 *restrict out_normal, int influences,
                                                   int normals)
 {
-    SKIN_FAST_FOR_BLOCKS(s, out_position, normals ? out_normal : NULL, SKIN_AVX2_LANES, i, b,
-                         next, skin_avx2_mat_block(palette, b, influences, normals));
+    SKIN_FAST_FOR_BLOCKS(s, out_position, normals ? out_normal : NULL, SKIN_AVX2_LANES, i, b, next,
+                         skin_avx2_mat_block(palette, b, influences, normals));
 }
 
 /* ---- DQS ---- */
@@ -201,14 +200,16 @@ static SKIN_AVX2_ALWAYS_INLINE __m256 skin_avx2_dq_blend(const DQuat *restrict p
     __m128 r0 = _mm256_castps256_ps128(q0);
     /* [r0.r0, r0.r1, r0.r2, r0.r3]: the first is >= 0, the others' signs say
      * which influences sit in the other hemisphere. */
-    __m128 dots = _mm_hadd_ps(_mm_hadd_ps(_mm_mul_ps(r0, r0),
-                                          _mm_mul_ps(r0, _mm256_castps256_ps128(q1))),
-                              _mm_hadd_ps(_mm_mul_ps(r0, _mm256_castps256_ps128(q2)),
-                                          _mm_mul_ps(r0, _mm256_castps256_ps128(q3))));
+    __m128 dots =
+        _mm_hadd_ps(_mm_hadd_ps(_mm_mul_ps(r0, r0), _mm_mul_ps(r0, _mm256_castps256_ps128(q1))),
+                    _mm_hadd_ps(_mm_mul_ps(r0, _mm256_castps256_ps128(q2)),
+                                _mm_mul_ps(r0, _mm256_castps256_ps128(q3))));
     __m128 wv = skin_avx2_weights_unorm(w);
     wv = _mm_xor_ps(wv, _mm_and_ps(dots, _mm_set1_ps(-0.0f)));
-    __m256 lo = _mm256_fmadd_ps(skin_avx2_lane(wv, 1), q1, _mm256_mul_ps(skin_avx2_lane(wv, 0), q0));
-    __m256 hi = _mm256_fmadd_ps(skin_avx2_lane(wv, 3), q3, _mm256_mul_ps(skin_avx2_lane(wv, 2), q2));
+    __m256 lo =
+        _mm256_fmadd_ps(skin_avx2_lane(wv, 1), q1, _mm256_mul_ps(skin_avx2_lane(wv, 0), q0));
+    __m256 hi =
+        _mm256_fmadd_ps(skin_avx2_lane(wv, 3), q3, _mm256_mul_ps(skin_avx2_lane(wv, 2), q2));
     return _mm256_add_ps(lo, hi);
 }
 
@@ -250,8 +251,8 @@ static SKIN_AVX2_ALWAYS_INLINE void skin_avx2_dq(const Skin *s, const DQuat *res
                                                  Vec3 *restrict out_position,
                                                  Vec3 *restrict out_normal, int normals)
 {
-    SKIN_FAST_FOR_BLOCKS(s, out_position, normals ? out_normal : NULL, SKIN_AVX2_LANES, i, b,
-                         next, skin_avx2_dq_block(palette, b, normals));
+    SKIN_FAST_FOR_BLOCKS(s, out_position, normals ? out_normal : NULL, SKIN_AVX2_LANES, i, b, next,
+                         skin_avx2_dq_block(palette, b, normals));
 }
 
 SKIN_FAST_ENTRY_POINTS(avx2, skin_avx2_mat, skin_avx2_dq)

@@ -51,11 +51,11 @@ _Static_assert(SKIN_AVX512_LANES <= SKIN_FAST_MAX_LANES, "the padded tail holds 
 
 /* Byte offsets into the palette of a block's 64 influences (vertex v,
  * influence k at 4v + k): joint << shift, 16 at a time. */
-static SKIN_AVX512_INLINE void skin_avx512_offsets(const uint8_t *joints, int shift,
-                                                   uint32_t *off)
+static SKIN_AVX512_INLINE void skin_avx512_offsets(const uint8_t *joints, int shift, uint32_t *off)
 {
     for (int q = 0; q < SKIN_AVX512_PER_BLOCK; q += 16) {
-        __m512i j = _mm512_cvtepu8_epi32(_mm_loadu_si128((const __m128i *)(const void *)(joints + q)));
+        __m512i j =
+            _mm512_cvtepu8_epi32(_mm_loadu_si128((const __m128i *)(const void *)(joints + q)));
         _mm512_storeu_si512((void *)(off + q), _mm512_slli_epi32(j, (unsigned)shift));
     }
 }
@@ -64,7 +64,8 @@ static SKIN_AVX512_INLINE void skin_avx512_offsets(const uint8_t *joints, int sh
  * [a0 a1 a2 a3 | b0 .. | c0 .. | d0 ..]. */
 static SKIN_AVX512_INLINE __m512 skin_avx512_weights_unorm(const uint16_t *w)
 {
-    return _mm512_cvtepi32_ps(_mm512_cvtepu16_epi32(_mm256_loadu_si256((const __m256i *)(const void *)w)));
+    return _mm512_cvtepi32_ps(
+        _mm512_cvtepu16_epi32(_mm256_loadu_si256((const __m256i *)(const void *)w)));
 }
 
 /* The palette entry at byte offset o. */
@@ -121,16 +122,18 @@ static SKIN_AVX512_INLINE __m512 skin_avx512_blend(const char *palette, const ui
         return m;
     __m512 wi = _mm512_broadcast_f32x4(_mm_loadu_ps(w));
     m = _mm512_mul_ps(m, _mm512_permute_ps(wi, 0x00));
-    m = _mm512_fmadd_ps(_mm512_loadu_ps(skin_avx512_at(palette, o[1])), _mm512_permute_ps(wi, 0x55), m);
-    m = _mm512_fmadd_ps(_mm512_loadu_ps(skin_avx512_at(palette, o[2])), _mm512_permute_ps(wi, 0xAA), m);
-    m = _mm512_fmadd_ps(_mm512_loadu_ps(skin_avx512_at(palette, o[3])), _mm512_permute_ps(wi, 0xFF), m);
+    m = _mm512_fmadd_ps(_mm512_loadu_ps(skin_avx512_at(palette, o[1])), _mm512_permute_ps(wi, 0x55),
+                        m);
+    m = _mm512_fmadd_ps(_mm512_loadu_ps(skin_avx512_at(palette, o[2])), _mm512_permute_ps(wi, 0xAA),
+                        m);
+    m = _mm512_fmadd_ps(_mm512_loadu_ps(skin_avx512_at(palette, o[3])), _mm512_permute_ps(wi, 0xFF),
+                        m);
     return m;
 }
 
 /* Twelve floats (a group's four Vec3s) as [x_a x4 | x_b x4 | x_c x4 | x_d x4]
  * and the same for y and z. */
-static SKIN_AVX512_INLINE void skin_avx512_splat3(const float *p, __m512 *x, __m512 *y,
-                                                  __m512 *z)
+static SKIN_AVX512_INLINE void skin_avx512_splat3(const float *p, __m512 *x, __m512 *y, __m512 *z)
 {
     const __m512i ix = _mm512_setr_epi32(0, 0, 0, 0, 3, 3, 3, 3, 6, 6, 6, 6, 9, 9, 9, 9);
     const __m512i one = _mm512_set1_epi32(1);
@@ -146,8 +149,7 @@ static SKIN_AVX512_INLINE void skin_avx512_store_groups(float *out, const __m512
 {
     /* Output float f = 3 v + c comes from group v / 4, lane v % 4, element c;
      * store i draws on groups i and i + 1 (index 16 + e is the second). */
-    const __m512i i0 =
-        _mm512_setr_epi32(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, 16, 17, 18, 20);
+    const __m512i i0 = _mm512_setr_epi32(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, 16, 17, 18, 20);
     const __m512i i1 =
         _mm512_setr_epi32(5, 6, 8, 9, 10, 12, 13, 14, 16, 17, 18, 20, 21, 22, 24, 25);
     const __m512i i2 =
@@ -180,9 +182,9 @@ static SKIN_AVX512_INLINE void skin_avx512_normalize_groups(__m512 *n)
 }
 
 /* Rigid (influences 1) and LBS (4) for 16 vertices. */
-static SKIN_AVX512_INLINE void skin_avx512_mat_block(const Mat4 *restrict palette,
-                                                     SkinFastBlock b, const SkinAvx512Stage *st,
-                                                     int influences, int normals)
+static SKIN_AVX512_INLINE void skin_avx512_mat_block(const Mat4 *restrict palette, SkinFastBlock b,
+                                                     const SkinAvx512Stage *st, int influences,
+                                                     int normals)
 {
     const char *pal = (const char *)palette;
     const uint32_t *off = st->off;
@@ -236,8 +238,7 @@ static SKIN_AVX512_INLINE void skin_avx512_mat(const Skin *s, const Mat4 *restri
  * inverse. 16 Vec3s to x, y, z in that order: element e is float
  * 3 * vertex(e) + c of the three loads; the entries >= 32 (in the mask) come
  * from the third. */
-static SKIN_AVX512_INLINE void skin_avx512_load_soa(const float *p, __m512 *x, __m512 *y,
-                                                    __m512 *z)
+static SKIN_AVX512_INLINE void skin_avx512_load_soa(const float *p, __m512 *x, __m512 *y, __m512 *z)
 {
     const __m512i ix =
         _mm512_setr_epi32(0, 12, 24, 36, 3, 15, 27, 39, 6, 18, 30, 42, 9, 21, 33, 45);
@@ -253,13 +254,12 @@ static SKIN_AVX512_INLINE void skin_avx512_load_soa(const float *p, __m512 *x, _
  * vertex(v) of x (index e), y (16 + e) or z (e, in the mask). */
 static SKIN_AVX512_INLINE void skin_avx512_store_soa(float *p, __m512 x, __m512 y, __m512 z)
 {
-    const __m512i i0 =
-        _mm512_setr_epi32(0, 16, 0, 4, 20, 4, 8, 24, 8, 12, 28, 12, 1, 17, 1, 5);
-    const __m512i i1 =
-        _mm512_setr_epi32(21, 5, 9, 25, 9, 13, 29, 13, 2, 18, 2, 6, 22, 6, 10, 26);
+    const __m512i i0 = _mm512_setr_epi32(0, 16, 0, 4, 20, 4, 8, 24, 8, 12, 28, 12, 1, 17, 1, 5);
+    const __m512i i1 = _mm512_setr_epi32(21, 5, 9, 25, 9, 13, 29, 13, 2, 18, 2, 6, 22, 6, 10, 26);
     const __m512i i2 =
         _mm512_setr_epi32(10, 14, 30, 14, 3, 19, 3, 7, 23, 7, 11, 27, 11, 15, 31, 15);
-    _mm512_storeu_ps(p, _mm512_mask_permutexvar_ps(_mm512_permutex2var_ps(x, i0, y), 0x4924, i0, z));
+    _mm512_storeu_ps(p,
+                     _mm512_mask_permutexvar_ps(_mm512_permutex2var_ps(x, i0, y), 0x4924, i0, z));
     _mm512_storeu_ps(p + 16,
                      _mm512_mask_permutexvar_ps(_mm512_permutex2var_ps(x, i1, y), 0x2492, i1, z));
     _mm512_storeu_ps(p + 32,
@@ -284,15 +284,16 @@ static SKIN_AVX512_INLINE void skin_avx512_transpose_lanes(const __m512 *g, __m5
  * o: the group's 16 byte offsets; w: its 16 weights. The weights stay unorm16
  * integers: k = 2 / |r|^2 below is scale-free. */
 static SKIN_AVX512_INLINE void skin_avx512_dq_group(const char *palette, const uint32_t *o,
-                                                    const uint16_t *w, __m512 *real,
-                                                    __m512 *dual)
+                                                    const uint16_t *w, __m512 *real, __m512 *dual)
 {
     __m512 r[SKIN_MAX_INFLUENCES], d[SKIN_MAX_INFLUENCES];
     for (int k = 0; k < SKIN_MAX_INFLUENCES; k++) {
-        __m512 ab = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(skin_avx512_at(palette, o[k]))),
-                                       _mm256_loadu_ps(skin_avx512_at(palette, o[4 + k])), 1);
-        __m512 cd = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(skin_avx512_at(palette, o[8 + k]))),
-                                       _mm256_loadu_ps(skin_avx512_at(palette, o[12 + k])), 1);
+        __m512 ab = _mm512_insertf32x8(
+            _mm512_castps256_ps512(_mm256_loadu_ps(skin_avx512_at(palette, o[k]))),
+            _mm256_loadu_ps(skin_avx512_at(palette, o[4 + k])), 1);
+        __m512 cd = _mm512_insertf32x8(
+            _mm512_castps256_ps512(_mm256_loadu_ps(skin_avx512_at(palette, o[8 + k]))),
+            _mm256_loadu_ps(skin_avx512_at(palette, o[12 + k])), 1);
         r[k] = _mm512_shuffle_f32x4(ab, cd, 0x88);
         d[k] = _mm512_shuffle_f32x4(ab, cd, 0xDD);
     }
@@ -301,17 +302,18 @@ static SKIN_AVX512_INLINE void skin_avx512_dq_group(const char *palette, const u
     __m512 p3 = _mm512_mul_ps(r[0], r[3]), zero = _mm512_setzero_ps();
     __m512 s01 = _mm512_add_ps(_mm512_unpacklo_ps(zero, p1), _mm512_unpackhi_ps(zero, p1));
     __m512 s23 = _mm512_add_ps(_mm512_unpacklo_ps(p2, p3), _mm512_unpackhi_ps(p2, p3));
-    __m512 dots = _mm512_add_ps(_mm512_shuffle_ps(s01, s23, 0x44), _mm512_shuffle_ps(s01, s23, 0xEE));
+    __m512 dots =
+        _mm512_add_ps(_mm512_shuffle_ps(s01, s23, 0x44), _mm512_shuffle_ps(s01, s23, 0xEE));
     /* w ^ (dots & sign): a weight takes its dot product's sign. */
     __m512 wv = _mm512_castsi512_ps(_mm512_ternarylogic_epi32(
         _mm512_castps_si512(skin_avx512_weights_unorm(w)), _mm512_castps_si512(dots),
         _mm512_set1_epi32((int)0x80000000u), 0x78));
     __m512 w0 = _mm512_permute_ps(wv, 0x00), w1 = _mm512_permute_ps(wv, 0x55);
     __m512 w2 = _mm512_permute_ps(wv, 0xAA), w3 = _mm512_permute_ps(wv, 0xFF);
-    *real = _mm512_fmadd_ps(w3, r[3], _mm512_fmadd_ps(w2, r[2], _mm512_fmadd_ps(w1, r[1],
-                                                                                _mm512_mul_ps(w0, r[0]))));
-    *dual = _mm512_fmadd_ps(w3, d[3], _mm512_fmadd_ps(w2, d[2], _mm512_fmadd_ps(w1, d[1],
-                                                                                _mm512_mul_ps(w0, d[0]))));
+    *real = _mm512_fmadd_ps(
+        w3, r[3], _mm512_fmadd_ps(w2, r[2], _mm512_fmadd_ps(w1, r[1], _mm512_mul_ps(w0, r[0]))));
+    *dual = _mm512_fmadd_ps(
+        w3, d[3], _mm512_fmadd_ps(w2, d[2], _mm512_fmadd_ps(w1, d[1], _mm512_mul_ps(w0, d[0]))));
 }
 
 SKIN_FAST_DQ_APPLY(__m512, skin_avx512_dq_apply)

@@ -112,8 +112,7 @@ static inline void skin_base_dq_lanes(SkinBaseDqBlock *restrict b, int normals)
 }
 
 static inline void skin_base_dq(const Skin *s, const DQuat *restrict palette,
-                                Vec3 *restrict out_position, Vec3 *restrict out_normal,
-                                int normals)
+                                Vec3 *restrict out_position, Vec3 *restrict out_normal, int normals)
 {
     int n = s->vertex_count;
     SkinBaseDqBlock b;

@@ -30,8 +30,8 @@ int swing_ticks(const Rig *rig, const ArmRot *a, const ArmRot *b, int min_ticks,
     return n;
 }
 
-void swing_blade_at(const Rig *rig, const Mat4 *body, const ArmRot *a, const ArmRot *b,
-                    Interp mode, float t, Vec3 *base, Vec3 *tip)
+void swing_blade_at(const Rig *rig, const Mat4 *body, const ArmRot *a, const ArmRot *b, Interp mode,
+                    float t, Vec3 *base, Vec3 *tip)
 {
     ArmRot p;
     Mat4 world[RIG_NODES];

@@ -21,8 +21,8 @@ int swing_ticks(const Rig *rig, const ArmRot *a, const ArmRot *b, int min_ticks,
 
 /* Blade base and tip at parameter t of the swing from a to b; body places the
  * fighter (NULL: fighter space). */
-void swing_blade_at(const Rig *rig, const Mat4 *body, const ArmRot *a, const ArmRot *b,
-                    Interp mode, float t, Vec3 *base, Vec3 *tip);
+void swing_blade_at(const Rig *rig, const Mat4 *body, const ArmRot *a, const ArmRot *b, Interp mode,
+                    float t, Vec3 *base, Vec3 *tip);
 
 /* The placement of the opponent at distance metres in front of a fighter at the
  * origin: translated to z = -distance and turned to face +Z. */

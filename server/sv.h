@@ -33,9 +33,9 @@
 #define SV_MAX_PEERS 128
 #define SV_BATCH_MAX 64 /* replies waiting for one commit */
 #define SV_EVENTS_PER_FRAME 256
-#define SV_DEFAULT_RATE 100            /* requests per second per connection */
-#define SV_BURST_SECONDS 2             /* a full bucket holds this many seconds of requests */
-#define SV_MAX_MALFORMED 16            /* malformed messages before a peer is dropped */
+#define SV_DEFAULT_RATE 100 /* requests per second per connection */
+#define SV_BURST_SECONDS 2  /* a full bucket holds this many seconds of requests */
+#define SV_MAX_MALFORMED 16 /* malformed messages before a peer is dropped */
 /* The largest packet ENet reassembles for us. Bigger than PROTO_MAX_MESSAGE on
  * purpose: an oversized message reaches the codec and gets a limit error
  * naming its size, instead of vanishing unacknowledged. */

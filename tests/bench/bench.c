@@ -72,7 +72,10 @@ void *bench_alloc(size_t bytes)
     return p;
 }
 
-void bench_free(void *p) { free(p); }
+void bench_free(void *p)
+{
+    free(p);
+}
 
 void bench_consume(const void *p, size_t bytes)
 {

@@ -26,8 +26,8 @@ typedef struct BenchResult {
 } BenchResult;
 
 typedef struct Bench {
-    int quick;       /* smaller problem sizes and fewer runs (smoke test) */
-    int runs;        /* runs per timing; the median is reported */
+    int quick;         /* smaller problem sizes and fewer runs (smoke test) */
+    int runs;          /* runs per timing; the median is reported */
     const char *group; /* the group now running */
     int count;
     BenchResult result[BENCH_MAX_RESULTS];

@@ -36,8 +36,8 @@ static float skin_bench_float(float lo, float hi)
 static Vec3 skin_bench_unit(void)
 {
     for (;;) {
-        Vec3 v = vec3_make(skin_bench_float(-1, 1), skin_bench_float(-1, 1),
-                           skin_bench_float(-1, 1));
+        Vec3 v =
+            vec3_make(skin_bench_float(-1, 1), skin_bench_float(-1, 1), skin_bench_float(-1, 1));
         float len = vec3_length(v);
         if (len > 0.1f && len <= 1.0f)
             return vec3_scale(v, 1.0f / len);
@@ -54,8 +54,8 @@ static int skin_bench_setup(SkinBench *sb, int n)
         return -1;
     }
     for (int v = 0; v < n; v++) {
-        sb->skin.position[v] = vec3_make(skin_bench_float(-1, 1), skin_bench_float(0, 2),
-                                         skin_bench_float(-1, 1));
+        sb->skin.position[v] =
+            vec3_make(skin_bench_float(-1, 1), skin_bench_float(0, 2), skin_bench_float(-1, 1));
         sb->skin.normal[v] = skin_bench_unit();
         int j[SKIN_MAX_INFLUENCES];
         float w[SKIN_MAX_INFLUENCES];
@@ -76,8 +76,8 @@ static int skin_bench_setup(SkinBench *sb, int n)
     }
     for (int j = 0; j < SKIN_BENCH_JOINTS; j++) {
         Quat r = quat_from_axis_angle(skin_bench_unit(), skin_bench_float(-3.1f, 3.1f));
-        Vec3 t = vec3_make(skin_bench_float(-1, 1), skin_bench_float(-1, 1),
-                           skin_bench_float(-1, 1));
+        Vec3 t =
+            vec3_make(skin_bench_float(-1, 1), skin_bench_float(-1, 1), skin_bench_float(-1, 1));
         sb->palette[j] = mat4_from_rt(r, t);
     }
     skin_palette_dq(sb->palette, SKIN_BENCH_JOINTS, sb->palette_dq);
@@ -172,12 +172,13 @@ static void skin_run(Bench *b)
             double mv_path[SKIN_BENCH_PATHS], mv = 0.0;
             for (int p = 0; p < SKIN_BENCH_PATHS; p++) {
                 const SkinKernels *k = skin_kernels(skin_bench_paths[p].path);
-                mv_path[p] = k ? skin_bench_mvps(b, &sb, k, (SkinBenchMode)mode, normals, reps) : 0.0;
+                mv_path[p] =
+                    k ? skin_bench_mvps(b, &sb, k, (SkinBenchMode)mode, normals, reps) : 0.0;
                 if (skin_bench_paths[p].path == best_path)
                     mv = mv_path[p];
             }
-            double mv_ref = skin_bench_mvps(b, &sb, ref, (SkinBenchMode)mode, normals,
-                                            reps > 4 ? reps / 4 : 1);
+            double mv_ref =
+                skin_bench_mvps(b, &sb, ref, (SkinBenchMode)mode, normals, reps > 4 ? reps / 4 : 1);
             double gbps = mv * bytes * 1e-3;
             snprintf(key, sizeof key, "skin_%s_%s_mvps", mode_key[mode], what);
             snprintf(label, sizeof label, "%s, %s, best path (%s)", mode_name[mode], with,
@@ -213,5 +214,5 @@ static void skin_run(Bench *b)
     bench_free(sb.out_normal);
 }
 
-const BenchGroup bench_group_skin = {"skin", "CPU skinning: rigid, LBS, DQS vs reference and bandwidth",
-                                     skin_run};
+const BenchGroup bench_group_skin = {
+    "skin", "CPU skinning: rigid, LBS, DQS vs reference and bandwidth", skin_run};

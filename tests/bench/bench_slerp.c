@@ -19,7 +19,10 @@ typedef struct SlerpData {
 
 static uint64_t bench_rng = 0x2545F4914F6CDD1Dull;
 
-static double slerp_uniform(void) { return bench_uniform(&bench_rng); }
+static double slerp_uniform(void)
+{
+    return bench_uniform(&bench_rng);
+}
 
 static Quat bench_random_quat(void)
 {
@@ -30,8 +33,14 @@ static Quat bench_random_quat(void)
 }
 
 typedef enum SlerpKernel {
-    K_SLERP, K_CGLM_SLERP, K_NLERP, K_CGLM_NLERP, K_SLERP_BATCH, K_NLERP_BATCH,
-    K_EULER, K_CGLM_EULER
+    K_SLERP,
+    K_CGLM_SLERP,
+    K_NLERP,
+    K_CGLM_NLERP,
+    K_SLERP_BATCH,
+    K_NLERP_BATCH,
+    K_EULER,
+    K_CGLM_EULER
 } SlerpKernel;
 
 static void slerp_kernel(const SlerpData *d, SlerpKernel k)
@@ -55,12 +64,8 @@ static void slerp_kernel(const SlerpData *d, SlerpKernel k)
         for (int i = 0; i < n; i++)
             glm_quat_nlerp((float *)&d->a[i], (float *)&d->b[i], d->t[i], (float *)&out[i]);
         break;
-    case K_SLERP_BATCH:
-        quat_slerp_batch(d->a, d->b, 0.37f, out, n);
-        break;
-    case K_NLERP_BATCH:
-        quat_nlerp_batch(d->a, d->b, 0.37f, out, n);
-        break;
+    case K_SLERP_BATCH: quat_slerp_batch(d->a, d->b, 0.37f, out, n); break;
+    case K_NLERP_BATCH: quat_nlerp_batch(d->a, d->b, 0.37f, out, n); break;
     case K_EULER:
         for (int i = 0; i < n; i++)
             out[i] = quat_from_euler_deg(d->euler[i]);
@@ -219,5 +224,5 @@ static void slerp_run(Bench *b)
     bench_free(d.euler);
 }
 
-const BenchGroup bench_group_slerp = {"slerp", "quaternion slerp, nlerp, Euler to quaternion vs cglm",
-                                      slerp_run};
+const BenchGroup bench_group_slerp = {
+    "slerp", "quaternion slerp, nlerp, Euler to quaternion vs cglm", slerp_run};

@@ -107,7 +107,8 @@ static void test_slerp_nlerp(void **state)
         assert_true(test_quat_diff(got, quat_nlerp(a, b, t)) < 1e-6f);
     }
     /* The column's case: the same pose either way, so no motion at all. */
-    assert_int_equal(anim("slerp -0.241921902 0 0 -0.970295727 0.241921902 0 0 0.970295727 0.5", NULL), 0);
+    assert_int_equal(
+        anim("slerp -0.241921902 0 0 -0.970295727 0.241921902 0 0 0.970295727 0.5", NULL), 0);
     Quat got = parse_quat(out);
     assert_true(test_quat_diff(got, quat_from_euler_deg(vec3_make(28, 0, 0))) < 1e-6f);
     /* Inputs are normalised; zero is an error; t is clamped. */
@@ -171,7 +172,7 @@ static void test_attack_command(void **state)
 {
     (void)state;
     assert_int_equal(anim("attack '" FIGHT_DATA_DIR "/attacks/overhead_cleave.json'", NULL), 0);
-    const char *keys[] = {"\"startup_ticks\":", "\"active_ticks\":", "\"recovery_ticks\":",
+    const char *keys[] = {"\"startup_ticks\":", "\"active_ticks\":",       "\"recovery_ticks\":",
                           "\"reach_m\":",       "\"peak_tip_speed_mps\":", "\"damage\":"};
     for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++)
         assert_non_null(strstr(out, keys[i]));
@@ -180,7 +181,8 @@ static void test_attack_command(void **state)
     test_load_rig(&rig);
     Attack a;
     Err e;
-    assert_int_equal(attack_load_file(&rig, FIGHT_DATA_DIR "/attacks/overhead_cleave.json", &a, &e), 0);
+    assert_int_equal(attack_load_file(&rig, FIGHT_DATA_DIR "/attacks/overhead_cleave.json", &a, &e),
+                     0);
     AttackStats s;
     attack_stats(&rig, &a, NULL, &s);
     char want[64];
@@ -191,8 +193,11 @@ static void test_attack_command(void **state)
     /* --after measures startup from the previous attack's end. */
     AttackStats chained;
     attack_stats(&rig, &a, &a.end, &chained);
-    assert_int_equal(anim("attack '" FIGHT_DATA_DIR "/attacks/overhead_cleave.json' --after '"
-                          FIGHT_DATA_DIR "/attacks/overhead_cleave.json'", NULL), 0);
+    assert_int_equal(anim("attack '" FIGHT_DATA_DIR
+                          "/attacks/overhead_cleave.json' --after '" FIGHT_DATA_DIR
+                          "/attacks/overhead_cleave.json'",
+                          NULL),
+                     0);
     snprintf(want, sizeof want, "\"startup_ticks\":%d,", chained.startup_ticks);
     assert_non_null(strstr(out, want));
     /* --normalized prints the attack, which reads back to the same attack. */
@@ -206,8 +211,10 @@ static void test_attack_command(void **state)
     test_tmp_path(path, sizeof path, "bad.json");
     test_write_file(path, "{\n  \"format\": \"fight-attack/1\",\n  \"name\": \"Bad\",\n"
                           "  \"interp\": \"slerp\",\n"
-                          "  \"start\": { \"upper_arm\": [0, 0, 0], \"lower_arm\": [0, 0, 0], \"hand\": [0, 0, 0] },\n"
-                          "  \"end\": { \"upper_arm\": [0, 0, 0], \"lower_arm\": [0, 0, 0], \"hand\": [410, 0, 0] }\n}\n");
+                          "  \"start\": { \"upper_arm\": [0, 0, 0], \"lower_arm\": [0, 0, 0], "
+                          "\"hand\": [0, 0, 0] },\n"
+                          "  \"end\": { \"upper_arm\": [0, 0, 0], \"lower_arm\": [0, 0, 0], "
+                          "\"hand\": [410, 0, 0] }\n}\n");
     char args[1024];
     snprintf(args, sizeof args, "attack '%s'", path);
     assert_int_equal(anim(args, NULL), 1);
@@ -230,9 +237,9 @@ static void test_attack_command(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_euler2quat),     cmocka_unit_test(test_batch_mode),
-        cmocka_unit_test(test_slerp_nlerp),    cmocka_unit_test(test_axis_angle),
-        cmocka_unit_test(test_usage_errors),   cmocka_unit_test(test_attack_command),
+        cmocka_unit_test(test_euler2quat),   cmocka_unit_test(test_batch_mode),
+        cmocka_unit_test(test_slerp_nlerp),  cmocka_unit_test(test_axis_angle),
+        cmocka_unit_test(test_usage_errors), cmocka_unit_test(test_attack_command),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

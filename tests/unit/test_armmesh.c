@@ -235,15 +235,17 @@ static void test_caps_closed_and_outward(void **state)
          * holds 24 sin(2 pi / 24) / (2 pi) = 98.9% of the circle) */
         const SkinPart *blade = &s->part[m.weapon_part];
         double box = (double)ARMMESH_BLADE_WIDTH_M * ARMMESH_BLADE_THICK_M * rig.blade_length_m;
-        assert_float_near(mesh_volume(s->position, s->index, blade->first_index,
-                                      blade->index_count), box, 1e-3 * box);
+        assert_float_near(
+            mesh_volume(s->position, s->index, blade->first_index, blade->index_count), box,
+            1e-3 * box);
         if (kind == ARMMESH_WEIGHTED) {
             double frustums = 0.0;
             float r[4] = {ARMMESH_RADIUS_SHOULDER, ARMMESH_RADIUS_ELBOW, ARMMESH_RADIUS_WRIST,
                           ARMMESH_RADIUS_HAND_END};
             for (int b = 0; b < ARM_BONES; b++) {
                 double r0 = r[b] * rig.arm_radius_m, r1 = r[b + 1] * rig.arm_radius_m;
-                frustums += 3.14159265358979 * rig.bone[b].length_m * (r0 * r0 + r0 * r1 + r1 * r1) / 3.0;
+                frustums +=
+                    3.14159265358979 * rig.bone[b].length_m * (r0 * r0 + r0 * r1 + r1 * r1) / 3.0;
             }
             double arm = mesh_volume(s->position, s->index, 0, s->part[0].index_count);
             double polygon = 24.0 * sin(2.0 * 3.14159265358979 / 24.0) / (2.0 * 3.14159265358979);
@@ -305,8 +307,8 @@ static void test_bind_pose_is_exact(void **state)
 
 /* The smallest margin, as a fraction of the ring's radius, by which a ring
  * vertex stays on its own side of its bone's axis (see the top of the file). */
-static float axis_margin(const ArmMesh *m, const Mat4 world[RIG_NODES],
-                         const Mat4 pal[RIG_NODES], const Vec3 *skinned, int *worst_ring)
+static float axis_margin(const ArmMesh *m, const Mat4 world[RIG_NODES], const Mat4 pal[RIG_NODES],
+                         const Vec3 *skinned, int *worst_ring)
 {
     const Skin *s = &m->skin;
     float worst = INFINITY;
@@ -437,8 +439,8 @@ static void test_wrist_twist_keeps_area_with_dqs(void **state)
     for (int e = 0; e < 2; e++) {
         Mat4 world[RIG_NODES], pal[RIG_NODES];
         DQuat dq[RIG_NODES];
-        posed(&rig, s, vec3_make(20, 0, 10), vec3_make(elbows[e], 0, 0), vec3_make(0, 90, 0),
-              world, pal, dq);
+        posed(&rig, s, vec3_make(20, 0, 10), vec3_make(elbows[e], 0, 0), vec3_make(0, 90, 0), world,
+              pal, dq);
         skin_lbs(s, pal, p, NULL);
         double lbs = ring_area(&m, wrist, p) / bind_area;
         skin_dqs(s, dq, p, NULL);

@@ -11,14 +11,15 @@
 
 #include <cglm/cglm.h>
 
-static const char *const GOOD =
-    "{\n"
-    "  \"format\": \"fight-attack/1\",\n"
-    "  \"name\": \"Test Swing\",\n"
-    "  \"interp\": \"slerp\",\n"
-    "  \"start\": { \"upper_arm\": [90, -40, 0], \"lower_arm\": [20, 0, 0], \"hand\": [-60, 0, 0] },\n"
-    "  \"end\":   { \"upper_arm\": [90, 40, 0], \"lower_arm\": [20, 0, 0], \"hand\": [-60, 0, 0] }\n"
-    "}\n";
+static const char *const GOOD = "{\n"
+                                "  \"format\": \"fight-attack/1\",\n"
+                                "  \"name\": \"Test Swing\",\n"
+                                "  \"interp\": \"slerp\",\n"
+                                "  \"start\": { \"upper_arm\": [90, -40, 0], \"lower_arm\": [20, "
+                                "0, 0], \"hand\": [-60, 0, 0] },\n"
+                                "  \"end\":   { \"upper_arm\": [90, 40, 0], \"lower_arm\": [20, 0, "
+                                "0], \"hand\": [-60, 0, 0] }\n"
+                                "}\n";
 
 static int parse_text(const char *text, Attack *a, Err *e)
 {
@@ -87,7 +88,8 @@ static void test_parse_errors(void **state)
                  "hand)");
     expect_error("\"lower_arm\": [20, 0, 0], ", "", ERR_INVALID,
                  "attack.json:5: start: missing key \"lower_arm\"");
-    expect_error("\"Test Swing\"", "\"\"", ERR_INVALID, "attack.json:3: name: attack name is empty");
+    expect_error("\"Test Swing\"", "\"\"", ERR_INVALID,
+                 "attack.json:3: name: attack name is empty");
     expect_error("\"Test Swing\"", "\" Test\"", ERR_INVALID,
                  "attack.json:3: name: attack name starts or ends with a space");
     expect_error("\"Test Swing\"", "\"A\\u0001B\"", ERR_INVALID,
@@ -98,7 +100,8 @@ static void test_parse_errors(void **state)
                  "attack.json:3: name: expected a string, found a number");
     expect_error("\"start\": {", "\"start\": [", ERR_INVALID,
                  "attack.json:5:25: JSON syntax error near ': [90, -40, '");
-    expect_error("}\n", "}\n}", ERR_INVALID, "attack.json:7:2: unexpected text after the JSON value");
+    expect_error("}\n", "}\n}", ERR_INVALID,
+                 "attack.json:7:2: unexpected text after the JSON value");
     expect_error("  \"end\"", "\t\x01\"end\"", ERR_INVALID,
                  "attack.json:6:2: control character 0x01 is not allowed");
     Attack a;
@@ -159,9 +162,9 @@ static void test_round_trip(void **state)
                                        test_rng_float(&r, rb->min_deg[1], rb->max_deg[1]),
                                        test_rng_float(&r, rb->min_deg[2], rb->max_deg[2]));
             /* + 0.0f: files have one spelling of zero, so -0 reads back as 0. */
-            a.end.deg[k] = vec3_make(roundf(test_rng_float(&r, rb->min_deg[0], rb->max_deg[0])) + 0.0f,
-                                     test_rng_float(&r, rb->min_deg[1], rb->max_deg[1]),
-                                     rb->max_deg[2]);
+            a.end.deg[k] =
+                vec3_make(roundf(test_rng_float(&r, rb->min_deg[0], rb->max_deg[0])) + 0.0f,
+                          test_rng_float(&r, rb->min_deg[1], rb->max_deg[1]), rb->max_deg[2]);
         }
         char *text = attack_to_json(&a);
         assert_non_null(text);
@@ -241,10 +244,10 @@ static void test_stock_attacks(void **state)
         assert_int_equal(attack_check(&rig, &a, &e), 0);
         AttackStats s;
         attack_stats(&rig, &a, NULL, &s);
-        print_message("%-22s startup %2d active %2d recovery %2d reach %.4f peak %.3f damage %2d %s\n",
-                      STOCK[i].file, s.startup_ticks, s.active_ticks, s.recovery_ticks,
-                      (double)s.reach_m, (double)s.peak_tip_speed_mps, s.damage,
-                      rig_hurt_name(s.contact_zone));
+        print_message(
+            "%-22s startup %2d active %2d recovery %2d reach %.4f peak %.3f damage %2d %s\n",
+            STOCK[i].file, s.startup_ticks, s.active_ticks, s.recovery_ticks, (double)s.reach_m,
+            (double)s.peak_tip_speed_mps, s.damage, rig_hurt_name(s.contact_zone));
         assert_int_equal(s.startup_ticks, STOCK[i].startup);
         assert_int_equal(s.active_ticks, STOCK[i].active);
         assert_int_equal(s.recovery_ticks, STOCK[i].recovery);
@@ -253,12 +256,12 @@ static void test_stock_attacks(void **state)
         assert_float_near(s.peak_tip_speed_mps, STOCK[i].peak, 1e-2);
         assert_string_equal(rig_hurt_name(s.contact_zone), STOCK[i].contact);
         /* The timing rules, recomputed with cglm's quaternions. */
-        assert_int_equal(s.active_ticks, independent_ticks(&rig, &a.start, &a.end,
-                                                           RULES_ACTIVE_MIN_TICKS,
-                                                           RULES_ACTIVE_MAX_TICKS));
-        assert_int_equal(s.startup_ticks, independent_ticks(&rig, &rig.rest, &a.start,
-                                                            RULES_STARTUP_MIN_TICKS,
-                                                            RULES_STARTUP_MAX_TICKS));
+        assert_int_equal(s.active_ticks,
+                         independent_ticks(&rig, &a.start, &a.end, RULES_ACTIVE_MIN_TICKS,
+                                           RULES_ACTIVE_MAX_TICKS));
+        assert_int_equal(s.startup_ticks,
+                         independent_ticks(&rig, &rig.rest, &a.start, RULES_STARTUP_MIN_TICKS,
+                                           RULES_STARTUP_MAX_TICKS));
         assert_int_equal(s.recovery_ticks,
                          RULES_RECOVERY_BASE_TICKS +
                              (int)lroundf((float)s.active_ticks * RULES_RECOVERY_PER_ACTIVE));
@@ -274,7 +277,8 @@ static void test_reach_and_speed_by_fine_sampling(void **state)
     test_load_rig(&rig);
     Attack a;
     Err e;
-    assert_int_equal(attack_load_file(&rig, FIGHT_DATA_DIR "/attacks/overhead_cleave.json", &a, &e), 0);
+    assert_int_equal(attack_load_file(&rig, FIGHT_DATA_DIR "/attacks/overhead_cleave.json", &a, &e),
+                     0);
     AttackStats s;
     attack_stats(&rig, &a, NULL, &s);
     ArmRot r0, r1;
@@ -347,7 +351,8 @@ static void test_design_claims(void **state)
      * cleave's end straight into its own start is a long way back up. */
     Attack cleave;
     Err e;
-    assert_int_equal(attack_load_file(&rig, FIGHT_DATA_DIR "/attacks/overhead_cleave.json", &cleave, &e), 0);
+    assert_int_equal(
+        attack_load_file(&rig, FIGHT_DATA_DIR "/attacks/overhead_cleave.json", &cleave, &e), 0);
     AttackStats fresh, chained, same;
     attack_stats(&rig, &cleave, NULL, &fresh);
     attack_stats(&rig, &cleave, &cleave.end, &chained);
@@ -364,9 +369,10 @@ static void test_stats_json(void **state)
     (void)state;
     AttackStats s = {5, 9, 13, 1.25f, 20.5f, 21, HURT_HEAD, 4, 20.75f};
     char *text = attack_stats_to_json(&s);
-    assert_string_equal(text, "{\"startup_ticks\":5,\"active_ticks\":9,\"recovery_ticks\":13,"
-                              "\"reach_m\":1.25,\"peak_tip_speed_mps\":20.5,\"damage\":21,"
-                              "\"contact\":\"head\",\"contact_tick\":4,\"contact_speed_mps\":20.75}");
+    assert_string_equal(text,
+                        "{\"startup_ticks\":5,\"active_ticks\":9,\"recovery_ticks\":13,"
+                        "\"reach_m\":1.25,\"peak_tip_speed_mps\":20.5,\"damage\":21,"
+                        "\"contact\":\"head\",\"contact_tick\":4,\"contact_speed_mps\":20.75}");
     mem_free(text);
     s.contact_zone = -1;
     text = attack_stats_to_json(&s);

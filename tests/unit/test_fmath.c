@@ -23,8 +23,8 @@ static void test_sincos(void **state)
     assert_true(s == 1.0f && c == 0.0f);
     fm_sincos_deg(-180.0f, &s, &c);
     assert_true(c == -1.0f && fabsf(s) == 0.0f);
-    const float same[][2] = {{-332.0f, 28.0f}, {400.5f, 40.5f}, {-90.0f, 270.0f}, {720.0f, 0.0f},
-                             {-0.5f, 359.5f}, {1e6f, 280.0f}};
+    const float same[][2] = {{-332.0f, 28.0f}, {400.5f, 40.5f}, {-90.0f, 270.0f},
+                             {720.0f, 0.0f},   {-0.5f, 359.5f}, {1e6f, 280.0f}};
     for (size_t i = 0; i < sizeof same / sizeof same[0]; i++) {
         fm_sincos_deg(same[i][0], &s, &c);
         fm_sincos_deg(same[i][1], &s2, &c2);

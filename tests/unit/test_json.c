@@ -55,10 +55,11 @@ static void test_doc_and_objects(void **state)
     assert_int_equal(json_get_vec3(&doc, c, "b.c", &v, &e), ERR_INVALID);
     assert_string_equal(e.msg, "doc.json:4: b.c[2]: expected a number, found an object");
     char s[8];
-    assert_int_equal(json_get_string(&doc, cJSON_GetObjectItemCaseSensitive(doc.root, "e"), "e",
-                                     s, 3, &e), ERR_LIMIT);
-    assert_int_equal(json_get_string(&doc, cJSON_GetObjectItemCaseSensitive(doc.root, "e"), "e",
-                                     s, 4, &e), 0);
+    assert_int_equal(
+        json_get_string(&doc, cJSON_GetObjectItemCaseSensitive(doc.root, "e"), "e", s, 3, &e),
+        ERR_LIMIT);
+    assert_int_equal(
+        json_get_string(&doc, cJSON_GetObjectItemCaseSensitive(doc.root, "e"), "e", s, 4, &e), 0);
     assert_string_equal(s, "}{][");
     json_doc_free(&doc);
     assert_int_equal(json_doc_parse(&doc, "{\"a\":1}\0", 8, "z.json", &e), ERR_INVALID);

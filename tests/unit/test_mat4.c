@@ -35,8 +35,8 @@ static void test_layout(void **state)
     p = mat4_transform_point(&tr, vec3_make(1, 0, 0));
     assert_float_near(p.x, 1.0f, 1e-6);
     assert_float_near(p.y, 3.0f, 1e-6);
-    Mat4 rt = mat4_from_rt(quat_from_axis_angle(vec3_make(0, 0, 1), 3.14159265f / 2),
-                           vec3_make(1, 2, 3));
+    Mat4 rt =
+        mat4_from_rt(quat_from_axis_angle(vec3_make(0, 0, 1), 3.14159265f / 2), vec3_make(1, 2, 3));
     assert_mat_near(rt.m, tr.m, 1e-6f);
 }
 
@@ -121,7 +121,8 @@ static void test_camera_matches_cglm(void **state)
     mat4 cp;
     glm_perspective(1.1f, 16.0f / 9.0f, 0.05f, 100.0f, cp);
     assert_mat_near(p.m, (float *)cp, 1e-5f);
-    Mat4 v = mat4_look_at(vec3_make(0.1f, 1.6f, 0.2f), vec3_make(0, 1.4f, -1.3f), vec3_make(0, 1, 0));
+    Mat4 v =
+        mat4_look_at(vec3_make(0.1f, 1.6f, 0.2f), vec3_make(0, 1.4f, -1.3f), vec3_make(0, 1, 0));
     mat4 cv;
     glm_lookat((vec3){0.1f, 1.6f, 0.2f}, (vec3){0, 1.4f, -1.3f}, (vec3){0, 1, 0}, cv);
     assert_mat_near(v.m, (float *)cv, 1e-5f);

@@ -44,7 +44,8 @@ static void test_check_messages(void **state)
     assert_int_equal(pose_check(&rig, &p, NULL, NULL, &e), ERR_RANGE);
     /* The limits themselves are inside. */
     for (int b = 0; b < ARM_BONES; b++) {
-        p.deg[b] = vec3_make(rig.bone[b].min_deg[0], rig.bone[b].min_deg[1], rig.bone[b].min_deg[2]);
+        p.deg[b] =
+            vec3_make(rig.bone[b].min_deg[0], rig.bone[b].min_deg[1], rig.bone[b].min_deg[2]);
     }
     assert_int_equal(pose_check(&rig, &p, "", NULL, &e), 0);
 }

@@ -91,7 +91,8 @@ static void test_rotate_matches_cglm_and_matrix(void **state)
     test_rng_seed(&r, 2);
     for (int i = 0; i < PROPERTY_CASES; i++) {
         Quat q = test_rng_quat(&r);
-        Vec3 v = vec3_make(test_rng_float(&r, -2, 2), test_rng_float(&r, -2, 2), test_rng_float(&r, -2, 2));
+        Vec3 v = vec3_make(test_rng_float(&r, -2, 2), test_rng_float(&r, -2, 2),
+                           test_rng_float(&r, -2, 2));
         Vec3 ours = quat_rotate(q, v);
         versor cq = {q.x, q.y, q.z, q.w};
         vec3 cv = {v.x, v.y, v.z}, cr;
@@ -161,7 +162,7 @@ static void test_euler_round_trip(void **state)
     test_rng_seed(&r, 5);
     for (int i = 0; i < PROPERTY_CASES; i++) {
         Vec3 e = vec3_make(test_rng_float(&r, -179, 179), test_rng_float(&r, -89, 89),
-                      test_rng_float(&r, -179, 179));
+                           test_rng_float(&r, -179, 179));
         Quat q = quat_from_euler_deg(e);
         Vec3 back = quat_to_euler_deg(q);
         /* Away from gimbal lock the angles themselves come back. */
@@ -251,11 +252,12 @@ static void test_from_to(void **state)
     test_rng_seed(&r, 8);
     for (int i = 0; i < 5000; i++) {
         Vec3 a = vec3_normalize(vec3_make(test_rng_float(&r, -1, 1), test_rng_float(&r, -1, 1),
-                                     test_rng_float(&r, -1, 1)));
-        Vec3 b = (i % 10 == 0) ? vec3_neg(a)
-                               : vec3_normalize(vec3_make(test_rng_float(&r, -1, 1),
-                                                     test_rng_float(&r, -1, 1),
-                                                     test_rng_float(&r, -1, 1)));
+                                          test_rng_float(&r, -1, 1)));
+        Vec3 b =
+            (i % 10 == 0)
+                ? vec3_neg(a)
+                : vec3_normalize(vec3_make(test_rng_float(&r, -1, 1), test_rng_float(&r, -1, 1),
+                                           test_rng_float(&r, -1, 1)));
         Quat q = quat_from_to(a, b);
         assert_unit(q);
         Vec3 v = quat_rotate(q, a);
@@ -286,7 +288,7 @@ static Quat column_slerp(Quat a, Quat b, float t)
         s1 = sin(t * (PI_F / 2));
     }
     return quat_make((float)(s0 * a.x + s1 * b2.x), (float)(s0 * a.y + s1 * b2.y),
-                (float)(s0 * a.z + s1 * b2.z), (float)(s0 * a.w + s1 * b2.w));
+                     (float)(s0 * a.z + s1 * b2.z), (float)(s0 * a.w + s1 * b2.w));
 }
 
 static void test_slerp_column_case(void **state)
@@ -313,7 +315,8 @@ static void test_slerp_column_case(void **state)
 static void test_slerp_basics(void **state)
 {
     (void)state;
-    Quat a = quat_from_euler_deg(vec3_make(10, 0, 0)), b = quat_from_euler_deg(vec3_make(100, 0, 0));
+    Quat a = quat_from_euler_deg(vec3_make(10, 0, 0)),
+         b = quat_from_euler_deg(vec3_make(100, 0, 0));
     assert_true(test_quat_diff(quat_slerp(a, b, 0.0f), a) < 1e-6f);
     assert_true(test_quat_diff(quat_slerp(a, b, 1.0f), b) < 1e-6f);
     Quat mid = quat_slerp(a, b, 0.5f);
@@ -324,7 +327,8 @@ static void test_slerp_basics(void **state)
         assert_true(test_quat_diff(quat_slerp(a, quat_neg(b), t), quat_slerp(a, b, t)) < 1e-6f);
     }
     /* 350 -> 10 degrees about X goes through 0, a 20 degree swing. */
-    Quat c = quat_slerp(quat_from_euler_deg(vec3_make(350, 0, 0)), quat_from_euler_deg(vec3_make(10, 0, 0)), 0.5f);
+    Quat c = quat_slerp(quat_from_euler_deg(vec3_make(350, 0, 0)),
+                        quat_from_euler_deg(vec3_make(10, 0, 0)), 0.5f);
     assert_true(test_quat_diff(c, quat_identity()) < 1e-6f);
     /* t outside [0, 1] is clamped; NaN counts as 0. */
     assert_true(test_quat_diff(quat_slerp(a, b, -0.5f), a) < 1e-6f);
@@ -342,7 +346,8 @@ static void test_slerp_near_identical(void **state)
     for (int i = 0; i < PROPERTY_CASES; i++) {
         Quat a = test_rng_quat(&r);
         float tiny = test_rng_float(&r, 0.0f, 0.05f);
-        Quat b = quat_mul(a, quat_from_axis_angle(vec3_make(test_rng_float(&r, -1, 1), 1, 0), tiny));
+        Quat b =
+            quat_mul(a, quat_from_axis_angle(vec3_make(test_rng_float(&r, -1, 1), 1, 0), tiny));
         if (i % 7 == 0)
             b = a; /* exactly identical: dot = 1 */
         float t = test_rng_float(&r, 0, 1);
@@ -351,7 +356,7 @@ static void test_slerp_near_identical(void **state)
         double da[4] = {a.x, a.y, a.z, a.w}, db[4] = {b.x, b.y, b.z, b.w}, ref[4];
         quat_slerp_ref(da, db, t, ref);
         assert_true(test_quat_diff(s, quat_make((float)ref[0], (float)ref[1], (float)ref[2],
-                                           (float)ref[3])) < 1e-6f);
+                                                (float)ref[3])) < 1e-6f);
     }
 }
 
@@ -363,7 +368,8 @@ static void test_slerp_nearly_opposite(void **state)
     int cglm_far_from_unit = 0;
     for (int i = 0; i < 2000; i++) {
         Quat a = test_rng_quat(&r);
-        Quat b = quat_neg(quat_mul(a, quat_from_axis_angle(vec3_make(0, 1, 0), test_rng_float(&r, 0, 1e-3f))));
+        Quat b = quat_neg(
+            quat_mul(a, quat_from_axis_angle(vec3_make(0, 1, 0), test_rng_float(&r, 0, 1e-3f))));
         assert_true(quat_dot(a, b) < -0.9999f);
         float t = test_rng_float(&r, 0, 1);
         Quat s = quat_slerp(a, b, t);

@@ -139,8 +139,9 @@ static void test_rig_errors(void **state)
                      "bones[0].top_speed_dps");
     expect_rig_error("\"x\": [0, 150]", "\"x\": [150, 0]", ERR_RANGE, "bones[1].limits.x");
     expect_rig_error("\"x\": [0, 150]", "\"x\": [0]", ERR_INVALID, "expected [min, max]");
-    expect_rig_error("\"rest\": { \"upper_arm\": [20, 0, 10]", "\"rest\": { \"upper_arm\": [200, 0, 10]",
-                     ERR_RANGE, "rest.upper_arm.x = 200 is outside [-60, 180]");
+    expect_rig_error("\"rest\": { \"upper_arm\": [20, 0, 10]",
+                     "\"rest\": { \"upper_arm\": [200, 0, 10]", ERR_RANGE,
+                     "rest.upper_arm.x = 200 is outside [-60, 180]");
     expect_rig_error("\"arm_radius\"", "\"arm_radius\": 1, \"leg_radius\"", ERR_INVALID,
                      "body.leg_radius: unknown key");
     expect_rig_error("\"shoulder\": [0.2, 1.45, 0.0]", "\"shoulder\": [0.2, 1.45]", ERR_INVALID,

@@ -28,8 +28,8 @@
 static Vec3 rand_unit(TestRng *r)
 {
     for (;;) {
-        Vec3 v = vec3_make(test_rng_float(r, -1, 1), test_rng_float(r, -1, 1),
-                           test_rng_float(r, -1, 1));
+        Vec3 v =
+            vec3_make(test_rng_float(r, -1, 1), test_rng_float(r, -1, 1), test_rng_float(r, -1, 1));
         float len = vec3_length(v);
         if (len > 0.1f && len <= 1.0f)
             return vec3_scale(v, 1.0f / len);
@@ -43,8 +43,8 @@ static void random_skin(Skin *s, TestRng *r, int n, int max_influences)
     Err e;
     assert_int_equal(skin_init(s, n, 0, JOINTS, &e), 0);
     for (int v = 0; v < n; v++) {
-        s->position[v] = vec3_make(test_rng_float(r, -1, 1), test_rng_float(r, 0, 2),
-                                   test_rng_float(r, -1, 1));
+        s->position[v] =
+            vec3_make(test_rng_float(r, -1, 1), test_rng_float(r, 0, 2), test_rng_float(r, -1, 1));
         s->normal[v] = rand_unit(r);
         int count = 1 + (int)(test_rng_next(r) % (uint64_t)max_influences);
         int j[SKIN_MAX_INFLUENCES];
@@ -67,9 +67,9 @@ static void random_skin(Skin *s, TestRng *r, int n, int max_influences)
 static void random_palette(TestRng *r, Mat4 *palette)
 {
     for (int j = 0; j < JOINTS; j++)
-        palette[j] = mat4_from_rt(test_rng_quat(r), vec3_make(test_rng_float(r, -1, 1),
-                                                              test_rng_float(r, -1, 1),
-                                                              test_rng_float(r, -1, 1)));
+        palette[j] = mat4_from_rt(test_rng_quat(r),
+                                  vec3_make(test_rng_float(r, -1, 1), test_rng_float(r, -1, 1),
+                                            test_rng_float(r, -1, 1)));
 }
 
 /* A DQ palette as a skeleton gives one: rotations within 90 degrees of a common
@@ -79,7 +79,8 @@ static void random_palette_dq(TestRng *r, DQuat *dq)
 {
     Quat base = test_rng_quat(r);
     for (int j = 0; j < JOINTS; j++) {
-        Quat q = quat_mul(base, quat_from_axis_angle(rand_unit(r), test_rng_float(r, -1.57f, 1.57f)));
+        Quat q =
+            quat_mul(base, quat_from_axis_angle(rand_unit(r), test_rng_float(r, -1.57f, 1.57f)));
         dq[j] = dquat_from_rt(q, vec3_make(test_rng_float(r, -1, 1), test_rng_float(r, -1, 1),
                                            test_rng_float(r, -1, 1)));
         if (test_rng_next(r) % 2)
@@ -210,8 +211,10 @@ static void test_fast_matches_reference(void **state)
             DQuat dq[JOINTS];
             random_palette(&r, pal);
             random_palette_dq(&r, dq);
-            Vec3 *p0 = mem_calloc((size_t)n, sizeof(Vec3)), *n0 = mem_calloc((size_t)n, sizeof(Vec3));
-            Vec3 *p1 = mem_calloc((size_t)n, sizeof(Vec3)), *n1 = mem_calloc((size_t)n, sizeof(Vec3));
+            Vec3 *p0 = mem_calloc((size_t)n, sizeof(Vec3)),
+                 *n0 = mem_calloc((size_t)n, sizeof(Vec3));
+            Vec3 *p1 = mem_calloc((size_t)n, sizeof(Vec3)),
+                 *n1 = mem_calloc((size_t)n, sizeof(Vec3));
             Vec3 *p2 = mem_calloc((size_t)n, sizeof(Vec3));
             for (int mode = 0; mode < 3; mode++) {
                 if (mode == 0) {
@@ -229,8 +232,8 @@ static void test_fast_matches_reference(void **state)
                 }
                 float dp = max_diff(p0, p1, n), dn = max_diff(n0, n1, n), dp2 = max_diff(p1, p2, n);
                 if (dp > TOL || dn > TOL || dp2 > 0.0f)
-                    fail_msg("%s mode %d n %d: position %g, normal %g, p-only vs pn %g",
-                             k->name, mode, n, (double)dp, (double)dn, (double)dp2);
+                    fail_msg("%s mode %d n %d: position %g, normal %g, p-only vs pn %g", k->name,
+                             mode, n, (double)dp, (double)dn, (double)dp2);
                 for (int v = 0; v < n; v++)
                     assert_float_near(vec3_length(n1[v]), 1.0, 2e-6);
             }
@@ -259,7 +262,8 @@ static void test_fast_stays_within_streams(void **state)
     for (int n = 1; n <= 40; n++) {
         Skin s;
         random_skin(&s, &r, n, 4);
-        Vec3 *op = mem_calloc((size_t)n + 2, sizeof(Vec3)), *on = mem_calloc((size_t)n + 2, sizeof(Vec3));
+        Vec3 *op = mem_calloc((size_t)n + 2, sizeof(Vec3)),
+             *on = mem_calloc((size_t)n + 2, sizeof(Vec3));
         for (int pi = 0; pi < npaths; pi++) {
             const SkinKernels *k = skin_kernels(paths[pi]);
             for (int mode = 0; mode < 3; mode++) {
@@ -435,7 +439,9 @@ static void test_dquat_from_matrix(void **state)
                      quat_from_axis_angle(vec3_make(0, 1, 0), 3.1f),
                      quat_from_axis_angle(vec3_make(0, 0, 1), 3.1f),
                      quat_from_axis_angle(vec3_make(1, 1, 0), 3.14159f),
-                     test_rng_quat(&r), test_rng_quat(&r), test_rng_quat(&r)};
+                     test_rng_quat(&r),
+                     test_rng_quat(&r),
+                     test_rng_quat(&r)};
     for (int i = 0; i < 8; i++) {
         Vec3 t = vec3_make(test_rng_float(&r, -2, 2), test_rng_float(&r, -2, 2), 0.25f);
         Mat4 m = mat4_from_rt(cases[i], t);

@@ -9,7 +9,8 @@ static void test_names(void **state)
     (void)state;
     Err e;
     assert_int_equal(text_check_name("Overhead Cleave", 32, "attack name", &e), 0);
-    assert_int_equal(text_check_name("R\xC3\xA9sum\xC3\xA9 \xE2\x9A\x94", 32, "attack name", &e), 0);
+    assert_int_equal(text_check_name("R\xC3\xA9sum\xC3\xA9 \xE2\x9A\x94", 32, "attack name", &e),
+                     0);
     assert_int_equal(text_check_name("'; DROP TABLE attacks; --", 32, "attack name", &e), 0);
     assert_int_equal(text_check_name("", 32, "attack name", &e), ERR_INVALID);
     assert_string_equal(e.msg, "attack name is empty");
@@ -21,7 +22,7 @@ static void test_names(void **state)
     assert_string_equal(e.msg, "attack name has a control character at byte 1");
     assert_int_equal(text_check_name("a\x7f", 32, "attack name", &e), ERR_INVALID);
     assert_int_equal(text_check_name("a\xC2\x85", 32, "attack name", &e), ERR_INVALID); /* NEL */
-    assert_int_equal(text_check_name("a\xC2\xA0", 32, "attack name", &e), 0);          /* NBSP */
+    assert_int_equal(text_check_name("a\xC2\xA0", 32, "attack name", &e), 0);           /* NBSP */
     assert_int_equal(text_check_name("\xFF", 32, "attack name", &e), ERR_INVALID);
     assert_string_equal(e.msg, "attack name is not valid UTF-8 at byte 0");
 }
@@ -72,7 +73,7 @@ static void test_utf8_exhaustive(void **state)
     assert_false(text_is_utf8("\xF4\x90\x80\x80", 4, NULL)); /* past U+10FFFF */
     assert_false(text_is_utf8("\xF0\x8F\xBF\xBF", 4, NULL)); /* overlong */
     size_t bad = 99;
-    assert_false(text_is_utf8("ab\xF0\x90\x80", 5, &bad));   /* truncated */
+    assert_false(text_is_utf8("ab\xF0\x90\x80", 5, &bad)); /* truncated */
     assert_int_equal(bad, 2);
 }
 

@@ -8,7 +8,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-void test_rng_seed(TestRng *r, uint64_t seed) { r->s = seed ? seed : 0x9E3779B97F4A7C15ull; }
+void test_rng_seed(TestRng *r, uint64_t seed)
+{
+    r->s = seed ? seed : 0x9E3779B97F4A7C15ull;
+}
 
 uint64_t test_rng_next(TestRng *r)
 {
@@ -31,7 +34,7 @@ Quat test_rng_quat(TestRng *r)
            u3 = test_rng_float(r, 0.0f, 1.0f);
     double a = sqrt(1.0 - u1), b = sqrt(u1), tau = 2.0 * 3.14159265358979323846;
     return quat_normalize(quat_make((float)(a * sin(tau * u2)), (float)(a * cos(tau * u2)),
-                               (float)(b * sin(tau * u3)), (float)(b * cos(tau * u3))));
+                                    (float)(b * sin(tau * u3)), (float)(b * cos(tau * u3))));
 }
 
 float test_quat_diff(Quat a, Quat b)
@@ -145,9 +148,9 @@ int test_skin_paths(const char *test, SkinPath *paths)
         [SKIN_PATH_AVX2] = "avx2 fma",
         [SKIN_PATH_AVX512] = "avx512f avx512dq avx512vl avx512bw fma",
     };
-    static const char *const names[SKIN_PATH_COUNT] = {
-        [SKIN_PATH_BASELINE] = "baseline", [SKIN_PATH_AVX2] = "avx2",
-        [SKIN_PATH_AVX512] = "avx512"};
+    static const char *const names[SKIN_PATH_COUNT] = {[SKIN_PATH_BASELINE] = "baseline",
+                                                       [SKIN_PATH_AVX2] = "avx2",
+                                                       [SKIN_PATH_AVX512] = "avx512"};
     char ran[128] = "", skipped[256] = "";
     int count = 0;
     for (int path = SKIN_PATH_BASELINE; path < SKIN_PATH_COUNT; path++) {

@@ -57,20 +57,19 @@ int test_run(const char *cmd, const char *stdin_text, char *out, size_t out_size
  * broken check cannot skip a path in silence. */
 int test_skin_paths(const char *test, SkinPath *paths);
 
-#define assert_float_near(a, b, eps)                                                     \
-    do {                                                                                 \
-        double test_a_ = (double)(a), test_b_ = (double)(b);                             \
-        if (!(test_a_ - test_b_ <= (eps) && test_b_ - test_a_ <= (eps)))                 \
-            fail_msg("%s = %.9g, expected %.9g within %g", #a, test_a_, test_b_,        \
-                     (double)(eps));                                                     \
+#define assert_float_near(a, b, eps)                                                               \
+    do {                                                                                           \
+        double test_a_ = (double)(a), test_b_ = (double)(b);                                       \
+        if (!(test_a_ - test_b_ <= (eps) && test_b_ - test_a_ <= (eps)))                           \
+            fail_msg("%s = %.9g, expected %.9g within %g", #a, test_a_, test_b_, (double)(eps));   \
     } while (0)
 
-#define assert_vec3_near(v, X, Y, Z, eps)                                                \
-    do {                                                                                 \
-        Vec3 test_v_ = (v);                                                              \
-        assert_float_near(test_v_.x, X, eps);                                            \
-        assert_float_near(test_v_.y, Y, eps);                                            \
-        assert_float_near(test_v_.z, Z, eps);                                            \
+#define assert_vec3_near(v, X, Y, Z, eps)                                                          \
+    do {                                                                                           \
+        Vec3 test_v_ = (v);                                                                        \
+        assert_float_near(test_v_.x, X, eps);                                                      \
+        assert_float_near(test_v_.y, Y, eps);                                                      \
+        assert_float_near(test_v_.z, Z, eps);                                                      \
     } while (0)
 
 #endif
