@@ -20,15 +20,13 @@ static int anim_run_attack(int argc, char **argv)
     const char *file = NULL, *after = NULL, *rig_path = NULL;
     int print_attack = 0;
     for (int i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--after") == 0 || strcmp(argv[i], "--rig") == 0) {
+        int is_after = strcmp(argv[i], "--after") == 0, is_rig = strcmp(argv[i], "--rig") == 0;
+        if (is_after || is_rig) {
             if (i + 1 >= argc) {
                 fprintf(stderr, "fight-anim attack: %s needs a file\n", argv[i]);
                 return 2;
             }
-            if (argv[i][2] == 'a')
-                after = argv[++i];
-            else
-                rig_path = argv[++i];
+            *(is_after ? &after : &rig_path) = argv[++i];
         } else if (strcmp(argv[i], "--normalized") == 0) {
             print_attack = 1;
         } else if (argv[i][0] == '-' && argv[i][1] != '\0') {

@@ -6,7 +6,6 @@
 #include "quat.h"
 
 #include <ctype.h>
-#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,7 +15,10 @@
 
 typedef int (*AnimCompute)(const double *v, const char *where);
 
-/* Reads exactly n finite numbers from a line; -1 with a message otherwise. */
+/* Reads exactly n finite numbers from a line (which it may modify); -1 with a
+ * message otherwise. Each token is judged by anim_parse_number, as arguments
+ * are, so a number reads and fails the same way on a line as on the command
+ * line. */
 static int anim_parse_line(char *line, int n, double *v, const char *where, const char *names)
 {
     int got = 0;
@@ -26,26 +28,19 @@ static int anim_parse_line(char *line, int n, double *v, const char *where, cons
             p++;
         if (!*p)
             break;
-        char *end;
-        errno = 0;
-        double d = strtod(p, &end);
-        if (end == p || (*end && !isspace((unsigned char)*end))) {
-            char *tok_end = p;
-            while (*tok_end && !isspace((unsigned char)*tok_end))
-                tok_end++;
-            fprintf(stderr, "fight-anim: %s: \"%.*s\" is not a number\n", where, (int)(tok_end - p),
-                    p);
+        char *tok_end = p;
+        while (*tok_end && !isspace((unsigned char)*tok_end))
+            tok_end++;
+        char after = *tok_end;
+        *tok_end = '\0';
+        double d;
+        if (anim_parse_number(p, where, &d))
             return -1;
-        }
-        if (!isfinite(d) || errno == ERANGE) {
-            fprintf(stderr, "fight-anim: %s: \"%.*s\" is not a finite number\n", where,
-                    (int)(end - p), p);
-            return -1;
-        }
+        *tok_end = after;
         if (got < n)
             v[got] = d;
         got++;
-        p = end;
+        p = tok_end;
     }
     if (got != n) {
         fprintf(stderr, "fight-anim: %s: expected %d numbers (%s), found %d\n", where, n, names,
