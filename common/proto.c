@@ -419,14 +419,21 @@ int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *
     return w.rc;
 }
 
-int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
+int proto_decode_header(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
 {
     ProtoReader r = {buf, len, 0, 0, e};
-    memset(m, 0, sizeof *m);
     m->type = proto_r_u8(&r, "type");
     m->request_id = proto_r_u32(&r, "request_id");
-    if (r.rc)
-        return r.rc;
+    return r.rc;
+}
+
+int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
+{
+    memset(m, 0, sizeof *m);
+    int rc = proto_decode_header(buf, len, m, e);
+    if (rc)
+        return rc;
+    ProtoReader r = {buf, len, PROTO_HEADER_BYTES, 0, e};
     /* The header is read first even for an oversized message, so that the
      * error reply can name the request it answers. */
     if (len > PROTO_MAX_MESSAGE)

@@ -228,6 +228,11 @@ int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *
  * error reply can still name the request. */
 int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e);
 
+/* Reads only the header (type, request id) into m, leaving the rest of m as it
+ * is: for answering a message that will not be decoded (over the rate limit).
+ * ERR_INVALID when len is shorter than PROTO_HEADER_BYTES. */
+int proto_decode_header(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e);
+
 /* The 72-byte form of an attack's two poses (PROTO_POSE_BYTES), shared by the
  * wire and the database. unpack fails with ERR_RANGE on a non-finite angle. */
 void proto_pose_pack(const ArmPose *start, const ArmPose *end, uint8_t out[PROTO_POSE_BYTES]);

@@ -442,11 +442,8 @@ static void sv_on_packet(Sv *sv, SvPeer *p, const ENetPacket *pk, int channel)
     memset(&sv->in, 0, sizeof sv->in);
     if (!sv_take_token(sv, p)) {
         /* Read the header only, to name the request in the error. */
-        if (pk->dataLength >= PROTO_HEADER_BYTES) {
-            sv->in.type = pk->data[0];
-            sv->in.request_id = (uint32_t)pk->data[1] | (uint32_t)pk->data[2] << 8 |
-                                (uint32_t)pk->data[3] << 16 | (uint32_t)pk->data[4] << 24;
-        }
+        if (proto_decode_header(pk->data, pk->dataLength, &sv->in, NULL))
+            memset(&sv->in, 0, sizeof sv->in);
         sv_error(sv, p, PROTO_E_RATE, "over %d requests per second: slow down", sv->cfg.rate);
         return;
     }
