@@ -76,7 +76,7 @@ static void test_save_list_get_delete(void **state)
     Err e;
     if (attack_parse(&rig, out, strlen(out), "fight-bot get", &got, &e))
         fail_msg("%s", e.msg);
-    assert_int_equal(attack_load_file(&rig, FIGHT_DATA_DIR "/attacks/thrust.json", &want, &e), 0);
+    test_load_stock(&rig, "thrust.json", &want);
     assert_string_equal(got.name, want.name);
     assert_memory_equal(&got.start, &want.start, sizeof got.start);
 

@@ -25,9 +25,7 @@ static int cases;
 
 static void load_attack(void)
 {
-    Err e;
-    if (attack_load_file(&rig, FIGHT_DATA_DIR "/attacks/overhead_cleave.json", &cleave, &e))
-        fail_msg("%s", e.msg);
+    test_load_stock(&rig, "overhead_cleave.json", &cleave);
 }
 
 static void open_client(ClNet *c, const char *name)

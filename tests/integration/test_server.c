@@ -29,15 +29,10 @@ static long now_ms(void)
 
 static void load_stock(void)
 {
-    static const char *const names[4] = {"overhead_cleave", "horizontal_slash", "thrust",
-                                         "rising_cut"};
-    for (int i = 0; i < 4; i++) {
-        char path[512];
-        snprintf(path, sizeof path, "%s/attacks/%s.json", FIGHT_DATA_DIR, names[i]);
-        Err e;
-        if (attack_load_file(&rig, path, &stock[i], &e))
-            fail_msg("%s", e.msg);
-    }
+    static const char *const names[4] = {"overhead_cleave.json", "horizontal_slash.json",
+                                         "thrust.json", "rising_cut.json"};
+    for (int i = 0; i < 4; i++)
+        test_load_stock(&rig, names[i], &stock[i]);
 }
 
 static void start_or_fail(Harness *h, const char *db, const char *const *extra)

@@ -181,8 +181,7 @@ static void test_attack_command(void **state)
     test_load_rig(&rig);
     Attack a;
     Err e;
-    assert_int_equal(attack_load_file(&rig, FIGHT_DATA_DIR "/attacks/overhead_cleave.json", &a, &e),
-                     0);
+    test_load_stock(&rig, "overhead_cleave.json", &a);
     AttackStats s;
     attack_stats(&rig, &a, NULL, &s);
     char want[64];
@@ -204,7 +203,7 @@ static void test_attack_command(void **state)
     assert_int_equal(anim("attack '" FIGHT_DATA_DIR "/attacks/thrust.json' --normalized", NULL), 0);
     Attack back, thrust;
     assert_int_equal(attack_parse(&rig, out, strlen(out), "stdout", &back, &e), 0);
-    assert_int_equal(attack_load_file(&rig, FIGHT_DATA_DIR "/attacks/thrust.json", &thrust, &e), 0);
+    test_load_stock(&rig, "thrust.json", &thrust);
     assert_memory_equal(&back, &thrust, sizeof back);
 
     char path[512];

@@ -235,12 +235,9 @@ static void test_stock_attacks(void **state)
     Rig rig;
     test_load_rig(&rig);
     for (size_t i = 0; i < sizeof STOCK / sizeof STOCK[0]; i++) {
-        char path[512];
-        snprintf(path, sizeof path, "%s/attacks/%s", FIGHT_DATA_DIR, STOCK[i].file);
         Attack a;
         Err e;
-        if (attack_load_file(&rig, path, &a, &e))
-            fail_msg("%s", e.msg);
+        test_load_stock(&rig, STOCK[i].file, &a);
         assert_int_equal(attack_check(&rig, &a, &e), 0);
         AttackStats s;
         attack_stats(&rig, &a, NULL, &s);
@@ -276,9 +273,7 @@ static void test_reach_and_speed_by_fine_sampling(void **state)
     Rig rig;
     test_load_rig(&rig);
     Attack a;
-    Err e;
-    assert_int_equal(attack_load_file(&rig, FIGHT_DATA_DIR "/attacks/overhead_cleave.json", &a, &e),
-                     0);
+    test_load_stock(&rig, "overhead_cleave.json", &a);
     AttackStats s;
     attack_stats(&rig, &a, NULL, &s);
     ArmRot r0, r1;
@@ -350,9 +345,7 @@ static void test_design_claims(void **state)
     /* In a chain the startup is measured from the previous end pose: from the
      * cleave's end straight into its own start is a long way back up. */
     Attack cleave;
-    Err e;
-    assert_int_equal(
-        attack_load_file(&rig, FIGHT_DATA_DIR "/attacks/overhead_cleave.json", &cleave, &e), 0);
+    test_load_stock(&rig, "overhead_cleave.json", &cleave);
     AttackStats fresh, chained, same;
     attack_stats(&rig, &cleave, NULL, &fresh);
     attack_stats(&rig, &cleave, &cleave.end, &chained);

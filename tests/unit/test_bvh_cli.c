@@ -312,9 +312,7 @@ static void test_stock_mocap_attack(void **state)
     Rig rig;
     test_load_rig(&rig);
     Attack a;
-    Err e;
-    assert_int_equal(attack_load_file(&rig, FIGHT_DATA_DIR "/attacks/mocap_jab.json", &a, &e),
-                     ERR_OK);
+    test_load_stock(&rig, "mocap_jab.json", &a);
     AttackStats s;
     attack_stats(&rig, &a, NULL, &s);
     char *stats = attack_stats_to_json(&s);

@@ -17,18 +17,13 @@
 
 static Rig rig;
 static Attack stock[4];
-static const char *const stock_files[4] = {"overhead_cleave", "horizontal_slash", "thrust",
-                                           "rising_cut"};
+static const char *const stock_files[4] = {"overhead_cleave.json", "horizontal_slash.json",
+                                           "thrust.json", "rising_cut.json"};
 
 static void load_stock(void)
 {
-    for (int i = 0; i < 4; i++) {
-        char path[512];
-        snprintf(path, sizeof path, "%s/attacks/%s.json", FIGHT_DATA_DIR, stock_files[i]);
-        Err e;
-        if (attack_load_file(&rig, path, &stock[i], &e))
-            fail_msg("%s", e.msg);
-    }
+    for (int i = 0; i < 4; i++)
+        test_load_stock(&rig, stock_files[i], &stock[i]);
 }
 
 /* A fresh file path (old files and their -wal/-shm removed). */

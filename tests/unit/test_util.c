@@ -54,6 +54,15 @@ void test_load_rig(Rig *rig)
         fail_msg("built-in rig: %s", e.msg);
 }
 
+void test_load_stock(const Rig *rig, const char *file, Attack *out)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/attacks/%s", FIGHT_DATA_DIR, file);
+    Err e;
+    if (attack_load_file(rig, path, out, &e))
+        fail_msg("%s", e.msg);
+}
+
 const char *test_tmp_path(char *buf, size_t size, const char *name)
 {
     snprintf(buf, size, "%s/%ld-%s", FIGHT_TEST_TMP, (long)getpid(), name);

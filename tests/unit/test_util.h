@@ -38,6 +38,9 @@ float test_quat_diff(Quat a, Quat b);
 /* Loads the built-in rig or fails the test. */
 void test_load_rig(Rig *rig);
 
+/* Loads data/attacks/FILE (a stock attack) or fails the test with its message. */
+void test_load_stock(const Rig *rig, const char *file, Attack *out);
+
 /* A path under the test's scratch folder (build/tests/tmp), unique per name. */
 const char *test_tmp_path(char *buf, size_t size, const char *name);
 /* Writes text to path or fails the test. */
