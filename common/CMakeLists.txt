@@ -14,6 +14,7 @@ add_library(fight_common STATIC
     bvh.c
     dquat.c
     err.c
+    file.c
     fmath.c
     hit.c
     json.c

@@ -9,12 +9,12 @@
  */
 #include "bvh.h"
 
+#include "file.h"
 #include "fmath.h"
 #include "mem.h"
 #include "num.h"
 #include "text.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -593,39 +593,13 @@ int bvh_parse(Bvh *bvh, const char *text, size_t len, const char *source, const 
 int bvh_load_file(Bvh *bvh, const char *path, const BvhWarn *warn, Err *e)
 {
     memset(bvh, 0, sizeof *bvh);
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return err_set(e, ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    size_t cap = 1 << 16, len = 0;
-    char *buf = mem_alloc(cap);
-    int rc = buf ? ERR_OK : err_set(e, ERR_NOMEM, "%s: out of memory", path);
-    while (rc == ERR_OK) {
-        if (len == cap) {
-            if (cap >= BVH_MAX_FILE_BYTES) {
-                rc = err_set(e, ERR_LIMIT, "%s: larger than the limit of %u bytes", path,
-                             BVH_MAX_FILE_BYTES);
-                break;
-            }
-            char *more = mem_realloc(buf, cap * 2);
-            if (!more) {
-                rc = err_set(e, ERR_NOMEM, "%s: out of memory", path);
-                break;
-            }
-            buf = more;
-            cap *= 2;
-        }
-        size_t n = fread(buf + len, 1, cap - len, f);
-        len += n;
-        if (n == 0) {
-            if (ferror(f))
-                rc = err_set(e, ERR_IO, "%s: cannot read: %s", path, strerror(errno));
-            break;
-        }
-    }
-    fclose(f);
-    if (rc == ERR_OK)
-        rc = bvh_parse(bvh, buf, len, path, warn, e);
-    mem_free(buf);
+    char *text;
+    size_t len;
+    int rc = file_read(path, BVH_MAX_FILE_BYTES, &text, &len, e);
+    if (rc)
+        return rc;
+    rc = bvh_parse(bvh, text, len, path, warn, e);
+    mem_free(text);
     return rc;
 }
 

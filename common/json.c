@@ -1,9 +1,9 @@
 /* json: strict reading helpers over cJSON and error location (see json.h). */
 #include "json.h"
 
+#include "file.h"
 #include "mem.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -343,31 +343,7 @@ int json_get_string(const JsonDoc *doc, const cJSON *item, const char *path, cha
 
 int json_read_file(const char *path, char **text, size_t *len, Err *e)
 {
-    *text = NULL;
-    *len = 0;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return err_set(e, ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    char *buf = mem_alloc(JSON_MAX_TEXT + 2);
-    if (!buf) {
-        fclose(f);
-        return err_set(e, ERR_NOMEM, "%s: out of memory", path);
-    }
-    size_t n = fread(buf, 1, JSON_MAX_TEXT + 1, f);
-    int failed = ferror(f) ? errno : 0;
-    fclose(f);
-    if (failed) {
-        mem_free(buf);
-        return err_set(e, ERR_IO, "%s: cannot read: %s", path, strerror(failed));
-    }
-    if (n > JSON_MAX_TEXT) {
-        mem_free(buf);
-        return err_set(e, ERR_LIMIT, "%s: larger than the limit of %u bytes", path, JSON_MAX_TEXT);
-    }
-    buf[n] = '\0';
-    *text = buf;
-    *len = n;
-    return ERR_OK;
+    return file_read(path, JSON_MAX_TEXT, text, len, e);
 }
 
 int json_check_format(const JsonDoc *doc, const char *expected, Err *e)

@@ -73,7 +73,7 @@ const char *json_format_float(char *buf, float v);
 /* Adds v under key to obj in that shortest form; 0 or ERR_NOMEM. */
 int json_add_float(cJSON *obj, const char *key, float v);
 
-/* Reads a whole file (at most JSON_MAX_TEXT bytes) into a mem_alloc'd,
+/* Reads a whole file (at most JSON_MAX_TEXT bytes; file_read) into a mem_alloc'd,
  * zero-terminated buffer. */
 int json_read_file(const char *path, char **text, size_t *len, Err *e);
 

@@ -2,6 +2,7 @@
  * checks, numbers, and the shortest exact float form. */
 #include "test_util.h"
 
+#include "file.h"
 #include "mem.h"
 
 static const char *const DOC = "{\n"
@@ -116,6 +117,23 @@ static void test_read_file(void **state)
     }
     fclose(f);
     assert_int_equal(json_read_file(path, &text, &len, &e), ERR_LIMIT);
+    /* The limit itself: a file of exactly max bytes reads, one more does not,
+     * also when the buffer has had to grow past its first size to get there. */
+    const size_t sizes[] = {10, 70000};
+    for (size_t k = 0; k < 2; k++) {
+        size_t n = sizes[k];
+        f = fopen(path, "wb");
+        for (size_t i = 0; i < n; i++)
+            fputc('a' + (int)(i % 26), f);
+        fclose(f);
+        assert_int_equal(file_read(path, n, &text, &len, &e), 0);
+        assert_int_equal(len, n);
+        assert_true(text[n - 1] == 'a' + (int)((n - 1) % 26) && text[n] == '\0');
+        mem_free(text);
+        assert_int_equal(file_read(path, n - 1, &text, &len, &e), ERR_LIMIT);
+        assert_null(text);
+        assert_non_null(strstr(e.msg, "larger than the limit"));
+    }
     remove(path);
     assert_int_equal(mem_live(), 0);
 }

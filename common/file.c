@@ -1,0 +1,57 @@
+/* file: whole-file reads (see file.h). */
+#include "file.h"
+
+#include "mem.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+
+#define FILE_FIRST_CAPACITY ((size_t)1 << 16)
+
+int file_read(const char *path, size_t max_bytes, char **text, size_t *len, Err *e)
+{
+    *text = NULL;
+    *len = 0;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return err_set(e, ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    /* One byte past the limit is room enough to learn that a file is over it. */
+    size_t cap = max_bytes + 1 < FILE_FIRST_CAPACITY ? max_bytes + 1 : FILE_FIRST_CAPACITY;
+    size_t used = 0;
+    char *buf = mem_alloc(cap + 1);
+    int rc = buf ? ERR_OK : err_set(e, ERR_NOMEM, "%s: out of memory", path);
+    while (rc == ERR_OK) {
+        if (used == cap) {
+            if (used > max_bytes) {
+                rc = err_set(e, ERR_LIMIT, "%s: larger than the limit of %zu bytes", path,
+                             max_bytes);
+                break;
+            }
+            size_t grown = cap * 2 < max_bytes + 1 ? cap * 2 : max_bytes + 1;
+            char *more = mem_realloc(buf, grown + 1);
+            if (!more) {
+                rc = err_set(e, ERR_NOMEM, "%s: out of memory", path);
+                break;
+            }
+            buf = more;
+            cap = grown;
+        }
+        size_t n = fread(buf + used, 1, cap - used, f);
+        used += n;
+        if (n == 0) {
+            if (ferror(f))
+                rc = err_set(e, ERR_IO, "%s: cannot read: %s", path, strerror(errno));
+            break;
+        }
+    }
+    fclose(f);
+    if (rc) {
+        mem_free(buf);
+        return rc;
+    }
+    buf[used] = '\0';
+    *text = buf;
+    *len = used;
+    return ERR_OK;
+}

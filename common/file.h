@@ -1,0 +1,21 @@
+/* file: reading a whole file into memory, the one way every reader in common/
+ * does it.
+ *
+ * The buffer grows as the file is read (a small file costs a small buffer) and
+ * is zero-terminated; it is mem_alloc'd and the caller frees it with mem_free.
+ * Messages name the path: "cannot open: ...", "cannot read: ...", "larger than
+ * the limit of N bytes".
+ */
+#ifndef FIGHT_FILE_H
+#define FIGHT_FILE_H
+
+#include "err.h"
+
+#include <stddef.h>
+
+/* Reads path whole into *text (zero-terminated, *len bytes before the zero).
+ * ERR_IO when it cannot be opened or read, ERR_LIMIT when it holds more than
+ * max_bytes, ERR_NOMEM. On failure *text is NULL. */
+int file_read(const char *path, size_t max_bytes, char **text, size_t *len, Err *e);
+
+#endif
