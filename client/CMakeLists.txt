@@ -1,14 +1,11 @@
-# client/: fight (the game), fight-bot (the testers' tool), fight-anim (animation CLI).
-add_executable(fight-anim anim_main.c anim_math.c anim_attack.c anim_bvh.c)
-target_link_libraries(fight-anim PRIVATE fight_common)
-
-# The client library: the protocol over ENet and the token files. fight,
-# fight-bot and the integration tests all use it.
-pkg_check_modules(CL_ENET REQUIRED IMPORTED_TARGET libenet)
-add_library(fight_client STATIC cl_net.c cl_cred.c)
-target_include_directories(fight_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fight_client PUBLIC fight_common PkgConfig::CL_ENET)
-target_compile_definitions(fight_client PRIVATE FIGHT_VERSION="${PROJECT_VERSION}")
-
-add_executable(fight-bot bot_main.c bot_account.c)
-target_link_libraries(fight-bot PRIVATE fight_client)
+# client/: three programs and the library they share, each in its own room.
+#   net/    fight_client: the protocol over ENet and the credential files
+#   anim/   fight-anim, the command-line animation tool
+#   bot/    fight-bot, the testers' headless client
+#   fight/  fight, the game (window, renderer, editor, fights, replays)
+add_subdirectory(net)
+add_subdirectory(anim)
+add_subdirectory(bot)
+if(FIGHT_BUILD_CLIENT AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fight/CMakeLists.txt)
+    add_subdirectory(fight)
+endif()
