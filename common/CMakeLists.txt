@@ -1,4 +1,11 @@
 # common/: the code both sides must agree on, bit for bit. libc, libm and cJSON only.
+#   base/  fight_base: err and the plain math types (no float arithmetic)
+#   sim/   fight_sim: the combat simulation, with its float rules (see there)
+#   .      fight_common: files (JSON, BVH), the wire codec, skinning, the arm
+#          mesh, motion capture retargeting; built on fight_sim
+add_subdirectory(base)
+add_subdirectory(sim)
+
 set(RIG_JSON ${FIGHT_DATA_DIR}/rig/arm.json)
 set(RIG_C ${CMAKE_CURRENT_BINARY_DIR}/rig_builtin.c)
 add_custom_command(
@@ -13,33 +20,28 @@ add_library(fight_common STATIC
     attack.c
     bvh.c
     dquat.c
-    err.c
     file.c
-    fmath.c
-    hit.c
     json.c
-    mat4.c
     mem.c
     num.c
     path.c
-    pose.c
+    pose_file.c
     proto.c
-    quat.c
+    quat_batch.c
+    quat_conv.c
     retarget.c
-    rig.c
-    skel.c
+    rig_file.c
     skin.c
     skin_base.c
-    swing.c
     text.c
     ${RIG_C})
 target_include_directories(fight_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fight_common PUBLIC PkgConfig::CJSON m)
+target_link_libraries(fight_common PUBLIC fight_sim PkgConfig::CJSON m)
 # The generated table is not ours to lint.
 set_source_files_properties(${RIG_C} PROPERTIES COMPILE_OPTIONS "-Wno-overlength-strings")
 # The batch loops are written to vectorise; -O3 lets GCC do it whatever the
 # build type (results are the same bits: no contraction, no reassociation).
-set_source_files_properties(quat.c PROPERTIES COMPILE_OPTIONS "-O3")
+set_source_files_properties(quat_batch.c PROPERTIES COMPILE_OPTIONS "-O3")
 # Skinning: the portable path vectorises at -O3 (no contraction either way);
 # the AVX2 + FMA and AVX-512 paths are files of their own, each built for its
 # instructions and run only when the CPU (and for AVX-512 the OS) has them

@@ -10,34 +10,20 @@
  * Angles in degrees. Every key is required and no other key is allowed. The stats
  * are never stored or trusted from outside: they are derived from the poses by
  * attack_stats under the rules in rules.h and the rig's joint speeds.
+ *
+ * This is fight_common's side of an attack (JSON with cJSON, the name rules of
+ * text.h); what an attack is to the simulation, and attack_stats, are in
+ * attack_stats.h.
  */
 #ifndef FIGHT_ATTACK_H
 #define FIGHT_ATTACK_H
 
+#include "attack_stats.h"
 #include "err.h"
 #include "pose.h"
-#include "rig.h"
+#include "rig_file.h"
 
 #define ATTACK_FORMAT "fight-attack/1"
-#define ATTACK_NAME_MAX 32 /* bytes of UTF-8, not counting the zero */
-
-typedef struct Attack {
-    char name[ATTACK_NAME_MAX + 1];
-    Interp interp;
-    ArmPose start, end;
-} Attack;
-
-typedef struct AttackStats {
-    int startup_ticks;
-    int active_ticks;
-    int recovery_ticks;
-    float reach_m;            /* farthest blade tip from the shoulder during the swing */
-    float peak_tip_speed_mps; /* fastest the tip moves during the swing */
-    int damage;               /* against a standing opponent at the standard distance */
-    int contact_zone;         /* HURT_* of the first contact there, or -1 for a miss */
-    int contact_tick;         /* tick of the active window at first contact, or -1 */
-    float contact_speed_mps;  /* tip speed at that moment, 0 for a miss */
-} AttackStats;
 
 /* Parses and validates (attack_check) an attack file's text. source names it in
  * messages ("attack.json:12: end.hand[0]: ..."). */
@@ -51,10 +37,6 @@ int attack_check(const Rig *rig, const Attack *a, Err *e);
 /* The file form, pretty-printed, numbers in their shortest exact form. Returns a
  * mem_alloc'd string (mem_free), or NULL when out of memory. */
 char *attack_to_json(const Attack *a);
-
-/* Derives the stats by the rules. from is the pose the arm is in when the attack
- * begins: NULL for the rig's rest pose (a fresh attack). */
-void attack_stats(const Rig *rig, const Attack *a, const ArmPose *from, AttackStats *out);
 
 /* The stats as one JSON object with the keys startup_ticks, active_ticks,
  * recovery_ticks, reach_m, peak_tip_speed_mps, damage, contact, contact_tick,

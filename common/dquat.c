@@ -1,6 +1,10 @@
 /* dquat: dual quaternion construction and application (see dquat.h). */
 #include "dquat.h"
 
+#include "mat4.h"
+#include "quat.h"
+#include "vec3.h"
+
 #include <math.h>
 
 DQuat dquat_from_rt(Quat r, Vec3 t)

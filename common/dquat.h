@@ -7,13 +7,15 @@
  * mat4_from_rt. q and -q are the same transform (a blend must align them: see
  * skin.h). The layout is 8 floats, real then dual: 32 bytes, two vec4s of a
  * std140 uniform block. Metres; nothing here allocates.
+ *
+ * This header names only the plain types (types.h), not the simulation's
+ * arithmetic, so the skinning paths built for FMA (skin_avx2.c, skin_avx512.c)
+ * can include it; dquat.c is built under the simulation's float rules.
  */
 #ifndef FIGHT_DQUAT_H
 #define FIGHT_DQUAT_H
 
-#include "mat4.h"
-#include "quat.h"
-#include "vec3.h"
+#include "types.h"
 
 typedef struct DQuat {
     Quat real;

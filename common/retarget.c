@@ -1,6 +1,8 @@
 /* retarget: mocap arm to fighter arm (see retarget.h for the method). */
 #include "retarget.h"
 
+#include "quat_conv.h"
+
 #include <math.h>
 #include <string.h>
 

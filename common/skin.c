@@ -2,14 +2,18 @@
  * reference kernels (see skin.h). */
 #include "skin.h"
 
+#include "mat4.h"
 #include "mem.h"
+#include "skel.h"
 #include "skin_fast.h"
+#include "vec3.h"
 
 #include <math.h>
 #include <string.h>
 
 _Static_assert(sizeof(Vec3) == 12, "Vec3 streams are tightly packed float x, y, z");
 _Static_assert(sizeof(Mat4) == 64, "the palette is std140 mat4s");
+_Static_assert(SKIN_MAX_JOINTS == SKEL_MAX_BONES, "a skin has a joint per skeleton bone");
 _Static_assert(sizeof(DQuat) == 32, "the DQ palette is pairs of std140 vec4s");
 _Static_assert(SKIN_MAX_JOINTS <= 256, "joint indices are uint8");
 

@@ -65,15 +65,15 @@
 
 #include "dquat.h"
 #include "err.h"
-#include "mat4.h"
-#include "skel.h"
-#include "vec3.h"
+#include "types.h"
 
 #include <stddef.h>
 #include <stdint.h>
 
 #define SKIN_MAX_INFLUENCES 4
-#define SKIN_MAX_JOINTS SKEL_MAX_BONES /* 64 mat4: 4 KB of a uniform block */
+#define SKIN_MAX_JOINTS 64 /* SKEL_MAX_BONES; 64 mat4: 4 KB of a uniform block */
+
+struct Skel;
 #define SKIN_MAX_VERTICES (1 << 24)
 #define SKIN_MAX_PARTS 8
 #define SKIN_WEIGHT_ONE 65535 /* unorm16: the integer weight that means 1.0 */
@@ -128,7 +128,7 @@ int skin_check(const Skin *s, Err *e);
 float skin_weight_of(const Skin *s, int v, int joint);
 
 /* Inverse bind matrices from the skeleton's bind pose (joint j = bone j). */
-void skin_set_bind(Skin *s, const Skel *skel);
+void skin_set_bind(Skin *s, const struct Skel *skel);
 
 /* palette[j] = world[j] * inverse_bind[j] for j < joint_count. */
 void skin_palette(const Skin *s, const Mat4 *world, Mat4 *palette);

@@ -9,6 +9,7 @@
  * skin.h; compiled -O3 (see common/CMakeLists.txt).
  */
 #include "skin_fast.h"
+#include "vec3.h"
 
 #include <math.h>
 #include <string.h>

@@ -3,7 +3,7 @@
  * lines and lines starting with '#' are skipped) and prints one result per line. */
 #include "anim.h"
 
-#include "quat.h"
+#include "quat_conv.h"
 
 #include <ctype.h>
 #include <math.h>

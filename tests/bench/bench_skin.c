@@ -7,7 +7,9 @@
 #include "bench.h"
 
 #include "err.h"
+#include "mat4.h"
 #include "skin.h"
+#include "vec3.h"
 
 #include <math.h>
 #include <stdio.h>

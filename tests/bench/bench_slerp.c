@@ -3,7 +3,7 @@
  * double-precision reference. */
 #include "bench.h"
 
-#include "quat.h"
+#include "quat_batch.h"
 
 #include <cglm/cglm.h>
 #include <math.h>

@@ -8,6 +8,7 @@
 
 #include "bvh.h"
 #include "mem.h"
+#include "quat_batch.h"
 
 #include <assimp/cimport.h>
 #include <assimp/postprocess.h>

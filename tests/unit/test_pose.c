@@ -1,6 +1,8 @@
 /* test_pose: joint limits, clamping, conversions and blending of arm poses. */
 #include "test_util.h"
 
+#include "pose_file.h"
+
 static void test_names(void **state)
 {
     (void)state;

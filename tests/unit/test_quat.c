@@ -3,6 +3,9 @@
  * reference, and by seeded property tests. */
 #include "test_util.h"
 
+#include "quat_batch.h"
+#include "quat_conv.h"
+
 #include <cglm/cglm.h>
 #include <math.h>
 #include <string.h>

@@ -11,6 +11,7 @@
 
 #include "err.h"
 #include "quat.h"
+#include "sim_fp.h"
 
 /* The posable bones, in chain order. */
 enum { ARM_UPPER = 0, ARM_LOWER = 1, ARM_HAND = 2, ARM_BONES = 3 };
@@ -26,8 +27,6 @@ typedef struct ArmRot {
 } ArmRot;
 
 struct Rig;
-struct JsonDoc;
-struct cJSON;
 
 /* "upper_arm", "lower_arm", "hand"; the names used in files and messages. */
 const char *pose_bone_name(int bone);
@@ -46,15 +45,7 @@ int pose_check(const struct Rig *rig, const ArmPose *pose, const char *where, in
  * lists them in changed[bone * 3 + axis] if changed is not NULL. */
 int pose_clamp(const struct Rig *rig, ArmPose *pose, int changed[ARM_BONES * 3]);
 
-/* Reads { "upper_arm": [x, y, z], "lower_arm": [...], "hand": [...] } (every
- * bone, no other key) at path in a JSON document; limits are not checked here. */
-int pose_read_json(const struct JsonDoc *doc, const struct cJSON *obj, const char *path,
-                   ArmPose *pose, Err *e);
-
 void pose_to_rot(const ArmPose *pose, ArmRot *rot);
-/* Euler angles of each bone's rotation (the inverse of pose_to_rot up to the
- * many Euler triples that give one rotation). */
-void pose_from_rot(const ArmRot *rot, ArmPose *pose);
 
 /* The pose a fraction t in [0, 1] of the way from a to b, per bone. */
 void pose_blend(const ArmRot *a, const ArmRot *b, float t, Interp mode, ArmRot *out);

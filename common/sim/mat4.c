@@ -1,7 +1,9 @@
-/* mat4: matrix arithmetic (see mat4.h for the layout). */
+/* mat4: matrix arithmetic (see mat4.h for the layout). The rotations and the
+ * projection take their sines and cosines from fmath, not libm. */
 #include "mat4.h"
 
 #include "err.h"
+#include "fmath.h"
 
 #include <math.h>
 #include <string.h>
@@ -76,7 +78,8 @@ Mat4 mat4_from_rt(Quat q, Vec3 t)
 Mat4 mat4_rotation_x(float a)
 {
     Mat4 r = mat4_identity();
-    float c = cosf(a), s = sinf(a);
+    float s, c;
+    fm_sincos(a, &s, &c);
     M(r, 1, 1) = c;
     M(r, 1, 2) = -s;
     M(r, 2, 1) = s;
@@ -87,7 +90,8 @@ Mat4 mat4_rotation_x(float a)
 Mat4 mat4_rotation_y(float a)
 {
     Mat4 r = mat4_identity();
-    float c = cosf(a), s = sinf(a);
+    float s, c;
+    fm_sincos(a, &s, &c);
     M(r, 0, 0) = c;
     M(r, 0, 2) = s;
     M(r, 2, 0) = -s;
@@ -98,7 +102,8 @@ Mat4 mat4_rotation_y(float a)
 Mat4 mat4_rotation_z(float a)
 {
     Mat4 r = mat4_identity();
-    float c = cosf(a), s = sinf(a);
+    float s, c;
+    fm_sincos(a, &s, &c);
     M(r, 0, 0) = c;
     M(r, 0, 1) = -s;
     M(r, 1, 0) = s;
@@ -207,7 +212,9 @@ Mat4 mat4_perspective(float fovy, float aspect, float zn, float zf)
 {
     Mat4 r;
     memset(&r, 0, sizeof r);
-    float f = 1.0f / tanf(0.5f * fovy);
+    float s, c;
+    fm_sincos(0.5f * fovy, &s, &c);
+    float f = c / s;
     M(r, 0, 0) = f / aspect;
     M(r, 1, 1) = f;
     M(r, 2, 2) = (zf + zn) / (zn - zf);

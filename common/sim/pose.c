@@ -1,7 +1,6 @@
 /* pose: joint limits, conversions and blending of arm poses (see pose.h). */
 #include "pose.h"
 
-#include "json.h"
 #include "rig.h"
 
 #include <math.h>
@@ -96,39 +95,17 @@ int pose_clamp(const Rig *rig, ArmPose *pose, int changed[ARM_BONES * 3])
     return count;
 }
 
-int pose_read_json(const JsonDoc *doc, const cJSON *obj, const char *path, ArmPose *pose, Err *e)
-{
-    static const char *const bones[] = {"upper_arm", "lower_arm", "hand", NULL};
-    int rc = json_check_object(doc, obj, path, bones, bones, e);
-    if (rc)
-        return rc;
-    char child[JSON_PATH_MAX];
-    for (int b = 0; b < ARM_BONES; b++) {
-        json_path_key(child, path, bones[b]);
-        rc = json_get_vec3(doc, cJSON_GetObjectItemCaseSensitive(obj, bones[b]), child,
-                           &pose->deg[b], e);
-        if (rc)
-            return rc;
-    }
-    return ERR_OK;
-}
-
 void pose_to_rot(const ArmPose *pose, ArmRot *rot)
 {
     for (int b = 0; b < ARM_BONES; b++)
         rot->q[b] = quat_from_euler_deg(pose->deg[b]);
 }
 
-void pose_from_rot(const ArmRot *rot, ArmPose *pose)
-{
-    for (int b = 0; b < ARM_BONES; b++)
-        pose->deg[b] = quat_to_euler_deg(rot->q[b]);
-}
-
 void pose_blend(const ArmRot *a, const ArmRot *b, float t, Interp mode, ArmRot *out)
 {
-    if (mode == INTERP_NLERP)
-        quat_nlerp_batch(a->q, b->q, t, out->q, ARM_BONES);
-    else
-        quat_slerp_batch(a->q, b->q, t, out->q, ARM_BONES);
+    /* Three bones: the inline scalar forms, which the batched ones match bit
+     * for bit, without a call into CPU-dispatched code. */
+    for (int k = 0; k < ARM_BONES; k++)
+        out->q[k] = mode == INTERP_NLERP ? quat_nlerp(a->q[k], b->q[k], t)
+                                         : quat_slerp(a->q[k], b->q[k], t);
 }

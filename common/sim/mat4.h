@@ -6,11 +6,9 @@
 #define FIGHT_MAT4_H
 
 #include "quat.h"
+#include "sim_fp.h"
+#include "types.h"
 #include "vec3.h"
-
-typedef struct Mat4 {
-    float m[16];
-} Mat4;
 
 Mat4 mat4_identity(void);
 Mat4 mat4_mul(const Mat4 *a, const Mat4 *b);

@@ -19,24 +19,21 @@
  *
  * The slerp here evaluates acos and sin with polynomials fitted for [0, pi/2]
  * (max error about 2e-7 against double precision, see tests/unit/test_quat.c and
- * fight-bench), so it has no library calls, no branches but one select, and
- * vectorises in the batch form, with the same bits as the scalar form.
+ * fight-bench), so it has no library calls and no branches but one select.
  *
- * Determinism: quat_from_euler(_deg), quat_angle_between, the interpolations,
- * and the inline products use only exact IEEE operations and fmath's
- * polynomials, never libm's transcendental functions, so the simulation built
- * on them gives the same bits on every machine. The conversions back to Euler
- * and axis-angle use libm in double precision: they are for people, not for
- * the simulation.
+ * This is part of the simulation (fight_sim): everything here uses only exact
+ * IEEE operations and fmath's polynomials, never libm's transcendental
+ * functions, so the simulation built on it gives the same bits on every
+ * machine. The batched interpolations (quat_batch.h) and the conversions back
+ * to Euler angles and axis-angle (quat_conv.h, double precision with libm, for
+ * people) are in fight_common.
  */
 #ifndef FIGHT_QUAT_H
 #define FIGHT_QUAT_H
 
+#include "sim_fp.h"
+#include "types.h"
 #include "vec3.h"
-
-typedef struct Quat {
-    float x, y, z, w;
-} Quat;
 
 /* Above this dot product slerp falls back to nlerp (angle between the two
  * rotations below about 1.6 degrees). */
@@ -99,20 +96,10 @@ Quat quat_from_axis_angle(Vec3 axis, float angle);
  * opposite directions turn half a turn about an axis perpendicular to from). */
 Quat quat_from_to(Vec3 from, Vec3 to);
 
-/* Unit axis and angle in [0, pi]; q is first brought to w >= 0. The identity
- * (or anything within float noise of it) gives axis (1, 0, 0) and angle 0. */
-void quat_to_axis_angle(Quat q, Vec3 *axis, float *angle);
-
 /* Euler angles (radians, the components are the X, Y, Z angles) to a rotation,
  * R = Rz * Ry * Rx. */
 Quat quat_from_euler(Vec3 xyz);
 Quat quat_from_euler_deg(Vec3 xyz_deg);
-
-/* Back to Euler angles: x, z in (-pi, pi], y in [-pi/2, pi/2]. At gimbal lock
- * (y = +-90 degrees, where X and Z turn about the same axis) x carries the whole
- * turn and z is 0; the rotation is still reproduced exactly. */
-Vec3 quat_to_euler(Quat q);
-Vec3 quat_to_euler_deg(Quat q);
 
 /* Angle in [0, pi] of the rotation taking a to b: how far a joint travels. */
 float quat_angle_between(Quat a, Quat b);
@@ -120,15 +107,6 @@ float quat_angle_between(Quat a, Quat b);
 static inline Quat quat_slerp(Quat a, Quat b, float t);
 static inline Quat quat_nlerp(Quat a, Quat b, float t);
 Quat quat_lerp(Quat a, Quat b, float t);
-
-/* Batched forms: out[i] = interp(a[i], b[i], t) for i < n, one t for all (every
- * bone of a pose at one moment of a swing). out may alias a or b. */
-void quat_slerp_batch(const Quat *a, const Quat *b, float t, Quat *out, int n);
-void quat_nlerp_batch(const Quat *a, const Quat *b, float t, Quat *out, int n);
-
-/* Plain double-precision slerp, no approximations: the reference the fast path
- * is tested and benchmarked against. */
-void quat_slerp_ref(const double a[4], const double b[4], double t, double out[4]);
 
 /* ---- The interpolation fast paths, inline so that loops over poses and
  * batches compile without calls. Internal helpers carry the quat_ prefix too

@@ -9,6 +9,8 @@
 #ifndef FIGHT_RULES_H
 #define FIGHT_RULES_H
 
+#include "sim_fp.h"
+
 /* Version of the simulation rules, recorded in every replay. */
 #define RULES_SIM_VERSION 1
 

@@ -14,6 +14,7 @@
 #include "err.h"
 #include "mat4.h"
 #include "quat.h"
+#include "sim_fp.h"
 
 #define SKEL_MAX_BONES 64
 #define SKEL_NAME_MAX 32 /* bytes, including the terminating zero */

@@ -20,6 +20,7 @@
 #include "hit.h"
 #include "mat4.h"
 #include "pose.h"
+#include "sim_fp.h"
 #include "skel.h"
 
 #define RIG_FORMAT "fight-rig/1"
@@ -56,12 +57,6 @@ typedef struct Rig {
     float arm_radius_m;
     Skel skel; /* RIG_NODES bones, built from the above */
 } Rig;
-
-int rig_parse(Rig *rig, const char *text, size_t len, const char *source, Err *e);
-int rig_load_file(Rig *rig, const char *path, Err *e);
-/* The rig compiled in from data/rig/arm.json. */
-int rig_load_builtin(Rig *rig, Err *e);
-const char *rig_builtin_text(void);
 
 /* World matrices of the rig's nodes for a pose; body places the fighter
  * (NULL: fighter space). */

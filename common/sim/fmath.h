@@ -3,12 +3,15 @@
  * libm's sin, cos, atan2 and friends may round differently from one C library
  * version to the next, and the combat simulation must give the same bits on
  * every machine that replays a match. These are built from +, -, *, / and sqrt
- * only (exact IEEE operations; common/ is compiled with -ffp-contract=off), with
- * polynomials fitted for float precision. Errors are below 1e-7 (absolute, for
- * results within [-1, 1]; relative for angles).
+ * only (exact IEEE operations, evaluated as written under the simulation's
+ * float rules, sim_fp.h), with polynomials fitted for float precision. Errors
+ * are below 1e-7 (absolute, for results within [-1, 1]; relative for angles).
+ * Nothing in the simulation calls a libm transcendental: these replace them.
  */
 #ifndef FIGHT_FMATH_H
 #define FIGHT_FMATH_H
+
+#include "sim_fp.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -78,6 +81,13 @@ static inline void fm_sincos_deg(float deg, float *s, float *c)
     uint32_t s1 = (sb & ~swap) | (cb & swap), c1 = (cb & ~swap) | (sb & swap);
     *s = fm_from_bits(s1 ^ ((q & 2u) << 30));
     *c = fm_from_bits(c1 ^ (((q + 1u) & 2u) << 30));
+}
+
+/* sin and cos of an angle in radians: converted to degrees (one rounding,
+ * a relative 6e-8) and reduced as above. */
+static inline void fm_sincos(float rad, float *s, float *c)
+{
+    fm_sincos_deg(rad * (180.0f / FM_PI), s, c);
 }
 
 #endif

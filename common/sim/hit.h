@@ -6,6 +6,7 @@
 #ifndef FIGHT_HIT_H
 #define FIGHT_HIT_H
 
+#include "sim_fp.h"
 #include "vec3.h"
 
 typedef struct Capsule {

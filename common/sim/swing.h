@@ -12,6 +12,7 @@
 #define FIGHT_SWING_H
 
 #include "rig.h"
+#include "sim_fp.h"
 
 /* Seconds the slowest joint needs to travel from a to b at top speed. */
 float swing_duration_s(const Rig *rig, const ArmRot *a, const ArmRot *b);

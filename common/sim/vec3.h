@@ -6,11 +6,10 @@
 #ifndef FIGHT_VEC3_H
 #define FIGHT_VEC3_H
 
-#include <math.h>
+#include "sim_fp.h"
+#include "types.h"
 
-typedef struct Vec3 {
-    float x, y, z;
-} Vec3;
+#include <math.h>
 
 static inline Vec3 vec3_make(float x, float y, float z)
 {

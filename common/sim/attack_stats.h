@@ -1,0 +1,39 @@
+/* attack_stats: what an attack is to the simulation, and the stats it gets.
+ *
+ * An attack is a name, an interpolation mode and two poses (start and end of the
+ * swing); everything else is derived from them by the rules (rules.h) and the
+ * rig's joint limits. Its file form, the name rules and their checks are
+ * fight_common's (attack.h).
+ */
+#ifndef FIGHT_ATTACK_STATS_H
+#define FIGHT_ATTACK_STATS_H
+
+#include "pose.h"
+#include "rig.h"
+#include "sim_fp.h"
+
+#define ATTACK_NAME_MAX 32 /* bytes of UTF-8, not counting the zero */
+
+typedef struct Attack {
+    char name[ATTACK_NAME_MAX + 1];
+    Interp interp;
+    ArmPose start, end;
+} Attack;
+
+typedef struct AttackStats {
+    int startup_ticks;
+    int active_ticks;
+    int recovery_ticks;
+    float reach_m;            /* farthest blade tip from the shoulder during the swing */
+    float peak_tip_speed_mps; /* fastest the tip moves during the swing */
+    int damage;               /* against a standing opponent at the standard distance */
+    int contact_zone;         /* HURT_* of the first contact there, or -1 for a miss */
+    int contact_tick;         /* tick of the active window at first contact, or -1 */
+    float contact_speed_mps;  /* tip speed at that moment, 0 for a miss */
+} AttackStats;
+
+/* Derives the stats by the rules. from is the pose the arm is in when the attack
+ * begins: NULL for the rig's rest pose (a fresh attack). */
+void attack_stats(const Rig *rig, const Attack *a, const ArmPose *from, AttackStats *out);
+
+#endif
