@@ -187,8 +187,8 @@ static void armmesh_ring_at(ArmBuild *b, int arm_bone, float along, int own, int
         weight[1] = 0.0f;
     }
     float s = b->joint_s[arm_bone] + along;
-    armmesh_ring(b, RIG_UPPER_ARM + arm_bone, along, armmesh_radius(b, s),
-                 armmesh_slope(b, arm_bone, along, own), joint, weight);
+    armmesh_ring(b, arm_bone, along, armmesh_radius(b, s), armmesh_slope(b, arm_bone, along, own),
+                 joint, weight);
 }
 
 /* The one tube over the three bones (weighted and rigid skin). */
@@ -200,7 +200,7 @@ static void armmesh_tube(ArmBuild *b)
     for (int j = 1; j < ARM_BONES; j++)
         d[j] = fminf(ARMMESH_BLEND_M, 0.25f * fminf(b->length[j - 1], b->length[j]));
     for (int bone = 0; bone < ARM_BONES; bone++) {
-        int node = RIG_UPPER_ARM + bone;
+        int node = bone;
         if (bone == 0) {
             armmesh_ring_at(b, 0, 0.0f, 0, node, 1.0f, node, 0.0f);
         } else {
@@ -228,7 +228,7 @@ static void armmesh_tube(ArmBuild *b)
 static void armmesh_segment(ArmBuild *b, int bone)
 {
     ArmMesh *m = b->m;
-    int node = RIG_UPPER_ARM + bone, first = m->ring_count, r = m->rings_per_bone;
+    int node = bone, first = m->ring_count, r = m->rings_per_bone;
     for (int i = 0; i <= r + 1; i++)
         armmesh_ring_at(b, bone, b->length[bone] * (float)i / (float)(r + 1), 1, node, 1.0f, node,
                         0.0f);
@@ -242,7 +242,7 @@ static void armmesh_segment(ArmBuild *b, int bone)
  * vertices a face with the face's normal. */
 static void armmesh_blade(ArmBuild *b)
 {
-    const int joint[2] = {RIG_WEAPON, RIG_WEAPON};
+    const int joint[2] = {ARM_WEAPON, ARM_WEAPON};
     const float weight[2] = {1.0f, 0.0f};
     float len = b->rig->blade_length_m;
     Vec3 centre = vec3_make(0.0f, -0.5f * len, 0.0f);
@@ -265,7 +265,7 @@ static void armmesh_blade(ArmBuild *b)
                 p[axis] += (float)sign * half[axis];
                 p[ua] += corner[c][0] * half[ua];
                 p[va] += corner[c][1] * half[va];
-                armmesh_vertex(b, RIG_WEAPON, vec3_make(p[0], p[1], p[2]),
+                armmesh_vertex(b, ARM_WEAPON, vec3_make(p[0], p[1], p[2]),
                                vec3_make(n[0], n[1], n[2]), joint, weight, 1);
             }
             armmesh_triangle(b, base, base + 1, base + 2);
@@ -317,7 +317,7 @@ int armmesh_build(ArmMesh *m, const Rig *rig, const ArmMeshDesc *desc, Err *e)
         for (int bone = 0; bone < ARM_BONES; bone++) {
             int v0 = b.vertex, i0 = b.index;
             armmesh_segment(&b, bone);
-            armmesh_part(&b, RIG_UPPER_ARM + bone, v0, i0);
+            armmesh_part(&b, bone, v0, i0);
         }
     } else {
         armmesh_tube(&b);
@@ -326,7 +326,7 @@ int armmesh_build(ArmMesh *m, const Rig *rig, const ArmMeshDesc *desc, Err *e)
     int v0 = b.vertex, i0 = b.index;
     armmesh_blade(&b);
     m->weapon_part = m->skin.part_count;
-    armmesh_part(&b, RIG_WEAPON, v0, i0);
+    armmesh_part(&b, ARM_WEAPON, v0, i0);
     if (b.vertex != vertices || b.index != 3 * triangles || m->ring_count != rings) {
         armmesh_free(m);
         return err_set(e, ERR_INTERNAL,

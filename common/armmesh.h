@@ -16,7 +16,7 @@
  *
  * Every kind ends with the weapon: a thin box (ARMMESH_BLADE_WIDTH_M by
  * ARMMESH_BLADE_THICK_M) from the grip along the blade for blade_length_m, 100%
- * to RIG_WEAPON, its own part. Joint j of the skin is rig node j.
+ * to ARM_WEAPON, its own part. Joint j of the skin is rig node j.
  *
  * Resolution: rings_per_bone R free rings inside each bone (besides the joint
  * rings) and segments S vertices around every ring. Rings of one tube, in order

@@ -95,21 +95,21 @@ static int rig_read_capsule(const JsonDoc *doc, const cJSON *obj, const char *pa
 
 static int rig_build_skeleton(Rig *rig, Err *e)
 {
+    /* Node i is bone i (pose.h): the upper arm is the root, at the shoulder
+     * anchor (which never turns), then the weapon. */
     Skel *s = &rig->skel;
     skel_init(s);
     Quat id = quat_identity();
     int rc;
-    if ((rc = skel_add(s, "shoulder", -1, rig->shoulder, id, e)) < 0 ||
-        (rc = skel_add(s, rig->bone[ARM_UPPER].name, RIG_SHOULDER, vec3_make(0, 0, 0), id, e)) <
-            0 ||
-        (rc = skel_add(s, rig->bone[ARM_LOWER].name, RIG_UPPER_ARM,
+    if ((rc = skel_add(s, rig->bone[ARM_UPPER].name, -1, rig->shoulder, id, e)) < 0 ||
+        (rc = skel_add(s, rig->bone[ARM_LOWER].name, ARM_UPPER,
                        vec3_make(0, -rig->bone[ARM_UPPER].length_m, 0), id, e)) < 0 ||
-        (rc = skel_add(s, rig->bone[ARM_HAND].name, RIG_LOWER_ARM,
+        (rc = skel_add(s, rig->bone[ARM_HAND].name, ARM_LOWER,
                        vec3_make(0, -rig->bone[ARM_LOWER].length_m, 0), id, e)) < 0)
         return rc;
     /* The weapon bone extends along its -Y like the others: turn -Y onto the blade. */
-    Quat blade = quat_from_to(vec3_make(0, -1, 0), rig->blade_dir);
-    if ((rc = skel_add(s, "weapon", RIG_HAND, rig->grip, blade, e)) < 0)
+    rig->weapon_bind = quat_from_to(vec3_make(0, -1, 0), rig->blade_dir);
+    if ((rc = skel_add(s, "weapon", ARM_HAND, rig->grip, rig->weapon_bind, e)) < 0)
         return rc;
     return ERR_OK;
 }

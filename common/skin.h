@@ -2,8 +2,8 @@
  *
  * A Skin is a mesh in its bind pose (model space, metres) whose every vertex is
  * carried by up to SKIN_MAX_INFLUENCES joints. Joint j of a skin is bone j of the
- * skeleton it was built for (for the arm, the rig's nodes RIG_SHOULDER ..
- * RIG_WEAPON). Per frame:
+ * skeleton it was built for (for the arm, the rig's nodes ARM_UPPER ..
+ * ARM_WEAPON). Per frame:
  *
  *   palette[j] = world(j) * inverse_bind[j]           skin_palette
  *   rigid:  p' = palette[joint0] p                    skin_rigid  (figure 3)

@@ -13,7 +13,9 @@
 #include "quat.h"
 #include "sim_fp.h"
 
-/* The posable bones, in chain order. */
+/* The posable bones, in chain order. One index everywhere: a bone is this
+ * number in a pose's angles, in the rig's skeleton nodes (so in skinning
+ * joints and the arm mesh), in retargeting and in the hurt zones (rig.h). */
 enum { ARM_UPPER = 0, ARM_LOWER = 1, ARM_HAND = 2, ARM_BONES = 3 };
 
 typedef enum Interp { INTERP_SLERP = 0, INTERP_NLERP = 1 } Interp;

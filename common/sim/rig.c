@@ -3,14 +3,37 @@
 
 #include <string.h>
 
+/* v = (0, -len, 0) in the frame of q: a bone runs along its local -Y. */
+static Vec3 rig_down(Quat q, float len)
+{
+    return quat_rotate(q, vec3_make(0.0f, -len, 0.0f));
+}
+
+void rig_arm(const Rig *rig, const ArmRot *pose, RigArm *out)
+{
+    Quat r = pose->q[ARM_UPPER];
+    out->rot[ARM_UPPER] = r;
+    out->joint[0] = rig->shoulder;
+    for (int b = 0; b < ARM_BONES; b++) {
+        if (b > 0) {
+            r = quat_mul(r, pose->q[b]);
+            out->rot[b] = r;
+        }
+        out->joint[b + 1] = vec3_add(out->joint[b], rig_down(r, rig->bone[b].length_m));
+    }
+    out->rot[ARM_WEAPON] = quat_mul(r, rig->weapon_bind);
+    out->blade_base = vec3_add(out->joint[ARM_HAND], quat_rotate(r, rig->grip));
+    out->blade_tip =
+        vec3_add(out->blade_base, vec3_scale(quat_rotate(r, rig->blade_dir), rig->blade_length_m));
+}
+
 void rig_world(const Rig *rig, const Mat4 *body, const ArmRot *pose, Mat4 world[RIG_NODES])
 {
-    SkelPose p;
-    skel_pose_rest(&rig->skel, &p);
-    p.rotation[RIG_UPPER_ARM] = pose->q[ARM_UPPER];
-    p.rotation[RIG_LOWER_ARM] = pose->q[ARM_LOWER];
-    p.rotation[RIG_HAND] = pose->q[ARM_HAND];
-    skel_pose_to_world(&rig->skel, &p, world);
+    RigArm arm;
+    rig_arm(rig, pose, &arm);
+    for (int b = 0; b < ARM_BONES; b++)
+        world[b] = mat4_from_rt(arm.rot[b], arm.joint[b]);
+    world[ARM_WEAPON] = mat4_from_rt(arm.rot[ARM_WEAPON], arm.blade_base);
     if (body) {
         for (int i = 0; i < RIG_NODES; i++)
             world[i] = mat4_mul(body, &world[i]);
@@ -19,43 +42,38 @@ void rig_world(const Rig *rig, const Mat4 *body, const ArmRot *pose, Mat4 world[
 
 void rig_blade(const Rig *rig, const Mat4 world[RIG_NODES], Vec3 *base, Vec3 *tip)
 {
-    *base = mat4_get_translation(&world[RIG_WEAPON]);
-    *tip = mat4_transform_point(&world[RIG_WEAPON], vec3_make(0.0f, -rig->blade_length_m, 0.0f));
+    *base = mat4_get_translation(&world[ARM_WEAPON]);
+    *tip = mat4_transform_point(&world[ARM_WEAPON], vec3_make(0.0f, -rig->blade_length_m, 0.0f));
 }
 
 Vec3 rig_bone_end(const Rig *rig, const Mat4 world[RIG_NODES], int arm_bone)
 {
-    return mat4_transform_point(&world[RIG_UPPER_ARM + arm_bone],
+    return mat4_transform_point(&world[arm_bone],
                                 vec3_make(0.0f, -rig->bone[arm_bone].length_m, 0.0f));
 }
 
 void rig_hurt_capsules(const Rig *rig, const Mat4 *body, const ArmRot *pose,
                        Capsule out[HURT_COUNT])
 {
-    Mat4 world[RIG_NODES];
-    rig_world(rig, body, pose, world);
+    RigArm arm;
+    rig_arm(rig, pose, &arm);
     Mat4 place = body ? *body : mat4_identity();
+    for (int b = 0; b < ARM_BONES; b++) {
+        out[b].a = mat4_transform_point(&place, arm.joint[b]);
+        out[b].b = mat4_transform_point(&place, arm.joint[b + 1]);
+        out[b].radius = rig->arm_radius_m;
+    }
     out[HURT_TORSO].a = mat4_transform_point(&place, rig->torso.a);
     out[HURT_TORSO].b = mat4_transform_point(&place, rig->torso.b);
     out[HURT_TORSO].radius = rig->torso.radius;
     out[HURT_HEAD].a = mat4_transform_point(&place, rig->head.a);
     out[HURT_HEAD].b = mat4_transform_point(&place, rig->head.b);
     out[HURT_HEAD].radius = rig->head.radius;
-    out[HURT_UPPER_ARM].a = mat4_get_translation(&world[RIG_UPPER_ARM]);
-    out[HURT_UPPER_ARM].b = rig_bone_end(rig, world, ARM_UPPER);
-    out[HURT_UPPER_ARM].radius = rig->arm_radius_m;
-    out[HURT_LOWER_ARM].a = out[HURT_UPPER_ARM].b;
-    out[HURT_LOWER_ARM].b = rig_bone_end(rig, world, ARM_LOWER);
-    out[HURT_LOWER_ARM].radius = rig->arm_radius_m;
 }
 
 const char *rig_hurt_name(int zone)
 {
-    switch (zone) {
-    case HURT_TORSO: return "torso";
-    case HURT_HEAD: return "head";
-    case HURT_UPPER_ARM:
-    case HURT_LOWER_ARM: return "arm";
-    default: return "none";
-    }
+    static const char *const names[HURT_COUNT] = {"upper_arm", "lower_arm", "hand", "torso",
+                                                  "head"};
+    return zone >= 0 && zone < HURT_COUNT ? names[zone] : "none";
 }

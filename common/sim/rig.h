@@ -7,7 +7,8 @@
  * the fighter's right. The weapon's blade starts at the grip (hand space) and
  * runs along blade_dir for blade_length_m. Joint limits (degrees per Euler axis)
  * and top angular speeds (degrees per second) are per bone. The body's hurt
- * capsules (torso, head; the arm's radius) are in the same file.
+ * capsules (torso, head; the arm's radius, which makes a capsule of each bone)
+ * are in the same file.
  *
  * Fighter space: origin on the floor at the body's centre, Y up, facing -Z; the
  * right arm's shoulder is at +X. The same rig file is compiled into every
@@ -25,18 +26,21 @@
 
 #define RIG_FORMAT "fight-rig/1"
 
-/* Skeleton nodes of the rig, in skeleton order. */
-enum {
-    RIG_SHOULDER = 0,
-    RIG_UPPER_ARM = 1,
-    RIG_LOWER_ARM = 2,
-    RIG_HAND = 3,
-    RIG_WEAPON = 4,
-    RIG_NODES = 5
-};
+/* Skeleton nodes of the rig: the three bones under their own index (pose.h),
+ * the upper arm the root (its joint is the shoulder anchor), then the weapon.
+ * Skinning joint j is node j. */
+enum { ARM_WEAPON = ARM_BONES, RIG_NODES = ARM_BONES + 1 };
 
-/* Hurt zones of a fighter's body. */
-enum { HURT_TORSO = 0, HURT_HEAD = 1, HURT_UPPER_ARM = 2, HURT_LOWER_ARM = 3, HURT_COUNT = 4 };
+/* Hurt zones of a fighter's body: each bone of the arm under its own index,
+ * then the torso and the head. */
+enum {
+    HURT_UPPER_ARM = ARM_UPPER,
+    HURT_LOWER_ARM = ARM_LOWER,
+    HURT_HAND = ARM_HAND,
+    HURT_TORSO = ARM_BONES,
+    HURT_HEAD = ARM_BONES + 1,
+    HURT_COUNT = ARM_BONES + 2
+};
 
 typedef struct RigBone {
     char name[SKEL_NAME_MAX];
@@ -55,11 +59,23 @@ typedef struct Rig {
     ArmPose guard;       /* the guarding pose */
     Capsule torso, head; /* fighter space */
     float arm_radius_m;
-    Skel skel; /* RIG_NODES bones, built from the above */
+    Quat weapon_bind; /* turns the weapon node's -Y onto blade_dir */
+    Skel skel;        /* RIG_NODES bones, built from the above (skinning's bind pose) */
 } Rig;
 
-/* World matrices of the rig's nodes for a pose; body places the fighter
- * (NULL: fighter space). */
+/* The arm posed, in fighter space: the forward kinematics the simulation runs
+ * (quaternions, no matrices), and the one every other view of a pose is
+ * built from. */
+typedef struct RigArm {
+    Quat rot[RIG_NODES];        /* world rotation of each node; the weapon's includes weapon_bind */
+    Vec3 joint[ARM_BONES + 1];  /* the shoulder, the elbow, the wrist, the hand's end */
+    Vec3 blade_base, blade_tip; /* the grip and the blade's tip */
+} RigArm;
+
+void rig_arm(const Rig *rig, const ArmRot *pose, RigArm *out);
+
+/* World matrices of the rig's nodes for a pose, from rig_arm; body places the
+ * fighter (NULL: fighter space). */
 void rig_world(const Rig *rig, const Mat4 *body, const ArmRot *pose, Mat4 world[RIG_NODES]);
 
 /* The blade's base (grip) and tip from rig_world's matrices. */

@@ -110,7 +110,7 @@ static void test_figure4_weights(void **state)
         int found = 0;
         for (int i = 0; i < m.ring_count; i++) {
             const ArmMeshRing *ring = &m.ring[i];
-            if (ring->bone == RIG_UPPER_ARM || ring->along_m != 0.0f)
+            if (ring->bone == ARM_UPPER || ring->along_m != 0.0f)
                 continue;
             /* ring i is at a joint: parent ring->bone - 1, child ring->bone */
             int parent = ring->bone - 1, child = ring->bone;
@@ -153,7 +153,6 @@ static void test_weights_per_kind(void **state)
                 top = fmaxf(top, w);
             }
             assert_float_near(sum, 1.0, 1e-6);
-            assert_float_near(skin_weight_of(s, v, RIG_SHOULDER), 0.0, 0.0);
             /* at most SKIN_MAX_INFLUENCES by the format; the arm needs two */
             int used = 0;
             for (int k = 0; k < SKIN_MAX_INFLUENCES; k++)
@@ -172,7 +171,7 @@ static void test_weights_per_kind(void **state)
             for (int v = part->first_vertex; v < part->first_vertex + part->vertex_count; v++)
                 assert_float_near(skin_weight_of(s, v, part->joint), 1.0, 0.0);
         }
-        assert_int_equal(s->part[m.weapon_part].joint, RIG_WEAPON);
+        assert_int_equal(s->part[m.weapon_part].joint, ARM_WEAPON);
         armmesh_free(&m);
     }
 }
@@ -415,7 +414,7 @@ static double ring_area(const ArmMesh *m, const ArmMeshRing *ring, const Vec3 *p
 static const ArmMeshRing *wrist_ring(const ArmMesh *m)
 {
     for (int i = 0; i < m->ring_count; i++)
-        if (m->ring[i].bone == RIG_HAND && m->ring[i].along_m == 0.0f)
+        if (m->ring[i].bone == ARM_HAND && m->ring[i].along_m == 0.0f)
             return &m->ring[i];
     fail_msg("no wrist ring");
     return NULL;

@@ -177,11 +177,9 @@ static void test_directions_and_twist(void **state)
                     want.x = -want.x;
                     fwd.x = -fwd.x;
                 }
-                Vec3 ours =
-                    vec3_sub(rig_bone_end(&rig, m, b), mat4_get_translation(&m[RIG_UPPER_ARM + b]));
+                Vec3 ours = vec3_sub(rig_bone_end(&rig, m, b), mat4_get_translation(&m[b]));
                 assert_dir_near(ours, want, 2e-4f);
-                assert_dir_near(mat4_transform_dir(&m[RIG_UPPER_ARM + b], vec3_make(0, 0, -1)), fwd,
-                                2e-4f);
+                assert_dir_near(mat4_transform_dir(&m[b], vec3_make(0, 0, -1)), fwd, 2e-4f);
             }
         }
     }

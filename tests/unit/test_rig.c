@@ -2,6 +2,8 @@
  * kinematics against positions worked out by hand. */
 #include "test_util.h"
 
+#include "swing.h"
+
 static const char *rig_text(void)
 {
     static char text[16384];
@@ -48,8 +50,11 @@ static void test_builtin_matches_file(void **state)
     assert_true(a.bone[ARM_LOWER].min_deg[0] >= 0.0f);
     assert_true(a.bone[ARM_UPPER].top_speed_dps < a.bone[ARM_LOWER].top_speed_dps);
     assert_true(a.bone[ARM_LOWER].top_speed_dps < a.bone[ARM_HAND].top_speed_dps);
+    /* One index: skeleton node b is bone b, the weapon after them. */
     assert_int_equal(a.skel.count, RIG_NODES);
-    assert_int_equal(skel_find(&a.skel, "weapon"), RIG_WEAPON);
+    for (int k = 0; k < ARM_BONES; k++)
+        assert_int_equal(skel_find(&a.skel, pose_bone_name(k)), k);
+    assert_int_equal(skel_find(&a.skel, "weapon"), ARM_WEAPON);
 }
 
 static void test_fk_by_hand(void **state)
@@ -101,6 +106,51 @@ static void test_fk_by_hand(void **state)
     assert_float_near(e2.z, elbow.z - 2.0f, 1e-6);
 }
 
+/* rig_world is built from rig_arm, the kinematics the simulation runs; both
+ * agree with the skeleton's own forward kinematics (skinning's bind pose and
+ * any posed skeleton) for random poses within the limits. */
+static void test_fk_views_agree(void **state)
+{
+    (void)state;
+    Rig rig;
+    test_load_rig(&rig);
+    TestRng rng;
+    test_rng_seed(&rng, 77);
+    for (int i = 0; i < 2000; i++) {
+        ArmPose p;
+        for (int b = 0; b < ARM_BONES; b++) {
+            const RigBone *rb = &rig.bone[b];
+            p.deg[b] = vec3_make(test_rng_float(&rng, rb->min_deg[0], rb->max_deg[0]),
+                                 test_rng_float(&rng, rb->min_deg[1], rb->max_deg[1]),
+                                 test_rng_float(&rng, rb->min_deg[2], rb->max_deg[2]));
+        }
+        if (i == 0)
+            memset(&p, 0, sizeof p);
+        ArmRot r;
+        pose_to_rot(&p, &r);
+        RigArm arm;
+        rig_arm(&rig, &r, &arm);
+        Mat4 w[RIG_NODES], s[RIG_NODES];
+        rig_world(&rig, NULL, &r, w);
+        SkelPose sp;
+        skel_pose_rest(&rig.skel, &sp);
+        for (int b = 0; b < ARM_BONES; b++)
+            sp.rotation[b] = r.q[b];
+        skel_pose_to_world(&rig.skel, &sp, s);
+        for (int n = 0; n < RIG_NODES; n++)
+            for (int k = 0; k < 16; k++)
+                assert_float_near(w[n].m[k], s[n].m[k], 2e-6);
+        for (int b = 0; b < ARM_BONES; b++)
+            assert_vec3_near(arm.joint[b + 1], rig_bone_end(&rig, w, b).x,
+                             rig_bone_end(&rig, w, b).y, rig_bone_end(&rig, w, b).z, 2e-6);
+        Vec3 base, tip;
+        rig_blade(&rig, w, &base, &tip);
+        assert_vec3_near(arm.blade_base, base.x, base.y, base.z, 0);
+        assert_vec3_near(arm.blade_tip, tip.x, tip.y, tip.z, 2e-6);
+        assert_float_near(vec3_distance(arm.blade_base, arm.blade_tip), rig.blade_length_m, 2e-6);
+    }
+}
+
 static void test_hurt_capsules(void **state)
 {
     (void)state;
@@ -115,7 +165,21 @@ static void test_hurt_capsules(void **state)
     assert_float_near(c[HURT_TORSO].radius, rig.torso.radius, 0);
     assert_float_near(vec3_distance(c[HURT_UPPER_ARM].a, c[HURT_UPPER_ARM].b), 0.30f, 1e-5);
     assert_float_near(vec3_distance(c[HURT_LOWER_ARM].a, c[HURT_LOWER_ARM].b), 0.27f, 1e-5);
-    assert_string_equal(rig_hurt_name(HURT_LOWER_ARM), "arm");
+    assert_float_near(vec3_distance(c[HURT_HAND].a, c[HURT_HAND].b), 0.09f, 1e-5);
+    /* The arm's zones are its bones, joint to joint, with the arm's radius. */
+    for (int b = 0; b < ARM_BONES; b++) {
+        assert_float_near(c[b].radius, rig.arm_radius_m, 0);
+        if (b > 0)
+            assert_vec3_near(c[b].a, c[b - 1].b.x, c[b - 1].b.y, c[b - 1].b.z, 0);
+        assert_string_equal(rig_hurt_name(b), pose_bone_name(b));
+    }
+    /* The opponent faces the other way: its shoulder is on our left. */
+    Mat4 turned = swing_opponent_body(1.3f);
+    rig_hurt_capsules(&rig, &turned, &rest, c);
+    assert_float_near(c[HURT_UPPER_ARM].a.x, -rig.shoulder.x, 1e-6);
+    assert_string_equal(rig_hurt_name(HURT_TORSO), "torso");
+    assert_string_equal(rig_hurt_name(HURT_HEAD), "head");
+    assert_string_equal(rig_hurt_name(HURT_COUNT), "none");
     assert_string_equal(rig_hurt_name(-1), "none");
 }
 
@@ -160,9 +224,8 @@ static void test_rig_errors(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_builtin_matches_file),
-        cmocka_unit_test(test_fk_by_hand),
-        cmocka_unit_test(test_hurt_capsules),
+        cmocka_unit_test(test_builtin_matches_file), cmocka_unit_test(test_fk_by_hand),
+        cmocka_unit_test(test_fk_views_agree),       cmocka_unit_test(test_hurt_capsules),
         cmocka_unit_test(test_rig_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
