@@ -20,6 +20,7 @@
 
 #include "attack.h"
 #include "err.h"
+#include "input.h"
 
 #include <stddef.h>
 #include <stdint.h>
@@ -107,16 +108,17 @@ typedef enum ProtoListWhich {
     PROTO_LIST_SHARED = 1 /* the shared attacks of every other player */
 } ProtoListWhich;
 
-/* Input bits, one byte per tick. */
+/* Input bits, one byte per tick: the simulation's (input.h), carried as they
+ * are. */
 enum {
-    PROTO_IN_SLOT1 = 1 << 0,
-    PROTO_IN_SLOT2 = 1 << 1,
-    PROTO_IN_SLOT3 = 1 << 2,
-    PROTO_IN_SLOT4 = 1 << 3,
-    PROTO_IN_GUARD = 1 << 4,
-    PROTO_IN_FORWARD = 1 << 5,
-    PROTO_IN_BACK = 1 << 6,
-    PROTO_IN_ALL = 0x7F /* bit 7 is reserved and must be 0 */
+    PROTO_IN_SLOT1 = INPUT_SLOT1,
+    PROTO_IN_SLOT2 = INPUT_SLOT2,
+    PROTO_IN_SLOT3 = INPUT_SLOT3,
+    PROTO_IN_SLOT4 = INPUT_SLOT4,
+    PROTO_IN_GUARD = INPUT_GUARD,
+    PROTO_IN_FORWARD = INPUT_FORWARD,
+    PROTO_IN_BACK = INPUT_BACK,
+    PROTO_IN_ALL = INPUT_ALL /* bit 7 is reserved and must be 0 */
 };
 
 typedef struct ProtoHello {

@@ -63,6 +63,7 @@ const char *err_name(int code)
     case ERR_VERSION: return "version";
     case ERR_STATE: return "state";
     case ERR_INTERNAL: return "internal";
+    case ERR_MISMATCH: return "mismatch";
     default: return "unknown";
     }
 }

@@ -24,6 +24,9 @@ enum {
     ERR_INTERNAL = -10 /* a bug or an unexpected failure of a library */
 };
 
+/* Recorded results that a check does not reproduce: a replay that diverges. */
+enum { ERR_MISMATCH = -11 };
+
 #define ERR_MSG_MAX 512
 
 typedef struct Err {

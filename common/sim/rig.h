@@ -24,6 +24,8 @@
 #include "sim_fp.h"
 #include "skel.h"
 
+#include <stdint.h>
+
 #define RIG_FORMAT "fight-rig/1"
 
 /* Skeleton nodes of the rig: the three bones under their own index (pose.h),
@@ -47,6 +49,7 @@ typedef struct RigBone {
     float length_m;
     float min_deg[3], max_deg[3]; /* per Euler axis x, y, z */
     float top_speed_dps;
+    float accel_dps2; /* how fast the joint gets up to speed, degrees per second squared */
 } RigBone;
 
 typedef struct Rig {
@@ -88,6 +91,14 @@ Vec3 rig_bone_end(const Rig *rig, const Mat4 world[RIG_NODES], int arm_bone);
 void rig_hurt_capsules(const Rig *rig, const Mat4 *body, const ArmRot *pose,
                        Capsule out[HURT_COUNT]);
 
+/* "upper_arm", "lower_arm", "hand", "torso", "head"; "none" for anything else. */
 const char *rig_hurt_name(int zone);
+
+/* FNV-1a 64 (hash.h) over every value of the rig the simulation reads, in a
+ * fixed order, little-endian: the shoulder, each bone's length, limits, top
+ * speed and acceleration, the grip, blade direction and length, the rest and
+ * guard poses, the torso and head capsules and the arm's radius. Recorded in
+ * replays: a replay made with another rig says so instead of diverging. */
+uint64_t rig_digest(const Rig *rig);
 
 #endif
