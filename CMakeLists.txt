@@ -26,7 +26,10 @@ if(FIGHT_WERROR)
 endif()
 add_compile_options(${FIGHT_WARNINGS})
 # The same source must give the same floats on server and client: no fused
-# multiply-add contraction, no fast-math reassociation, anywhere. (errno from
+# multiply-add contraction, no fast-math reassociation, anywhere. (The
+# simulation, common/sim, carries these rules itself as PUBLIC options, and
+# cmake/sim_check.cmake refuses any file that includes its headers under
+# other rules.) (errno from
 # libm is never read, so sqrtf can be one instruction, and floating-point
 # exceptions are never trapped, so selects can be if-converted and vectorised;
 # neither changes a single result bit.)
@@ -64,3 +67,8 @@ endif()
 if(FIGHT_BUILD_BENCH)
     add_subdirectory(tests/bench)
 endif()
+
+# Last, when every target exists: no file that includes a simulation header
+# may be compiled with contraction or fast-math.
+include(cmake/sim_check.cmake)
+fight_sim_check(${CMAKE_SOURCE_DIR}/common/sim)

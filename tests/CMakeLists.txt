@@ -61,6 +61,26 @@ foreach(t test_bvh test_bvh_cli)
                                FIGHT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 endforeach()
 
+# The simulation's float rules: the configure-time check on a fixture project
+# (every way to break them must stop the configuration, naming file and
+# header) and the headers' #error under fast-math (tests/sim_check/run.cmake).
+find_program(FIGHT_CLANG clang)
+add_test(NAME sim_float_rules
+    COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sim_check
+            -DCC=${CMAKE_C_COMPILER} -DCLANG=${FIGHT_CLANG} -DCC_ID=${CMAKE_C_COMPILER_ID}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_check/run.cmake)
+# What the simulation library calls: its own code and libc's exact operations
+# only; no libm transcendental, clock, randomness, allocation or ifunc. The
+# self-test runs the same check on fight_common, which must fail it.
+add_test(NAME sim_symbols
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
+            "-DLIBS=$<TARGET_FILE:fight_sim>$<SEMICOLON>$<TARGET_FILE:fight_base>"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_check/symbols.cmake)
+add_test(NAME sim_symbols_selftest
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBS=$<TARGET_FILE:fight_common>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_check/symbols.cmake)
+set_tests_properties(sim_symbols_selftest PROPERTIES WILL_FAIL TRUE)
+
 if(FIGHT_FUZZ)
     add_subdirectory(fuzz)
 endif()
