@@ -29,7 +29,8 @@ static int rig_read_positive(const JsonDoc *doc, const cJSON *obj, const char *p
 static int rig_read_bone(const JsonDoc *doc, const cJSON *obj, const char *path, int index,
                          RigBone *bone, Err *e)
 {
-    static const char *const keys[] = {"name", "length", "top_speed_dps", "limits", NULL};
+    static const char *const keys[] = {"name",       "length", "top_speed_dps",
+                                       "accel_dps2", "limits", NULL};
     static const char *const axes[] = {"x", "y", "z", NULL};
     int rc = json_check_object(doc, obj, path, keys, keys, e);
     if (rc)
@@ -47,7 +48,8 @@ static int rig_read_bone(const JsonDoc *doc, const cJSON *obj, const char *path,
                          pose_bone_name(index));
     if ((rc = rig_read_positive(doc, obj, path, "length", 5.0f, &bone->length_m, e)) ||
         (rc = rig_read_positive(doc, obj, path, "top_speed_dps", 100000.0f, &bone->top_speed_dps,
-                                e)))
+                                e)) ||
+        (rc = rig_read_positive(doc, obj, path, "accel_dps2", 10000000.0f, &bone->accel_dps2, e)))
         return rc;
     char lpath[JSON_PATH_MAX];
     json_path_key(lpath, path, "limits");

@@ -11,6 +11,7 @@
 add_library(fight_sim STATIC
     attack_stats.c
     fmath.c
+    hash.c
     hit.c
     mat4.c
     pose.c

@@ -34,7 +34,9 @@ uint64_t hash_f32(uint64_t h, float v);
 /* A string's bytes and its length (so "ab", "c" differs from "a", "bc"). */
 uint64_t hash_str(uint64_t h, const char *s);
 
-/* count 32-bit words at data (any alignment), four lanes, as above. */
+/* count 32-bit words at data (any alignment), four lanes, as above. The words
+ * are taken as numbers in the host's order: for a struct of 32-bit fields
+ * those are the numbers its little-endian serialisation holds. */
 uint64_t hash_words(const void *data, size_t count);
 
 /* A 64-bit value spread into a seed: splitmix64's finaliser. */

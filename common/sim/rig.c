@@ -1,6 +1,8 @@
 /* rig: the arm's forward kinematics and hurt capsules (see rig.h). */
 #include "rig.h"
 
+#include "hash.h"
+
 #include <string.h>
 
 /* v = (0, -len, 0) in the frame of q: a bone runs along its local -Y. */
@@ -76,4 +78,38 @@ const char *rig_hurt_name(int zone)
     static const char *const names[HURT_COUNT] = {"upper_arm", "lower_arm", "hand", "torso",
                                                   "head"};
     return zone >= 0 && zone < HURT_COUNT ? names[zone] : "none";
+}
+
+static uint64_t rig_hash_vec3(uint64_t h, Vec3 v)
+{
+    return hash_f32(hash_f32(hash_f32(h, v.x), v.y), v.z);
+}
+
+static uint64_t rig_hash_pose(uint64_t h, const ArmPose *p)
+{
+    for (int b = 0; b < ARM_BONES; b++)
+        h = rig_hash_vec3(h, p->deg[b]);
+    return h;
+}
+
+static uint64_t rig_hash_capsule(uint64_t h, const Capsule *c)
+{
+    return hash_f32(rig_hash_vec3(rig_hash_vec3(h, c->a), c->b), c->radius);
+}
+
+uint64_t rig_digest(const Rig *rig)
+{
+    uint64_t h = rig_hash_vec3(HASH_FNV_OFFSET, rig->shoulder);
+    for (int b = 0; b < ARM_BONES; b++) {
+        const RigBone *rb = &rig->bone[b];
+        h = hash_f32(h, rb->length_m);
+        for (int a = 0; a < 3; a++)
+            h = hash_f32(hash_f32(h, rb->min_deg[a]), rb->max_deg[a]);
+        h = hash_f32(hash_f32(h, rb->top_speed_dps), rb->accel_dps2);
+    }
+    h = rig_hash_vec3(rig_hash_vec3(h, rig->grip), rig->blade_dir);
+    h = hash_f32(h, rig->blade_length_m);
+    h = rig_hash_pose(rig_hash_pose(h, &rig->rest), &rig->guard);
+    h = rig_hash_capsule(rig_hash_capsule(h, &rig->torso), &rig->head);
+    return hash_f32(h, rig->arm_radius_m);
 }

@@ -26,7 +26,7 @@
 
 #include <stdint.h>
 
-#define RIG_FORMAT "fight-rig/1"
+#define RIG_FORMAT "fight-rig/2" /* 2: each bone's accel_dps2 */
 
 /* Skeleton nodes of the rig: the three bones under their own index (pose.h),
  * the upper arm the root (its joint is the shoulder anchor), then the weapon.

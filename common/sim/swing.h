@@ -12,7 +12,9 @@
  * starts at rest and accelerates to its top speed, then holds it to the end;
  * a SWING_MOVE (startup, guard, return to rest) also brakes to a stop at b.
  * The profile's natural time is rounded up to whole ticks and held within the
- * caller's bounds; a motion shorter than its minimum is slowed to fill it.
+ * caller's bounds, and its curve is stretched to end exactly on the last
+ * tick (so a motion is never faster than its joints allow, unless it was
+ * held at its maximum).
  *
  * Time is counted in sub-steps, RULES_SWING_SUBSTEPS per tick: sub-step n of a
  * motion of `ticks` ticks runs from 0 to ticks * RULES_SWING_SUBSTEPS, s is 0
@@ -36,11 +38,12 @@ typedef enum SwingKind {
 
 /* A motion's timing; plain 32-bit fields (it is part of the match state). */
 typedef struct SwingProfile {
-    int32_t kind;     /* SwingKind */
-    int32_t ticks;    /* whole ticks the motion lasts, after the bounds */
-    float accel;      /* d2s/dt2, per natural sub-step squared */
-    float top;        /* the top ds/dt, per natural sub-step */
-    float time_scale; /* natural sub-steps per sub-step: 1, or less when slowed to fill its ticks */
+    int32_t kind;  /* SwingKind */
+    int32_t ticks; /* whole ticks the motion lasts, after the bounds */
+    float accel;   /* d2s/dt2, per sub-step squared */
+    float top;     /* the top ds/dt, per sub-step */
+    float natural; /* its length at those limits, in sub-steps (at most ticks * SUBSTEPS
+                      unless held at max_ticks); the curve runs over it scaled to fill ticks */
 } SwingProfile;
 
 /* The motion from a to b blended by mode, as fast as the rig's joints allow,

@@ -50,6 +50,8 @@ static void test_builtin_matches_file(void **state)
     assert_true(a.bone[ARM_LOWER].min_deg[0] >= 0.0f);
     assert_true(a.bone[ARM_UPPER].top_speed_dps < a.bone[ARM_LOWER].top_speed_dps);
     assert_true(a.bone[ARM_LOWER].top_speed_dps < a.bone[ARM_HAND].top_speed_dps);
+    for (int k = 0; k < ARM_BONES; k++)
+        assert_true(a.bone[k].accel_dps2 > a.bone[k].top_speed_dps);
     /* One index: skeleton node b is bone b, the weapon after them. */
     assert_int_equal(a.skel.count, RIG_NODES);
     for (int k = 0; k < ARM_BONES; k++)
@@ -117,13 +119,7 @@ static void test_fk_views_agree(void **state)
     TestRng rng;
     test_rng_seed(&rng, 77);
     for (int i = 0; i < 2000; i++) {
-        ArmPose p;
-        for (int b = 0; b < ARM_BONES; b++) {
-            const RigBone *rb = &rig.bone[b];
-            p.deg[b] = vec3_make(test_rng_float(&rng, rb->min_deg[0], rb->max_deg[0]),
-                                 test_rng_float(&rng, rb->min_deg[1], rb->max_deg[1]),
-                                 test_rng_float(&rng, rb->min_deg[2], rb->max_deg[2]));
-        }
+        ArmPose p = test_rng_pose(&rng, &rig);
         if (i == 0)
             memset(&p, 0, sizeof p);
         ArmRot r;
@@ -195,12 +191,17 @@ static void expect_rig_error(const char *from, const char *to, int code, const c
 static void test_rig_errors(void **state)
 {
     (void)state;
-    expect_rig_error("fight-rig/1", "fight-rig/2", ERR_VERSION, "arm.json:2: format");
+    expect_rig_error("fight-rig/2", "fight-rig/1", ERR_VERSION,
+                     "arm.json:2: format: \"fight-rig/1\" is not \"fight-rig/2\"");
     expect_rig_error("\"name\": \"lower_arm\"", "\"name\": \"forearm\"", ERR_INVALID,
                      "bones[1].name: expected \"lower_arm\"");
     expect_rig_error("\"length\": 0.30", "\"length\": -0.30", ERR_RANGE, "bones[0].length");
     expect_rig_error("\"top_speed_dps\": 720", "\"top_speed_dps\": 0", ERR_RANGE,
                      "bones[0].top_speed_dps");
+    expect_rig_error("\"accel_dps2\": 5400", "\"accel_dps2\": -1", ERR_RANGE,
+                     "arm.json:7: bones[1].accel_dps2: -1 is outside (0, 1e+07]");
+    expect_rig_error(" \"accel_dps2\": 3600,", "", ERR_INVALID,
+                     "bones[0]: missing key \"accel_dps2\"");
     expect_rig_error("\"x\": [0, 150]", "\"x\": [150, 0]", ERR_RANGE, "bones[1].limits.x");
     expect_rig_error("\"x\": [0, 150]", "\"x\": [0]", ERR_INVALID, "expected [min, max]");
     expect_rig_error("\"rest\": { \"upper_arm\": [20, 0, 10]",
@@ -212,7 +213,7 @@ static void test_rig_errors(void **state)
                      "arm.json:3: shoulder: expected 3 numbers");
     expect_rig_error("\"direction\": [0.0, 0.0, -1.0]", "\"direction\": [0, 0, 0]", ERR_RANGE,
                      "weapon.direction: must not be zero");
-    expect_rig_error("\"format\"", "\"format\": \"fight-rig/1\", \"format\"", ERR_INVALID,
+    expect_rig_error("\"format\"", "\"format\": \"fight-rig/2\", \"format\"", ERR_INVALID,
                      "key appears twice");
     expect_rig_error("{", "[", ERR_INVALID, "arm.json:");
     Rig rig;
