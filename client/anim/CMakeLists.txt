@@ -1,3 +1,3 @@
 # fight-anim: the command-line animation tool (anim_* commands, see anim.h).
-add_executable(fight-anim anim_main.c anim_math.c anim_attack.c anim_bvh.c)
+add_executable(fight-anim anim_main.c anim_math.c anim_attack.c anim_bvh.c anim_balance.c anim_sim.c)
 target_link_libraries(fight-anim PRIVATE fight_common)

@@ -7,6 +7,7 @@
 #ifndef FIGHT_ANIM_H
 #define FIGHT_ANIM_H
 
+#include <stdint.h>
 #include <stdio.h>
 
 typedef struct AnimCommand {
@@ -22,6 +23,13 @@ extern const AnimCommand anim_cmd_euler2quat, anim_cmd_slerp, anim_cmd_nlerp, an
 extern const AnimCommand anim_cmd_attack;
 /* The motion capture commands: bvh, import-bvh (anim_bvh.c). */
 extern const AnimCommand anim_cmd_bvh, anim_cmd_import_bvh;
+
+/* The simulation's commands: balance (anim_balance.c), golden (anim_golden.c). */
+extern const AnimCommand anim_cmd_balance, anim_cmd_golden;
+
+/* Parses a whole argument as a whole number in [0, max]; 0 or -1 with a
+ * message on stderr naming the argument (anim_sim.c). */
+int anim_parse_uint(const char *arg, const char *what, uint64_t max, uint64_t *out);
 
 /* Parses a whole argument as a finite number; 0 or -1 with a message on stderr
  * naming the argument. */

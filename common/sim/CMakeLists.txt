@@ -14,6 +14,7 @@ add_library(fight_sim STATIC
     hash.c
     hit.c
     mat4.c
+    match.c
     pose.c
     quat.c
     rig.c

@@ -1,69 +1,88 @@
-/* attack_stats: an attack's derived stats (see attack_stats.h). */
+/* attack_stats: an attack's stats from the fight itself (see attack_stats.h).
+ *
+ * The attack is played in a real match: fighter 0 has it in slot 1 and
+ * presses it on the first tick, fighter 1 stands idle at rest at the standard
+ * distance (the dummy, with health to spare, never attacking; moved further
+ * away for attack_stats_at). The timing is
+ * the match's, the contact and the damage are the match's hit event; reach
+ * and peak tip speed come from the same swing's samples (swing_sample), the
+ * sub-steps the match sweeps.
+ */
 #include "attack_stats.h"
 
-#include "hit.h"
+#include "input.h"
+#include "match.h"
 #include "rules.h"
 #include "swing.h"
 
-#include <math.h>
 #include <string.h>
 
 void attack_stats(const Rig *rig, const Attack *a, const ArmPose *from, AttackStats *out)
 {
-    ArmRot from_rot, start, end, opp_rest;
-    pose_to_rot(from ? from : &rig->rest, &from_rot);
-    pose_to_rot(&a->start, &start);
-    pose_to_rot(&a->end, &end);
-    pose_to_rot(&rig->rest, &opp_rest);
+    attack_stats_at(rig, a, from, RULES_STANDARD_DISTANCE_MM, out);
+}
 
+void attack_stats_at(const Rig *rig, const Attack *a, const ArmPose *from, int distance_mm,
+                     AttackStats *out)
+{
     memset(out, 0, sizeof *out);
-    out->startup_ticks =
-        swing_ticks(rig, &from_rot, &start, RULES_STARTUP_MIN_TICKS, RULES_STARTUP_MAX_TICKS);
-    out->active_ticks =
-        swing_ticks(rig, &start, &end, RULES_ACTIVE_MIN_TICKS, RULES_ACTIVE_MAX_TICKS);
-    long recovery =
-        RULES_RECOVERY_BASE_TICKS + lroundf((float)out->active_ticks * RULES_RECOVERY_PER_ACTIVE);
-    out->recovery_ticks =
-        (int)(recovery > RULES_RECOVERY_MAX_TICKS ? RULES_RECOVERY_MAX_TICKS : recovery);
     out->contact_zone = -1;
     out->contact_tick = -1;
-
-    Mat4 opp_body = swing_opponent_body(RULES_STANDARD_DISTANCE_M);
-    Capsule hurt[HURT_COUNT];
-    rig_hurt_capsules(rig, &opp_body, &opp_rest, hurt);
-
-    int steps = out->active_ticks * RULES_SWING_SUBSTEPS;
-    float per_second = (float)(RULES_TICK_HZ * RULES_SWING_SUBSTEPS);
-    Vec3 prev_tip = vec3_make(0, 0, 0);
-    for (int k = 0; k <= steps; k++) {
-        Vec3 base, tip;
-        swing_blade_at(rig, NULL, &start, &end, a->interp, (float)k / (float)steps, &base, &tip);
-        float reach = vec3_distance(tip, rig->shoulder);
-        if (reach > out->reach_m)
-            out->reach_m = reach;
-        if (k == 0) {
-            prev_tip = tip;
-            continue;
-        }
-        float speed = vec3_distance(tip, prev_tip) * per_second;
-        if (speed > out->peak_tip_speed_mps)
-            out->peak_tip_speed_mps = speed;
-        if (out->contact_zone < 0) {
-            for (int z = 0; z < HURT_COUNT; z++) {
-                if (hit_segment_capsule(base, tip, &hurt[z]) ||
-                    hit_segment_capsule(prev_tip, tip, &hurt[z])) {
-                    out->contact_zone = z;
-                    out->contact_tick = (k - 1) / RULES_SWING_SUBSTEPS;
-                    out->contact_speed_mps = speed;
-                    break;
-                }
+    Loadout loadout[MATCH_FIGHTERS];
+    memset(loadout, 0, sizeof loadout);
+    loadout[0].count = 1;
+    loadout[0].attack[0] = *a;
+    const MatchOptions options = {1, RULES_ROUND_MAX_TICKS, RULES_HEALTH_MAX, 0};
+    MatchSetup setup;
+    if (match_setup(&setup, rig, loadout, &options, NULL))
+        return; /* an attack that breaks the rules has no stats */
+    MatchState st;
+    match_start(&setup, &st);
+    st.fighter[1].z_mm = st.fighter[0].z_mm - distance_mm;
+    if (from) {
+        ArmRot pose;
+        pose_to_rot(from, &pose);
+        match_set_arm(&setup, &st, 0, &pose);
+    }
+    const MatchAttack *ma = &setup.attack[0][0];
+    out->active_ticks = ma->swing.ticks;
+    out->recovery_ticks = ma->recovery_ticks;
+    int swing_tick = -1, contact_substep = 0;
+    const int limit = RULES_STARTUP_MAX_TICKS + RULES_ACTIVE_MAX_TICKS + RULES_RECOVERY_MAX_TICKS;
+    for (int t = 0; t < limit; t++) {
+        uint8_t input[MATCH_FIGHTERS] = {t == 0 ? INPUT_SLOT1 : 0, 0};
+        MatchEvents ev;
+        match_step(&setup, &st, input, &ev);
+        if (t == 0)
+            out->startup_ticks = st.fighter[0].state_ticks;
+        for (int i = 0; i < ev.count; i++) {
+            const MatchEvent *e = &ev.event[i];
+            if (e->fighter != 0)
+                continue;
+            if (e->kind == MATCH_EV_SWING)
+                swing_tick = t + 1; /* the window opens on the next tick */
+            if ((e->kind == MATCH_EV_HIT || e->kind == MATCH_EV_GUARDED) && out->contact_zone < 0) {
+                out->contact_zone = e->zone;
+                out->contact_tick = t - swing_tick;
+                out->damage = e->damage;
+                contact_substep = e->substep;
             }
         }
-        prev_tip = tip;
+        if (t > 0 && st.fighter[0].state == FIGHTER_IDLE)
+            break;
+    }
+    SwingSample samples[RULES_ACTIVE_MAX_TICKS * RULES_SWING_SUBSTEPS + 1];
+    int n = swing_sample(rig, &ma->start, &ma->end, a->interp, &ma->swing, samples,
+                         (int)(sizeof samples / sizeof samples[0]));
+    for (int k = 0; k < n; k++) {
+        float reach = vec3_distance(samples[k].tip, rig->shoulder);
+        out->reach_m = reach > out->reach_m ? reach : out->reach_m;
+        float v = samples[k].tip_speed_mps;
+        out->peak_tip_speed_mps = v > out->peak_tip_speed_mps ? v : out->peak_tip_speed_mps;
     }
     if (out->contact_zone >= 0) {
-        long d = lroundf(out->contact_speed_mps * RULES_DAMAGE_PER_MPS);
-        out->damage = (int)(d < RULES_DAMAGE_MIN ? RULES_DAMAGE_MIN
-                                                 : (d > RULES_DAMAGE_MAX ? RULES_DAMAGE_MAX : d));
+        int k = out->contact_tick * RULES_SWING_SUBSTEPS + contact_substep;
+        if (k >= 0 && k < n)
+            out->contact_speed_mps = samples[k].tip_speed_mps;
     }
 }

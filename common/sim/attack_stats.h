@@ -32,8 +32,18 @@ typedef struct AttackStats {
     float contact_speed_mps;  /* tip speed at that moment, 0 for a miss */
 } AttackStats;
 
-/* Derives the stats by the rules. from is the pose the arm is in when the attack
- * begins: NULL for the rig's rest pose (a fresh attack). */
+/* The stats of an attack played in a real match (match.h) against a dummy:
+ * a fighter standing idle at rest at the standard distance. The timing, the
+ * contact and the damage are the match's own (the same sweep, the same damage
+ * rule); reach and peak tip speed are over the swing's sub-steps. from is the
+ * pose the arm is in when the attack begins: NULL for the rig's rest pose (a
+ * fresh attack), another attack's end pose for a link of a chain. An attack
+ * that breaks the rules (see match_setup) gets zero stats and no contact. */
 void attack_stats(const Rig *rig, const Attack *a, const ArmPose *from, AttackStats *out);
+
+/* The same with the dummy distance_mm away (the editor's "how far does it
+ * reach", the balance tool's range). */
+void attack_stats_at(const Rig *rig, const Attack *a, const ArmPose *from, int distance_mm,
+                     AttackStats *out);
 
 #endif

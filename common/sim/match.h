@@ -164,7 +164,7 @@ typedef struct Fighter {
     int32_t clashes;
     FighterMotion motion;
     ArmRot arm;                 /* the pose at the end of the last tick */
-    Vec3 blade_base, blade_tip; /* world, end of the last tick */
+    Vec3 blade_base, blade_tip; /* grip and tip then, fighter space (rig_arm of arm) */
 } Fighter;
 
 typedef struct MatchState {

@@ -67,7 +67,7 @@
  * blade that touched (not the tip), squared, times this, rounded to nearest,
  * then held within [MIN, MAX]. A contact before the blade has travelled is
  * slow and so deals little. */
-#define RULES_DAMAGE_PER_MPS2 0.02f
+#define RULES_DAMAGE_PER_MPS2 0.03f
 #define RULES_DAMAGE_MIN 1
 #define RULES_DAMAGE_MAX 40
 
@@ -147,8 +147,5 @@
 /* A drawn round (a double KO in one tick, or equal health at the time limit)
  * counts as won by both fighters; a match both fighters win at once is a draw.
  * So a match lasts at most 2 * rounds_to_win - 1 rounds. */
-
-/* The stats' damage until they run the fight: the tip's speed, m/s to points. */
-#define RULES_DAMAGE_PER_MPS 1.0f
 
 #endif

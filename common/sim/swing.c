@@ -133,29 +133,6 @@ int swing_sample(const Rig *rig, const ArmRot *a, const ArmRot *b, Interp mode,
     return count;
 }
 
-float swing_duration_s(const Rig *rig, const ArmRot *a, const ArmRot *b)
-{
-    float longest = 0.0f;
-    for (int j = 0; j < ARM_BONES; j++) {
-        float travel_deg = quat_angle_between(a->q[j], b->q[j]) * SWING_DEG_PER_RAD;
-        float s = travel_deg / rig->bone[j].top_speed_dps;
-        if (s > longest)
-            longest = s;
-    }
-    return longest;
-}
-
-int swing_ticks(const Rig *rig, const ArmRot *a, const ArmRot *b, int min_ticks, int max_ticks)
-{
-    float ticks = swing_duration_s(rig, a, b) * (float)RULES_TICK_HZ;
-    int n = (int)ceilf(ticks - 1e-3f);
-    if (n < min_ticks)
-        n = min_ticks;
-    if (n > max_ticks)
-        n = max_ticks;
-    return n;
-}
-
 void swing_blade_at(const Rig *rig, const Mat4 *body, const ArmRot *a, const ArmRot *b, Interp mode,
                     float t, Vec3 *base, Vec3 *tip)
 {

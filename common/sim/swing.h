@@ -81,12 +81,6 @@ typedef struct SwingSample {
 int swing_sample(const Rig *rig, const ArmRot *a, const ArmRot *b, Interp mode,
                  const SwingProfile *p, SwingSample *out, int max);
 
-/* Seconds the slowest joint needs to travel from a to b at top speed. */
-float swing_duration_s(const Rig *rig, const ArmRot *a, const ArmRot *b);
-
-/* The duration in whole ticks, held within [min_ticks, max_ticks]. */
-int swing_ticks(const Rig *rig, const ArmRot *a, const ArmRot *b, int min_ticks, int max_ticks);
-
 /* Blade base and tip at parameter t of the swing from a to b; body places the
  * fighter (NULL: fighter space). */
 void swing_blade_at(const Rig *rig, const Mat4 *body, const ArmRot *a, const ArmRot *b, Interp mode,

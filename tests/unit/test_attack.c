@@ -185,48 +185,67 @@ static void test_round_trip(void **state)
     mem_free(text);
 }
 
-/* cglm's own Euler -> quaternion (three axis rotations) and angle. */
-static float cglm_travel_deg(Vec3 from, Vec3 to)
+/* cglm's own Euler -> quaternion (three axis rotations). */
+static void cglm_quat_of(Vec3 e, versor q)
 {
-    versor q[2];
-    Vec3 e[2] = {from, to};
-    for (int k = 0; k < 2; k++) {
-        versor qx, qy, qz, t;
-        glm_quat(qx, glm_rad(e[k].x), 1, 0, 0);
-        glm_quat(qy, glm_rad(e[k].y), 0, 1, 0);
-        glm_quat(qz, glm_rad(e[k].z), 0, 0, 1);
-        glm_quat_mul(qz, qy, t);
-        glm_quat_mul(t, qx, q[k]);
-    }
-    double d = fabs((double)glm_quat_dot(q[0], q[1]));
-    return (float)(2.0 * acos(d > 1.0 ? 1.0 : d) * 180.0 / 3.14159265358979);
+    versor qx, qy, qz, t;
+    glm_quat(qx, glm_rad(e.x), 1, 0, 0);
+    glm_quat(qy, glm_rad(e.y), 0, 1, 0);
+    glm_quat(qz, glm_rad(e.z), 0, 0, 1);
+    glm_quat_mul(qz, qy, t);
+    glm_quat_mul(t, qx, q);
 }
 
-static int independent_ticks(const Rig *rig, const ArmPose *a, const ArmPose *b, int lo, int hi)
+/* The timing rule worked out again in double precision from cglm's
+ * quaternions: every joint's travel (times nlerp's peak factor) over its top
+ * speed and its acceleration limits s; a strike accelerates then cruises, a
+ * move also brakes; the natural time rounded up to whole ticks, held within
+ * [lo, hi]. */
+static int independent_ticks(const Rig *rig, const ArmPose *a, const ArmPose *b, Interp mode,
+                             int strike, int lo, int hi)
 {
-    double longest = 0.0;
-    for (int k = 0; k < ARM_BONES; k++)
-        longest = fmax(longest, cglm_travel_deg(a->deg[k], b->deg[k]) / rig->bone[k].top_speed_dps);
-    int n = (int)ceil(longest * RULES_TICK_HZ - 1e-3);
+    double vmax = 1e30, amax = 1e30;
+    for (int k = 0; k < ARM_BONES; k++) {
+        versor qa, qb;
+        cglm_quat_of(a->deg[k], qa);
+        cglm_quat_of(b->deg[k], qb);
+        double d = fabs((double)glm_quat_dot(qa, qb));
+        d = d > 1.0 ? 1.0 : d;
+        double psi = acos(d), travel = 2.0 * psi * 180.0 / 3.14159265358979;
+        if (mode == INTERP_NLERP && psi > 1e-3)
+            travel *= fmax(1.0, 2.0 * tan(psi / 2.0) / psi);
+        if (travel > 1e-9) {
+            vmax = fmin(vmax, rig->bone[k].top_speed_dps / travel);
+            amax = fmin(amax, rig->bone[k].accel_dps2 / travel);
+        }
+    }
+    if (vmax > 1e29)
+        return lo;
+    double t1 = vmax / amax, T;
+    if (strike)
+        T = 0.5 * vmax * t1 >= 1.0 ? sqrt(2.0 / amax) : t1 + (1.0 - 0.5 * vmax * t1) / vmax;
+    else
+        T = vmax * t1 >= 1.0 ? 2.0 * sqrt(1.0 / amax) : 2.0 * t1 + (1.0 - vmax * t1) / vmax;
+    int n = (int)ceil(T * RULES_TICK_HZ - 1e-3);
     return n < lo ? lo : (n > hi ? hi : n);
 }
 
 typedef struct Pinned {
     const char *file;
-    int startup, active, recovery, damage;
+    int startup, active, recovery, damage, contact_tick;
     float reach, peak;
     const char *contact;
 } Pinned;
 
 /* The stock attacks' stats, pinned: a change here is a change to the game. */
 static const Pinned STOCK[] = {
-    {"overhead_cleave.json", 12, 9, 13, 36, 1.4165f, 36.747f, "head"},
-    {"horizontal_slash.json", 8, 10, 14, 18, 1.4191f, 17.787f, "torso"},
-    {"thrust.json", 3, 6, 11, 6, 1.4213f, 6.322f, "head"},
-    {"rising_cut.json", 3, 13, 16, 16, 1.3767f, 16.266f, "torso"},
+    {"overhead_cleave.json", 24, 15, 17, 36, 13, 1.4165f, 37.884f, "head"},
+    {"horizontal_slash.json", 19, 16, 18, 19, 11, 1.4084f, 27.250f, "head"},
+    {"thrust.json", 17, 15, 17, 6, 12, 1.4168f, 14.907f, "upper_arm"},
+    {"rising_cut.json", 9, 18, 20, 4, 5, 1.3424f, 22.410f, "torso"},
     /* From the CMU boxing take: a punch holds the blade across the fist, so it
      * falls short of the opponent (README, "Motion capture"). */
-    {"mocap_jab.json", 7, 6, 11, 0, 0.9971f, 11.846f, "none"},
+    {"mocap_jab.json", 18, 12, 15, 0, -1, 0.9971f, 6.799f, "none"},
 };
 
 static void test_stock_attacks(void **state)
@@ -241,32 +260,41 @@ static void test_stock_attacks(void **state)
         assert_int_equal(attack_check(&rig, &a, &e), 0);
         AttackStats s;
         attack_stats(&rig, &a, NULL, &s);
-        print_message(
-            "%-22s startup %2d active %2d recovery %2d reach %.4f peak %.3f damage %2d %s\n",
-            STOCK[i].file, s.startup_ticks, s.active_ticks, s.recovery_ticks, (double)s.reach_m,
-            (double)s.peak_tip_speed_mps, s.damage, rig_hurt_name(s.contact_zone));
+        print_message("%-22s startup %2d active %2d recovery %2d reach %.4f peak %.3f damage %2d "
+                      "%s at %d\n",
+                      STOCK[i].file, s.startup_ticks, s.active_ticks, s.recovery_ticks,
+                      (double)s.reach_m, (double)s.peak_tip_speed_mps, s.damage,
+                      rig_hurt_name(s.contact_zone), s.contact_tick);
         assert_int_equal(s.startup_ticks, STOCK[i].startup);
         assert_int_equal(s.active_ticks, STOCK[i].active);
         assert_int_equal(s.recovery_ticks, STOCK[i].recovery);
         assert_int_equal(s.damage, STOCK[i].damage);
+        assert_int_equal(s.contact_tick, STOCK[i].contact_tick);
         assert_float_near(s.reach_m, STOCK[i].reach, 1e-3);
         assert_float_near(s.peak_tip_speed_mps, STOCK[i].peak, 1e-2);
         assert_string_equal(rig_hurt_name(s.contact_zone), STOCK[i].contact);
-        /* The timing rules, recomputed with cglm's quaternions. */
+        /* The timing rules, worked out again with cglm's quaternions. */
         assert_int_equal(s.active_ticks,
-                         independent_ticks(&rig, &a.start, &a.end, RULES_ACTIVE_MIN_TICKS,
-                                           RULES_ACTIVE_MAX_TICKS));
+                         independent_ticks(&rig, &a.start, &a.end, a.interp, 1,
+                                           RULES_ACTIVE_MIN_TICKS, RULES_ACTIVE_MAX_TICKS));
         assert_int_equal(s.startup_ticks,
-                         independent_ticks(&rig, &rig.rest, &a.start, RULES_STARTUP_MIN_TICKS,
-                                           RULES_STARTUP_MAX_TICKS));
+                         independent_ticks(&rig, &rig.rest, &a.start, INTERP_SLERP, 0,
+                                           RULES_STARTUP_MIN_TICKS, RULES_STARTUP_MAX_TICKS));
         assert_int_equal(s.recovery_ticks,
                          RULES_RECOVERY_BASE_TICKS +
                              (int)lroundf((float)s.active_ticks * RULES_RECOVERY_PER_ACTIVE));
-        assert_int_equal(s.damage, (int)lroundf(s.contact_speed_mps * RULES_DAMAGE_PER_MPS));
+        /* A hit's energy: the contact point is never faster than the tip. */
+        if (s.contact_zone >= 0) {
+            assert_true(s.contact_tick >= 0 && s.contact_tick < s.active_ticks);
+            assert_true(s.damage <= (int)lroundf(s.contact_speed_mps * s.contact_speed_mps *
+                                                 RULES_DAMAGE_PER_MPS2) +
+                                        1);
+        }
     }
 }
 
-/* Reach and peak speed from a much finer sampling of the same swing. */
+/* Reach from a much finer sampling of the same path, and the peak speed from
+ * the samples the match sweeps (swing_sample). */
 static void test_reach_and_speed_by_fine_sampling(void **state)
 {
     (void)state;
@@ -280,20 +308,25 @@ static void test_reach_and_speed_by_fine_sampling(void **state)
     pose_to_rot(&a.start, &r0);
     pose_to_rot(&a.end, &r1);
     const int n = 20000;
-    float reach = 0.0f, peak = 0.0f;
-    Vec3 prev = vec3_make(0, 0, 0);
+    float reach = 0.0f;
     for (int k = 0; k <= n; k++) {
         Vec3 base, tip;
         swing_blade_at(&rig, NULL, &r0, &r1, a.interp, (float)k / (float)n, &base, &tip);
         reach = fmaxf(reach, vec3_distance(tip, rig.shoulder));
-        if (k)
-            peak = fmaxf(peak, vec3_distance(tip, prev) * (float)n /
-                                   ((float)s.active_ticks / (float)RULES_TICK_HZ));
-        prev = tip;
     }
     /* Coarser sampling can only see less of the curve, by a little. */
     assert_true(s.reach_m <= reach + 1e-5f && s.reach_m > reach - 2e-3f);
-    assert_true(s.peak_tip_speed_mps <= peak + 1e-3f && s.peak_tip_speed_mps > peak * 0.97f);
+    SwingProfile p;
+    swing_profile(&rig, &r0, &r1, a.interp, SWING_STRIKE, RULES_ACTIVE_MIN_TICKS,
+                  RULES_ACTIVE_MAX_TICKS, &p);
+    SwingSample smp[SWING_MAX_SAMPLES];
+    int count = swing_sample(&rig, &r0, &r1, a.interp, &p, smp, SWING_MAX_SAMPLES);
+    float peak = 0.0f;
+    for (int k = 0; k < count; k++)
+        peak = fmaxf(peak, smp[k].tip_speed_mps);
+    assert_float_near(s.peak_tip_speed_mps, peak, 0);
+    /* A strike is fastest at its end. */
+    assert_float_near(smp[count - 1].tip_speed_mps, peak, 0.05 * peak);
 }
 
 static void pose_set(ArmPose *p, float ux, float uy, float uz, float lx, float hx)
@@ -324,7 +357,7 @@ static void test_design_claims(void **state)
     assert_true(big.startup_ticks > flick.startup_ticks);
     assert_true(big.active_ticks > flick.active_ticks);
     assert_true(big.peak_tip_speed_mps > 2.0f * flick.peak_tip_speed_mps);
-    assert_true(big.damage > flick.damage);
+    assert_true(big.damage > 2 * flick.damage);
     /* A swing that never reaches the opponent does nothing. */
     pose_set(&a.start, -60, 0, 0, 0, 0);
     pose_set(&a.end, -60, 0, 90, 0, 0);
@@ -332,18 +365,21 @@ static void test_design_claims(void **state)
     assert_int_equal(miss.damage, 0);
     assert_int_equal(miss.contact_zone, -1);
     assert_int_equal(miss.contact_tick, -1);
-    /* NLERP covers the same travel in the same time but faster in the middle:
-     * a swing of the shoulder alone shows it at the tip. */
+    assert_float_near(miss.contact_speed_mps, 0.0, 0);
+    /* NLERP turns faster in the middle of a swing than SLERP; its fastest
+     * moment is held to the joints' top speed, so the same swing takes at
+     * least as long, and its tip never outruns SLERP's by much. */
     pose_set(&a.start, 10, 0, 0, 0, -60);
     pose_set(&a.end, 170, 0, 0, 0, -60);
     a.interp = INTERP_SLERP;
     attack_stats(&rig, &a, NULL, &slerp_s);
     a.interp = INTERP_NLERP;
     attack_stats(&rig, &a, NULL, &nlerp_s);
-    assert_int_equal(slerp_s.active_ticks, nlerp_s.active_ticks);
-    assert_true(nlerp_s.peak_tip_speed_mps > slerp_s.peak_tip_speed_mps);
+    assert_true(nlerp_s.active_ticks > slerp_s.active_ticks);
+    assert_true(nlerp_s.peak_tip_speed_mps < slerp_s.peak_tip_speed_mps * 1.05f);
     /* In a chain the startup is measured from the previous end pose: from the
-     * cleave's end straight into its own start is a long way back up. */
+     * cleave's end straight into its own start is a long way back up, and
+     * from its start no way at all. */
     Attack cleave;
     test_load_stock(&rig, "overhead_cleave.json", &cleave);
     AttackStats fresh, chained, same;
@@ -351,10 +387,27 @@ static void test_design_claims(void **state)
     attack_stats(&rig, &cleave, &cleave.end, &chained);
     attack_stats(&rig, &cleave, &cleave.start, &same);
     assert_int_equal(chained.startup_ticks,
-                     independent_ticks(&rig, &cleave.end, &cleave.start, RULES_STARTUP_MIN_TICKS,
-                                       RULES_STARTUP_MAX_TICKS));
+                     independent_ticks(&rig, &cleave.end, &cleave.start, INTERP_SLERP, 0,
+                                       RULES_STARTUP_MIN_TICKS, RULES_STARTUP_MAX_TICKS));
     assert_int_equal(same.startup_ticks, RULES_STARTUP_MIN_TICKS);
     assert_int_equal(chained.active_ticks, fresh.active_ticks);
+    assert_int_equal(chained.damage, fresh.damage);
+    /* An attack that breaks the rules gets no stats at all. */
+    Attack bad = cleave;
+    bad.end.deg[ARM_HAND].x = 400.0f;
+    AttackStats none;
+    attack_stats(&rig, &bad, NULL, &none);
+    assert_int_equal(none.active_ticks, 0);
+    assert_int_equal(none.contact_zone, -1);
+    /* The farther the dummy, the later the contact, until it is out of reach. */
+    AttackStats near, far, out;
+    attack_stats_at(&rig, &cleave, NULL, 1300, &near);
+    attack_stats_at(&rig, &cleave, NULL, 1500, &far);
+    attack_stats_at(&rig, &cleave, NULL, 2500, &out);
+    assert_true(near.contact_zone >= 0 && far.contact_zone >= 0);
+    assert_true(far.contact_tick >= near.contact_tick);
+    assert_int_equal(out.contact_zone, -1);
+    assert_memory_equal(&near, &fresh, sizeof near);
 }
 
 static void test_stats_json(void **state)

@@ -1,0 +1,27 @@
+/* anim_sim: helpers the simulation's commands share (balance, golden). */
+#include "anim.h"
+
+#include <errno.h>
+#include <stdlib.h>
+
+int anim_parse_uint(const char *arg, const char *what, uint64_t max, uint64_t *out)
+{
+    char *end = NULL;
+    errno = 0;
+    if (arg[0] < '0' || arg[0] > '9') {
+        fprintf(stderr, "fight-anim: %s: \"%s\" is not a whole number\n", what, arg);
+        return -1;
+    }
+    unsigned long long v = strtoull(arg, &end, 10);
+    if (*end != '\0') {
+        fprintf(stderr, "fight-anim: %s: \"%s\" is not a whole number\n", what, arg);
+        return -1;
+    }
+    if (errno == ERANGE || v > max) {
+        fprintf(stderr, "fight-anim: %s: %s is more than %llu\n", what, arg,
+                (unsigned long long)max);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
