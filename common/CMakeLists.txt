@@ -31,6 +31,7 @@ add_library(fight_common STATIC
     quat_conv.c
     retarget.c
     rig_file.c
+    script_file.c
     skin.c
     skin_base.c
     text.c

@@ -32,6 +32,9 @@ fight_test(test_hit unit/test_hit.c)
 fight_test(test_swing unit/test_swing.c)
 fight_test(test_hash unit/test_hash.c)
 fight_test(test_match unit/test_match.c)
+fight_test(test_script unit/test_script.c)
+fight_test(test_replay unit/test_replay.c)
+fight_test(test_determinism unit/test_determinism.c)
 fight_test(test_fmath unit/test_fmath.c)
 fight_test(test_skin unit/test_skin.c LIBS PkgConfig::CGLM)
 fight_test(test_armmesh unit/test_armmesh.c)
@@ -39,6 +42,12 @@ fight_test(test_anim_cli unit/test_anim_cli.c)
 add_dependencies(test_anim_cli fight-anim)
 fight_test(test_balance_cli unit/test_balance_cli.c)
 add_dependencies(test_balance_cli fight-anim)
+fight_test(test_golden_cli unit/test_golden_cli.c)
+add_dependencies(test_golden_cli fight-anim)
+# The golden hashes: every match of the checked-in list played again, in this
+# build (gcc, or clang with the sanitizers) and compared to the bit.
+add_test(NAME sim_golden COMMAND fight-anim golden ${CMAKE_CURRENT_SOURCE_DIR}/data/sim_golden.txt
+                                 --data ${FIGHT_DATA_DIR})
 fight_test(test_proto unit/test_proto.c unit/proto_samples.c)
 fight_test(test_db unit/test_db.c LIBS fight_server)
 

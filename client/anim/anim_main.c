@@ -9,7 +9,7 @@
 
 static const AnimCommand *const anim_commands[] = {
     &anim_cmd_euler2quat, &anim_cmd_slerp, &anim_cmd_nlerp,      &anim_cmd_axis_angle,
-    &anim_cmd_attack,     &anim_cmd_bvh,   &anim_cmd_import_bvh, &anim_cmd_balance,
+    &anim_cmd_attack,     &anim_cmd_bvh,   &anim_cmd_import_bvh, ANIM_SIM_COMMANDS,
 };
 #define ANIM_COMMAND_COUNT (sizeof anim_commands / sizeof anim_commands[0])
 

@@ -10,6 +10,7 @@
 # no macro reveals.
 add_library(fight_sim STATIC
     attack_stats.c
+    botmatch.c
     fmath.c
     hash.c
     hit.c
@@ -17,7 +18,9 @@ add_library(fight_sim STATIC
     match.c
     pose.c
     quat.c
+    replay.c
     rig.c
+    script.c
     skel.c
     swing.c)
 target_include_directories(fight_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

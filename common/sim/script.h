@@ -17,13 +17,16 @@
  *                                         attack is over
  *   chain N M ...                         attack N, then link M, ... at the
  *                                         first tick each link can be pressed
+ *                                         (a slot the loadout lacks is skipped)
  *   repeat K ... end                      the block K times
  *   loop ... end                          the block until the match ends
  *   if COND ... [else ...] end
  *   either [W] ... or [W] ... end         one branch at random, by weight
  *   on COND ... end                       a reaction (top level only): when
  *                                         COND becomes true, its block runs at
- *                                         once; then the script resumes
+ *                                         once; then the script resumes (one
+ *                                         that becomes true while another runs
+ *                                         waits for it, if still true)
  *
  *   COND is ATOM [and ATOM]..., each ATOM optionally preceded by `not`:
  *     opponent STATE | self STATE   idle startup active recovery guard stagger
@@ -112,7 +115,9 @@ typedef struct ScriptBot {
     uint64_t rng;          /* xorshift64* state, never 0 */
     int32_t reaction;      /* the reaction running, or -1 */
     uint32_t cond_was;     /* bit r: reaction r's condition held last tick */
+    uint32_t pending;      /* bit r: it became true while another reaction ran */
     int32_t last_input;    /* the byte given last tick (presses need a release between) */
+    int32_t round;         /* the round it is playing: a new round starts the script again */
     ScriptFrame main, act; /* act runs the reaction */
 } ScriptBot;
 

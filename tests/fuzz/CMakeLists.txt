@@ -36,3 +36,12 @@ fight_fuzz(fuzz_proto fuzz_proto.c SEEDER fuzz_proto_seeds)
 # The BVH reader (and the number reader under it).
 fight_fuzz(fuzz_bvh fuzz_bvh.c SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/../data/bvh
            ${CMAKE_CURRENT_SOURCE_DIR}/seeds/bvh)
+
+# The bot script compiler, seeded with the stock scripts; what compiles is run.
+fight_fuzz(fuzz_script fuzz_script.c SEEDS ${FIGHT_DATA_DIR}/bots)
+
+# The replay decoder: seeded with recorded stock bot matches.
+add_executable(fuzz_replay_seeds fuzz_replay_seeds.c)
+target_link_libraries(fuzz_replay_seeds PRIVATE fight_common)
+target_compile_definitions(fuzz_replay_seeds PRIVATE FIGHT_DATA_DIR="${FIGHT_DATA_DIR}")
+fight_fuzz(fuzz_replay fuzz_replay.c SEEDER fuzz_replay_seeds)

@@ -37,6 +37,16 @@ Quat test_rng_quat(TestRng *r)
                                     (float)(b * sin(tau * u3)), (float)(b * cos(tau * u3))));
 }
 
+void test_stock_loadout(const Rig *rig, Loadout *lo, int rotate)
+{
+    static const char *const files[4] = {"overhead_cleave.json", "horizontal_slash.json",
+                                         "thrust.json", "rising_cut.json"};
+    memset(lo, 0, sizeof *lo);
+    lo->count = 4;
+    for (int i = 0; i < 4; i++)
+        test_load_stock(rig, files[(i + rotate) % 4], &lo->attack[i]);
+}
+
 ArmPose test_rng_pose(TestRng *r, const Rig *rig)
 {
     ArmPose p;

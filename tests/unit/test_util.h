@@ -17,6 +17,7 @@
 #include "attack.h"
 #include "quat.h"
 #include "json.h"
+#include "match.h"
 #include "rig.h"
 #include "skin.h"
 
@@ -31,6 +32,11 @@ uint64_t test_rng_next(TestRng *r);
 float test_rng_float(TestRng *r, float lo, float hi);
 /* A uniformly distributed random unit quaternion. */
 Quat test_rng_quat(TestRng *r);
+
+/* The four hand-made stock attacks as a loadout, slot 1 the Overhead Cleave,
+ * then the Horizontal Slash, the Thrust, the Rising Cut, turned by rotate
+ * places (slot 1 gets the rotate-th). */
+void test_stock_loadout(const Rig *rig, Loadout *lo, int rotate);
 
 /* A pose with every angle uniform within the rig's limits. */
 ArmPose test_rng_pose(TestRng *r, const Rig *rig);
