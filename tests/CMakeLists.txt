@@ -44,6 +44,8 @@ fight_test(test_balance_cli unit/test_balance_cli.c)
 add_dependencies(test_balance_cli fight-anim)
 fight_test(test_golden_cli unit/test_golden_cli.c)
 add_dependencies(test_golden_cli fight-anim)
+fight_test(test_readme unit/test_readme.c)
+add_dependencies(test_readme fight-anim)
 # The golden hashes: every match of the checked-in list played again, in this
 # build (gcc, or clang with the sanitizers) and compared to the bit.
 add_test(NAME sim_golden COMMAND fight-anim golden ${CMAKE_CURRENT_SOURCE_DIR}/data/sim_golden.txt

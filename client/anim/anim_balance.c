@@ -82,11 +82,14 @@ static void balance_record(Balance *b, const Attack *a)
 
 static void balance_uniform_pose(Balance *b, ArmPose *p)
 {
+    /* One draw a statement: the order of a call's arguments is the
+     * compiler's, and a search must draw the same numbers in every build. */
     for (int k = 0; k < ARM_BONES; k++) {
         const RigBone *rb = &b->rig->bone[k];
-        p->deg[k] = vec3_make(balance_uniform(&b->rng, rb->min_deg[0], rb->max_deg[0]),
-                              balance_uniform(&b->rng, rb->min_deg[1], rb->max_deg[1]),
-                              balance_uniform(&b->rng, rb->min_deg[2], rb->max_deg[2]));
+        float x = balance_uniform(&b->rng, rb->min_deg[0], rb->max_deg[0]);
+        float y = balance_uniform(&b->rng, rb->min_deg[1], rb->max_deg[1]);
+        float z = balance_uniform(&b->rng, rb->min_deg[2], rb->max_deg[2]);
+        p->deg[k] = vec3_make(x, y, z);
     }
 }
 

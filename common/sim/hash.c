@@ -45,29 +45,40 @@ uint64_t hash_str(uint64_t h, const char *s)
     return hash_bytes(hash_u32(h, (uint32_t)n), s, n);
 }
 
+static uint32_t hash_word_at(const unsigned char *p, size_t i)
+{
+    uint32_t w;
+    memcpy(&w, p + 4 * i, 4);
+    return w;
+}
+
 uint64_t hash_words(const void *data, size_t count)
 {
-    /* Four independent multiply chains: the multiplies overlap, about four
-     * times the speed of one chain. */
+    /* Four independent multiply chains in registers: the multiplies
+     * overlap, about four times the speed of one chain. */
     const unsigned char *p = data;
-    uint64_t lane[4] = {HASH_FNV_OFFSET, HASH_FNV_OFFSET ^ 1u, HASH_FNV_OFFSET ^ 2u,
-                        HASH_FNV_OFFSET ^ 3u};
+    uint64_t l0 = HASH_FNV_OFFSET, l1 = HASH_FNV_OFFSET ^ 1u, l2 = HASH_FNV_OFFSET ^ 2u,
+             l3 = HASH_FNV_OFFSET ^ 3u;
     size_t i = 0;
     for (; i + 4 <= count; i += 4) {
-        for (int k = 0; k < 4; k++) {
-            uint32_t w;
-            memcpy(&w, p + 4 * (i + (size_t)k), 4);
-            lane[k] = (lane[k] ^ w) * HASH_FNV_PRIME;
-        }
+        l0 = (l0 ^ hash_word_at(p, i)) * HASH_FNV_PRIME;
+        l1 = (l1 ^ hash_word_at(p, i + 1)) * HASH_FNV_PRIME;
+        l2 = (l2 ^ hash_word_at(p, i + 2)) * HASH_FNV_PRIME;
+        l3 = (l3 ^ hash_word_at(p, i + 3)) * HASH_FNV_PRIME;
     }
-    for (int k = 0; i < count; i++, k++) {
-        uint32_t w;
-        memcpy(&w, p + 4 * i, 4);
-        lane[k] = (lane[k] ^ w) * HASH_FNV_PRIME;
-    }
-    uint64_t h = hash_u64(HASH_FNV_OFFSET, (uint64_t)count);
-    for (int k = 0; k < 4; k++)
-        h = hash_u64(h, lane[k]);
+    if (i < count)
+        l0 = (l0 ^ hash_word_at(p, i++)) * HASH_FNV_PRIME;
+    if (i < count)
+        l1 = (l1 ^ hash_word_at(p, i++)) * HASH_FNV_PRIME;
+    if (i < count)
+        l2 = (l2 ^ hash_word_at(p, i++)) * HASH_FNV_PRIME;
+    /* Then the count and the lanes' 32-bit halves, a word at a time too. */
+    const uint64_t tail[9] = {(uint64_t)count,  l0 & 0xFFFFFFFFu, l0 >> 32,
+                              l1 & 0xFFFFFFFFu, l1 >> 32,         l2 & 0xFFFFFFFFu,
+                              l2 >> 32,         l3 & 0xFFFFFFFFu, l3 >> 32};
+    uint64_t h = HASH_FNV_OFFSET;
+    for (int k = 0; k < 9; k++)
+        h = (h ^ tail[k]) * HASH_FNV_PRIME;
     return h;
 }
 

@@ -6,10 +6,11 @@
  * the host's byte order. The match state is hashed every tick (match_hash),
  * so it gets a faster form of the same: hash_words runs FNV-1a 64 a whole
  * 32-bit word at a time (xor the word, multiply by the prime) in four lanes
- * over words 0, 4, 8..., 1, 5, 9..., and so on, then feeds the four lane
- * values to plain FNV-1a. The words are the state's serialised form read as
- * little-endian numbers (match_serialize), so the hash is the same on every
- * host. Neither is cryptographic: they detect divergence, not tampering.
+ * over words 0, 4, 8..., 1, 5, 9..., and so on, then one more such chain over
+ * the word count and the four lanes' 32-bit halves (low half first). The
+ * words are the state's serialised form read as little-endian numbers
+ * (match_serialize), so the hash is the same on every host. Neither is
+ * cryptographic: they detect divergence, not tampering.
  */
 #ifndef FIGHT_HASH_H
 #define FIGHT_HASH_H

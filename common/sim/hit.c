@@ -145,11 +145,21 @@ void hit_sweep_init(HitSweep *s, Vec3 base0, Vec3 tip0, Vec3 base1, Vec3 tip1)
     s->radius = sqrtf(r2);
 }
 
+/* Squared distance from point p to segment a-b. */
+static float hit_point_segment2(Vec3 p, Vec3 a, Vec3 b)
+{
+    Vec3 ab = vec3_sub(b, a), ap = vec3_sub(p, a);
+    float len2 = vec3_dot(ab, ab);
+    float t = len2 > 1e-12f ? hit_clamp01(vec3_dot(ap, ab) / len2) : 0.0f;
+    Vec3 d = vec3_sub(ap, vec3_scale(ab, t));
+    return vec3_dot(d, d);
+}
+
 int hit_sweep_capsule(const HitSweep *s, const Capsule *c, float *depth, float *along)
 {
     /* The quad lies within its corners' bounding sphere. */
     float reach = s->radius + c->radius;
-    if (hit_segment_distance2(s->centre, s->centre, c->a, c->b) > reach * reach)
+    if (hit_point_segment2(s->centre, c->a, c->b) > reach * reach)
         return 0;
     float w1[3], w2[3];
     float d1 = hit_segment_triangle_distance2(c->a, c->b, s->base0, s->tip0, s->tip1, w1);

@@ -723,8 +723,20 @@ uint64_t match_hash(const MatchState *st)
     return hash_words(st, MATCH_STATE_WORDS);
 }
 
+/* Little-endian hosts (every one we build for) store the words as the
+ * serialised form already: one copy. Others swap each word. */
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+#define MATCH_LITTLE_ENDIAN 1
+#else
+#define MATCH_LITTLE_ENDIAN 0
+#endif
+
 void match_serialize(const MatchState *st, uint8_t out[MATCH_STATE_BYTES])
 {
+    if (MATCH_LITTLE_ENDIAN) {
+        memcpy(out, st, MATCH_STATE_BYTES);
+        return;
+    }
     const unsigned char *p = (const unsigned char *)st;
     for (size_t i = 0; i < MATCH_STATE_WORDS; i++) {
         uint32_t w;
@@ -804,11 +816,15 @@ int match_deserialize(const MatchSetup *s, const uint8_t *bytes, size_t len, Mat
                        (size_t)MATCH_STATE_BYTES);
     MatchState st;
     unsigned char *p = (unsigned char *)&st;
-    for (size_t i = 0; i < MATCH_STATE_WORDS; i++) {
-        uint32_t w = 0;
-        for (int k = 0; k < 4; k++)
-            w |= (uint32_t)bytes[4 * i + (size_t)k] << (8 * k);
-        memcpy(p + 4 * i, &w, 4);
+    if (MATCH_LITTLE_ENDIAN) {
+        memcpy(p, bytes, MATCH_STATE_BYTES);
+    } else {
+        for (size_t i = 0; i < MATCH_STATE_WORDS; i++) {
+            uint32_t w = 0;
+            for (int k = 0; k < 4; k++)
+                w |= (uint32_t)bytes[4 * i + (size_t)k] << (8 * k);
+            memcpy(p + 4 * i, &w, 4);
+        }
     }
     if (st.setup_digest[0] != (uint32_t)s->digest ||
         st.setup_digest[1] != (uint32_t)(s->digest >> 32))

@@ -22,7 +22,11 @@ void replay_begin(Replay *r, const MatchSetup *setup)
     r->format_version = REPLAY_FORMAT_VERSION;
     r->sim_version = RULES_SIM_VERSION;
     r->rig_digest = setup->rig_digest;
-    r->options = setup->options;
+    /* Field by field: a struct copy may carry padding bytes along. */
+    r->options.rounds_to_win = setup->options.rounds_to_win;
+    r->options.round_ticks = setup->options.round_ticks;
+    r->options.health = setup->options.health;
+    r->options.seed = setup->options.seed;
     for (int f = 0; f < MATCH_FIGHTERS; f++) {
         r->loadout[f].count = setup->loadout_count[f];
         for (int i = 0; i < setup->loadout_count[f]; i++)

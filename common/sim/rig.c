@@ -5,28 +5,50 @@
 
 #include <string.h>
 
-/* v = (0, -len, 0) in the frame of q: a bone runs along its local -Y. */
-static Vec3 rig_down(Quat q, float len)
+/* The rotation matrix of unit q, by columns: what rotating several vectors
+ * by one rotation wants (a third of quat_rotate's work each). */
+typedef struct RigFrame {
+    Vec3 x, y, z;
+} RigFrame;
+
+static RigFrame rig_frame(Quat q)
 {
-    return quat_rotate(q, vec3_make(0.0f, -len, 0.0f));
+    float x2 = q.x + q.x, y2 = q.y + q.y, z2 = q.z + q.z;
+    float xx = q.x * x2, yy = q.y * y2, zz = q.z * z2;
+    float xy = q.x * y2, xz = q.x * z2, yz = q.y * z2;
+    float wx = q.w * x2, wy = q.w * y2, wz = q.w * z2;
+    RigFrame f = {vec3_make(1.0f - (yy + zz), xy + wz, xz - wy),
+                  vec3_make(xy - wz, 1.0f - (xx + zz), yz + wx),
+                  vec3_make(xz + wy, yz - wx, 1.0f - (xx + yy))};
+    return f;
+}
+
+static Vec3 rig_apply(const RigFrame *f, Vec3 v)
+{
+    return vec3_make(f->x.x * v.x + f->y.x * v.y + f->z.x * v.z,
+                     f->x.y * v.x + f->y.y * v.y + f->z.y * v.z,
+                     f->x.z * v.x + f->y.z * v.y + f->z.z * v.z);
 }
 
 void rig_arm(const Rig *rig, const ArmRot *pose, RigArm *out)
 {
     Quat r = pose->q[ARM_UPPER];
+    RigFrame f = rig_frame(r);
     out->rot[ARM_UPPER] = r;
     out->joint[0] = rig->shoulder;
     for (int b = 0; b < ARM_BONES; b++) {
         if (b > 0) {
             r = quat_mul(r, pose->q[b]);
             out->rot[b] = r;
+            f = rig_frame(r);
         }
-        out->joint[b + 1] = vec3_add(out->joint[b], rig_down(r, rig->bone[b].length_m));
+        /* A bone runs along its local -Y. */
+        out->joint[b + 1] = vec3_sub(out->joint[b], vec3_scale(f.y, rig->bone[b].length_m));
     }
     out->rot[ARM_WEAPON] = quat_mul(r, rig->weapon_bind);
-    out->blade_base = vec3_add(out->joint[ARM_HAND], quat_rotate(r, rig->grip));
+    out->blade_base = vec3_add(out->joint[ARM_HAND], rig_apply(&f, rig->grip));
     out->blade_tip =
-        vec3_add(out->blade_base, vec3_scale(quat_rotate(r, rig->blade_dir), rig->blade_length_m));
+        vec3_add(out->blade_base, vec3_scale(rig_apply(&f, rig->blade_dir), rig->blade_length_m));
 }
 
 void rig_world(const Rig *rig, const Mat4 *body, const ArmRot *pose, Mat4 world[RIG_NODES])

@@ -594,7 +594,7 @@ static int script_tokens(ScriptCompiler *c, char *line)
 
 int script_compile(const char *text, size_t len, const char *source, ScriptProgram *out, Err *e)
 {
-    static ScriptCompiler c; /* large (the reactions' ops); not reentrant across threads */
+    ScriptCompiler c; /* about 40 KB (the reactions' ops), on the caller's stack */
     memset(out, 0, sizeof *out);
     memset(&c, 0, sizeof c);
     c.p = out;

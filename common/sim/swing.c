@@ -52,7 +52,7 @@ void swing_profile(const Rig *rig, const ArmRot *a, const ArmRot *b, Interp mode
         speed = sv > speed ? sv : speed;
         accel = sa > accel ? sa : accel;
     }
-    out->kind = kind;
+    out->kind = (int32_t)kind;
     if (!(speed > 1e-9f) || !(accel > 1e-12f)) {
         /* No travel: the motion is already at its end. */
         out->ticks = min_ticks;

@@ -7,12 +7,11 @@
 #include <string.h>
 
 extern const BenchGroup bench_group_slerp, bench_group_skin, bench_group_bvh, bench_group_server;
+extern const BenchGroup bench_group_combat;
 
 static const BenchGroup *const bench_groups[] = {
-    &bench_group_slerp,
-    &bench_group_skin,
-    &bench_group_bvh,
-    &bench_group_server,
+    &bench_group_slerp,  &bench_group_skin,   &bench_group_bvh,
+    &bench_group_server, &bench_group_combat, /* bench_combat.c */
 };
 #define BENCH_GROUP_COUNT (sizeof bench_groups / sizeof bench_groups[0])
 

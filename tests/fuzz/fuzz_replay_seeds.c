@@ -1,6 +1,7 @@
 /* fuzz_replay_seeds: writes replays of a few stock bot matches into the
  * folder given, the seed corpus of fuzz_replay: one finished match, a
  * forfeit cut short, and an empty one. */
+#include "attack.h"
 #include "botmatch.h"
 #include "mem.h"
 #include "rig_file.h"

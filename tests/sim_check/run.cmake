@@ -43,7 +43,7 @@ function(expect_configure compiler dir case want_ok needle)
     endif()
 endfunction()
 
-function(check_compiler compiler tag)
+function(check_compiler compiler tag id)
     set(dir ${WORK}/${tag})
     file(REMOVE_RECURSE ${dir})
     expect_configure(${compiler} ${dir} good TRUE "")
@@ -66,7 +66,7 @@ function(check_compiler compiler tag)
     expect_configure(${compiler} ${dir} gnu_extensions FALSE
         "rogue\\.c \\(target fixture_rogue\\) is compiled with contraction (fast|on): no -ffp-contract flag \\((GCC|clang) contracts by default")
     # No flag at all: ISO C GCC does not contract, clang does.
-    if(tag STREQUAL "clang")
+    if(id MATCHES "Clang")
         expect_configure(${compiler} ${dir} default_contraction FALSE
             "rogue\\.c \\(target fixture_rogue\\) is compiled with contraction on: no -ffp-contract flag \\(clang contracts by default\\)")
     else()
@@ -75,9 +75,9 @@ function(check_compiler compiler tag)
     set(failures ${failures} PARENT_SCOPE)
 endfunction()
 
-check_compiler(${CC} ${CC_ID})
+check_compiler(${CC} ${CC_ID} ${CC_ID})
 if(CLANG AND NOT CC_ID STREQUAL "Clang")
-    check_compiler(${CLANG} clang)
+    check_compiler(${CLANG} clang Clang)
 endif()
 
 # 2. The #error in the headers.

@@ -22,7 +22,7 @@ set(allowed
     copysignf
     # what compilers emit on their own
     __stack_chk_fail)
-set(allowed_re "^(__asan_|__ubsan_|__sanitizer_|__msan_|__tsan_|__lsan_)")
+set(allowed_re "^(__asan_|__ubsan_|__sanitizer_|__sancov_|__msan_|__tsan_|__lsan_)")
 
 set(defined "")
 set(undefined "")

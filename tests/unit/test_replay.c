@@ -328,6 +328,59 @@ static void test_malformed(void **state)
     free(x);
 }
 
+/* docs/replay.md's examples are this match's: the messages it shows are the
+ * ones the code gives. */
+static void test_doc_examples(void **state)
+{
+    (void)state;
+    FILE *f = fopen(FIGHT_DATA_DIR "/../docs/replay.md", "rb");
+    assert_non_null(f);
+    static char doc[1 << 16];
+    doc[fread(doc, 1, sizeof doc - 1, f)] = '\0';
+    fclose(f);
+    Fixture *x = fixture("aggressive", "counter", 7);
+    char said[512];
+    assert_int_equal(x->replay.ticks, 743);
+    assert_int_equal(x->len, 1026);
+    snprintf(said, sizeof said, "Replay *r = malloc(sizeof *r);       /* %s bytes", "85,496");
+    assert_int_equal(sizeof(Replay), 85496);
+    assert_non_null(strstr(doc, said));
+    Err e;
+    Replay *r = &x->back;
+    *r = x->replay;
+    r->sim_version = 3;
+    assert_int_equal(replay_verify(r, &x->rig, NULL, &e), ERR_VERSION);
+    if (!strstr(doc, e.msg))
+        fail_msg("docs/replay.md does not show: %s", e.msg);
+    *r = x->replay;
+    r->input[287][0] ^= INPUT_SLOT1 | INPUT_GUARD;
+    assert_int_equal(replay_verify(r, &x->rig, NULL, &e), ERR_MISMATCH);
+    if (!strstr(doc, e.msg))
+        fail_msg("docs/replay.md does not show: %s", e.msg);
+    /* The broken blobs, one field at a time. */
+    static uint8_t b[REPLAY_MAX_BYTES + 1];
+    size_t at = 29;
+    for (int k = 0; k < 2; k++) {
+        at++;
+        for (int i = 0; i < x->replay.loadout[k].count; i++)
+            at += 1 + strlen(x->replay.loadout[k].attack[i].name) + 1 + 72;
+    }
+    struct {
+        size_t offset;
+        uint8_t value;
+        size_t len;
+    } breaks[] = {{0, 'X', x->len},       {4, 2, x->len},       {30, 0, x->len},
+                  {at + 8, 0x80, x->len}, {at + 10, 0, x->len}, {x->len, 0, x->len + 1}};
+    for (size_t k = 0; k < sizeof breaks / sizeof breaks[0]; k++) {
+        memcpy(b, x->blob, x->len);
+        b[breaks[k].offset] = breaks[k].value;
+        assert_int_not_equal(replay_decode(b, breaks[k].len, r, &e), 0);
+        if (!strstr(doc, e.msg))
+            fail_msg("docs/replay.md does not show: %s", e.msg);
+    }
+    free(x);
+}
+
 int main(void)
 {
     mem_init();
@@ -336,6 +389,7 @@ int main(void)
         cmocka_unit_test(test_verify),
         cmocka_unit_test(test_forfeit_and_unfinished),
         cmocka_unit_test(test_malformed),
+        cmocka_unit_test(test_doc_examples),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

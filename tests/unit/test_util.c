@@ -50,11 +50,13 @@ void test_stock_loadout(const Rig *rig, Loadout *lo, int rotate)
 ArmPose test_rng_pose(TestRng *r, const Rig *rig)
 {
     ArmPose p;
+    /* One draw a statement: argument order is the compiler's. */
     for (int b = 0; b < ARM_BONES; b++) {
         const RigBone *rb = &rig->bone[b];
-        p.deg[b] = vec3_make(test_rng_float(r, rb->min_deg[0], rb->max_deg[0]),
-                             test_rng_float(r, rb->min_deg[1], rb->max_deg[1]),
-                             test_rng_float(r, rb->min_deg[2], rb->max_deg[2]));
+        float x = test_rng_float(r, rb->min_deg[0], rb->max_deg[0]);
+        float y = test_rng_float(r, rb->min_deg[1], rb->max_deg[1]);
+        float z = test_rng_float(r, rb->min_deg[2], rb->max_deg[2]);
+        p.deg[b] = vec3_make(x, y, z);
     }
     return p;
 }
