@@ -156,42 +156,6 @@ static void balance_search(Balance *b, long samples)
     }
 }
 
-/* How far the dummy can stand and still be hit, in BALANCE_RANGE_STEP_MM
- * steps from the standard distance; 0 if it misses even there. */
-static float balance_range_m(const Rig *rig, const Attack *a)
-{
-    int last = 0;
-    for (int d = RULES_STANDARD_DISTANCE_MM; d <= RULES_MAX_DISTANCE_MM;
-         d += BALANCE_RANGE_STEP_MM) {
-        AttackStats s;
-        attack_stats_at(rig, a, NULL, d, &s);
-        if (s.contact_zone < 0)
-            break;
-        last = d;
-    }
-    return (float)last * 0.001f;
-}
-
-/* How wide the swing is: the tip's sideways (x) extent during the active
- * window, metres. */
-static float balance_width_m(const Rig *rig, const Attack *a)
-{
-    ArmRot s, e;
-    pose_to_rot(&a->start, &s);
-    pose_to_rot(&a->end, &e);
-    SwingProfile p;
-    swing_profile(rig, &s, &e, a->interp, SWING_STRIKE, RULES_ACTIVE_MIN_TICKS,
-                  RULES_ACTIVE_MAX_TICKS, &p);
-    static SwingSample smp[SWING_MAX_SAMPLES];
-    int n = swing_sample(rig, &s, &e, a->interp, &p, smp, SWING_MAX_SAMPLES);
-    float lo = smp[0].tip.x, hi = smp[0].tip.x;
-    for (int k = 1; k < n; k++) {
-        lo = smp[k].tip.x < lo ? smp[k].tip.x : lo;
-        hi = smp[k].tip.x > hi ? smp[k].tip.x : hi;
-    }
-    return hi - lo;
-}
-
 typedef struct BalanceStock {
     Attack attack;
     AttackStats stats;
@@ -229,8 +193,8 @@ static int balance_load_stock(const Rig *rig, int argc, char **argv, BalanceStoc
         attack_stats(rig, &s->attack, NULL, &s->stats);
         s->time_to_hit = balance_time_to_hit(&s->stats);
         s->total_ticks = s->stats.startup_ticks + s->stats.active_ticks + s->stats.recovery_ticks;
-        s->range_m = balance_range_m(rig, &s->attack);
-        s->width_m = balance_width_m(rig, &s->attack);
+        s->range_m = (float)attack_range_mm(rig, &s->attack, NULL, BALANCE_RANGE_STEP_MM) * 0.001f;
+        s->width_m = attack_width_m(rig, &s->attack);
         n++;
     }
     return n;

@@ -86,3 +86,36 @@ void attack_stats_at(const Rig *rig, const Attack *a, const ArmPose *from, int d
             out->contact_speed_mps = samples[k].tip_speed_mps;
     }
 }
+
+int attack_range_mm(const Rig *rig, const Attack *a, const ArmPose *from, int step_mm)
+{
+    int last = 0;
+    step_mm = step_mm > 0 ? step_mm : 1;
+    for (int d = RULES_STANDARD_DISTANCE_MM; d <= RULES_MAX_DISTANCE_MM; d += step_mm) {
+        AttackStats s;
+        attack_stats_at(rig, a, from, d, &s);
+        if (s.contact_zone < 0)
+            break;
+        last = d;
+    }
+    return last;
+}
+
+float attack_width_m(const Rig *rig, const Attack *a)
+{
+    ArmRot s, e;
+    pose_to_rot(&a->start, &s);
+    pose_to_rot(&a->end, &e);
+    SwingProfile p;
+    swing_profile(rig, &s, &e, a->interp, SWING_STRIKE, RULES_ACTIVE_MIN_TICKS,
+                  RULES_ACTIVE_MAX_TICKS, &p);
+    SwingSample samples[RULES_ACTIVE_MAX_TICKS * RULES_SWING_SUBSTEPS + 1];
+    int n = swing_sample(rig, &s, &e, a->interp, &p, samples,
+                         (int)(sizeof samples / sizeof samples[0]));
+    float lo = samples[0].tip.x, hi = samples[0].tip.x;
+    for (int k = 1; k < n; k++) {
+        lo = samples[k].tip.x < lo ? samples[k].tip.x : lo;
+        hi = samples[k].tip.x > hi ? samples[k].tip.x : hi;
+    }
+    return hi - lo;
+}

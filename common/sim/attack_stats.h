@@ -41,9 +41,19 @@ typedef struct AttackStats {
  * that breaks the rules (see match_setup) gets zero stats and no contact. */
 void attack_stats(const Rig *rig, const Attack *a, const ArmPose *from, AttackStats *out);
 
-/* The same with the dummy distance_mm away (the editor's "how far does it
- * reach", the balance tool's range). */
+/* The same with the dummy distance_mm away. */
 void attack_stats_at(const Rig *rig, const Attack *a, const ArmPose *from, int distance_mm,
                      AttackStats *out);
+
+/* How far the dummy can stand and still be hit: the farthest of the standard
+ * distance and the distances step_mm apart beyond it, up to
+ * RULES_MAX_DISTANCE_MM, at which attack_stats_at finds a contact (stopping
+ * at the first miss); 0 if it misses even at the standard distance. The
+ * editor's "how far does it reach", the balance tool's range. */
+int attack_range_mm(const Rig *rig, const Attack *a, const ArmPose *from, int step_mm);
+
+/* How far sideways (fighter space x) the blade's tip travels during the
+ * active window, metres: how wide the swing is. */
+float attack_width_m(const Rig *rig, const Attack *a);
 
 #endif

@@ -71,22 +71,6 @@ static void unload(Bvh *bvh)
     mem_free(bvh);
 }
 
-static char *read_whole(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        fail_msg("cannot open %s", path);
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *buf = mem_alloc((size_t)n);
-    assert_non_null(buf);
-    assert_int_equal(fread(buf, 1, (size_t)n, f), (size_t)n);
-    fclose(f);
-    *len = (size_t)n;
-    return buf;
-}
-
 /* Asserts a parse failure with the code, "t.bvh:LINE: " and a fragment. */
 static void expect_error(const char *text, int code, int line, const char *fragment)
 {
@@ -248,7 +232,7 @@ static void test_spacing_and_notation(void **state)
 {
     (void)state;
     size_t len;
-    char *plain = read_whole(TEST_BVH("hand.bvh"), &len);
+    char *plain = test_file_text(TEST_BVH("hand.bvh"), &len);
     char *odd = mem_alloc(len * 8 + 16);
     assert_non_null(odd);
     size_t n = 0;
@@ -817,7 +801,7 @@ static void test_memory_buffer_equals_file(void **state)
 {
     (void)state;
     size_t len;
-    char *text = read_whole(CMU("01_03.bvh"), &len);
+    char *text = test_file_text(CMU("01_03.bvh"), &len);
     Bvh *mem = mem_alloc(sizeof *mem);
     Err e;
     assert_int_equal(bvh_parse(mem, text, len, "01_03", NULL, &e), ERR_OK);
@@ -848,7 +832,7 @@ static void test_whole_file_checked(void **state)
 {
     (void)state;
     size_t len;
-    char *text = read_whole(CMU("01_03.bvh"), &len);
+    char *text = test_file_text(CMU("01_03.bvh"), &len);
     int lines = 0;
     for (size_t i = 0; i < len; i++)
         lines += text[i] == '\n';

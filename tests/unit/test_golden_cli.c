@@ -5,6 +5,8 @@
  * data. (The checked-in golden file itself is the sim_golden test.) */
 #include "test_util.h"
 
+#include "mem.h"
+
 #define ANIM FIGHT_BIN_DIR "/fight-anim"
 
 static char out[65536], err[65536];
@@ -16,25 +18,15 @@ static int golden(const char *args)
     return test_run(cmd, NULL, out, sizeof out, err, sizeof err);
 }
 
-static char *slurp(const char *path)
-{
-    static char text[1 << 16];
-    FILE *f = fopen(path, "rb");
-    assert_non_null(f);
-    size_t n = fread(text, 1, sizeof text - 1, f);
-    fclose(f);
-    text[n] = '\0';
-    return text;
-}
-
 /* path's text with the first `from` replaced by `to`. */
 static void edit(const char *path, const char *from, const char *to)
 {
-    char *text = slurp(path);
+    char *text = test_file_text(path, NULL);
     char *at = strstr(text, from);
     assert_non_null(at);
     static char edited[1 << 16];
     snprintf(edited, sizeof edited, "%.*s%s%s", (int)(at - text), text, to, at + strlen(from));
+    mem_free(text);
     test_write_file(path, edited);
 }
 
@@ -51,13 +43,15 @@ static void test_write_and_check(void **state)
     assert_int_equal(golden(args), 0);
     assert_non_null(strstr(out, "12 matches agree (simulation version"));
     /* The same again: refused, and the file is untouched. */
-    static char before[1 << 16];
-    strcpy(before, slurp(path));
+    char *before = test_file_text(path, NULL);
     snprintf(args, sizeof args, "--write '%s' --matches 3", path);
     assert_int_equal(golden(args), 1);
     assert_non_null(strstr(err, "already holds golden hashes for simulation version"));
     assert_non_null(strstr(err, "bump RULES_SIM_VERSION"));
-    assert_string_equal(slurp(path), before);
+    char *after = test_file_text(path, NULL);
+    assert_string_equal(after, before);
+    mem_free(after);
+    mem_free(before);
     /* --force replaces it. */
     snprintf(args, sizeof args, "--write --force '%s' --matches 3", path);
     assert_int_equal(golden(args), 0);

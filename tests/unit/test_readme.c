@@ -5,27 +5,13 @@
  * every stock script as it is. */
 #include "test_util.h"
 
+#include "mem.h"
+
 #include "rules.h"
 #include "swing.h"
 
 #define ANIM FIGHT_BIN_DIR "/fight-anim"
 #define ROOT FIGHT_DATA_DIR "/.."
-
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        fail_msg("cannot open %s", path);
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *text = malloc((size_t)n + 1);
-    assert_non_null(text);
-    assert_int_equal(fread(text, 1, (size_t)n, f), (size_t)n);
-    fclose(f);
-    text[n] = '\0';
-    return text;
-}
 
 /* The line of text that starts with prefix (a copy), or fails. */
 static void line_starting(const char *text, const char *prefix, char *out, size_t size)
@@ -85,7 +71,7 @@ static double constant(const char *name, size_t len)
 static void test_rules_table(void **state)
 {
     (void)state;
-    char *text = slurp(ROOT "/README.md");
+    char *text = test_file_text(ROOT "/README.md", NULL);
     const char *table = strstr(text, "| rule | constant | value |");
     assert_non_null(table);
     int rows = 0, named = 0;
@@ -125,49 +111,17 @@ static void test_rules_table(void **state)
     }
     assert_true(rows >= 20);
     assert_int_equal(named, (int)(sizeof constants / sizeof constants[0]));
-    free(text);
+    mem_free(text);
 }
 
 typedef struct Row {
     const char *name, *file;
 } Row;
 
-/* How far the dummy can stand and still be hit, in 25 mm steps. */
-static float range_m(const Rig *rig, const Attack *a)
-{
-    int last = 0;
-    for (int d = RULES_STANDARD_DISTANCE_MM; d <= RULES_MAX_DISTANCE_MM; d += 25) {
-        AttackStats s;
-        attack_stats_at(rig, a, NULL, d, &s);
-        if (s.contact_zone < 0)
-            break;
-        last = d;
-    }
-    return (float)last * 0.001f;
-}
-
-static float width_m(const Rig *rig, const Attack *a)
-{
-    ArmRot s, e;
-    pose_to_rot(&a->start, &s);
-    pose_to_rot(&a->end, &e);
-    SwingProfile p;
-    swing_profile(rig, &s, &e, a->interp, SWING_STRIKE, RULES_ACTIVE_MIN_TICKS,
-                  RULES_ACTIVE_MAX_TICKS, &p);
-    static SwingSample smp[SWING_MAX_SAMPLES];
-    int n = swing_sample(rig, &s, &e, a->interp, &p, smp, SWING_MAX_SAMPLES);
-    float lo = 1e9f, hi = -1e9f;
-    for (int k = 0; k < n; k++) {
-        lo = fminf(lo, smp[k].tip.x);
-        hi = fmaxf(hi, smp[k].tip.x);
-    }
-    return hi - lo;
-}
-
 static void test_frame_data(void **state)
 {
     (void)state;
-    char *text = slurp(ROOT "/README.md");
+    char *text = test_file_text(ROOT "/README.md", NULL);
     static const Row rows[] = {
         {"| Overhead Cleave |", "overhead_cleave.json"},
         {"| Horizontal Slash |", "horizontal_slash.json"},
@@ -198,16 +152,16 @@ static void test_frame_data(void **state)
         assert_string_equal(contact, rig_hurt_name(s.contact_zone));
         if (s.contact_zone >= 0) {
             assert_int_equal(atoi(tth), s.startup_ticks + s.contact_tick + 1);
-            assert_float_near(atof(range), range_m(&rig, &a), 1e-4);
+            assert_float_near(atof(range), attack_range_mm(&rig, &a, NULL, 25) * 0.001, 1e-4);
         } else {
             assert_string_equal(tth, "-");
             assert_string_equal(range, "-");
         }
         assert_float_near(peak, s.peak_tip_speed_mps, 0.051);
         assert_float_near(reach, s.reach_m, 5.1e-4);
-        assert_float_near(width, width_m(&rig, &a), 5.1e-4);
+        assert_float_near(width, attack_width_m(&rig, &a), 5.1e-4);
     }
-    free(text);
+    mem_free(text);
 }
 
 /* The block after "$ COMMAND" in text is what COMMAND prints now. */
@@ -230,7 +184,7 @@ static void check_block(const char *text, const char *command, const char *run)
 static void test_example_outputs(void **state)
 {
     (void)state;
-    char *text = slurp(ROOT "/README.md");
+    char *text = test_file_text(ROOT "/README.md", NULL);
     check_block(text, "build/bin/fight-anim attack data/attacks/overhead_cleave.json",
                 ANIM " attack data/attacks/overhead_cleave.json");
     check_block(text,
@@ -245,26 +199,26 @@ static void test_example_outputs(void **state)
     assert_non_null(at);
     check_block(text, "build/bin/fight-anim golden tests/data/sim_golden.txt",
                 ANIM " golden tests/data/sim_golden.txt");
-    free(text);
+    mem_free(text);
 }
 
 static void test_bot_docs(void **state)
 {
     (void)state;
-    char *doc = slurp(ROOT "/docs/bots.md");
+    char *doc = test_file_text(ROOT "/docs/bots.md", NULL);
     static const char *const bots[] = {"aggressive", "defensive", "chain_heavy", "counter",
                                        "random"};
     for (size_t i = 0; i < sizeof bots / sizeof bots[0]; i++) {
         char path[512];
         snprintf(path, sizeof path, "%s/bots/%s.bot", FIGHT_DATA_DIR, bots[i]);
-        char *script = slurp(path);
+        char *script = test_file_text(path, NULL);
         char block[70000];
         snprintf(block, sizeof block, "```\n%s```\n", script);
         if (!strstr(doc, block))
             fail_msg("docs/bots.md does not show %s as it is", path);
-        free(script);
+        mem_free(script);
     }
-    free(doc);
+    mem_free(doc);
 }
 
 int main(void)

@@ -1,6 +1,8 @@
 /* test_util: see test_util.h. */
 #include "test_util.h"
 
+#include "mem.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -35,6 +37,24 @@ Quat test_rng_quat(TestRng *r)
     double a = sqrt(1.0 - u1), b = sqrt(u1), tau = 2.0 * 3.14159265358979323846;
     return quat_normalize(quat_make((float)(a * sin(tau * u2)), (float)(a * cos(tau * u2)),
                                     (float)(b * sin(tau * u3)), (float)(b * cos(tau * u3))));
+}
+
+char *test_file_text(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        fail_msg("cannot open %s", path);
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *text = mem_alloc((size_t)n + 1);
+    assert_non_null(text);
+    assert_int_equal(fread(text, 1, (size_t)n, f), (size_t)n);
+    fclose(f);
+    text[n] = '\0';
+    if (len)
+        *len = (size_t)n;
+    return text;
 }
 
 void test_stock_loadout(const Rig *rig, Loadout *lo, int rotate)

@@ -52,6 +52,9 @@ void test_load_stock(const Rig *rig, const char *file, Attack *out);
 
 /* A path under the test's scratch folder (build/tests/tmp), unique per name. */
 const char *test_tmp_path(char *buf, size_t size, const char *name);
+/* A whole file, zero-terminated (its length in *len unless NULL), mem_alloc'd
+ * (mem_free it), or fails the test. */
+char *test_file_text(const char *path, size_t *len);
 /* Writes text to path or fails the test. */
 void test_write_file(const char *path, const char *text);
 
