@@ -777,7 +777,9 @@ static int match_check_fighter(const MatchSetup *s, const MatchState *st, int f,
             return err_set(e, ERR_RANGE, "match state: fighter %d: %s", f, what);                  \
     } while (0)
     MATCH_REQUIRE(fi->state >= 0 && fi->state < FIGHTER_STATES, "state is not a fighter state");
-    MATCH_REQUIRE(fi->state_tick >= 0 && fi->state_ticks >= 0 && fi->state_ticks <= 1000,
+    MATCH_REQUIRE(fi->state_tick >= 0 && fi->state_tick <= MATCH_MAX_TICKS &&
+                      fi->state_ticks >= 0 && fi->state_ticks <= RULES_MOVE_MAX_TICKS &&
+                      (fi->state_ticks == 0 || fi->state_tick < fi->state_ticks),
                   "state clock out of range");
     int attacking = fi->state == FIGHTER_STARTUP || fi->state == FIGHTER_ACTIVE ||
                     fi->state == FIGHTER_RECOVERY;
@@ -800,7 +802,8 @@ static int match_check_fighter(const MatchSetup *s, const MatchState *st, int f,
                   "a pose is not unit rotations");
     MATCH_REQUIRE(fi->motion.interp == INTERP_SLERP || fi->motion.interp == INTERP_NLERP,
                   "motion interp is not slerp or nlerp");
-    MATCH_REQUIRE(fi->motion.tick >= 0 && match_profile_ok(&fi->motion.profile),
+    MATCH_REQUIRE(match_profile_ok(&fi->motion.profile) && fi->motion.tick >= 0 &&
+                      fi->motion.tick <= fi->motion.profile.ticks,
                   "motion profile out of range");
     MATCH_REQUIRE(vec3_is_finite(fi->blade_base) && vec3_is_finite(fi->blade_tip),
                   "blade not finite");

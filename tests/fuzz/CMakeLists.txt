@@ -45,3 +45,11 @@ add_executable(fuzz_replay_seeds fuzz_replay_seeds.c)
 target_link_libraries(fuzz_replay_seeds PRIVATE fight_common)
 target_compile_definitions(fuzz_replay_seeds PRIVATE FIGHT_DATA_DIR="${FIGHT_DATA_DIR}")
 fight_fuzz(fuzz_replay fuzz_replay.c SEEDER fuzz_replay_seeds)
+
+# Snapshots: match_deserialize on any bytes, what it accepts stepped on.
+add_executable(fuzz_state_seeds fuzz_state_seeds.c)
+target_link_libraries(fuzz_state_seeds PRIVATE fight_common)
+fight_fuzz(fuzz_state fuzz_state.c SEEDER fuzz_state_seeds)
+foreach(t fuzz_state_seeds fuzz_state)
+    target_compile_definitions(${t} PRIVATE FIGHT_DATA_DIR="${FIGHT_DATA_DIR}")
+endforeach()

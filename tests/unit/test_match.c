@@ -574,6 +574,17 @@ static void test_serialize(void **state)
     match_serialize(&x, bad);
     assert_int_equal(match_deserialize(&p->setup, bad, sizeof bad, &back, &e), ERR_RANGE);
     x = p->st;
+    x.fighter[0].motion.tick = 1 << 29; /* far past its motion's end */
+    match_serialize(&x, bad);
+    assert_int_equal(match_deserialize(&p->setup, bad, sizeof bad, &back, &e), ERR_RANGE);
+    assert_string_equal(e.msg, "match state: fighter 0: motion profile out of range");
+    x = p->st;
+    x.fighter[1].state_tick = x.fighter[1].state_ticks + 5;
+    x.fighter[1].state_ticks = 10;
+    match_serialize(&x, bad);
+    assert_int_equal(match_deserialize(&p->setup, bad, sizeof bad, &back, &e), ERR_RANGE);
+    assert_string_equal(e.msg, "match state: fighter 1: state clock out of range");
+    x = p->st;
     x.phase = 7;
     match_serialize(&x, bad);
     assert_int_equal(match_deserialize(&p->setup, bad, sizeof bad, &back, &e), ERR_RANGE);
