@@ -6,7 +6,7 @@
  *   MatchSetup  what does not change: the rig, the options, both loadouts as
  *               the simulation plays them. Made once by match_setup; the
  *               server, a predicting client and a replay all build the same
- *               one from the same inputs. About 6 KB; no pointers.
+ *               one from the same inputs. About 6.5 KB; no pointers.
  *   MatchState  everything that changes: the tick, the round, both fighters.
  *               Only 32-bit fields, no pointers: copy it with `=` or memcpy
  *               (rollback: copy, step ahead, compare hashes, step again from

@@ -17,7 +17,7 @@
  *
  * Recording: replay_begin from the setup, then replay_record after each
  * match_step with that tick's inputs and the state it produced, then
- * replay_end. The Replay struct is plain (no pointers, about 70 KB: allocate it
+ * replay_end. The Replay struct is plain (no pointers, about 85 KB: allocate it
  * rather than put it on a small stack); nothing here allocates.
  */
 #ifndef FIGHT_REPLAY_H

@@ -40,7 +40,9 @@
  * choices come from a PRNG in the ScriptBot, seeded explicitly.
  *
  * A script that does not compile gets "FILE:LINE: what is wrong". Nothing here
- * allocates; nothing here uses floats (distances are whole millimetres).
+ * allocates; nothing here uses floats (distances are whole millimetres). A
+ * ScriptProgram is about 45 KB (one per script, shared by every bot running
+ * it; script_compile also uses about 40 KB of stack), a ScriptBot 592 bytes.
  */
 #ifndef FIGHT_SCRIPT_H
 #define FIGHT_SCRIPT_H
