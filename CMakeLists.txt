@@ -45,6 +45,26 @@ if(FIGHT_FUZZ)
     add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+# The project's one C++ file, client/fight/ui.cpp (the thin C wrapper over
+# Dear ImGui), needs a C++ compiler. It is enabled here, at the top, because
+# the targets linking it (fight, the render tests) live in several folders,
+# and only when the client is built. With clang as the C compiler (the
+# sanitizer build) clang++ is taken, so one toolchain compiles and instruments
+# both languages.
+if(FIGHT_BUILD_CLIENT)
+    if(NOT DEFINED CMAKE_CXX_COMPILER AND NOT DEFINED ENV{CXX}
+       AND CMAKE_C_COMPILER_ID MATCHES "Clang")
+        string(REGEX REPLACE "clang(-[0-9]+)?$" "clang++\\1" FIGHT_CLANGXX "${CMAKE_C_COMPILER}")
+        if(EXISTS "${FIGHT_CLANGXX}")
+            set(CMAKE_CXX_COMPILER "${FIGHT_CLANGXX}")
+        endif()
+    endif()
+    enable_language(CXX)
+    set(CMAKE_CXX_STANDARD 11)
+    set(CMAKE_CXX_STANDARD_REQUIRED ON)
+    set(CMAKE_CXX_EXTENSIONS OFF)
+endif()
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 

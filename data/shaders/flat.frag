@@ -1,0 +1,10 @@
+// flat.frag: the vertex colour as it is, alpha included.
+#version 330 core
+
+in vec4 v_color;
+out vec4 frag_color;
+
+void main()
+{
+    frag_color = v_color;
+}
