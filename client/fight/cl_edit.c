@@ -1,0 +1,137 @@
+/* cl_edit: `fight edit` (and plain `fight`): the attack editor in a window
+ * until the player quits or a signal asks it to end. */
+#include "cl.h"
+
+#include "cl_app.h"
+#include "ed_edit.h"
+#include "mem.h"
+#include "r_target.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#define EDIT_MAX_DT_S 0.1f /* a stalled frame does not jump the swing */
+
+/* --screenshot: frames drawn in a hidden window into an offscreen target of
+ * the window's size, the last one written as a PNG. */
+static int edit_screenshot(Ed *ed, ClApp *app, const char *out, int frames, Err *e)
+{
+    RTarget t;
+    int rc = r_target_init(&t, app->win.fb_width, app->win.fb_height, e);
+    if (rc)
+        return rc;
+    for (int i = 0; i < frames; i++) {
+        win_poll(&app->win);
+        r_target_bind(&t);
+        ed_frame(ed, &app->win, app->r, 1.0f / RULES_TICK_HZ);
+    }
+    size_t bytes = (size_t)t.width * (size_t)t.height * 4;
+    uint8_t *rgba = mem_alloc(bytes);
+    rc = rgba ? r_target_read(&t, rgba, e) : err_set(e, ERR_NOMEM, "out of memory");
+    if (!rc)
+        rc = r_png_write(out, rgba, t.width, t.height, e);
+    mem_free(rgba);
+    r_target_free(&t);
+    return rc;
+}
+
+static int edit_run(const ClRun *run, int argc, char **argv)
+{
+    EdArgs args = {NULL, getenv("FIGHT_SERVER"), getenv("FIGHT_NAME")};
+    const char *shot = NULL;
+    int frames = 3, width = 1280, height = 720;
+    if (args.server && !args.server[0])
+        args.server = NULL;
+    for (int i = 0; i < argc; i++) {
+        const char *o = argv[i];
+        if (strcmp(o, "--server") == 0 || strcmp(o, "--as") == 0 ||
+            strcmp(o, "--screenshot") == 0 || strcmp(o, "--frames") == 0 ||
+            strcmp(o, "--size") == 0) {
+            const char *v = cl_option_value(argc, argv, &i);
+            if (!v)
+                return 2;
+            if (strcmp(o, "--server") == 0)
+                args.server = v;
+            else if (strcmp(o, "--as") == 0)
+                args.name = v;
+            else if (strcmp(o, "--screenshot") == 0)
+                shot = v;
+            else if (strcmp(o, "--frames") == 0 ? cl_parse_int(v, o, 1, 10000, &frames)
+                                                : cl_parse_size(v, o, 320, 4096, &width, &height))
+                return 2;
+        } else if (o[0] == '-' && o[1]) {
+            fprintf(stderr, "fight edit: unknown option \"%s\" (see fight edit --help)\n", o);
+            return 2;
+        } else if (args.file) {
+            fprintf(stderr, "fight edit: one ATTACK.json at a time (\"%s\" and \"%s\")\n",
+                    args.file, o);
+            return 2;
+        } else {
+            args.file = o;
+        }
+    }
+    if (!args.name || !args.name[0])
+        args.name = getenv("USER");
+    if (!args.name || !args.name[0])
+        args.name = "player";
+
+    ClApp app;
+    Err e;
+    ClAppDesc desc = {.title = "Fight", .width = width, .height = height, .hidden = shot != NULL};
+    if (cl_app_open(&app, &desc, &e)) {
+        fprintf(stderr, "fight: %s\n", e.msg);
+        return 1;
+    }
+    Ed *ed = mem_calloc(1, sizeof *ed);
+    if (!ed || ed_init(ed, &app.rig, &args, &e)) {
+        fprintf(stderr, "fight: %s\n", ed ? e.msg : "out of memory");
+        mem_free(ed);
+        cl_app_close(&app);
+        return 1;
+    }
+    if (!ed->server.online)
+        fprintf(stderr, "fight: %s\n", ed->server.status);
+    if (shot) {
+        int rc = edit_screenshot(ed, &app, shot, frames, &e);
+        if (rc)
+            fprintf(stderr, "fight: %s\n", e.msg);
+        ed_shutdown(ed);
+        mem_free(ed);
+        cl_app_close(&app);
+        return rc ? 1 : 0;
+    }
+    double last = win_time();
+    while (!*run->stop && !ed_done(ed)) {
+        win_poll(&app.win);
+        double now = win_time();
+        float dt = (float)(now - last);
+        last = now;
+        ed_frame(ed, &app.win, app.r, dt < 0.0f ? 0.0f : (dt > EDIT_MAX_DT_S ? EDIT_MAX_DT_S : dt));
+        win_swap(&app.win);
+    }
+    int dirty = ed_dirty(ed);
+    if (*run->stop && dirty)
+        fprintf(stderr, "fight: stopped by a signal; the unsaved changes to \"%s\" are lost\n",
+                ed->doc.attack.name);
+    ed_shutdown(ed);
+    mem_free(ed);
+    cl_app_close(&app);
+    return 0;
+}
+
+const ClCommand cl_cmd_edit = {
+    "edit", "the attack editor (the default command)",
+    "usage: fight [edit] [ATTACK.json] [--server HOST:PORT] [--as NAME]\n\n"
+    "Opens the attack editor on ATTACK.json (fight-attack/1), or on the stock\n"
+    "Overhead Cleave. Pose the arm, set the start and end keys, watch the swing and\n"
+    "its stats, save to a file; with a server, save, load and delete attacks there\n"
+    "and edit your loadout. F1 in the editor shows the keys and the mouse.\n\n"
+    "  --server HOST:PORT  a fightd to save to (default $FIGHT_SERVER; none: files only)\n"
+    "  --as NAME           the player there (default $FIGHT_NAME, else $USER); the\n"
+    "                      first connection registers NAME and keeps its token\n"
+    "  --size WxH          the window, default 1280x720\n"
+    "  --screenshot FILE.png  draw --frames N frames (default 3) in a hidden window\n"
+    "                      and write the last as a PNG, then quit\n\n"
+    "Exit status: 0 closed, 1 no display, no OpenGL 3.3, no font or a bad file,\n"
+    "2 bad usage. SIGINT and SIGTERM close it at the end of the frame.\n",
+    edit_run};

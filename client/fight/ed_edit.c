@@ -1,0 +1,566 @@
+/* ed_edit: the editor's document, its actions and its frame (see ed_edit.h). */
+#define _POSIX_C_SOURCE 200809L
+#include "ed_edit.h"
+
+#include "cl_assets.h"
+#include "ed_ik.h"
+#include "mem.h"
+#include "retarget.h"
+#include "ui.h"
+
+#include <errno.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#define ED_STOCK_DEFAULT "attacks/overhead_cleave.json"
+
+static const char ed_axis_name[3] = {'x', 'y', 'z'};
+
+void ed_say(Ed *ed, int error, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(ed->message, sizeof ed->message, fmt, ap);
+    va_end(ap);
+    ed->message_error = error;
+    ed->message_age_s = 0.0f;
+}
+
+int ed_dirty(const Ed *ed)
+{
+    const Attack *a = &ed->doc.attack, *b = &ed->saved;
+    return strcmp(a->name, b->name) != 0 || a->interp != b->interp ||
+           memcmp(&a->start, &b->start, sizeof a->start) != 0 ||
+           memcmp(&a->end, &b->end, sizeof a->end) != 0;
+}
+
+/* A fresh document: the attack with its start key on the arm, a new history. */
+static void ed_adopt(Ed *ed, const Attack *a)
+{
+    memset(&ed->doc, 0, sizeof ed->doc);
+    ed->doc.attack = *a;
+    ed->doc.pose = a->start;
+    ed->doc.key = ED_KEY_START;
+    ed->saved = *a;
+    snprintf(ed->name_field, sizeof ed->name_field, "%s", a->name);
+    ed_undo_reset(&ed->undo, &ed->doc);
+    ed->show = ED_SHOW_POSE;
+    ed->playing = 0;
+    ed->blend = 0.0f;
+    ed->derived_valid = 0;
+}
+
+static int ed_parse_stock(const Rig *rig, const char *name, Attack *a, Err *e)
+{
+    size_t len = 0;
+    const char *text = asset_find(name, &len);
+    if (!text)
+        return err_set(e, ERR_NOTFOUND, "data/%s is not compiled in", name);
+    char source[96];
+    snprintf(source, sizeof source, "data/%s", name);
+    return attack_parse(rig, text, len, source, a, e);
+}
+
+void ed_camera_reset(Ed *ed)
+{
+    cam_orbit_default(&ed->cam[CAM_ORBIT], RULES_STANDARD_DISTANCE_M);
+    cam_first_person_default(&ed->cam[CAM_FIRST_PERSON], ed->rig->shoulder);
+}
+
+int ed_init(Ed *ed, const Rig *rig, const EdArgs *args, Err *e)
+{
+    memset(ed, 0, sizeof *ed);
+    ed->rig = rig;
+    ed->bone = ARM_UPPER;
+    ed->mode = R_MODE_WEIGHTED;
+    ed->ghosts = ed->trail = ed->opponent = 1;
+    ed->inbetweens = 5;
+    ed->loop = 1;
+    ed->shared = 1;
+    ed->list_pick = -1;
+    ed->hover = -1;
+    ed->cam_kind = CAM_ORBIT;
+    ed_camera_reset(ed);
+    r_scene_init(&ed->scene, rig);
+    Attack a;
+    int rc;
+    if (args->file) {
+        if ((rc = attack_load_file(rig, args->file, &a, e)))
+            return rc;
+        snprintf(ed->path, sizeof ed->path, "%s", args->file);
+    } else if ((rc = ed_parse_stock(rig, ED_STOCK_DEFAULT, &a, e))) {
+        return rc;
+    }
+    for (int i = 0; i < asset_stock_count(); i++)
+        if (strcmp(asset_stock_name(i), ED_STOCK_DEFAULT) == 0)
+            ed->stock = i;
+    ed_adopt(ed, &a);
+    snprintf(ed->path_field, sizeof ed->path_field, "%s",
+             ed->path[0] ? ed->path : "my_attack.json");
+
+    Err ce;
+    if (cfg_load(&ed->cfg, &ce))
+        ed_say(ed, 1, "settings: %s", ce.msg);
+    else if (ed->cfg.warning[0])
+        ed_say(ed, 1, "settings: %s", ed->cfg.warning);
+    ed->guide_open = !ed->cfg.guide_dismissed;
+
+    ed_server_init(&ed->server, args->server, args->name);
+    if (args->server) {
+        Err se;
+        if (ed_server_connect(&ed->server, &se))
+            ed_say(ed, 1, "%s", ed->server.status);
+        else if (ed_chain_load(ed, &se))
+            ed_say(ed, 1, "loadout: %s", se.msg);
+    }
+    ed_update(ed);
+    return ERR_OK;
+}
+
+void ed_shutdown(Ed *ed)
+{
+    ed_server_close(&ed->server);
+}
+
+int ed_done(const Ed *ed)
+{
+    return ed->quit;
+}
+
+void ed_update(Ed *ed)
+{
+    if (ed->derived_valid && ed_doc_equal(&ed->derived_for, &ed->doc))
+        return;
+    const Attack *a = &ed->doc.attack;
+    Attack with = *a;
+    attack_stats(ed->rig, a, NULL, &ed->stats);
+    with.start = ed->doc.pose;
+    attack_stats(ed->rig, &with, NULL, &ed->as_start);
+    with = *a;
+    with.end = ed->doc.pose;
+    attack_stats(ed->rig, &with, NULL, &ed->as_end);
+    ed_swing_sample(ed->rig, a, a->interp, &ed->stats, &ed->swing);
+    ed_swing_sample(ed->rig, a, a->interp == INTERP_SLERP ? INTERP_NLERP : INTERP_SLERP, &ed->stats,
+                    &ed->other);
+    ed->derived_for = ed->doc;
+    ed->derived_valid = 1;
+}
+
+void ed_commit(Ed *ed, const char *what)
+{
+    ed_undo_push(&ed->undo, &ed->doc, what);
+}
+
+/* The arm as it is shown becomes the working pose (touching a bone in the
+ * preview grabs the arm where it is). */
+void ed_grab_shown(Ed *ed)
+{
+    if (ed->show != ED_SHOW_PREVIEW)
+        return;
+    ArmPose p;
+    retarget_pose_from_rot(ed->rig, &ed->shown, &p);
+    pose_clamp(ed->rig, &p, NULL);
+    ed->doc.pose = p;
+    ed->show = ED_SHOW_POSE;
+    ed->playing = 0;
+}
+
+void ed_select_bone(Ed *ed, int bone)
+{
+    if (bone >= 0 && bone < ARM_BONES)
+        ed->bone = bone;
+}
+
+void ed_set_angle(Ed *ed, int bone, int axis, float deg, int commit)
+{
+    if (bone < 0 || bone >= ARM_BONES || axis < 0 || axis > 2)
+        return;
+    ed_grab_shown(ed);
+    float *v = axis == 0 ? &ed->doc.pose.deg[bone].x
+                         : (axis == 1 ? &ed->doc.pose.deg[bone].y : &ed->doc.pose.deg[bone].z);
+    const RigBone *rb = &ed->rig->bone[bone];
+    float lo = rb->min_deg[axis], hi = rb->max_deg[axis];
+    int bit = 1 << (bone * 3 + axis);
+    if (!(deg >= lo))
+        deg = lo;
+    else if (deg > hi)
+        deg = hi;
+    ed->clamped &= ~bit;
+    if (deg == lo || deg == hi)
+        ed->clamped |= bit;
+    *v = deg;
+    if (commit) {
+        char what[ED_UNDO_WHAT_MAX];
+        snprintf(what, sizeof what, "set %s.%c", pose_bone_name(bone), ed_axis_name[axis]);
+        ed_commit(ed, what);
+    }
+}
+
+void ed_set_key(Ed *ed, EdKey key)
+{
+    ed_grab_shown(ed);
+    if (key == ED_KEY_START)
+        ed->doc.attack.start = ed->doc.pose;
+    else
+        ed->doc.attack.end = ed->doc.pose;
+    ed->doc.key = key;
+    ed_commit(ed, key == ED_KEY_START ? "set the start key" : "set the end key");
+    ed_update(ed);
+    ed_say(ed, 0, "%s key set: startup %d, active %d, recovery %d ticks, damage %d",
+           key == ED_KEY_START ? "start" : "end", ed->stats.startup_ticks, ed->stats.active_ticks,
+           ed->stats.recovery_ticks, ed->stats.damage);
+}
+
+void ed_take_key(Ed *ed, EdKey key)
+{
+    ed->doc.pose = key == ED_KEY_START ? ed->doc.attack.start : ed->doc.attack.end;
+    ed->doc.key = key;
+    ed->show = ED_SHOW_POSE;
+    ed->playing = 0;
+    ed_commit(ed, key == ED_KEY_START ? "pose from the start key" : "pose from the end key");
+}
+
+void ed_set_interp(Ed *ed, Interp mode)
+{
+    if (ed->doc.attack.interp == mode)
+        return;
+    ed->doc.attack.interp = mode;
+    ed_commit(ed, mode == INTERP_SLERP ? "interpolate with slerp" : "interpolate with nlerp");
+    ed_update(ed);
+    ed_say(ed, 0, "%s: peak tip speed %.1f m/s (%s would give %.1f)",
+           mode == INTERP_SLERP ? "SLERP" : "NLERP", (double)ed->swing.peak_speed_mps,
+           mode == INTERP_SLERP ? "NLERP" : "SLERP", (double)ed->other.peak_speed_mps);
+}
+
+void ed_set_blend(Ed *ed, float s)
+{
+    ed->blend = s < 0.0f ? 0.0f : (s > 1.0f ? 1.0f : s);
+    ed->show = ED_SHOW_PREVIEW;
+    ed->playing = 0;
+    ed->play_s = 0.0f;
+}
+
+void ed_play(Ed *ed, int on)
+{
+    ed->playing = on;
+    if (on) {
+        ed->show = ED_SHOW_PREVIEW;
+        ed->play_s = 0.0f;
+    }
+}
+
+void ed_undo(Ed *ed)
+{
+    char what[ED_UNDO_WHAT_MAX];
+    snprintf(what, sizeof what, "%s", ed_undo_next_undo(&ed->undo));
+    if (ed_undo_undo(&ed->undo, &ed->doc)) {
+        ed->show = ED_SHOW_POSE;
+        ed->playing = 0;
+        snprintf(ed->name_field, sizeof ed->name_field, "%s", ed->doc.attack.name);
+        ed_say(ed, 0, "undid: %s", what);
+    } else {
+        ed_say(ed, 0, "nothing to undo");
+    }
+}
+
+void ed_redo(Ed *ed)
+{
+    char what[ED_UNDO_WHAT_MAX];
+    snprintf(what, sizeof what, "%s", ed_undo_next_redo(&ed->undo));
+    if (ed_undo_redo(&ed->undo, &ed->doc)) {
+        ed->show = ED_SHOW_POSE;
+        ed->playing = 0;
+        snprintf(ed->name_field, sizeof ed->name_field, "%s", ed->doc.attack.name);
+        ed_say(ed, 0, "redid: %s", what);
+    } else {
+        ed_say(ed, 0, "nothing to redo");
+    }
+}
+
+float ed_move_tip(Ed *ed, Vec3 target)
+{
+    ed_grab_shown(ed);
+    ArmPose out;
+    ed->ik_error_m = ed_ik_solve(ed->rig, &ed->doc.pose, target, &out);
+    ed->doc.pose = out;
+    ed->ik_target = target;
+    return ed->ik_error_m;
+}
+
+/* ---- Files ---- */
+
+int ed_open_file(Ed *ed, const char *path, Err *e)
+{
+    Attack a;
+    int rc = attack_load_file(ed->rig, path, &a, e);
+    if (rc)
+        return rc;
+    ed_adopt(ed, &a);
+    snprintf(ed->path, sizeof ed->path, "%s", path);
+    snprintf(ed->path_field, sizeof ed->path_field, "%s", path);
+    ed->server_id = 0;
+    ed_say(ed, 0, "opened %s: \"%s\"", path, a.name);
+    return ERR_OK;
+}
+
+void ed_open_stock(Ed *ed, int i)
+{
+    const char *name = asset_stock_name(i);
+    Attack a;
+    Err e;
+    if (!name || ed_parse_stock(ed->rig, name, &a, &e)) {
+        ed_say(ed, 1, "stock attack %d: %s", i, name ? e.msg : "no such attack");
+        return;
+    }
+    ed_adopt(ed, &a);
+    ed->path[0] = '\0';
+    ed->server_id = 0;
+    ed->stock = i;
+    ed_say(ed, 0, "stock attack \"%s\" (data/%s): save it under a name of your own", a.name, name);
+}
+
+/* Writes text to path whole or not at all: a temporary file beside it, synced,
+ * then renamed over it, so a failure never leaves half an attack behind. */
+static int ed_write_atomic(const char *path, const char *text, Err *e)
+{
+    char tmp[PATH_MAX_LEN + 32];
+    if (snprintf(tmp, sizeof tmp, "%s.%ld.tmp", path, (long)getpid()) >= (int)sizeof tmp)
+        return err_set(e, ERR_LIMIT, "%s: the path is too long", path);
+    FILE *f = fopen(tmp, "w");
+    if (!f)
+        return err_set(e, ERR_IO, "cannot write %s: %s", path, strerror(errno));
+    size_t len = strlen(text);
+    int ok = fwrite(text, 1, len, f) == len;
+    ok = fflush(f) == 0 && ok;
+    ok = fsync(fileno(f)) == 0 && ok;
+    int err = errno;
+    ok = fclose(f) == 0 && ok;
+    if (!ok || rename(tmp, path) != 0) {
+        err = err ? err : errno;
+        remove(tmp);
+        return err_set(e, ERR_IO, "cannot write %s: %s", path, strerror(err ? err : EIO));
+    }
+    return ERR_OK;
+}
+
+int ed_save_file(Ed *ed, const char *path, Err *e)
+{
+    if (!path || !path[0])
+        return err_set(e, ERR_INVALID, "no file name to save to");
+    int rc = attack_check(ed->rig, &ed->doc.attack, e);
+    if (rc)
+        return err_prefix(e, "not saved");
+    char *text = attack_to_json(&ed->doc.attack);
+    if (!text)
+        return err_set(e, ERR_NOMEM, "out of memory");
+    rc = ed_write_atomic(path, text, e);
+    mem_free(text);
+    if (rc)
+        return rc;
+    if (path != ed->path)
+        snprintf(ed->path, sizeof ed->path, "%s", path);
+    ed->saved = ed->doc.attack;
+    ed_say(ed, 0, "saved \"%s\" to %s", ed->doc.attack.name, path);
+    return ERR_OK;
+}
+
+/* ---- The server ---- */
+
+int ed_server_save_doc(Ed *ed, Err *e)
+{
+    int rc = attack_check(ed->rig, &ed->doc.attack, e);
+    if (rc)
+        return err_prefix(e, "not sent");
+    int64_t id = 0;
+    AttackStats stats;
+    rc = ed_server_save(&ed->server, ed->server_id, ed->shared, &ed->doc.attack, &id, &stats, e);
+    if (rc)
+        return rc;
+    ed->server_id = id;
+    ed->saved = ed->doc.attack;
+    ed_update(ed);
+    int same = stats.startup_ticks == ed->stats.startup_ticks &&
+               stats.active_ticks == ed->stats.active_ticks && stats.damage == ed->stats.damage;
+    ed_say(ed, 0, "server: saved #%lld \"%s\" (%s): startup %d, active %d, damage %d%s",
+           (long long)id, ed->doc.attack.name, ed->shared ? "shared" : "private",
+           stats.startup_ticks, stats.active_ticks, stats.damage,
+           same ? "" : " (the server's rules differ from this editor's)");
+    return ERR_OK;
+}
+
+int ed_server_load(Ed *ed, int64_t id, Err *e)
+{
+    ProtoAttackInfo info;
+    int rc = ed_server_get(&ed->server, id, &info, e);
+    if (rc)
+        return rc;
+    ed_adopt(ed, &info.attack);
+    ed->path[0] = '\0';
+    int mine = strcmp(info.owner, ed->server.name) == 0;
+    ed->server_id = mine ? id : 0;
+    if (mine)
+        ed->shared = info.shared;
+    ed_say(ed, 0, "server: loaded #%lld \"%s\" by %s (%s)%s", (long long)id, info.attack.name,
+           info.owner, info.shared ? "shared" : "private",
+           mine ? "" : "; saving makes a copy of your own");
+    return ERR_OK;
+}
+
+int ed_server_remove(Ed *ed, int64_t id, Err *e)
+{
+    int rc = ed_server_delete(&ed->server, id, e);
+    if (rc)
+        return rc;
+    if (ed->server_id == id)
+        ed->server_id = 0;
+    for (int i = 0; i < ed->chain.count; i++)
+        if (ed->chain.link[i].server_id == id)
+            ed->chain.link[i].server_id = 0;
+    ed_say(ed, 0, "server: deleted #%lld", (long long)id);
+    return ERR_OK;
+}
+
+int ed_chain_save(Ed *ed, Err *e)
+{
+    int64_t ids[ED_CHAIN_MAX];
+    for (int i = 0; i < ed->chain.count; i++) {
+        const EdChainLink *l = &ed->chain.link[i];
+        const ProtoListEntry *le = l->server_id ? ed_server_find(&ed->server, l->server_id) : NULL;
+        if (!le || le - ed->server.list >= ed->server.mine_count)
+            return err_set(e, ERR_STATE,
+                           "link %d \"%s\" is not one of your attacks on the server: save it first",
+                           i + 1, l->attack.name);
+        ids[i] = l->server_id;
+    }
+    int rc = ed_server_loadout_set(&ed->server, ids, ed->chain.count, e);
+    if (!rc)
+        ed_say(ed, 0, "server: loadout saved (%d attacks)", ed->chain.count);
+    return rc;
+}
+
+int ed_chain_load(Ed *ed, Err *e)
+{
+    int64_t ids[PROTO_LOADOUT_MAX];
+    int n = 0;
+    int rc = ed_server_loadout_get(&ed->server, ids, &n, e);
+    if (rc)
+        return rc;
+    EdChain c;
+    memset(&c, 0, sizeof c);
+    for (int i = 0; i < n; i++) {
+        ProtoAttackInfo info;
+        if ((rc = ed_server_get(&ed->server, ids[i], &info, e)) ||
+            (rc = ed_chain_add(ed->rig, &c, &info.attack, ids[i], e)))
+            return rc;
+    }
+    ed->chain = c;
+    return ERR_OK;
+}
+
+void ed_guide_dismiss(Ed *ed)
+{
+    ed->guide_open = 0;
+    if (ed->cfg.guide_dismissed)
+        return;
+    ed->cfg.guide_dismissed = 1;
+    Err e;
+    if (cfg_save(&ed->cfg, &e))
+        ed_say(ed, 1, "the guide will show again next time: %s", e.msg);
+}
+
+/* ---- The frame ---- */
+
+static void ed_advance_play(Ed *ed, float dt)
+{
+    if (!ed->playing)
+        return;
+    ed->play_s += dt * (ed->slow ? ED_SLOW_FACTOR : 1.0f);
+    float length = ed_swing_move_s(&ed->stats);
+    if (ed->play_s >= length + (ed->loop ? ED_LOOP_PAUSE_S : 0.0f)) {
+        if (ed->loop) {
+            ed->play_s = 0.0f;
+        } else {
+            ed->playing = 0;
+            ed->play_s = length;
+        }
+    }
+}
+
+/* The arm as this frame shows it, and where play is. */
+static void ed_pose_shown(Ed *ed)
+{
+    ArmRot start, end;
+    if (ed->show == ED_SHOW_POSE) {
+        pose_to_rot(&ed->doc.pose, &ed->shown);
+        return;
+    }
+    if (ed->playing || ed->play_s > 0.0f) {
+        float s = 0.0f;
+        float t = ed->play_s;
+        ed->phase = ed_swing_move_at(ed->rig, &ed->doc.attack, NULL, &ed->stats, t, &ed->shown, &s);
+        int ticks[3] = {ed->stats.startup_ticks, ed->stats.active_ticks, ed->stats.recovery_ticks};
+        float before = 0.0f;
+        for (int p = 0; p < (int)ed->phase && p < 3; p++)
+            before += (float)ticks[p] / (float)RULES_TICK_HZ;
+        ed->phase_ticks = ed->phase < ED_PHASE_DONE ? ticks[ed->phase] : 0;
+        ed->phase_tick = (int)((t - before) * (float)RULES_TICK_HZ) + 1;
+        if (ed->phase_tick > ed->phase_ticks)
+            ed->phase_tick = ed->phase_ticks;
+        if (ed->playing)
+            ed->blend = s;
+        if (ed->playing || ed->phase != ED_PHASE_DONE)
+            return;
+    }
+    pose_to_rot(&ed->doc.attack.start, &start);
+    pose_to_rot(&ed->doc.attack.end, &end);
+    pose_blend(&start, &end, ed->blend, ed->doc.attack.interp, &ed->shown);
+}
+
+static void ed_title(Ed *ed, Win *win)
+{
+    char title[sizeof ed->title];
+    snprintf(title, sizeof title, "Fight - %s%s - %.160s%s", ed->doc.attack.name,
+             ed_dirty(ed) ? " (unsaved)" : "", ed->path[0] ? ed->path : "no file",
+             ed->server.online ? "" : " - offline");
+    if (strcmp(title, ed->title) != 0) {
+        memcpy(ed->title, title, sizeof title);
+        win_set_title(win, title);
+    }
+}
+
+void ed_frame(Ed *ed, Win *win, R *r, float dt)
+{
+    int count = 0;
+    const WinEvent *events = win_events(win, &count);
+    ed->view_w = (float)win->width;
+    ed->view_h = (float)win->height;
+    ui_input(events, count);
+    ui_frame_begin(win, dt);
+    ed_update(ed);
+    ed_pose_shown(ed);
+    ed_view_input(ed, win, events, count, ui_wants_mouse(), ui_wants_keyboard());
+    ed_advance_play(ed, dt);
+    ed_update(ed);
+    ed_pose_shown(ed);
+    ed_panels(ed, win);
+    ed_update(ed);
+    ed_pose_shown(ed);
+    ed_view_scene(ed);
+    ed_view_labels(ed);
+    r_draw(r, &ed->scene, &ed->cam[ed->cam_kind], win->fb_width, win->fb_height);
+    ui_frame_end();
+    ed->message_age_s += dt;
+    ed_title(ed, win);
+    if (win_should_close(win)) {
+        if (ed_dirty(ed) && !ed->quit_dialog) {
+            ed->quit_dialog = 1;
+            win_set_should_close(win, 0);
+        } else if (!ed->quit_dialog) {
+            ed->quit = 1;
+        } else {
+            win_set_should_close(win, 0);
+        }
+    }
+}

@@ -1,0 +1,191 @@
+/* ed_edit: the attack editor, the column's demo made into a tool. One Ed holds
+ * the document (the attack, the pose on the arm, the key it is for), its
+ * undo history, what the view shows, the drag in progress, the stats and the
+ * sampled swing (recomputed when the document changes), the server and the
+ * chain. The editor's files:
+ *
+ *   ed_edit.c    the document and every action on it (the keys, the panels
+ *                and the tests all act through the ed_* calls below), the
+ *                frame
+ *   ed_view.c    the 3D view: the mouse and keys there (picking, dragging a
+ *                bone, the IK handle, the camera), and the scene it draws
+ *   ed_panels.c  the ImGui panels
+ *   ed_server.c, ed_chain.c, ed_ik.c, ed_pick.c, ed_undo.c, ed_swing.c: see
+ *                their headers
+ *
+ * How an attack is made: the arm holds a working pose. Turning its bones
+ * (dragging, typing angles, dragging the blade tip) changes the pose; S sets
+ * it as the start key, E as the end key, and Shift+S / Shift+E bring a key
+ * back onto the arm. The stats of the attack are live, and beside them what
+ * they would be with the pose as either key. The blend slider and play show
+ * the swing between the keys (the preview); touching a bone in the preview
+ * takes the pose shown as the working pose.
+ */
+#ifndef FIGHT_ED_EDIT_H
+#define FIGHT_ED_EDIT_H
+
+#include "cl_config.h"
+#include "cl_win.h"
+#include "ed_chain.h"
+#include "ed_server.h"
+#include "ed_swing.h"
+#include "ed_undo.h"
+#include "r_scene.h"
+
+#define ED_MESSAGE_MAX (ERR_MSG_MAX + 128)
+#define ED_DEG_PER_PIXEL 0.5f
+#define ED_SLOW_FACTOR 0.25f
+#define ED_LOOP_PAUSE_S 0.4f
+
+typedef struct EdArgs {
+    const char *file;   /* ATTACK.json to open, or NULL for the stock attack */
+    const char *server; /* HOST:PORT, or NULL: offline, on files */
+    const char *name;   /* the player on the server */
+} EdArgs;
+
+typedef enum EdShow { ED_SHOW_POSE = 0, ED_SHOW_PREVIEW = 1 } EdShow;
+
+typedef enum EdDrag {
+    ED_DRAG_NONE = 0,
+    ED_DRAG_XY,    /* left button: the selected bone's X (up/down) and Y (left/right) */
+    ED_DRAG_Z,     /* right button: its Z (left/right) */
+    ED_DRAG_TIP,   /* the blade tip's handle: two-bone IK */
+    ED_DRAG_ORBIT, /* middle button, or Alt + left: the camera */
+    ED_DRAG_CLICK  /* pressed on nothing; becomes XY on moving */
+} EdDrag;
+
+typedef struct Ed {
+    const Rig *rig;
+    EdDoc doc;
+    EdUndo undo;
+    Attack saved;                  /* the attack as the file or server last had it */
+    char path[PATH_MAX_LEN];       /* the file it is saved to, "" when none yet */
+    char path_field[PATH_MAX_LEN]; /* the File panel's path */
+    char name_field[ATTACK_NAME_MAX + 1];
+    int64_t server_id; /* the player's server attack this is, or 0 */
+    int shared;        /* save to the server shared with everyone */
+    int stock;         /* the stock attack chosen in the File panel */
+
+    int bone; /* ARM_*: the selected bone */
+    EdShow show;
+    float blend;
+    int playing, loop, slow;
+    float play_s; /* seconds into the move being played */
+    EdPhase phase;
+    int phase_tick, phase_ticks;
+
+    RMode mode;
+    int ghosts, trail, opponent, compare;
+    int inbetweens;
+    CamKind cam_kind;
+    Cam cam[CAM_KINDS];
+
+    EdDrag drag;
+    int drag_button;
+    double cursor_x, cursor_y; /* the cursor as the events so far put it */
+    double drag_x, drag_y;     /* where the cursor was at the last move */
+    double press_x, press_y;   /* where it went down */
+    EdDoc drag_before;
+    Vec3 ik_target, ik_plane_point;
+    float ik_error_m;
+    int clamped; /* bit bone * 3 + axis: angles the last change held at a limit */
+    int hover;   /* EdPickWhat under the cursor */
+
+    /* Derived from doc (ed_update when it changes). */
+    EdDoc derived_for;
+    int derived_valid;
+    AttackStats stats, as_start, as_end;
+    EdSwing swing, other;
+    ArmRot shown; /* the arm as drawn this frame */
+
+    EdServer server;
+    EdChain chain;
+    int list_pick; /* the server list's selected row, or -1 */
+
+    Cfg cfg;
+    int guide_open;
+    int quit_dialog;
+    int quit;
+    /* An open that would drop unsaved changes waits for a yes: */
+    enum { ED_OPEN_NONE, ED_OPEN_FILE, ED_OPEN_STOCK, ED_OPEN_SERVER } pending;
+    int64_t pending_id;
+
+    char message[ED_MESSAGE_MAX];
+    int message_error;
+    float message_age_s;
+
+    RScene scene;
+    float view_w, view_h; /* the window, window units (for picking) */
+    char title[WIN_TITLE_MAX + 160];
+} Ed;
+
+/* Opens the editor on args->file (or the stock Overhead Cleave), and connects
+ * to args->server when given (a server that does not answer leaves it
+ * offline, never fails it). ERR_* with the file's message when it does not
+ * load. The rig must outlive the Ed. */
+int ed_init(Ed *ed, const Rig *rig, const EdArgs *args, Err *e);
+void ed_shutdown(Ed *ed);
+
+/* One frame: reads the window's events, runs the UI and the view, advances
+ * play by dt seconds, and draws into the bound framebuffer, which is the
+ * window's size in pixels (the window's own, which the caller then swaps, or
+ * an offscreen one for a screenshot). */
+void ed_frame(Ed *ed, Win *win, R *r, float dt);
+/* 1 when the user has asked to quit (and answered the unsaved-changes
+ * question, if any). */
+int ed_done(const Ed *ed);
+
+/* ---- Actions: what the keys, the panels and the tests do ---- */
+void ed_select_bone(Ed *ed, int bone);
+/* In the preview, the arm as shown becomes the working pose (touching a bone
+ * grabs the arm where it is); nothing otherwise. */
+void ed_grab_shown(Ed *ed);
+/* An angle of the working pose, held within its joint limit; commit records
+ * an undo step named after the angle. */
+void ed_set_angle(Ed *ed, int bone, int axis, float deg, int commit);
+void ed_set_key(Ed *ed, EdKey key);  /* the working pose becomes that key */
+void ed_take_key(Ed *ed, EdKey key); /* that key comes onto the arm */
+void ed_set_interp(Ed *ed, Interp mode);
+void ed_set_blend(Ed *ed, float s); /* shows the preview at s */
+void ed_play(Ed *ed, int on);
+void ed_undo(Ed *ed);
+void ed_redo(Ed *ed);
+/* Records the document as a step called what (after a change made directly
+ * to ed->doc). */
+void ed_commit(Ed *ed, const char *what);
+/* Moves the blade tip toward target (fighter space) by IK; returns the
+ * distance left. Not committed (a drag commits when it ends). */
+float ed_move_tip(Ed *ed, Vec3 target);
+
+int ed_open_file(Ed *ed, const char *path, Err *e);
+int ed_save_file(Ed *ed, const char *path, Err *e);
+void ed_open_stock(Ed *ed, int i);
+int ed_server_save_doc(Ed *ed, Err *e);
+int ed_server_load(Ed *ed, int64_t id, Err *e);
+int ed_server_remove(Ed *ed, int64_t id, Err *e);
+int ed_chain_save(Ed *ed, Err *e);
+int ed_chain_load(Ed *ed, Err *e);
+
+/* A line in the message bar; error lines are red and stay longer. */
+void ed_say(Ed *ed, int error, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+/* 1 when the attack differs from the one last saved or opened. */
+int ed_dirty(const Ed *ed);
+void ed_guide_dismiss(Ed *ed);
+
+/* Brings the derived state (stats, swings) up to date with the document. */
+void ed_update(Ed *ed);
+
+/* ed_view.c */
+void ed_view_input(Ed *ed, Win *win, const WinEvent *events, int count, int ui_mouse, int ui_keys);
+void ed_view_scene(Ed *ed);
+void ed_view_labels(Ed *ed);
+void ed_camera_reset(Ed *ed);
+
+/* ed_panels.c */
+void ed_panels(Ed *ed, Win *win);
+
+#endif

@@ -1,0 +1,54 @@
+/* ed_server: everything the editor says to a fightd, behind one small
+ * interface: connect and log in (registering the name on first use, the token
+ * kept by cl_cred), list the attacks (the player's own, private or shared,
+ * then those others share), save, load, delete, and the loadout.
+ *
+ * Calls block, but never for long: the connection and every reply have a
+ * deadline of ED_SERVER_TIMEOUT_MS, so a server that is down or stops
+ * answering costs the window at most that, once. A network failure (ERR_IO)
+ * closes the connection and puts the editor offline: it keeps working on
+ * files and says so (status), and ed_server_connect tries again. The server's
+ * refusals (a rule broken, not yours) are its verdict and keep the connection.
+ * When the client library goes non-blocking, this file is what changes.
+ */
+#ifndef FIGHT_ED_SERVER_H
+#define FIGHT_ED_SERVER_H
+
+#include "cl_net.h"
+
+#define ED_SERVER_TIMEOUT_MS 1500
+#define ED_SERVER_LIST_MAX 512
+
+typedef struct EdServer {
+    char address[CL_SERVER_MAX + 1]; /* "" when the editor was opened without a server */
+    char name[PROTO_MAX_NAME + 1];
+    int online;
+    ClNet net;
+    char status[ERR_MSG_MAX + CL_SERVER_MAX +
+                96]; /* one line for the panel: where we are, or why offline */
+    int list_count;
+    ProtoListEntry list[ED_SERVER_LIST_MAX]; /* mine first (by id), then shared by others */
+    int mine_count;                          /* list[0 .. mine_count) are the player's */
+} EdServer;
+
+/* Records the address and name (no network yet); address NULL or "" means no
+ * server: offline from the start. */
+void ed_server_init(EdServer *s, const char *address, const char *name);
+/* Connects, logs in (or registers) and fetches the list. */
+int ed_server_connect(EdServer *s, Err *e);
+void ed_server_close(EdServer *s);
+
+int ed_server_refresh(EdServer *s, Err *e);
+/* Saves a (id 0: a new attack; else replaces attack id, which must be yours);
+ * the new id and the server's stats come back. The list is refreshed. */
+int ed_server_save(EdServer *s, int64_t id, int shared, const Attack *a, int64_t *saved_id,
+                   AttackStats *stats, Err *e);
+int ed_server_get(EdServer *s, int64_t id, ProtoAttackInfo *out, Err *e);
+int ed_server_delete(EdServer *s, int64_t id, Err *e);
+int ed_server_loadout_get(EdServer *s, int64_t ids[PROTO_LOADOUT_MAX], int *n, Err *e);
+int ed_server_loadout_set(EdServer *s, const int64_t *ids, int n, Err *e);
+
+/* The list entry of attack id, or NULL. */
+const ProtoListEntry *ed_server_find(const EdServer *s, int64_t id);
+
+#endif

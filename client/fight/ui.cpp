@@ -1,0 +1,381 @@
+// ui: the C face of Dear ImGui (see ui.h). The project's one C++ file: each
+// function below forwards to ImGui, notes the widget's rectangle for tests,
+// and turns ImGui's booleans into the UI_CHANGED / UI_DONE flags.
+#include "ui.h"
+
+#include <imgui.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+
+namespace {
+
+const int UI_MAX_RECTS = 512;
+const int UI_LABEL_MAX = 64;
+
+struct UiRect {
+    char label[UI_LABEL_MAX];
+    float x, y, w, h;
+};
+
+// ImGui's own state is global; so is what this wrapper adds to it. Two
+// tables of rectangles: the frame being built, and the last one finished
+// (what ui_rect answers from).
+struct UiState {
+    GLFWwindow *window;
+    int started;
+    int pressed[WIN_BUTTONS]; // pressed since the last frame began
+    int building, done;
+    UiRect rect[2][UI_MAX_RECTS];
+    int rect_count[2];
+};
+UiState ui;
+
+void ui_note(const char *label)
+{
+    int t = ui.building;
+    if (ui.rect_count[t] >= UI_MAX_RECTS)
+        return;
+    UiRect *r = &ui.rect[t][ui.rect_count[t]++];
+    std::snprintf(r->label, sizeof r->label, "%s", label);
+    ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    r->x = a.x;
+    r->y = a.y;
+    r->w = b.x - a.x;
+    r->h = b.y - a.y;
+}
+
+int ui_flags(bool changed)
+{
+    return (changed ? UI_CHANGED : 0) | (ImGui::IsItemDeactivatedAfterEdit() ? UI_DONE : 0);
+}
+
+} // namespace
+
+extern "C" {
+
+int ui_init(Win *win, const char *font_path, Err *e)
+{
+    std::memset(&ui, 0, sizeof ui);
+    FILE *f = std::fopen(font_path, "rb");
+    if (!f)
+        return err_set(e, ERR_IO, "cannot read the font %s", font_path);
+    std::fclose(f);
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGuiIO &io = ImGui::GetIO();
+    io.IniFilename = nullptr; // the layout is fixed: nothing to keep between runs
+    io.LogFilename = nullptr;
+    // High DPI: the content scale says how much bigger the user wants things;
+    // pixels per window unit (2 on a Retina Mac, 1 on X11, where the window
+    // itself grows) says how much of that the window units already carry.
+    // The font is rasterised for the framebuffer's pixels, and laid out in
+    // window units.
+    float scale = win->content_scale > 0.0f ? win->content_scale : 1.0f;
+    float pixels = win->width > 0 ? (float)win->fb_width / (float)win->width : 1.0f;
+    if (!(pixels >= 0.5f && pixels <= 8.0f))
+        pixels = 1.0f;
+    io.Fonts->AddFontFromFileTTF(font_path, UI_FONT_PX * scale);
+    io.FontGlobalScale = 1.0f / pixels;
+    ImGui::StyleColorsDark();
+    ImGuiStyle &style = ImGui::GetStyle();
+    style.WindowRounding = 4.0f;
+    style.FrameRounding = 3.0f;
+    style.GrabRounding = 3.0f;
+    style.ScaleAllSizes(scale / pixels);
+    ui.window = win->glfw;
+    ImGui_ImplGlfw_InitForOpenGL(win->glfw, false);
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+    ui.started = 1;
+    return ERR_OK;
+}
+
+void ui_shutdown(void)
+{
+    if (!ui.started)
+        return;
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    ui.started = 0;
+}
+
+void ui_input(const WinEvent *events, int count)
+{
+    for (int i = 0; i < count; i++) {
+        const WinEvent *ev = &events[i];
+        switch (ev->type) {
+        case WIN_EV_KEY:
+            ImGui_ImplGlfw_KeyCallback(ui.window, ev->key, ev->scancode, ev->action, ev->mods);
+            break;
+        case WIN_EV_CHAR: ImGui_ImplGlfw_CharCallback(ui.window, ev->codepoint); break;
+        case WIN_EV_SCROLL: ImGui_ImplGlfw_ScrollCallback(ui.window, ev->x, ev->y); break;
+        case WIN_EV_BUTTON:
+            if (ev->key >= 0 && ev->key < WIN_BUTTONS && ev->action == GLFW_PRESS)
+                ui.pressed[ev->key] = 1;
+            break;
+        case WIN_EV_MOVE: break;
+        }
+    }
+}
+
+void ui_frame_begin(const Win *win, float dt)
+{
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGuiIO &io = ImGui::GetIO();
+    // The cursor and the buttons as the Win saw them (real or synthetic); a
+    // press shorter than a frame still counts as held for this one.
+    io.MousePos = ImVec2((float)win->cursor_x, (float)win->cursor_y);
+    for (int b = 0; b < WIN_BUTTONS; b++) {
+        io.MouseDown[b] = win->button_down[b] || ui.pressed[b];
+        ui.pressed[b] = 0;
+    }
+    if (dt > 0.0f)
+        io.DeltaTime = dt;
+    ui.done = ui.building;
+    ui.building ^= 1;
+    ui.rect_count[ui.building] = 0;
+    ImGui::NewFrame();
+}
+
+void ui_frame_end(void)
+{
+    ImGui::Render();
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+}
+
+int ui_wants_mouse(void)
+{
+    return ImGui::GetIO().WantCaptureMouse;
+}
+
+int ui_wants_keyboard(void)
+{
+    return ImGui::GetIO().WantCaptureKeyboard;
+}
+
+float ui_line_height(void)
+{
+    return ImGui::GetFrameHeightWithSpacing();
+}
+
+int ui_rect(const char *label, float *x, float *y, float *w, float *h)
+{
+    int t = ui.done;
+    for (int i = 0; i < ui.rect_count[t]; i++) {
+        const UiRect *r = &ui.rect[t][i];
+        if (std::strcmp(r->label, label) == 0) {
+            *x = r->x;
+            *y = r->y;
+            *w = r->w;
+            *h = r->h;
+            return ERR_OK;
+        }
+    }
+    return ERR_NOTFOUND;
+}
+
+int ui_begin(const char *title, float x, float y, float w, float h, int flags)
+{
+    ImGuiWindowFlags f = 0;
+    if (flags & UI_WIN_FIXED)
+        f |= ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse;
+    if (flags & UI_WIN_AUTOSIZE)
+        f |= ImGuiWindowFlags_AlwaysAutoResize;
+    if (flags & UI_WIN_NO_TITLE)
+        f |= ImGuiWindowFlags_NoTitleBar;
+    if (flags & UI_WIN_TRANSPARENT)
+        ImGui::SetNextWindowBgAlpha(0.55f);
+    ImGui::SetNextWindowPos(ImVec2(x, y), ImGuiCond_Always);
+    if (flags & UI_WIN_AUTOSIZE)
+        ImGui::SetNextWindowSizeConstraints(ImVec2(w, 0.0f), ImVec2(w, h > 0.0f ? h : 1e6f));
+    else
+        ImGui::SetNextWindowSize(ImVec2(w, h), ImGuiCond_Always);
+    return ImGui::Begin(title, nullptr, f);
+}
+
+void ui_end(void)
+{
+    ImGui::End();
+}
+
+void ui_text(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    ImGui::TextV(fmt, ap);
+    va_end(ap);
+}
+
+void ui_text_color(float r, float g, float b, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    ImGui::TextColoredV(ImVec4(r, g, b, 1.0f), fmt, ap);
+    va_end(ap);
+}
+
+void ui_text_wrapped(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    ImGui::TextWrappedV(fmt, ap);
+    va_end(ap);
+}
+
+void ui_heading(const char *text)
+{
+    ImGui::TextColored(ImVec4(1.0f, 0.80f, 0.40f, 1.0f), "%s", text);
+}
+
+void ui_separator(void)
+{
+    ImGui::Separator();
+}
+
+void ui_same_line(void)
+{
+    ImGui::SameLine();
+}
+
+void ui_spacing(void)
+{
+    ImGui::Spacing();
+}
+
+void ui_next_width(float w)
+{
+    ImGui::SetNextItemWidth(w);
+}
+
+void ui_tooltip(const char *text)
+{
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("%s", text);
+}
+
+void ui_push_id(int id)
+{
+    ImGui::PushID(id);
+}
+
+void ui_pop_id(void)
+{
+    ImGui::PopID();
+}
+
+void ui_begin_disabled(int disabled)
+{
+    ImGui::BeginDisabled(disabled != 0);
+}
+
+void ui_end_disabled(void)
+{
+    ImGui::EndDisabled();
+}
+
+int ui_collapsing(const char *label, int open_at_first)
+{
+    int open = ImGui::CollapsingHeader(label, open_at_first ? ImGuiTreeNodeFlags_DefaultOpen : 0);
+    ui_note(label);
+    return open;
+}
+
+int ui_button(const char *label)
+{
+    int hit = ImGui::Button(label);
+    ui_note(label);
+    return hit;
+}
+
+int ui_small_button(const char *label)
+{
+    int hit = ImGui::SmallButton(label);
+    ui_note(label);
+    return hit;
+}
+
+int ui_radio(const char *label, int active)
+{
+    int hit = ImGui::RadioButton(label, active != 0);
+    ui_note(label);
+    return hit;
+}
+
+int ui_selectable(const char *label, int selected)
+{
+    int hit = ImGui::Selectable(label, selected != 0);
+    ui_note(label);
+    return hit;
+}
+
+int ui_checkbox(const char *label, int *v)
+{
+    bool b = *v != 0;
+    bool changed = ImGui::Checkbox(label, &b);
+    *v = b;
+    ui_note(label);
+    return changed ? UI_CHANGED | UI_DONE : 0;
+}
+
+int ui_slider(const char *label, float *v, float lo, float hi, const char *fmt)
+{
+    bool changed = ImGui::SliderFloat(label, v, lo, hi, fmt, ImGuiSliderFlags_AlwaysClamp);
+    int flags = ui_flags(changed);
+    ui_note(label);
+    return flags;
+}
+
+int ui_input_text(const char *label, char *buf, size_t size)
+{
+    bool changed = ImGui::InputText(label, buf, size);
+    int flags = ui_flags(changed);
+    ui_note(label);
+    return flags;
+}
+
+int ui_combo(const char *label, int *current, const char *const *items, int count)
+{
+    bool changed = ImGui::Combo(label, current, items, count);
+    ui_note(label);
+    return changed ? UI_CHANGED | UI_DONE : 0;
+}
+
+void ui_plot(const char *label, const float *values, int count, float vmax, float width,
+             float height, float mark, float contact, const char *overlay)
+{
+    if (width <= 0.0f)
+        width = ImGui::GetContentRegionAvail().x;
+    ImGui::PlotLines(label, values, count, 0, overlay, 0.0f, vmax, ImVec2(width, height));
+    ui_note(label);
+    ImDrawList *dl = ImGui::GetWindowDrawList();
+    ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    float pad = ImGui::GetStyle().FramePadding.x;
+    float x0 = a.x + pad, x1 = b.x - pad;
+    if (mark >= 0.0f && mark <= 1.0f) {
+        float x = x0 + (x1 - x0) * mark;
+        dl->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), IM_COL32(255, 210, 60, 255), 1.5f);
+    }
+    if (contact >= 0.0f && contact <= 1.0f) {
+        float x = x0 + (x1 - x0) * contact;
+        dl->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), IM_COL32(240, 60, 50, 255), 2.0f);
+    }
+}
+
+void ui_label(float x, float y, float r, float g, float b, const char *text)
+{
+    ImDrawList *dl = ImGui::GetBackgroundDrawList();
+    ImU32 shadow = IM_COL32(0, 0, 0, 200);
+    ImU32 c = ImGui::GetColorU32(ImVec4(r, g, b, 1.0f));
+    dl->AddText(ImVec2(x + 1.0f, y + 1.0f), shadow, text);
+    dl->AddText(ImVec2(x, y), c, text);
+}
+
+} // extern "C"
