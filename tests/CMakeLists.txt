@@ -61,6 +61,33 @@ foreach(t test_bvh test_bvh_cli)
                                FIGHT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 endforeach()
 
+# The game client's logic without GL (client/fight/'s fight_edcore): the
+# cameras, picking, IK, undo, the editor's swing sampling and chains.
+if(TARGET fight_edcore)
+    foreach(t test_cam test_pick test_ik test_undo test_edswing)
+        fight_test(${t} unit/${t}.c LIBS fight_edcore)
+    endforeach()
+endif()
+
+# Render tests: real OpenGL (Mesa llvmpipe under Xvfb; each re-runs itself
+# under xvfb-run when there is no display), the real fight program and
+# fightd. Mesa's own allocations that outlive the process are suppressed for
+# LeakSanitizer (render/lsan.supp: the driver's libraries only).
+if(TARGET fight)
+    pkg_check_modules(RT_STB REQUIRED IMPORTED_TARGET stb)
+    function(fight_render_test name)
+        fight_test(${name} render/${name}.c render/render_util.c ${ARGN}
+                   LIBS fight_app PkgConfig::RT_STB)
+        target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/render)
+        target_compile_definitions(${name} PRIVATE
+            FIGHT_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/render/golden")
+        add_dependencies(${name} fight)
+        set_tests_properties(${name} PROPERTIES ENVIRONMENT
+            "CMOCKA_MESSAGE_OUTPUT=stdout;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/render/lsan.supp:print_suppressions=0")
+    endfunction()
+    fight_render_test(test_golden)
+endif()
+
 if(FIGHT_FUZZ)
     add_subdirectory(fuzz)
 endif()

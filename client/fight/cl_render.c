@@ -25,7 +25,8 @@ typedef struct RenderArgs {
     ViewSwing view;
     int interp; /* -1: the attack's own */
     float yaw, pitch, distance;
-    int have_yaw, have_pitch, have_distance;
+    int have_yaw, have_pitch, have_distance, have_target;
+    Vec3 target;
 } RenderArgs;
 
 static int render_parse(int argc, char **argv, RenderArgs *a)
@@ -111,6 +112,23 @@ static int render_parse(int argc, char **argv, RenderArgs *a)
             if (cl_parse_float(v, "--pitch", -CAM_MAX_PITCH_DEG, CAM_MAX_PITCH_DEG, &a->pitch))
                 return -1;
             a->have_pitch = 1;
+        } else if (strcmp(o, "--target") == 0) {
+            char *comma1 = strchr(v, ','), *comma2 = comma1 ? strchr(comma1 + 1, ',') : NULL;
+            char part[3][32] = {"", "", ""};
+            if (comma1 && comma2 && comma1 - v < 32 && comma2 - comma1 < 33 &&
+                strlen(comma2 + 1) < 32) {
+                memcpy(part[0], v, (size_t)(comma1 - v));
+                memcpy(part[1], comma1 + 1, (size_t)(comma2 - comma1 - 1));
+                strcpy(part[2], comma2 + 1);
+            }
+            if (!comma2 || cl_parse_float(part[0], "--target x", -10.0f, 10.0f, &a->target.x) ||
+                cl_parse_float(part[1], "--target y", -10.0f, 10.0f, &a->target.y) ||
+                cl_parse_float(part[2], "--target z", -10.0f, 10.0f, &a->target.z)) {
+                if (!comma2)
+                    fprintf(stderr, "fight render: --target \"%s\" is not X,Y,Z in metres\n", v);
+                return -1;
+            }
+            a->have_target = 1;
         } else if (strcmp(o, "--distance") == 0) {
             if (cl_parse_float(v, "--distance", CAM_MIN_DISTANCE_M, CAM_MAX_DISTANCE_M,
                                &a->distance))
@@ -164,6 +182,8 @@ static int render_draw(const Rig *rig, const Attack *attack, const RenderArgs *a
             cam.pitch_deg = a->pitch;
         if (a->have_distance)
             cam.distance_m = a->distance;
+        if (a->have_target)
+            cam.target = a->target;
         r_target_bind(&target);
         r_draw(r, scene, &cam, a->width, a->height);
         rc = r_target_read(&target, rgba, e);
@@ -222,8 +242,9 @@ const ClCommand cl_cmd_render = {
     "  --mode MODE        segments | rigid | weighted (default) | dqs | weights\n"
     "  --size WxH         the image, default 640x360 (16 .. 4096 each)\n"
     "  --camera CAM       orbit (default) | first-person\n"
-    "  --yaw DEG, --pitch DEG, --distance M   move the orbit camera\n"
-    "                     (defaults 72, 10, 3.3: the editor's first view)\n"
+    "  --yaw DEG, --pitch DEG, --distance M, --target X,Y,Z   move the orbit camera\n"
+    "                     (defaults 72, 10, 3.3 and 0.15,1.45,-0.585: the editor's\n"
+    "                     first view; yaw 0 looks from behind, 90 from the right)\n"
     "  --ghosts           the start key (blue), the end key (orange) and 5\n"
     "                     in-betweens evenly spaced in the blend (grey)\n"
     "  --inbetweens N     how many in-betweens (0 .. 15)\n"

@@ -28,6 +28,13 @@ static float *ed_ik_dof(ArmPose *p, int k)
     }
 }
 
+static float ed_ik_dof_get(const ArmPose *p, int k)
+{
+    return k < 3 ? (k == 0 ? p->deg[ARM_UPPER].x
+                           : (k == 1 ? p->deg[ARM_UPPER].y : p->deg[ARM_UPPER].z))
+                 : p->deg[ARM_LOWER].x;
+}
+
 static void ed_ik_dof_limits(const Rig *rig, int k, float *lo, float *hi)
 {
     int bone = k < 3 ? ARM_UPPER : ARM_LOWER, axis = k < 3 ? k : 0;
@@ -46,17 +53,15 @@ static float ed_ik_reach_at(const Rig *rig, const ArmPose *p, float elbow_deg)
     return vec3_distance(ed_ik_tip(rig, &q), rig->shoulder);
 }
 
-/* The elbow angle whose reach is want: of the crossings of the limits' range
- * (sampled each degree, then bisected), the nearest to the current bend;
- * without a crossing, the angle that comes closest. */
-static float ed_ik_elbow_for(const Rig *rig, const ArmPose *p, float want)
+/* The elbow angles whose reach is want: every crossing of the limits' range
+ * (sampled each degree, then bisected), nearest the current bend first;
+ * without one, the angle that comes closest. Returns how many (>= 1). */
+static int ed_ik_elbows_for(const Rig *rig, const ArmPose *p, float want, float *out, int max)
 {
     float lo = rig->bone[ARM_LOWER].min_deg[0], hi = rig->bone[ARM_LOWER].max_deg[0];
     float now = p->deg[ARM_LOWER].x;
-    int steps = (int)ceilf(hi - lo);
-    if (steps < 1)
-        return lo;
-    float best = now, best_cost = INFINITY, nearest = lo, nearest_gap = INFINITY;
+    int steps = (int)ceilf(hi - lo), n = 0;
+    float nearest = lo, nearest_gap = INFINITY;
     float prev_a = lo, prev_f = ed_ik_reach_at(rig, p, lo) - want;
     for (int i = 0; i <= steps; i++) {
         float a = i == steps ? hi : lo + (float)i;
@@ -65,7 +70,7 @@ static float ed_ik_elbow_for(const Rig *rig, const ArmPose *p, float want)
             nearest_gap = fabsf(f);
             nearest = a;
         }
-        if (i > 0 && (prev_f <= 0.0f) != (f <= 0.0f)) {
+        if (i > 0 && (prev_f <= 0.0f) != (f <= 0.0f) && n < max) {
             float x0 = prev_a, x1 = a, f0 = prev_f;
             for (int k = 0; k < 24; k++) {
                 float m = 0.5f * (x0 + x1);
@@ -77,16 +82,21 @@ static float ed_ik_elbow_for(const Rig *rig, const ArmPose *p, float want)
                     x1 = m;
                 }
             }
-            float root = 0.5f * (x0 + x1);
-            if (fabsf(root - now) < best_cost) {
-                best_cost = fabsf(root - now);
-                best = root;
-            }
+            out[n++] = 0.5f * (x0 + x1);
         }
         prev_a = a;
         prev_f = f;
     }
-    return isfinite(best_cost) ? best : nearest;
+    if (n == 0)
+        out[n++] = nearest;
+    /* nearest the current bend first */
+    for (int i = 1; i < n; i++)
+        for (int j = i; j > 0 && fabsf(out[j] - now) < fabsf(out[j - 1] - now); j--) {
+            float t = out[j];
+            out[j] = out[j - 1];
+            out[j - 1] = t;
+        }
+    return n;
 }
 
 static void ed_ik_clamp(const Rig *rig, ArmPose *p)
@@ -180,40 +190,68 @@ static float ed_ik_refine(const Rig *rig, ArmPose *p, Vec3 target)
     return err;
 }
 
-float ed_ik_solve(const Rig *rig, const ArmPose *from, Vec3 target, ArmPose *out)
+/* The two-bone seed: the elbow at angle elbow, then the upper arm's
+ * shortest turn aiming the tip at the target, then a turn of swivel_deg
+ * about the shoulder-to-target line (the same tip, the elbow elsewhere). */
+static ArmPose ed_ik_seed(const Rig *rig, const ArmPose *from, Vec3 target, float elbow,
+                          float swivel_deg)
 {
     ArmPose p = *from;
-    pose_clamp(rig, &p, NULL);
-    ArmPose start = p;
-    float start_err = vec3_distance(ed_ik_tip(rig, &p), target);
-
-    /* 1. The elbow from the distance. */
-    float want = vec3_distance(target, rig->shoulder);
-    p.deg[ARM_LOWER].x = ed_ik_elbow_for(rig, &p, want);
-
-    /* 2. The shortest turn of the upper arm that aims the tip at the target. */
+    p.deg[ARM_LOWER].x = elbow;
     ArmRot rot;
     pose_to_rot(&p, &rot);
     Vec3 now = vec3_sub(ed_ik_tip(rig, &p), rig->shoulder);
     Vec3 to = vec3_sub(target, rig->shoulder);
     if (vec3_length(now) > 1e-6f && vec3_length(to) > 1e-6f) {
-        rot.q[ARM_UPPER] = quat_normalize(quat_mul(quat_from_to(now, to), rot.q[ARM_UPPER]));
+        Quat aim = quat_mul(quat_from_axis_angle(to, swivel_deg * (3.14159265f / 180.0f)),
+                            quat_from_to(now, to));
+        rot.q[ARM_UPPER] = quat_normalize(quat_mul(aim, rot.q[ARM_UPPER]));
         ArmPose aimed;
         retarget_pose_from_rot(rig, &rot, &aimed);
         p.deg[ARM_UPPER] = aimed.deg[ARM_UPPER];
     }
     pose_clamp(rig, &p, NULL);
+    return p;
+}
 
-    /* 3. What the limits took, won back where the limits allow. */
-    float err = ed_ik_refine(rig, &p, target);
-    /* The seed can land in a worse valley than the pose we came from (a limit
-     * between them): refine from there too and keep the better. */
-    ArmPose q = start;
-    float err_q = ed_ik_refine(rig, &q, target);
-    if (err_q < err || !(err <= start_err)) {
-        p = q;
-        err = err_q;
+static float ed_ik_distance_deg(const ArmPose *a, const ArmPose *b)
+{
+    float d = 0.0f;
+    for (int k = 0; k < ED_IK_DOF; k++)
+        d += fabsf(ed_ik_dof_get(a, k) - ed_ik_dof_get(b, k));
+    return d;
+}
+
+float ed_ik_solve(const Rig *rig, const ArmPose *from, Vec3 target, ArmPose *out)
+{
+    /* Swivels tried when the plain seed falls short: a limit in the way of
+     * one elbow position is often clear of another. */
+    static const float swivels[] = {0.0f,  30.0f,  -30.0f, 60.0f,   -60.0f,
+                                    90.0f, -90.0f, 135.0f, -135.0f, 180.0f};
+    const int swivel_count = (int)(sizeof swivels / sizeof swivels[0]);
+    ArmPose start = *from;
+    pose_clamp(rig, &start, NULL);
+    float elbows[4];
+    int elbow_count =
+        ed_ik_elbows_for(rig, &start, vec3_distance(target, rig->shoulder), elbows, 4);
+
+    /* The pose itself refined first: a drag's small steps end here. */
+    ArmPose best = start;
+    float best_err = ed_ik_refine(rig, &best, target);
+    for (int s = 0; s < swivel_count && best_err > ED_IK_TOLERANCE_M; s++) {
+        for (int k = 0; k < elbow_count; k++) {
+            ArmPose p = ed_ik_seed(rig, &start, target, elbows[k], swivels[s]);
+            float err = ed_ik_refine(rig, &p, target);
+            /* Better by more than the tolerance, or as good and nearer the pose
+             * we came from (the arm does not flip between equal answers). */
+            if (err < best_err - ED_IK_TOLERANCE_M * 0.1f ||
+                (err <= ED_IK_TOLERANCE_M &&
+                 ed_ik_distance_deg(&p, &start) < ed_ik_distance_deg(&best, &start))) {
+                best = p;
+                best_err = err;
+            }
+        }
     }
-    *out = p;
-    return err;
+    *out = best;
+    return best_err;
 }
