@@ -61,8 +61,8 @@ static void ed_panel_bones(Ed *ed)
             char label[64];
             static const char axis[3] = {'X', 'Y', 'Z'};
             int held = (ed->clamped >> (b * 3 + a)) & 1;
-            snprintf(label, sizeof label, "%c [%g, %g]%s##%s.%c", axis[a], (double)rb->min_deg[a],
-                     (double)rb->max_deg[a], held ? " limit" : "", pose_bone_name(b), "xyz"[a]);
+            snprintf(label, sizeof label, "%c [%g, %g]##%s.%c", axis[a], (double)rb->min_deg[a],
+                     (double)rb->max_deg[a], pose_bone_name(b), "xyz"[a]);
             float v = ed_pose_angle(&shown, b, a);
             ui_next_width(150.0f);
             if (rb->max_deg[a] - rb->min_deg[a] < 0.5f) {
@@ -75,6 +75,10 @@ static void ed_panel_bones(Ed *ed)
                     ed_set_angle(ed, b, a, v, 0);
                 if (f & UI_DONE)
                     ed_set_angle(ed, b, a, ed_pose_angle(&ed->doc.pose, b, a), 1);
+            }
+            if (held) {
+                ui_same_line();
+                ui_text_color(1.0f, 0.5f, 0.3f, "limit");
             }
         }
     }
@@ -369,17 +373,16 @@ static void ed_panel_server(Ed *ed)
     ui_same_line();
     if (ui_button("Refresh##server"))
         ed_say_err(ed, ed_server_refresh(sv, &e), &e);
-    char save[64];
-    if (ed->server_id)
-        snprintf(save, sizeof save, "Save as #%lld##server", (long long)ed->server_id);
-    else
-        snprintf(save, sizeof save, "Save to server##server");
-    if (ui_button(save))
+    if (ui_button("Save to server##server"))
         ed_say_err(ed, ed_server_save_doc(ed, &e), &e);
+    if (ed->server_id)
+        ui_tooltip("replaces your attack on the server; \"as new\" keeps it and adds another");
     ui_same_line();
     ui_checkbox("Shared##server", &ed->shared);
     ui_tooltip("shared: every player can see it and use it; private: only you");
     if (ed->server_id) {
+        ui_same_line();
+        ui_text("#%lld", (long long)ed->server_id);
         ui_same_line();
         if (ui_small_button("as new##server")) {
             ed->server_id = 0;

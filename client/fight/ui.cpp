@@ -139,14 +139,14 @@ void ui_frame_begin(const Win *win, float dt)
     }
     if (dt > 0.0f)
         io.DeltaTime = dt;
-    ui.done = ui.building;
-    ui.building ^= 1;
+    ui.building = ui.done ^ 1;
     ui.rect_count[ui.building] = 0;
     ImGui::NewFrame();
 }
 
 void ui_frame_end(void)
 {
+    ui.done = ui.building;
     ImGui::Render();
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }

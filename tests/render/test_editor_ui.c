@@ -1,0 +1,484 @@
+/* test_editor_ui: the editor driven like a player drives it. Synthetic mouse
+ * and key events go through win_push, the path GLFW's callbacks take, into a
+ * hidden 1280 x 720 window, one frame at a time; the ImGui widgets are found
+ * by the rectangles they had in the last frame (ui_rect), the 3D view's bones
+ * and the tip handle by projecting them with the editor's own camera.
+ *
+ * The script: dismiss the new player's guide (remembered in the config
+ * file), pick the lower arm with a click, drag it, type two angles (one past
+ * its limit), set the start key, pose and set the end key, switch to NLERP,
+ * drag the blade tip (IK), undo and redo, rename, save to a file, save to a
+ * real fightd and put the attack in the loadout, then lose the server and
+ * keep working on files, get it back, and open the editor on a server that
+ * is down. Every step checks the document it should have made, and the end
+ * checks the attack on disk and on the server against the values the steps
+ * put in.
+ */
+#include "test_util.h"
+
+#include "cl_app.h"
+#include "ed_edit.h"
+#include "ed_ik.h"
+#include "ed_pick.h"
+#include "harness.h"
+#include "mem.h"
+#include "r_target.h"
+#include "render_util.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <sys/stat.h>
+
+typedef struct T {
+    ClApp app;
+    Ed *ed;
+    RTarget target;
+    Harness h;
+    const char *config;
+} T;
+
+static T t;
+
+static void frame(void)
+{
+    win_poll(&t.app.win);
+    r_target_bind(&t.target);
+    ed_frame(t.ed, &t.app.win, t.app.r, 1.0f / 60.0f);
+}
+
+static void frames(int n)
+{
+    for (int i = 0; i < n; i++)
+        frame();
+}
+
+static void push(WinEvent ev)
+{
+    win_push(&t.app.win, &ev);
+}
+
+static void move(double x, double y)
+{
+    push((WinEvent){.type = WIN_EV_MOVE, .x = x, .y = y});
+    frame();
+}
+
+static void button(int b, int action, int mods)
+{
+    push((WinEvent){.type = WIN_EV_BUTTON, .key = b, .action = action, .mods = mods});
+    frame();
+}
+
+static void click_at(double x, double y, int mods)
+{
+    move(x, y);
+    button(GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, mods);
+    button(GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, mods);
+    frame();
+}
+
+static void key_event(int key, int action, int mods)
+{
+    push((WinEvent){.type = WIN_EV_KEY, .key = key, .action = action, .mods = mods});
+}
+
+/* A key, with Ctrl and/or Shift held around it as a keyboard sends them. */
+static void key(int k, int mods)
+{
+    if (mods & GLFW_MOD_CONTROL)
+        key_event(GLFW_KEY_LEFT_CONTROL, GLFW_PRESS, GLFW_MOD_CONTROL);
+    if (mods & GLFW_MOD_SHIFT)
+        key_event(GLFW_KEY_LEFT_SHIFT, GLFW_PRESS, mods);
+    frame();
+    key_event(k, GLFW_PRESS, mods);
+    frame();
+    key_event(k, GLFW_RELEASE, mods);
+    if (mods & GLFW_MOD_SHIFT)
+        key_event(GLFW_KEY_LEFT_SHIFT, GLFW_RELEASE, mods & ~GLFW_MOD_SHIFT);
+    if (mods & GLFW_MOD_CONTROL)
+        key_event(GLFW_KEY_LEFT_CONTROL, GLFW_RELEASE, 0);
+    frame();
+}
+
+static void type_text(const char *s)
+{
+    for (; *s; s++)
+        push((WinEvent){.type = WIN_EV_CHAR, .codepoint = (unsigned char)*s});
+    frame();
+}
+
+static void widget_centre(const char *label, double *x, double *y)
+{
+    float rx, ry, rw, rh;
+    if (ui_rect(label, &rx, &ry, &rw, &rh))
+        fail_msg("no widget \"%s\" on screen", label);
+    *x = rx + rw * 0.5f;
+    *y = ry + rh * 0.5f;
+}
+
+static void click_widget(const char *label)
+{
+    double x, y;
+    widget_centre(label, &x, &y);
+
+    click_at(x, y, 0);
+}
+
+/* Ctrl+click turns a slider into a number field; the text comes in selected. */
+static void type_into_slider(const char *label, const char *number)
+{
+    double x, y;
+    widget_centre(label, &x, &y);
+    move(x, y);
+    key_event(GLFW_KEY_LEFT_CONTROL, GLFW_PRESS, GLFW_MOD_CONTROL);
+    frame();
+    button(GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, GLFW_MOD_CONTROL);
+    button(GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, GLFW_MOD_CONTROL);
+    key_event(GLFW_KEY_LEFT_CONTROL, GLFW_RELEASE, 0);
+    frame();
+    key('A', GLFW_MOD_CONTROL);
+    type_text(number);
+    key(GLFW_KEY_ENTER, 0);
+}
+
+static void type_into_field(const char *label, const char *text)
+{
+    click_widget(label);
+    key('A', GLFW_MOD_CONTROL);
+    type_text(text);
+    key(GLFW_KEY_ENTER, 0);
+}
+
+/* Where p is on screen; fails if it is behind the camera or under a panel
+ * (where a click would reach the panel, not the 3D view). */
+static void on_screen(Vec3 p, double *x, double *y)
+{
+    float fx, fy;
+    Ed *ed = t.ed;
+    if (cam_project(&ed->cam[ed->cam_kind], p, ed->view_w, ed->view_h, &fx, &fy))
+        fail_msg("the point (%g, %g, %g) is behind the camera", (double)p.x, (double)p.y,
+                 (double)p.z);
+    *x = fx;
+    *y = fy;
+    move(*x, *y);
+    if (ui_wants_mouse())
+        fail_msg("(%.0f, %.0f) is under a panel", *x, *y);
+}
+
+static void shown_world(Mat4 world[RIG_NODES])
+{
+    rig_world(t.ed->rig, NULL, &t.ed->shown, world);
+}
+
+static void assert_pose(const ArmPose *p, int bone, float x, float y, float z)
+{
+    assert_float_near(p->deg[bone].x, x, 1e-3);
+    assert_float_near(p->deg[bone].y, y, 1e-3);
+    assert_float_near(p->deg[bone].z, z, 1e-3);
+}
+
+static void assert_same_attack(const Attack *a, const Attack *b)
+{
+    assert_string_equal(a->name, b->name);
+    assert_int_equal(a->interp, b->interp);
+    assert_memory_equal(&a->start, &b->start, sizeof a->start);
+    assert_memory_equal(&a->end, &b->end, sizeof a->end);
+}
+
+static void open_editor(const char *server)
+{
+    t.ed = mem_calloc(1, sizeof *t.ed);
+    assert_non_null(t.ed);
+    EdArgs args = {NULL, server, "tester"};
+    Err e;
+    if (ed_init(t.ed, &t.app.rig, &args, &e))
+        fail_msg("ed_init: %s", e.msg);
+    frames(2);
+}
+
+static void close_editor(void)
+{
+    ed_shutdown(t.ed);
+    mem_free(t.ed);
+    t.ed = NULL;
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    t.config = harness_private_config("editor_ui");
+    char db[512];
+    if (harness_start(&t.h, harness_db_path(db, sizeof db, "editor_ui.db"), NULL))
+        return -1;
+    Err e;
+    ClAppDesc d = {.title = "test_editor_ui", .width = 1280, .height = 720, .hidden = 1};
+    if (cl_app_open(&t.app, &d, &e) ||
+        r_target_init(&t.target, t.app.win.fb_width, t.app.win.fb_height, &e)) {
+        fprintf(stderr, "test_editor_ui: %s\n", e.msg);
+        return -1;
+    }
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    if (t.ed)
+        close_editor();
+    r_target_free(&t.target);
+    cl_app_close(&t.app);
+    harness_stop(&t.h);
+    return 0;
+}
+
+static void test_author_an_attack(void **state)
+{
+    (void)state;
+    open_editor(t.h.server);
+    Ed *ed = t.ed;
+    const Rig *rig = ed->rig;
+    assert_true(ed->server.online);
+    assert_string_equal(ed->doc.attack.name, "Overhead Cleave");
+
+    /* The guide greets a new player and stays dismissed. */
+    assert_true(ed->guide_open);
+    click_widget("Got it##guide");
+    assert_false(ed->guide_open);
+    char conf[600], text[256], err[64];
+    snprintf(conf, sizeof conf, "cat '%s/fight/fight.conf'", t.config);
+    assert_int_equal(test_run(conf, NULL, text, sizeof text, err, sizeof err), 0);
+    assert_non_null(strstr(text, "guide_dismissed 1"));
+
+    /* Pick the lower arm with a click: selected, nothing to undo. */
+    Mat4 world[RIG_NODES];
+    shown_world(world);
+    Vec3 mid = vec3_lerp(mat4_get_translation(&world[RIG_LOWER_ARM]),
+                         rig_bone_end(rig, world, ARM_LOWER), 0.5f);
+    double x, y;
+    on_screen(mid, &x, &y);
+    assert_int_equal(ed->bone, ARM_UPPER);
+    click_at(x, y, 0);
+    assert_int_equal(ed->bone, ARM_LOWER);
+    assert_false(ed_undo_can_undo(&ed->undo));
+
+    /* Drag it: up 40 px is +20 degrees of X, right 30 px +15 of Y. */
+    ArmPose before = ed->doc.pose;
+    move(x, y);
+    button(GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, 0);
+    for (int i = 1; i <= 4; i++)
+        move(x + 30.0 * i / 4, y - 40.0 * i / 4);
+    button(GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, 0);
+    assert_pose(&ed->doc.pose, ARM_LOWER, before.deg[ARM_LOWER].x + 20.0f,
+                before.deg[ARM_LOWER].y + 15.0f, 0.0f);
+    assert_pose(&ed->doc.pose, ARM_UPPER, before.deg[ARM_UPPER].x, 0.0f, 0.0f);
+    assert_string_equal(ed_undo_next_undo(&ed->undo), "turn lower_arm");
+
+    /* Type exact angles; one past its limit is held at the limit. */
+    type_into_slider("X [-60, 180]##upper_arm.x", "42.5");
+    assert_pose(&ed->doc.pose, ARM_UPPER, 42.5f, 0.0f, 0.0f);
+    assert_string_equal(ed_undo_next_undo(&ed->undo), "set upper_arm.x");
+    type_into_slider("X [0, 150]##lower_arm.x", "170");
+    assert_float_near(ed->doc.pose.deg[ARM_LOWER].x, 150.0, 0.0);
+
+    /* The start key, then a second pose as the end key (E on the keyboard). */
+    click_widget("Set start (S)");
+    ArmPose want_start = {{{42.5f, 0, 0}, {150.0f, 15.0f, 0}, {0, 0, 0}}};
+    assert_memory_equal(&ed->doc.attack.start, &want_start, sizeof want_start);
+    type_into_slider("X [-60, 180]##upper_arm.x", "100");
+    type_into_slider("X [0, 150]##lower_arm.x", "10");
+    key(GLFW_KEY_E, 0);
+    ArmPose want_end = {{{100.0f, 0, 0}, {10.0f, 15.0f, 0}, {0, 0, 0}}};
+    assert_memory_equal(&ed->doc.attack.end, &want_end, sizeof want_end);
+    assert_int_equal(ed->doc.key, ED_KEY_END);
+    ed_update(ed);
+    AttackStats st;
+    attack_stats(rig, &ed->doc.attack, NULL, &st);
+    assert_int_equal(ed->stats.active_ticks, st.active_ticks);
+
+    /* NLERP, by the panel and by N. */
+    click_widget("NLERP##interp");
+    assert_int_equal(ed->doc.attack.interp, INTERP_NLERP);
+    key(GLFW_KEY_N, 0);
+    assert_int_equal(ed->doc.attack.interp, INTERP_SLERP);
+    key(GLFW_KEY_N, 0);
+    assert_int_equal(ed->doc.attack.interp, INTERP_NLERP);
+
+    /* Drag the blade tip: IK puts the tip where the cursor's ray meets the
+     * plane through the tip facing the camera. */
+    ArmPose before_ik = ed->doc.pose;
+    Attack keys_before_ik = ed->doc.attack;
+    shown_world(world);
+    Vec3 base, tip;
+    rig_blade(rig, world, &base, &tip);
+    on_screen(tip, &x, &y);
+    assert_int_equal(ed->hover, ED_PICK_TIP);
+    button(GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, 0);
+    assert_int_equal(ed->drag, ED_DRAG_TIP);
+    double tx = x - 40.0, ty = y + 30.0;
+    for (int i = 1; i <= 5; i++)
+        move(x + (tx - x) * i / 5, y + (ty - y) * i / 5);
+    button(GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, 0);
+    Vec3 f, r, u;
+    Cam *cam = &ed->cam[ed->cam_kind];
+    cam_basis(cam, &f, &r, &u);
+    CamRay ray = cam_ray_at(cam, (float)tx, (float)ty, ed->view_w, ed->view_h);
+    float hit = ed_pick_ray_plane(&ray, tip, f);
+    assert_true(hit > 0.0f);
+    Vec3 target = vec3_add(ray.origin, vec3_scale(ray.dir, hit));
+    Vec3 now = ed_ik_tip(rig, &ed->doc.pose);
+    printf("test_editor_ui: the tip moved %.1f cm and ends %.2f mm from its target\n",
+           (double)vec3_distance(now, tip) * 100.0, (double)vec3_distance(now, target) * 1000.0);
+    assert_true(vec3_distance(now, tip) > 0.05f);
+    assert_true(vec3_distance(now, target) < 0.002f);
+    Err e;
+    if (pose_check(rig, &ed->doc.pose, "after IK", NULL, &e))
+        fail_msg("%s", e.msg);
+    assert_memory_equal(&ed->doc.pose.deg[ARM_HAND], &before_ik.deg[ARM_HAND], sizeof(Vec3));
+    assert_string_equal(ed_undo_next_undo(&ed->undo), "drag the blade tip");
+    assert_same_attack(&ed->doc.attack, &keys_before_ik);
+
+    /* Undo takes the drag back; redo makes it again; undo once more. */
+    ArmPose after_ik = ed->doc.pose;
+    key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
+    assert_memory_equal(&ed->doc.pose, &before_ik, sizeof before_ik);
+    key(GLFW_KEY_Z, GLFW_MOD_CONTROL | GLFW_MOD_SHIFT);
+    assert_memory_equal(&ed->doc.pose, &after_ik, sizeof after_ik);
+    key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
+    assert_memory_equal(&ed->doc.pose, &before_ik, sizeof before_ik);
+
+    /* Rename, and save to a file through the File panel. */
+    type_into_field("Name##name", "Test Cleave");
+    assert_string_equal(ed->doc.attack.name, "Test Cleave");
+    char path[512];
+    test_tmp_path(path, sizeof path, "editor_ui.json");
+    remove(path);
+    type_into_field("File##path", path);
+    assert_string_equal(ed->path_field, path);
+    click_widget("Save##file");
+    Attack want = {"Test Cleave", INTERP_NLERP, want_start, want_end};
+    Attack on_disk;
+    if (attack_load_file(rig, path, &on_disk, &e))
+        fail_msg("the saved file: %s", e.msg);
+    assert_same_attack(&on_disk, &want);
+    assert_same_attack(&ed->doc.attack, &want);
+    assert_false(ed_dirty(ed));
+
+    /* Save to the server, shared; the verdict names the new id. */
+    click_widget("Save to server##server");
+    assert_true(ed->server_id > 0);
+    assert_non_null(strstr(ed->message, "server: saved #"));
+    const ProtoListEntry *le = ed_server_find(&ed->server, ed->server_id);
+    assert_non_null(le);
+    assert_true(le - ed->server.list < ed->server.mine_count);
+    assert_int_equal(le->shared, 1);
+    int64_t id = ed->server_id;
+
+    /* Into the chain, and the chain into the loadout. */
+    click_widget("Add this attack##chain");
+
+    assert_int_equal(ed->chain.count, 1);
+    assert_int_equal(ed->chain.link[0].server_id, id);
+    click_widget("Save loadout##chain");
+    assert_false(ed->message_error);
+
+    /* What the server holds, asked by a client of its own. */
+    ClNet net;
+    if (cl_connect(&net, t.h.server, "test_editor_ui", 0, &e) ||
+        cl_account(&net, "tester", NULL, &e))
+        fail_msg("%s", e.msg);
+    ProtoAttackInfo info;
+    if (cl_attack_get(&net, id, &info, &e))
+        fail_msg("%s", e.msg);
+    assert_same_attack(&info.attack, &want);
+    assert_string_equal(info.owner, "tester");
+    assert_int_equal(info.shared, 1);
+    int64_t ids[PROTO_LOADOUT_MAX];
+    int n = 0;
+    if (cl_loadout_get(&net, ids, &n, &e))
+        fail_msg("%s", e.msg);
+    assert_int_equal(n, 1);
+    assert_int_equal(ids[0], id);
+    cl_close(&net);
+
+    /* The server goes away while editing: the save says so, the editor goes
+     * offline and keeps working on files. */
+    harness_kill(&t.h);
+    key(GLFW_KEY_S, GLFW_MOD_SHIFT); /* the start key back on the arm */
+    type_into_slider("Z [-45, 160]##upper_arm.z", "30");
+    key(GLFW_KEY_S, 0);
+    assert_float_near(ed->doc.attack.start.deg[ARM_UPPER].z, 30.0, 0.0);
+    click_widget("Save to server##server");
+    assert_false(ed->server.online);
+    assert_true(ed->message_error);
+    assert_non_null(strstr(ed->server.status, "offline"));
+    assert_non_null(strstr(ed->server.status, "working on files"));
+    assert_non_null(strstr(ed->title, "offline"));
+    click_widget("Save##file");
+    if (attack_load_file(rig, path, &on_disk, &e))
+        fail_msg("the file saved offline: %s", e.msg);
+    assert_same_attack(&on_disk, &ed->doc.attack);
+    assert_float_near(on_disk.start.deg[ARM_UPPER].z, 30.0, 0.0);
+
+    /* Back again: Connect, and the attack saved before is there. */
+    if (harness_restart(&t.h, NULL))
+        fail_msg("fightd did not restart");
+    click_widget("Connect##server");
+    assert_true(ed->server.online);
+    assert_non_null(ed_server_find(&ed->server, id));
+
+    /* Quitting with unsaved changes asks first. */
+    type_into_field("Name##name", "Test Cleave 2");
+    win_set_should_close(&t.app.win, 1);
+    frames(2);
+    assert_true(ed->quit_dialog);
+    assert_false(ed_done(ed));
+    click_widget("Cancel##quit");
+    assert_false(ed->quit_dialog);
+    click_widget("Save##file");
+    win_set_should_close(&t.app.win, 1);
+    frame();
+    assert_true(ed_done(ed));
+    close_editor();
+}
+
+/* A server that is down from the start: the editor opens offline, says so,
+ * and saves files. */
+static void test_server_down(void **state)
+{
+    (void)state;
+    char down[64];
+    snprintf(down, sizeof down, "127.0.0.1:%d", t.h.port);
+    harness_stop(&t.h);
+    open_editor(down);
+    Ed *ed = t.ed;
+    assert_false(ed->server.online);
+    assert_non_null(strstr(ed->server.status, "offline"));
+    assert_non_null(strstr(ed->server.status, "working on files"));
+    assert_true(ed->message_error);
+    double x, y;
+    widget_centre("Connect##server", &x, &y);
+    char path[512];
+    test_tmp_path(path, sizeof path, "editor_offline.json");
+    remove(path);
+    Err e;
+    if (ed_save_file(ed, path, &e))
+        fail_msg("%s", e.msg);
+    Attack a;
+    if (attack_load_file(ed->rig, path, &a, &e))
+        fail_msg("%s", e.msg);
+    assert_same_attack(&a, &ed->doc.attack);
+    /* the guide stays away: it was dismissed in the first test */
+    assert_false(ed->guide_open);
+    close_editor();
+}
+
+int main(int argc, char **argv)
+{
+    rt_need_display(argc, argv);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_author_an_attack),
+        cmocka_unit_test(test_server_down),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
