@@ -61,7 +61,7 @@ target_include_directories(fight_edcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fight_edcore PUBLIC fight_common)
 
 add_library(fight_app STATIC
-    cl_app.c cl_args.c cl_assets.c cl_config.c cl_edit.c cl_render.c cl_view.c cl_win.c
+    cl_app.c cl_args.c cl_assets.c cl_bench.c cl_config.c cl_edit.c cl_render.c cl_view.c cl_win.c
     r_gl.c r_scene.c r_skin.c r_target.c
     ui.cpp ui_font.c
     ed_edit.c ed_panels.c ed_server.c ed_view.c

@@ -2,6 +2,7 @@
 #include "cl_app.h"
 
 #include "mem.h"
+#include "r_target.h"
 
 #include <string.h>
 
@@ -25,6 +26,10 @@ int cl_app_open(ClApp *app, const ClAppDesc *desc, Err *e)
         cl_app_close(app);
         return rc;
     }
+    /* Antialiasing in the renderer's own framebuffer, on a GPU: a software
+     * rasteriser pays for every sample on the CPU (llvmpipe draws the editor
+     * at a third of the frame rate with 4). */
+    app->r->msaa = app->win.software ? 0 : R_TARGET_SAMPLES;
     app->ui_on = 1;
     return ERR_OK;
 }

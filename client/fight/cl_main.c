@@ -16,7 +16,7 @@ static void cl_on_signal(int sig)
     cl_stop = 1;
 }
 
-static const ClCommand *const cl_commands[] = {&cl_cmd_edit, &cl_cmd_render};
+static const ClCommand *const cl_commands[] = {&cl_cmd_edit, &cl_cmd_render, &cl_cmd_bench};
 #define CL_COMMAND_COUNT (sizeof cl_commands / sizeof cl_commands[0])
 
 static void cl_usage(FILE *out)

@@ -118,7 +118,7 @@ int win_open(Win *w, const WinDesc *desc, Err *e)
     glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
     glfwWindowHint(GLFW_SCALE_TO_MONITOR, GLFW_TRUE); /* high DPI: size in window units */
     glfwWindowHint(GLFW_VISIBLE, desc->hidden ? GLFW_FALSE : GLFW_TRUE);
-    glfwWindowHint(GLFW_SAMPLES, desc->samples < 0 ? 0 : (desc->samples ? desc->samples : 4));
+    glfwWindowHint(GLFW_SAMPLES, desc->samples > 0 ? desc->samples : 0);
     char title[WIN_TITLE_MAX];
     snprintf(title, sizeof title, "%s", desc->title ? desc->title : "Fight");
     win_glfw_code = 0;
@@ -144,6 +144,8 @@ int win_open(Win *w, const WinDesc *desc, Err *e)
     const char *rs = (const char *)glGetString(GL_RENDERER);
     snprintf(w->gl_version, sizeof w->gl_version, "%s", vs ? vs : "?");
     snprintf(w->gl_renderer, sizeof w->gl_renderer, "%s", rs ? rs : "?");
+    w->software = strstr(w->gl_renderer, "llvmpipe") || strstr(w->gl_renderer, "softpipe") ||
+                  strstr(w->gl_renderer, "swrast");
     if (version < 33) {
         int rc = err_set(e, ERR_VERSION,
                          "OpenGL 3.3 core is needed, and this display offers OpenGL %s on %s",

@@ -50,7 +50,8 @@ typedef struct WinDesc {
     int width, height; /* window units; 1280 x 720 */
     int hidden;        /* no window on screen: offscreen rendering only */
     int no_vsync;      /* swap as fast as possible (benchmarks) */
-    int samples;       /* multisampling of the window's framebuffer; 4; -1 for none */
+    int samples;       /* multisampling of the window's own framebuffer; 0 for none (the
+                        * renderer antialiases in a framebuffer of its own: r_scene.h) */
 } WinDesc;
 
 typedef struct Win {
@@ -66,6 +67,7 @@ typedef struct Win {
     WinEvent event[WIN_MAX_EVENTS];       /* the queue */
     WinEvent frame_event[WIN_MAX_EVENTS]; /* what win_events handed out */
     char gl_version[128], gl_renderer[128];
+    int software; /* the renderer is a software rasteriser (Mesa's llvmpipe, softpipe) */
 } Win;
 
 /* Opens the window and makes its context current. ERR_IO when there is no

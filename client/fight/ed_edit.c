@@ -251,32 +251,30 @@ void ed_play(Ed *ed, int on)
     }
 }
 
-void ed_undo(Ed *ed)
+/* Undo (back) or redo (forward), saying what was taken back or made again. */
+static void ed_history(Ed *ed, int forward)
 {
     char what[ED_UNDO_WHAT_MAX];
-    snprintf(what, sizeof what, "%s", ed_undo_next_undo(&ed->undo));
-    if (ed_undo_undo(&ed->undo, &ed->doc)) {
+    snprintf(what, sizeof what, "%s",
+             forward ? ed_undo_next_redo(&ed->undo) : ed_undo_next_undo(&ed->undo));
+    if (forward ? ed_undo_redo(&ed->undo, &ed->doc) : ed_undo_undo(&ed->undo, &ed->doc)) {
         ed->show = ED_SHOW_POSE;
         ed->playing = 0;
         snprintf(ed->name_field, sizeof ed->name_field, "%s", ed->doc.attack.name);
-        ed_say(ed, 0, "undid: %s", what);
+        ed_say(ed, 0, "%s: %s", forward ? "redid" : "undid", what);
     } else {
-        ed_say(ed, 0, "nothing to undo");
+        ed_say(ed, 0, "nothing to %s", forward ? "redo" : "undo");
     }
+}
+
+void ed_undo(Ed *ed)
+{
+    ed_history(ed, 0);
 }
 
 void ed_redo(Ed *ed)
 {
-    char what[ED_UNDO_WHAT_MAX];
-    snprintf(what, sizeof what, "%s", ed_undo_next_redo(&ed->undo));
-    if (ed_undo_redo(&ed->undo, &ed->doc)) {
-        ed->show = ED_SHOW_POSE;
-        ed->playing = 0;
-        snprintf(ed->name_field, sizeof ed->name_field, "%s", ed->doc.attack.name);
-        ed_say(ed, 0, "redid: %s", what);
-    } else {
-        ed_say(ed, 0, "nothing to redo");
-    }
+    ed_history(ed, 1);
 }
 
 float ed_move_tip(Ed *ed, Vec3 target)

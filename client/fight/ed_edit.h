@@ -54,6 +54,8 @@ typedef enum EdDrag {
     ED_DRAG_CLICK  /* pressed on nothing; becomes XY on moving */
 } EdDrag;
 
+typedef enum EdOpen { ED_OPEN_NONE = 0, ED_OPEN_FILE, ED_OPEN_STOCK, ED_OPEN_SERVER } EdOpen;
+
 typedef struct Ed {
     const Rig *rig;
     EdDoc doc;
@@ -106,8 +108,7 @@ typedef struct Ed {
     int guide_open;
     int quit_dialog;
     int quit;
-    /* An open that would drop unsaved changes waits for a yes: */
-    enum { ED_OPEN_NONE, ED_OPEN_FILE, ED_OPEN_STOCK, ED_OPEN_SERVER } pending;
+    EdOpen pending; /* an open that would drop unsaved changes waits for a yes */
     int64_t pending_id;
 
     char message[ED_MESSAGE_MAX];

@@ -195,7 +195,7 @@ static void ed_open_pending(Ed *ed)
 }
 
 /* Opens now, or asks first when that would drop unsaved changes. */
-static void ed_ask_open(Ed *ed, int what, int64_t id)
+static void ed_ask_open(Ed *ed, EdOpen what, int64_t id)
 {
     ed->pending = what;
     ed->pending_id = id;

@@ -215,36 +215,41 @@ void r_shutdown(R *r)
     }
     r_skin_mesh_free(&r->dummy_gpu);
     skin_free(&r->dummy);
+    r_target_free(&r->msaa_target);
     r_skinner_free(&r->skin);
     memset(r, 0, sizeof *r);
 }
 
 /* ---- Drawing ---- */
 
-/* Uploads the palette of mesh for pose (body places the fighter, NULL:
- * fighter space) and returns the world matrices in world. */
-static void r_arm_palette(R *r, const ArmMesh *mesh, const ArmRot *pose, const Mat4 *body,
-                          Mat4 world[RIG_NODES], Mat4 palette[RIG_NODES])
+static ArmMeshKind r_mode_mesh(RMode mode)
 {
+    return mode == R_MODE_SEGMENTS ? ARMMESH_SEGMENTS
+                                   : (mode == R_MODE_RIGID ? ARMMESH_RIGID_SKIN : ARMMESH_WEIGHTED);
+}
+
+/* body places the fighter (NULL: fighter space). */
+static void r_arm_prepare(R *r, RArm *arm, RMode mode, const ArmRot *pose, const Mat4 *body)
+{
+    Mat4 world[RIG_NODES];
     DQuat dq[RIG_NODES];
+    arm->kind = r_mode_mesh(mode);
+    const Skin *skin = &r->mesh[arm->kind].skin;
     rig_world(r->rig, body, pose, world);
-    skin_palette(&mesh->skin, world, palette);
-    skin_palette_dq(palette, mesh->skin.joint_count, dq);
-    r_skin_palette(&r->skin, palette, dq, mesh->skin.joint_count);
+    skin_palette(skin, world, arm->palette);
+    skin_palette_dq(arm->palette, skin->joint_count, dq);
+    arm->slot = r_skin_slot_add(&r->skin, arm->palette, dq, skin->joint_count);
 }
 
 /* The arm in a render mode. color NULL: the mode's own colours (opaque);
  * else every part in that rgba (a ghost). */
-static void r_draw_arm(R *r, RMode mode, const ArmRot *pose, const Mat4 *body, const float *color,
-                       int tint_bone, int heat_bone, int hit_zone)
+static void r_draw_arm(R *r, const RArm *arm, RMode mode, const float *color, int tint_bone,
+                       int heat_bone, int hit_zone)
 {
-    ArmMeshKind kind = mode == R_MODE_SEGMENTS
-                           ? ARMMESH_SEGMENTS
-                           : (mode == R_MODE_RIGID ? ARMMESH_RIGID_SKIN : ARMMESH_WEIGHTED);
+    ArmMeshKind kind = arm->kind;
     const ArmMesh *mesh = &r->mesh[kind];
     const RSkinMesh *gpu = &r->gpu[kind];
-    Mat4 world[RIG_NODES], palette[RIG_NODES];
-    r_arm_palette(r, mesh, pose, body, world, palette);
+    r_skin_slot_bind(&r->skin, arm->slot);
     RSkinning skinning =
         mode == R_MODE_RIGID ? R_SKIN_RIGID : (mode == R_MODE_DQS ? R_SKIN_DQS : R_SKIN_LBS);
     RShade shade = R_SHADE_PLAIN;
@@ -272,7 +277,7 @@ static void r_draw_arm(R *r, RMode mode, const ArmRot *pose, const Mat4 *body, c
                                 : r_skin_color);
         if (kind == ARMMESH_SEGMENTS && part->joint >= 0) {
             /* Figure 2: an object attached to a bone, moved by its matrix. */
-            r_skin_set(&r->skin, R_SKIN_MODEL, &palette[part->joint], c,
+            r_skin_set(&r->skin, R_SKIN_MODEL, &arm->palette[part->joint], c,
                        is_blade ? R_SHADE_PLAIN : shade, heat_joint, tint);
         } else {
             r_skin_set(&r->skin, skinning, NULL, c, is_blade ? R_SHADE_PLAIN : shade, heat_joint,
@@ -282,10 +287,14 @@ static void r_draw_arm(R *r, RMode mode, const ArmRot *pose, const Mat4 *body, c
     }
 }
 
-static void r_draw_dummy(R *r, const RScene *s)
+static Mat4 r_dummy_body(const RScene *s)
 {
-    float distance = s->opponent_m > 0.0f ? s->opponent_m : RULES_STANDARD_DISTANCE_M;
-    Mat4 body = swing_opponent_body(distance);
+    return swing_opponent_body(s->opponent_m > 0.0f ? s->opponent_m : RULES_STANDARD_DISTANCE_M);
+}
+
+static void r_draw_dummy(R *r, const RScene *s, const RArm *arm)
+{
+    Mat4 body = r_dummy_body(s);
     r_skin_set(&r->skin, R_SKIN_MODEL, &body,
                s->opponent_hit_zone == HURT_TORSO ? r_hit_color : r_dummy_color, R_SHADE_PLAIN, -1,
                NULL);
@@ -294,9 +303,7 @@ static void r_draw_dummy(R *r, const RScene *s)
                s->opponent_hit_zone == HURT_HEAD ? r_hit_color : r_dummy_color, R_SHADE_PLAIN, -1,
                NULL);
     r_skin_draw(&r->dummy_gpu, r->dummy_head_first, r->dummy_head_indices);
-    ArmRot rest;
-    pose_to_rot(&r->rig->rest, &rest);
-    r_draw_arm(r, R_MODE_WEIGHTED, &rest, &body, r_dummy_color, -1, 0, s->opponent_hit_zone);
+    r_draw_arm(r, arm, R_MODE_WEIGHTED, r_dummy_color, -1, 0, s->opponent_hit_zone);
 }
 
 static void r_draw_body(R *r, const RScene *s)
@@ -387,7 +394,31 @@ static void r_draw_floor(R *r, const Mat4 *view_proj, Vec3 eye)
     glDrawArrays(GL_TRIANGLE_FAN, 0, 4);
 }
 
+static void r_draw_scene(R *r, const RScene *s, const Cam *cam, int width, int height);
+
 void r_draw(R *r, const RScene *s, const Cam *cam, int width, int height)
+{
+    GLint dest = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &dest);
+    if (r->msaa > 1) {
+        RTarget *t = &r->msaa_target;
+        if (t->width != width || t->height != height || !t->fbo) {
+            Err e;
+            r_target_free(t);
+            if (r_target_init_samples(t, width, height, r->msaa, &e))
+                r->msaa = 0; /* the driver refuses: draw without */
+        }
+    }
+    if (r->msaa > 1) {
+        r_target_bind(&r->msaa_target);
+        r_draw_scene(r, s, cam, width, height);
+        r_target_resolve_to(&r->msaa_target, (GLuint)dest);
+    } else {
+        r_draw_scene(r, s, cam, width, height);
+    }
+}
+
+static void r_draw_scene(R *r, const RScene *s, const Cam *cam, int width, int height)
 {
     glViewport(0, 0, width, height);
     glClearColor(r_background[0], r_background[1], r_background[2], 1.0f);
@@ -406,6 +437,22 @@ void r_draw(R *r, const RScene *s, const Cam *cam, int width, int height)
     if (!s->no_floor)
         r_draw_floor(r, &vp, eye);
 
+    /* Every arm's palette first, in one upload. */
+    RArm *arms = r->arms;
+    RMode ghost_mode = s->mode == R_MODE_WEIGHTS ? R_MODE_WEIGHTED : s->mode;
+    int ghosts = s->ghost_count < R_MAX_GHOSTS ? s->ghost_count : R_MAX_GHOSTS;
+    r_skin_slots_begin(&r->skin);
+    r_arm_prepare(r, &arms[0], s->mode, &s->arm, NULL);
+    if (s->opponent) {
+        ArmRot rest;
+        Mat4 body = r_dummy_body(s);
+        pose_to_rot(&r->rig->rest, &rest);
+        r_arm_prepare(r, &arms[1], R_MODE_WEIGHTED, &rest, &body);
+    }
+    for (int g = 0; g < ghosts; g++)
+        r_arm_prepare(r, &arms[2 + g], ghost_mode, &s->ghost[g].pose, NULL);
+    r_skin_slots_upload(&r->skin);
+
     glEnable(GL_CULL_FACE);
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
@@ -413,23 +460,21 @@ void r_draw(R *r, const RScene *s, const Cam *cam, int width, int height)
     if (s->body)
         r_draw_body(r, s);
     if (s->opponent)
-        r_draw_dummy(r, s);
+        r_draw_dummy(r, s, &arms[1]);
     if (!s->hide_arm)
-        r_draw_arm(r, s->mode, &s->arm, NULL, NULL, s->tint_bone, s->heat_bone, -1);
+        r_draw_arm(r, &arms[0], s->mode, NULL, s->tint_bone, s->heat_bone, -1);
     r_draw_markers(r, s);
 
     /* Ghosts: each one's nearest surface only (a depth pass, then colour where
      * the depth matches), so a ghost reads as one translucent arm. */
     glEnable(GL_BLEND);
     glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    RMode ghost_mode = s->mode == R_MODE_WEIGHTS ? R_MODE_WEIGHTED : s->mode;
-    r_skin_begin(&r->skin, &vp, eye);
-    for (int g = 0; g < s->ghost_count && g < R_MAX_GHOSTS; g++) {
+    for (int g = 0; g < ghosts; g++) {
         glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-        r_draw_arm(r, ghost_mode, &s->ghost[g].pose, NULL, s->ghost[g].color, -1, 0, -1);
+        r_draw_arm(r, &arms[2 + g], ghost_mode, s->ghost[g].color, -1, 0, -1);
         glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
         glDepthMask(GL_FALSE);
-        r_draw_arm(r, ghost_mode, &s->ghost[g].pose, NULL, s->ghost[g].color, -1, 0, -1);
+        r_draw_arm(r, &arms[2 + g], ghost_mode, s->ghost[g].color, -1, 0, -1);
         glDepthMask(GL_TRUE);
     }
 

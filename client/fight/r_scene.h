@@ -24,6 +24,7 @@
 #include "armmesh.h"
 #include "cam.h"
 #include "r_skin.h"
+#include "r_target.h"
 #include "rig.h"
 
 #define R_MAX_GHOSTS 24
@@ -88,6 +89,14 @@ typedef struct RFlatVertex {
     float c[4];
 } RFlatVertex;
 
+/* An arm to draw this frame: its mesh, its palette and the palette's slot
+ * among the frame's (all uploaded before the first draw). */
+typedef struct RArm {
+    ArmMeshKind kind;
+    int slot;
+    Mat4 palette[RIG_NODES];
+} RArm;
+
 typedef struct R {
     const Rig *rig;
     RSkinner skin;
@@ -100,6 +109,9 @@ typedef struct R {
     GLint flat_view_proj, floor_view_proj, floor_half, floor_eye;
     GLuint flat_vao, flat_vbo, floor_vao, floor_vbo;
     RFlatVertex flat[6 * R_MAX_TRAIL + 2 * R_MAX_LINES];
+    RArm arms[R_MAX_GHOSTS + 2]; /* this frame's: the fighter's, the dummy's, the ghosts */
+    int msaa;            /* samples to antialias with in a framebuffer of R's own (0: none) */
+    RTarget msaa_target; /* that framebuffer, resized with the view */
 } R;
 
 /* "segments", "rigid", "weighted", "dqs", "weights"; r_mode_find gives
@@ -113,7 +125,8 @@ int r_init(R *r, const Rig *rig, Err *e);
 void r_shutdown(R *r);
 
 /* Clears and draws the scene into the bound framebuffer's viewport of
- * width x height pixels (the aspect is theirs). */
+ * width x height pixels (the aspect is theirs). With msaa set, it is drawn
+ * multisampled into R's own framebuffer and resolved into the bound one. */
 void r_draw(R *r, const RScene *scene, const Cam *cam, int width, int height);
 
 /* An empty scene: the arm at rest in weighted mode, no ghosts, no trail. */

@@ -2,9 +2,13 @@
  * feedback read-back (see r_skin.h). */
 #include "r_skin.h"
 
+#include "mem.h"
 #include "r_gl.h"
 
 #include <string.h>
+
+#define R_SKIN_MAT_BYTES (SKIN_MAX_JOINTS * sizeof(Mat4))
+#define R_SKIN_DQ_BYTES (SKIN_MAX_JOINTS * sizeof(DQuat))
 
 static void r_skin_uniforms(GLuint p, RSkinUniforms *u)
 {
@@ -43,17 +47,27 @@ int r_skinner_init(RSkinner *r, Err *e)
     }
     r_skin_uniforms(r->program, &r->u);
     r_skin_uniforms(r->feedback, &r->fu);
+    GLint align = 256;
+    glGetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &align);
+    size_t a = align > 0 ? (size_t)align : 256;
+    r->mat_stride = (R_SKIN_MAT_BYTES + a - 1) / a * a;
+    r->dq_stride = (R_SKIN_DQ_BYTES + a - 1) / a * a;
+    r->stage_mat = mem_calloc(R_SKIN_SLOTS, r->mat_stride);
+    r->stage_dq = mem_calloc(R_SKIN_SLOTS, r->dq_stride);
+    if (!r->stage_mat || !r->stage_dq) {
+        r_skinner_free(r);
+        return err_set(e, ERR_NOMEM, "out of memory for the palettes");
+    }
     glGenBuffers(1, &r->ubo_mat);
     glBindBuffer(GL_UNIFORM_BUFFER, r->ubo_mat);
-    glBufferData(GL_UNIFORM_BUFFER, (GLsizeiptr)(SKIN_MAX_JOINTS * sizeof(Mat4)), NULL,
+    glBufferData(GL_UNIFORM_BUFFER, (GLsizeiptr)(R_SKIN_SLOTS * r->mat_stride), NULL,
                  GL_DYNAMIC_DRAW);
     glGenBuffers(1, &r->ubo_dq);
     glBindBuffer(GL_UNIFORM_BUFFER, r->ubo_dq);
-    glBufferData(GL_UNIFORM_BUFFER, (GLsizeiptr)(SKIN_MAX_JOINTS * sizeof(DQuat)), NULL,
+    glBufferData(GL_UNIFORM_BUFFER, (GLsizeiptr)(R_SKIN_SLOTS * r->dq_stride), NULL,
                  GL_DYNAMIC_DRAW);
     glBindBuffer(GL_UNIFORM_BUFFER, 0);
-    glBindBufferBase(GL_UNIFORM_BUFFER, R_SKIN_UBO_MAT, r->ubo_mat);
-    glBindBufferBase(GL_UNIFORM_BUFFER, R_SKIN_UBO_DQ, r->ubo_dq);
+    r_skin_slot_bind(r, 0);
     glGenQueries(1, &r->query);
     return r_gl_check("setting up the skinning shaders", e);
 }
@@ -70,6 +84,8 @@ void r_skinner_free(RSkinner *r)
         glDeleteBuffers(1, &r->ubo_dq);
     if (r->tf_buffer[0])
         glDeleteBuffers(2, r->tf_buffer);
+    mem_free(r->stage_mat);
+    mem_free(r->stage_dq);
     if (r->query)
         glDeleteQueries(1, &r->query);
     memset(r, 0, sizeof *r);
@@ -127,15 +143,56 @@ void r_skin_mesh_free(RSkinMesh *m)
     memset(m, 0, sizeof *m);
 }
 
+void r_skin_slots_begin(RSkinner *r)
+{
+    r->slot_count = 0;
+}
+
+int r_skin_slot_add(RSkinner *r, const Mat4 *palette, const DQuat *dq, int n)
+{
+    if (r->slot_count >= R_SKIN_SLOTS || n < 0 || n > SKIN_MAX_JOINTS)
+        return -1;
+    int slot = r->slot_count++;
+    memcpy(r->stage_mat + (size_t)slot * r->mat_stride, palette, (size_t)n * sizeof(Mat4));
+    if (dq)
+        memcpy(r->stage_dq + (size_t)slot * r->dq_stride, dq, (size_t)n * sizeof(DQuat));
+    return slot;
+}
+
+void r_skin_slots_upload(RSkinner *r)
+{
+    if (r->slot_count == 0)
+        return;
+    /* A fresh store each frame: the driver need not wait for last frame's draws. */
+    glBindBuffer(GL_UNIFORM_BUFFER, r->ubo_mat);
+    glBufferData(GL_UNIFORM_BUFFER, (GLsizeiptr)(R_SKIN_SLOTS * r->mat_stride), NULL,
+                 GL_DYNAMIC_DRAW);
+    glBufferSubData(GL_UNIFORM_BUFFER, 0, (GLsizeiptr)((size_t)r->slot_count * r->mat_stride),
+                    r->stage_mat);
+    glBindBuffer(GL_UNIFORM_BUFFER, r->ubo_dq);
+    glBufferData(GL_UNIFORM_BUFFER, (GLsizeiptr)(R_SKIN_SLOTS * r->dq_stride), NULL,
+                 GL_DYNAMIC_DRAW);
+    glBufferSubData(GL_UNIFORM_BUFFER, 0, (GLsizeiptr)((size_t)r->slot_count * r->dq_stride),
+                    r->stage_dq);
+    glBindBuffer(GL_UNIFORM_BUFFER, 0);
+}
+
+void r_skin_slot_bind(RSkinner *r, int slot)
+{
+    if (slot < 0)
+        slot = 0;
+    glBindBufferRange(GL_UNIFORM_BUFFER, R_SKIN_UBO_MAT, r->ubo_mat,
+                      (GLintptr)((size_t)slot * r->mat_stride), (GLsizeiptr)R_SKIN_MAT_BYTES);
+    glBindBufferRange(GL_UNIFORM_BUFFER, R_SKIN_UBO_DQ, r->ubo_dq,
+                      (GLintptr)((size_t)slot * r->dq_stride), (GLsizeiptr)R_SKIN_DQ_BYTES);
+}
+
 void r_skin_palette(RSkinner *r, const Mat4 *palette, const DQuat *dq, int n)
 {
-    glBindBuffer(GL_UNIFORM_BUFFER, r->ubo_mat);
-    glBufferSubData(GL_UNIFORM_BUFFER, 0, (GLsizeiptr)((size_t)n * sizeof(Mat4)), palette);
-    if (dq) {
-        glBindBuffer(GL_UNIFORM_BUFFER, r->ubo_dq);
-        glBufferSubData(GL_UNIFORM_BUFFER, 0, (GLsizeiptr)((size_t)n * sizeof(DQuat)), dq);
-    }
-    glBindBuffer(GL_UNIFORM_BUFFER, 0);
+    r_skin_slots_begin(r);
+    r_skin_slot_add(r, palette, dq, n);
+    r_skin_slots_upload(r);
+    r_skin_slot_bind(r, 0);
 }
 
 void r_skin_begin(RSkinner *r, const Mat4 *view_proj, Vec3 eye)

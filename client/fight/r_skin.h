@@ -6,6 +6,11 @@
  * and skin_palette_dq, uploaded to two std140 uniform blocks (SkinPalette,
  * SkinPaletteDq) at binding points R_SKIN_UBO_MAT and R_SKIN_UBO_DQ.
  *
+ * A frame's palettes go up together (r_skin_slot_add for each arm, then
+ * r_skin_slots_upload) and each draw binds its own range of the blocks
+ * (r_skin_slot_bind): rewriting one small buffer between draws would make a
+ * driver wait for the draws before it (llvmpipe flushes its whole scene).
+ *
  * r_skin_feedback runs the same vertex shader with the rasteriser off and
  * reads the skinned world positions and normals back through transform
  * feedback: the tests compare them with the CPU's, the benchmark times them.
@@ -23,6 +28,9 @@
 
 #define R_SKIN_UBO_MAT 0
 #define R_SKIN_UBO_DQ 1
+/* Palettes a frame can hold: every arm drawn (the fighter's, the dummy's,
+ * each ghost) has one, all uploaded at once. */
+#define R_SKIN_SLOTS 40
 
 /* How arm.vert carries a vertex (its u_skinning). */
 typedef enum RSkinning {
@@ -49,7 +57,10 @@ typedef struct RSkinner {
     GLuint feedback; /* the same, capturing v_position and v_normal */
     RSkinUniforms u, fu;
     GLuint ubo_mat, ubo_dq;
-    GLuint tf_buffer[2]; /* positions, normals; grown as needed */
+    size_t mat_stride, dq_stride; /* bytes per slot: the blocks, rounded to the offset alignment */
+    int slot_count;
+    unsigned char *stage_mat, *stage_dq; /* R_SKIN_SLOTS slots each */
+    GLuint tf_buffer[2];                 /* positions, normals; grown as needed */
     size_t tf_bytes;
     GLuint query;
 } RSkinner;
@@ -60,8 +71,16 @@ void r_skinner_free(RSkinner *r);
 int r_skin_mesh_upload(RSkinMesh *m, const Skin *s, Err *e);
 void r_skin_mesh_free(RSkinMesh *m);
 
-/* Uploads n palette matrices and, when dq is not NULL, their dual quaternions. */
+/* Uploads n palette matrices and, when dq is not NULL, their dual quaternions,
+ * as the only slot (the tests and the benchmark's one mesh). */
 void r_skin_palette(RSkinner *r, const Mat4 *palette, const DQuat *dq, int n);
+
+/* A frame's palettes: start, add each (the slot's index, or -1 when full),
+ * upload them all, then bind one before each draw. */
+void r_skin_slots_begin(RSkinner *r);
+int r_skin_slot_add(RSkinner *r, const Mat4 *palette, const DQuat *dq, int n);
+void r_skin_slots_upload(RSkinner *r);
+void r_skin_slot_bind(RSkinner *r, int slot);
 
 /* Binds the draw program and sets the uniforms every draw shares. */
 void r_skin_begin(RSkinner *r, const Mat4 *view_proj, Vec3 eye);

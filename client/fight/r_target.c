@@ -10,13 +10,18 @@
 
 int r_target_init(RTarget *t, int width, int height, Err *e)
 {
+    return r_target_init_samples(t, width, height, R_TARGET_SAMPLES, e);
+}
+
+int r_target_init_samples(RTarget *t, int width, int height, int samples, Err *e)
+{
     memset(t, 0, sizeof *t);
     if (width < 1 || height < 1 || width > R_TARGET_MAX_SIZE || height > R_TARGET_MAX_SIZE)
         return err_set(e, ERR_RANGE, "image size %dx%d is outside 1x1 .. %dx%d", width, height,
                        R_TARGET_MAX_SIZE, R_TARGET_MAX_SIZE);
     GLint max_samples = 0;
     glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-    t->samples = max_samples < R_TARGET_SAMPLES ? (int)max_samples : R_TARGET_SAMPLES;
+    t->samples = max_samples < samples ? (int)max_samples : samples;
     t->width = width;
     t->height = height;
     glGenRenderbuffers(1, &t->color);
@@ -68,12 +73,18 @@ void r_target_bind(const RTarget *t)
     glViewport(0, 0, t->width, t->height);
 }
 
-int r_target_read(const RTarget *t, uint8_t *rgba, Err *e)
+void r_target_resolve_to(const RTarget *t, GLuint fbo)
 {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, t->fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t->resolve_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo);
     glBlitFramebuffer(0, 0, t->width, t->height, 0, 0, t->width, t->height, GL_COLOR_BUFFER_BIT,
                       GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+}
+
+int r_target_read(const RTarget *t, uint8_t *rgba, Err *e)
+{
+    r_target_resolve_to(t, t->resolve_fbo);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, t->resolve_fbo);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, t->width, t->height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);

@@ -26,9 +26,13 @@ typedef struct RTarget {
 /* ERR_RANGE for a size outside [1, R_TARGET_MAX_SIZE]; ERR_INTERNAL when the
  * driver refuses the framebuffer. */
 int r_target_init(RTarget *t, int width, int height, Err *e);
+/* The same with samples (at most the driver's) instead of R_TARGET_SAMPLES. */
+int r_target_init_samples(RTarget *t, int width, int height, int samples, Err *e);
 void r_target_free(RTarget *t);
 /* Binds the target for drawing (viewport included). */
 void r_target_bind(const RTarget *t);
+/* Resolves the target into the framebuffer fbo (same size; colour only). */
+void r_target_resolve_to(const RTarget *t, GLuint fbo);
 /* Resolves and reads the pixels into rgba (width * height * 4 bytes). */
 int r_target_read(const RTarget *t, uint8_t *rgba, Err *e);
 

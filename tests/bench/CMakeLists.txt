@@ -2,6 +2,7 @@
 pkg_check_modules(BENCH_CGLM REQUIRED IMPORTED_TARGET cglm)
 pkg_check_modules(BENCH_ASSIMP REQUIRED IMPORTED_TARGET assimp)
 add_executable(fight-bench bench_main.c bench.c bench_slerp.c bench_skin.c bench_bvh.c bench_server.c
+               bench_render.c
                ${CMAKE_SOURCE_DIR}/tests/integration/harness.c)
 target_link_libraries(fight-bench PRIVATE fight_common fight_client PkgConfig::BENCH_CGLM
                       PkgConfig::BENCH_ASSIMP m)
@@ -12,5 +13,9 @@ file(MAKE_DIRECTORY ${BENCH_TMP})
 target_compile_definitions(fight-bench PRIVATE FIGHT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                            FIGHT_TEST_TMP="${BENCH_TMP}" FIGHT_CMU_BVH_DIR="${FIGHT_CMU_BVH_DIR}")
 add_dependencies(fight-bench fightd)
+# The render group launches the game client (client/fight/cl_bench.c).
+if(TARGET fight)
+    add_dependencies(fight-bench fight)
+endif()
 # A smoke run keeps the benchmarks from rotting; it measures nothing.
 add_test(NAME bench_smoke COMMAND fight-bench --quick)

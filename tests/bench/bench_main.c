@@ -6,13 +6,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-extern const BenchGroup bench_group_slerp, bench_group_skin, bench_group_bvh, bench_group_server;
+extern const BenchGroup bench_group_slerp, bench_group_skin, bench_group_bvh, bench_group_server,
+    bench_group_render;
 
 static const BenchGroup *const bench_groups[] = {
-    &bench_group_slerp,
-    &bench_group_skin,
-    &bench_group_bvh,
-    &bench_group_server,
+    &bench_group_slerp,  &bench_group_skin,   &bench_group_bvh,
+    &bench_group_server, &bench_group_render,
 };
 #define BENCH_GROUP_COUNT (sizeof bench_groups / sizeof bench_groups[0])
 

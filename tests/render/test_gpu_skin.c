@@ -25,7 +25,7 @@ static int setup(void **state)
 {
     (void)state;
     Err e;
-    WinDesc d = {.title = "test_gpu_skin", .width = 64, .height = 64, .hidden = 1, .samples = -1};
+    WinDesc d = {.title = "test_gpu_skin", .width = 64, .height = 64, .hidden = 1};
     if (win_open(&win, &d, &e)) {
         fprintf(stderr, "test_gpu_skin: %s\n", e.msg);
         return -1;
@@ -95,18 +95,6 @@ static void check(const char *what, Worst w)
                  what, (double)w.pos, (double)w.norm, (double)POS_TOL, (double)NORM_TOL);
 }
 
-static ArmPose random_pose(TestRng *r, const Rig *rig)
-{
-    ArmPose p;
-    for (int b = 0; b < ARM_BONES; b++) {
-        const RigBone *rb = &rig->bone[b];
-        p.deg[b] = vec3_make(test_rng_float(r, rb->min_deg[0], rb->max_deg[0]),
-                             test_rng_float(r, rb->min_deg[1], rb->max_deg[1]),
-                             test_rng_float(r, rb->min_deg[2], rb->max_deg[2]));
-    }
-    return p;
-}
-
 static void test_arm_meshes(void **state)
 {
     (void)state;
@@ -127,7 +115,7 @@ static void test_arm_meshes(void **state)
         for (int i = 0; i < 40; i++) {
             /* random legal poses, and the extremes: the elbow at its limit,
              * the wrist twisted to its limit */
-            ArmPose p = random_pose(&rng, &rig);
+            ArmPose p = test_rng_pose(&rng, &rig);
             if (i == 0)
                 p = (ArmPose){{{90, 0, 0}, {150, 0, 0}, {0, 90, 0}}};
             if (i == 1)

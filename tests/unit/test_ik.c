@@ -8,20 +8,6 @@
 #include "ed_ik.h"
 #include "swing.h"
 
-static float rand_axis(TestRng *r, const RigBone *b, int axis)
-{
-    return test_rng_float(r, b->min_deg[axis], b->max_deg[axis]);
-}
-
-static ArmPose random_pose(TestRng *r, const Rig *rig)
-{
-    ArmPose p;
-    for (int b = 0; b < ARM_BONES; b++)
-        p.deg[b] = vec3_make(rand_axis(r, &rig->bone[b], 0), rand_axis(r, &rig->bone[b], 1),
-                             rand_axis(r, &rig->bone[b], 2));
-    return p;
-}
-
 static void assert_within_limits(const Rig *rig, const ArmPose *p)
 {
     Err e;
@@ -60,7 +46,7 @@ static void test_reaches_from_nearby(void **state)
     test_rng_seed(&rng, 2024);
     float worst = 0.0f;
     for (int i = 0; i < 200; i++) {
-        ArmPose goal = random_pose(&rng, &rig);
+        ArmPose goal = test_rng_pose(&rng, &rig);
         Vec3 target = ed_ik_tip(&rig, &goal);
         ArmPose from = goal;
         from.deg[ARM_UPPER].x += test_rng_float(&rng, -25.0f, 25.0f);
@@ -89,7 +75,7 @@ static void test_reaches_from_rest(void **state)
     test_rng_seed(&rng, 7);
     int reached = 0, n = 300;
     for (int i = 0; i < n; i++) {
-        ArmPose goal = random_pose(&rng, &rig);
+        ArmPose goal = test_rng_pose(&rng, &rig);
         /* the hand and the forearm's twist as the rest pose has them, so the
          * target is one IK can reach from rest */
         goal.deg[ARM_LOWER].y = rig.rest.deg[ARM_LOWER].y;

@@ -37,6 +37,18 @@ Quat test_rng_quat(TestRng *r)
                                     (float)(b * sin(tau * u3)), (float)(b * cos(tau * u3))));
 }
 
+ArmPose test_rng_pose(TestRng *r, const Rig *rig)
+{
+    ArmPose p;
+    for (int b = 0; b < ARM_BONES; b++) {
+        const RigBone *rb = &rig->bone[b];
+        p.deg[b] = vec3_make(test_rng_float(r, rb->min_deg[0], rb->max_deg[0]),
+                             test_rng_float(r, rb->min_deg[1], rb->max_deg[1]),
+                             test_rng_float(r, rb->min_deg[2], rb->max_deg[2]));
+    }
+    return p;
+}
+
 float test_quat_diff(Quat a, Quat b)
 {
     if (quat_dot(a, b) < 0.0f)

@@ -32,6 +32,9 @@ float test_rng_float(TestRng *r, float lo, float hi);
 /* A uniformly distributed random unit quaternion. */
 Quat test_rng_quat(TestRng *r);
 
+/* A pose with every angle uniform within the rig's limits. */
+ArmPose test_rng_pose(TestRng *r, const Rig *rig);
+
 /* Largest component difference between two rotations, up to the sign of q. */
 float test_quat_diff(Quat a, Quat b);
 

@@ -1,0 +1,223 @@
+/* cl_bench: `fight bench`, the probe fight-bench's render group runs (see
+ * tests/bench/bench_render.c and the README's "Benchmarks"). It prints
+ * samples, one "key run value" line each, and fight-bench takes the medians:
+ *
+ *   first_frame_at_s 0 T   with --first-frame: the CLOCK_MONOTONIC second at
+ *                          which the editor's first frame was on screen (the
+ *                          caller knows when it launched us), then exits
+ *   fps R F                the editor at --size (1280x720) with the default
+ *                          arm, ghosts, trail and dummy, the swing playing in
+ *                          a loop, vsync off: --frames frames per run
+ *   gpu_lbs_ms R T         one GPU skinning pass of --vertices vertices
+ *   gpu_dqs_ms R T         (transform feedback into a buffer, glFinish)
+ *   cpu_lbs_ms R T         common/skin.h's best path on the same skin and
+ *   cpu_dqs_ms R T         palette, positions and normals
+ *
+ * The skin is 4 random influences per vertex over 64 joints and a random
+ * rigid palette, like fight-bench's skin group. */
+#include "cl.h"
+
+#include "cl_app.h"
+#include "ed_edit.h"
+#include "mem.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#define BENCH_WARMUP_FRAMES 20
+#define BENCH_SKIN_CALLS 10
+
+typedef struct BenchArgs {
+    int runs, frames, vertices, width, height, first_frame;
+} BenchArgs;
+
+/* xorshift64*, the same numbers on every machine. */
+static double bench_rand(uint64_t *s)
+{
+    *s ^= *s >> 12;
+    *s ^= *s << 25;
+    *s ^= *s >> 27;
+    return (double)((*s * 0x2545F4914F6CDD1Dull) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+static float bench_rf(uint64_t *s, float lo, float hi)
+{
+    return lo + (hi - lo) * (float)bench_rand(s);
+}
+
+static int bench_skin_build(Skin *s, int n, Mat4 *pal, DQuat *dq, Err *e)
+{
+    uint64_t seed = 0x5EED5EEDull;
+    int rc = skin_init(s, n, 0, SKIN_MAX_JOINTS, e);
+    if (rc)
+        return rc;
+    for (int v = 0; v < n && !rc; v++) {
+        s->position[v] =
+            vec3_make(bench_rf(&seed, -1, 1), bench_rf(&seed, -1, 1), bench_rf(&seed, -1, 1));
+        s->normal[v] = vec3_normalize(
+            vec3_make(bench_rf(&seed, -1, 1), bench_rf(&seed, -1, 1), bench_rf(&seed, 0.1f, 1)));
+        int j[4];
+        float w[4];
+        for (int k = 0; k < 4; k++) {
+            j[k] = (v * 7 + k * 17) % SKIN_MAX_JOINTS; /* four distinct joints */
+            w[k] = bench_rf(&seed, 0.05f, 1.0f);
+        }
+        rc = skin_set_influences(s, v, j, w, 4, e);
+    }
+    for (int k = 0; k < SKIN_MAX_JOINTS; k++) {
+        Quat q = quat_from_axis_angle(
+            vec3_make(bench_rf(&seed, -1, 1), bench_rf(&seed, -1, 1), bench_rf(&seed, 0.1f, 1)),
+            bench_rf(&seed, -3.0f, 3.0f));
+        pal[k] = mat4_from_rt(
+            q, vec3_make(bench_rf(&seed, -1, 1), bench_rf(&seed, -1, 1), bench_rf(&seed, -1, 1)));
+    }
+    skin_palette_dq(pal, SKIN_MAX_JOINTS, dq);
+    return rc;
+}
+
+static int bench_skinning(ClApp *app, const BenchArgs *a, Err *e)
+{
+    Skin s;
+    static _Alignas(64) Mat4 pal[SKIN_MAX_JOINTS];
+    static _Alignas(64) DQuat dq[SKIN_MAX_JOINTS];
+    int rc = bench_skin_build(&s, a->vertices, pal, dq, e);
+    RSkinMesh gpu;
+    memset(&gpu, 0, sizeof gpu);
+    Vec3 *p = mem_alloc((size_t)a->vertices * sizeof *p);
+    Vec3 *n = mem_alloc((size_t)a->vertices * sizeof *n);
+    if (!rc && (!p || !n))
+        rc = err_set(e, ERR_NOMEM, "out of memory for %d vertices", a->vertices);
+    if (!rc)
+        rc = r_skin_mesh_upload(&gpu, &s, e);
+    RSkinner *sk = &app->r->skin;
+    if (!rc) {
+        r_skin_palette(sk, pal, dq, SKIN_MAX_JOINTS);
+        rc = r_skin_feedback_run(sk, &gpu, R_SKIN_LBS, e); /* warm-up: compiles the variant */
+    }
+    for (int run = 0; run < a->runs && !rc; run++) {
+        static const char *const keys[2] = {"lbs", "dqs"};
+        for (int m = 0; m < 2 && !rc; m++) {
+            RSkinning mode = m ? R_SKIN_DQS : R_SKIN_LBS;
+            double t0 = cl_monotonic_s();
+            for (int i = 0; i < BENCH_SKIN_CALLS && !rc; i++)
+                rc = r_skin_feedback_run(sk, &gpu, mode, e);
+            double gpu_ms = (cl_monotonic_s() - t0) * 1000.0 / BENCH_SKIN_CALLS;
+            t0 = cl_monotonic_s();
+            for (int i = 0; i < BENCH_SKIN_CALLS; i++) {
+                if (m)
+                    skin_dqs(&s, dq, p, n);
+                else
+                    skin_lbs(&s, pal, p, n);
+            }
+            double cpu_ms = (cl_monotonic_s() - t0) * 1000.0 / BENCH_SKIN_CALLS;
+            printf("gpu_%s_ms %d %.6f\ncpu_%s_ms %d %.6f\n", keys[m], run, gpu_ms, keys[m], run,
+                   cpu_ms);
+        }
+    }
+    printf("cpu_path %s\n", skin_kernels(SKIN_PATH_AUTO)->name);
+    r_skin_mesh_free(&gpu);
+    mem_free(p);
+    mem_free(n);
+    skin_free(&s);
+    return rc;
+}
+
+static int bench_parse(int argc, char **argv, BenchArgs *a)
+{
+    *a = (BenchArgs){7, 240, 100000, 1280, 720, 0};
+    for (int i = 0; i < argc; i++) {
+        const char *o = argv[i], *v;
+        if (strcmp(o, "--first-frame") == 0) {
+            a->first_frame = 1;
+            continue;
+        }
+        if (!(v = cl_option_value(argc, argv, &i)))
+            return -1;
+        int bad;
+        if (strcmp(o, "--runs") == 0)
+            bad = cl_parse_int(v, o, 1, 1000, &a->runs);
+        else if (strcmp(o, "--frames") == 0)
+            bad = cl_parse_int(v, o, 1, 100000, &a->frames);
+        else if (strcmp(o, "--vertices") == 0)
+            bad = cl_parse_int(v, o, 1, SKIN_MAX_VERTICES, &a->vertices);
+        else if (strcmp(o, "--size") == 0)
+            bad = cl_parse_size(v, o, 64, 4096, &a->width, &a->height);
+        else
+            bad = fprintf(stderr, "fight bench: unknown option \"%s\"\n", o) != 0;
+        if (bad)
+            return -1;
+    }
+    return 0;
+}
+
+static int bench_run(const ClRun *run, int argc, char **argv)
+{
+    BenchArgs a;
+    if (bench_parse(argc, argv, &a))
+        return 2;
+    ClApp app;
+    Err e;
+    ClAppDesc desc = {"Fight (bench)", a.width, a.height, 0, 1};
+    if (cl_app_open(&app, &desc, &e)) {
+        fprintf(stderr, "fight bench: %s\n", e.msg);
+        return 1;
+    }
+    Ed *ed = mem_calloc(1, sizeof *ed);
+    EdArgs ea = {NULL, NULL, "bench"};
+    int rc = ed ? ed_init(ed, &app.rig, &ea, &e) : err_set(&e, ERR_NOMEM, "out of memory");
+    if (!rc) {
+        ed->guide_open = 0;
+        ed_play(ed, 1);
+        const char *no = getenv("FIGHT_BENCH_NO");
+        if (no && strstr(no, "ghosts"))
+            ed->ghosts = 0;
+        if (no && strstr(no, "trail"))
+            ed->trail = 0;
+        if (no && strstr(no, "dummy"))
+            ed->opponent = 0;
+        win_poll(&app.win);
+        ed_frame(ed, &app.win, app.r, 1.0f / 60.0f);
+        win_swap(&app.win);
+        glFinish();
+        printf("first_frame_at_s 0 %.6f\nfirst_frame_ms_in_process 0 %.3f\n", cl_monotonic_s(),
+               (cl_monotonic_s() - run->launch_s) * 1000.0);
+    }
+    for (int r = 0; !rc && !a.first_frame && r < a.runs && !*run->stop; r++) {
+        for (int i = 0; i < (r ? 0 : BENCH_WARMUP_FRAMES); i++) {
+            win_poll(&app.win);
+            ed_frame(ed, &app.win, app.r, 1.0f / 60.0f);
+            win_swap(&app.win);
+        }
+        glFinish();
+        double t0 = cl_monotonic_s();
+        for (int i = 0; i < a.frames; i++) {
+            win_poll(&app.win);
+            ed_frame(ed, &app.win, app.r, 1.0f / 60.0f);
+            win_swap(&app.win);
+        }
+        glFinish();
+        printf("fps %d %.3f\n", r, a.frames / (cl_monotonic_s() - t0));
+    }
+    printf("fb %dx%d\nrenderer %s\n", app.win.fb_width, app.win.fb_height, app.win.gl_renderer);
+    if (!rc && !a.first_frame)
+        rc = bench_skinning(&app, &a, &e);
+    if (rc)
+        fprintf(stderr, "fight bench: %s\n", e.msg);
+    if (ed)
+        ed_shutdown(ed);
+    mem_free(ed);
+    cl_app_close(&app);
+    fflush(stdout);
+    return rc ? 1 : 0;
+}
+
+const ClCommand cl_cmd_bench = {
+    "bench", NULL,
+    "usage: fight bench [--first-frame] [--runs N] [--frames N] [--vertices N] [--size WxH]\n\n"
+    "The probe behind fight-bench's render group (run that instead: it launches\n"
+    "this and reports medians). Prints one \"key run value\" line per sample:\n"
+    "first_frame_at_s, fps (the editor at WxH, default 1280x720, vsync off,\n"
+    "--frames per run, default 240), gpu_lbs_ms, gpu_dqs_ms, cpu_lbs_ms,\n"
+    "cpu_dqs_ms (skinning --vertices vertices, default 100000). --first-frame\n"
+    "stops after the first frame.\n",
+    bench_run};

@@ -1,0 +1,154 @@
+/* bench_render: the game client's rendering, measured through the real fight
+ * program: `fight bench` (client/fight/cl_bench.c) prints samples and this
+ * group takes their medians.
+ *
+ *   render_first_frame_ms   from launching `fight` (fork + exec) to its first
+ *                           editor frame on screen, median of --runs launches
+ *   render_fps_editor_720p  the editor at 1280x720 with the default arm,
+ *                           ghosts, trail and dummy, the swing playing, vsync
+ *                           off (target: 60 or more under llvmpipe)
+ *   render_gpu_lbs_100k_ms  one GPU skinning pass of 100,000 vertices through
+ *   render_gpu_dqs_100k_ms  transform feedback, beside
+ *   render_cpu_lbs_100k_ms  common/skin.h's best CPU path on the same skin and
+ *   render_cpu_dqs_100k_ms  palette (positions and normals)
+ *
+ * It needs a display: run it under xvfb-run when there is none (it says so
+ * and records nothing otherwise). Mesa's llvmpipe is the "GPU" there: it
+ * rasterises and shades on the CPU's cores, all of them. */
+#define _POSIX_C_SOURCE 200809L
+#include "bench.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <sys/types.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#define BENCH_FIGHT FIGHT_BIN_DIR "/fight"
+#define BENCH_MAX_SAMPLES 256
+
+typedef struct RenderSamples {
+    int n[6];
+    double v[6][BENCH_MAX_SAMPLES];
+    char cpu_path[32];
+} RenderSamples;
+
+static const char *const render_keys[6] = {"first_frame_at_s", "fps",        "gpu_lbs_ms",
+                                           "gpu_dqs_ms",       "cpu_lbs_ms", "cpu_dqs_ms"};
+
+static double bench_render_now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* Runs fight with its arguments (fork and exec, no shell between, so a
+ * launch is the program's own), its standard output parsed into s; returns
+ * its exit status. *t0 is when the fork began. */
+static int bench_render_spawn(const char *const *args, RenderSamples *s, double *t0)
+{
+    int out[2];
+    if (pipe(out) != 0)
+        return -1;
+    fflush(NULL);
+    *t0 = bench_render_now_s();
+    pid_t pid = fork();
+    if (pid < 0)
+        return -1;
+    if (pid == 0) {
+        dup2(out[1], 1);
+        close(out[0]);
+        close(out[1]);
+        if (!freopen("/dev/null", "w", stderr))
+            _exit(126);
+        execv(BENCH_FIGHT, (char *const *)args);
+        _exit(127);
+    }
+    close(out[1]);
+    FILE *p = fdopen(out[0], "r");
+    char line[256];
+    while (p && fgets(line, sizeof line, p)) {
+        char key[64];
+        int run;
+        double v;
+        if (sscanf(line, "cpu_path %31s", s->cpu_path) == 1)
+            continue;
+        if (sscanf(line, "%63s %d %lf", key, &run, &v) != 3)
+            continue;
+        for (int k = 0; k < 6; k++)
+            if (strcmp(key, render_keys[k]) == 0 && s->n[k] < BENCH_MAX_SAMPLES)
+                s->v[k][s->n[k]++] = v;
+    }
+    if (p)
+        fclose(p);
+    else
+        close(out[0]);
+    int status = 0;
+    if (waitpid(pid, &status, 0) != pid)
+        return -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+static void bench_render(Bench *b)
+{
+    const char *display = getenv("DISPLAY");
+    if (!display || !display[0]) {
+        bench_note(b, "render: no DISPLAY; run it under xvfb-run -a -s \"-screen 0 1280x720x24\"");
+        return;
+    }
+    if (access(BENCH_FIGHT, X_OK) != 0) {
+        bench_note(b, "render: %s is not built", BENCH_FIGHT);
+        return;
+    }
+    static RenderSamples s;
+    memset(&s, 0, sizeof s);
+    int launches = b->quick ? 1 : b->runs;
+    double launch_ms[BENCH_MAX_SAMPLES];
+    int ok = 0;
+    for (int i = 0; i < launches && i < BENCH_MAX_SAMPLES; i++) {
+        int before = s.n[0];
+        double t0;
+        static const char *const first[] = {BENCH_FIGHT, "bench", "--first-frame", NULL};
+        if (bench_render_spawn(first, &s, &t0) != 0 || s.n[0] != before + 1) {
+            bench_note(b, "render: fight bench --first-frame failed");
+            return;
+        }
+        launch_ms[ok++] = (s.v[0][before] - t0) * 1000.0;
+    }
+    char runs[16];
+    snprintf(runs, sizeof runs, "%d", b->quick ? 1 : b->runs);
+    const char *const args[] = {BENCH_FIGHT,  "bench",
+                                "--runs",     runs,
+                                "--frames",   b->quick ? "10" : "240",
+                                "--vertices", b->quick ? "5000" : "100000",
+                                NULL};
+    double t0;
+    if (bench_render_spawn(args, &s, &t0) != 0 || !s.n[1] || !s.n[2]) {
+        bench_note(b, "render: fight bench failed");
+        return;
+    }
+    bench_note(b,
+               "%d launches; the editor %s frames a run; skinning %s vertices, 4 influences, "
+               "64 joints; llvmpipe on every core",
+               launches, b->quick ? "10" : "240", b->quick ? "5,000" : "100,000");
+    bench_add(b, "render_first_frame_ms", bench_median(launch_ms, ok), "ms",
+              "launch (fork + exec) to the editor's first frame on screen");
+    bench_add(b, "render_fps_editor_720p", bench_median(s.v[1], s.n[1]), "fps",
+              "editor 1280x720: arm, ghosts, trail, dummy, panels; target 60");
+    char label[BENCH_LABEL_MAX];
+    bench_add(b, "render_gpu_lbs_100k_ms", bench_median(s.v[2], s.n[2]), "ms",
+              "GPU skinning pass, linear blend (transform feedback, finished)");
+    snprintf(label, sizeof label, "CPU skin_lbs, %s path, positions + normals", s.cpu_path);
+    bench_add(b, "render_cpu_lbs_100k_ms", bench_median(s.v[4], s.n[4]), "ms", label);
+    bench_add(b, "render_gpu_dqs_100k_ms", bench_median(s.v[3], s.n[3]), "ms",
+              "GPU skinning pass, dual quaternion");
+    snprintf(label, sizeof label, "CPU skin_dqs, %s path, positions + normals", s.cpu_path);
+    bench_add(b, "render_cpu_dqs_100k_ms", bench_median(s.v[5], s.n[5]), "ms", label);
+}
+
+const BenchGroup bench_group_render = {
+    "render", "the client: editor frames per second, first frame, GPU vs CPU skinning",
+    bench_render};
