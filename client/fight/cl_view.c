@@ -58,8 +58,8 @@ void view_swing(RScene *out, const Rig *rig, const Attack *a, const EdSwing *swi
             Vec3 base, own, theirs;
             swing_blade_at(rig, NULL, &start, &end, a->interp, s[k], &base, &own);
             swing_blade_at(rig, NULL, &start, &end, other, s[k], &base, &theirs);
-            r_scene_marker(out, own, 0.02f, view_own_marker);
-            r_scene_marker(out, theirs, 0.016f, view_other_marker);
+            r_scene_marker(out, own, 0.024f, view_own_marker);
+            r_scene_marker(out, theirs, 0.02f, view_other_marker);
             r_scene_line(out, own, theirs, view_pair_line);
         }
     }

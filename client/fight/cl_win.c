@@ -1,6 +1,6 @@
 /* cl_win: the GLFW window, the GL 3.3 core context and the input queue (see
  * cl_win.h). */
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE /* dl_iterate_phdr, RTLD_NODELETE (sanitizer builds) */
 #include "cl_win.h"
 
 #include <epoxy/gl.h>
@@ -10,6 +10,43 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define WIN_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define WIN_ASAN 1
+#endif
+
+#if defined(WIN_ASAN)
+#include <dlfcn.h>
+#include <link.h>
+
+/* Sanitizer builds only. glfwTerminate closes the display, and Mesa unloads
+ * its driver then; LeakSanitizer reports what the driver keeps until exit
+ * only after that, as "<unknown module>", which no suppression can name
+ * (tests/render/lsan.supp). Pinning the graphics stack's libraries (never
+ * ours) keeps them mapped, so their allocations carry their names. */
+static int win_pin_one(struct dl_phdr_info *info, size_t size, void *data)
+{
+    (void)size;
+    (void)data;
+    const char *n = info->dlpi_name;
+    if (n && (strstr(n, "_dri.so") || strstr(n, "libgallium") || strstr(n, "libGLX_mesa") ||
+              strstr(n, "libLLVM") || strstr(n, "libglapi")))
+        dlopen(n, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+    return 0;
+}
+
+static void win_pin_driver(void)
+{
+    dl_iterate_phdr(win_pin_one, NULL);
+}
+#else
+static void win_pin_driver(void) {}
+#endif
 
 /* GLFW reports errors through a callback with no user pointer, so the last
  * message lives here until win_open turns it into an Err. */
@@ -155,6 +192,7 @@ int win_open(Win *w, const WinDesc *desc, Err *e)
         w->glfw = NULL;
         return rc;
     }
+    win_pin_driver();
     glfwSwapInterval(desc->no_vsync ? 0 : 1);
     glfwSetWindowUserPointer(w->glfw, w);
     glfwSetKeyCallback(w->glfw, win_on_key);

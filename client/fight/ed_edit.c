@@ -534,6 +534,8 @@ void ed_frame(Ed *ed, Win *win, R *r, float dt)
     const WinEvent *events = win_events(win, &count);
     ed->view_w = (float)win->width;
     ed->view_h = (float)win->height;
+    if (ed_server_poll(&ed->server))
+        ed_say(ed, 1, "%s", ed->server.status);
     ui_input(events, count);
     ui_frame_begin(win, dt);
     ed_update(ed);

@@ -3,12 +3,12 @@
  * kept by cl_cred), list the attacks (the player's own, private or shared,
  * then those others share), save, load, delete, and the loadout.
  *
- * Calls block, but never for long: the connection and every reply have a
- * deadline of ED_SERVER_TIMEOUT_MS, so a server that is down or stops
- * answering costs the window at most that, once. A network failure (ERR_IO)
- * closes the connection and puts the editor offline: it keeps working on
- * files and says so (status), and ed_server_connect tries again. The server's
- * refusals (a rule broken, not yours) are its verdict and keep the connection.
+ * ed_server_poll, once a frame, keeps the connection alive while the
+ * player poses (ENet needs its pings answered). Calls block, but never for long: the connection and
+ * every reply have a deadline of ED_SERVER_TIMEOUT_MS, so a server that is down or stops answering
+ * costs the window at most that, once. A network failure (ERR_IO) closes the connection and puts
+ * the editor offline: it keeps working on files and says so (status), and ed_server_connect tries
+ * again. The server's refusals (a rule broken, not yours) are its verdict and keep the connection.
  * When the client library goes non-blocking, this file is what changes.
  */
 #ifndef FIGHT_ED_SERVER_H
@@ -37,6 +37,11 @@ void ed_server_init(EdServer *s, const char *address, const char *name);
 /* Connects, logs in (or registers) and fetches the list. */
 int ed_server_connect(EdServer *s, Err *e);
 void ed_server_close(EdServer *s);
+
+/* Keeps the connection alive between requests (answers the server's pings,
+ * hears it close): once a frame. Returns 1 when the server went away just
+ * now (the status says so), else 0. */
+int ed_server_poll(EdServer *s);
 
 int ed_server_refresh(EdServer *s, Err *e);
 /* Saves a (id 0: a new attack; else replaces attack id, which must be yours);

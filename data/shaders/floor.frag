@@ -1,6 +1,6 @@
 // floor.frag: a grid of 25 cm squares with a line every metre, antialiased
 // with the screen-space derivative, fading with distance so the horizon stays
-// calm. The fighters' line (x = 0) is drawn brighter.
+// calm (and the pictures made of it compress). The fighters' line (x = 0) is drawn brighter.
 #version 330 core
 
 in vec3 v_position;
@@ -28,7 +28,7 @@ void main()
     c = mix(c, vec3(0.36, 0.37, 0.40), minor * 0.7);
     c = mix(c, vec3(0.46, 0.47, 0.51), major);
     c = mix(c, vec3(0.62, 0.50, 0.32), axis);
-    float fade = clamp((length(v_position - u_eye) - 3.0) / 9.0, 0.0, 1.0);
+    float fade = clamp((length(v_position - u_eye) - 2.5) / 5.5, 0.0, 1.0);
     c = mix(c, vec3(0.24, 0.25, 0.28), fade);
     frag_color = vec4(c, 1.0);
 }

@@ -186,8 +186,12 @@ static void assert_same_attack(const Attack *a, const Attack *b)
     assert_memory_equal(&a->end, &b->end, sizeof a->end);
 }
 
+static void close_editor(void);
+
 static void open_editor(const char *server)
 {
+    if (t.ed)
+        close_editor(); /* a test that failed half way left its editor */
     t.ed = mem_calloc(1, sizeof *t.ed);
     assert_non_null(t.ed);
     EdArgs args = {NULL, server, "tester"};
@@ -366,7 +370,8 @@ static void test_author_an_attack(void **state)
 
     /* Save to the server, shared; the verdict names the new id. */
     click_widget("Save to server##server");
-    assert_true(ed->server_id > 0);
+    if (!(ed->server_id > 0))
+        fail_msg("not saved to the server: %s", ed->message);
     assert_non_null(strstr(ed->message, "server: saved #"));
     const ProtoListEntry *le = ed_server_find(&ed->server, ed->server_id);
     assert_non_null(le);
