@@ -1,6 +1,6 @@
 #!/bin/sh
 # run.sh: the two commands of the README.
-#   ./run.sh play   install what is missing, build, run the game (local server + client)
+#   ./run.sh play   install what is missing, build, open the game's attack editor
 #   ./run.sh test   install what is missing, build, run the whole test suite:
 #                   the normal build (gcc, warnings as errors), then the ASan + UBSan
 #                   build (clang) with short libFuzzer runs of every harness.
@@ -14,7 +14,7 @@ ROOT=$(pwd)
 PACKAGES="build-essential cmake pkg-config git clang libclang-rt-14-dev
 libcjson-dev libglfw3-dev libenet-dev libsqlite3-dev libepoxy-dev libstb-dev
 libsodium-dev libcmocka-dev libcglm-dev libassimp-dev assimp-testmodels
-libgl1-mesa-dri xvfb xauth sqlite3"
+libgl1-mesa-dri xvfb xauth sqlite3 libimgui-dev fonts-dejavu-core"
 
 say() { printf '%s\n' "run.sh: $*" >&2; }
 
@@ -53,13 +53,13 @@ build() { # build DIR [cmake options...]
 cmd_play() {
     build build -DFIGHT_WERROR=ON
     if [ -x build/bin/fight ]; then
-        # The client starts its own local fightd on the default database.
-        exec build/bin/fight --local
+        # The attack editor on a stock attack, working on files. (Fights
+        # against a local server come with the fight mode.)
+        exec build/bin/fight edit
     fi
-    say "the game client (fight) is not written yet. When it is, this command starts"
-    say "fightd on 127.0.0.1 with the default database and opens the game on it."
-    say "Until then: the server is build/bin/fightd, the account and attack tool is"
-    say "build/bin/fight-bot (README, 'fight-bot'), and here are the stock attacks:"
+    say "the game client (fight) was not built (FIGHT_BUILD_CLIENT is off); the"
+    say "server is build/bin/fightd, the account and attack tool is build/bin/fight-bot"
+    say "(README, 'fight-bot'), and here are the stock attacks:"
     for f in data/attacks/*.json; do
         printf '%-24s ' "$(basename "$f")"
         build/bin/fight-anim attack "$f"

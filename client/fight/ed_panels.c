@@ -326,6 +326,8 @@ static void ed_panel_server(Ed *ed)
         if (sv->address[0] && ui_button("Connect##server")) {
             if (ed_server_connect(sv, &e))
                 ed_say(ed, 1, "%s", sv->status);
+            else if (ed_chain_load(ed, &e))
+                ed_say(ed, 1, "loadout: %s", e.msg);
             else
                 ed_say(ed, 0, "%s", sv->status);
         }
