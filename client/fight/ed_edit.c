@@ -540,7 +540,7 @@ void ed_frame(Ed *ed, Win *win, R *r, float dt)
     ui_frame_begin(win, dt);
     ed_update(ed);
     ed_pose_shown(ed);
-    ed_view_input(ed, win, events, count, ui_wants_mouse(), ui_wants_keyboard());
+    ed_view_input(ed, events, count, ui_wants_mouse(), ui_wants_keyboard());
     ed_advance_play(ed, dt);
     ed_update(ed);
     ed_pose_shown(ed);

@@ -181,7 +181,7 @@ void ed_guide_dismiss(Ed *ed);
 void ed_update(Ed *ed);
 
 /* ed_view.c */
-void ed_view_input(Ed *ed, Win *win, const WinEvent *events, int count, int ui_mouse, int ui_keys);
+void ed_view_input(Ed *ed, const WinEvent *events, int count, int ui_mouse, int ui_keys);
 void ed_view_scene(Ed *ed);
 void ed_view_labels(Ed *ed);
 void ed_camera_reset(Ed *ed);

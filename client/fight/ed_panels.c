@@ -139,7 +139,7 @@ static void ed_panel_swing(Ed *ed)
         ui_text("%s %d/%d%s", phase[ed->phase], ed->phase_tick, ed->phase_ticks,
                 ed->slow ? " (x1/4)" : "");
     } else {
-        ui_text("%s", ed->show == ED_SHOW_POSE ? "the pose (Tab)" : "the swing (Tab)");
+        ui_text("%s", ed->show == ED_SHOW_POSE ? "the pose (P)" : "the swing (P)");
     }
 }
 

@@ -106,7 +106,7 @@ static void ed_view_key(Ed *ed, int key, int mods)
             ed_play(ed, 1);
         break;
     case GLFW_KEY_L: ed->loop = !ed->loop; break;
-    case GLFW_KEY_TAB:
+    case GLFW_KEY_P:
         ed->show = ed->show == ED_SHOW_POSE ? ED_SHOW_PREVIEW : ED_SHOW_POSE;
         ed->playing = 0;
         break;
@@ -234,9 +234,8 @@ static void ed_view_release(Ed *ed)
     ed->drag = ED_DRAG_NONE;
 }
 
-void ed_view_input(Ed *ed, Win *win, const WinEvent *events, int count, int ui_mouse, int ui_keys)
+void ed_view_input(Ed *ed, const WinEvent *events, int count, int ui_mouse, int ui_keys)
 {
-    (void)win;
     int modal = ed->guide_open || ed->quit_dialog;
     for (int i = 0; i < count; i++) {
         const WinEvent *ev = &events[i];

@@ -21,7 +21,7 @@ static int r_gl_compile(GLenum kind, const char *name, GLuint *shader, Err *e)
     GLint ok = 0;
     glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
     if (!ok) {
-        char log[400];
+        char log[400] = "";
         GLsizei got = 0;
         glGetShaderInfoLog(s, (GLsizei)sizeof log, &got, log);
         glDeleteShader(s);
@@ -54,7 +54,7 @@ int r_gl_program(const char *vs, const char *fs, const char *const *tf_varyings,
     GLint ok = 0;
     glGetProgramiv(p, GL_LINK_STATUS, &ok);
     if (!ok) {
-        char log[400];
+        char log[400] = "";
         GLsizei got = 0;
         glGetProgramInfoLog(p, (GLsizei)sizeof log, &got, log);
         glDeleteProgram(p);

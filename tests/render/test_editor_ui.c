@@ -9,8 +9,9 @@
  * its limit), set the start key, pose and set the end key, switch to NLERP,
  * drag the blade tip (IK), undo and redo, rename, save to a file, save to a
  * real fightd and put the attack in the loadout, then lose the server and
- * keep working on files, get it back, and open the editor on a server that
- * is down. Every step checks the document it should have made, and the end
+ * keep working on files, get it back, play the move at game speed and
+ * slowed, quit past the unsaved-changes question, and open the editor on a
+ * server that is down. Every step checks the document it should have made, and the end
  * checks the attack on disk and on the server against the values the steps
  * put in.
  */
@@ -431,6 +432,32 @@ static void test_author_an_attack(void **state)
     click_widget("Connect##server");
     assert_true(ed->server.online);
     assert_non_null(ed_server_find(&ed->server, id));
+
+    /* Play: the whole move at game speed (here one frame is one tick), then
+     * slowed to a quarter. Space starts it; a key press and release take two
+     * frames, which count. */
+    ed_update(ed);
+    int startup = ed->stats.startup_ticks, active = ed->stats.active_ticks;
+    int recovery = ed->stats.recovery_ticks;
+    key(GLFW_KEY_SPACE, 0);
+    assert_true(ed->playing);
+    frames(startup + active / 2 - 2);
+    assert_int_equal(ed->phase, ED_PHASE_ACTIVE);
+    assert_float_near(ed->blend, 0.5, 1.0 / active + 1e-3);
+    frames(active - active / 2 + recovery / 2);
+    assert_int_equal(ed->phase, ED_PHASE_RECOVERY);
+    key(GLFW_KEY_SPACE, 0);
+    assert_false(ed->playing);
+    click_widget("Slow##slow");
+    assert_true(ed->slow);
+    key(GLFW_KEY_P, 0); /* back to the pose, so Space starts over */
+    assert_int_equal(ed->show, ED_SHOW_POSE);
+    key(GLFW_KEY_SPACE, 0);
+    frames(4 * (startup + active / 2) - 2);
+    assert_int_equal(ed->phase, ED_PHASE_ACTIVE);
+    assert_float_near(ed->blend, 0.5, 1.0 / active + 1e-3);
+    key(GLFW_KEY_SPACE, 0);
+    click_widget("Slow##slow");
 
     /* Quitting with unsaved changes asks first. */
     type_into_field("Name##name", "Test Cleave 2");
