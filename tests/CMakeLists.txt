@@ -82,8 +82,10 @@ if(TARGET fight)
         target_compile_definitions(${name} PRIVATE
             FIGHT_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/render/golden")
         add_dependencies(${name} fight)
+        # One llvmpipe thread: ctest runs two tests at a time on two cores, and
+        # llvmpipe would take both (the pictures are the same either way).
         set_tests_properties(${name} PROPERTIES ENVIRONMENT
-            "CMOCKA_MESSAGE_OUTPUT=stdout;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/render/lsan.supp:print_suppressions=0")
+            "CMOCKA_MESSAGE_OUTPUT=stdout;LP_NUM_THREADS=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/render/lsan.supp:print_suppressions=0")
     endfunction()
     fight_render_test(test_golden)
     fight_render_test(test_gpu_skin)

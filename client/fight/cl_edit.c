@@ -128,7 +128,7 @@ const ClCommand cl_cmd_edit = {
     "and edit your loadout. F1 in the editor shows the keys and the mouse.\n\n"
     "  --server HOST:PORT  a fightd to save to (default $FIGHT_SERVER; none: files only)\n"
     "  --as NAME           the player there (default $FIGHT_NAME, else $USER); the\n"
-    "                      first connection registers NAME and keeps its token\n"
+    "                      first connection registers NAME, as fight-bot does\n"
     "  --size WxH          the window, default 1280x720\n"
     "  --screenshot FILE.png  draw --frames N frames (default 3) in a hidden window\n"
     "                      and write the last as a PNG, then quit\n\n"

@@ -19,3 +19,5 @@ if(TARGET fight)
 endif()
 # A smoke run keeps the benchmarks from rotting; it measures nothing.
 add_test(NAME bench_smoke COMMAND fight-bench --quick)
+# The render group's llvmpipe on one thread, as the render tests (tests/).
+set_tests_properties(bench_smoke PROPERTIES ENVIRONMENT "LP_NUM_THREADS=1")
