@@ -45,6 +45,25 @@ fail:
     return 0;
 }
 
+/* The code point of the bidirectional control that starts s[0..left), or 0:
+ * the marks U+200E U+200F and U+061C, the embeddings and overrides U+202A ..
+ * U+202E and the isolates U+2066 .. U+2069. They reorder the text around
+ * them, so a name could show as another ("\u202Eevil" reads "live"). */
+static unsigned text_bidi_control(const unsigned char *s, size_t left)
+{
+    if (left >= 2 && s[0] == 0xD8 && s[1] == 0x9C)
+        return 0x061C;
+    if (left < 3 || s[0] != 0xE2)
+        return 0;
+    unsigned cp = 0x2000u | (unsigned)(s[1] & 0x3F) << 6 | (unsigned)(s[2] & 0x3F);
+    if (s[1] < 0x80 || s[1] > 0x81)
+        return 0;
+    if (cp == 0x200E || cp == 0x200F || (cp >= 0x202A && cp <= 0x202E) ||
+        (cp >= 0x2066 && cp <= 0x2069))
+        return cp;
+    return 0;
+}
+
 int text_check_name(const char *name, size_t max_bytes, const char *what, Err *e)
 {
     size_t len = strlen(name);
@@ -62,6 +81,11 @@ int text_check_name(const char *name, size_t max_bytes, const char *what, Err *e
         int c1 = s[i] == 0xC2 && i + 1 < len && s[i + 1] >= 0x80 && s[i + 1] <= 0x9F;
         if (s[i] < 0x20 || s[i] == 0x7F || c1)
             return err_set(e, ERR_INVALID, "%s has a control character at byte %zu", what, i);
+        unsigned bidi = text_bidi_control(s + i, len - i);
+        if (bidi)
+            return err_set(e, ERR_INVALID,
+                           "%s has a bidirectional control character (U+%04X) at byte %zu", what,
+                           bidi, i);
     }
     if (s[0] == ' ' || s[len - 1] == ' ')
         return err_set(e, ERR_INVALID, "%s starts or ends with a space", what);

@@ -1,8 +1,10 @@
 /* text: the rules for names people give things (attacks, players, loadouts).
  *
  * A name is 1 to max_bytes bytes of valid UTF-8 (no overlong forms, no
- * surrogates), with no control characters (C0, DEL, C1), and no space at either
- * end. These are checked wherever a name enters: files, the wire, the database.
+ * surrogates), with no control characters (C0, DEL, C1, and the bidirectional
+ * controls U+061C, U+200E, U+200F, U+202A..U+202E, U+2066..U+2069, which would
+ * let a name show as another), and no space at either end. These are checked wherever a name
+ * enters: files, the wire, the database.
  */
 #ifndef FIGHT_TEXT_H
 #define FIGHT_TEXT_H

@@ -27,6 +27,59 @@ static void test_names(void **state)
     assert_string_equal(e.msg, "attack name is not valid UTF-8 at byte 0");
 }
 
+/* Every bidirectional control is refused wherever it stands; its neighbours in
+ * the same blocks are not. */
+static void test_bidi_controls(void **state)
+{
+    (void)state;
+    static const unsigned bidi[] = {0x061C, 0x200E, 0x200F, 0x202A, 0x202B, 0x202C,
+                                    0x202D, 0x202E, 0x2066, 0x2067, 0x2068, 0x2069};
+    static const unsigned fine[] = {0x061B, 0x061D, 0x200D, 0x2010, 0x2029, 0x202F,
+                                    0x2065, 0x206A, 0x2070, 0x00E9, 0x2694};
+    Err e;
+    for (size_t k = 0; k < sizeof bidi / sizeof bidi[0] + sizeof fine / sizeof fine[0]; k++) {
+        int bad = k < sizeof bidi / sizeof bidi[0];
+        unsigned cp = bad ? bidi[k] : fine[k - sizeof bidi / sizeof bidi[0]];
+        char enc[4];
+        size_t n;
+        if (cp < 0x800) {
+            enc[0] = (char)(0xC0 | cp >> 6);
+            enc[1] = (char)(0x80 | (cp & 0x3F));
+            n = 2;
+        } else {
+            enc[0] = (char)(0xE0 | cp >> 12);
+            enc[1] = (char)(0x80 | ((cp >> 6) & 0x3F));
+            enc[2] = (char)(0x80 | (cp & 0x3F));
+            n = 3;
+        }
+        for (int where = 0; where < 3; where++) { /* start, middle, end */
+            char name[16];
+            size_t at = where == 0 ? 0 : (where == 1 ? 2 : 4);
+            memcpy(name, "abcd", 4);
+            memmove(name + at + n, name + at, 4 - at);
+            memcpy(name + at, enc, n);
+            name[4 + n] = '\0';
+            int rc = text_check_name(name, 32, "player name", &e);
+            if (!bad) {
+                if (rc)
+                    fail_msg("U+%04X refused: %s", cp, e.msg);
+                continue;
+            }
+            assert_int_equal(rc, ERR_INVALID);
+            char want[96];
+            snprintf(want, sizeof want,
+                     "player name has a bidirectional control character (U+%04X) at byte %zu", cp,
+                     at);
+            assert_string_equal(e.msg, want);
+        }
+    }
+    /* "\u202Eevil" shows as "live" */
+    assert_int_equal(text_check_name("\xE2\x80\xAE"
+                                     "evil",
+                                     24, "player name", &e),
+                     ERR_INVALID);
+}
+
 /* Independent decoder: the code point of a well-formed sequence, or -1. */
 static long decode(const unsigned char *s, size_t n)
 {
@@ -81,6 +134,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_names),
+        cmocka_unit_test(test_bidi_controls),
         cmocka_unit_test(test_utf8_exhaustive),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
