@@ -300,6 +300,22 @@ static void proto_r_stats(ProtoReader *r, AttackStats *s)
     s->contact_speed_mps = proto_r_f32(r, "stats.contact_speed_mps");
 }
 
+/* A write's id: nonzero, below 2^63 (a SQLite integer on the server). */
+static void proto_w_write_id(ProtoWriter *w, uint64_t v)
+{
+    if (!w->rc && (v == 0 || v > INT64_MAX))
+        w->rc = err_set(w->e, ERR_INVALID, "write_id: %llu is not 1 .. 2^63 - 1",
+                        (unsigned long long)v);
+    proto_w_u64(w, v, "write_id");
+}
+
+static uint64_t proto_r_write_id(ProtoReader *r)
+{
+    uint64_t v = proto_r_id(r, "write_id");
+    proto_r_check(r, v != 0, ERR_INVALID, "write_id", "must not be 0");
+    return v;
+}
+
 static void proto_w_loadout(ProtoWriter *w, const ProtoLoadout *l)
 {
     if (!w->rc && l->count > PROTO_LOADOUT_MAX)
@@ -328,12 +344,25 @@ int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *
     *len = 0;
     proto_w_u8(&w, m->type, "type");
     proto_w_u32(&w, m->request_id, "request_id");
+    if (proto_is_write(m->type))
+        proto_w_write_id(&w, m->write_id);
     switch (m->type) {
     case PROTO_HELLO:
-    case PROTO_HELLO_OK:
         proto_w_u16(&w, m->u.hello.version, "hello.version");
         proto_w_str(&w, m->u.hello.software, PROTO_MAX_SOFTWARE, "hello.software");
         proto_w_str(&w, m->u.hello.software_version, PROTO_MAX_SOFTWARE, "hello.software_version");
+        break;
+    case PROTO_HELLO_OK:
+        proto_w_u16(&w, m->u.hello_ok.version, "hello_ok.version");
+        proto_w_str(&w, m->u.hello_ok.software, PROTO_MAX_SOFTWARE, "hello_ok.software");
+        proto_w_str(&w, m->u.hello_ok.software_version, PROTO_MAX_SOFTWARE,
+                    "hello_ok.software_version");
+        proto_w_bytes(&w, m->u.hello_ok.challenge, PROTO_CHALLENGE_BYTES, "hello_ok.challenge");
+        if (!w.rc && (m->u.hello_ok.rate == 0 || m->u.hello_ok.burst < m->u.hello_ok.rate))
+            w.rc = err_set(e, ERR_INVALID, "hello_ok: rate %u or burst %u out of range",
+                           m->u.hello_ok.rate, m->u.hello_ok.burst);
+        proto_w_u32(&w, m->u.hello_ok.rate, "hello_ok.rate");
+        proto_w_u32(&w, m->u.hello_ok.burst, "hello_ok.burst");
         break;
     case PROTO_ERROR:
         if (!w.rc && (m->u.error.code == 0 || m->u.error.code >= PROTO_CODE_COUNT))
@@ -342,24 +371,32 @@ int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *
         proto_w_u8(&w, m->u.error.request_type, "error.request_type");
         proto_w_str(&w, m->u.error.text, PROTO_MAX_TEXT, "error.text");
         break;
-    case PROTO_REGISTER: proto_w_str(&w, m->u.login.name, PROTO_MAX_NAME, "register.name"); break;
+    case PROTO_REGISTER:
+        proto_w_str(&w, m->u.auth.name, PROTO_MAX_NAME, "register.name");
+        proto_w_bytes(&w, m->u.auth.public_key, PROTO_KEY_BYTES, "register.public_key");
+        proto_w_bytes(&w, m->u.auth.signature, PROTO_SIG_BYTES, "register.signature");
+        break;
     case PROTO_LOGIN:
-        proto_w_str(&w, m->u.login.name, PROTO_MAX_NAME, "login.name");
-        proto_w_bytes(&w, m->u.login.token, PROTO_TOKEN_BYTES, "login.token");
+        proto_w_str(&w, m->u.auth.name, PROTO_MAX_NAME, "login.name");
+        proto_w_bytes(&w, m->u.auth.signature, PROTO_SIG_BYTES, "login.signature");
         break;
     case PROTO_REGISTER_OK:
     case PROTO_LOGIN_OK:
         proto_w_u64(&w, m->u.player.player_id, "player_id");
         if (m->type == PROTO_REGISTER_OK)
-            proto_w_bytes(&w, m->u.player.token, PROTO_TOKEN_BYTES, "register_ok.token");
+            proto_w_u8(&w, m->u.player.created ? 1u : 0u, "register_ok.created");
         break;
     case PROTO_ATTACK_SAVE:
+        if (!w.rc && m->u.save.privacy > PROTO_PRIVACY_PRIVATE)
+            w.rc = err_set(e, ERR_INVALID, "save.privacy: %u is not keep, shared or private",
+                           m->u.save.privacy);
         proto_w_u64(&w, m->u.save.attack_id, "save.attack_id");
-        proto_w_u8(&w, m->u.save.shared ? 1u : 0u, "save.shared");
+        proto_w_u8(&w, m->u.save.privacy, "save.privacy");
         proto_w_attack(&w, &m->u.save.attack);
         break;
     case PROTO_ATTACK_SAVED:
         proto_w_u64(&w, m->u.saved.attack_id, "saved.attack_id");
+        proto_w_u8(&w, m->u.saved.shared ? 1u : 0u, "saved.shared");
         proto_w_stats(&w, &m->u.saved.stats);
         break;
     case PROTO_ATTACK_GET:
@@ -392,6 +429,7 @@ int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *
             proto_w_str(&w, en->name, PROTO_MAX_ATTACK_NAME, "entry.name");
             proto_w_str(&w, en->owner, PROTO_MAX_NAME, "entry.owner");
             proto_w_u8(&w, en->shared ? 1u : 0u, "entry.shared");
+            proto_w_stats(&w, &en->stats);
         }
         break;
     case PROTO_OK:
@@ -439,12 +477,26 @@ int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
     if (len > PROTO_MAX_MESSAGE)
         return err_set(e, ERR_LIMIT, "message of %zu bytes is over the limit of %d", len,
                        PROTO_MAX_MESSAGE);
+    if (proto_is_write(m->type))
+        m->write_id = proto_r_write_id(&r);
     switch (m->type) {
     case PROTO_HELLO:
-    case PROTO_HELLO_OK:
         m->u.hello.version = proto_r_u16(&r, "hello.version");
         proto_r_str(&r, m->u.hello.software, PROTO_MAX_SOFTWARE, "hello.software");
         proto_r_str(&r, m->u.hello.software_version, PROTO_MAX_SOFTWARE, "hello.software_version");
+        break;
+    case PROTO_HELLO_OK:
+        m->u.hello_ok.version = proto_r_u16(&r, "hello_ok.version");
+        proto_r_str(&r, m->u.hello_ok.software, PROTO_MAX_SOFTWARE, "hello_ok.software");
+        proto_r_str(&r, m->u.hello_ok.software_version, PROTO_MAX_SOFTWARE,
+                    "hello_ok.software_version");
+        proto_r_bytes(&r, m->u.hello_ok.challenge, PROTO_CHALLENGE_BYTES, "hello_ok.challenge");
+        m->u.hello_ok.rate = proto_r_u32(&r, "hello_ok.rate");
+        proto_r_check(&r, m->u.hello_ok.rate >= 1, ERR_INVALID, "hello_ok.rate",
+                      "must be at least 1");
+        m->u.hello_ok.burst = proto_r_u32(&r, "hello_ok.burst");
+        proto_r_check(&r, m->u.hello_ok.burst >= m->u.hello_ok.rate, ERR_INVALID, "hello_ok.burst",
+                      "must be at least the rate");
         break;
     case PROTO_ERROR:
         m->u.error.code = proto_r_u8(&r, "error.code");
@@ -453,24 +505,31 @@ int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
         m->u.error.request_type = proto_r_u8(&r, "error.request_type");
         proto_r_str(&r, m->u.error.text, PROTO_MAX_TEXT, "error.text");
         break;
-    case PROTO_REGISTER: proto_r_str(&r, m->u.login.name, PROTO_MAX_NAME, "register.name"); break;
+    case PROTO_REGISTER:
+        proto_r_str(&r, m->u.auth.name, PROTO_MAX_NAME, "register.name");
+        proto_r_bytes(&r, m->u.auth.public_key, PROTO_KEY_BYTES, "register.public_key");
+        proto_r_bytes(&r, m->u.auth.signature, PROTO_SIG_BYTES, "register.signature");
+        break;
     case PROTO_LOGIN:
-        proto_r_str(&r, m->u.login.name, PROTO_MAX_NAME, "login.name");
-        proto_r_bytes(&r, m->u.login.token, PROTO_TOKEN_BYTES, "login.token");
+        proto_r_str(&r, m->u.auth.name, PROTO_MAX_NAME, "login.name");
+        proto_r_bytes(&r, m->u.auth.signature, PROTO_SIG_BYTES, "login.signature");
         break;
     case PROTO_REGISTER_OK:
     case PROTO_LOGIN_OK:
         m->u.player.player_id = proto_r_id(&r, "player_id");
         if (m->type == PROTO_REGISTER_OK)
-            proto_r_bytes(&r, m->u.player.token, PROTO_TOKEN_BYTES, "register_ok.token");
+            m->u.player.created = proto_r_flag(&r, "register_ok.created");
         break;
     case PROTO_ATTACK_SAVE:
         m->u.save.attack_id = proto_r_id(&r, "save.attack_id");
-        m->u.save.shared = proto_r_flag(&r, "save.shared");
+        m->u.save.privacy = proto_r_u8(&r, "save.privacy");
+        proto_r_check(&r, m->u.save.privacy <= PROTO_PRIVACY_PRIVATE, ERR_INVALID, "save.privacy",
+                      "must be 0 (keep), 1 (shared) or 2 (private)");
         proto_r_attack(&r, &m->u.save.attack);
         break;
     case PROTO_ATTACK_SAVED:
         m->u.saved.attack_id = proto_r_id(&r, "saved.attack_id");
+        m->u.saved.shared = proto_r_flag(&r, "saved.shared");
         proto_r_stats(&r, &m->u.saved.stats);
         break;
     case PROTO_ATTACK_GET:
@@ -504,6 +563,7 @@ int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
             proto_r_str(&r, en->name, PROTO_MAX_ATTACK_NAME, "entry.name");
             proto_r_str(&r, en->owner, PROTO_MAX_NAME, "entry.owner");
             en->shared = proto_r_flag(&r, "entry.shared");
+            proto_r_stats(&r, &en->stats);
         }
         break;
     case PROTO_OK:
@@ -569,9 +629,9 @@ const char *proto_type_name(int type)
 const char *proto_code_name(int code)
 {
     static const char *const names[PROTO_CODE_COUNT] = {
-        "unknown",   "malformed",  "version", "unknown_type", "state", "not_logged_in",
-        "bad_login", "name_taken", "invalid", "range",        "limit", "not_found",
-        "denied",    "rate",       "storage", "internal"};
+        "unknown",   "malformed",  "version", "unknown_type", "state",    "not_logged_in",
+        "bad_login", "name_taken", "invalid", "range",        "limit",    "not_found",
+        "denied",    "rate",       "storage", "internal",     "no_player"};
     return code > 0 && code < PROTO_CODE_COUNT ? names[code] : "unknown";
 }
 
@@ -606,7 +666,8 @@ int proto_code_to_err(int code)
     case PROTO_E_NAME_TAKEN: return ERR_LIMIT;
     case PROTO_E_RANGE: return ERR_RANGE;
     case PROTO_E_LIMIT: return ERR_LIMIT;
-    case PROTO_E_NOT_FOUND: return ERR_NOTFOUND;
+    case PROTO_E_NOT_FOUND:
+    case PROTO_E_NO_PLAYER: return ERR_NOTFOUND;
     case PROTO_E_STORAGE: return ERR_IO;
     default: return ERR_INTERNAL;
     }
@@ -626,4 +687,22 @@ int proto_is_request(int type)
     case PROTO_LOADOUT_GET: return 1;
     default: return 0;
     }
+}
+
+int proto_is_write(int type)
+{
+    return type == PROTO_ATTACK_SAVE || type == PROTO_ATTACK_DELETE || type == PROTO_LOADOUT_SET;
+}
+
+size_t proto_auth_message(int type, const uint8_t challenge[PROTO_CHALLENGE_BYTES],
+                          const char *name, const uint8_t *public_key, uint8_t *out, size_t cap)
+{
+    ProtoWriter w = {out, cap, 0, 0, NULL};
+    proto_w_bytes(&w, (const uint8_t *)PROTO_AUTH_DOMAIN, sizeof PROTO_AUTH_DOMAIN - 1, "domain");
+    proto_w_u8(&w, (unsigned)type & 0xFFu, "type");
+    proto_w_bytes(&w, challenge, PROTO_CHALLENGE_BYTES, "challenge");
+    proto_w_str(&w, name, PROTO_MAX_NAME, "name");
+    if (public_key)
+        proto_w_bytes(&w, public_key, PROTO_KEY_BYTES, "public_key");
+    return w.rc ? 0 : w.len;
 }

@@ -7,8 +7,11 @@
  * before anything it counts is read; no byte may follow the last field. A
  * request's id is chosen by the client and echoed in the reply (an ok reply or
  * PROTO_ERROR), so a client may keep several requests in flight. Messages that
- * are not requests (input) carry 0. docs/protocol.md describes every message,
- * field, limit and error code; keep the two in step.
+ * are not requests (input) carry 0. A request that changes data (a write:
+ * attack_save, attack_delete, loadout_set) also carries a write id right after
+ * the header, which the server remembers per player so that a retry gets the
+ * first answer instead of doing the write twice. docs/protocol.md describes
+ * every message, field, limit and error code; keep the two in step.
  *
  * The codec checks the shape of a message only (lengths, caps, finite floats,
  * known enum values). The rules of the game (name rules, joint limits,
@@ -24,8 +27,11 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/* Bumped whenever a message changes shape; exchanged in the hello. */
-#define PROTO_VERSION 1
+/* Bumped whenever a message changes shape; exchanged in the hello, whose own
+ * layout (version, software, software_version) never changes, so that a server
+ * can tell a client of any version which version it speaks. 2: key pairs
+ * instead of tokens, write ids, privacy "keep", stats in list entries. */
+#define PROTO_VERSION 2
 
 /* ENet channels: requests and replies in order and reliably; per-tick traffic
  * unreliable and sequenced (a late input or snapshot is worth nothing). */
@@ -38,12 +44,20 @@
 #define PROTO_HEADER_BYTES 5   /* type u8 + request id u32 */
 #define PROTO_MAX_NAME 24      /* a player's name */
 #define PROTO_MAX_ATTACK_NAME ATTACK_NAME_MAX
-#define PROTO_MAX_SOFTWARE 32 /* client or server program name / version */
-#define PROTO_MAX_TEXT 255    /* an error's text */
-#define PROTO_TOKEN_BYTES 32  /* a login token (random, binary) */
-#define PROTO_LIST_MAX 50     /* attacks in one list page */
-#define PROTO_LOADOUT_MAX 4   /* attacks in a loadout's chain */
-#define PROTO_INPUT_HISTORY 8 /* inputs in one input message, newest first */
+#define PROTO_MAX_SOFTWARE 32    /* client or server program name / version */
+#define PROTO_MAX_TEXT 255       /* an error's text */
+#define PROTO_CHALLENGE_BYTES 32 /* the server's random challenge, one per connection */
+#define PROTO_KEY_BYTES 32       /* an Ed25519 public key (crypto_sign_PUBLICKEYBYTES) */
+#define PROTO_SIG_BYTES 64       /* an Ed25519 signature (crypto_sign_BYTES) */
+#define PROTO_LIST_MAX 50        /* attacks in one list page */
+#define PROTO_LOADOUT_MAX 4      /* attacks in a loadout's chain */
+#define PROTO_INPUT_HISTORY 8    /* inputs in one input message, newest first */
+
+/* What register and login sign: PROTO_AUTH_DOMAIN, the message type, the
+ * connection's challenge, the name (u8 length, bytes) and, for register, the
+ * public key. At most PROTO_AUTH_MESSAGE_MAX bytes. */
+#define PROTO_AUTH_DOMAIN "fight-auth/2"
+#define PROTO_AUTH_MESSAGE_MAX 128
 
 /* One attack's poses on the wire and in the database: 2 poses x 3 bones x 3
  * f32 (degrees), start pose first, bones in chain order, axes x y z. */
@@ -88,18 +102,27 @@ typedef enum ProtoCode {
     PROTO_E_UNKNOWN_TYPE = 3,  /* a type number the server does not serve */
     PROTO_E_STATE = 4,         /* not now: hello first, hello twice, no match */
     PROTO_E_NOT_LOGGED_IN = 5, /* the request needs a login */
-    PROTO_E_BAD_LOGIN = 6,     /* unknown name or wrong token */
-    PROTO_E_NAME_TAKEN = 7,    /* a player of that name exists */
-    PROTO_E_INVALID = 8,       /* a value breaks a rule (name rules, interp) */
-    PROTO_E_RANGE = 9,         /* a number out of its limits (joint limits, not finite) */
-    PROTO_E_LIMIT = 10,        /* a cap would be exceeded (sizes, counts, attacks per player) */
-    PROTO_E_NOT_FOUND = 11,    /* no such attack (or not visible to you) */
-    PROTO_E_DENIED = 12,       /* not yours to change */
-    PROTO_E_RATE = 13,         /* too many requests: slow down */
-    PROTO_E_STORAGE = 14,      /* the database failed; nothing was changed */
-    PROTO_E_INTERNAL = 15      /* a server bug */
+    PROTO_E_BAD_LOGIN = 6,     /* a signature that does not verify, or a player without a key */
+    PROTO_E_NAME_TAKEN = 7, /* a player of that name exists (another key), or an attack of yours */
+    PROTO_E_INVALID = 8,    /* a value breaks a rule (name rules, interp) */
+    PROTO_E_RANGE = 9,      /* a number out of its limits (joint limits, not finite) */
+    PROTO_E_LIMIT = 10,     /* a cap would be exceeded (sizes, counts, attacks per player) */
+    PROTO_E_NOT_FOUND = 11, /* no such attack (or not visible to you) */
+    PROTO_E_DENIED = 12,    /* not yours to change */
+    PROTO_E_RATE = 13,      /* too many requests: slow down */
+    PROTO_E_STORAGE = 14,   /* the database failed; nothing was changed */
+    PROTO_E_INTERNAL = 15,  /* a server bug */
+    PROTO_E_NO_PLAYER = 16  /* login with a name no player has on this server */
 } ProtoCode;
-#define PROTO_CODE_COUNT 16 /* one past the last code */
+#define PROTO_CODE_COUNT 17 /* one past the last code */
+
+/* An attack's privacy in a save: keep what it has (an update; a new attack is
+ * shared), shared with every player, or private (for others it does not exist). */
+typedef enum ProtoPrivacy {
+    PROTO_PRIVACY_KEEP = 0,
+    PROTO_PRIVACY_SHARED = 1,
+    PROTO_PRIVACY_PRIVATE = 2
+} ProtoPrivacy;
 
 /* Which attacks a list asks for. */
 typedef enum ProtoListWhich {
@@ -123,7 +146,17 @@ typedef struct ProtoHello {
     uint16_t version;
     char software[PROTO_MAX_SOFTWARE + 1]; /* "fight-bot" */
     char software_version[PROTO_MAX_SOFTWARE + 1];
-} ProtoHello; /* PROTO_HELLO and PROTO_HELLO_OK */
+} ProtoHello; /* PROTO_HELLO: this layout is frozen across versions */
+
+typedef struct ProtoHelloOk {
+    uint16_t version;
+    char software[PROTO_MAX_SOFTWARE + 1]; /* "fightd" */
+    char software_version[PROTO_MAX_SOFTWARE + 1];
+    uint8_t challenge[PROTO_CHALLENGE_BYTES]; /* random, this connection's: register and login sign
+                                                 it */
+    uint32_t rate;                            /* requests per second this connection may make */
+    uint32_t burst;                           /* requests a full bucket holds (rate x seconds) */
+} ProtoHelloOk;
 
 typedef struct ProtoError {
     uint8_t code;         /* ProtoCode */
@@ -131,24 +164,26 @@ typedef struct ProtoError {
     char text[PROTO_MAX_TEXT + 1];
 } ProtoError;
 
-typedef struct ProtoLogin {
+typedef struct ProtoAuth {
     char name[PROTO_MAX_NAME + 1];
-    uint8_t token[PROTO_TOKEN_BYTES]; /* PROTO_LOGIN only */
-} ProtoLogin;                         /* PROTO_REGISTER and PROTO_LOGIN */
+    uint8_t public_key[PROTO_KEY_BYTES]; /* PROTO_REGISTER only */
+    uint8_t signature[PROTO_SIG_BYTES];  /* of proto_auth_message() */
+} ProtoAuth;                             /* PROTO_REGISTER and PROTO_LOGIN */
 
 typedef struct ProtoPlayer {
     uint64_t player_id;
-    uint8_t token[PROTO_TOKEN_BYTES]; /* PROTO_REGISTER_OK only: shown once */
-} ProtoPlayer;                        /* PROTO_REGISTER_OK and PROTO_LOGIN_OK */
+    uint8_t created; /* PROTO_REGISTER_OK only: 1 new player, 0 this key had the name already */
+} ProtoPlayer;       /* PROTO_REGISTER_OK and PROTO_LOGIN_OK */
 
 typedef struct ProtoAttackSave {
     uint64_t attack_id; /* 0: create; else update that attack */
-    uint8_t shared;     /* 0 or 1 */
+    uint8_t privacy;    /* ProtoPrivacy */
     Attack attack;
 } ProtoAttackSave;
 
 typedef struct ProtoAttackSaved {
     uint64_t attack_id;
+    uint8_t shared; /* the privacy the attack has now */
     AttackStats stats;
 } ProtoAttackSaved;
 
@@ -175,6 +210,7 @@ typedef struct ProtoListEntry {
     char name[PROTO_MAX_ATTACK_NAME + 1];
     char owner[PROTO_MAX_NAME + 1];
     uint8_t shared;
+    AttackStats stats; /* as the server computed them */
 } ProtoListEntry;
 
 typedef struct ProtoAttackListOk {
@@ -197,10 +233,12 @@ typedef struct ProtoInput {
 typedef struct ProtoMsg {
     uint8_t type; /* ProtoType */
     uint32_t request_id;
+    uint64_t write_id; /* writes only (proto_is_write): 1 .. 2^63 - 1, chosen by the client */
     union {
         ProtoHello hello;
+        ProtoHelloOk hello_ok;
         ProtoError error;
-        ProtoLogin login;
+        ProtoAuth auth;
         ProtoPlayer player;
         ProtoAttackSave save;
         ProtoAttackSaved saved;
@@ -250,5 +288,13 @@ int proto_code_to_err(int code);
 
 /* Is type a request the client sends on the reliable channel? */
 int proto_is_request(int type);
+/* Is type a request that changes data, and so carries a write id? */
+int proto_is_write(int type);
+
+/* The bytes register (key set) and login (key NULL) sign, into out[0..cap);
+ * returns their count, 0 when cap is too small or the name too long. The
+ * server builds the same bytes to verify: see PROTO_AUTH_DOMAIN. */
+size_t proto_auth_message(int type, const uint8_t challenge[PROTO_CHALLENGE_BYTES],
+                          const char *name, const uint8_t *public_key, uint8_t *out, size_t cap);
 
 #endif

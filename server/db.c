@@ -21,11 +21,18 @@ typedef enum DbStmt {
     S_BEGIN,
     S_COMMIT,
     S_ROLLBACK,
+    S_REQ_SAVEPOINT,
+    S_REQ_RELEASE,
+    S_REQ_ROLLBACK_TO,
     S_PLAYER_INSERT,
     S_PLAYER_BY_NAME,
+    S_WRITE_FIND,
+    S_WRITE_INSERT,
+    S_WRITE_PRUNE,
     S_ATTACK_COUNT,
     S_ATTACK_INSERT,
     S_ATTACK_OWNER,
+    S_ATTACK_NAMED,
     S_ATTACK_UPDATE,
     S_ATTACK_GET,
     S_LIST_MINE,
@@ -48,23 +55,32 @@ static const char *const db_sql[S_COUNT] = {
     [S_BEGIN] = "BEGIN IMMEDIATE",
     [S_COMMIT] = "COMMIT",
     [S_ROLLBACK] = "ROLLBACK",
-    [S_PLAYER_INSERT] =
-        "INSERT INTO players (name, token_salt, token_hash, created_at) VALUES (?1, ?2, ?3, ?4)",
-    [S_PLAYER_BY_NAME] = "SELECT id, token_salt, token_hash FROM players WHERE name = ?1",
+    [S_REQ_SAVEPOINT] = "SAVEPOINT request",
+    [S_REQ_RELEASE] = "RELEASE request",
+    [S_REQ_ROLLBACK_TO] = "ROLLBACK TO request",
+    [S_PLAYER_INSERT] = "INSERT INTO players (name, public_key, created_at) VALUES (?1, ?2, ?3)",
+    [S_PLAYER_BY_NAME] = "SELECT id, public_key FROM players WHERE name = ?1",
+    [S_WRITE_FIND] = "SELECT request_hash, reply FROM writes WHERE player = ?1 AND write_id = ?2",
+    [S_WRITE_INSERT] =
+        "INSERT INTO writes (player, write_id, request_hash, reply) VALUES (?1, ?2, ?3, ?4)",
+    /* Everything of the player's from the (kept + 1)th newest answer back. */
+    [S_WRITE_PRUNE] = "DELETE FROM writes WHERE player = ?1 AND rowid <= (SELECT rowid FROM writes"
+                      " WHERE player = ?1 ORDER BY rowid DESC LIMIT 1 OFFSET ?2)",
     [S_ATTACK_COUNT] = "SELECT count(*) FROM attacks WHERE owner = ?1",
     [S_ATTACK_INSERT] = "INSERT INTO attacks (owner, name, shared, interp, poses, updated_at) "
                         "VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
-    [S_ATTACK_OWNER] = "SELECT owner FROM attacks WHERE id = ?1",
+    [S_ATTACK_OWNER] = "SELECT owner, shared FROM attacks WHERE id = ?1",
+    [S_ATTACK_NAMED] = "SELECT id FROM attacks WHERE owner = ?1 AND name = ?2 AND id <> ?3 LIMIT 1",
     [S_ATTACK_UPDATE] = "UPDATE attacks SET name = ?2, shared = ?3, interp = ?4, poses = ?5, "
                         "updated_at = ?6 WHERE id = ?1",
     [S_ATTACK_GET] = "SELECT " DB_ATTACK_COLUMNS
                      " FROM attacks a LEFT JOIN players p ON p.id = a.owner WHERE a.id = ?1",
-    [S_LIST_MINE] = "SELECT a.id, a.name, p.name, a.shared FROM attacks a "
-                    "JOIN players p ON p.id = a.owner "
-                    "WHERE a.owner = ?1 AND a.id > ?2 ORDER BY a.id LIMIT ?3",
-    [S_LIST_SHARED] = "SELECT a.id, a.name, p.name, a.shared FROM attacks a "
-                      "JOIN players p ON p.id = a.owner "
-                      "WHERE a.shared = 1 AND a.owner <> ?1 AND a.id > ?2 ORDER BY a.id LIMIT ?3",
+    [S_LIST_MINE] = "SELECT " DB_ATTACK_COLUMNS " FROM attacks a "
+                    "LEFT JOIN players p ON p.id = a.owner "
+                    "WHERE a.owner = ?1 AND a.id > ?2 ORDER BY a.id",
+    [S_LIST_SHARED] = "SELECT " DB_ATTACK_COLUMNS " FROM attacks a "
+                      "LEFT JOIN players p ON p.id = a.owner "
+                      "WHERE a.shared = 1 AND a.owner <> ?1 AND a.id > ?2 ORDER BY a.id",
     [S_ATTACK_DELETE] = "DELETE FROM attacks WHERE id = ?1",
     [S_LOADOUT_CLEAR] = "DELETE FROM loadouts WHERE player = ?1",
     [S_LOADOUT_INSERT] = "INSERT INTO loadouts (player, slot, attack) VALUES (?1, ?2, ?3)",
@@ -80,6 +96,7 @@ struct Db {
     int version;
     int read_only;
     int batch;      /* inside db_begin .. db_commit */
+    int request;    /* inside db_request_begin .. db_request_end */
     int batch_lost; /* SQLite rolled the batch back; every write refuses until db_commit */
     char batch_err[ERR_MSG_MAX];
     Rig rig;
@@ -162,24 +179,32 @@ static int db_write_begin(Db *db, Err *e)
 
 /* Ends a write: keeps it (committing, outside a batch) or undoes it. When SQLite
  * has rolled back the whole transaction on its own, a batch is marked lost. */
-static int db_write_end(Db *db, int rc, Err *e)
+/* Ends the savepoint that release and rollback_to name: keeps it or undoes
+ * it. nested: it sits inside an outer transaction or savepoint, which its
+ * owner ends; otherwise it is the transaction and releasing it commits. */
+static int db_savepoint_end(Db *db, int rc, DbStmt release, DbStmt rollback_to, int nested, Err *e)
 {
     if (rc == ERR_OK) {
-        rc = db_run(db, S_RELEASE, e, db->batch ? "release" : "commit");
-        if (rc && !sqlite3_get_autocommit(db->sql))
+        rc = db_run(db, release, e, nested ? "release" : "commit");
+        if (rc && !nested && !sqlite3_get_autocommit(db->sql))
             db_exec(db, "ROLLBACK", NULL, "rollback");
         return rc;
     }
     if (!sqlite3_get_autocommit(db->sql)) {
-        db_run(db, S_ROLLBACK_TO, NULL, "rollback to");
-        db_run(db, S_RELEASE, NULL, "release");
-        if (!db->batch && !sqlite3_get_autocommit(db->sql))
+        db_run(db, rollback_to, NULL, "rollback to");
+        db_run(db, release, NULL, "release");
+        if (!nested && !sqlite3_get_autocommit(db->sql))
             db_exec(db, "ROLLBACK", NULL, "rollback");
     } else if (db->batch) {
         db->batch_lost = 1;
         snprintf(db->batch_err, sizeof db->batch_err, "%s", e ? e->msg : "a write failed");
     }
     return rc;
+}
+
+static int db_write_end(Db *db, int rc, Err *e)
+{
+    return db_savepoint_end(db, rc, S_RELEASE, S_ROLLBACK_TO, db->batch || db->request, e);
 }
 
 /* ---- schema and migrations ---- */
@@ -284,12 +309,46 @@ done:
     return rc;
 }
 
+/* Version 3: a public key per player instead of a token's salted hash (NULL
+ * for the players migrated from version 2: they keep their names and attacks
+ * but cannot log in), attack ids that are never used twice (AUTOINCREMENT: a
+ * deleted attack's id stays unused, so an id names one attack forever and an
+ * old answer never points at a newer attack), and the remembered answers of
+ * writes. */
+static const char db_schema_v3[] =
+    "ALTER TABLE players ADD COLUMN public_key BLOB"
+    " CHECK (public_key IS NULL OR length(public_key) = 32);"
+    "ALTER TABLE players DROP COLUMN token_salt;"
+    "ALTER TABLE players DROP COLUMN token_hash;"
+    "CREATE TABLE attacks_v3 (id INTEGER PRIMARY KEY AUTOINCREMENT,"
+    " owner INTEGER NOT NULL REFERENCES players(id) ON DELETE CASCADE,"
+    " name TEXT NOT NULL, shared INTEGER NOT NULL DEFAULT 1 CHECK (shared IN (0, 1)),"
+    " interp INTEGER NOT NULL CHECK (interp IN (0, 1)),"
+    " poses BLOB NOT NULL CHECK (length(poses) = 72),"
+    " updated_at INTEGER NOT NULL DEFAULT 0);"
+    "INSERT INTO attacks_v3 (id, owner, name, shared, interp, poses, updated_at)"
+    " SELECT id, owner, name, shared, interp, poses, updated_at FROM attacks;"
+    "DROP TABLE attacks;"
+    "ALTER TABLE attacks_v3 RENAME TO attacks;"
+    "CREATE INDEX attacks_by_owner ON attacks (owner, id);"
+    "CREATE INDEX attacks_by_shared ON attacks (shared, id);"
+    "CREATE TABLE writes (player INTEGER NOT NULL REFERENCES players(id) ON DELETE CASCADE,"
+    " write_id INTEGER NOT NULL CHECK (write_id > 0),"
+    " request_hash BLOB NOT NULL CHECK (length(request_hash) = 16),"
+    " reply BLOB NOT NULL, PRIMARY KEY (player, write_id));";
+
+static int db_migrate_to_3(Db *db, Err *e)
+{
+    return db_exec(db, db_schema_v3, e, "schema 3");
+}
+
 typedef struct DbMigration {
     int to;
     int (*run)(Db *db, Err *e);
 } DbMigration;
 
-static const DbMigration db_migrations[] = {{1, db_migrate_to_1}, {2, db_migrate_to_2}};
+static const DbMigration db_migrations[] = {
+    {1, db_migrate_to_1}, {2, db_migrate_to_2}, {3, db_migrate_to_3}};
 
 /* Each step runs in its own transaction with foreign keys off (tables are
  * rebuilt), then foreign_key_check proves the result consistent. */
@@ -477,80 +536,169 @@ int db_in_transaction(Db *db)
 
 /* ---- players ---- */
 
-static void db_token_hash(const uint8_t token[PROTO_TOKEN_BYTES], const uint8_t *salt,
-                          uint8_t hash[DB_HASH_BYTES])
-{
-    crypto_generichash(hash, DB_HASH_BYTES, token, PROTO_TOKEN_BYTES, salt, DB_SALT_BYTES);
-}
+_Static_assert(PROTO_KEY_BYTES == 32, "schema 3 checks public keys of 32 bytes");
+_Static_assert(DB_REQUEST_HASH_BYTES == 16, "schema 3 checks request hashes of 16 bytes");
 
-int db_player_create(Db *db, const char *name, uint8_t token[PROTO_TOKEN_BYTES], int64_t *id,
-                     Err *e)
+/* name's row: 1 with its id and key (has_key 0 for a player from before
+ * keys), 0 when there is none, or an error. */
+static int db_player_row(Db *db, const char *name, int64_t *id, uint8_t key[PROTO_KEY_BYTES],
+                         int *has_key, Err *e)
 {
-    int rc = text_check_name(name, PROTO_MAX_NAME, "player name", e);
-    if (rc || (rc = db_write_begin(db, e)))
-        return rc;
-    uint8_t salt[DB_SALT_BYTES], hash[DB_HASH_BYTES];
-    randombytes_buf(token, PROTO_TOKEN_BYTES);
-    randombytes_buf(salt, sizeof salt);
-    db_token_hash(token, salt, hash);
-    sqlite3_stmt *st = db_stmt(db, S_PLAYER_INSERT);
+    sqlite3_stmt *st = db_stmt(db, S_PLAYER_BY_NAME);
     sqlite3_bind_text(st, 1, name, -1, SQLITE_STATIC);
-    sqlite3_bind_blob(st, 2, salt, sizeof salt, SQLITE_STATIC);
-    sqlite3_bind_blob(st, 3, hash, sizeof hash, SQLITE_STATIC);
-    sqlite3_bind_int64(st, 4, (sqlite3_int64)time(NULL));
-    int step = sqlite3_step(st);
-    if (step == SQLITE_DONE) {
-        *id = sqlite3_last_insert_rowid(db->sql);
-    } else if ((step & 0xFF) == SQLITE_CONSTRAINT) {
-        rc = err_set(e, ERR_STATE, "the player name \"%s\" is taken", name);
-    } else {
-        rc = db_fail(db, e, "registering a player");
+    int step = sqlite3_step(st), rc = 0;
+    if (step == SQLITE_ROW) {
+        *id = sqlite3_column_int64(st, 0);
+        *has_key = sqlite3_column_type(st, 1) != SQLITE_NULL;
+        if (*has_key && sqlite3_column_bytes(st, 1) != PROTO_KEY_BYTES)
+            rc = err_set(e, ERR_INVALID, "%s: player \"%s\" has a corrupt public key", db->path,
+                         name);
+        else if (*has_key)
+            memcpy(key, sqlite3_column_blob(st, 1), PROTO_KEY_BYTES);
+        if (!rc)
+            rc = 1;
+    } else if (step != SQLITE_DONE) {
+        rc = db_fail(db, e, "looking up a player");
     }
     sqlite3_reset(st);
-    sodium_memzero(hash, sizeof hash);
-    rc = db_write_end(db, rc, e);
-    if (rc)
-        sodium_memzero(token, PROTO_TOKEN_BYTES);
     return rc;
 }
 
-int db_player_login(Db *db, const char *name, const uint8_t token[PROTO_TOKEN_BYTES], int64_t *id,
-                    Err *e)
+int db_player_register(Db *db, const char *name, const uint8_t key[PROTO_KEY_BYTES], int64_t *id,
+                       int *created, Err *e)
+{
+    *created = 0;
+    int rc = text_check_name(name, PROTO_MAX_NAME, "player name", e);
+    if (rc || (rc = db_write_begin(db, e)))
+        return rc;
+    uint8_t stored[PROTO_KEY_BYTES];
+    int has_key = 0;
+    int found = db_player_row(db, name, id, stored, &has_key, e);
+    if (found < 0) {
+        rc = found;
+    } else if (found && !has_key) {
+        rc = err_set(e, ERR_STATE,
+                     "the player name \"%s\" is taken: it belongs to a player from before keys "
+                     "(protocol 1), who can no longer log in",
+                     name);
+    } else if (found) {
+        /* The same key again is the same player: a lost reply is repaired by
+         * asking again. The key is public, so comparing it leaks nothing. */
+        if (memcmp(stored, key, PROTO_KEY_BYTES) != 0)
+            rc = err_set(e, ERR_STATE, "the player name \"%s\" is taken by another key", name);
+    } else {
+        sqlite3_stmt *st = db_stmt(db, S_PLAYER_INSERT);
+        sqlite3_bind_text(st, 1, name, -1, SQLITE_STATIC);
+        sqlite3_bind_blob(st, 2, key, PROTO_KEY_BYTES, SQLITE_STATIC);
+        sqlite3_bind_int64(st, 3, (sqlite3_int64)time(NULL));
+        if (sqlite3_step(st) == SQLITE_DONE) {
+            *id = sqlite3_last_insert_rowid(db->sql);
+            *created = 1;
+        } else {
+            rc = db_fail(db, e, "registering a player");
+        }
+        sqlite3_reset(st);
+    }
+    rc = db_write_end(db, rc, e);
+    if (rc)
+        *created = 0;
+    return rc;
+}
+
+int db_player_key(Db *db, const char *name, uint8_t key[PROTO_KEY_BYTES], int64_t *id, Err *e)
 {
     int rc = db_ready(db, e);
     if (rc)
         return rc;
-    sqlite3_stmt *st = db_stmt(db, S_PLAYER_BY_NAME);
-    sqlite3_bind_text(st, 1, name, -1, SQLITE_STATIC);
-    int step = sqlite3_step(st);
-    if (step != SQLITE_ROW && step != SQLITE_DONE) {
-        rc = db_fail(db, e, "looking up a player");
-        sqlite3_reset(st);
+    int has_key = 0;
+    int found = db_player_row(db, name, id, key, &has_key, e);
+    if (found < 0)
+        return found;
+    if (!found)
+        return err_set(e, ERR_NOTFOUND, "there is no player \"%s\" on this server", name);
+    if (!has_key)
+        return err_set(e, ERR_DENIED,
+                       "player \"%s\" is from before keys (protocol 1) and has no key: nobody "
+                       "can log in as it",
+                       name);
+    return ERR_OK;
+}
+
+/* ---- remembered writes ---- */
+
+int db_write_find(Db *db, const DbWriteKey *k, uint8_t *reply, size_t cap, size_t *len, Err *e)
+{
+    *len = 0;
+    int rc = db_ready(db, e);
+    if (rc)
         return rc;
-    }
-    /* An unknown name costs the same hash as a known one. */
-    uint8_t salt[DB_SALT_BYTES] = {0}, stored[DB_HASH_BYTES] = {0}, hash[DB_HASH_BYTES];
-    int found = 0;
+    sqlite3_stmt *st = db_stmt(db, S_WRITE_FIND);
+    sqlite3_bind_int64(st, 1, k->player);
+    sqlite3_bind_int64(st, 2, (sqlite3_int64)k->write_id);
+    int step = sqlite3_step(st);
     if (step == SQLITE_ROW) {
-        if (sqlite3_column_bytes(st, 1) != DB_SALT_BYTES ||
-            sqlite3_column_bytes(st, 2) != DB_HASH_BYTES) {
-            rc = err_set(e, ERR_INVALID, "%s: player \"%s\" has a corrupt token record", db->path,
-                         name);
-            sqlite3_reset(st);
-            return rc;
+        size_t n = (size_t)sqlite3_column_bytes(st, 1);
+        if (sqlite3_column_bytes(st, 0) != DB_REQUEST_HASH_BYTES || n == 0 || n > cap)
+            rc = err_set(e, ERR_INVALID, "%s: the answer to write %llu of player %lld is corrupt",
+                         db->path, (unsigned long long)k->write_id, (long long)k->player);
+        else if (memcmp(sqlite3_column_blob(st, 0), k->request_hash, DB_REQUEST_HASH_BYTES) != 0)
+            rc = err_set(e, ERR_STATE,
+                         "write id %llu was already used for another request: a retry repeats "
+                         "its request exactly, a new request takes a new id",
+                         (unsigned long long)k->write_id);
+        else {
+            memcpy(reply, sqlite3_column_blob(st, 1), n);
+            *len = n;
         }
-        memcpy(salt, sqlite3_column_blob(st, 1), DB_SALT_BYTES);
-        memcpy(stored, sqlite3_column_blob(st, 2), DB_HASH_BYTES);
-        *id = sqlite3_column_int64(st, 0);
-        found = 1;
+    } else if (step != SQLITE_DONE) {
+        rc = db_fail(db, e, "looking up a write");
     }
     sqlite3_reset(st);
-    db_token_hash(token, salt, hash);
-    int match = sodium_memcmp(hash, stored, DB_HASH_BYTES) == 0;
-    sodium_memzero(hash, sizeof hash);
-    if (!found || !match)
-        return err_set(e, ERR_DENIED, "unknown player name or wrong token");
+    return rc;
+}
+
+int db_request_begin(Db *db, Err *e)
+{
+    int rc = db_ready(db, e);
+    if (rc)
+        return rc;
+    if (db->read_only)
+        return err_set(e, ERR_DENIED, "%s: opened read-only", db->path);
+    if (db->request)
+        return err_set(e, ERR_STATE, "%s: a request is already open", db->path);
+    if ((rc = db_run(db, S_REQ_SAVEPOINT, e, "savepoint")))
+        return rc;
+    db->request = 1;
     return ERR_OK;
+}
+
+int db_request_end(Db *db, int rc, const DbWriteKey *k, const uint8_t *reply, size_t len, Err *e)
+{
+    if (!db->request)
+        return rc ? rc : err_set(e, ERR_STATE, "%s: no request is open", db->path);
+    db->request = 0;
+    /* SQLite may have rolled the whole transaction back on its own (a full
+     * disk): then the request's scope is gone with it. */
+    if (sqlite3_get_autocommit(db->sql)) {
+        if (!rc)
+            rc = err_set(e, ERR_IO, "%s: the transaction was rolled back", db->path);
+        return db_savepoint_end(db, rc, S_REQ_RELEASE, S_REQ_ROLLBACK_TO, db->batch, e);
+    }
+    if (rc == ERR_OK) {
+        sqlite3_stmt *st = db_stmt(db, S_WRITE_INSERT);
+        sqlite3_bind_int64(st, 1, k->player);
+        sqlite3_bind_int64(st, 2, (sqlite3_int64)k->write_id);
+        sqlite3_bind_blob(st, 3, k->request_hash, DB_REQUEST_HASH_BYTES, SQLITE_STATIC);
+        sqlite3_bind_blob(st, 4, reply, (int)len, SQLITE_STATIC);
+        rc = db_run(db, S_WRITE_INSERT, e, "remembering a write");
+        if (!rc) {
+            st = db_stmt(db, S_WRITE_PRUNE);
+            sqlite3_bind_int64(st, 1, k->player);
+            sqlite3_bind_int(st, 2, DB_WRITES_KEPT);
+            rc = db_run(db, S_WRITE_PRUNE, e, "forgetting old writes");
+        }
+    }
+    return db_savepoint_end(db, rc, S_REQ_RELEASE, S_REQ_ROLLBACK_TO, db->batch, e);
 }
 
 /* ---- attacks ---- */
@@ -603,19 +751,42 @@ static int db_row_attack(Db *db, sqlite3_stmt *st, DbAttack *out, Err *e)
     return ERR_OK;
 }
 
-/* The owner of attack id: ERR_NOTFOUND, or ERR_DENIED when it is not owner's. */
-static int db_attack_owned(Db *db, int64_t owner, int64_t id, Err *e)
+/* Whether attack id is owner's (its privacy into *shared, may be NULL):
+ * ERR_NOTFOUND when there is none or it is another player's private attack,
+ * in the same words, so that a private attack does not exist for anyone else;
+ * ERR_DENIED for another player's shared one, which everyone can see anyway. */
+static int db_attack_owned(Db *db, int64_t owner, int64_t id, int *shared, Err *e)
 {
     sqlite3_stmt *st = db_stmt(db, S_ATTACK_OWNER);
     sqlite3_bind_int64(st, 1, id);
     int step = sqlite3_step(st);
     int rc = ERR_OK;
-    if (step == SQLITE_DONE)
-        rc = err_set(e, ERR_NOTFOUND, "there is no attack %lld", (long long)id);
-    else if (step != SQLITE_ROW)
+    if (step != SQLITE_ROW && step != SQLITE_DONE)
         rc = db_fail(db, e, "looking up an attack");
+    else if (step == SQLITE_DONE ||
+             (sqlite3_column_int64(st, 0) != owner && sqlite3_column_int(st, 1) != 1))
+        rc = err_set(e, ERR_NOTFOUND, "there is no attack %lld", (long long)id);
     else if (sqlite3_column_int64(st, 0) != owner)
         rc = err_set(e, ERR_DENIED, "attack %lld belongs to another player", (long long)id);
+    else if (shared)
+        *shared = sqlite3_column_int(st, 1) == 1;
+    sqlite3_reset(st);
+    return rc;
+}
+
+/* ERR_STATE when owner has an attack other than id (0: none) named name. */
+static int db_attack_name_free(Db *db, int64_t owner, const char *name, int64_t id, Err *e)
+{
+    sqlite3_stmt *st = db_stmt(db, S_ATTACK_NAMED);
+    sqlite3_bind_int64(st, 1, owner);
+    sqlite3_bind_text(st, 2, name, -1, SQLITE_STATIC);
+    sqlite3_bind_int64(st, 3, id);
+    int step = sqlite3_step(st), rc = ERR_OK;
+    if (step == SQLITE_ROW)
+        rc = err_set(e, ERR_STATE, "you already have an attack named \"%s\" (attack %lld)", name,
+                     (long long)sqlite3_column_int64(st, 0));
+    else if (step != SQLITE_DONE)
+        rc = db_fail(db, e, "looking up an attack's name");
     sqlite3_reset(st);
     return rc;
 }
@@ -633,26 +804,30 @@ static int db_attack_count(Db *db, int64_t owner, int *count, Err *e)
     return rc;
 }
 
-int db_attack_put(Db *db, int64_t owner, int shared, const Attack *a, int64_t *id, Err *e)
+int db_attack_save(Db *db, int64_t owner, int privacy, const Attack *a, int64_t *id,
+                   int *shared_out, Err *e)
 {
     int rc = attack_check(&db->rig, a, e);
     if (rc || (rc = db_write_begin(db, e)))
         return rc;
-    int count = 0;
+    int count = 0, was_shared = 1;
     if (*id > 0) {
-        rc = db_attack_owned(db, owner, *id, e);
+        rc = db_attack_owned(db, owner, *id, &was_shared, e);
     } else if (!(rc = db_attack_count(db, owner, &count, e)) &&
                count >= DB_MAX_ATTACKS_PER_PLAYER) {
         rc = err_set(e, ERR_LIMIT, "a player keeps at most %d attacks: delete one first",
                      DB_MAX_ATTACKS_PER_PLAYER);
     }
+    if (!rc)
+        rc = db_attack_name_free(db, owner, a->name, *id > 0 ? *id : 0, e);
+    int shared = privacy == DB_KEEP_PRIVACY ? was_shared : privacy != 0;
     if (!rc) {
         uint8_t poses[PROTO_POSE_BYTES];
         proto_pose_pack(&a->start, &a->end, poses);
         sqlite3_stmt *st = db_stmt(db, *id > 0 ? S_ATTACK_UPDATE : S_ATTACK_INSERT);
         sqlite3_bind_int64(st, 1, *id > 0 ? *id : owner);
         sqlite3_bind_text(st, 2, a->name, -1, SQLITE_STATIC);
-        sqlite3_bind_int(st, 3, shared ? 1 : 0);
+        sqlite3_bind_int(st, 3, shared);
         sqlite3_bind_int(st, 4, (int)a->interp);
         sqlite3_bind_blob(st, 5, poses, sizeof poses, SQLITE_STATIC);
         sqlite3_bind_int64(st, 6, (sqlite3_int64)time(NULL));
@@ -662,7 +837,14 @@ int db_attack_put(Db *db, int64_t owner, int shared, const Attack *a, int64_t *i
             *id = sqlite3_last_insert_rowid(db->sql);
         sqlite3_reset(st);
     }
+    if (shared_out)
+        *shared_out = shared;
     return db_write_end(db, rc, e);
+}
+
+int db_attack_put(Db *db, int64_t owner, int shared, const Attack *a, int64_t *id, Err *e)
+{
+    return db_attack_save(db, owner, shared, a, id, NULL, e);
 }
 
 int db_attack_get(Db *db, int64_t id, DbAttack *out, Err *e)
@@ -683,10 +865,13 @@ int db_attack_get(Db *db, int64_t id, DbAttack *out, Err *e)
     return rc;
 }
 
-int db_attack_list(Db *db, int64_t viewer, int which, int64_t after, int limit,
-                   ProtoAttackListOk *out, Err *e)
+int db_attack_list(Db *db, int64_t viewer, int which, int64_t after, int limit, DbAttackPage *out,
+                   Err *e)
 {
-    memset(out, 0, sizeof *out);
+    out->count = 0;
+    out->next_after = 0;
+    out->skipped = 0;
+    out->skipped_msg[0] = '\0';
     int rc = db_ready(db, e);
     if (rc)
         return rc;
@@ -695,31 +880,24 @@ int db_attack_list(Db *db, int64_t viewer, int which, int64_t after, int limit,
     sqlite3_stmt *st = db_stmt(db, which == PROTO_LIST_MINE ? S_LIST_MINE : S_LIST_SHARED);
     sqlite3_bind_int64(st, 1, viewer);
     sqlite3_bind_int64(st, 2, after);
-    sqlite3_bind_int(st, 3, limit + 1); /* one more says whether a next page exists */
+    /* Rows are read until the page is full and one more sound row says that a
+     * next page exists; the index walks them in id order. */
     int step;
     while ((step = sqlite3_step(st)) == SQLITE_ROW) {
+        DbAttack spare, *a = out->count < limit ? &out->attack[out->count] : &spare;
+        Err row_err;
+        if (db_row_attack(db, st, a, &row_err)) {
+            if (out->skipped++ == 0)
+                snprintf(out->skipped_msg, sizeof out->skipped_msg, "%s", row_err.msg);
+            continue;
+        }
         if (out->count == limit) {
-            out->next_after = out->entry[limit - 1].attack_id;
+            out->next_after = out->attack[limit - 1].id;
             break;
         }
-        ProtoListEntry *en = &out->entry[out->count];
-        int64_t id = sqlite3_column_int64(st, 0);
-        en->attack_id = (uint64_t)id;
-        int shared = sqlite3_column_int(st, 3);
-        if ((rc =
-                 db_text_column(st, 1, en->name, PROTO_MAX_ATTACK_NAME, "name", id, db->path, e)) ||
-            (rc =
-                 db_text_column(st, 2, en->owner, PROTO_MAX_NAME, "owner's name", id, db->path, e)))
-            break;
-        if (shared != 0 && shared != 1) {
-            rc = err_set(e, ERR_INVALID, "%s: attack %lld: shared is %d", db->path, (long long)id,
-                         shared);
-            break;
-        }
-        en->shared = (uint8_t)shared;
         out->count++;
     }
-    if (!rc && step != SQLITE_ROW && step != SQLITE_DONE)
+    if (step != SQLITE_ROW && step != SQLITE_DONE)
         rc = db_fail(db, e, "listing attacks");
     sqlite3_reset(st);
     return rc;
@@ -730,7 +908,7 @@ int db_attack_delete(Db *db, int64_t owner, int64_t id, Err *e)
     int rc = db_write_begin(db, e);
     if (rc)
         return rc;
-    if (!(rc = db_attack_owned(db, owner, id, e))) {
+    if (!(rc = db_attack_owned(db, owner, id, NULL, e))) {
         sqlite3_stmt *st = db_stmt(db, S_ATTACK_DELETE);
         sqlite3_bind_int64(st, 1, id);
         rc = db_run(db, S_ATTACK_DELETE, e, "deleting an attack");
@@ -749,7 +927,7 @@ int db_loadout_set(Db *db, int64_t player, const int64_t *ids, int n, Err *e)
     if (rc)
         return rc;
     for (int i = 0; !rc && i < n; i++)
-        if ((rc = db_attack_owned(db, player, ids[i], e)))
+        if ((rc = db_attack_owned(db, player, ids[i], NULL, e)))
             err_prefix(e, "loadout slot %d", i + 1);
     if (!rc) {
         sqlite3_bind_int64(db_stmt(db, S_LOADOUT_CLEAR), 1, player);

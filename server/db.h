@@ -3,7 +3,9 @@
  * The schema's version lives in PRAGMA user_version and db_open migrates an
  * older file forward in code, one step per version, each in a transaction
  * (version 1 kept an attack as its JSON text; version 2 keeps the two poses as a
- * 72-byte blob, a shared flag, and adds the matches table). The connection runs
+ * 72-byte blob, a shared flag, and adds the matches table; version 3 keeps a
+ * public key per player instead of a token's hash, and the answers of recent
+ * writes). The connection runs
  * in WAL mode with synchronous=FULL, foreign keys on and a busy timeout (db_close
  * returns the file to rollback-journal mode, so a copy at rest reads without a
  * -shm file); every statement is prepared once and bound, never formatted.
@@ -16,11 +18,19 @@
  * transaction back (a full disk): db_commit then fails, and so must every reply
  * that was waiting for it.
  *
- * Tokens: a player's login token is 32 random bytes (libsodium randombytes),
- * returned once by db_player_create. The file keeps a random 16-byte salt and
- * BLAKE2b(key = salt, token) per player, compared in constant time. A slow
- * password hash would buy nothing: the token has 256 bits of entropy, so there is
- * nothing to guess, and logins stay cheap.
+ * Players: a name and an Ed25519 public key; nothing secret is stored (the
+ * server checks signatures, see sv.c). A player from before keys (schema 2 kept
+ * a token's salted hash) has no key after the migration: the hash is dropped,
+ * the player keeps its name and its attacks, and nobody can log in as it.
+ *
+ * Writes and retries: a request that changes data runs between
+ * db_request_begin and db_request_end, which stores its reply under the
+ * player's write id in the same transaction (the last DB_WRITES_KEPT per
+ * player), so that a retry of a committed write finds the first answer
+ * (db_write_find) instead of writing twice.
+ *
+ * Privacy: an attack id that is another player's private attack gets exactly
+ * the error of an id that does not exist, in every call that takes one.
  *
  * Rows are untrusted on the way out: an attack whose blob, name or angles break
  * the rules gives ERR_INVALID naming the row, never a crash. Errors name the
@@ -35,11 +45,13 @@
 
 #include <stdint.h>
 
-#define DB_SCHEMA_VERSION 2
+#define DB_SCHEMA_VERSION 3
 #define DB_MAX_ATTACKS_PER_PLAYER 256
 #define DB_BUSY_TIMEOUT_MS 5000
-#define DB_SALT_BYTES 16
-#define DB_HASH_BYTES 32
+#define DB_WRITES_KEPT 128       /* remembered write answers per player */
+#define DB_REQUEST_HASH_BYTES 16 /* BLAKE2b of a write request, to tell a retry from a reuse */
+#define DB_MAX_REPLY PROTO_MAX_MESSAGE
+#define DB_KEEP_PRIVACY (-1) /* db_attack_save: an update keeps the attack's privacy */
 
 typedef struct Db Db;
 
@@ -73,29 +85,70 @@ int db_commit(Db *db, Err *e);
 void db_rollback(Db *db);
 int db_in_transaction(Db *db);
 
-/* A new player named name (the name rules of text.h, PROTO_MAX_NAME bytes).
- * ERR_STATE when the name is taken. token receives the only copy of the token. */
-int db_player_create(Db *db, const char *name, uint8_t token[PROTO_TOKEN_BYTES], int64_t *id,
-                     Err *e);
-/* ERR_DENIED for an unknown name or a wrong token (the same answer, on purpose). */
-int db_player_login(Db *db, const char *name, const uint8_t token[PROTO_TOKEN_BYTES], int64_t *id,
-                    Err *e);
+/* Registers name (the name rules of text.h, PROTO_MAX_NAME bytes) with an
+ * Ed25519 public key. *created is 1 for a new player, 0 when name already has
+ * exactly this key: a repeated registration succeeds, so a lost reply locks
+ * nobody out. ERR_STATE when the name belongs to another key, or to a player
+ * from before keys. */
+int db_player_register(Db *db, const char *name, const uint8_t key[PROTO_KEY_BYTES], int64_t *id,
+                       int *created, Err *e);
+/* The public key and id of name. ERR_NOTFOUND: no such player; ERR_DENIED: a
+ * player from before keys, who has none. */
+int db_player_key(Db *db, const char *name, uint8_t key[PROTO_KEY_BYTES], int64_t *id, Err *e);
+
+/* A write request, as the store remembers it: whose, its id, and a hash of the
+ * whole request (so a reused id with other content is told from a retry). */
+typedef struct DbWriteKey {
+    int64_t player;
+    uint64_t write_id;
+    uint8_t request_hash[DB_REQUEST_HASH_BYTES];
+} DbWriteKey;
+
+/* The reply remembered for k into reply[0..cap): *len > 0 when k's write was
+ * done before (a retry), 0 when it is new. ERR_STATE when the id was used for
+ * a request with other content; ERR_INVALID for a corrupt row. */
+int db_write_find(Db *db, const DbWriteKey *k, uint8_t *reply, size_t cap, size_t *len, Err *e);
+/* A request's scope: every write until db_request_end is kept or undone as
+ * one. db_request_end with rc == 0 stores reply[0..len) under k in the same
+ * transaction (and forgets the player's answers older than the last
+ * DB_WRITES_KEPT); with rc != 0 it undoes the request's writes. Returns rc, or
+ * the store's error when keeping failed (then nothing of the request stays). */
+int db_request_begin(Db *db, Err *e);
+int db_request_end(Db *db, int rc, const DbWriteKey *k, const uint8_t *reply, size_t len, Err *e);
 
 /* Creates (*id == 0) or updates (*id > 0) an attack of owner's; a is checked
- * (attack_check). ERR_NOTFOUND: no attack *id; ERR_DENIED: not owner's;
+ * (attack_check). privacy: 1 shared, 0 private, DB_KEEP_PRIVACY (an update
+ * keeps it, a new attack is shared); *shared (may be NULL) is what it has now.
+ * ERR_NOTFOUND "there is no attack N" for an id that does not exist or is
+ * another player's private attack (the same words); ERR_DENIED for another
+ * player's shared one; ERR_STATE when owner has another attack of that name;
  * ERR_LIMIT: owner has DB_MAX_ATTACKS_PER_PLAYER. On success *id is the id. */
+int db_attack_save(Db *db, int64_t owner, int privacy, const Attack *a, int64_t *id, int *shared,
+                   Err *e);
+/* db_attack_save without the resulting privacy (shared: 1, 0 or DB_KEEP_PRIVACY). */
 int db_attack_put(Db *db, int64_t owner, int shared, const Attack *a, int64_t *id, Err *e);
 /* Any attack by id, validated; visibility is the caller's rule. */
 int db_attack_get(Db *db, int64_t id, DbAttack *out, Err *e);
+
+/* One page of attacks, validated like db_attack_get. A row that breaks the
+ * rules is left out (skipped counts them, skipped_msg names the first), so one
+ * bad row never hides the others. */
+typedef struct DbAttackPage {
+    int count;
+    int64_t next_after; /* the after of the next page, 0 at the end */
+    DbAttack attack[PROTO_LIST_MAX];
+    int skipped;
+    char skipped_msg[ERR_MSG_MAX];
+} DbAttackPage;
 /* One page of viewer's own attacks (PROTO_LIST_MINE) or of everyone else's
  * shared ones (PROTO_LIST_SHARED), ids above after, ascending, at most limit. */
-int db_attack_list(Db *db, int64_t viewer, int which, int64_t after, int limit,
-                   ProtoAttackListOk *out, Err *e);
-/* ERR_NOTFOUND / ERR_DENIED as for put. Removes it from loadouts too. */
+int db_attack_list(Db *db, int64_t viewer, int which, int64_t after, int limit, DbAttackPage *out,
+                   Err *e);
+/* ERR_NOTFOUND / ERR_DENIED as for save. Removes it from loadouts too. */
 int db_attack_delete(Db *db, int64_t owner, int64_t id, Err *e);
 
 /* A player's chain: n <= PROTO_LOADOUT_MAX of their own attacks, in order
- * (repeats allowed). ERR_NOTFOUND / ERR_DENIED name the offending id. */
+ * (repeats allowed). ERR_NOTFOUND / ERR_DENIED as for save, naming the slot. */
 int db_loadout_set(Db *db, int64_t player, const int64_t *ids, int n, Err *e);
 int db_loadout_get(Db *db, int64_t player, int64_t ids[PROTO_LOADOUT_MAX], int *n, Err *e);
 

@@ -10,6 +10,7 @@
 #include "text.h"
 
 #include <arpa/inet.h>
+#include <sodium.h>
 #include <netinet/in.h>
 #include <stdarg.h>
 #include <string.h>
@@ -90,35 +91,60 @@ static void sv_reply(Sv *sv, SvPeer *p, int logs_in)
     sv->npending++;
 }
 
+static void sv_vfail(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, va_list ap)
+{
+    memset(&sv->out, 0, sizeof sv->out);
+    sv->out.type = PROTO_ERROR;
+    sv->out.u.error.code = code;
+    sv->out.u.error.request_type = sv->in.type;
+    vsnprintf(sv->out.u.error.text, sizeof sv->out.u.error.text, fmt, ap);
+    sv_log(sv, p->addr, "%s #%u: %s: %s", proto_type_name(sv->in.type), sv->in.request_id,
+           proto_code_name(code), sv->out.u.error.text);
+}
+
+/* sv_fail makes sv->out the error reply and logs it; sv_error also sends it. */
+static void sv_fail(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
 static void sv_error(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
 #endif
     ;
 
-static void sv_error(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
+static void sv_fail(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
 {
-    memset(&sv->out, 0, sizeof sv->out);
-    sv->out.type = PROTO_ERROR;
-    sv->out.u.error.code = code;
-    sv->out.u.error.request_type = sv->in.type;
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(sv->out.u.error.text, sizeof sv->out.u.error.text, fmt, ap);
+    sv_vfail(sv, p, code, fmt, ap);
     va_end(ap);
-    sv_log(sv, p->addr, "%s #%u: %s: %s", proto_type_name(sv->in.type), sv->in.request_id,
-           proto_code_name(code), sv->out.u.error.text);
+}
+
+static void sv_error(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    sv_vfail(sv, p, code, fmt, ap);
+    va_end(ap);
     sv_reply(sv, p, 0);
 }
 
 /* The reply for a failed store call: the rule code, or storage for the file's
  * own trouble. read_side: ERR_INVALID from a read means a corrupt row. */
-static void sv_db_error(Sv *sv, SvPeer *p, const Err *e, int read_side)
+static void sv_db_fail(Sv *sv, SvPeer *p, const Err *e, int read_side)
 {
     uint8_t code = proto_code_from_err(e->code);
     if (read_side && e->code == ERR_INVALID)
         code = PROTO_E_STORAGE;
-    sv_error(sv, p, code, "%s", e->msg);
+    sv_fail(sv, p, code, "%s", e->msg);
+}
+
+static void sv_db_error(Sv *sv, SvPeer *p, const Err *e, int read_side)
+{
+    sv_db_fail(sv, p, e, read_side);
+    sv_reply(sv, p, 0);
 }
 
 static void sv_begin_write(Sv *sv)
@@ -180,6 +206,14 @@ static int sv_need_login(Sv *sv, SvPeer *p)
     return 0;
 }
 
+/* The hello's program name, for a message to it: as sent when it is a clean
+ * name, else a neutral word. */
+static const char *sv_software(const ProtoHello *h)
+{
+    return text_check_name(h->software, PROTO_MAX_SOFTWARE, "software", NULL) == 0 ? h->software
+                                                                                   : "the client";
+}
+
 static void sv_on_hello(Sv *sv, SvPeer *p)
 {
     const ProtoHello *h = &sv->in.u.hello;
@@ -188,21 +222,26 @@ static void sv_on_hello(Sv *sv, SvPeer *p)
         return;
     }
     if (h->version != PROTO_VERSION) {
+        /* Every version's hello has this layout, so any client can be told. */
         sv_error(sv, p, PROTO_E_VERSION,
-                 "client speaks protocol version %u, this server speaks %d: update %s", h->version,
-                 PROTO_VERSION, h->version < PROTO_VERSION ? "the client" : "fightd");
+                 "this server speaks protocol %d, the client protocol %u: update %s", PROTO_VERSION,
+                 h->version, h->version < PROTO_VERSION ? sv_software(h) : "fightd");
         sv_commit(sv); /* the error must be queued before the disconnect */
         enet_peer_disconnect_later(p->peer, 0);
         return;
     }
     p->hello = 1;
+    randombytes_buf(p->challenge, sizeof p->challenge);
     sv_log(sv, p->addr, "hello: %s %s", h->software, h->software_version);
     memset(&sv->out, 0, sizeof sv->out);
     sv->out.type = PROTO_HELLO_OK;
-    sv->out.u.hello.version = PROTO_VERSION;
-    snprintf(sv->out.u.hello.software, sizeof sv->out.u.hello.software, "fightd");
-    snprintf(sv->out.u.hello.software_version, sizeof sv->out.u.hello.software_version, "%s",
-             FIGHT_VERSION);
+    ProtoHelloOk *ok = &sv->out.u.hello_ok;
+    ok->version = PROTO_VERSION;
+    snprintf(ok->software, sizeof ok->software, "fightd");
+    snprintf(ok->software_version, sizeof ok->software_version, "%s", FIGHT_VERSION);
+    memcpy(ok->challenge, p->challenge, sizeof ok->challenge);
+    ok->rate = (uint32_t)sv->cfg.rate;
+    ok->burst = (uint32_t)sv->cfg.rate * SV_BURST_SECONDS;
     sv_reply(sv, p, 0);
 }
 
@@ -215,9 +254,30 @@ static int sv_check_player_name(Sv *sv, SvPeer *p, const char *name)
     return rc == 0;
 }
 
+_Static_assert(PROTO_KEY_BYTES == crypto_sign_PUBLICKEYBYTES, "an Ed25519 public key");
+_Static_assert(PROTO_SIG_BYTES == crypto_sign_BYTES, "an Ed25519 signature");
+
+/* Does the request's signature verify with key over this connection's
+ * challenge (and, for register, the key itself)? */
+static int sv_signed(const Sv *sv, const SvPeer *p, const uint8_t key[PROTO_KEY_BYTES])
+{
+    const ProtoAuth *a = &sv->in.u.auth;
+    uint8_t msg[PROTO_AUTH_MESSAGE_MAX];
+    size_t len =
+        proto_auth_message(sv->in.type, p->challenge, a->name,
+                           sv->in.type == PROTO_REGISTER ? a->public_key : NULL, msg, sizeof msg);
+    return len > 0 && crypto_sign_verify_detached(a->signature, msg, len, key) == 0;
+}
+
+static void sv_logged_in(SvPeer *p, int64_t id, const char *name)
+{
+    p->player = id;
+    snprintf(p->name, sizeof p->name, "%s", name);
+}
+
 static void sv_on_register(Sv *sv, SvPeer *p)
 {
-    const char *name = sv->in.u.login.name;
+    const ProtoAuth *a = &sv->in.u.auth;
     if (p->player) {
         sv_error(sv, p, PROTO_E_STATE, "already logged in as \"%s\"", p->name);
         return;
@@ -227,13 +287,20 @@ static void sv_on_register(Sv *sv, SvPeer *p)
                  SV_MAX_REGISTER);
         return;
     }
-    if (!sv_check_player_name(sv, p, name))
+    if (!sv_check_player_name(sv, p, a->name))
         return;
+    /* The signature proves the key's owner asked, on this connection: a
+     * registration seen on the wire cannot be replayed to log in elsewhere. */
+    if (!sv_signed(sv, p, a->public_key)) {
+        sv_error(sv, p, PROTO_E_BAD_LOGIN,
+                 "the signature does not verify with the public key sent for this connection");
+        return;
+    }
     sv_begin_write(sv);
-    memset(&sv->out, 0, sizeof sv->out);
     int64_t id = 0;
+    int created = 0;
     Err e;
-    int rc = db_player_create(sv->db, name, sv->out.u.player.token, &id, &e);
+    int rc = db_player_register(sv->db, a->name, a->public_key, &id, &created, &e);
     if (rc == ERR_STATE) {
         sv_error(sv, p, PROTO_E_NAME_TAKEN, "%s", e.msg);
         return;
@@ -242,37 +309,43 @@ static void sv_on_register(Sv *sv, SvPeer *p)
         sv_db_error(sv, p, &e, 0);
         return;
     }
-    p->registered++;
-    p->player = id;
-    snprintf(p->name, sizeof p->name, "%s", name);
-    sv_log(sv, p->addr, "register #%u: \"%s\" is player %lld", sv->in.request_id, name,
-           (long long)id);
+    p->registered += created;
+    sv_logged_in(p, id, a->name);
+    sv_log(sv, p->addr, "register #%u: \"%s\" is player %lld%s", sv->in.request_id, a->name,
+           (long long)id, created ? "" : " (registered before with this key)");
+    memset(&sv->out, 0, sizeof sv->out);
     sv->out.type = PROTO_REGISTER_OK;
     sv->out.u.player.player_id = (uint64_t)id;
+    sv->out.u.player.created = (uint8_t)created;
     sv_reply(sv, p, 1);
 }
 
 static void sv_on_login(Sv *sv, SvPeer *p)
 {
-    const ProtoLogin *l = &sv->in.u.login;
+    const ProtoAuth *a = &sv->in.u.auth;
     if (p->player) {
         sv_error(sv, p, PROTO_E_STATE, "already logged in as \"%s\"", p->name);
         return;
     }
+    uint8_t key[PROTO_KEY_BYTES];
     int64_t id = 0;
     Err e;
-    int rc = db_player_login(sv->db, l->name, l->token, &id, &e);
-    if (rc == ERR_DENIED) {
-        sv_error(sv, p, PROTO_E_BAD_LOGIN, "%s", e.msg);
+    int rc = db_player_key(sv->db, a->name, key, &id, &e);
+    if (rc == ERR_NOTFOUND || rc == ERR_DENIED) {
+        sv_error(sv, p, rc == ERR_NOTFOUND ? PROTO_E_NO_PLAYER : PROTO_E_BAD_LOGIN, "%s", e.msg);
         return;
     }
     if (rc) {
         sv_db_error(sv, p, &e, 1);
         return;
     }
-    p->player = id;
-    snprintf(p->name, sizeof p->name, "%s", l->name);
-    sv_log(sv, p->addr, "login #%u: \"%s\" (player %lld)", sv->in.request_id, l->name,
+    if (!sv_signed(sv, p, key)) {
+        sv_error(sv, p, PROTO_E_BAD_LOGIN,
+                 "the signature does not verify: \"%s\" is registered with another key", a->name);
+        return;
+    }
+    sv_logged_in(p, id, a->name);
+    sv_log(sv, p->addr, "login #%u: \"%s\" (player %lld)", sv->in.request_id, a->name,
            (long long)id);
     memset(&sv->out, 0, sizeof sv->out);
     sv->out.type = PROTO_LOGIN_OK;
@@ -280,26 +353,100 @@ static void sv_on_login(Sv *sv, SvPeer *p)
     sv_reply(sv, p, 0);
 }
 
-static void sv_on_save(Sv *sv, SvPeer *p)
+/* A write's work: makes sv->out its reply and returns 0, or makes it the
+ * error (logged) and returns nonzero. It runs inside the request's scope. */
+typedef int (*SvWrite)(Sv *sv, SvPeer *p);
+
+/* BLAKE2b of the request after its header, so a retry (another request id,
+ * the same write) is told from a reuse of the id for something else. */
+static void sv_request_hash(Sv *sv, uint8_t hash[DB_REQUEST_HASH_BYTES])
+{
+    size_t len = 0;
+    memset(hash, 0, DB_REQUEST_HASH_BYTES);
+    if (proto_encode(&sv->in, sv->stored, sizeof sv->stored, &len, NULL) == 0)
+        crypto_generichash(hash, DB_REQUEST_HASH_BYTES, sv->stored + PROTO_HEADER_BYTES,
+                           len - PROTO_HEADER_BYTES, NULL, 0);
+}
+
+/* Every write: a retried write id gets its first answer from the store;
+ * otherwise the write runs and its answer is kept with it, in one transaction,
+ * so either both are on disk or neither. */
+static void sv_on_write(Sv *sv, SvPeer *p, SvWrite write)
 {
     if (!sv_need_login(sv, p))
         return;
-    const ProtoAttackSave *s = &sv->in.u.save;
     sv_begin_write(sv);
-    int64_t id = (int64_t)s->attack_id;
+    DbWriteKey k;
+    k.player = p->player;
+    k.write_id = sv->in.write_id;
+    sv_request_hash(sv, k.request_hash);
+    size_t len = 0;
     Err e;
-    if (db_attack_put(sv->db, p->player, s->shared, &s->attack, &id, &e)) {
+    int rc = db_write_find(sv->db, &k, sv->stored, sizeof sv->stored, &len, &e);
+    if (rc == ERR_STATE) {
+        sv_error(sv, p, PROTO_E_INVALID, "%s", e.msg);
+        return;
+    }
+    if (rc) {
+        sv_db_error(sv, p, &e, 1);
+        return;
+    }
+    if (len > 0) {
+        if (proto_decode(sv->stored, len, &sv->out, &e)) {
+            sv_error(sv, p, PROTO_E_STORAGE, "the answer kept for write %llu is corrupt: %s",
+                     (unsigned long long)k.write_id, e.msg);
+            return;
+        }
+        sv_log(sv, p->addr, "%s #%u: write %llu again: its first answer (%s)",
+               proto_type_name(sv->in.type), sv->in.request_id, (unsigned long long)k.write_id,
+               proto_type_name(sv->out.type));
+        sv_reply(sv, p, 0);
+        return;
+    }
+    if (db_request_begin(sv->db, &e)) {
         sv_db_error(sv, p, &e, 0);
         return;
     }
-    sv_log(sv, p->addr, "attack_save #%u: %s attack %lld \"%s\"", sv->in.request_id,
-           s->attack_id ? "updated" : "created", (long long)id, s->attack.name);
+    int failed = write(sv, p);
+    len = 0;
+    if (!failed) {
+        sv->out.request_id = 0;
+        if (proto_encode(&sv->out, sv->stored, sizeof sv->stored, &len, &e))
+            failed = err_set(&e, ERR_INTERNAL, "the answer does not encode: %s", e.msg);
+    }
+    rc = db_request_end(sv->db, failed, &k, sv->stored, len, &e);
+    if (rc && !failed)
+        sv_db_fail(sv, p, &e, 0); /* the write was undone with its answer */
+    sv_reply(sv, p, 0);
+}
+
+static int sv_do_save(Sv *sv, SvPeer *p)
+{
+    const ProtoAttackSave *s = &sv->in.u.save;
+    int privacy =
+        s->privacy == PROTO_PRIVACY_KEEP ? DB_KEEP_PRIVACY : s->privacy == PROTO_PRIVACY_SHARED;
+    int64_t id = (int64_t)s->attack_id;
+    int shared = 0;
+    Err e;
+    int rc = db_attack_save(sv->db, p->player, privacy, &s->attack, &id, &shared, &e);
+    if (rc == ERR_STATE) {
+        sv_fail(sv, p, PROTO_E_NAME_TAKEN, "%s", e.msg);
+        return rc;
+    }
+    if (rc) {
+        sv_db_fail(sv, p, &e, 0);
+        return rc;
+    }
+    sv_log(sv, p->addr, "attack_save #%u: %s attack %lld \"%s\" (%s)", sv->in.request_id,
+           s->attack_id ? "updated" : "created", (long long)id, s->attack.name,
+           shared ? "shared" : "private");
     memset(&sv->out, 0, sizeof sv->out);
     sv->out.type = PROTO_ATTACK_SAVED;
     sv->out.u.saved.attack_id = (uint64_t)id;
+    sv->out.u.saved.shared = (uint8_t)shared;
     /* The stats are the server's own: computed from the poses just checked. */
-    attack_stats(&sv->rig, &s->attack, NULL, &sv->out.u.saved.stats);
-    sv_reply(sv, p, 0);
+    sv_stats_of(&sv->stats, &sv->rig, &s->attack, &sv->out.u.saved.stats);
+    return 0;
 }
 
 static void sv_on_get(Sv *sv, SvPeer *p)
@@ -323,7 +470,7 @@ static void sv_on_get(Sv *sv, SvPeer *p)
     snprintf(info->owner, sizeof info->owner, "%s", a.owner);
     info->shared = (uint8_t)a.shared;
     info->attack = a.attack;
-    attack_stats(&sv->rig, &a.attack, NULL, &info->stats);
+    sv_stats_of(&sv->stats, &sv->rig, &a.attack, &info->stats);
     sv_log(sv, p->addr, "attack_get #%u: attack %lld", sv->in.request_id, (long long)id);
     sv_reply(sv, p, 0);
 }
@@ -333,58 +480,70 @@ static void sv_on_list(Sv *sv, SvPeer *p)
     if (!sv_need_login(sv, p))
         return;
     const ProtoAttackList *l = &sv->in.u.list;
-    memset(&sv->out, 0, sizeof sv->out);
+    static DbAttackPage page; /* one thread; large */
     Err e;
-    if (db_attack_list(sv->db, p->player, l->which, (int64_t)l->after_id, l->limit,
-                       &sv->out.u.list_ok, &e)) {
+    if (db_attack_list(sv->db, p->player, l->which, (int64_t)l->after_id, l->limit, &page, &e)) {
         sv_db_error(sv, p, &e, 1);
         return;
     }
+    if (page.skipped)
+        sv_log(sv, p->addr, "attack_list #%u: left out %d corrupt attack%s: %s", sv->in.request_id,
+               page.skipped, page.skipped == 1 ? "" : "s", page.skipped_msg);
+    memset(&sv->out, 0, sizeof sv->out);
     sv->out.type = PROTO_ATTACK_LIST_OK;
+    ProtoAttackListOk *ok = &sv->out.u.list_ok;
+    ok->next_after = (uint64_t)page.next_after;
+    ok->count = (uint8_t)page.count;
+    for (int i = 0; i < page.count; i++) {
+        const DbAttack *a = &page.attack[i];
+        ProtoListEntry *en = &ok->entry[i];
+        en->attack_id = (uint64_t)a->id;
+        snprintf(en->name, sizeof en->name, "%s", a->attack.name);
+        snprintf(en->owner, sizeof en->owner, "%s", a->owner);
+        en->shared = (uint8_t)a->shared;
+        sv_stats_of(&sv->stats, &sv->rig, &a->attack, &en->stats);
+    }
     sv_log(sv, p->addr, "attack_list #%u: %s after %llu: %u attacks", sv->in.request_id,
            l->which == PROTO_LIST_MINE ? "mine" : "shared", (unsigned long long)l->after_id,
-           sv->out.u.list_ok.count);
+           ok->count);
     sv_reply(sv, p, 0);
 }
 
-static void sv_ok(Sv *sv, SvPeer *p)
+static void sv_ok(Sv *sv)
 {
     memset(&sv->out, 0, sizeof sv->out);
     sv->out.type = PROTO_OK;
-    sv_reply(sv, p, 0);
 }
 
-static void sv_on_delete(Sv *sv, SvPeer *p)
+static int sv_do_delete(Sv *sv, SvPeer *p)
 {
-    if (!sv_need_login(sv, p))
-        return;
     int64_t id = (int64_t)sv->in.u.id.id;
-    sv_begin_write(sv);
     Err e;
-    if (db_attack_delete(sv->db, p->player, id, &e)) {
-        sv_db_error(sv, p, &e, 0);
-        return;
+    int rc = db_attack_delete(sv->db, p->player, id, &e);
+    if (rc) {
+        sv_db_fail(sv, p, &e, 0);
+        return rc;
     }
     sv_log(sv, p->addr, "attack_delete #%u: attack %lld", sv->in.request_id, (long long)id);
-    sv_ok(sv, p);
+    sv_ok(sv);
+    return 0;
 }
 
-static void sv_on_loadout_set(Sv *sv, SvPeer *p)
+static int sv_do_loadout_set(Sv *sv, SvPeer *p)
 {
-    if (!sv_need_login(sv, p))
-        return;
     const ProtoLoadout *l = &sv->in.u.loadout;
     int64_t ids[PROTO_LOADOUT_MAX];
     for (int i = 0; i < l->count; i++)
         ids[i] = (int64_t)l->attack_id[i];
-    sv_begin_write(sv);
     Err e;
-    if (db_loadout_set(sv->db, p->player, ids, l->count, &e)) {
-        sv_db_error(sv, p, &e, 0);
-        return;
+    int rc = db_loadout_set(sv->db, p->player, ids, l->count, &e);
+    if (rc) {
+        sv_db_fail(sv, p, &e, 0);
+        return rc;
     }
     sv_log(sv, p->addr, "loadout_set #%u: %u attacks", sv->in.request_id, l->count);
-    sv_ok(sv, p);
+    sv_ok(sv);
+    return 0;
 }
 
 static void sv_on_loadout_get(Sv *sv, SvPeer *p)
@@ -466,8 +625,9 @@ static void sv_on_packet(Sv *sv, SvPeer *p, const ENetPacket *pk, int channel)
         sv_malformed(sv, p, PROTO_E_UNKNOWN_TYPE, &e);
         return;
     }
-    if (channel != PROTO_CHANNEL_RELIABLE) {
-        sv_error(sv, p, PROTO_E_STATE, "requests go on channel %d", PROTO_CHANNEL_RELIABLE);
+    if (channel != PROTO_CHANNEL_RELIABLE || !(pk->flags & ENET_PACKET_FLAG_RELIABLE)) {
+        sv_error(sv, p, PROTO_E_STATE, "requests go on channel %d, sent reliably",
+                 PROTO_CHANNEL_RELIABLE);
         return;
     }
     if (sv->in.type == PROTO_HELLO) {
@@ -481,11 +641,11 @@ static void sv_on_packet(Sv *sv, SvPeer *p, const ENetPacket *pk, int channel)
     switch (sv->in.type) {
     case PROTO_REGISTER: sv_on_register(sv, p); break;
     case PROTO_LOGIN: sv_on_login(sv, p); break;
-    case PROTO_ATTACK_SAVE: sv_on_save(sv, p); break;
+    case PROTO_ATTACK_SAVE: sv_on_write(sv, p, sv_do_save); break;
     case PROTO_ATTACK_GET: sv_on_get(sv, p); break;
     case PROTO_ATTACK_LIST: sv_on_list(sv, p); break;
-    case PROTO_ATTACK_DELETE: sv_on_delete(sv, p); break;
-    case PROTO_LOADOUT_SET: sv_on_loadout_set(sv, p); break;
+    case PROTO_ATTACK_DELETE: sv_on_write(sv, p, sv_do_delete); break;
+    case PROTO_LOADOUT_SET: sv_on_write(sv, p, sv_do_loadout_set); break;
     case PROTO_LOADOUT_GET: sv_on_loadout_get(sv, p); break;
     default:
         sv_error(sv, p, PROTO_E_UNKNOWN_TYPE, "%s is not served yet", proto_type_name(sv->in.type));
@@ -573,9 +733,15 @@ int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
     int rc = rig_load_builtin(&sv->rig, e);
     if (rc)
         return rc;
+    if (sodium_init() < 0)
+        return err_set(e, ERR_INTERNAL, "libsodium failed to initialise");
+    if ((rc = sv_stats_init(&sv->stats, e)))
+        return rc;
     sv->pending_bytes = mem_alloc((size_t)SV_BATCH_MAX * PROTO_MAX_MESSAGE);
-    if (!sv->pending_bytes)
+    if (!sv->pending_bytes) {
+        sv_stats_free(&sv->stats);
         return err_set(e, ERR_NOMEM, "out of memory");
+    }
     if ((rc = db_open(&sv->db, cfg->db_path, NULL, e)))
         goto fail;
     if (enet_initialize() != 0) {
@@ -616,6 +782,7 @@ fail:
     sv->db = NULL;
     mem_free(sv->pending_bytes);
     sv->pending_bytes = NULL;
+    sv_stats_free(&sv->stats);
     return rc;
 }
 
@@ -635,5 +802,6 @@ void sv_shutdown(Sv *sv)
     sv->db = NULL;
     mem_free(sv->pending_bytes);
     sv->pending_bytes = NULL;
+    sv_stats_free(&sv->stats);
     sv_log(sv, NULL, "stopped after %ld requests and %ld commits", sv->requests, sv->commits);
 }

@@ -8,6 +8,12 @@
  * a PROTO_E_STORAGE error instead. Replies produced while no transaction is
  * open go out at once.
  *
+ * Accounts: hello_ok gives each connection a random challenge; register and
+ * login sign it with the player's Ed25519 key (proto_auth_message), so a
+ * captured login is worth nothing on another connection. Writes go through one
+ * path that finds a retried write id's first answer in the store, or does the
+ * write and keeps its answer in the same transaction.
+ *
  * Every peer has a token bucket (cfg.rate requests per second, bursts of
  * SV_BURST_SECONDS worth) and a count of malformed messages; at
  * SV_MAX_MALFORMED it is told why and disconnected. Every event is one log line:
@@ -23,6 +29,7 @@
 #include "err.h"
 #include "proto.h"
 #include "rig.h"
+#include "sv_stats.h"
 
 #include <enet/enet.h>
 #include <stdint.h>
@@ -57,7 +64,8 @@ typedef struct SvPeer {
     uint32_t serial; /* tells a reused slot from the connection a queued reply was for */
     char addr[48];
     int hello;
-    int64_t player; /* 0: not logged in */
+    uint8_t challenge[PROTO_CHALLENGE_BYTES]; /* sent in hello_ok; register and login sign it */
+    int64_t player;                           /* 0: not logged in */
     char name[PROTO_MAX_NAME + 1];
     double tokens;
     double refill_at; /* seconds, monotonic */
@@ -85,9 +93,11 @@ typedef struct Sv {
     SvPending pending[SV_BATCH_MAX];
     int npending;
     uint8_t *pending_bytes; /* SV_BATCH_MAX * PROTO_MAX_MESSAGE */
+    SvStats stats;          /* attack stats by their poses */
     ProtoMsg in, out;
     uint8_t buf[PROTO_MAX_MESSAGE];
-    long requests, commits; /* counters for the log */
+    uint8_t stored[PROTO_MAX_MESSAGE]; /* a write's answer, as the store keeps it */
+    long requests, commits;            /* counters for the log */
 } Sv;
 
 /* Opens the database (migrating it) and binds the host. sv->addr says where. */

@@ -9,7 +9,8 @@
 #include <string.h>
 
 static const BotCommand *const bot_commands[] = {
-    &bot_cmd_save, &bot_cmd_list, &bot_cmd_get, &bot_cmd_delete, &bot_cmd_loadout,
+    &bot_cmd_register, &bot_cmd_save,   &bot_cmd_list,
+    &bot_cmd_get,      &bot_cmd_delete, &bot_cmd_loadout,
 };
 #define BOT_COMMAND_COUNT (sizeof bot_commands / sizeof bot_commands[0])
 
@@ -26,20 +27,47 @@ int64_t bot_parse_id(const char *arg, const char *what)
     return (int64_t)v;
 }
 
-int bot_login(Bot *bot)
+/* NAME as the shell reads it back: bare when it is plain, else quoted. */
+static void bot_print_name(FILE *out, const char *name)
+{
+    int plain = 1;
+    for (const char *p = name; *p; p++)
+        plain &= (*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') || (*p >= '0' && *p <= '9') ||
+                 *p == '.' || *p == '_' || *p == '-';
+    if (plain) {
+        fputs(name, out);
+        return;
+    }
+    fputc('\'', out);
+    for (const char *p = name; *p; p++) {
+        if (*p == '\'')
+            fputs("'\\''", out);
+        else
+            fputc(*p, out);
+    }
+    fputc('\'', out);
+}
+
+int bot_login(Bot *bot, int create, int *registered)
 {
     Err e;
-    int registered = 0;
-    if (cl_connect(&bot->net, bot->server, "fight-bot", 0, &e) ||
-        cl_account(&bot->net, bot->name, &registered, &e)) {
-        fprintf(stderr, "fight-bot: %s\n", e.msg);
-        cl_close(&bot->net);
-        return 1;
-    }
     if (registered)
-        fprintf(stderr, "fight-bot: registered \"%s\" on %s; its token is kept for next time\n",
-                bot->name, bot->server);
-    return 0;
+        *registered = 0;
+    int rc = cl_connect(&bot->net, bot->server, "fight-bot", 0, &e);
+    if (!rc)
+        rc = create ? cl_account(&bot->net, bot->name, registered, &e)
+                    : cl_login_as(&bot->net, bot->name, &e);
+    if (!rc)
+        return 0;
+    fprintf(stderr, "fight-bot: %s", e.msg);
+    if (rc == ERR_NOTFOUND && !create) {
+        fputs(": run fight-bot --as ", stderr);
+        bot_print_name(stderr, bot->name);
+        fputs(" register", stderr);
+    }
+    fputc('\n', stderr);
+    cl_close(&bot->net);
+    return 1;
 }
 
 static void bot_usage(FILE *out)
@@ -47,9 +75,11 @@ static void bot_usage(FILE *out)
     fprintf(out,
             "usage: fight-bot [--server HOST:PORT] [--as NAME] COMMAND [ARGS...]\n"
             "       fight-bot COMMAND --help\n\n"
-            "The testers' client for fightd. The first command as NAME registers\n"
-            "NAME and keeps its token in ~/.config/fight/tokens/ (or\n"
-            "$XDG_CONFIG_HOME/fight/tokens/), one file per server and name.\n\n"
+            "The testers' client for fightd. A player is a name and a key pair: this\n"
+            "machine keeps the key in ~/.config/fight/keys/NAME.key (or\n"
+            "$XDG_CONFIG_HOME/fight/keys/), one per name, good on every server. register\n"
+            "(and save, the first time) makes the key and registers NAME on the server;\n"
+            "the other commands only log in.\n\n"
             "  --server HOST:PORT  default $FIGHT_SERVER, else %s\n"
             "  --as NAME           the player, default $FIGHT_NAME, else $USER, else \"bot\"\n\n"
             "commands:\n",

@@ -48,13 +48,15 @@ static int bench_new_player(ClNet *c)
     char name[PROTO_MAX_NAME + 1], server[CL_SERVER_MAX + 1];
     snprintf(name, sizeof name, "bench%d", bench_players++);
     snprintf(server, sizeof server, "%s", c->server);
-    uint8_t token[PROTO_TOKEN_BYTES];
+    ClKey key;
     int64_t id;
     Err e;
     cl_close(c);
-    if (cl_connect(c, server, "fight-bench", 0, &e) || cl_register(c, name, token, &id, &e))
-        return bench_fail("register", &e);
-    return 0;
+    if (cl_cred_new(name, &key))
+        return -1;
+    int rc = cl_connect(c, server, "fight-bench", 0, &e) || cl_register(c, &key, &id, NULL, &e);
+    cl_cred_wipe(&key);
+    return rc ? bench_fail("register", &e) : 0;
 }
 
 /* n saves with up to window in flight; returns the seconds it took. */
@@ -68,7 +70,7 @@ static double bench_saves(ClNet *c, int n, int window)
             ProtoMsg m;
             memset(&m, 0, sizeof m);
             m.type = PROTO_ATTACK_SAVE;
-            m.u.save.shared = 1;
+            m.u.save.privacy = PROTO_PRIVACY_SHARED;
             m.u.save.attack = bench_attack(sent);
             if (cl_send(c, &m, &e))
                 return bench_fail("send", &e);
@@ -248,10 +250,10 @@ static void server_run(Bench *b)
     int connects = b->quick ? 5 : 30;
     double conn[64], login[64];
     static ClNet c;
-    uint8_t token[PROTO_TOKEN_BYTES];
+    ClKey key;
     int64_t player = 0;
-    if (cl_connect(&c, h.server, "fight-bench", 0, &e) ||
-        cl_register(&c, "bench connect", token, &player, &e)) {
+    if (cl_cred_new("bench connect", &key) || cl_connect(&c, h.server, "fight-bench", 0, &e) ||
+        cl_register(&c, &key, &player, NULL, &e)) {
         bench_fail("register", &e);
         ok = 0;
     }
@@ -263,13 +265,14 @@ static void server_run(Bench *b)
             double t0 = bench_now_ns();
             ok = cl_connect(&c, h.server, "fight-bench", 0, &e) == 0;
             t[i] = (bench_now_ns() - t0) * 1e-3;
-            ok = ok && cl_login(&c, "bench connect", token, &player, &e) == 0;
+            ok = ok && cl_login(&c, &key, &player, &e) == 0;
             tl[i] = (bench_now_ns() - t0) * 1e-3;
             cl_close(&c);
         }
         conn[r] = bench_median(t, n);
         login[r] = bench_median(tl, n);
     }
+    cl_cred_wipe(&key);
     if (ok) {
         bench_add(b, "connect_us", bench_median(conn, runs), "us",
                   "ENet connect + hello/hello_ok, median");

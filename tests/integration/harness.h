@@ -5,7 +5,7 @@
  * "listening on ADDR:PORT" line on its standard output and fills h->server
  * with "127.0.0.1:PORT" for cl_connect. harness_stop sends SIGTERM and waits;
  * harness_kill sends SIGKILL (a crash). Each test also gets a private
- * XDG_CONFIG_HOME (harness_private_config) so token files never mix between
+ * XDG_CONFIG_HOME (harness_private_config) so key files never mix between
  * tests. Later issues (combat, replays) reuse this for their own tests.
  */
 #ifndef FIGHT_HARNESS_H
@@ -28,7 +28,7 @@ typedef struct Harness {
  * (may be NULL). Returns 0, or -1 with the reason on standard error. */
 int harness_start(Harness *h, const char *db_path, const char *const *extra);
 /* Starts fightd again on the same database and port as the last run of h (a
- * restart: clients' token files are keyed by the address, so it must stay). */
+ * restart: clients find it at the address they knew). */
 int harness_restart(Harness *h, const char *const *extra);
 /* SIGTERM, then waits; returns fightd's exit status, or -1 if it did not exit
  * normally within HARNESS_STOP_TIMEOUT_MS (it is then killed). */

@@ -1,5 +1,7 @@
-/* test_bot_cli: fight-bot's account commands as a tester runs them: the real
- * program against the real fightd, several names at once, token files. */
+/* test_bot_cli: fight-bot's commands as a tester runs them: the real program
+ * against the real fightd, several names at once, key files, registering only
+ * when asked, usage errors that change nothing, privacy kept on update,
+ * attack names of one's own, the stats printed by save and list. */
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
@@ -17,12 +19,17 @@ static Rig rig;
 static char out[1 << 16], err[1 << 14];
 
 /* Runs fight-bot --server S --as NAME ARGS; returns the exit status. */
-static int bot(const char *name, const char *args)
+static int bot_at(const char *at, const char *name, const char *args)
 {
     char cmd[4096];
-    snprintf(cmd, sizeof cmd, "%s/fight-bot --server %s --as '%s' %s", FIGHT_BIN_DIR, server.server,
-             name, args);
+    snprintf(cmd, sizeof cmd, "%s/fight-bot --server %s --as '%s' %s", FIGHT_BIN_DIR, at, name,
+             args);
     return test_run(cmd, NULL, out, sizeof out, err, sizeof err);
+}
+
+static int bot(const char *name, const char *args)
+{
+    return bot_at(server.server, name, args);
 }
 
 static long first_id(const char *text, const char *prefix)
@@ -31,20 +38,60 @@ static long first_id(const char *text, const char *prefix)
     return p ? strtol(p + strlen(prefix), NULL, 10) : -1;
 }
 
+static int count_of(const char *text, const char *what)
+{
+    int n = 0;
+    for (const char *p = text; (p = strstr(p, what)); p += strlen(what))
+        n++;
+    return n;
+}
+
+/* The line save prints for a stock attack, from the stats computed here. */
+static void saved_line(char *buf, size_t size, long id, const char *file, const char *privacy)
+{
+    Attack a;
+    AttackStats s;
+    test_load_stock(&rig, file, &a);
+    attack_stats(&rig, &a, NULL, &s);
+    snprintf(buf, size,
+             "saved %ld %s: %s, startup %d, active %d, recovery %d ticks, reach %.3f m, peak tip "
+             "%.1f m/s, damage %d (%s)\n",
+             id, a.name, privacy, s.startup_ticks, s.active_ticks, s.recovery_ticks,
+             (double)s.reach_m, (double)s.peak_tip_speed_mps, s.damage,
+             rig_hurt_name(s.contact_zone));
+}
+
+/* The line list prints for a stock attack. */
+static void list_line(char *buf, size_t size, long id, const char *file, const char *owner,
+                      const char *privacy)
+{
+    Attack a;
+    AttackStats s;
+    test_load_stock(&rig, file, &a);
+    attack_stats(&rig, &a, NULL, &s);
+    snprintf(buf, size, "%ld\t%s\t%s\t%s\t%d\t%d\t%d\t%.3f\t%.1f\t%d\t%s\n", id, a.name, owner,
+             privacy, s.startup_ticks, s.active_ticks, s.recovery_ticks, (double)s.reach_m,
+             (double)s.peak_tip_speed_mps, s.damage, rig_hurt_name(s.contact_zone));
+}
+
 static void test_save_list_get_delete(void **state)
 {
     (void)state;
     assert_int_equal(bot("tester one", "save " FIGHT_DATA_DIR "/attacks/thrust.json " FIGHT_DATA_DIR
                                        "/attacks/rising_cut.json"),
                      0);
-    assert_non_null(strstr(out, "saved "));
-    assert_non_null(strstr(out, " Thrust\n"));
-    assert_non_null(strstr(out, " Rising Cut\n"));
     assert_non_null(strstr(err, "registered \"tester one\""));
     long thrust = first_id(out, "saved ");
     assert_true(thrust > 0);
+    /* save prints the stats the server computed: the same as ours. */
+    char line[512];
+    saved_line(line, sizeof line, thrust, "thrust.json", "shared");
+    assert_non_null(strstr(out, line));
+    saved_line(line, sizeof line, thrust + 1, "rising_cut.json", "shared");
+    assert_non_null(strstr(out, line));
 
-    /* A rejected file: the server's message, exit 1, the good file still saved. */
+    /* A rejected file: the server's message, exit 1, the good file still
+     * saved; a file's name is said once, not twice. */
     char bad[512];
     test_tmp_path(bad, sizeof bad, "backwards.json");
     test_write_file(bad, "{ \"format\": \"fight-attack/1\", \"name\": \"Backwards\", "
@@ -56,15 +103,34 @@ static void test_save_list_get_delete(void **state)
     char args[1200];
     snprintf(args, sizeof args, "save %s %s/attacks/overhead_cleave.json", bad, FIGHT_DATA_DIR);
     assert_int_equal(bot("tester one", args), 1);
-    assert_non_null(strstr(err, "backwards.json"));
-    assert_non_null(strstr(err, "lower_arm"));
-    assert_non_null(strstr(out, " Overhead Cleave\n"));
-    assert_null(strstr(err, "registered")); /* logged in with the kept token */
+    assert_int_equal(count_of(err, "backwards.json"), 1);
+    assert_non_null(strstr(err, "fight-bot: "));
+    assert_non_null(strstr(err, "backwards.json:3: end.lower_arm"));
+    assert_non_null(strstr(out, " Overhead Cleave: shared"));
+    assert_null(strstr(err, "registered")); /* logged in with the kept key */
 
-    /* list: ID<TAB>NAME<TAB>OWNER. */
+    /* A second attack under a name one already uses is refused with the
+     * first one's id and how to replace it; nothing is saved. */
+    assert_int_equal(bot("tester one", "save " FIGHT_DATA_DIR "/attacks/thrust.json"), 1);
+    snprintf(line, sizeof line, "you already have an attack named \"Thrust\" (attack %ld)", thrust);
+    assert_non_null(strstr(err, line));
+    assert_non_null(strstr(err, "name_taken"));
+    assert_non_null(strstr(err, "--update ID"));
+    assert_string_equal(out, "");
+
+    /* Reading needs an account: a new name is told how to make one, and
+     * none is made. */
+    assert_int_equal(bot("tester two", "list"), 1);
+    assert_non_null(strstr(err, "no account \"tester two\" on this machine"));
+    assert_non_null(strstr(err, "run fight-bot --as 'tester two' register"));
+    assert_int_equal(bot("tester two", "register"), 0);
+    assert_non_null(strstr(out, "registered \"tester two\" on "));
+    assert_int_equal(bot("tester two", "register"), 0); /* again: fine, the same key */
+    assert_non_null(strstr(out, "\"tester two\" was already registered on "));
+
+    /* list: ID NAME OWNER PRIVACY and the stats, tab-separated. */
     assert_int_equal(bot("tester two", "list"), 0);
-    char line[128];
-    snprintf(line, sizeof line, "%ld\tThrust\ttester one\n", thrust);
+    list_line(line, sizeof line, thrust, "thrust.json", "tester one", "shared");
     assert_non_null(strstr(out, line));
     assert_int_equal(bot("tester two", "list --mine"), 0);
     assert_string_equal(out, "");
@@ -103,9 +169,76 @@ static void test_save_list_get_delete(void **state)
     assert_int_equal(bot("tester one", "loadout 1 2 3 4 5"), 2);
     assert_int_equal(bot("tester one", "loadout banana"), 2);
     assert_non_null(strstr(err, "banana"));
+    assert_int_equal(bot("nobody here", "loadout"), 1);
+    assert_non_null(strstr(err, "no account \"nobody here\""));
 }
 
-static void test_parallel_bots_keep_their_own_tokens(void **state)
+/* Every argument is checked before the first request: a usage error exits 2
+ * and changes nothing; with nobody listening it never gets as far as trying. */
+static void test_usage_errors_change_nothing(void **state)
+{
+    (void)state;
+    assert_int_equal(bot("checker", "save --private " FIGHT_DATA_DIR "/attacks/thrust.json"), 0);
+    long id = first_id(out, "saved ");
+    assert_true(id > 0);
+    static const char *const bad_args[] = {
+        "save --update %ld " FIGHT_DATA_DIR "/attacks/thrust.json " FIGHT_DATA_DIR
+        "/attacks/rising_cut.json",
+        "save --update %ld --update %ld " FIGHT_DATA_DIR "/attacks/thrust.json",
+        "save --shared --private --update %ld " FIGHT_DATA_DIR "/attacks/thrust.json",
+        "save --update %ld",
+        "save --update x%ld " FIGHT_DATA_DIR "/attacks/thrust.json",
+        "save --frobnicate %ld " FIGHT_DATA_DIR "/attacks/thrust.json",
+        "list --mine --shared %ld",
+        "get %ld %ld",
+        "register %ld",
+    };
+    const char *nowhere = "127.0.0.1:9";
+    for (size_t i = 0; i < sizeof bad_args / sizeof bad_args[0]; i++) {
+        char args[1024];
+        snprintf(args, sizeof args, bad_args[i], id, id);
+        if (bot_at(nowhere, "checker", args) != 2)
+            fail_msg("fight-bot %s: exit status is not 2: %s", args, err);
+        assert_null(strstr(err, "no fightd answered"));
+        assert_int_equal(bot("checker", args), 2);
+    }
+    assert_non_null(strstr(err, "no arguments"));
+    /* Attack id is untouched: still Thrust, still private. */
+    assert_int_equal(bot("checker", "list --mine"), 0);
+    char line[512];
+    list_line(line, sizeof line, id, "thrust.json", "checker", "private");
+    assert_string_equal(out, line);
+}
+
+/* Privacy changes only when asked: an update without --private or --shared
+ * keeps what the attack has. */
+static void test_update_keeps_privacy(void **state)
+{
+    (void)state;
+    char args[1200], line[512];
+    assert_int_equal(bot("keeper", "save --private " FIGHT_DATA_DIR "/attacks/rising_cut.json"), 0);
+    long id = first_id(out, "saved ");
+    saved_line(line, sizeof line, id, "rising_cut.json", "private");
+    assert_string_equal(out, line);
+    snprintf(args, sizeof args, "save --update %ld %s/attacks/rising_cut.json", id, FIGHT_DATA_DIR);
+    assert_int_equal(bot("keeper", args), 0);
+    assert_string_equal(out, line); /* still private */
+    assert_int_equal(bot("tester two", "list --shared"), 0);
+    snprintf(line, sizeof line, "%ld\t", id);
+    assert_null(strstr(out, line)); /* others do not see it */
+    snprintf(args, sizeof args, "save --shared --update %ld %s/attacks/rising_cut.json", id,
+             FIGHT_DATA_DIR);
+    assert_int_equal(bot("keeper", args), 0);
+    assert_non_null(strstr(out, ": shared, "));
+    snprintf(args, sizeof args, "save --update %ld %s/attacks/rising_cut.json", id, FIGHT_DATA_DIR);
+    assert_int_equal(bot("keeper", args), 0);
+    assert_non_null(strstr(out, ": shared, ")); /* kept again */
+    assert_int_equal(bot("tester two", "list --shared"), 0);
+    list_line(line, sizeof line, id, "rising_cut.json", "keeper", "shared");
+    assert_non_null(strstr(out, line));
+}
+
+static void test_parallel_bots_keep_their_own_keys(void **state)
 {
     (void)state;
     /* Four processes registering at once, then each logging in again. */
@@ -123,18 +256,18 @@ static void test_parallel_bots_keep_their_own_tokens(void **state)
         lines++;
     assert_int_equal(lines, 4); /* each sees exactly its own attack */
 
-    /* The token files: one per name and server, private. */
+    /* The key files: one per name, private, in a private folder. */
     const char *home = getenv("XDG_CONFIG_HOME");
     char dir[600], file[900];
-    snprintf(dir, sizeof dir, "%s/fight/tokens", home);
+    snprintf(dir, sizeof dir, "%s/fight/keys", home);
     struct stat st;
     assert_int_equal(stat(dir, &st), 0);
     assert_int_equal(st.st_mode & 0777, 0700);
-    snprintf(file, sizeof file, "%s/swarm%%203%%40127.0.0.1%%3A%d.token", dir, server.port);
+    snprintf(file, sizeof file, "%s/swarm%%203.key", dir);
     assert_int_equal(stat(file, &st), 0);
     assert_int_equal(st.st_mode & 0777, 0600);
 
-    /* A token file that others can read is refused, with the fix in the message. */
+    /* A key file that others can read is refused, with the fix in the message. */
     assert_int_equal(chmod(file, 0644), 0);
     assert_int_equal(bot("swarm 3", "list --mine"), 1);
     assert_non_null(strstr(err, "chmod 600"));
@@ -142,24 +275,82 @@ static void test_parallel_bots_keep_their_own_tokens(void **state)
     assert_int_equal(bot("swarm 3", "list --mine"), 0);
 }
 
+/* One key per name serves every address of the server: localhost and
+ * 127.0.0.1 alike. */
+static void test_any_address(void **state)
+{
+    (void)state;
+    assert_int_equal(bot("roamer", "register"), 0);
+    char at[64];
+    snprintf(at, sizeof at, "localhost:%d", server.port);
+    assert_int_equal(bot_at(at, "roamer", "save " FIGHT_DATA_DIR "/attacks/thrust.json"), 0);
+    assert_null(strstr(err, "registered"));
+    assert_int_equal(bot("roamer", "list --mine"), 0);
+    assert_non_null(strstr(out, "\tThrust\troamer\tshared\t"));
+}
+
+/* A name another key holds: the message says whether this machine has a key
+ * for it, and a key made for the attempt is not left behind. */
+static void test_name_taken(void **state)
+{
+    (void)state;
+    assert_int_equal(bot("claimed", "register"), 0);
+    const char *home = getenv("XDG_CONFIG_HOME");
+    char keep[600], other[600], cmd[2048];
+    snprintf(keep, sizeof keep, "%s", home);
+    snprintf(other, sizeof other, "%s-elsewhere", home);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -m 700 '%s'", other, other);
+    assert_int_equal(system(cmd), 0);
+    setenv("XDG_CONFIG_HOME", other, 1);
+    assert_int_equal(bot("claimed", "register"), 1);
+    assert_non_null(strstr(err, "name_taken"));
+    assert_non_null(strstr(err, "this machine holds no key for it"));
+    char key[900];
+    snprintf(key, sizeof key, "%s/fight/keys/claimed.key", other);
+    struct stat st;
+    assert_int_equal(stat(key, &st), -1); /* no key kept for a name not ours */
+    assert_int_equal(bot("claimed", "save " FIGHT_DATA_DIR "/attacks/thrust.json"), 1);
+    assert_non_null(strstr(err, "this machine holds no key for it"));
+    /* With a key of its own for the name (not the registered one). */
+    assert_int_equal(bot("elsewhere", "register"), 0);
+    snprintf(cmd, sizeof cmd,
+             "sed 's/^name elsewhere$/name claimed/' '%s/fight/keys/elsewhere.key' > '%s'", other,
+             key);
+    assert_int_equal(system(cmd), 0);
+    assert_int_equal(chmod(key, 0600), 0);
+    assert_int_equal(bot("claimed", "list"), 1);
+    assert_non_null(strstr(err, "registered with another key"));
+    assert_int_equal(bot("claimed", "register"), 1);
+    assert_non_null(strstr(err, "is not the one registered there"));
+    assert_int_equal(stat(key, &st), 0); /* a key this machine had is never removed */
+    setenv("XDG_CONFIG_HOME", keep, 1);
+    /* A name that shows as another is refused, and leaves no key. */
+    assert_int_equal(bot("\xE2\x80\xAE"
+                         "evil",
+                         "register"),
+                     1);
+    assert_non_null(strstr(err, "bidirectional"));
+}
+
 static void test_usage_and_unreachable_server(void **state)
 {
     (void)state;
     char cmd[1024];
-    static const char *const commands[] = {"save", "list", "get", "delete", "loadout"};
-    for (int i = 0; i < 5; i++) {
+    static const char *const commands[] = {"register", "save", "list", "get", "delete", "loadout"};
+    for (int i = 0; i < 6; i++) {
         snprintf(cmd, sizeof cmd, "%s/fight-bot %s --help", FIGHT_BIN_DIR, commands[i]);
         assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 0);
         assert_non_null(strstr(out, "usage: fight-bot"));
     }
     snprintf(cmd, sizeof cmd, "%s/fight-bot --help", FIGHT_BIN_DIR);
     assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 0);
+    assert_non_null(strstr(out, "register"));
     snprintf(cmd, sizeof cmd, "%s/fight-bot dance", FIGHT_BIN_DIR);
     assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 2);
     assert_int_equal(bot("x", "get 0"), 2);
     assert_int_equal(bot("x", "save"), 2);
     /* Nobody listening: a clear message within a few seconds. */
-    snprintf(cmd, sizeof cmd, "%s/fight-bot --server 127.0.0.1:9 --as x list", FIGHT_BIN_DIR);
+    snprintf(cmd, sizeof cmd, "%s/fight-bot --server 127.0.0.1:9 --as x register", FIGHT_BIN_DIR);
     assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 1);
     assert_non_null(strstr(err, "no fightd answered at 127.0.0.1:9"));
 }
@@ -174,7 +365,11 @@ int main(void)
         return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_save_list_get_delete),
-        cmocka_unit_test(test_parallel_bots_keep_their_own_tokens),
+        cmocka_unit_test(test_usage_errors_change_nothing),
+        cmocka_unit_test(test_update_keeps_privacy),
+        cmocka_unit_test(test_parallel_bots_keep_their_own_keys),
+        cmocka_unit_test(test_any_address),
+        cmocka_unit_test(test_name_taken),
         cmocka_unit_test(test_usage_and_unreachable_server),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);

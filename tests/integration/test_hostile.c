@@ -113,10 +113,28 @@ static ProtoMsg msg(int type)
 
 static ProtoMsg save_msg(int64_t id, const Attack *a)
 {
+    static uint64_t write_id = 0x5A00;
     ProtoMsg m = msg(PROTO_ATTACK_SAVE);
+    m.write_id = ++write_id;
     m.u.save.attack_id = (uint64_t)id;
-    m.u.save.shared = 1;
+    m.u.save.privacy = PROTO_PRIVACY_SHARED;
     m.u.save.attack = *a;
+    return m;
+}
+
+/* A register or login of name, signed by key over c's challenge. */
+static ProtoMsg auth_msg(const ClNet *c, int type, const ClKey *key, const char *name)
+{
+    ProtoMsg m = msg(type);
+    snprintf(m.u.auth.name, sizeof m.u.auth.name, "%s", name);
+    if (type == PROTO_REGISTER)
+        memcpy(m.u.auth.public_key, key->public_key, PROTO_KEY_BYTES);
+    uint8_t bytes[PROTO_AUTH_MESSAGE_MAX];
+    size_t len = proto_auth_message(type, c->server_hello.challenge, m.u.auth.name,
+                                    type == PROTO_REGISTER ? m.u.auth.public_key : NULL, bytes,
+                                    sizeof bytes);
+    if (len)
+        cl_cred_sign(key, bytes, len, m.u.auth.signature);
     return m;
 }
 
@@ -147,22 +165,31 @@ static void test_session_rules(void **state)
     expect_msg(&bad, "list before login", &m, PROTO_E_NOT_LOGGED_IN);
     m = msg(PROTO_LOADOUT_GET);
     expect_msg(&bad, "loadout before login", &m, PROTO_E_NOT_LOGGED_IN);
-    m = msg(PROTO_LOGIN);
-    snprintf(m.u.login.name, sizeof m.u.login.name, "well behaved");
-    expect_msg(&bad, "wrong token", &m, PROTO_E_BAD_LOGIN);
-    snprintf(m.u.login.name, sizeof m.u.login.name, "nobody at all");
-    expect_msg(&bad, "unknown player", &m, PROTO_E_BAD_LOGIN);
-    m = msg(PROTO_REGISTER);
-    snprintf(m.u.login.name, sizeof m.u.login.name, "well behaved");
+    ClKey stranger;
+    assert_int_equal(cl_cred_new("well behaved", &stranger), 0);
+    m = auth_msg(&bad, PROTO_LOGIN, &stranger, "well behaved");
+    expect_msg(&bad, "login signed by another key", &m, PROTO_E_BAD_LOGIN);
+    memset(m.u.auth.signature, 0, sizeof m.u.auth.signature);
+    expect_msg(&bad, "login with a zero signature", &m, PROTO_E_BAD_LOGIN);
+    m = auth_msg(&bad, PROTO_LOGIN, &stranger, "nobody at all");
+    expect_msg(&bad, "unknown player", &m, PROTO_E_NO_PLAYER);
+    m = auth_msg(&bad, PROTO_REGISTER, &stranger, "well behaved");
     expect_msg(&bad, "name taken", &m, PROTO_E_NAME_TAKEN);
-    m.u.login.name[0] = '\0';
+    m = auth_msg(&bad, PROTO_REGISTER, &stranger, "a new name");
+    m.u.auth.public_key[0] ^= 1; /* not the key that signed */
+    expect_msg(&bad, "register whose signature is not its key's", &m, PROTO_E_BAD_LOGIN);
+    m = auth_msg(&bad, PROTO_REGISTER, &stranger, "");
     expect_msg(&bad, "empty name", &m, PROTO_E_INVALID);
-    snprintf(m.u.login.name, sizeof m.u.login.name, "bell\a");
+    m = auth_msg(&bad, PROTO_REGISTER, &stranger, "bell\a");
     expect_msg(&bad, "control character in name", &m, PROTO_E_INVALID);
-    snprintf(m.u.login.name, sizeof m.u.login.name, " padded");
+    m = auth_msg(&bad, PROTO_REGISTER, &stranger, " padded");
     expect_msg(&bad, "leading space in name", &m, PROTO_E_INVALID);
-    snprintf(m.u.login.name, sizeof m.u.login.name, "bad \xC3\x28 utf8");
+    m = auth_msg(&bad, PROTO_REGISTER, &stranger, "bad \xC3\x28 utf8");
     expect_msg(&bad, "invalid UTF-8 in name", &m, PROTO_E_INVALID);
+    m = auth_msg(&bad, PROTO_REGISTER, &stranger,
+                 "\xE2\x80\xAE"
+                 "evil");
+    expect_msg(&bad, "right-to-left override in name", &m, PROTO_E_INVALID);
     /* A name over the cap, which the encoder refuses to write: patch the bytes. */
     uint8_t buf[PROTO_MAX_MESSAGE];
     buf[0] = PROTO_REGISTER;
@@ -171,17 +198,15 @@ static void test_session_rules(void **state)
     memset(buf + PROTO_HEADER_BYTES + 1, 'n', 40);
     expect_bytes(&bad, "oversized name", buf, PROTO_HEADER_BYTES + 41, 0x6001, PROTO_E_LIMIT);
     /* SQL metacharacters are just characters. */
-    m = msg(PROTO_REGISTER);
-    snprintf(m.u.login.name, sizeof m.u.login.name, "x');DROP TABLE players--");
+    m = auth_msg(&bad, PROTO_REGISTER, &stranger, "x');DROP TABLE players--");
     ProtoMsg r;
     Err e;
     assert_int_equal(cl_call(&bad, &m, PROTO_REGISTER_OK, &r, &e), 0);
-    m = msg(PROTO_REGISTER);
-    snprintf(m.u.login.name, sizeof m.u.login.name, "another");
+    m = auth_msg(&bad, PROTO_REGISTER, &stranger, "another");
     expect_msg(&bad, "register while logged in", &m, PROTO_E_STATE);
-    m = msg(PROTO_LOGIN);
-    snprintf(m.u.login.name, sizeof m.u.login.name, "well behaved");
+    m = auth_msg(&bad, PROTO_LOGIN, &stranger, "well behaved");
     expect_msg(&bad, "login while logged in", &m, PROTO_E_STATE);
+    cl_cred_wipe(&stranger);
     Attack sqlish = cleave;
     snprintf(sqlish.name, sizeof sqlish.name, "'; DELETE FROM attacks;--");
     int64_t id = 0;
@@ -262,7 +287,7 @@ static void test_bad_attacks(void **state)
     m = save_msg(0, &cleave);
     m.request_id = 0x7001;
     len = encode(&m, buf);
-    size_t angle = PROTO_HEADER_BYTES + 8 + 1 + 1 + strlen(cleave.name) + 1;
+    size_t angle = PROTO_HEADER_BYTES + 8 + 8 + 1 + 1 + strlen(cleave.name) + 1;
     memcpy(buf + angle, nan_bits, 4);
     expect_bytes(&bad, "NaN angle", buf, len, 0x7001, PROTO_E_RANGE);
     memcpy(buf + angle + 20, inf_bits, 4);
@@ -288,10 +313,13 @@ static void test_bad_attacks(void **state)
     buf[angle - 1] = 5; /* interp */
     expect_bytes(&bad, "unknown interp", buf, len, 0x7002, PROTO_E_MALFORMED);
     buf[angle - 1] = 0;
-    buf[PROTO_HEADER_BYTES + 8] = 2; /* shared */
-    expect_bytes(&bad, "shared flag 2", buf, len, 0x7002, PROTO_E_MALFORMED);
-    buf[PROTO_HEADER_BYTES + 8] = 1;
-    buf[PROTO_HEADER_BYTES + 9] = ATTACK_NAME_MAX + 10; /* name length over its cap */
+    buf[PROTO_HEADER_BYTES + 16] = 3; /* privacy */
+    expect_bytes(&bad, "privacy 3", buf, len, 0x7002, PROTO_E_MALFORMED);
+    buf[PROTO_HEADER_BYTES + 16] = 1;
+    memset(buf + PROTO_HEADER_BYTES, 0, 8); /* write id 0 */
+    expect_bytes(&bad, "write id 0", buf, len, 0x7002, PROTO_E_MALFORMED);
+    buf[PROTO_HEADER_BYTES] = 1;
+    buf[PROTO_HEADER_BYTES + 17] = ATTACK_NAME_MAX + 10; /* name length over its cap */
     expect_bytes(&bad, "oversized attack name", buf, len, 0x7002, PROTO_E_LIMIT);
 
     /* Ids: unknown, someone else's, private, absurd. */
@@ -300,8 +328,10 @@ static void test_bad_attacks(void **state)
     m = save_msg(good_attack, &cleave);
     expect_msg(&bad, "update of someone else's attack", &m, PROTO_E_DENIED);
     m = msg(PROTO_ATTACK_DELETE);
+    m.write_id = 0x6A01;
     m.u.id.id = (uint64_t)good_attack;
     expect_msg(&bad, "delete of someone else's attack", &m, PROTO_E_DENIED);
+    m.write_id = 0x6A02;
     m.u.id.id = 999999;
     expect_msg(&bad, "delete of an unknown attack", &m, PROTO_E_NOT_FOUND);
     m = msg(PROTO_ATTACK_GET);
@@ -316,15 +346,18 @@ static void test_bad_attacks(void **state)
 
     /* Loadouts. */
     m = msg(PROTO_LOADOUT_SET);
+    m.write_id = 0x6B01;
     m.u.loadout.count = 1;
     m.u.loadout.attack_id[0] = (uint64_t)good_attack;
     expect_msg(&bad, "loadout with someone else's attack", &m, PROTO_E_DENIED);
+    m.write_id = 0x6B02;
     m.u.loadout.attack_id[0] = 999999;
     expect_msg(&bad, "loadout with an unknown attack", &m, PROTO_E_NOT_FOUND);
+    m.write_id = 0x6B03;
     m.u.loadout.count = 0;
     m.request_id = 0x7004;
     len = encode(&m, buf);
-    buf[PROTO_HEADER_BYTES] = PROTO_LOADOUT_MAX + 1;
+    buf[PROTO_HEADER_BYTES + 8] = PROTO_LOADOUT_MAX + 1;
     memset(buf + len, 0, 8 * (PROTO_LOADOUT_MAX + 1));
     expect_bytes(&bad, "loadout of five", buf, len + 8 * (PROTO_LOADOUT_MAX + 1), 0x7004,
                  PROTO_E_LIMIT);
@@ -377,20 +410,47 @@ static void test_garbage(void **state)
     assert_int_equal(r.u.error.code, PROTO_E_STATE);
     cases++;
 
-    /* Duplicated messages: the same save twice makes two attacks; the same
-     * delete twice finds nothing the second time. */
+    /* Duplicated messages: the same save twice (its write id too) is one
+     * attack, answered twice alike; the same delete twice is answered ok
+     * twice; a new delete of it finds nothing; a write id used again for
+     * another request is refused. */
     ProtoMsg save = save_msg(0, &cleave);
     assert_int_equal(cl_call(&bad, &save, PROTO_ATTACK_SAVED, &r, &e), 0);
     int64_t first = (int64_t)r.u.saved.attack_id;
+    AttackStats first_stats = r.u.saved.stats;
     len = encode(&save, buf);
     assert_int_equal(cl_send_raw(&bad, buf, len, PROTO_CHANNEL_RELIABLE, &e), 0);
     assert_int_equal(cl_recv(&bad, &r, 5000, &e), 0);
     assert_int_equal(r.type, PROTO_ATTACK_SAVED);
-    assert_true((int64_t)r.u.saved.attack_id != first);
+    assert_int_equal((int64_t)r.u.saved.attack_id, first);
+    assert_memory_equal(&r.u.saved.stats, &first_stats, sizeof first_stats);
+    ProtoMsg reuse = save;
+    snprintf(reuse.u.save.attack.name, sizeof reuse.u.save.attack.name, "Another Name");
+    expect_msg(&bad, "a write id used again for another save", &reuse, PROTO_E_INVALID);
     m = msg(PROTO_ATTACK_DELETE);
     m.u.id.id = (uint64_t)first;
     assert_int_equal(cl_call(&bad, &m, PROTO_OK, &r, &e), 0);
-    expect_msg(&bad, "duplicated delete", &m, PROTO_E_NOT_FOUND);
+    assert_int_equal(cl_call(&bad, &m, PROTO_OK, &r, &e), 0); /* the same write id */
+    m.write_id = 0;                                           /* cl_send gives a new one */
+    assert_int_equal(cl_call(&bad, &m, PROTO_OK, &r, &e), ERR_NOTFOUND);
+    cases++;
+    /* A request sent unreliably on the reliable channel is refused. */
+    m = msg(PROTO_LOADOUT_GET);
+    m.request_id = 0x8002;
+    len = encode(&m, buf);
+    ENetPacket *loose = enet_packet_create(buf, len, 0);
+    assert_int_equal(enet_peer_send(bad.peer, PROTO_CHANNEL_RELIABLE, loose), 0);
+    enet_host_flush(bad.host);
+    for (;;) {
+        assert_int_equal(cl_recv(&bad, &r, 5000, &e), 0);
+        if (r.request_id == 0x8002)
+            break;
+    }
+    assert_int_equal(r.type, PROTO_ERROR);
+    assert_int_equal(r.u.error.code, PROTO_E_STATE);
+    assert_non_null(strstr(r.u.error.text, "reliably"));
+    cases++;
+    good_client_is_served();
 
     m = msg(PROTO_LOADOUT_GET);
     /* Random bytes: each gets an error, the connection stays usable. */
@@ -422,7 +482,10 @@ static void test_garbage(void **state)
     /* ...and one over what ENet reassembles is refused unacknowledged: that
      * connection times out, nothing else is disturbed. */
     assert_int_equal(cl_send_raw(&bad, huge, sizeof huge, PROTO_CHANNEL_RELIABLE, &e), 0);
-    assert_int_equal(cl_call(&bad, &m, PROTO_LOADOUT, &r, &e), ERR_IO);
+    int lost = 0;
+    for (int i = 0; i < 10 && !lost; i++)
+        lost = cl_recv(&bad, &r, 5000, &e) == ERR_IO && bad.lost;
+    assert_true(lost);
     cl_close(&bad);
     cases++;
     good_client_is_served();
@@ -451,8 +514,11 @@ static void test_flood(void **state)
     enum { FLOOD = 600 };
     ProtoMsg m = msg(PROTO_LOADOUT_GET);
     Err e;
+    /* Raw sends: cl_send would keep under the rate the server announced. */
+    uint8_t buf[PROTO_MAX_MESSAGE];
+    size_t len = encode(&m, buf);
     for (int i = 0; i < FLOOD; i++)
-        assert_int_equal(cl_send(&bad, &m, &e), 0);
+        assert_int_equal(cl_send_raw(&bad, buf, len, PROTO_CHANNEL_RELIABLE, &e), 0);
     int ok = 0, limited = 0;
     for (int i = 0; i < FLOOD; i++) {
         ProtoMsg r;

@@ -138,7 +138,7 @@ static void test_crud_and_ownership(void **state)
     cl_close(&alice_net);
     cl_close(&bob_net);
 
-    /* A restart keeps everything, and the stored tokens still log in. */
+    /* A restart keeps everything, and the keys still log in. */
     assert_int_equal(harness_stop(&h), 0);
     assert_true(harness_log_has(&h, "shutting down"));
     if (harness_restart(&h, NULL))
@@ -178,7 +178,7 @@ static void test_kill9_loses_no_acknowledged_save(void **state)
             ProtoMsg m;
             memset(&m, 0, sizeof m);
             m.type = PROTO_ATTACK_SAVE;
-            m.u.save.shared = 1;
+            m.u.save.privacy = PROTO_PRIVACY_SHARED;
             m.u.save.attack = stock[sent % 4];
             snprintf(m.u.save.attack.name, sizeof m.u.save.attack.name, "stream %d", sent);
             if (cl_send(&alice_net, &m, &e))
@@ -282,7 +282,7 @@ static void test_sigint_and_operator_commands(void **state)
     char cmd[1024], out[8192], err[4096];
     snprintf(cmd, sizeof cmd, "%s/fightd --db '%s' check", FIGHT_BIN_DIR, db);
     assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 0);
-    assert_non_null(strstr(out, "schema version 2"));
+    assert_non_null(strstr(out, "schema version 3"));
     assert_non_null(strstr(out, ": ok"));
     snprintf(cmd, sizeof cmd, "%s/fightd --db '%s' attacks", FIGHT_BIN_DIR, db);
     assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 0);

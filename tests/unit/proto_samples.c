@@ -42,37 +42,56 @@ int proto_samples(ProtoMsg *out, int max)
     snprintf(m[n].u.hello.software_version, sizeof m[n].u.hello.software_version, "0.1.0");
     n++;
     m[n].type = PROTO_HELLO_OK;
-    m[n].u.hello.version = 0xBEEF;
-    memset(m[n].u.hello.software, 'x', PROTO_MAX_SOFTWARE); /* a full-length string */
+    m[n].u.hello_ok.version = 0xBEEF;
+    memset(m[n].u.hello_ok.software, 'x', PROTO_MAX_SOFTWARE); /* a full-length string */
+    for (int i = 0; i < PROTO_CHALLENGE_BYTES; i++)
+        m[n].u.hello_ok.challenge[i] = (uint8_t)(0xC0 ^ i);
+    m[n].u.hello_ok.rate = 100;
+    m[n].u.hello_ok.burst = 200;
     n++;
     m[n].type = PROTO_ERROR;
     m[n].u.error.code = PROTO_E_DENIED;
     m[n].u.error.request_type = PROTO_ATTACK_DELETE;
     snprintf(m[n].u.error.text, sizeof m[n].u.error.text, "attack 3 belongs to another player");
     n++;
+    m[n].type = PROTO_ERROR;
+    m[n].u.error.code = PROTO_E_NO_PLAYER;
+    m[n].u.error.request_type = PROTO_LOGIN;
+    snprintf(m[n].u.error.text, sizeof m[n].u.error.text, "there is no player \"bob\" here");
+    n++;
     m[n].type = PROTO_REGISTER;
-    snprintf(m[n].u.login.name, sizeof m[n].u.login.name, "Zoë");
+    snprintf(m[n].u.auth.name, sizeof m[n].u.auth.name, "Zoë");
+    for (int i = 0; i < PROTO_KEY_BYTES; i++)
+        m[n].u.auth.public_key[i] = (uint8_t)(i * 7 + 1);
+    for (int i = 0; i < PROTO_SIG_BYTES; i++)
+        m[n].u.auth.signature[i] = (uint8_t)(i * 3);
     n++;
     m[n].type = PROTO_REGISTER_OK;
     m[n].u.player.player_id = 42;
-    for (int i = 0; i < PROTO_TOKEN_BYTES; i++)
-        m[n].u.player.token[i] = (uint8_t)(i * 7 + 1);
+    m[n].u.player.created = 1;
     n++;
     m[n].type = PROTO_LOGIN;
-    snprintf(m[n].u.login.name, sizeof m[n].u.login.name, "alice");
-    for (int i = 0; i < PROTO_TOKEN_BYTES; i++)
-        m[n].u.login.token[i] = (uint8_t)(255 - i);
+    memset(m[n].u.auth.name, 'a', PROTO_MAX_NAME); /* a full-length name */
+    for (int i = 0; i < PROTO_SIG_BYTES; i++)
+        m[n].u.auth.signature[i] = (uint8_t)(255 - i);
     n++;
     m[n].type = PROTO_LOGIN_OK;
     m[n].u.player.player_id = 0x7FFFFFFFFFFFFFFFull;
     n++;
     m[n].type = PROTO_ATTACK_SAVE;
+    m[n].write_id = 0x7FFFFFFFFFFFFFFFull; /* the largest write id */
     m[n].u.save.attack_id = 7;
-    m[n].u.save.shared = 1;
+    m[n].u.save.privacy = PROTO_PRIVACY_KEEP;
     sample_attack(&m[n].u.save.attack, "Overhead Cleave");
+    n++;
+    m[n].type = PROTO_ATTACK_SAVE;
+    m[n].write_id = 1;
+    m[n].u.save.privacy = PROTO_PRIVACY_PRIVATE;
+    sample_attack(&m[n].u.save.attack, "Private Cut");
     n++;
     m[n].type = PROTO_ATTACK_SAVED;
     m[n].u.saved.attack_id = 7;
+    m[n].u.saved.shared = 1;
     sample_stats(&m[n].u.saved.stats);
     n++;
     m[n].type = PROTO_ATTACK_GET;
@@ -99,14 +118,19 @@ int proto_samples(ProtoMsg *out, int max)
         snprintf(m[n].u.list_ok.entry[i].name, sizeof m[n].u.list_ok.entry[i].name, "cut %d", i);
         snprintf(m[n].u.list_ok.entry[i].owner, sizeof m[n].u.list_ok.entry[i].owner, "p%d", i);
         m[n].u.list_ok.entry[i].shared = (uint8_t)(i & 1);
+        sample_stats(&m[n].u.list_ok.entry[i].stats);
+        m[n].u.list_ok.entry[i].stats.damage = i;
     }
+    m[n].u.list_ok.entry[2].stats.contact_zone = HURT_LOWER_ARM;
     n++;
     m[n].type = PROTO_ATTACK_DELETE;
+    m[n].write_id = 0x0123456789ABCDEFull;
     m[n].u.id.id = 5;
     n++;
     m[n].type = PROTO_OK;
     n++;
     m[n].type = PROTO_LOADOUT_SET;
+    m[n].write_id = 99;
     m[n].u.loadout.count = PROTO_LOADOUT_MAX;
     for (int i = 0; i < PROTO_LOADOUT_MAX; i++)
         m[n].u.loadout.attack_id[i] = (uint64_t)(10 + i);

@@ -1,6 +1,7 @@
-/* test_db: the SQLite store on real files: CRUD, ownership, limits, group
- * commit, the migration from schema 1, and hostile files (not a database,
- * corrupt pages, corrupt rows, read-only, a full disk). */
+/* test_db: the SQLite store on real files: players and their keys, CRUD,
+ * ownership and privacy, limits, group commit, remembered writes, the
+ * migrations from schemas 1 and 2, and hostile files (not a database, corrupt
+ * pages, corrupt rows, read-only, a full disk). */
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
@@ -48,14 +49,31 @@ static Db *open_or_fail(const char *path, const DbOptions *opt)
     return db;
 }
 
-static int64_t player_or_fail(Db *db, const char *name, uint8_t token[PROTO_TOKEN_BYTES])
+/* Registers name with a random public key (the store checks no signature:
+ * that is the server's part), returned in key. */
+static int64_t player_or_fail(Db *db, const char *name, uint8_t key[PROTO_KEY_BYTES])
 {
+    assert_true(sodium_init() >= 0);
+    randombytes_buf(key, PROTO_KEY_BYTES);
     int64_t id = 0;
+    int created = 0;
     Err e;
-    if (db_player_create(db, name, token, &id, &e))
+    if (db_player_register(db, name, key, &id, &created, &e))
         fail_msg("register %s: %s", name, e.msg);
     assert_true(id > 0);
+    assert_true(created);
     return id;
+}
+
+/* Stock attack i % 4 under a name of its own ("Thrust 7"): a player's
+ * attacks have names of their own. */
+static Attack numbered(int i)
+{
+    Attack a = stock[i % 4];
+    char name[ATTACK_NAME_MAX + 1];
+    snprintf(name, sizeof name, "%s %d", stock[i % 4].name, i);
+    memcpy(a.name, name, sizeof a.name);
+    return a;
 }
 
 static int64_t put_or_fail(Db *db, int64_t owner, const Attack *a)
@@ -67,44 +85,71 @@ static int64_t put_or_fail(Db *db, int64_t owner, const Attack *a)
     return id;
 }
 
+/* The names of the players table's columns, comma-separated, in order. */
+static void player_columns(const char *path, char *out, size_t size)
+{
+    sqlite3 *s = NULL;
+    assert_int_equal(sqlite3_open(path, &s), SQLITE_OK);
+    sqlite3_stmt *st = NULL;
+    assert_int_equal(sqlite3_prepare_v2(s, "PRAGMA table_info(players)", -1, &st, NULL), SQLITE_OK);
+    out[0] = '\0';
+    while (sqlite3_step(st) == SQLITE_ROW)
+        snprintf(out + strlen(out), size - strlen(out), "%s%s", out[0] ? "," : "",
+                 (const char *)sqlite3_column_text(st, 1));
+    sqlite3_finalize(st);
+    sqlite3_close(s);
+}
+
 static void test_players(void **state)
 {
     (void)state;
     char path[512];
     Db *db = open_or_fail(fresh(path, sizeof path, "players.db"), NULL);
     assert_int_equal(db_schema_version(db), DB_SCHEMA_VERSION);
-    uint8_t t1[PROTO_TOKEN_BYTES], t2[PROTO_TOKEN_BYTES], wrong[PROTO_TOKEN_BYTES];
-    int64_t alice = player_or_fail(db, "alice", t1);
-    int64_t bob = player_or_fail(db, "x');DROP TABLE players--", t2);
+    uint8_t k1[PROTO_KEY_BYTES], k2[PROTO_KEY_BYTES], got[PROTO_KEY_BYTES], other[PROTO_KEY_BYTES];
+    int64_t alice = player_or_fail(db, "alice", k1);
+    int64_t bob = player_or_fail(db, "x');DROP TABLE players--", k2);
     assert_true(alice != bob);
-    assert_memory_not_equal(t1, t2, sizeof t1);
+    assert_memory_not_equal(k1, k2, sizeof k1);
     Err e;
     int64_t id = 0;
-    assert_int_equal(db_player_create(db, "alice", wrong, &id, &e), ERR_STATE);
-    assert_non_null(strstr(e.msg, "taken"));
-    assert_int_equal(db_player_create(db, "", wrong, &id, &e), ERR_INVALID);
-    assert_int_equal(db_player_create(db, " alice", wrong, &id, &e), ERR_INVALID);
-    assert_int_equal(db_player_create(db, "a-name-that-is-much-too-long", wrong, &id, &e),
-                     ERR_LIMIT);
-    assert_int_equal(db_player_login(db, "alice", t1, &id, &e), 0);
+    int created = 1;
+    /* The same key again is the same player (a lost reply repaired), not an error. */
+    assert_int_equal(db_player_register(db, "alice", k1, &id, &created, &e), 0);
     assert_int_equal(id, alice);
-    assert_int_equal(db_player_login(db, "x');DROP TABLE players--", t2, &id, &e), 0);
+    assert_false(created);
+    /* Another key is refused, and changes nothing. */
+    memcpy(other, k1, sizeof other);
+    other[31] ^= 1;
+    assert_int_equal(db_player_register(db, "alice", other, &id, &created, &e), ERR_STATE);
+    assert_string_equal(e.msg, "the player name \"alice\" is taken by another key");
+    assert_false(created);
+    assert_int_equal(db_player_register(db, "", other, &id, &created, &e), ERR_INVALID);
+    assert_int_equal(db_player_register(db, " alice", other, &id, &created, &e), ERR_INVALID);
+    assert_int_equal(db_player_register(db,
+                                        "\xE2\x80\xAE"
+                                        "ecila",
+                                        other, &id, &created, &e),
+                     ERR_INVALID);
+    assert_non_null(strstr(e.msg, "bidirectional"));
+    assert_int_equal(
+        db_player_register(db, "a-name-that-is-much-too-long", other, &id, &created, &e),
+        ERR_LIMIT);
+    /* Keys come back as registered. */
+    assert_int_equal(db_player_key(db, "alice", got, &id, &e), 0);
+    assert_int_equal(id, alice);
+    assert_memory_equal(got, k1, sizeof got);
+    assert_int_equal(db_player_key(db, "x');DROP TABLE players--", got, &id, &e), 0);
     assert_int_equal(id, bob);
-    memcpy(wrong, t1, sizeof wrong);
-    wrong[31] ^= 1;
-    assert_int_equal(db_player_login(db, "alice", wrong, &id, &e), ERR_DENIED);
-    assert_int_equal(db_player_login(db, "alice", t2, &id, &e), ERR_DENIED);
-    assert_int_equal(db_player_login(db, "nobody", t1, &id, &e), ERR_DENIED);
+    assert_memory_equal(got, k2, sizeof got);
+    assert_int_equal(db_player_key(db, "nobody", got, &id, &e), ERR_NOTFOUND);
+    assert_string_equal(e.msg, "there is no player \"nobody\" on this server");
     db_close(db);
 
-    /* Only a salted hash is on disk: the token's bytes appear nowhere in the file. */
-    FILE *f = fopen(path, "rb");
-    assert_non_null(f);
-    static uint8_t file[1 << 20];
-    size_t n = fread(file, 1, sizeof file, f);
-    fclose(f);
-    for (size_t i = 0; i + PROTO_TOKEN_BYTES <= n; i++)
-        assert_false(memcmp(file + i, t1, PROTO_TOKEN_BYTES) == 0);
+    /* Nothing secret is kept: a name, a public key and a date. */
+    char cols[256];
+    player_columns(path, cols, sizeof cols);
+    assert_string_equal(cols, "id,name,created_at,public_key");
 }
 
 static void test_attack_crud_and_ownership(void **state)
@@ -112,7 +157,7 @@ static void test_attack_crud_and_ownership(void **state)
     (void)state;
     char path[512];
     Db *db = open_or_fail(fresh(path, sizeof path, "crud.db"), NULL);
-    uint8_t tok[PROTO_TOKEN_BYTES];
+    uint8_t tok[PROTO_KEY_BYTES];
     int64_t alice = player_or_fail(db, "alice", tok), bob = player_or_fail(db, "bob", tok);
     int64_t a1 = put_or_fail(db, alice, &stock[0]);
     int64_t a2 = put_or_fail(db, alice, &stock[1]);
@@ -159,20 +204,20 @@ static void test_attack_crud_and_ownership(void **state)
     assert_int_equal(db_attack_put(db, alice, 1, &bad, &id, &e), ERR_RANGE);
 
     /* Lists: mine holds private ones, shared holds only others' shared ones. */
-    ProtoAttackListOk page;
+    DbAttackPage page;
     assert_int_equal(db_attack_list(db, alice, PROTO_LIST_MINE, 0, PROTO_LIST_MAX, &page, &e), 0);
     assert_int_equal(page.count, 3);
     assert_int_equal(page.next_after, 0);
-    assert_int_equal(page.entry[0].attack_id, a1);
-    assert_int_equal(page.entry[2].attack_id, private_id);
-    assert_int_equal(page.entry[2].shared, 0);
+    assert_int_equal(page.attack[0].id, a1);
+    assert_int_equal(page.attack[2].id, private_id);
+    assert_int_equal(page.attack[2].shared, 0);
     assert_int_equal(db_attack_list(db, bob, PROTO_LIST_SHARED, 0, PROTO_LIST_MAX, &page, &e), 0);
     assert_int_equal(page.count, 2); /* a1, a2; not the private one, not bob's own */
-    assert_int_equal(page.entry[1].attack_id, a2);
-    assert_string_equal(page.entry[1].owner, "alice");
+    assert_int_equal(page.attack[1].id, a2);
+    assert_string_equal(page.attack[1].owner, "alice");
     assert_int_equal(db_attack_list(db, alice, PROTO_LIST_SHARED, 0, PROTO_LIST_MAX, &page, &e), 0);
     assert_int_equal(page.count, 1);
-    assert_int_equal(page.entry[0].attack_id, b1);
+    assert_int_equal(page.attack[0].id, b1);
     /* Paging. */
     assert_int_equal(db_attack_list(db, alice, PROTO_LIST_MINE, 0, 2, &page, &e), 0);
     assert_int_equal(page.count, 2);
@@ -222,18 +267,21 @@ static void test_limit_and_group_commit(void **state)
     (void)state;
     char path[512];
     Db *db = open_or_fail(fresh(path, sizeof path, "limit.db"), NULL);
-    uint8_t tok[PROTO_TOKEN_BYTES];
+    uint8_t tok[PROTO_KEY_BYTES];
     int64_t p = player_or_fail(db, "hoarder", tok);
     Err e;
     assert_int_equal(db_begin(db, &e), 0);
     assert_true(db_in_transaction(db));
-    for (int i = 0; i < DB_MAX_ATTACKS_PER_PLAYER; i++)
-        put_or_fail(db, p, &stock[i % 4]);
+    for (int i = 0; i < DB_MAX_ATTACKS_PER_PLAYER; i++) {
+        Attack a = numbered(i);
+        put_or_fail(db, p, &a);
+    }
     int64_t id = 0;
-    assert_int_equal(db_attack_put(db, p, 1, &stock[0], &id, &e), ERR_LIMIT);
+    Attack one_more = numbered(DB_MAX_ATTACKS_PER_PLAYER);
+    assert_int_equal(db_attack_put(db, p, 1, &one_more, &id, &e), ERR_LIMIT);
     assert_int_equal(db_commit(db, &e), 0); /* the refused one did not spoil the batch */
     assert_false(db_in_transaction(db));
-    ProtoAttackListOk page;
+    DbAttackPage page;
     int total = 0;
     int64_t after = 0;
     do {
@@ -275,18 +323,30 @@ static void raw_exec(sqlite3 *s, const char *sql)
         fail_msg("%s: %s", sql, msg);
 }
 
-/* Writes a version-1 file with one player (token returned), the four stock
- * attacks as JSON, and a loadout; bad_json adds an attack that does not parse. */
-static void write_v1(const char *path, uint8_t token[PROTO_TOKEN_BYTES], int bad_json)
+/* Schemas 1 and 2 kept a login token's salted BLAKE2b hash per player. */
+#define OLD_TOKEN_BYTES 32
+#define OLD_SALT_BYTES 16
+#define OLD_HASH_BYTES 32
+
+/* A random token's salt and hash, as fightd of schemas 1 and 2 kept them. */
+static void old_token_record(uint8_t salt[OLD_SALT_BYTES], uint8_t hash[OLD_HASH_BYTES])
+{
+    uint8_t token[OLD_TOKEN_BYTES];
+    assert_true(sodium_init() >= 0);
+    randombytes_buf(token, sizeof token);
+    randombytes_buf(salt, OLD_SALT_BYTES);
+    crypto_generichash(hash, OLD_HASH_BYTES, token, sizeof token, salt, OLD_SALT_BYTES);
+}
+
+/* Writes a version-1 file with one player, the four stock attacks as JSON,
+ * and a loadout; bad_json adds an attack that does not parse. */
+static void write_v1(const char *path, int bad_json)
 {
     sqlite3 *s = NULL;
     assert_int_equal(sqlite3_open(path, &s), SQLITE_OK);
     raw_exec(s, schema_v1);
-    uint8_t salt[DB_SALT_BYTES], hash[DB_HASH_BYTES];
-    assert_true(sodium_init() >= 0);
-    randombytes_buf(token, PROTO_TOKEN_BYTES);
-    randombytes_buf(salt, sizeof salt);
-    crypto_generichash(hash, sizeof hash, token, PROTO_TOKEN_BYTES, salt, sizeof salt);
+    uint8_t salt[OLD_SALT_BYTES], hash[OLD_HASH_BYTES];
+    old_token_record(salt, hash);
     sqlite3_stmt *st = NULL;
     assert_int_equal(
         sqlite3_prepare_v2(s, "INSERT INTO players VALUES (1, 'veteran', ?1, ?2)", -1, &st, NULL),
@@ -317,8 +377,7 @@ static void test_migration_from_v1(void **state)
 {
     (void)state;
     char path[512];
-    uint8_t token[PROTO_TOKEN_BYTES];
-    write_v1(fresh(path, sizeof path, "v1.db"), token, 0);
+    write_v1(fresh(path, sizeof path, "v1.db"), 0);
 
     /* check on the old file: sound, and says it will be migrated. */
     DbOptions ro = {1, 0};
@@ -330,8 +389,10 @@ static void test_migration_from_v1(void **state)
 
     db = open_or_fail(path, NULL);
     assert_int_equal(db_schema_version(db), DB_SCHEMA_VERSION);
+    /* A player from before keys keeps its id and name, and cannot log in. */
     int64_t id = 0;
-    assert_int_equal(db_player_login(db, "veteran", token, &id, &e), 0);
+    uint8_t key[PROTO_KEY_BYTES];
+    assert_int_equal(db_player_key(db, "veteran", key, &id, &e), ERR_DENIED);
     assert_int_equal(id, 1);
     for (int i = 0; i < 4; i++) {
         DbAttack got;
@@ -353,7 +414,7 @@ static void test_migration_from_v1(void **state)
     assert_int_equal(db_attack_delete(db, 1, 12, &e), 0);
     assert_int_equal(db_loadout_get(db, 1, chain, &n, &e), 0);
     assert_int_equal(n, 1);
-    put_or_fail(db, 1, &stock[0]);
+    put_or_fail(db, 1, &stock[2]); /* its name is free again */
     db_close(db);
     db = open_or_fail(path, &ro);
     assert_int_equal(db_check(db, NULL, NULL, &e), 0);
@@ -364,8 +425,7 @@ static void test_failed_migration_changes_nothing(void **state)
 {
     (void)state;
     char path[512];
-    uint8_t token[PROTO_TOKEN_BYTES];
-    write_v1(fresh(path, sizeof path, "v1bad.db"), token, 1);
+    write_v1(fresh(path, sizeof path, "v1bad.db"), 1);
     Db *db = NULL;
     Err e;
     assert_int_equal(db_open(&db, path, NULL, &e), ERR_INVALID);
@@ -392,6 +452,312 @@ static void test_newer_schema_is_refused(void **state)
     assert_non_null(strstr(e.msg, "99"));
 }
 
+/* Schema 2 exactly as fightd wrote it (`sqlite3 FILE .schema` of a version-2
+ * file), kept here so that a change in db.c cannot change what is migrated. */
+static const char schema_v2[] =
+    "CREATE TABLE players (id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE, token_salt BLOB NOT "
+    "NULL, token_hash BLOB NOT NULL, created_at INTEGER NOT NULL DEFAULT 0);"
+    "CREATE TABLE attacks (id INTEGER PRIMARY KEY, owner INTEGER NOT NULL REFERENCES players(id) "
+    "ON DELETE CASCADE, name TEXT NOT NULL, shared INTEGER NOT NULL DEFAULT 1 CHECK (shared IN "
+    "(0, 1)), interp INTEGER NOT NULL CHECK (interp IN (0, 1)), poses BLOB NOT NULL CHECK "
+    "(length(poses) = 72), updated_at INTEGER NOT NULL DEFAULT 0);"
+    "CREATE TABLE loadouts (player INTEGER NOT NULL REFERENCES players(id) ON DELETE CASCADE, "
+    "slot INTEGER NOT NULL CHECK (slot BETWEEN 0 AND 3), attack INTEGER NOT NULL REFERENCES "
+    "attacks(id) ON DELETE CASCADE, PRIMARY KEY (player, slot));"
+    "CREATE INDEX attacks_by_owner ON attacks (owner, id);"
+    "CREATE INDEX attacks_by_shared ON attacks (shared, id);"
+    "CREATE TABLE matches (id INTEGER PRIMARY KEY, player_a INTEGER REFERENCES players(id) ON "
+    "DELETE SET NULL, player_b INTEGER REFERENCES players(id) ON DELETE SET NULL, winner INTEGER "
+    "CHECK (winner IN (0, 1, 2)), started_at INTEGER NOT NULL, ended_at INTEGER NOT NULL, "
+    "sim_version INTEGER NOT NULL, replay BLOB NOT NULL, final_hash INTEGER NOT NULL);"
+    "CREATE INDEX matches_by_player_a ON matches (player_a);"
+    "CREATE INDEX matches_by_player_b ON matches (player_b);"
+    "PRAGMA user_version = 2;";
+
+/* A version-2 file: players 1 "veteran" and 2 "old friend" with token
+ * records, veteran's attacks 10 (shared) and 11 (private) and old friend's 12,
+ * veteran's loadout 11, 10. The salts are returned to look for afterwards. */
+static void write_v2(const char *path, uint8_t salts[2][OLD_SALT_BYTES])
+{
+    sqlite3 *s = NULL;
+    assert_int_equal(sqlite3_open(path, &s), SQLITE_OK);
+    raw_exec(s, schema_v2);
+    sqlite3_stmt *st = NULL;
+    assert_int_equal(sqlite3_prepare_v2(s,
+                                        "INSERT INTO players VALUES (?1, ?2, ?3, ?4, 1700000000)",
+                                        -1, &st, NULL),
+                     SQLITE_OK);
+    static const char *const names[2] = {"veteran", "old friend"};
+    for (int i = 0; i < 2; i++) {
+        uint8_t hash[OLD_HASH_BYTES];
+        old_token_record(salts[i], hash);
+        sqlite3_reset(st);
+        sqlite3_bind_int(st, 1, i + 1);
+        sqlite3_bind_text(st, 2, names[i], -1, SQLITE_STATIC);
+        sqlite3_bind_blob(st, 3, salts[i], OLD_SALT_BYTES, SQLITE_STATIC);
+        sqlite3_bind_blob(st, 4, hash, OLD_HASH_BYTES, SQLITE_TRANSIENT);
+        assert_int_equal(sqlite3_step(st), SQLITE_DONE);
+    }
+    sqlite3_finalize(st);
+    assert_int_equal(
+        sqlite3_prepare_v2(s, "INSERT INTO attacks VALUES (?1, ?2, ?3, ?4, ?5, ?6, 1700000000)", -1,
+                           &st, NULL),
+        SQLITE_OK);
+    static const int owner[3] = {1, 1, 2}, shared[3] = {1, 0, 1};
+    for (int i = 0; i < 3; i++) {
+        uint8_t poses[PROTO_POSE_BYTES];
+        proto_pose_pack(&stock[i].start, &stock[i].end, poses);
+        sqlite3_reset(st);
+        sqlite3_bind_int(st, 1, 10 + i);
+        sqlite3_bind_int(st, 2, owner[i]);
+        sqlite3_bind_text(st, 3, stock[i].name, -1, SQLITE_STATIC);
+        sqlite3_bind_int(st, 4, shared[i]);
+        sqlite3_bind_int(st, 5, (int)stock[i].interp);
+        sqlite3_bind_blob(st, 6, poses, sizeof poses, SQLITE_TRANSIENT);
+        assert_int_equal(sqlite3_step(st), SQLITE_DONE);
+    }
+    sqlite3_finalize(st);
+    raw_exec(s, "INSERT INTO loadouts VALUES (1, 0, 11), (1, 1, 10)");
+    sqlite3_close(s);
+}
+
+/* Players from before keys keep their names, attacks and loadouts; their
+ * token records are gone, nobody can log in as them or take their names, and
+ * new players register beside them. */
+static void test_migration_from_v2(void **state)
+{
+    (void)state;
+    char path[512];
+    uint8_t salts[2][OLD_SALT_BYTES];
+    write_v2(fresh(path, sizeof path, "v2.db"), salts);
+    DbOptions ro = {1, 0};
+    Db *db = open_or_fail(path, &ro);
+    assert_int_equal(db_schema_version(db), 2);
+    Err e;
+    assert_int_equal(db_check(db, NULL, NULL, &e), 0);
+    db_close(db);
+
+    db = open_or_fail(path, NULL);
+    assert_int_equal(db_schema_version(db), 3);
+    uint8_t key[PROTO_KEY_BYTES];
+    int64_t id = 0;
+    int created = 0;
+    assert_int_equal(db_player_key(db, "veteran", key, &id, &e), ERR_DENIED);
+    assert_int_equal(id, 1);
+    assert_non_null(strstr(e.msg, "before keys"));
+    assert_int_equal(db_player_key(db, "old friend", key, &id, &e), ERR_DENIED);
+    memset(key, 7, sizeof key);
+    assert_int_equal(db_player_register(db, "veteran", key, &id, &created, &e), ERR_STATE);
+    assert_non_null(strstr(e.msg, "before keys"));
+    static const int owner[3] = {1, 1, 2}, shared[3] = {1, 0, 1};
+    for (int i = 0; i < 3; i++) {
+        DbAttack got;
+        if (db_attack_get(db, 10 + i, &got, &e))
+            fail_msg("attack %d after migration: %s", 10 + i, e.msg);
+        assert_string_equal(got.attack.name, stock[i].name);
+        assert_int_equal(got.owner_id, owner[i]);
+        assert_int_equal(got.shared, shared[i]);
+        assert_memory_equal(&got.attack.end, &stock[i].end, sizeof got.attack.end);
+    }
+    int64_t chain[PROTO_LOADOUT_MAX];
+    int n = 0;
+    assert_int_equal(db_loadout_get(db, 1, chain, &n, &e), 0);
+    assert_int_equal(n, 2);
+    assert_int_equal(chain[0], 11);
+    assert_int_equal(chain[1], 10);
+    /* A newcomer sees the veteran's shared attacks, not the private one. */
+    int64_t newcomer = player_or_fail(db, "newcomer", key);
+    assert_true(newcomer > 2);
+    static DbAttackPage page;
+    assert_int_equal(db_attack_list(db, newcomer, PROTO_LIST_SHARED, 0, PROTO_LIST_MAX, &page, &e),
+                     0);
+    assert_int_equal(page.count, 2);
+    assert_int_equal(page.attack[0].id, 10);
+    assert_int_equal(page.attack[1].id, 12);
+    put_or_fail(db, newcomer, &stock[3]);
+    db_close(db);
+
+    char cols[256];
+    player_columns(path, cols, sizeof cols);
+    assert_string_equal(cols, "id,name,created_at,public_key");
+    db = open_or_fail(path, &ro);
+    assert_int_equal(db_check(db, NULL, NULL, &e), 0);
+    db_close(db);
+}
+
+/* Another player's private attack is, in every call that takes an id, exactly
+ * an id that does not exist; a shared one is visible, so denied may say so.
+ * Privacy changes only when asked; names are unique among one's attacks. */
+static void test_privacy_and_names(void **state)
+{
+    (void)state;
+    char path[512];
+    Db *db = open_or_fail(fresh(path, sizeof path, "privacy.db"), NULL);
+    uint8_t key[PROTO_KEY_BYTES];
+    int64_t alice = player_or_fail(db, "alice", key), bob = player_or_fail(db, "bob", key);
+    int64_t secret = 0, open_id = put_or_fail(db, alice, &stock[1]);
+    Err e;
+    int shared = 1;
+    assert_int_equal(db_attack_save(db, alice, 0, &stock[0], &secret, &shared, &e), 0);
+    assert_false(shared);
+
+    char said[4][ERR_MSG_MAX];
+    int codes[4];
+    for (int round = 0; round < 2; round++) {
+        /* Round 0: secret is alice's private attack; round 1: it is gone. */
+        int64_t id = secret;
+        codes[0] = db_attack_put(db, bob, 1, &stock[2], &id, &e);
+        snprintf(said[0], sizeof said[0], "%s", e.msg);
+        codes[1] = db_attack_delete(db, bob, secret, &e);
+        snprintf(said[1], sizeof said[1], "%s", e.msg);
+        int64_t chain[2] = {0, secret};
+        chain[0] = put_or_fail(db, bob, &stock[3]);
+        codes[2] = db_loadout_set(db, bob, chain, 2, &e);
+        snprintf(said[2], sizeof said[2], "%s", e.msg);
+        id = secret;
+        codes[3] = db_attack_save(db, bob, DB_KEEP_PRIVACY, &stock[2], &id, NULL, &e);
+        snprintf(said[3], sizeof said[3], "%s", e.msg);
+        assert_int_equal(db_attack_delete(db, bob, chain[0], &e), 0);
+        for (int k = 0; k < 4; k++) {
+            assert_int_equal(codes[k], ERR_NOTFOUND);
+            char want[96];
+            snprintf(want, sizeof want, "%sthere is no attack %lld",
+                     k == 2 ? "loadout slot 2: " : "", (long long)secret);
+            assert_string_equal(said[k], want);
+        }
+        if (round == 0) {
+            DbAttack got; /* untouched by all that */
+            assert_int_equal(db_attack_get(db, secret, &got, &e), 0);
+            assert_string_equal(got.attack.name, stock[0].name);
+            assert_int_equal(db_attack_delete(db, alice, secret, &e), 0);
+        }
+    }
+    /* Another player's shared attack: visible, so "denied" tells nothing new. */
+    int64_t id = open_id;
+    assert_int_equal(db_attack_put(db, bob, 1, &stock[2], &id, &e), ERR_DENIED);
+    assert_int_equal(db_attack_delete(db, bob, open_id, &e), ERR_DENIED);
+
+    /* Privacy: kept by an update that does not ask, changed by one that does. */
+    secret = 0;
+    assert_int_equal(db_attack_save(db, alice, 0, &stock[0], &secret, &shared, &e), 0);
+    Attack v2 = stock[0];
+    v2.end.deg[ARM_HAND].x = -70.0f;
+    assert_int_equal(db_attack_save(db, alice, DB_KEEP_PRIVACY, &v2, &secret, &shared, &e), 0);
+    assert_false(shared);
+    DbAttack got;
+    assert_int_equal(db_attack_get(db, secret, &got, &e), 0);
+    assert_false(got.shared);
+    assert_float_near(got.attack.end.deg[ARM_HAND].x, -70.0f, 0.0);
+    assert_int_equal(db_attack_save(db, alice, 1, &v2, &secret, &shared, &e), 0);
+    assert_true(shared);
+    assert_int_equal(db_attack_save(db, alice, DB_KEEP_PRIVACY, &v2, &secret, &shared, &e), 0);
+    assert_true(shared);
+    int64_t fresh_id = 0; /* a new attack that does not ask is shared */
+    Attack third = stock[2];
+    assert_int_equal(db_attack_save(db, alice, DB_KEEP_PRIVACY, &third, &fresh_id, &shared, &e), 0);
+    assert_true(shared);
+
+    /* Names: a second attack of alice's named like one she has is refused with
+     * the first one's id; renaming onto it too; keeping one's own name is
+     * fine; bob may use the name. */
+    id = 0;
+    assert_int_equal(db_attack_put(db, alice, 1, &stock[1], &id, &e), ERR_STATE);
+    char want[128];
+    snprintf(want, sizeof want, "you already have an attack named \"%s\" (attack %lld)",
+             stock[1].name, (long long)open_id);
+    assert_string_equal(e.msg, want);
+    Attack renamed = third;
+    snprintf(renamed.name, sizeof renamed.name, "%s", stock[1].name);
+    id = fresh_id;
+    assert_int_equal(db_attack_put(db, alice, 1, &renamed, &id, &e), ERR_STATE);
+    id = open_id;
+    assert_int_equal(db_attack_put(db, alice, 1, &stock[1], &id, &e), 0);
+    id = 0;
+    assert_int_equal(db_attack_put(db, bob, 1, &stock[1], &id, &e), 0);
+    db_close(db);
+}
+
+/* A write and its remembered answer are one: kept together, undone together,
+ * found again by a retry, refused to a reuse; the oldest are forgotten. */
+static void test_remembered_writes(void **state)
+{
+    (void)state;
+    char path[512];
+    Db *db = open_or_fail(fresh(path, sizeof path, "writes.db"), NULL);
+    uint8_t key[PROTO_KEY_BYTES];
+    int64_t p = player_or_fail(db, "retrier", key), q = player_or_fail(db, "other", key);
+    DbWriteKey k = {p, 0x1234567890ull, {0}};
+    memset(k.request_hash, 0xA1, sizeof k.request_hash);
+    uint8_t reply[DB_MAX_REPLY];
+    size_t len = 99;
+    Err e;
+    assert_int_equal(db_write_find(db, &k, reply, sizeof reply, &len, &e), 0);
+    assert_int_equal(len, 0);
+
+    /* Inside a batch, as the server does it: the write and its answer. */
+    assert_int_equal(db_begin(db, &e), 0);
+    assert_int_equal(db_request_begin(db, &e), 0);
+    int64_t id = put_or_fail(db, p, &stock[0]);
+    static const uint8_t answer[5] = {9, 1, 2, 3, 4};
+    assert_int_equal(db_request_end(db, 0, &k, answer, sizeof answer, &e), 0);
+    assert_int_equal(db_write_find(db, &k, reply, sizeof reply, &len, &e), 0);
+    assert_int_equal(len, sizeof answer); /* visible inside the batch already */
+    /* A failed request leaves neither its write nor an answer. */
+    DbWriteKey k2 = k;
+    k2.write_id = 77;
+    assert_int_equal(db_request_begin(db, &e), 0);
+    int64_t undone = put_or_fail(db, p, &stock[1]);
+    assert_int_equal(db_request_end(db, ERR_RANGE, &k2, answer, sizeof answer, &e), ERR_RANGE);
+    assert_int_equal(db_commit(db, &e), 0);
+    DbAttack got;
+    assert_int_equal(db_attack_get(db, id, &got, &e), 0);
+    assert_int_equal(db_attack_get(db, undone, &got, &e), ERR_NOTFOUND);
+    assert_int_equal(db_write_find(db, &k2, reply, sizeof reply, &len, &e), 0);
+    assert_int_equal(len, 0);
+
+    /* After a reopen the answer is there, byte for byte; the same id with
+     * other content is refused; another player's same id is new. */
+    db_close(db);
+    db = open_or_fail(path, NULL);
+    assert_int_equal(db_write_find(db, &k, reply, sizeof reply, &len, &e), 0);
+    assert_int_equal(len, sizeof answer);
+    assert_memory_equal(reply, answer, sizeof answer);
+    DbWriteKey reuse = k;
+    reuse.request_hash[3] ^= 1;
+    assert_int_equal(db_write_find(db, &reuse, reply, sizeof reply, &len, &e), ERR_STATE);
+    assert_non_null(strstr(e.msg, "already used for another request"));
+    DbWriteKey theirs = k;
+    theirs.player = q;
+    assert_int_equal(db_write_find(db, &theirs, reply, sizeof reply, &len, &e), 0);
+    assert_int_equal(len, 0);
+
+    /* Outside a batch a request commits on its own; the last DB_WRITES_KEPT
+     * answers of a player are kept, the older forgotten. */
+    for (int i = 0; i < DB_WRITES_KEPT + 10; i++) {
+        DbWriteKey w = k;
+        w.write_id = 1000u + (uint64_t)i;
+        assert_int_equal(db_request_begin(db, &e), 0);
+        assert_int_equal(db_request_end(db, 0, &w, answer, sizeof answer, &e), 0);
+    }
+    int kept = 0;
+    for (int i = 0; i < DB_WRITES_KEPT + 10; i++) {
+        DbWriteKey w = k;
+        w.write_id = 1000u + (uint64_t)i;
+        assert_int_equal(db_write_find(db, &w, reply, sizeof reply, &len, &e), 0);
+        kept += len > 0;
+        if (i >= 10)
+            assert_true(len > 0); /* the newest are the ones kept */
+    }
+    assert_int_equal(kept, DB_WRITES_KEPT);
+    assert_int_equal(db_write_find(db, &k, reply, sizeof reply, &len, &e), 0);
+    assert_int_equal(len, 0); /* the first one is long forgotten */
+    db_close(db);
+    DbOptions ro = {1, 0};
+    db = open_or_fail(path, &ro);
+    assert_int_equal(db_check(db, NULL, NULL, &e), 0);
+    db_close(db);
+}
+
 /* ---- hostile files ---- */
 
 static void test_not_a_database(void **state)
@@ -415,12 +781,14 @@ static void test_corrupt_pages(void **state)
     (void)state;
     char path[512];
     Db *db = open_or_fail(fresh(path, sizeof path, "corrupt.db"), NULL);
-    uint8_t tok[PROTO_TOKEN_BYTES];
+    uint8_t tok[PROTO_KEY_BYTES];
     int64_t p = player_or_fail(db, "victim", tok);
     Err e;
     assert_int_equal(db_begin(db, &e), 0);
-    for (int i = 0; i < 200; i++)
-        put_or_fail(db, p, &stock[i % 4]);
+    for (int i = 0; i < 200; i++) {
+        Attack a = numbered(i);
+        put_or_fail(db, p, &a);
+    }
     assert_int_equal(db_commit(db, &e), 0);
     db_close(db); /* checkpoints the WAL into the file */
 
@@ -447,7 +815,7 @@ static void test_corrupt_pages(void **state)
     }
     /* The server's operations fail with messages, never crash. */
     if (db_open(&db, path, NULL, &e) == 0) {
-        ProtoAttackListOk page;
+        DbAttackPage page;
         int64_t after = 0, failures = 0;
         for (int i = 0; i < 10; i++) {
             if (db_attack_list(db, p, PROTO_LIST_MINE, after, PROTO_LIST_MAX, &page, &e)) {
@@ -484,7 +852,7 @@ static void test_corrupt_row(void **state)
     (void)state;
     char path[512];
     Db *db = open_or_fail(fresh(path, sizeof path, "badrow.db"), NULL);
-    uint8_t tok[PROTO_TOKEN_BYTES];
+    uint8_t tok[PROTO_KEY_BYTES];
     int64_t p = player_or_fail(db, "owner", tok);
     int64_t good = put_or_fail(db, p, &stock[0]);
     int64_t bad = put_or_fail(db, p, &stock[1]);
@@ -512,9 +880,17 @@ static void test_corrupt_row(void **state)
     assert_non_null(strstr(e.msg, "corrupt"));
     assert_int_equal(db_attack_get(db, wild, &got, &e), ERR_INVALID);
     assert_non_null(strstr(e.msg, "lower_arm"));
-    ProtoAttackListOk page;
+    /* A list leaves the two bad rows out and says so, and still shows the good one. */
+    static DbAttackPage page;
     assert_int_equal(db_attack_list(db, p, PROTO_LIST_MINE, 0, PROTO_LIST_MAX, &page, &e), 0);
-    assert_int_equal(page.count, 3);
+    assert_int_equal(page.count, 1);
+    assert_int_equal(page.attack[0].id, good);
+    assert_int_equal(page.skipped, 2);
+    assert_non_null(strstr(page.skipped_msg, "corrupt"));
+    /* Paging past bad rows: a page of one is followed by the end. */
+    assert_int_equal(db_attack_list(db, p, PROTO_LIST_MINE, 0, 1, &page, &e), 0);
+    assert_int_equal(page.count, 1);
+    assert_int_equal(page.next_after, 0);
     db_close(db);
     DbOptions ro = {1, 0};
     db = open_or_fail(path, &ro);
@@ -528,7 +904,7 @@ static void test_read_only_file(void **state)
     (void)state;
     char path[512];
     Db *db = open_or_fail(fresh(path, sizeof path, "ro.db"), NULL);
-    uint8_t tok[PROTO_TOKEN_BYTES];
+    uint8_t tok[PROTO_KEY_BYTES];
     int64_t p = player_or_fail(db, "reader", tok);
     int64_t id = put_or_fail(db, p, &stock[0]);
     db_close(db);
@@ -572,7 +948,7 @@ static void test_full_disk(void **state)
     db_close(db);
     DbOptions small = {0, 24};
     db = open_or_fail(path, &small);
-    uint8_t tok[PROTO_TOKEN_BYTES];
+    uint8_t tok[PROTO_KEY_BYTES];
     static int64_t saved[4096];
     int nsaved = 0, full = 0;
     Err e;
@@ -582,14 +958,16 @@ static void test_full_disk(void **state)
             char name[32];
             snprintf(name, sizeof name, "filler%d", i / 200);
             int64_t pid = 0;
-            if (db_player_create(db, name, tok, &pid, &e)) {
+            int created = 0;
+            if (db_player_register(db, name, tok, &pid, &created, &e)) {
                 full = 1;
                 break;
             }
             owner = pid;
         }
         int64_t id = 0;
-        int rc = db_attack_put(db, owner, 1, &stock[i % 4], &id, &e);
+        Attack a = numbered(i);
+        int rc = db_attack_put(db, owner, 1, &a, &id, &e);
         if (rc) {
             assert_int_equal(rc, ERR_IO);
             full = 1;
@@ -607,7 +985,8 @@ static void test_full_disk(void **state)
     int nbatch = 0, failed = 0;
     for (int i = 0; i < 8; i++) {
         int64_t id = 0;
-        if (db_attack_put(db, owner, 1, &stock[0], &id, &e))
+        Attack a = numbered(10000 + i);
+        if (db_attack_put(db, owner, 1, &a, &id, &e))
             failed = 1;
         else
             batch[nbatch++] = id;
@@ -630,7 +1009,8 @@ static void test_full_disk(void **state)
             assert_int_equal(rc, 0);
     }
     int64_t id = 0;
-    assert_int_equal(db_attack_put(db, owner, 1, &stock[1], &id, &e), 0); /* room again */
+    Attack last = numbered(20000);
+    assert_int_equal(db_attack_put(db, owner, 1, &last, &id, &e), 0); /* room again */
     db_close(db);
     DbOptions ro = {1, 0};
     db = open_or_fail(path, &ro);
@@ -649,6 +1029,9 @@ int main(void)
         cmocka_unit_test(test_limit_and_group_commit),
         cmocka_unit_test(test_migration_from_v1),
         cmocka_unit_test(test_failed_migration_changes_nothing),
+        cmocka_unit_test(test_migration_from_v2),
+        cmocka_unit_test(test_privacy_and_names),
+        cmocka_unit_test(test_remembered_writes),
         cmocka_unit_test(test_newer_schema_is_refused),
         cmocka_unit_test(test_not_a_database),
         cmocka_unit_test(test_corrupt_pages),

@@ -76,13 +76,25 @@ static void test_round_trip(void **state)
         size_t la = encode_or_fail(&samples[i], a);
         ProtoMsg back;
         assert_int_equal(decode_exact(a, la, &back, NULL), 0);
-        if (back.type == PROTO_ATTACK_SAVE) {
+        if (back.type == PROTO_ATTACK_SAVE && back.u.save.privacy == PROTO_PRIVACY_KEEP) {
             assert_string_equal(back.u.save.attack.name, "Overhead Cleave");
             assert_int_equal(back.u.save.attack.interp, INTERP_NLERP);
             assert_float_near(back.u.save.attack.start.deg[2].x, 31.5f, 0.0);
             assert_true(signbit(back.u.save.attack.end.deg[0].z)); /* -0 keeps its sign */
         } else if (back.type == PROTO_REGISTER) {
-            assert_string_equal(back.u.login.name, "Zoë");
+            assert_string_equal(back.u.auth.name, "Zoë");
+            assert_int_equal(back.u.auth.public_key[1], 8);
+            assert_int_equal(back.u.auth.signature[63], 189);
+        } else if (back.type == PROTO_HELLO_OK) {
+            assert_int_equal(back.u.hello_ok.rate, 100);
+            assert_int_equal(back.u.hello_ok.burst, 200);
+            assert_int_equal(back.u.hello_ok.challenge[31], 0xC0 ^ 31);
+        } else if (back.type == PROTO_ATTACK_DELETE) {
+            assert_true(back.write_id == 0x0123456789ABCDEFull);
+        } else if (back.type == PROTO_ATTACK_LIST_OK) {
+            assert_int_equal(back.u.list_ok.entry[2].stats.contact_zone, HURT_LOWER_ARM);
+            assert_int_equal(back.u.list_ok.entry[1].stats.damage, 1);
+            assert_float_near(back.u.list_ok.entry[0].stats.reach_m, 1.41646957f, 0.0);
         } else if (back.type == PROTO_ATTACK) {
             assert_int_equal(back.u.attack.stats.contact_zone, HURT_HEAD);
             assert_int_equal(back.u.attack.stats.startup_ticks, 12);
@@ -197,9 +209,10 @@ static void test_specific_rejections(void **state)
     uint8_t buf[PROTO_MAX_MESSAGE];
     ProtoMsg m, out;
     Err e;
-    /* A NaN angle: the first float of the poses after id, shared, name, interp. */
+    /* A NaN angle: the first float of the poses after the write id, the
+     * attack id, privacy, name and interp. */
     size_t len = sample_bytes(PROTO_ATTACK_SAVE, buf, &m);
-    size_t at = PROTO_HEADER_BYTES + 8 + 1 + 1 + strlen(m.u.save.attack.name) + 1;
+    size_t at = PROTO_HEADER_BYTES + 8 + 8 + 1 + 1 + strlen(m.u.save.attack.name) + 1;
     static const uint8_t nan_bits[4] = {0x00, 0x00, 0xC0, 0x7F};
     memcpy(buf + at, nan_bits, 4);
     assert_int_equal(decode_exact(buf, len, &out, &e), ERR_RANGE);
@@ -245,13 +258,40 @@ static void test_specific_rejections(void **state)
 
     /* A loadout of five, a page of zero or too many. */
     len = sample_bytes(PROTO_LOADOUT_SET, buf, &m);
-    buf[PROTO_HEADER_BYTES] = PROTO_LOADOUT_MAX + 1;
+    buf[PROTO_HEADER_BYTES + 8] = PROTO_LOADOUT_MAX + 1; /* after the write id */
     assert_int_equal(decode_exact(buf, len, &out, &e), ERR_LIMIT);
     len = sample_bytes(PROTO_ATTACK_LIST, buf, &m);
     buf[len - 1] = 0;
     assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
     buf[len - 1] = PROTO_LIST_MAX + 1;
     assert_int_equal(decode_exact(buf, len, &out, &e), ERR_LIMIT);
+
+    /* Writes: a write id of 0 or of 2^63 and more; a privacy that is not keep,
+     * shared or private. */
+    len = sample_bytes(PROTO_ATTACK_DELETE, buf, &m);
+    memset(buf + PROTO_HEADER_BYTES, 0, 8);
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "write_id"));
+    buf[PROTO_HEADER_BYTES + 7] = 0x80;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    len = sample_bytes(PROTO_ATTACK_SAVE, buf, &m);
+    buf[PROTO_HEADER_BYTES + 8 + 8] = PROTO_PRIVACY_PRIVATE + 1;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "privacy"));
+    /* register_ok's created is a flag; hello_ok's rate is at least 1 and its
+     * burst at least the rate. */
+    len = sample_bytes(PROTO_REGISTER_OK, buf, &m);
+    buf[len - 1] = 2;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    len = sample_bytes(PROTO_HELLO_OK, buf, &m);
+    memset(buf + len - 8, 0, 4);
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "rate"));
+    len = sample_bytes(PROTO_HELLO_OK, buf, &m);
+    memset(buf + len - 4, 0, 4);
+    buf[len - 4] = 99; /* burst 99 under a rate of 100 */
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "burst"));
 
     /* An oversized packet is refused before anything is read. */
     uint8_t *big = calloc(1, PROTO_MAX_MESSAGE + 1);
@@ -270,7 +310,7 @@ static void test_encoder_refuses_what_decoder_would(void **state)
     Err e;
     memset(&m, 0, sizeof m);
     m.type = PROTO_REGISTER;
-    memset(m.u.login.name, 'a', PROTO_MAX_NAME + 1); /* one over, unterminated within cap */
+    memset(m.u.auth.name, 'a', PROTO_MAX_NAME + 1); /* one over, unterminated within cap */
     assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
     m.type = PROTO_ERROR;
     m.u.error.code = 0;
@@ -280,6 +320,15 @@ static void test_encoder_refuses_what_decoder_would(void **state)
     snprintf(m.u.save.attack.name, sizeof m.u.save.attack.name, "x");
     m.u.save.attack.end.deg[1].y = NAN;
     assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
+    m.write_id = 0; /* a write without its id */
+    snprintf(m.u.save.attack.name, sizeof m.u.save.attack.name, "x");
+    m.u.save.attack.end.deg[1].y = 0.0f;
+    assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "write_id"));
+    m.write_id = 1;
+    assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), 0);
+    m.u.save.privacy = 3;
+    assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
     m.type = PROTO_SNAPSHOT;
     assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
     /* A buffer too small. */
@@ -287,6 +336,67 @@ static void test_encoder_refuses_what_decoder_would(void **state)
     m.type = PROTO_ATTACK_GET;
     assert_int_equal(proto_encode(&m, buf, 6, &len, &e), ERR_LIMIT);
     assert_int_equal(len, 0);
+}
+
+/* A hello of any version decodes, so that the server can name both versions:
+ * these are the bytes protocol 1's fight-bot sent. */
+static void test_hello_layout_is_frozen(void **state)
+{
+    (void)state;
+    static const uint8_t v1[] = {PROTO_HELLO, 1,   0,   0,   0,   1, 0,   9,   'f', 'i', 'g', 'h',
+                                 't',         '-', 'b', 'o', 't', 5, '0', '.', '1', '.', '0'};
+    ProtoMsg m;
+    Err e;
+    assert_int_equal(decode_exact(v1, sizeof v1, &m, &e), 0);
+    assert_int_equal(m.u.hello.version, 1);
+    assert_string_equal(m.u.hello.software, "fight-bot");
+    assert_string_equal(m.u.hello.software_version, "0.1.0");
+    uint8_t buf[PROTO_MAX_MESSAGE];
+    m.u.hello.version = PROTO_VERSION;
+    size_t len = encode_or_fail(&m, buf);
+    assert_int_equal(len, sizeof v1);
+    assert_memory_equal(buf + PROTO_HEADER_BYTES + 2, v1 + PROTO_HEADER_BYTES + 2,
+                        sizeof v1 - PROTO_HEADER_BYTES - 2);
+}
+
+/* What register and login sign: the domain, the type, the challenge, the
+ * name, and the key for register; nothing else, byte for byte. */
+static void test_auth_message(void **state)
+{
+    (void)state;
+    uint8_t challenge[PROTO_CHALLENGE_BYTES], key[PROTO_KEY_BYTES];
+    for (int i = 0; i < PROTO_CHALLENGE_BYTES; i++)
+        challenge[i] = (uint8_t)(i + 1);
+    memset(key, 0xAB, sizeof key);
+    uint8_t login[PROTO_AUTH_MESSAGE_MAX], reg[PROTO_AUTH_MESSAGE_MAX];
+    size_t ln = proto_auth_message(PROTO_LOGIN, challenge, "Zoë", NULL, login, sizeof login);
+    size_t rn = proto_auth_message(PROTO_REGISTER, challenge, "Zoë", key, reg, sizeof reg);
+    size_t d = strlen(PROTO_AUTH_DOMAIN);
+    assert_int_equal(ln, d + 1 + PROTO_CHALLENGE_BYTES + 1 + 4);
+    assert_int_equal(rn, ln + PROTO_KEY_BYTES);
+    assert_memory_equal(login, PROTO_AUTH_DOMAIN, d);
+    assert_int_equal(login[d], PROTO_LOGIN);
+    assert_int_equal(reg[d], PROTO_REGISTER);
+    assert_memory_equal(login + d + 1, challenge, PROTO_CHALLENGE_BYTES);
+    assert_int_equal(login[d + 1 + PROTO_CHALLENGE_BYTES], 4);
+    assert_memory_equal(login + d + 2 + PROTO_CHALLENGE_BYTES, "Zoë", 4);
+    assert_memory_equal(reg + ln, key, PROTO_KEY_BYTES);
+    /* Another challenge or name gives other bytes. */
+    uint8_t other[PROTO_AUTH_MESSAGE_MAX];
+    challenge[5] ^= 1;
+    assert_int_equal(proto_auth_message(PROTO_LOGIN, challenge, "Zoë", NULL, other, sizeof other),
+                     ln);
+    assert_memory_not_equal(other, login, ln);
+    /* The longest name fits PROTO_AUTH_MESSAGE_MAX; a longer one or a small
+     * buffer gives 0. */
+    char name[PROTO_MAX_NAME + 2];
+    memset(name, 'n', PROTO_MAX_NAME);
+    name[PROTO_MAX_NAME] = '\0';
+    assert_true(proto_auth_message(PROTO_REGISTER, challenge, name, key, reg, sizeof reg) > 0);
+    name[PROTO_MAX_NAME] = 'n';
+    name[PROTO_MAX_NAME + 1] = '\0';
+    assert_int_equal(proto_auth_message(PROTO_LOGIN, challenge, name, NULL, reg, sizeof reg), 0);
+    assert_int_equal(proto_auth_message(PROTO_LOGIN, challenge, "Zoë", NULL, reg, 10), 0);
 }
 
 static void test_pose_blob(void **state)
@@ -327,6 +437,13 @@ static void test_names_and_codes(void **state)
     assert_true(proto_is_request(PROTO_ATTACK_SAVE));
     assert_false(proto_is_request(PROTO_ATTACK_SAVED));
     assert_false(proto_is_request(PROTO_INPUT));
+    assert_true(proto_is_write(PROTO_ATTACK_SAVE));
+    assert_true(proto_is_write(PROTO_ATTACK_DELETE));
+    assert_true(proto_is_write(PROTO_LOADOUT_SET));
+    assert_false(proto_is_write(PROTO_ATTACK_GET));
+    assert_false(proto_is_write(PROTO_REGISTER));
+    assert_string_equal(proto_code_name(PROTO_E_NO_PLAYER), "no_player");
+    assert_int_equal(proto_code_to_err(PROTO_E_NO_PLAYER), ERR_NOTFOUND);
 }
 
 int main(void)
@@ -341,6 +458,8 @@ int main(void)
         cmocka_unit_test(test_every_corruption_is_clean),
         cmocka_unit_test(test_specific_rejections),
         cmocka_unit_test(test_encoder_refuses_what_decoder_would),
+        cmocka_unit_test(test_hello_layout_is_frozen),
+        cmocka_unit_test(test_auth_message),
         cmocka_unit_test(test_pose_blob),
         cmocka_unit_test(test_names_and_codes),
     };
