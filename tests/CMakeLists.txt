@@ -47,6 +47,8 @@ endfunction()
 fight_integration_test(test_server)
 fight_integration_test(test_hostile)
 fight_integration_test(test_bot_cli)
+fight_integration_test(test_accounts)
+fight_integration_test(test_bot_batch)
 
 # Motion capture: assimp's BVH importer is the independent reference, linked
 # into the tests only.
