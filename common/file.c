@@ -16,6 +16,15 @@ int file_read(const char *path, size_t max_bytes, char **text, size_t *len, Err 
     FILE *f = fopen(path, "rb");
     if (!f)
         return err_set(e, ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    int rc = file_read_stream(f, path, max_bytes, text, len, e);
+    fclose(f);
+    return rc;
+}
+
+int file_read_stream(FILE *f, const char *path, size_t max_bytes, char **text, size_t *len, Err *e)
+{
+    *text = NULL;
+    *len = 0;
     /* One byte past the limit is room enough to learn that a file is over it. */
     size_t cap = max_bytes + 1 < FILE_FIRST_CAPACITY ? max_bytes + 1 : FILE_FIRST_CAPACITY;
     size_t used = 0;
@@ -45,7 +54,6 @@ int file_read(const char *path, size_t max_bytes, char **text, size_t *len, Err 
             break;
         }
     }
-    fclose(f);
     if (rc) {
         mem_free(buf);
         return rc;

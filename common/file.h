@@ -12,10 +12,13 @@
 #include "err.h"
 
 #include <stddef.h>
+#include <stdio.h>
 
 /* Reads path whole into *text (zero-terminated, *len bytes before the zero).
  * ERR_IO when it cannot be opened or read, ERR_LIMIT when it holds more than
  * max_bytes, ERR_NOMEM. On failure *text is NULL. */
 int file_read(const char *path, size_t max_bytes, char **text, size_t *len, Err *e);
+/* The same for an open stream (standard input), named name in messages. */
+int file_read_stream(FILE *f, const char *name, size_t max_bytes, char **text, size_t *len, Err *e);
 
 #endif

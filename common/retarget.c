@@ -36,6 +36,59 @@ static Vec3 retarget_dir(Vec3 world_dir, Quat heading, int mirror)
     return retarget_mirror_vec(quat_rotate(retarget_body_to_fighter, body), mirror);
 }
 
+/* The first child of node (a joint or an End Site), or -1; children follow
+ * their parent in file order. */
+static int retarget_first_child(const Bvh *bvh, int node)
+{
+    for (int i = node + 1; i < bvh->joint_count; i++)
+        if (bvh->joint[i].parent == node)
+            return i;
+    return -1;
+}
+
+static int retarget_apart(const BvhPose *world, int a, int b)
+{
+    return vec3_length(vec3_sub(world->position[a], world->position[b])) > RETARGET_MIN_BONE;
+}
+
+/* Bone b of arm has no length (its two ends are at one place, as where a
+ * take puts a finger joint on the wrist): the joint to name instead of the
+ * one at its far end, or -1. For the hand, the first joint below the wrist,
+ * still on it, whose own child is away from it: as the wrist it keeps the
+ * forearm and gives the hand a length. For an arm bone, the first joint past
+ * its far end (towards the wrist for the upper arm) that is away from its
+ * start. */
+static int retarget_instead(const Bvh *bvh, const BvhPose *world, const RetargetArm *arm, int b)
+{
+    int start = arm->node[b];
+    if (b == ARM_HAND) {
+        for (int c = arm->end[b];
+             c >= 0 && !bvh->joint[c].end_site && !retarget_apart(world, c, start);
+             c = retarget_first_child(bvh, c)) {
+            int k = retarget_first_child(bvh, c);
+            if (k >= 0 && retarget_apart(world, k, c))
+                return c;
+        }
+        return -1;
+    }
+    if (b == ARM_UPPER) {
+        /* The joints between the elbow and the wrist, nearest the elbow first. */
+        int path[BVH_MAX_JOINTS], n = 0;
+        for (int p = bvh->joint[arm->node[2]].parent; p >= 0 && p != arm->node[1];
+             p = bvh->joint[p].parent)
+            path[n++] = p;
+        for (int i = n - 1; i >= 0; i--)
+            if (retarget_apart(world, path[i], start))
+                return path[i];
+        return -1;
+    }
+    for (int c = retarget_first_child(bvh, arm->end[b]); c >= 0 && !bvh->joint[c].end_site;
+         c = retarget_first_child(bvh, c))
+        if (retarget_apart(world, c, start) && retarget_first_child(bvh, c) >= 0)
+            return c;
+    return -1;
+}
+
 int retarget_arm_find(const Bvh *bvh, const char *shoulder, const char *elbow, const char *wrist,
                       RetargetArm *arm, Err *e)
 {
@@ -75,10 +128,26 @@ int retarget_arm_find(const Bvh *bvh, const char *shoulder, const char *elbow, c
     arm->mirror = world.position[arm->node[1]].x - root.x > 0.0f;
     for (int b = 0; b < ARM_BONES; b++) {
         Vec3 d = vec3_sub(world.position[arm->end[b]], world.position[arm->node[b]]);
-        if (!(vec3_length(d) > RETARGET_MIN_BONE))
-            return err_set(e, ERR_INVALID, "the bone from \"%s\" to \"%s\" has no length",
-                           bvh->joint[arm->node[b]].name, bvh->joint[arm->end[b]].name);
-        arm->rest_dir[b] = vec3_normalize(retarget_dir(d, quat_identity(), arm->mirror));
+        if (vec3_length(d) > RETARGET_MIN_BONE) {
+            arm->rest_dir[b] = vec3_normalize(retarget_dir(d, quat_identity(), arm->mirror));
+            continue;
+        }
+        const char *from = bvh->joint[arm->node[b]].name, *to = bvh->joint[arm->end[b]].name;
+        int use = retarget_instead(bvh, &world, arm, b);
+        if (use < 0)
+            return err_set(e, ERR_INVALID,
+                           "the bone from \"%s\" to \"%s\" has no length: the two joints are at "
+                           "one place; name joints farther apart",
+                           from, to);
+        /* The role the suggested joint takes, and the three names with it. */
+        int role = b == ARM_HAND ? 2 : b + 1;
+        const char *joints[ARM_BONES] = {shoulder, elbow, wrist};
+        joints[role] = bvh->joint[use].name;
+        return err_set(e, ERR_INVALID,
+                       "the bone from \"%s\" to \"%s\" has no length: the two joints are at one "
+                       "place; name \"%s\" as the %s instead (%s,%s,%s)",
+                       from, to, bvh->joint[use].name, roles[role], joints[0], joints[1],
+                       joints[2]);
     }
     return ERR_OK;
 }

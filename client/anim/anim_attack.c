@@ -2,6 +2,8 @@
 #include "anim.h"
 
 #include "attack.h"
+#include "file.h"
+#include "json.h"
 #include "mem.h"
 
 #include <string.h>
@@ -12,6 +14,22 @@ static int anim_load_rig(const char *path, Rig *rig)
     int rc = path ? rig_load_file(rig, path, &e) : rig_load_builtin(rig, &e);
     if (rc)
         fprintf(stderr, "fight-anim: %s\n", e.msg);
+    return rc;
+}
+
+/* An attack from path, or from standard input for "-" (named "stdin" in
+ * messages: "stdin:6: end.hand.x = 410 is outside [-90, 90]"). */
+static int anim_load_attack(const Rig *rig, const char *path, Attack *out, Err *e)
+{
+    if (strcmp(path, "-") != 0)
+        return attack_load_file(rig, path, out, e);
+    char *text;
+    size_t len;
+    int rc = file_read_stream(stdin, "stdin", JSON_MAX_TEXT, &text, &len, e);
+    if (rc)
+        return rc;
+    rc = attack_parse(rig, text, len, "stdin", out, e);
+    mem_free(text);
     return rc;
 }
 
@@ -43,16 +61,20 @@ static int anim_run_attack(int argc, char **argv)
         fprintf(stderr, "fight-anim attack: FILE is missing (see --help)\n");
         return 2;
     }
+    if (after && strcmp(file, "-") == 0 && strcmp(after, "-") == 0) {
+        fprintf(stderr, "fight-anim attack: FILE and --after cannot both be standard input\n");
+        return 2;
+    }
     Rig rig;
     if (anim_load_rig(rig_path, &rig))
         return 1;
     Attack attack, prev;
     Err e;
-    if (attack_load_file(&rig, file, &attack, &e)) {
+    if (anim_load_attack(&rig, file, &attack, &e)) {
         fprintf(stderr, "fight-anim: %s\n", e.msg);
         return 1;
     }
-    if (after && attack_load_file(&rig, after, &prev, &e)) {
+    if (after && anim_load_attack(&rig, after, &prev, &e)) {
         fprintf(stderr, "fight-anim: %s\n", e.msg);
         return 1;
     }
@@ -74,8 +96,8 @@ static int anim_run_attack(int argc, char **argv)
 const AnimCommand anim_cmd_attack = {
     "attack", "validate an attack file and print its derived stats",
     "usage: fight-anim attack FILE [--after PREV] [--rig RIG] [--normalized]\n\n"
-    "Validates FILE (fight-attack/1 JSON) against the rig's joint limits and the\n"
-    "format's rules, and prints its stats as one JSON object:\n"
+    "Validates FILE (fight-attack/1 JSON; - reads standard input) against the rig's\n"
+    "joint limits and the format's rules, and prints its stats as one JSON object:\n"
     "  startup_ticks, active_ticks, recovery_ticks (60 Hz ticks),\n"
     "  reach_m (farthest blade tip from the shoulder), peak_tip_speed_mps,\n"
     "  damage (against a standing opponent at the standard distance), and\n"

@@ -30,20 +30,30 @@ static int anim_bvh_load(const char *cmd, const char *file, Bvh *bvh)
     return 0;
 }
 
-/* A frame number argument: a whole number within [0, frames). */
-static int anim_bvh_frame_arg(const char *cmd, const char *opt, const char *arg, const Bvh *bvh,
-                              int *frame)
+/* A frame number argument, checked before the take is read (a usage error
+ * should not cost a parse of a large file): a whole number from 0. */
+static int anim_bvh_frame_arg(const char *cmd, const char *opt, const char *arg, int *frame)
 {
     double v;
     if (anim_parse_number(arg, opt, &v))
         return -1;
-    if (v != floor(v) || v < 0.0 || v >= (double)bvh->frame_count) {
-        fprintf(stderr, "%s: %s %s: expected a frame number from 0 to %d\n", cmd, opt, arg,
-                bvh->frame_count - 1);
+    if (v != floor(v) || v < 0.0 || v > (double)BVH_MAX_FRAMES) {
+        fprintf(stderr, "%s: %s %s: expected a frame number (a whole number from 0)\n", cmd, opt,
+                arg);
         return -1;
     }
     *frame = (int)v;
     return 0;
+}
+
+/* ... and once it is read, one the take has. */
+static int anim_bvh_frame_in(const char *cmd, const char *opt, int frame, const Bvh *bvh)
+{
+    if (frame < bvh->frame_count)
+        return 0;
+    fprintf(stderr, "%s: %s %d: expected a frame number from 0 to %d\n", cmd, opt, frame,
+            bvh->frame_count - 1);
+    return -1;
 }
 
 /* An option of a command: one that takes a value (value set) or a flag. */
@@ -134,7 +144,10 @@ static int anim_run_bvh(int argc, char **argv)
         return 2;
     }
     double t = 0.0;
+    int frame = 0;
     if (time_arg && anim_parse_number(time_arg, "--time", &t))
+        return 2;
+    if (frame_arg && anim_bvh_frame_arg(cmd, "--frame", frame_arg, &frame))
         return 2;
     Bvh *bvh = mem_alloc(sizeof *bvh);
     BvhPose *local = mem_alloc(sizeof *local), *world = mem_alloc(sizeof *world);
@@ -142,11 +155,10 @@ static int anim_run_bvh(int argc, char **argv)
     if (!bvh || !local || !world) {
         fprintf(stderr, "%s: out of memory\n", cmd);
     } else if (anim_bvh_load(cmd, file, bvh) == 0) {
-        int frame = 0;
         if (info) {
             anim_bvh_info(file, bvh);
             status = 0;
-        } else if (frame_arg && anim_bvh_frame_arg(cmd, "--frame", frame_arg, bvh, &frame)) {
+        } else if (anim_bvh_frame_in(cmd, "--frame", frame, bvh)) {
             status = 2;
         } else {
             if (time_arg)
@@ -279,7 +291,10 @@ static int anim_run_import_bvh(int argc, char **argv)
         return 2;
     }
     double turn = 0.0;
-    if (turn_arg && anim_parse_number(turn_arg, "--turn", &turn))
+    int from = 0, to = 0;
+    if ((turn_arg && anim_parse_number(turn_arg, "--turn", &turn)) ||
+        anim_bvh_frame_arg(cmd, "--from", from_arg, &from) ||
+        anim_bvh_frame_arg(cmd, "--to", to_arg, &to))
         return 2;
     char names_buf[3 * BVH_NAME_MAX + 3];
     const char *names[3];
@@ -309,14 +324,14 @@ static int anim_run_import_bvh(int argc, char **argv)
     }
     Bvh *bvh = mem_alloc(sizeof *bvh);
     BvhPose *world = mem_alloc(sizeof *world), *local = mem_alloc(sizeof *local);
-    int status = 1, from = 0, to = 0;
+    int status = 1;
     RetargetArm arm;
     char *text = NULL;
     if (!bvh || !world || !local) {
         fprintf(stderr, "%s: out of memory\n", cmd);
     } else if (anim_bvh_load(cmd, file, bvh) == 0) {
-        if (anim_bvh_frame_arg(cmd, "--from", from_arg, bvh, &from) ||
-            anim_bvh_frame_arg(cmd, "--to", to_arg, bvh, &to)) {
+        if (anim_bvh_frame_in(cmd, "--from", from, bvh) ||
+            anim_bvh_frame_in(cmd, "--to", to, bvh)) {
             status = 2;
         } else if (retarget_arm_find(bvh, names[0], names[1], names[2], &arm, &e)) {
             fprintf(stderr, "%s: %s: %s\n", cmd, file, e.msg);

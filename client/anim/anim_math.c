@@ -1,6 +1,7 @@
 /* anim_math: the quaternion commands of fight-anim. Each takes its numbers as
  * arguments, or with none reads one set per line from standard input (blank
- * lines and lines starting with '#' are skipped) and prints one result per line. */
+ * lines and lines starting with '#' are skipped, and a '#' after the numbers
+ * starts a comment) and prints one result per line. */
 #include "anim.h"
 
 #include "quat.h"
@@ -82,7 +83,10 @@ static int anim_run(int argc, char **argv, int n, const char *names, AnimCompute
         char *p = line;
         while (*p && isspace((unsigned char)*p))
             p++;
-        if (!*p || *p == '#')
+        char *comment = strchr(p, '#');
+        if (comment)
+            *comment = '\0'; /* "28 0 0  # the column's case" */
+        if (!*p || comment == p)
             continue;
         if (anim_parse_line(p, n, v, where, names) || compute(v, where))
             return 1;
@@ -172,8 +176,9 @@ static int anim_run_axis_angle(int argc, char **argv)
 
 #define ANIM_BATCH_NOTE                                                                            \
     "With no numbers, reads one set per line from standard input and prints one\n"                 \
-    "result per line; blank lines and lines starting with # are skipped. The first\n"              \
-    "bad line stops the run with a message naming it and exit status 1.\n"
+    "result per line; blank lines and lines starting with # are skipped, and a #\n"                \
+    "after the numbers starts a comment. The first bad line stops the run with a\n"                \
+    "message naming it and exit status 1.\n"
 
 const AnimCommand anim_cmd_euler2quat = {
     "euler2quat", "Euler angles (degrees) to a quaternion",

@@ -3,6 +3,9 @@
  * and every kind of bad input giving a message on stderr and a non-zero exit. */
 #include "test_util.h"
 
+#include "file.h"
+#include "mem.h"
+
 #define ANIM FIGHT_BIN_DIR "/fight-anim"
 
 static char out[65536], err[65536];
@@ -233,12 +236,48 @@ static void test_attack_command(void **state)
     assert_non_null(strstr(err, "/: cannot read"));
 }
 
+/* "-" reads the attack from standard input, with "stdin" in its messages. */
+static void test_attack_from_stdin(void **state)
+{
+    (void)state;
+    char *text = NULL;
+    size_t len = 0;
+    Err e;
+    if (file_read(FIGHT_DATA_DIR "/attacks/rising_cut.json", 1 << 20, &text, &len, &e))
+        fail_msg("%s", e.msg);
+    assert_int_equal(anim("attack '" FIGHT_DATA_DIR "/attacks/rising_cut.json'", NULL), 0);
+    static char from_file[sizeof out];
+    snprintf(from_file, sizeof from_file, "%s", out);
+    assert_int_equal(anim("attack -", text), 0);
+    assert_string_equal(out, from_file);
+    assert_int_equal(anim("attack - --after '" FIGHT_DATA_DIR "/attacks/thrust.json'", text), 0);
+    assert_int_equal(anim("attack '" FIGHT_DATA_DIR "/attacks/thrust.json' --after -", text), 0);
+    mem_free(text);
+    assert_int_equal(anim("attack -", "{\n  \"format\": \"fight-attack/2\"\n}\n"), 1);
+    assert_string_equal(err, "fight-anim: stdin:1: (top level): missing key \"name\"\n");
+    assert_int_equal(anim("attack - --after -", ""), 2);
+    assert_int_equal(anim("attack -", ""), 1);
+}
+
+/* A batch line may end with a comment, after its numbers. */
+static void test_batch_comments(void **state)
+{
+    (void)state;
+    assert_int_equal(anim("euler2quat", "28 0 0   # the column's case\n-332 0 0#same pose\n"), 0);
+    Quat a = parse_quat(out), b = parse_quat(strchr(out, '\n') + 1);
+    assert_true(quat_same(a, quat_from_euler_deg(vec3_make(28, 0, 0))));
+    assert_true(quat_same(b, quat_from_euler_deg(vec3_make(-332, 0, 0))));
+    assert_int_equal(anim("euler2quat", "28 0 # too few\n"), 1);
+    assert_non_null(strstr(err, "stdin:1: expected 3 numbers"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_euler2quat),   cmocka_unit_test(test_batch_mode),
-        cmocka_unit_test(test_slerp_nlerp),  cmocka_unit_test(test_axis_angle),
-        cmocka_unit_test(test_usage_errors), cmocka_unit_test(test_attack_command),
+        cmocka_unit_test(test_euler2quat),        cmocka_unit_test(test_batch_mode),
+        cmocka_unit_test(test_slerp_nlerp),       cmocka_unit_test(test_axis_angle),
+        cmocka_unit_test(test_usage_errors),      cmocka_unit_test(test_attack_command),
+        cmocka_unit_test(test_attack_from_stdin), cmocka_unit_test(test_batch_comments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -185,6 +185,13 @@ static void test_bvh_errors(void **state)
     expect_status(ANIM " bvh " TEST_BVH("hand.bvh") " --frame 1.5", 2, "expected a frame number");
     expect_status(ANIM " bvh " TEST_BVH("hand.bvh") " --frame -1", 2, "expected a frame number");
     expect_status(ANIM " bvh " TEST_BVH("hand.bvh") " --frame one", 2, "\"one\" is not a number");
+    /* A frame that is no number is bad usage before the take is read: a
+     * file that is not there is not even opened. */
+    expect_status(ANIM " bvh /nonexistent.bvh --frame abc", 2, "\"abc\" is not a number");
+    expect_status(ANIM " bvh /nonexistent.bvh --frame 2.5", 2,
+                  "--frame 2.5: expected a frame number (a whole number from 0)");
+    expect_status(ANIM " import-bvh /nonexistent.bvh --joints A,B,C --from x --to 1", 2,
+                  "\"x\" is not a number");
     expect_status(ANIM " bvh " TEST_BVH("hand.bvh") " --time nan", 2, "not a finite number");
     expect_status(ANIM " bvh " TEST_BVH("hand.bvh") " --frame", 2, "--frame needs a value");
     expect_status(ANIM " bvh " TEST_BVH("hand.bvh") " --frame 1 --time 1", 2, "exclude each other");
@@ -282,6 +289,25 @@ static void test_import_errors(void **state)
     expect_import(args, 2, "--turn: \"left\" is not a number");
     expect_status(ANIM " import-bvh /nonexistent.bvh --joints A,B,C --from 0 --to 1", 1,
                   "cannot open");
+    /* 01_01's RightHand and RightFingerBase are at one place: the message
+     * names the joint to use instead, and that joint works. */
+    expect_status(ANIM " import-bvh " CMU("01_01.bvh") " --joints RightArm,RightForeArm,RightHand"
+                                                       " --from 0 --to 10",
+                  2,
+                  "the bone from \"RightHand\" to \"RightFingerBase\" has no length: the two "
+                  "joints are at one place; name \"RightFingerBase\" as the wrist instead "
+                  "(RightArm,RightForeArm,RightFingerBase)");
+    expect_status(
+        ANIM " import-bvh " CMU(
+            "01_01.bvh") " --joints RightArm,RightForeArm,RightFingerBase --from 0 --to 10",
+        0, NULL);
+    assert_non_null(strstr(out, "\"format\": \"fight-attack/1\""));
+    /* The same for the other arm's bones: an elbow named on the shoulder's
+     * place is told the joint below it. */
+    expect_status(ANIM
+                  " import-bvh " CMU("01_01.bvh") " --joints RightHand,RightFingerBase,RFingers"
+                                                  " --from 0 --to 10",
+                  2, "has no length: the two joints are at one place");
     expect_status(ANIM " import-bvh --help", 0, NULL);
     assert_non_null(strstr(out, "usage: fight-anim import-bvh FILE --joints SHOULDER,ELBOW,WRIST"));
 }

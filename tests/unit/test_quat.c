@@ -465,12 +465,22 @@ static void test_batch_matches_scalar(void **state)
         a[i] = test_rng_quat(&r);
         b[i] = (i % 5 == 0) ? quat_neg(a[i]) : test_rng_quat(&r);
     }
+    const Quat guard = {-7.0f, -7.0f, -7.0f, -7.0f}; /* no slerp returns it */
     for (int round = 0; round < 20; round++) {
         float t = test_rng_float(&r, -0.2f, 1.2f);
+        /* n interpolations write out[0..n) and not one quaternion past it
+         * (n = 0 writes nothing). */
         for (int n = 0; n < 40; n++) {
+            for (int i = 0; i < 48; i++)
+                out[i] = out2[i] = guard;
             quat_slerp_batch(a, b, t, out, n);
-            for (int i = 0; i < n; i++)
-                assert_memory_equal(&out[i], &(Quat){0}, 0); /* n = 0 writes nothing */
+            quat_nlerp_batch(a, b, t, out2, n);
+            for (int i = 0; i < 48; i++) {
+                Quat s = i < n ? quat_slerp(a[i], b[i], t) : guard;
+                Quat nl = i < n ? quat_nlerp(a[i], b[i], t) : guard;
+                assert_memory_equal(&out[i], &s, sizeof s);
+                assert_memory_equal(&out2[i], &nl, sizeof nl);
+            }
         }
         quat_slerp_batch(a, b, t, out, N);
         quat_nlerp_batch(a, b, t, out2, N);
