@@ -49,6 +49,11 @@ fight_integration_test(test_hostile)
 fight_integration_test(test_bot_cli)
 fight_integration_test(test_accounts)
 fight_integration_test(test_bot_batch)
+# The README's ```sh sessions, run and compared (the convention is at the top
+# of test_readme.c and in the README's "Tests").
+fight_integration_test(test_readme)
+add_dependencies(test_readme fight-anim)
+target_compile_definitions(test_readme PRIVATE FIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Motion capture: assimp's BVH importer is the independent reference, linked
 # into the tests only.
