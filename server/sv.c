@@ -480,22 +480,22 @@ static void sv_on_list(Sv *sv, SvPeer *p)
     if (!sv_need_login(sv, p))
         return;
     const ProtoAttackList *l = &sv->in.u.list;
-    static DbAttackPage page; /* one thread; large */
+    DbAttackPage *page = &sv->page;
     Err e;
-    if (db_attack_list(sv->db, p->player, l->which, (int64_t)l->after_id, l->limit, &page, &e)) {
+    if (db_attack_list(sv->db, p->player, l->which, (int64_t)l->after_id, l->limit, page, &e)) {
         sv_db_error(sv, p, &e, 1);
         return;
     }
-    if (page.skipped)
+    if (page->skipped)
         sv_log(sv, p->addr, "attack_list #%u: left out %d corrupt attack%s: %s", sv->in.request_id,
-               page.skipped, page.skipped == 1 ? "" : "s", page.skipped_msg);
+               page->skipped, page->skipped == 1 ? "" : "s", page->skipped_msg);
     memset(&sv->out, 0, sizeof sv->out);
     sv->out.type = PROTO_ATTACK_LIST_OK;
     ProtoAttackListOk *ok = &sv->out.u.list_ok;
-    ok->next_after = (uint64_t)page.next_after;
-    ok->count = (uint8_t)page.count;
-    for (int i = 0; i < page.count; i++) {
-        const DbAttack *a = &page.attack[i];
+    ok->next_after = (uint64_t)page->next_after;
+    ok->count = (uint8_t)page->count;
+    for (int i = 0; i < page->count; i++) {
+        const DbAttack *a = &page->attack[i];
         ProtoListEntry *en = &ok->entry[i];
         en->attack_id = (uint64_t)a->id;
         snprintf(en->name, sizeof en->name, "%s", a->attack.name);

@@ -94,6 +94,7 @@ typedef struct Sv {
     int npending;
     uint8_t *pending_bytes; /* SV_BATCH_MAX * PROTO_MAX_MESSAGE */
     SvStats stats;          /* attack stats by their poses */
+    DbAttackPage page;      /* a list's rows */
     ProtoMsg in, out;
     uint8_t buf[PROTO_MAX_MESSAGE];
     uint8_t stored[PROTO_MAX_MESSAGE]; /* a write's answer, as the store keeps it */

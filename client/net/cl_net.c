@@ -347,17 +347,28 @@ static int cl_call_once(ClNet *c, ProtoMsg *req, int expect, ProtoMsg *reply, Er
     }
 }
 
-/* Connects again and logs in with the same key, after a lost connection. */
+/* Connects again and logs in with the same key, after a lost connection;
+ * e says what failed, in a sentence about the lost server. */
 static int cl_reconnect(ClNet *c, Err *e)
 {
     cl_drop(c);
-    int rc = cl_open(c, CL_RECONNECT_MS, e);
+    int rc = cl_open(c, CL_RECONNECT_MS, NULL);
+    if (rc)
+        return err_set(e, ERR_IO,
+                       "lost the server at %s (it closed the connection or stopped answering), "
+                       "and it did not answer again within %d ms",
+                       c->server, CL_RECONNECT_MS);
     int64_t player = 0;
-    if (!rc && c->has_key && (rc = cl_login(c, &c->key, &player, e)))
+    if (c->has_key && (rc = cl_login(c, &c->key, &player, e))) {
         cl_drop(c);
-    if (!rc)
-        c->reconnects++;
-    return rc;
+        err_prefix(e, "lost the server at %s, and connected again, but logging in again failed",
+                   c->server);
+        if (e)
+            e->code = ERR_IO;
+        return ERR_IO;
+    }
+    c->reconnects++;
+    return ERR_OK;
 }
 
 int cl_call(ClNet *c, ProtoMsg *req, int expect, ProtoMsg *reply, Err *e)
@@ -369,13 +380,9 @@ int cl_call(ClNet *c, ProtoMsg *req, int expect, ProtoMsg *reply, Err *e)
     if (rc != ERR_IO || !c->lost || req->type == PROTO_HELLO || req->type == PROTO_REGISTER ||
         req->type == PROTO_LOGIN)
         return rc;
-    Err again;
-    if (cl_reconnect(c, &again)) {
+    if (cl_reconnect(c, e)) {
         c->lost = 1;
-        return err_set(e, ERR_IO,
-                       "lost the server at %s (it closed the connection or stopped answering), "
-                       "and it did not answer again within %d ms",
-                       c->server, CL_RECONNECT_MS);
+        return ERR_IO;
     }
     return cl_call_once(c, req, expect, reply, e);
 }

@@ -27,13 +27,19 @@ static int bench_fail(const char *what, const Err *e)
     return -1;
 }
 
+/* Attack i. Below BENCH_DISTINCT the poses repeat every 50 attacks (so the
+ * server's stats memo knows them after the first few); from BENCH_DISTINCT
+ * on every attack's poses are its own, never seen before. */
+#define BENCH_DISTINCT 1000000
 static Attack bench_attack(int i)
 {
     Attack a;
     memset(&a, 0, sizeof a);
     snprintf(a.name, sizeof a.name, "bench %d", i);
     a.interp = INTERP_SLERP;
-    a.start.deg[ARM_UPPER] = vec3_make(150.0f, (float)(i % 50), 0.0f);
+    float twist =
+        i < BENCH_DISTINCT ? (float)(i % 50) : -80.0f + (float)(i - BENCH_DISTINCT) * 1e-4f;
+    a.start.deg[ARM_UPPER] = vec3_make(150.0f, twist, 0.0f);
     a.start.deg[ARM_LOWER] = vec3_make(90.0f, 0.0f, 0.0f);
     a.end.deg[ARM_UPPER] = vec3_make(40.0f, 0.0f, 10.0f);
     a.end.deg[ARM_LOWER] = vec3_make(10.0f, 0.0f, 0.0f);
@@ -59,8 +65,9 @@ static int bench_new_player(ClNet *c)
     return rc ? bench_fail("register", &e) : 0;
 }
 
-/* n saves with up to window in flight; returns the seconds it took. */
-static double bench_saves(ClNet *c, int n, int window)
+/* n saves (attacks first .. first + n - 1) with up to window in flight;
+ * returns the seconds it took. */
+static double bench_saves_from(ClNet *c, int first, int n, int window)
 {
     int sent = 0, acked = 0;
     double t0 = bench_now_ns();
@@ -71,7 +78,7 @@ static double bench_saves(ClNet *c, int n, int window)
             memset(&m, 0, sizeof m);
             m.type = PROTO_ATTACK_SAVE;
             m.u.save.privacy = PROTO_PRIVACY_SHARED;
-            m.u.save.attack = bench_attack(sent);
+            m.u.save.attack = bench_attack(first + sent);
             if (cl_send(c, &m, &e))
                 return bench_fail("send", &e);
             sent++;
@@ -86,6 +93,11 @@ static double bench_saves(ClNet *c, int n, int window)
         acked++;
     }
     return (bench_now_ns() - t0) * 1e-9;
+}
+
+static double bench_saves(ClNet *c, int n, int window)
+{
+    return bench_saves_from(c, 0, n, window);
 }
 
 /* The disk's own rate of small durable writes: 4 KiB written and fsynced. */
@@ -239,6 +251,26 @@ static void server_run(Bench *b)
                   "loadout_get (one tiny read), median: the round-trip floor");
         bench_add(b, "rtt_p99_us", bench_median(n99, runs), "us", "the same, 99th percentile");
     }
+    /* A page whose 50 attacks fightd has not derived the stats of yet: a new
+     * player's own, saved just before with poses of their own, listed once. */
+    double cold[64];
+    for (int r = 0; r < runs && ok; r++) {
+        ok = bench_new_player(&bench_net) == 0 &&
+             bench_saves_from(&bench_net, BENCH_DISTINCT + r * PROTO_LIST_MAX, PROTO_LIST_MAX,
+                              BENCH_SAVE_WINDOW) > 0;
+        ProtoMsg req, reply;
+        memset(&req, 0, sizeof req);
+        req.type = PROTO_ATTACK_LIST;
+        req.u.list.which = PROTO_LIST_MINE;
+        req.u.list.limit = PROTO_LIST_MAX;
+        double t0 = bench_now_ns();
+        ok = ok && cl_call(&bench_net, &req, PROTO_ATTACK_LIST_OK, &reply, &e) == 0 &&
+             reply.u.list_ok.count == PROTO_LIST_MAX;
+        cold[r] = (bench_now_ns() - t0) * 1e-3;
+    }
+    if (ok)
+        bench_add(b, "list_cold_us", bench_median(cold, runs), "us",
+                  "list a page of 50 attacks whose stats the server derives now (not memoised)");
     cl_close(&bench_net);
     if (!ok) {
         bench_note(b, "a list failed: no further figures");

@@ -137,13 +137,16 @@ static void test_lost_register_ok_locks_nobody_out(void **state)
     ProtoMsg reg = auth_msg(&a_net, PROTO_REGISTER, &key);
     Err e;
     assert_int_equal(cl_send(&a_net, &reg, &e), 0);
-    cl_close(&a_net); /* gone before the reply */
+    /* Once the server has done it, the client goes without reading the reply
+     * (closing at once could race ENet, which drops what a disconnect
+     * overtakes). */
     long deadline = now_ms() + 5000;
     while (!harness_log_has(&server, "\"lost reply\" is player") && now_ms() < deadline) {
         struct timespec pause = {0, 20 * 1000000L}; /* waiting for the server's log */
         nanosleep(&pause, NULL);
     }
     assert_true(harness_log_has(&server, "\"lost reply\" is player"));
+    cl_close(&a_net); /* the register_ok is never read */
     connect_or_fail(&b_net, server.server);
     int64_t player = 0;
     int created = 1;
