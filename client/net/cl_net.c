@@ -435,6 +435,17 @@ int cl_login(ClNet *c, const ClKey *key, int64_t *player, Err *e)
     return rc;
 }
 
+/* The refusal of a name that another key holds, saying what this machine has. */
+static int cl_name_taken(ClNet *c, const char *name, int made, const char *path, Err *e)
+{
+    if (made)
+        return err_prefix(e, "\"%s\" on %s (this machine holds no key for it)", name, c->server);
+    return err_prefix(e,
+                      "\"%s\" on %s (this machine's key for it, %s, is not the one registered "
+                      "there)",
+                      name, c->server, path);
+}
+
 int cl_account(ClNet *c, const char *name, int *registered, Err *e)
 {
     if (registered)
@@ -446,22 +457,26 @@ int cl_account(ClNet *c, const char *name, int *registered, Err *e)
     int rc = cl_cred_create(name, &key, path, sizeof path, &made, e);
     if (rc)
         return rc;
-    /* Registering with the key this machine holds is also how it logs in: the
-     * server answers a repeated registration as the first. */
+    /* A key this machine had logs in; only a name the server does not know
+     * is registered (so registering stays rare, as a server's limits on it
+     * expect). A registration repeated with the same key succeeds, so one
+     * whose answer was lost is repaired by this. */
+    if (!made) {
+        rc = cl_login(c, &key, &player, e);
+        if (!rc || c->last_code != PROTO_E_NO_PLAYER) {
+            cl_cred_wipe(&key);
+            if (rc && c->last_code == PROTO_E_BAD_LOGIN)
+                return cl_name_taken(c, name, 0, path, e);
+            return rc ? err_prefix(e, "logging in as \"%s\" on %s", name, c->server) : ERR_OK;
+        }
+    }
     rc = cl_register(c, &key, &player, &created, e);
     cl_cred_wipe(&key);
     uint8_t code = c->last_code;
     if (rc && made && (code == PROTO_E_NAME_TAKEN || code == PROTO_E_INVALID))
         cl_cred_remove(path); /* made for a name the server refused: not ours */
-    if (rc && code == PROTO_E_NAME_TAKEN) {
-        if (made)
-            return err_prefix(e, "\"%s\" on %s (this machine holds no key for it)", name,
-                              c->server);
-        return err_prefix(e,
-                          "\"%s\" on %s (this machine's key for it, %s, is not the one "
-                          "registered there)",
-                          name, c->server, path);
-    }
+    if (rc && code == PROTO_E_NAME_TAKEN)
+        return cl_name_taken(c, name, made, path, e);
     if (rc)
         return err_prefix(e, "registering \"%s\" on %s", name, c->server);
     if (registered)

@@ -102,9 +102,9 @@ int cl_register(ClNet *c, const ClKey *key, int64_t *player, int *created, Err *
 int cl_login(ClNet *c, const ClKey *key, int64_t *player, Err *e);
 
 /* Logs in as name with this machine's key for it, making the key and
- * registering name when needed: *registered (may be NULL) is 1 when the server
- * made a new player. A name taken by another key says whether this machine
- * holds a key for it. */
+ * registering name when needed (no key here, or no such player there):
+ * *registered (may be NULL) is 1 when the server made a new player. A name
+ * taken by another key says whether this machine holds a key for it. */
 int cl_account(ClNet *c, const char *name, int *registered, Err *e);
 /* Logs in as name, never registering: ERR_NOTFOUND "no account ..." when this
  * machine has no key for name, or the server no player of that name. */

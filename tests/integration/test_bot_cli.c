@@ -107,7 +107,9 @@ static void test_save_list_get_delete(void **state)
     assert_non_null(strstr(err, "fight-bot: "));
     assert_non_null(strstr(err, "backwards.json:3: end.lower_arm"));
     assert_non_null(strstr(out, " Overhead Cleave: shared"));
-    assert_null(strstr(err, "registered")); /* logged in with the kept key */
+    assert_null(strstr(err, "registered")); /* logged in with the kept key, */
+    assert_false(harness_log_has(&server, "\"tester one\" is player 1 (registered before"));
+    assert_true(harness_log_has(&server, "login #2: \"tester one\" (player 1)")); /* not again */
 
     /* A second attack under a name one already uses is refused with the
      * first one's id and how to replace it; nothing is saved. */
