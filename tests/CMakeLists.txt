@@ -44,8 +44,8 @@ fight_test(test_balance_cli unit/test_balance_cli.c)
 add_dependencies(test_balance_cli fight-anim)
 fight_test(test_golden_cli unit/test_golden_cli.c)
 add_dependencies(test_golden_cli fight-anim)
-fight_test(test_readme unit/test_readme.c)
-add_dependencies(test_readme fight-anim)
+fight_test(test_readme_combat unit/test_readme_combat.c)
+add_dependencies(test_readme_combat fight-anim)
 # The golden hashes: every match of the checked-in list played again, in this
 # build (gcc, or clang with the sanitizers) and compared to the bit.
 add_test(NAME sim_golden COMMAND fight-anim golden ${CMAKE_CURRENT_SOURCE_DIR}/data/sim_golden.txt
@@ -63,6 +63,13 @@ endfunction()
 fight_integration_test(test_server)
 fight_integration_test(test_hostile)
 fight_integration_test(test_bot_cli)
+fight_integration_test(test_accounts)
+fight_integration_test(test_bot_batch)
+# The README's ```sh sessions, run and compared (the convention is at the top
+# of test_readme.c and in the README's "Tests").
+fight_integration_test(test_readme)
+add_dependencies(test_readme fight-anim)
+target_compile_definitions(test_readme PRIVATE FIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Motion capture: assimp's BVH importer is the independent reference, linked
 # into the tests only.
@@ -96,6 +103,40 @@ add_test(NAME sim_symbols_selftest
     COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBS=$<TARGET_FILE:fight_common>
             -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_check/symbols.cmake)
 set_tests_properties(sim_symbols_selftest PROPERTIES WILL_FAIL TRUE)
+
+# The game client's logic without GL (client/fight/'s fight_edcore): the
+# cameras, picking, IK, undo, the editor's swing sampling and chains.
+if(TARGET fight_edcore)
+    foreach(t test_cam test_pick test_ik test_undo test_edswing)
+        fight_test(${t} unit/${t}.c LIBS fight_edcore)
+    endforeach()
+endif()
+
+# Render tests: real OpenGL (Mesa llvmpipe under Xvfb; each re-runs itself
+# under xvfb-run when there is no display), the real fight program and
+# fightd. Mesa's own allocations that outlive the process are suppressed for
+# LeakSanitizer (render/lsan.supp: the driver's libraries only).
+if(TARGET fight)
+    pkg_check_modules(RT_STB REQUIRED IMPORTED_TARGET stb)
+    function(fight_render_test name)
+        fight_test(${name} render/${name}.c render/render_util.c ${ARGN}
+                   LIBS fight_app PkgConfig::RT_STB)
+        target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/render)
+        target_compile_definitions(${name} PRIVATE
+            FIGHT_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/render/golden")
+        add_dependencies(${name} fight)
+        # One llvmpipe thread: ctest runs two tests at a time on two cores, and
+        # llvmpipe would take both (the pictures are the same either way).
+        set_tests_properties(${name} PROPERTIES ENVIRONMENT
+            "CMOCKA_MESSAGE_OUTPUT=stdout;LP_NUM_THREADS=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/render/lsan.supp:print_suppressions=0")
+    endfunction()
+    fight_render_test(test_golden)
+    fight_render_test(test_gpu_skin)
+    fight_render_test(test_fight_cli)
+    fight_render_test(test_editor_ui integration/harness.c)
+    target_include_directories(test_editor_ui PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+    add_dependencies(test_editor_ui fightd)
+endif()
 
 if(FIGHT_FUZZ)
     add_subdirectory(fuzz)

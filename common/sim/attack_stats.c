@@ -22,8 +22,10 @@ void attack_stats(const Rig *rig, const Attack *a, const ArmPose *from, AttackSt
     attack_stats_at(rig, a, from, RULES_STANDARD_DISTANCE_MM, out);
 }
 
-void attack_stats_at(const Rig *rig, const Attack *a, const ArmPose *from, int distance_mm,
-                     AttackStats *out)
+/* The stats, and the sample of the first contact (tick * RULES_SWING_SUBSTEPS +
+ * sub-step) or -1. */
+static int attack_play(const Rig *rig, const Attack *a, const ArmPose *from, int distance_mm,
+                       AttackStats *out)
 {
     memset(out, 0, sizeof *out);
     out->contact_zone = -1;
@@ -35,7 +37,7 @@ void attack_stats_at(const Rig *rig, const Attack *a, const ArmPose *from, int d
     const MatchOptions options = {1, RULES_ROUND_MAX_TICKS, RULES_HEALTH_MAX, 0};
     MatchSetup setup;
     if (match_setup(&setup, rig, loadout, &options, NULL))
-        return; /* an attack that breaks the rules has no stats */
+        return -1; /* an attack that breaks the rules has no stats */
     MatchState st;
     match_start(&setup, &st);
     st.fighter[1].z_mm = st.fighter[0].z_mm - distance_mm;
@@ -80,11 +82,23 @@ void attack_stats_at(const Rig *rig, const Attack *a, const ArmPose *from, int d
         float v = samples[k].tip_speed_mps;
         out->peak_tip_speed_mps = v > out->peak_tip_speed_mps ? v : out->peak_tip_speed_mps;
     }
-    if (out->contact_zone >= 0) {
-        int k = out->contact_tick * RULES_SWING_SUBSTEPS + contact_substep;
-        if (k >= 0 && k < n)
-            out->contact_speed_mps = samples[k].tip_speed_mps;
-    }
+    if (out->contact_zone < 0)
+        return -1;
+    int k = out->contact_tick * RULES_SWING_SUBSTEPS + contact_substep;
+    if (k >= 0 && k < n)
+        out->contact_speed_mps = samples[k].tip_speed_mps;
+    return k;
+}
+
+void attack_stats_at(const Rig *rig, const Attack *a, const ArmPose *from, int distance_mm,
+                     AttackStats *out)
+{
+    (void)attack_play(rig, a, from, distance_mm, out);
+}
+
+int attack_contact_sample(const Rig *rig, const Attack *a, const ArmPose *from, AttackStats *out)
+{
+    return attack_play(rig, a, from, RULES_STANDARD_DISTANCE_MM, out);
 }
 
 int attack_range_mm(const Rig *rig, const Attack *a, const ArmPose *from, int step_mm)

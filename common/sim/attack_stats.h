@@ -45,6 +45,12 @@ void attack_stats(const Rig *rig, const Attack *a, const ArmPose *from, AttackSt
 void attack_stats_at(const Rig *rig, const Attack *a, const ArmPose *from, int distance_mm,
                      AttackStats *out);
 
+/* attack_stats, and which sample of the swing (as swing_sample numbers them:
+ * active tick * RULES_SWING_SUBSTEPS + sub-step, 1 to RULES_SWING_SUBSTEPS
+ * within the tick) first touched the dummy, or -1 for a miss. The editor's
+ * contact marker. */
+int attack_contact_sample(const Rig *rig, const Attack *a, const ArmPose *from, AttackStats *out);
+
 /* How far the dummy can stand and still be hit: the farthest of the standard
  * distance and the distances step_mm apart beyond it, up to
  * RULES_MAX_DISTANCE_MM, at which attack_stats_at finds a contact (stopping

@@ -123,6 +123,12 @@ static void test_hit_and_miss(void **state)
     assert_int_equal(hit->damage, s.damage);
     assert_int_equal((int)t, s.startup_ticks + s.contact_tick);
     assert_int_equal(hit->damage, expected_damage(hit->speed_mps, 0, 0));
+    /* and the sample the editor marks is the hit's sub-step */
+    AttackStats again;
+    int k = attack_contact_sample(&p->setup.rig, &p->setup.attack[0][0].attack, NULL, &again);
+    assert_memory_equal(&again, &s, sizeof s);
+    assert_int_equal(k, s.contact_tick * RULES_SWING_SUBSTEPS + hit->substep);
+    assert_true(hit->substep >= 1 && hit->substep <= RULES_SWING_SUBSTEPS);
     assert_int_equal(p->st.fighter[1].health, RULES_HEALTH - hit->damage);
     assert_int_equal(p->st.fighter[0].hits, 1);
     assert_int_equal(p->st.fighter[0].damage, hit->damage);
@@ -153,6 +159,8 @@ static void test_hit_and_miss(void **state)
     assert_int_equal(count(p, MATCH_EV_SWING), 1);
     assert_int_equal(count(p, MATCH_EV_HIT), 0);
     assert_int_equal(p->st.fighter[1].health, RULES_HEALTH);
+    assert_int_equal(attack_contact_sample(&rig, a, NULL, &s), -1);
+    assert_int_equal(s.contact_zone, -1);
     free(p);
 }
 
