@@ -1,18 +1,23 @@
 /* db: the SQLite store (see db.h). Statements are prepared once in db_open and
  * indexed by DbStmt; every write runs between db_write_begin and db_write_end,
  * which wrap it in a savepoint. */
+#define _POSIX_C_SOURCE 200809L
 #include "db.h"
 
 #include "mem.h"
 #include "rig.h"
 #include "text.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <sodium.h>
 #include <sqlite3.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 typedef enum DbStmt {
     S_SAVEPOINT,
@@ -82,6 +87,10 @@ struct Db {
     int batch;      /* inside db_begin .. db_commit */
     int batch_lost; /* SQLite rolled the batch back; every write refuses until db_commit */
     char batch_err[ERR_MSG_MAX];
+    int app_id;       /* PRAGMA application_id as found */
+    int wal;          /* db_open put the file in WAL mode */
+    int checkpointed; /* db_checkpoint succeeded: nothing left to fold at close */
+    char notice[ERR_MSG_MAX];
     Rig rig;
 };
 
@@ -336,6 +345,123 @@ static int db_migrate(Db *db, Err *e)
 
 /* ---- open and close ---- */
 
+/* Makes a side file's mode (the file, its -wal or -shm) owner-only if it is
+ * not; records what was done in db->notice. SQLite gives -wal and -shm the
+ * mode of the database file, so a file made 0600 keeps them 0600 too. */
+static void db_tighten(Db *db, const char *path)
+{
+    struct stat st;
+    if (stat(path, &st) != 0 || !(st.st_mode & 077))
+        return;
+    unsigned was = (unsigned)(st.st_mode & 0777);
+    size_t used = strlen(db->notice);
+    if (chmod(path, st.st_mode & 0700) == 0)
+        snprintf(db->notice + used, sizeof db->notice - used,
+                 "%s%s was readable by other users (mode %04o): now %04o, as it holds player "
+                 "credentials",
+                 used ? "; " : "", path, was, (unsigned)(st.st_mode & 0700));
+    else
+        snprintf(db->notice + used, sizeof db->notice - used,
+                 "%s%s is readable by other users (mode %04o) and fightd cannot change that "
+                 "(%s): it holds player credentials, chmod 600 it",
+                 used ? "; " : "", path, was, strerror(errno));
+}
+
+/* What is at path before SQLite sees it: a directory or a missing file gets
+ * its own message; a file the server is to create is created here, 0600
+ * whatever the umask, so its -wal and -shm are 0600 too. */
+static int db_prepare_file(Db *db, const char *path, Err *e)
+{
+    struct stat st;
+    if (stat(path, &st) == 0) {
+        if (S_ISDIR(st.st_mode))
+            return err_set(e, ERR_IO, "%s is a directory, not a database file", path);
+        if (!S_ISREG(st.st_mode))
+            return err_set(e, ERR_IO, "%s is not a regular file", path);
+        if (!db->read_only) {
+            static const char *const side[3] = {"", "-wal", "-shm"};
+            for (int i = 0; i < 3; i++) {
+                char p[sizeof db->path + 8];
+                snprintf(p, sizeof p, "%s%s", path, side[i]);
+                db_tighten(db, p);
+            }
+        }
+        return ERR_OK;
+    }
+    if (errno != ENOENT)
+        return err_set(e, ERR_IO, "%s: %s", path, strerror(errno));
+    if (db->read_only)
+        return err_set(e, ERR_IO, "%s does not exist", path);
+    int fd = open(path, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+    int err = errno;
+    if (fd < 0 && err != EEXIST)
+        return err_set(e, ERR_IO, "cannot create %s: %s%s", path, strerror(err),
+                       err == ENOENT ? " (its folder does not exist)" : "");
+    if (fd >= 0) {
+        if (fchmod(fd, 0600) != 0) { /* the umask may have taken owner bits too */
+            err = errno;
+            close(fd);
+            return err_set(e, ERR_IO, "cannot make %s 0600: %s", path, strerror(err));
+        }
+        close(fd);
+    }
+    return ERR_OK;
+}
+
+/* Is this Fight's file? Ours carries DB_APPLICATION_ID, or (from a fightd
+ * before it was set) a schema version and the players and attacks tables. An
+ * empty file (no tables, version 0) may become ours; anything else belongs to
+ * someone else, and a read-only open refuses an empty file too. */
+static int db_identify(Db *db, Err *e)
+{
+    int rc = db_pragma_int(db, "PRAGMA application_id", &db->app_id, e);
+    if (rc)
+        return rc;
+    if (db->app_id == DB_APPLICATION_ID)
+        return ERR_OK;
+    if (db->app_id != 0)
+        return err_set(e, ERR_INVALID,
+                       "%s belongs to another program (SQLite application_id 0x%08X): not a "
+                       "Fight database",
+                       db->path, (unsigned)db->app_id);
+    sqlite3_stmt *st = NULL;
+    if (sqlite3_prepare_v2(db->sql,
+                           "SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name", -1,
+                           &st, NULL) != SQLITE_OK)
+        return db_fail(db, e, "reading the schema");
+    char names[160] = "";
+    int tables = 0, fight = 0, step;
+    while ((step = sqlite3_step(st)) == SQLITE_ROW) {
+        const char *name = (const char *)sqlite3_column_text(st, 0);
+        if (!name)
+            continue;
+        fight += strcmp(name, "players") == 0 || strcmp(name, "attacks") == 0;
+        size_t used = strlen(names);
+        if (tables < 5)
+            snprintf(names + used, sizeof names - used, "%s%s", tables ? ", " : "", name);
+        else if (tables == 5)
+            snprintf(names + used, sizeof names - used, ", ...");
+        tables++;
+    }
+    sqlite3_finalize(st);
+    if (step != SQLITE_DONE)
+        return db_fail(db, e, "reading the schema");
+    if (tables == 0 && db->version == 0) {
+        if (db->read_only)
+            return err_set(e, ERR_INVALID,
+                           "%s is empty: not a Fight database yet (fightd makes one there when it "
+                           "serves with --db %s)",
+                           db->path, db->path);
+        return ERR_OK;
+    }
+    if (db->version >= 1 && fight == 2)
+        return ERR_OK;
+    return err_set(e, ERR_INVALID,
+                   "%s is an SQLite database but not Fight's (user_version %d, tables: %s): "
+                   "fightd leaves it alone",
+                   db->path, db->version, tables ? names : "none");
+}
+
 int db_open(Db **out, const char *path, const DbOptions *opt, Err *e)
 {
     *out = NULL;
@@ -347,7 +473,7 @@ int db_open(Db **out, const char *path, const DbOptions *opt, Err *e)
     snprintf(db->path, sizeof db->path, "%s", path);
     db->read_only = opt && opt->read_only;
     int rc = rig_load_builtin(&db->rig, e);
-    if (rc)
+    if (rc || (rc = db_prepare_file(db, path, e)))
         goto fail;
     int flags = db->read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
     if (sqlite3_open_v2(path, &db->sql, flags, NULL) != SQLITE_OK) {
@@ -373,6 +499,9 @@ int db_open(Db **out, const char *path, const DbOptions *opt, Err *e)
                      path, db->version, DB_SCHEMA_VERSION);
         goto fail;
     }
+    /* Before anything writes to it: someone else's file stays as it is. */
+    if ((rc = db_identify(db, e)))
+        goto fail;
     if (!db->read_only) {
         int mode_ok = 0;
         sqlite3_stmt *st = NULL;
@@ -384,6 +513,7 @@ int db_open(Db **out, const char *path, const DbOptions *opt, Err *e)
             rc = db_fail(db, e, "cannot switch to WAL");
             goto fail;
         }
+        db->wal = 1;
     }
     if ((rc = db_exec(db, "PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON", e, "pragmas")))
         goto fail;
@@ -395,6 +525,13 @@ int db_open(Db **out, const char *path, const DbOptions *opt, Err *e)
     }
     if (!db->read_only && (rc = db_migrate(db, e)))
         goto fail;
+    if (!db->read_only && db->app_id != DB_APPLICATION_ID) {
+        char sql[64];
+        snprintf(sql, sizeof sql, "PRAGMA application_id = %d", DB_APPLICATION_ID);
+        if ((rc = db_exec(db, sql, e, "application_id")))
+            goto fail;
+        db->app_id = DB_APPLICATION_ID;
+    }
     if (db->version == DB_SCHEMA_VERSION) {
         for (int s = 0; s < S_COUNT; s++)
             if (sqlite3_prepare_v3(db->sql, db_sql[s], -1, SQLITE_PREPARE_PERSISTENT, &db->stmt[s],
@@ -410,6 +547,48 @@ fail:
     return rc;
 }
 
+const char *db_notice(Db *db)
+{
+    return db->notice;
+}
+
+int db_checkpoint(Db *db, Err *e)
+{
+    if (!db->wal || db->checkpointed)
+        return ERR_OK;
+    if (db->batch)
+        return err_set(e, ERR_STATE, "%s: a transaction is open: commit it first", db->path);
+    sqlite3_stmt *st = NULL;
+    int rc = sqlite3_prepare_v2(db->sql, "PRAGMA wal_checkpoint(TRUNCATE)", -1, &st, NULL);
+    int busy = 0;
+    if (rc == SQLITE_OK && (rc = sqlite3_step(st)) == SQLITE_ROW) {
+        busy = sqlite3_column_int(st, 0);
+        rc = SQLITE_OK;
+    }
+    char why[ERR_MSG_MAX];
+    snprintf(why, sizeof why, "%s",
+             busy ? "another connection is reading it" : sqlite3_errmsg(db->sql));
+    sqlite3_finalize(st);
+    if (rc == SQLITE_OK && !busy) {
+        /* Back to rollback-journal mode: at rest the file needs no -shm beside
+         * it, so a read-only copy can be checked. */
+        if (sqlite3_prepare_v2(db->sql, "PRAGMA journal_mode = DELETE", -1, &st, NULL) ==
+                SQLITE_OK &&
+            sqlite3_step(st) == SQLITE_ROW &&
+            sqlite3_stricmp((const char *)sqlite3_column_text(st, 0), "delete") == 0)
+            db->checkpointed = 1;
+        else
+            snprintf(why, sizeof why, "%s", sqlite3_errmsg(db->sql));
+        sqlite3_finalize(st);
+    }
+    if (db->checkpointed)
+        return ERR_OK;
+    return err_set(e, ERR_IO,
+                   "%s: the write-ahead log could not be folded into the file (%s): the last "
+                   "writes are safe in %s-wal, which the next open replays",
+                   db->path, why, db->path);
+}
+
 void db_close(Db *db)
 {
     if (!db)
@@ -418,10 +597,8 @@ void db_close(Db *db)
         db_rollback(db);
     for (int s = 0; s < S_COUNT; s++)
         sqlite3_finalize(db->stmt[s]);
-    /* At rest the file is in rollback-journal mode, so an operator can read a
-     * copy that is read-only to them (WAL would need a -shm file beside it). */
-    if (db->sql && !db->read_only && sqlite3_db_readonly(db->sql, "main") == 0)
-        sqlite3_exec(db->sql, "PRAGMA journal_mode = DELETE", NULL, NULL, NULL);
+    if (db->sql)
+        db_checkpoint(db, NULL);
     sqlite3_close(db->sql);
     mem_free(db);
 }

@@ -4,9 +4,12 @@
  * older file forward in code, one step per version, each in a transaction
  * (version 1 kept an attack as its JSON text; version 2 keeps the two poses as a
  * 72-byte blob, a shared flag, and adds the matches table). The connection runs
- * in WAL mode with synchronous=FULL, foreign keys on and a busy timeout (db_close
- * returns the file to rollback-journal mode, so a copy at rest reads without a
- * -shm file); every statement is prepared once and bound, never formatted.
+ * in WAL mode with synchronous=FULL, foreign keys on and a busy timeout
+ * (db_checkpoint, and db_close, return the file to rollback-journal mode, so a
+ * copy at rest reads without a -shm file); every statement is prepared once and
+ * bound, never formatted. A Fight file carries PRAGMA application_id
+ * DB_APPLICATION_ID; db_open refuses other SQLite files rather than add tables
+ * to them.
  *
  * Writes and durability: every write function runs inside a savepoint, so a
  * write that fails changes nothing. Outside db_begin .. db_commit a write
@@ -36,6 +39,8 @@
 #include <stdint.h>
 
 #define DB_SCHEMA_VERSION 2
+/* PRAGMA application_id of a Fight database: "FGHT". */
+#define DB_APPLICATION_ID 0x46474854
 #define DB_MAX_ATTACKS_PER_PLAYER 256
 #define DB_BUSY_TIMEOUT_MS 5000
 #define DB_SALT_BYTES 16
@@ -56,11 +61,23 @@ typedef struct DbAttack {
     Attack attack;
 } DbAttack;
 
-/* Opens (creating it and its folder's file if needed, unless read_only) and
- * migrates path. opt may be NULL. ERR_IO for a file that cannot be opened, is
- * not a database, is corrupt or read-only; ERR_VERSION for a schema newer than
- * DB_SCHEMA_VERSION. */
+/* Opens (creating the file if needed, unless read_only) and migrates path.
+ * opt may be NULL. A file it creates is 0600 whatever the umask, and so are
+ * its -wal and -shm (SQLite gives them the file's mode); an existing one that
+ * others may read is made owner-only, said in db_notice. ERR_IO for a
+ * directory, a missing file (read_only), a file that cannot be opened, is not
+ * a database, is corrupt or read-only; ERR_INVALID for an SQLite file that is
+ * not Fight's (another application_id, or tables but not Fight's), which is
+ * never written, and, read_only, for an empty one (a server initialises an
+ * empty file); ERR_VERSION for a schema newer than DB_SCHEMA_VERSION. */
 int db_open(Db **out, const char *path, const DbOptions *opt, Err *e);
+/* What db_open did that the operator should hear of ("" if nothing). */
+const char *db_notice(Db *db);
+/* Folds the write-ahead log into the file and returns it to rollback-journal
+ * mode, so at rest the database is one self-contained file. ERR_IO when it
+ * cannot (a full disk): nothing is lost, the -wal file keeps the last writes
+ * and the next open replays them. db_close tries it too, silently. */
+int db_checkpoint(Db *db, Err *e);
 void db_close(Db *db);
 
 /* The file's schema version (after migration, DB_SCHEMA_VERSION). */

@@ -1,16 +1,20 @@
 /* test_db: the SQLite store on real files: CRUD, ownership, limits, group
  * commit, the migration from schema 1, and hostile files (not a database,
- * corrupt pages, corrupt rows, read-only, a full disk). */
+ * corrupt pages, corrupt rows, read-only, a full disk, empty and foreign SQLite
+ * files, a directory), the files' modes, and the checkpoint at rest. */
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
 #include "db.h"
 #include "mem.h"
 
+#include <signal.h>
 #include <sodium.h>
 #include <sqlite3.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -526,15 +530,25 @@ static void test_corrupt_row(void **state)
 static void test_read_only_file(void **state)
 {
     (void)state;
-    char path[512];
-    Db *db = open_or_fail(fresh(path, sizeof path, "ro.db"), NULL);
+    /* Root writes anything, so the check runs as an unprivileged user, who must
+     * be able to reach the file: the build tree may lie in a folder only root
+     * enters (/root is 0700), so root puts the file in a fresh folder of /tmp. */
+    char dir[64] = "", path[512];
+    if (geteuid() == 0) {
+        snprintf(dir, sizeof dir, "/tmp/fight-test-db-XXXXXX");
+        assert_non_null(mkdtemp(dir));
+        assert_int_equal(chmod(dir, 0755), 0);
+        snprintf(path, sizeof path, "%s/ro.db", dir);
+    } else {
+        fresh(path, sizeof path, "ro.db");
+    }
+    Db *db = open_or_fail(path, NULL);
     uint8_t tok[PROTO_TOKEN_BYTES];
     int64_t p = player_or_fail(db, "reader", tok);
     int64_t id = put_or_fail(db, p, &stock[0]);
     db_close(db);
     assert_int_equal(chmod(path, 0444), 0);
 
-    /* Root writes anything: drop to an unprivileged user in a child first. */
     fflush(NULL);
     pid_t child = fork();
     assert_true(child >= 0);
@@ -544,11 +558,15 @@ static void test_read_only_file(void **state)
         Db *w = NULL;
         Err e;
         int rc = db_open(&w, path, NULL, &e);
-        if (rc != ERR_IO || !strstr(e.msg, "read-only"))
+        if (rc != ERR_IO || !strstr(e.msg, "read-only")) {
+            fprintf(stderr, "read-write open as uid %d: %d %s\n", (int)getuid(), rc, e.msg);
             _exit(11);
+        }
         DbOptions ro = {1, 0};
-        if (db_open(&w, path, &ro, &e))
+        if (db_open(&w, path, &ro, &e)) {
+            fprintf(stderr, "read-only open as uid %d: %s\n", (int)getuid(), e.msg);
             _exit(12);
+        }
         DbAttack got;
         int ok = db_attack_get(w, id, &got, &e) == 0 && strcmp(got.attack.name, stock[0].name) == 0;
         int64_t nid = 0;
@@ -559,8 +577,269 @@ static void test_read_only_file(void **state)
     int status = 0;
     assert_int_equal(waitpid(child, &status, 0), child);
     assert_true(WIFEXITED(status));
+    chmod(path, 0600);
+    if (dir[0]) {
+        remove(path);
+        rmdir(dir);
+    }
     assert_int_equal(WEXITSTATUS(status), 0);
-    chmod(path, 0644);
+}
+
+static unsigned mode_of(const char *path)
+{
+    struct stat st;
+    if (stat(path, &st) != 0)
+        fail_msg("stat %s failed", path);
+    return (unsigned)(st.st_mode & 0777);
+}
+
+static int exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+/* The file and its -wal and -shm hold player credentials: 0600 whatever the
+ * umask, and a file others could read is made owner-only. */
+static void test_file_modes(void **state)
+{
+    (void)state;
+    char path[512], side[600];
+    fresh(path, sizeof path, "modes.db");
+    mode_t old = umask(0);
+    Db *db = open_or_fail(path, NULL);
+    uint8_t tok[PROTO_TOKEN_BYTES];
+    put_or_fail(db, player_or_fail(db, "private", tok), &stock[0]);
+    assert_int_equal(mode_of(path), 0600);
+    snprintf(side, sizeof side, "%s-wal", path);
+    assert_int_equal(mode_of(side), 0600);
+    snprintf(side, sizeof side, "%s-shm", path);
+    assert_int_equal(mode_of(side), 0600);
+    assert_string_equal(db_notice(db), "");
+    db_close(db);
+    umask(old);
+
+    assert_int_equal(chmod(path, 0644), 0);
+    db = open_or_fail(path, NULL);
+    assert_int_equal(mode_of(path), 0600);
+    assert_non_null(strstr(db_notice(db), "0644"));
+    assert_non_null(strstr(db_notice(db), path));
+    db_close(db);
+}
+
+/* A directory, a missing file, a missing folder: each named for what it is. */
+static void test_wrong_paths(void **state)
+{
+    (void)state;
+    char dir[512], path[600];
+    test_tmp_path(dir, sizeof dir, "a-folder.db");
+    mkdir(dir, 0700);
+    Db *db = NULL;
+    Err e;
+    DbOptions ro = {1, 0};
+    assert_int_equal(db_open(&db, dir, NULL, &e), ERR_IO);
+    assert_non_null(strstr(e.msg, "is a directory"));
+    assert_int_equal(db_open(&db, dir, &ro, &e), ERR_IO);
+    assert_non_null(strstr(e.msg, "is a directory"));
+    snprintf(path, sizeof path, "%s/nothing.db", dir);
+    assert_int_equal(db_open(&db, path, &ro, &e), ERR_IO);
+    assert_non_null(strstr(e.msg, "does not exist"));
+    assert_false(exists(path)); /* a read-only open creates nothing */
+    snprintf(path, sizeof path, "%s/no/such/folder.db", dir);
+    assert_int_equal(db_open(&db, path, NULL, &e), ERR_IO);
+    assert_non_null(strstr(e.msg, "folder does not exist"));
+    rmdir(dir);
+}
+
+static void sql_file(const char *path, const char *sql)
+{
+    sqlite3 *s = NULL;
+    assert_int_equal(sqlite3_open(path, &s), SQLITE_OK);
+    raw_exec(s, sql);
+    sqlite3_close(s);
+}
+
+static int sql_int(const char *path, const char *sql)
+{
+    sqlite3 *s = NULL;
+    sqlite3_stmt *st = NULL;
+    assert_int_equal(sqlite3_open_v2(path, &s, SQLITE_OPEN_READONLY, NULL), SQLITE_OK);
+    assert_int_equal(sqlite3_prepare_v2(s, sql, -1, &st, NULL), SQLITE_OK);
+    assert_int_equal(sqlite3_step(st), SQLITE_ROW);
+    int v = sqlite3_column_int(st, 0);
+    sqlite3_finalize(st);
+    sqlite3_close(s);
+    return v;
+}
+
+/* An empty file is no Fight database to check, but a server may make one of
+ * it; someone else's SQLite file is refused and left exactly as it was. */
+static void test_empty_and_foreign_files(void **state)
+{
+    (void)state;
+    char path[512];
+    Db *db = NULL;
+    Err e;
+    DbOptions ro = {1, 0};
+    static const char *const empties[2] = {"", "PRAGMA page_size = 4096; VACUUM;"};
+    for (int k = 0; k < 2; k++) {
+        fresh(path, sizeof path, "empty.db");
+        test_write_file(path, "");
+        if (k)
+            sql_file(path, empties[k]);
+        assert_int_equal(db_open(&db, path, &ro, &e), ERR_INVALID);
+        assert_null(db);
+        assert_non_null(strstr(e.msg, "empty"));
+        assert_non_null(strstr(e.msg, path));
+        db = open_or_fail(path, NULL);
+        assert_int_equal(db_schema_version(db), DB_SCHEMA_VERSION);
+        db_close(db);
+        db = open_or_fail(path, &ro);
+        assert_int_equal(db_check(db, NULL, NULL, &e), 0);
+        db_close(db);
+        assert_int_equal(sql_int(path, "PRAGMA application_id"), DB_APPLICATION_ID);
+    }
+
+    fresh(path, sizeof path, "notes.db");
+    sql_file(path, "CREATE TABLE notes (id INTEGER PRIMARY KEY, body TEXT);"
+                   "INSERT INTO notes (body) VALUES ('mine, not fightd''s');");
+    for (int k = 0; k < 2; k++) {
+        assert_int_equal(db_open(&db, path, k ? &ro : NULL, &e), ERR_INVALID);
+        assert_non_null(strstr(e.msg, "not Fight's"));
+        assert_non_null(strstr(e.msg, "notes"));
+    }
+    assert_int_equal(sql_int(path, "SELECT count(*) FROM sqlite_master"), 1);
+    assert_int_equal(sql_int(path, "SELECT count(*) FROM notes"), 1);
+    assert_int_equal(sql_int(path, "PRAGMA user_version"), 0);
+    assert_false(
+        sql_int(path, "SELECT count(*) FROM pragma_journal_mode WHERE journal_mode = 'wal'"));
+
+    fresh(path, sizeof path, "other-app.db");
+    sql_file(path, "PRAGMA application_id = 1234; PRAGMA user_version = 2;"
+                   "CREATE TABLE players (id INTEGER PRIMARY KEY);"
+                   "CREATE TABLE attacks (id INTEGER PRIMARY KEY);");
+    assert_int_equal(db_open(&db, path, NULL, &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "another program"));
+    assert_int_equal(sql_int(path, "PRAGMA application_id"), 1234);
+
+    /* A Fight file from before the application id is recognised, and marked. */
+    uint8_t token[PROTO_TOKEN_BYTES];
+    write_v1(fresh(path, sizeof path, "v1-unmarked.db"), token, 0);
+    assert_int_equal(sql_int(path, "PRAGMA application_id"), 0);
+    db = open_or_fail(path, &ro);
+    db_close(db);
+    db = open_or_fail(path, NULL);
+    db_close(db);
+    assert_int_equal(sql_int(path, "PRAGMA application_id"), DB_APPLICATION_ID);
+}
+
+static void copy_file(const char *from, const char *to)
+{
+    char cmd[1400];
+    snprintf(cmd, sizeof cmd, "cp '%s' '%s'", from, to);
+    assert_int_equal(system(cmd), 0);
+}
+
+static int count_attacks(const char *path)
+{
+    return sql_int(path, "SELECT count(*) FROM attacks");
+}
+
+/* At rest the database is one file: after db_checkpoint there is no -wal or
+ * -shm, and a copy of the file alone holds every write. */
+static void test_checkpoint_at_rest(void **state)
+{
+    (void)state;
+    char path[512], side[600], copy[600];
+    Db *db = open_or_fail(fresh(path, sizeof path, "rest.db"), NULL);
+    uint8_t tok[PROTO_TOKEN_BYTES];
+    int64_t p = player_or_fail(db, "keeper", tok);
+    for (int i = 0; i < 40; i++)
+        put_or_fail(db, p, &stock[i % 4]);
+    snprintf(side, sizeof side, "%s-wal", path);
+    assert_true(exists(side));
+    Err e;
+    assert_int_equal(db_checkpoint(db, &e), 0);
+    assert_false(exists(side));
+    snprintf(side, sizeof side, "%s-shm", path);
+    assert_false(exists(side));
+    snprintf(copy, sizeof copy, "%s.copy", path);
+    copy_file(path, copy);
+    assert_int_equal(count_attacks(copy), 40);
+    db_close(db);
+    remove(copy);
+}
+
+/* A checkpoint that cannot write (a file-size limit stands in for a full
+ * disk: the file may not grow) says so, and loses nothing: the -wal keeps the
+ * writes and the next open replays them. */
+static void test_checkpoint_on_full_disk(void **state)
+{
+    (void)state;
+    char path[512], side[600];
+    Db *db = open_or_fail(fresh(path, sizeof path, "ckfull.db"), NULL);
+    uint8_t tok[PROTO_TOKEN_BYTES];
+    for (int k = 0; k < 4; k++) {
+        char name[32];
+        snprintf(name, sizeof name, "filler %d", k);
+        int64_t p = player_or_fail(db, name, tok);
+        assert_int_equal(db_begin(db, NULL), 0);
+        for (int i = 0; i < 200; i++)
+            put_or_fail(db, p, &stock[i % 4]);
+        assert_int_equal(db_commit(db, NULL), 0);
+    }
+    db_close(db);
+    struct stat st;
+    assert_int_equal(stat(path, &st), 0);
+    fflush(NULL);
+    pid_t child = fork();
+    assert_true(child >= 0);
+    if (child == 0) {
+        /* No file may grow past the database's size: the -wal (new, small)
+         * fits, the checkpoint's growth of the file does not. */
+        struct rlimit lim = {(rlim_t)st.st_size, (rlim_t)st.st_size};
+        signal(SIGXFSZ, SIG_IGN);
+        if (setrlimit(RLIMIT_FSIZE, &lim) != 0)
+            _exit(10);
+        Db *w = NULL;
+        Err e;
+        if (db_open(&w, path, NULL, &e))
+            _exit(11);
+        int64_t id = 0;
+        if (db_player_create(w, "late", tok, &id, &e))
+            _exit(12);
+        assert_int_equal(db_begin(w, NULL), 0);
+        for (int i = 0; i < 200; i++) {
+            int64_t aid = 0;
+            if (db_attack_put(w, id, 1, &stock[i % 4], &aid, &e))
+                _exit(13);
+        }
+        if (db_commit(w, &e))
+            _exit(14);
+        int rc = db_checkpoint(w, &e);
+        if (rc != ERR_IO || !strstr(e.msg, "-wal") || !strstr(e.msg, path)) {
+            fprintf(stderr, "checkpoint on a full disk: %d %s\n", rc, e.msg);
+            _exit(15);
+        }
+        db_close(w);
+        _exit(0);
+    }
+    int status = 0;
+    assert_int_equal(waitpid(child, &status, 0), child);
+    assert_true(WIFEXITED(status));
+    assert_int_equal(WEXITSTATUS(status), 0);
+    snprintf(side, sizeof side, "%s-wal", path);
+    assert_true(exists(side));
+    db = open_or_fail(path, NULL);
+    Err e;
+    assert_int_equal(db_checkpoint(db, &e), 0);
+    db_close(db);
+    assert_false(exists(side));
+    assert_int_equal(count_attacks(path), 5 * 200);
+    DbOptions ro = {1, 0};
+    db = open_or_fail(path, &ro);
+    assert_int_equal(db_check(db, NULL, NULL, &e), 0);
+    db_close(db);
 }
 
 static void test_full_disk(void **state)
@@ -655,6 +934,11 @@ int main(void)
         cmocka_unit_test(test_corrupt_row),
         cmocka_unit_test(test_read_only_file),
         cmocka_unit_test(test_full_disk),
+        cmocka_unit_test(test_file_modes),
+        cmocka_unit_test(test_wrong_paths),
+        cmocka_unit_test(test_empty_and_foreign_files),
+        cmocka_unit_test(test_checkpoint_at_rest),
+        cmocka_unit_test(test_checkpoint_on_full_disk),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
