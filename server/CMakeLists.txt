@@ -4,7 +4,7 @@ pkg_check_modules(ENET REQUIRED IMPORTED_TARGET libenet)
 pkg_check_modules(SQLITE REQUIRED IMPORTED_TARGET sqlite3)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 
-add_library(fight_server STATIC db.c sv.c)
+add_library(fight_server STATIC db.c sv.c sv_admit.c sv_log.c)
 target_include_directories(fight_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fight_server PUBLIC fight_common PkgConfig::ENET PkgConfig::SQLITE
                       PkgConfig::SODIUM)

@@ -36,6 +36,8 @@ fight_test(test_anim_cli unit/test_anim_cli.c)
 add_dependencies(test_anim_cli fight-anim)
 fight_test(test_proto unit/test_proto.c unit/proto_samples.c)
 fight_test(test_db unit/test_db.c LIBS fight_server)
+fight_test(test_sv_log unit/test_sv_log.c LIBS fight_server)
+fight_test(test_sv_admit unit/test_sv_admit.c LIBS fight_server)
 
 # Integration tests: the real fightd (harness.c starts it on a free port) and
 # the real client library.
