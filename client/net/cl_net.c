@@ -38,6 +38,17 @@ static enet_uint32 cl_left(enet_uint32 deadline)
     return (int32_t)(deadline - now) > 0 ? deadline - now : 0;
 }
 
+/* How long one enet_host_service may wait: ENet retransmits only between
+ * calls, and one long wait would leave a lost connect or request unsent
+ * again until it ends (a flooded server drops datagrams). */
+#define CL_SLICE_MS 50u
+
+static enet_uint32 cl_slice(enet_uint32 deadline)
+{
+    enet_uint32 left = cl_left(deadline);
+    return left < CL_SLICE_MS ? left : CL_SLICE_MS;
+}
+
 int cl_connect(ClNet *c, const char *server, const char *software, int timeout_ms, Err *e)
 {
     memset(c, 0, sizeof *c);
@@ -79,7 +90,7 @@ int cl_connect(ClNet *c, const char *server, const char *software, int timeout_m
         enet_uint32 left = cl_left(deadline);
         if (left == 0)
             break;
-        int r = enet_host_service(c->host, &ev, left);
+        int r = enet_host_service(c->host, &ev, left < CL_SLICE_MS ? left : CL_SLICE_MS);
         if (r < 0)
             break;
         if (r > 0 && ev.type == ENET_EVENT_TYPE_CONNECT)
@@ -166,7 +177,7 @@ int cl_recv(ClNet *c, ProtoMsg *out, int timeout_ms, Err *e)
     enet_uint32 deadline = enet_time_get() + (enet_uint32)(timeout_ms > 0 ? timeout_ms : 0);
     ENetEvent ev;
     for (;;) {
-        int r = enet_host_service(c->host, &ev, cl_left(deadline));
+        int r = enet_host_service(c->host, &ev, cl_slice(deadline));
         if (r < 0)
             return err_set(e, ERR_IO, "network error talking to %s", c->server);
         if (r == 0) {
