@@ -1,8 +1,10 @@
-/* sv: the server loop, its peers, rate limits and request handlers (see sv.h).
+/* sv: the server loop, its peers, the door, deadlines, rate limits and request
+ * handlers (see sv.h).
  *
  * A handler reads sv->in and fills sv->out with the reply (an ok message or an
  * error); sv_reply encodes it and sends it now or queues it behind the open
- * transaction. Handlers never send on their own. */
+ * transaction. Handlers never send on their own. Sending may drop the peer (its
+ * queue over queue_kb): after a reply, code that uses p->peer checks it. */
 #define _POSIX_C_SOURCE 200809L
 #include "sv.h"
 
@@ -10,8 +12,10 @@
 #include "text.h"
 
 #include <arpa/inet.h>
+#include <errno.h>
 #include <netinet/in.h>
 #include <stdarg.h>
+#include <stddef.h>
 #include <string.h>
 #include <sys/socket.h>
 #include <time.h>
@@ -27,31 +31,134 @@ static double sv_now(void)
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
-void sv_log(Sv *sv, const char *peer, const char *fmt, ...)
+/* ---- the log ---- */
+
+static void sv_logv(Sv *sv, SvAddr *a, const char *peer, const char *fmt, va_list ap)
 {
-    FILE *log = sv->cfg.log ? sv->cfg.log : stderr;
-    struct timespec ts;
-    clock_gettime(CLOCK_REALTIME, &ts);
-    struct tm tm;
-    gmtime_r(&ts.tv_sec, &tm);
-    char when[32];
-    strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%S", &tm);
-    char line[ERR_MSG_MAX + 128];
+    vsnprintf(sv->log.text, sizeof sv->log.text, fmt, ap);
+    sv_log_line(&sv->log, a, peer, sv->log.text, sv_now());
+}
+
+/* A line about an address that is not (yet) a connection: a refused connect. */
+static void sv_log_addr(Sv *sv, SvAddr *a, const char *peer, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+static void sv_log_addr(Sv *sv, SvAddr *a, const char *peer, const char *fmt, ...)
+{
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(line, sizeof line, fmt, ap);
+    sv_logv(sv, a, peer, fmt, ap);
     va_end(ap);
-    fprintf(log, "%s.%03ldZ %s %s\n", when, ts.tv_nsec / 1000000L, peer ? peer : "-", line);
-    fflush(log);
+}
+
+void sv_log(Sv *sv, const char *peer, const char *fmt, ...)
+{
+    SvAddr *a = NULL;
+    /* Handlers pass p->addr: that names the slot, and so the address to charge. */
+    for (int i = 0; peer && i < SV_MAX_PEERS; i++)
+        if (peer == sv->peer[i].addr) {
+            a = sv_addr_get(&sv->addrs, sv->peer[i].ip, sv_now());
+            break;
+        }
+    va_list ap;
+    va_start(ap, fmt);
+    sv_logv(sv, a, peer, fmt, ap);
+    va_end(ap);
+}
+
+void sv_log_always(Sv *sv, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(sv->log.text, sizeof sv->log.text, fmt, ap);
+    va_end(ap);
+    sv_log_notice(&sv->log, NULL, sv->log.text);
+}
+
+/* At most every SV_LOG_SUMMARY_S, one line of what the limits kept out of the
+ * log and what the server refused to do. */
+static void sv_summary(Sv *sv, double now)
+{
+    double span = now - sv->summary_at;
+    if (span < SV_LOG_SUMMARY_S)
+        return;
+    sv->summary_at = now;
+    long errors = sv->net_errors - sv->net_errors_logged;
+    if (!sv->log.lost && !sv->ignored && !sv->refused && !sv->evicted && !errors)
+        return;
+    SvAddr *worst = NULL;
+    for (int i = 0; i < SV_ADDR_SLOTS; i++) {
+        SvAddr *a = &sv->addrs.slot[i];
+        if (a->log_lost && (!worst || a->log_lost > worst->log_lost))
+            worst = a;
+    }
+    char most[96] = "";
+    if (worst) {
+        char ip[32] = "?";
+        ENetAddress where = {worst->ip, 0};
+        enet_address_get_host_ip(&where, ip, sizeof ip);
+        snprintf(most, sizeof most, " (%ld from %s)", worst->log_lost, ip);
+    }
+    for (int i = 0; i < SV_ADDR_SLOTS; i++)
+        sv->addrs.slot[i].log_lost = 0;
+    char line[SV_LOG_TEXT_MAX];
+    snprintf(line, sizeof line,
+             "in the last %.1f s: %ld log lines suppressed%s, %ld requests ignored from muted "
+             "connections, %ld connects refused at the door, %ld connections evicted to make "
+             "room, %ld network errors not logged",
+             span, sv->log.lost, most, sv->ignored, sv->refused, sv->evicted, errors);
+    sv_log_notice(&sv->log, NULL, line);
+    sv->log.lost = sv->ignored = sv->refused = sv->evicted = 0;
+    sv->net_errors_logged = sv->net_errors;
 }
 
 /* ---- replies ---- */
 
 static void sv_commit(Sv *sv);
+static void sv_drop(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+/* ENet destroys a reliable packet once the peer has acknowledged it (or the
+ * peer is reset), so what it still holds for a connection is what this
+ * counts. A connection's packets are all gone before its slot is reused: ENet
+ * resets the peer before the disconnect event, and sv_drop resets it at once. */
+static void ENET_CALLBACK sv_packet_gone(ENetPacket *pk)
+{
+    SvPeer *p = pk->userData;
+    if (p)
+        p->queued = p->queued > pk->dataLength ? p->queued - pk->dataLength : 0;
+}
+
+static ENetPacket *sv_packet(SvPeer *p, const uint8_t *bytes, size_t len)
+{
+    ENetPacket *pk = enet_packet_create(bytes, len, ENET_PACKET_FLAG_RELIABLE);
+    if (!pk)
+        return NULL;
+    pk->userData = p;
+    pk->freeCallback = sv_packet_gone;
+    p->queued += len;
+    return pk;
+}
 
 static void sv_send_bytes(SvPeer *p, const uint8_t *bytes, size_t len)
 {
-    ENetPacket *pk = enet_packet_create(bytes, len, ENET_PACKET_FLAG_RELIABLE);
+    if (!p->peer || p->peer->state != ENET_PEER_STATE_CONNECTED)
+        return; /* gone, or closing: what was queued before the close still goes */
+    size_t cap = (size_t)p->sv->limits.queue_kb * 1024u;
+    if (p->queued + len > cap) {
+        sv_drop(p->sv, p, 0,
+                "%zu bytes of replies wait to be sent to it (queue_kb %d): a reader this slow is "
+                "cut off",
+                p->queued + len, p->sv->limits.queue_kb);
+        return;
+    }
+    ENetPacket *pk = sv_packet(p, bytes, len);
     if (pk && enet_peer_send(p->peer, PROTO_CHANNEL_RELIABLE, pk) < 0)
         enet_packet_destroy(pk);
 }
@@ -90,6 +197,20 @@ static void sv_reply(Sv *sv, SvPeer *p, int logs_in)
     sv->npending++;
 }
 
+/* Answers the request in sv->in with an error: text for the client, detail
+ * (NULL: the same text) for the log. */
+static void sv_error_reply(Sv *sv, SvPeer *p, uint8_t code, const char *text, const char *detail)
+{
+    memset(&sv->out, 0, sizeof sv->out);
+    sv->out.type = PROTO_ERROR;
+    sv->out.u.error.code = code;
+    sv->out.u.error.request_type = sv->in.type;
+    snprintf(sv->out.u.error.text, sizeof sv->out.u.error.text, "%s", text);
+    sv_log(sv, p->addr, "%s #%u: %s: %s", proto_type_name(sv->in.type), sv->in.request_id,
+           proto_code_name(code), detail ? detail : sv->out.u.error.text);
+    sv_reply(sv, p, 0);
+}
+
 static void sv_error(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
@@ -98,27 +219,53 @@ static void sv_error(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
 
 static void sv_error(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
 {
-    memset(&sv->out, 0, sizeof sv->out);
-    sv->out.type = PROTO_ERROR;
-    sv->out.u.error.code = code;
-    sv->out.u.error.request_type = sv->in.type;
+    char text[PROTO_MAX_TEXT + 1];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(sv->out.u.error.text, sizeof sv->out.u.error.text, fmt, ap);
+    vsnprintf(text, sizeof text, fmt, ap);
     va_end(ap);
-    sv_log(sv, p->addr, "%s #%u: %s: %s", proto_type_name(sv->in.type), sv->in.request_id,
-           proto_code_name(code), sv->out.u.error.text);
-    sv_reply(sv, p, 0);
+    sv_error_reply(sv, p, code, text, NULL);
+}
+
+/* A store message as a client may see it: the server's file is its own
+ * business, so "PATH: " goes and any other mention of PATH reads "the
+ * database". What the store said about the failure (disk full, corrupt row)
+ * stays: that is the error's kind. */
+static void sv_client_text(const Sv *sv, const char *msg, char *out, size_t cap)
+{
+    const char *path = sv->cfg.db_path;
+    size_t plen = strlen(path), o = 0;
+    while (*msg && o + 1 < cap) {
+        if (plen && strncmp(msg, path, plen) == 0) {
+            msg += plen;
+            const char *instead = "the database";
+            if (msg[0] == ':' && msg[1] == ' ') {
+                msg += 2;
+                instead = "";
+            }
+            size_t n = strlen(instead);
+            if (o + n >= cap)
+                break;
+            memcpy(out + o, instead, n);
+            o += n;
+            continue;
+        }
+        out[o++] = *msg++;
+    }
+    out[o] = '\0';
 }
 
 /* The reply for a failed store call: the rule code, or storage for the file's
- * own trouble. read_side: ERR_INVALID from a read means a corrupt row. */
+ * own trouble. read_side: ERR_INVALID from a read means a corrupt row. The
+ * log keeps the whole message, path and all. */
 static void sv_db_error(Sv *sv, SvPeer *p, const Err *e, int read_side)
 {
     uint8_t code = proto_code_from_err(e->code);
     if (read_side && e->code == ERR_INVALID)
         code = PROTO_E_STORAGE;
-    sv_error(sv, p, code, "%s", e->msg);
+    char text[PROTO_MAX_TEXT + 1];
+    sv_client_text(sv, e->msg, text, sizeof text);
+    sv_error_reply(sv, p, code, text, e->msg);
 }
 
 static void sv_begin_write(Sv *sv)
@@ -139,6 +286,11 @@ static void sv_commit(Sv *sv)
     if (rc)
         sv_log(sv, NULL, "commit failed, %d replies become storage errors: %s", sv->npending,
                e.msg);
+    char text[PROTO_MAX_TEXT + 1] = "";
+    if (rc) {
+        memcpy(text, "not saved: ", 11);
+        sv_client_text(sv, e.msg, text + 11, sizeof text - 11);
+    }
     for (int i = 0; i < sv->npending; i++) {
         SvPending *q = &sv->pending[i];
         SvPeer *p = &sv->peer[q->slot];
@@ -158,15 +310,19 @@ static void sv_commit(Sv *sv)
         m.request_id = q->request_id;
         m.u.error.code = PROTO_E_STORAGE;
         m.u.error.request_type = q->type;
-        /* Truncation of a long message is fine: it is for people. */
-        size_t n = strlen(e.msg), room = sizeof m.u.error.text - 12;
-        memcpy(m.u.error.text, "not saved: ", 11);
-        memcpy(m.u.error.text + 11, e.msg, n < room ? n : room);
+        snprintf(m.u.error.text, sizeof m.u.error.text, "%s", text);
         size_t len;
         if (!proto_encode(&m, sv->buf, sizeof sv->buf, &len, NULL))
             sv_send_bytes(p, sv->buf, len);
     }
     sv->npending = 0;
+}
+
+/* Asks ENet to close p after what is queued has gone (no-op once dropped). */
+static void sv_close_later(SvPeer *p)
+{
+    if (p->peer)
+        enet_peer_disconnect_later(p->peer, 0);
 }
 
 /* ---- handlers ---- */
@@ -192,10 +348,11 @@ static void sv_on_hello(Sv *sv, SvPeer *p)
                  "client speaks protocol version %u, this server speaks %d: update %s", h->version,
                  PROTO_VERSION, h->version < PROTO_VERSION ? "the client" : "fightd");
         sv_commit(sv); /* the error must be queued before the disconnect */
-        enet_peer_disconnect_later(p->peer, 0);
+        sv_close_later(p);
         return;
     }
     p->hello = 1;
+    p->hello_at = sv_now();
     sv_log(sv, p->addr, "hello: %s %s", h->software, h->software_version);
     memset(&sv->out, 0, sizeof sv->out);
     sv->out.type = PROTO_HELLO_OK;
@@ -228,6 +385,8 @@ static void sv_on_register(Sv *sv, SvPeer *p)
         return;
     }
     if (!sv_check_player_name(sv, p, name))
+        return;
+    if (!sv_admit_register(sv, p))
         return;
     sv_begin_write(sv);
     memset(&sv->out, 0, sizeof sv->out);
@@ -407,19 +566,122 @@ static void sv_on_loadout_get(Sv *sv, SvPeer *p)
     sv_reply(sv, p, 0);
 }
 
+/* ---- admission ---- */
+
+int sv_admit_register(Sv *sv, SvPeer *p)
+{
+    const SvLimits *l = &sv->limits;
+    double now = sv_now();
+    SvAddr *a = sv_addr_get(&sv->addrs, p->ip, now);
+    double rate = 1.0 / l->register_every_s, cap = l->register_burst;
+    double grate = l->register_global_per_min / 60.0, gcap = l->register_global_per_min;
+    double wait = sv_bucket_wait(&a->reg, rate, cap, now);
+    if (wait > 0.0) {
+        sv_error(sv, p, PROTO_E_RATE,
+                 "registrations from one address: %d in a row, then one every %d s: try again "
+                 "in %d s",
+                 l->register_burst, l->register_every_s, (int)(wait + 0.999));
+        return 0;
+    }
+    wait = sv_bucket_wait(&sv->registrations, grate, gcap, now);
+    if (wait > 0.0) {
+        sv_error(sv, p, PROTO_E_RATE,
+                 "the server takes at most %d registrations a minute: try again in %d s",
+                 l->register_global_per_min, (int)(wait + 0.999));
+        return 0;
+    }
+    sv_bucket_take(&a->reg, rate, cap, now);
+    sv_bucket_take(&sv->registrations, grate, gcap, now);
+    return 1;
+}
+
+/* 1 when p's next request is to be handled; 0 when it is dropped unread (p is
+ * muted) or has just been answered with a rate error (or p was dropped). */
+static int sv_admit_request(Sv *sv, SvPeer *p, const ENetPacket *pk)
+{
+    const SvLimits *l = &sv->limits;
+    double now = sv_now();
+    if (now < p->muted_until) {
+        p->ignored++;
+        sv->ignored++;
+        return 0;
+    }
+    double rate = (double)sv->cfg.rate;
+    if (sv_bucket_take(&p->requests, rate, rate * SV_BURST_SECONDS, now))
+        return 1;
+    /* Read the header only, to name the request in the error. */
+    if (proto_decode_header(pk->data, pk->dataLength, &sv->in, NULL))
+        memset(&sv->in, 0, sizeof sv->in);
+    if (now - p->strike_at > SV_STRIKE_MEMORY_S)
+        p->strikes = 0;
+    p->strike_at = now;
+    if (++p->strikes >= l->strikes) {
+        SvAddr *a = sv_addr_get(&sv->addrs, p->ip, now);
+        a->banned_until = now + l->ban_ms / 1000.0;
+        sv_drop(sv, p, PROTO_E_RATE,
+                "over %d requests per second %d times: disconnected, and its address may not "
+                "connect for %d ms",
+                sv->cfg.rate, p->strikes, l->ban_ms);
+        return 0;
+    }
+    p->muted_until = now + l->mute_ms / 1000.0;
+    sv_error(sv, p, PROTO_E_RATE,
+             "over %d requests per second: the requests of the next %d ms are ignored (%d of %d "
+             "times before the connection is dropped)",
+             sv->cfg.rate, l->mute_ms, p->strikes, l->strikes);
+    return 0;
+}
+
 /* ---- peers and packets ---- */
 
-static int sv_take_token(Sv *sv, SvPeer *p)
+/* Empties a slot (its server stays). */
+static void sv_slot_clear(SvPeer *p)
 {
-    double now = sv_now(), rate = (double)sv->cfg.rate, cap = rate * SV_BURST_SECONDS;
-    p->tokens += (now - p->refill_at) * rate;
-    if (p->tokens > cap)
-        p->tokens = cap;
-    p->refill_at = now;
-    if (p->tokens < 1.0)
-        return 0;
-    p->tokens -= 1.0;
-    return 1;
+    Sv *sv = p->sv;
+    memset(p, 0, sizeof *p);
+    p->sv = sv;
+}
+
+/* Drops a connection. With a code the peer is told why (an error with request
+ * id 0) and ENet closes it once that has been acknowledged: the slot is free
+ * at the disconnect event, and nothing the peer sends meanwhile is read.
+ * Without one (code 0) it goes at once, unannounced, and the slot is free on
+ * return: for making room, and for a peer that reads too slowly to be told. */
+static void sv_drop(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
+{
+    if (!p->peer)
+        return;
+    if (p->peer->state != ENET_PEER_STATE_CONNECTED)
+        code = 0; /* closing already: now it goes at once */
+    char why[PROTO_MAX_TEXT + 1];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(why, sizeof why, fmt, ap);
+    va_end(ap);
+    char ignored[64] = "";
+    if (p->ignored)
+        snprintf(ignored, sizeof ignored, " (%ld requests ignored while muted)", p->ignored);
+    /* Charged to the global budget only: a flood of this peer's own lines must
+     * not hide why it was dropped. */
+    sv_log_addr(sv, NULL, p->addr, "dropped%s%s%s: %s%s", p->player ? " (\"" : "",
+                p->player ? p->name : "", p->player ? "\")" : "", why, ignored);
+    if (!code) {
+        enet_peer_disconnect_now(p->peer, 0);
+        sv_slot_clear(p);
+        return;
+    }
+    ProtoMsg m;
+    memset(&m, 0, sizeof m);
+    m.type = PROTO_ERROR;
+    m.u.error.code = code;
+    snprintf(m.u.error.text, sizeof m.u.error.text, "%s", why);
+    size_t len;
+    ENetPacket *pk = NULL;
+    if (!proto_encode(&m, sv->buf, sizeof sv->buf, &len, NULL) &&
+        (pk = sv_packet(p, sv->buf, len)) &&
+        enet_peer_send(p->peer, PROTO_CHANNEL_RELIABLE, pk) < 0)
+        enet_packet_destroy(pk);
+    enet_peer_disconnect_later(p->peer, 0);
 }
 
 static void sv_malformed(Sv *sv, SvPeer *p, uint8_t code, const Err *e)
@@ -430,7 +692,7 @@ static void sv_malformed(Sv *sv, SvPeer *p, uint8_t code, const Err *e)
         sv_error(sv, p, PROTO_E_MALFORMED, "%d malformed messages: disconnecting",
                  SV_MAX_MALFORMED);
         sv_commit(sv);
-        enet_peer_disconnect_later(p->peer, 0);
+        sv_close_later(p);
     }
 }
 
@@ -440,13 +702,8 @@ static void sv_on_packet(Sv *sv, SvPeer *p, const ENetPacket *pk, int channel)
         return; /* being dropped */
     sv->requests++;
     memset(&sv->in, 0, sizeof sv->in);
-    if (!sv_take_token(sv, p)) {
-        /* Read the header only, to name the request in the error. */
-        if (proto_decode_header(pk->data, pk->dataLength, &sv->in, NULL))
-            memset(&sv->in, 0, sizeof sv->in);
-        sv_error(sv, p, PROTO_E_RATE, "over %d requests per second: slow down", sv->cfg.rate);
+    if (!sv_admit_request(sv, p, pk))
         return;
-    }
     Err e;
     int rc = proto_decode(pk->data, pk->dataLength, &sv->in, &e);
     if (rc) {
@@ -494,24 +751,15 @@ static void sv_on_packet(Sv *sv, SvPeer *p, const ENetPacket *pk, int channel)
 
 static void sv_on_connect(Sv *sv, ENetPeer *peer)
 {
+    SvPeer *p = peer->data;
+    sv_slot_clear(p);
     char ip[32] = "?";
     enet_address_get_host_ip(&peer->address, ip, sizeof ip);
-    SvPeer *p = NULL;
-    for (int i = 0; i < SV_MAX_PEERS && !p; i++)
-        if (!sv->peer[i].peer)
-            p = &sv->peer[i];
-    if (!p) {
-        sv_log(sv, ip, "refused: %d connections already", SV_MAX_PEERS);
-        enet_peer_disconnect_now(peer, 0);
-        return;
-    }
-    memset(p, 0, sizeof *p);
     p->peer = peer;
     p->serial = ++sv->serial;
+    p->ip = peer->address.host;
     snprintf(p->addr, sizeof p->addr, "%s:%u", ip, peer->address.port);
-    p->tokens = (double)sv->cfg.rate * SV_BURST_SECONDS;
-    p->refill_at = sv_now();
-    peer->data = p;
+    p->connected_at = sv_now();
     enet_peer_timeout(peer, 0, SV_PEER_TIMEOUT_MS / 2, SV_PEER_TIMEOUT_MS);
     sv_log(sv, p->addr, "connected");
 }
@@ -519,46 +767,287 @@ static void sv_on_connect(Sv *sv, ENetPeer *peer)
 static void sv_on_disconnect(Sv *sv, ENetPeer *peer)
 {
     SvPeer *p = peer->data;
-    if (!p)
-        return;
-    sv_log(sv, p->addr, "disconnected%s%s%s", p->player ? " (\"" : "", p->player ? p->name : "",
-           p->player ? "\")" : "");
-    p->peer = NULL;
-    peer->data = NULL;
+    if (p->peer != peer)
+        return; /* dropped already, or never ours */
+    char ignored[64] = "";
+    if (p->ignored)
+        snprintf(ignored, sizeof ignored, " (%ld requests ignored while muted)", p->ignored);
+    sv_log(sv, p->addr, "disconnected%s%s%s%s", p->player ? " (\"" : "", p->player ? p->name : "",
+           p->player ? "\")" : "", ignored);
+    sv_slot_clear(p);
 }
 
 static void sv_event(Sv *sv, ENetEvent *ev)
 {
+    SvPeer *p = ev->peer ? ev->peer->data : NULL;
     switch (ev->type) {
     case ENET_EVENT_TYPE_CONNECT: sv_on_connect(sv, ev->peer); break;
     case ENET_EVENT_TYPE_DISCONNECT: sv_on_disconnect(sv, ev->peer); break;
     case ENET_EVENT_TYPE_RECEIVE:
-        if (ev->peer->data)
-            sv_on_packet(sv, ev->peer->data, ev->packet, ev->channelID);
+        /* A connection being closed is not listened to any more. */
+        if (p && p->peer == ev->peer && ev->peer->state == ENET_PEER_STATE_CONNECTED)
+            sv_on_packet(sv, p, ev->packet, ev->channelID);
         enet_packet_destroy(ev->packet);
         break;
     default: break;
     }
 }
 
+/* ---- the door ---- */
+
+static int sv_is_handshake(const ENetPeer *peer)
+{
+    return peer->state >= ENET_PEER_STATE_ACKNOWLEDGING_CONNECT &&
+           peer->state <= ENET_PEER_STATE_CONNECTION_SUCCEEDED;
+}
+
+/* Whether a reply could ever reach addr: port 0, 0.0.0.0, broadcast, multicast
+ * and class E sources are spoofed, and a send to them fails, which would stop
+ * ENet's sends to every peer after that one. */
+static int sv_reachable(const ENetAddress *addr)
+{
+    uint32_t ip = ntohl(addr->host);
+    return addr->port != 0 && ip != INADDR_ANY && ip != INADDR_BROADCAST && (ip >> 28) != 0xE &&
+           (ip >> 28) != 0xF;
+}
+
+/* Decides a connect from addr (ENet's connect id cid): 1 lets ENet take it, 0
+ * drops it unanswered. Makes room when every slot is taken. */
+static int sv_door(Sv *sv, const ENetAddress *addr, enet_uint32 cid)
+{
+    ENetHost *host = sv->host;
+    double now = sv_now();
+    SvAddr *a = sv_addr_get(&sv->addrs, addr->host, now);
+    char ip[32] = "?";
+    enet_address_get_host_ip(addr, ip, sizeof ip);
+    if (a->banned_until > now) {
+        sv->refused++;
+        sv_log_addr(sv, a, ip, "refused a connect: the address is banned for %d ms more",
+                    (int)((a->banned_until - now) * 1000.0));
+        return 0;
+    }
+    int same = 0;
+    ENetPeer *free_slot = NULL, *handshake = NULL;
+    SvPeer *guest = NULL;
+    double handshake_at = 0.0;
+    for (ENetPeer *ep = host->peers; ep < host->peers + host->peerCount; ep++) {
+        SvPeer *p = ep->data;
+        if (ep->state == ENET_PEER_STATE_DISCONNECTED) {
+            if (!free_slot)
+                free_slot = ep;
+            continue;
+        }
+        if (ep->address.host == addr->host) {
+            if (ep->address.port == addr->port && ep->connectID == cid)
+                return 1; /* a repeat of a connect ENet has; it ignores it */
+            same++;
+        }
+        if (sv_is_handshake(ep)) {
+            double at = p->tracked && p->connect_id == ep->connectID ? p->seen_at : now;
+            if (!handshake || at < handshake_at) {
+                handshake = ep;
+                handshake_at = at;
+            }
+        } else if (p->peer == ep && ep->state == ENET_PEER_STATE_CONNECTED && !p->player &&
+                   (!guest || p->connected_at < guest->connected_at)) {
+            guest = p;
+        }
+    }
+    if (same >= sv->limits.per_address) {
+        sv->refused++;
+        sv_log_addr(sv, a, ip, "refused a connect: %d connections from this address already", same);
+        return 0;
+    }
+    if (free_slot)
+        return 1;
+    if (handshake) {
+        SvPeer *p = handshake->data;
+        char hip[32] = "?";
+        enet_address_get_host_ip(&handshake->address, hip, sizeof hip);
+        sv->evicted++;
+        sv_log_addr(sv, sv_addr_get(&sv->addrs, handshake->address.host, now), hip,
+                    "evicted an unfinished handshake: every slot is taken and %s is knocking", ip);
+        enet_peer_reset(handshake);
+        p->tracked = 0;
+        return 1;
+    }
+    if (guest) {
+        sv->evicted++;
+        sv_drop(sv, guest, 0,
+                "every slot is taken: the oldest connection that has not logged in makes room "
+                "for a newcomer");
+        return 1;
+    }
+    sv->refused++;
+    sv_log_addr(sv, a, ip,
+                "refused a connect: all %d slots hold logged-in players or closing connections",
+                (int)host->peerCount);
+    return 0;
+}
+
+/* ENet's hook for every datagram before it is parsed: 1 drops it. Only the
+ * connect of a new peer (the reserved peer id) goes to the door. */
+static int ENET_CALLBACK sv_intercept(ENetHost *host, ENetEvent *event)
+{
+    (void)event;
+    Sv *sv = ((SvPeer *)host->peers[0].data)->sv;
+    const ENetAddress *from = &host->receivedAddress;
+    if (!sv_reachable(from)) {
+        char ip[32] = "?";
+        enet_address_get_host_ip(from, ip, sizeof ip);
+        sv->refused++;
+        sv_log_addr(sv, sv_addr_get(&sv->addrs, from->host, sv_now()), ip,
+                    "dropped a datagram from port %u of %s: no reply could reach it", from->port,
+                    ip);
+        return 1;
+    }
+    const enet_uint8 *data = host->receivedData;
+    size_t len = host->receivedDataLength;
+    enet_uint16 id;
+    if (len < sizeof id)
+        return 0;
+    memcpy(&id, data, sizeof id);
+    id = ENET_NET_TO_HOST_16(id);
+    enet_uint16 flags = id & ENET_PROTOCOL_HEADER_FLAG_MASK;
+    id &= (enet_uint16) ~(ENET_PROTOCOL_HEADER_FLAG_MASK | ENET_PROTOCOL_HEADER_SESSION_MASK);
+    if (id != ENET_PROTOCOL_MAXIMUM_PEER_ID || (flags & ENET_PROTOCOL_HEADER_FLAG_COMPRESSED))
+        return 0;
+    size_t header = (flags & ENET_PROTOCOL_HEADER_FLAG_SENT_TIME)
+                        ? sizeof(ENetProtocolHeader)
+                        : offsetof(ENetProtocolHeader, sentTime);
+    ENetProtocolConnect connect;
+    if (len < header + sizeof connect)
+        return 0; /* not a connect: ENet ignores it */
+    memcpy(&connect, data + header, sizeof connect);
+    if ((connect.header.command & ENET_PROTOCOL_COMMAND_MASK) != ENET_PROTOCOL_COMMAND_CONNECT)
+        return 0;
+    return sv_door(sv, from, connect.connectID) ? 0 : 1;
+}
+
+/* ---- deadlines and network errors ---- */
+
+static void sv_watch(Sv *sv)
+{
+    const SvLimits *l = &sv->limits;
+    double now = sv_now();
+    for (size_t i = 0; i < sv->host->peerCount; i++) {
+        ENetPeer *ep = &sv->host->peers[i];
+        SvPeer *p = &sv->peer[i];
+        if (ep->state == ENET_PEER_STATE_DISCONNECTED) {
+            p->tracked = 0;
+            continue;
+        }
+        if (sv_is_handshake(ep)) {
+            if (!p->tracked || p->connect_id != ep->connectID) {
+                p->tracked = 1;
+                p->connect_id = ep->connectID;
+                p->seen_at = now;
+            } else if (now - p->seen_at > l->handshake_ms / 1000.0) {
+                char ip[32] = "?";
+                enet_address_get_host_ip(&ep->address, ip, sizeof ip);
+                sv_log_addr(sv, sv_addr_get(&sv->addrs, ep->address.host, now), ip,
+                            "dropped a handshake from port %u: not finished within %d ms",
+                            ep->address.port, l->handshake_ms);
+                enet_peer_reset(ep);
+                p->tracked = 0;
+            }
+            continue;
+        }
+        if (p->peer != ep || ep->state != ENET_PEER_STATE_CONNECTED)
+            continue;
+        if (!p->hello && now - p->connected_at > l->hello_ms / 1000.0)
+            sv_drop(sv, p, PROTO_E_STATE, "no hello within %d ms of connecting", l->hello_ms);
+        else if (p->hello && !p->player && now - p->hello_at > l->login_ms / 1000.0)
+            sv_drop(sv, p, PROTO_E_STATE, "no register or login within %d ms of the hello",
+                    l->login_ms);
+    }
+    sv_summary(sv, now);
+}
+
+/* After a failed send: ENet stops its sends at the peer that failed, so find
+ * the peers it tried last (their lastSendTime is this service's time) whose
+ * address refuses even an empty datagram, and drop them, or every peer after
+ * them would starve. */
+static void sv_drop_unsendable(Sv *sv, int err)
+{
+    for (size_t i = 0; i < sv->host->peerCount; i++) {
+        ENetPeer *ep = &sv->host->peers[i];
+        if (ep->state == ENET_PEER_STATE_DISCONNECTED || ep->lastSendTime != sv->host->serviceTime)
+            continue;
+        struct sockaddr_in sin;
+        memset(&sin, 0, sizeof sin);
+        sin.sin_family = AF_INET;
+        sin.sin_port = htons(ep->address.port);
+        sin.sin_addr.s_addr = ep->address.host;
+        if (sendto(sv->host->socket, "", 0, 0, (struct sockaddr *)&sin, sizeof sin) == 0 ||
+            errno == EAGAIN || errno == EWOULDBLOCK)
+            continue;
+        SvPeer *p = &sv->peer[i];
+        if (p->peer == ep) {
+            sv_drop(sv, p, 0, "sends to it fail: %s", strerror(err));
+        } else {
+            enet_peer_reset(ep);
+            p->tracked = 0;
+        }
+    }
+}
+
+/* enet_host_service returned an error: err is errno, or 0 when none was set
+ * (ENet refuses a datagram over its MTU that way). Logged at most every
+ * SV_NET_ERROR_LOG_S; the summary counts the rest. */
+static void sv_net_error(Sv *sv, int err)
+{
+    sv->net_errors++;
+    if (err)
+        sv_drop_unsendable(sv, err);
+    double now = sv_now();
+    if (sv->net_error_at > 0.0 && now - sv->net_error_at < SV_NET_ERROR_LOG_S)
+        return;
+    sv->net_error_at = now;
+    long n = sv->net_errors - sv->net_errors_logged;
+    sv->net_errors_logged = sv->net_errors;
+    if (err)
+        sv_log(sv, NULL, "network error (%ld since the last such line): %s; serving on", n,
+               strerror(err));
+    else
+        sv_log(sv, NULL,
+               "network error (%ld since the last such line): a datagram over ENet's %d-byte "
+               "limit, dropped; serving on",
+               n, ENET_PROTOCOL_MAXIMUM_MTU);
+}
+
 int sv_frame(Sv *sv, int timeout_ms, Err *e)
 {
+    (void)e;
     ENetEvent ev;
-    int rc = enet_host_service(sv->host, &ev, timeout_ms < 0 ? 0u : (enet_uint32)timeout_ms);
-    for (int n = 0; rc > 0 && n < SV_EVENTS_PER_FRAME; n++) {
+    enet_uint32 wait = timeout_ms < 0 ? 0u : (enet_uint32)timeout_ms;
+    /* Errors count against the frame's budget too, so a flood of bad
+     * datagrams cannot keep the frame from its commit. */
+    for (int n = 0; n < SV_EVENTS_PER_FRAME; n++) {
+        errno = 0;
+        int rc = enet_host_service(sv->host, &ev, wait);
+        wait = 0;
+        if (rc == 0)
+            break;
+        if (rc < 0) {
+            int err = errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR ? 0 : errno;
+            sv_net_error(sv, err);
+            continue;
+        }
         sv_event(sv, &ev);
-        rc = enet_host_service(sv->host, &ev, 0);
     }
-    if (rc > 0)
-        sv_event(sv, &ev); /* the one taken when the frame's budget ran out */
     sv_commit(sv);
+    sv_watch(sv);
     enet_host_flush(sv->host);
-    if (rc < 0)
-        return err_set(e, ERR_IO, "the network host failed");
     return ERR_OK;
 }
 
 /* ---- life cycle ---- */
+
+static void ENET_CALLBACK sv_enet_no_memory(void)
+{
+    /* ENet checks for NULL after calling this; the default would abort(). */
+}
 
 int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
 {
@@ -568,6 +1057,14 @@ int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
         sv->cfg.bind = SV_DEFAULT_BIND;
     if (sv->cfg.rate <= 0)
         sv->cfg.rate = SV_DEFAULT_RATE;
+    if (cfg->limits)
+        sv->limits = *cfg->limits;
+    else
+        sv_limits_default(&sv->limits);
+    sv->cfg.limits = &sv->limits;
+    sv_log_init(&sv->log, cfg->log, sv->limits.log_per_s, sv->limits.log_global_per_s);
+    for (int i = 0; i < SV_MAX_PEERS; i++)
+        sv->peer[i].sv = sv;
     if (cfg->port < 0 || cfg->port > 65535)
         return err_set(e, ERR_RANGE, "--port %d is not 0 .. 65535", cfg->port);
     int rc = rig_load_builtin(&sv->rig, e);
@@ -578,7 +1075,8 @@ int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
         return err_set(e, ERR_NOMEM, "out of memory");
     if ((rc = db_open(&sv->db, cfg->db_path, NULL, e)))
         goto fail;
-    if (enet_initialize() != 0) {
+    ENetCallbacks calls = {mem_alloc, mem_free, sv_enet_no_memory};
+    if (enet_initialize_with_callbacks(ENET_VERSION, &calls) != 0) {
         rc = err_set(e, ERR_INTERNAL, "ENet failed to initialise");
         goto fail;
     }
@@ -598,6 +1096,11 @@ int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
     }
     sv->host->maximumPacketSize = SV_MAX_PACKET;
     sv->host->maximumWaitingData = SV_MAX_WAITING_DATA;
+    sv->host->duplicatePeers =
+        (size_t)sv->limits.per_address; /* ENet's own check, behind the door */
+    for (size_t i = 0; i < sv->host->peerCount; i++)
+        sv->host->peers[i].data = &sv->peer[i];
+    sv->host->intercept = sv_intercept;
     struct sockaddr_in sin;
     socklen_t sl = sizeof sin;
     unsigned port = (unsigned)cfg->port;
@@ -606,8 +1109,12 @@ int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
     char ip[32] = "?";
     enet_address_get_host_ip(&addr, ip, sizeof ip);
     snprintf(sv->addr, sizeof sv->addr, "%s:%u", ip, port);
-    sv_log(sv, NULL, "fightd %s: database %s (schema %d), listening on %s", FIGHT_VERSION,
-           cfg->db_path, db_schema_version(sv->db), sv->addr);
+    sv->summary_at = sv_now();
+    sv_log_always(sv, "fightd %s: database %s (schema %d), listening on %s", FIGHT_VERSION,
+                  cfg->db_path, db_schema_version(sv->db), sv->addr);
+    const char *note = db_notice(sv->db);
+    if (note[0])
+        sv_log_always(sv, "%s", note);
     return ERR_OK;
 fail_enet:
     enet_deinitialize();
@@ -631,9 +1138,15 @@ void sv_shutdown(Sv *sv)
     enet_host_destroy(sv->host);
     sv->host = NULL;
     enet_deinitialize();
+    Err e;
+    if (db_checkpoint(sv->db, &e))
+        sv_log_always(sv, "%s", e.msg);
+    else
+        sv_log_always(sv, "database %s checkpointed: it is one self-contained file",
+                      sv->cfg.db_path);
     db_close(sv->db);
     sv->db = NULL;
     mem_free(sv->pending_bytes);
     sv->pending_bytes = NULL;
-    sv_log(sv, NULL, "stopped after %ld requests and %ld commits", sv->requests, sv->commits);
+    sv_log_always(sv, "stopped after %ld requests and %ld commits", sv->requests, sv->commits);
 }

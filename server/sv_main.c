@@ -8,10 +8,13 @@
 #include "mem.h"
 #include "path.h"
 
+#include <arpa/inet.h>
 #include <errno.h>
+#include <netdb.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/socket.h>
 
 static volatile sig_atomic_t sv_stop_signal;
 
@@ -21,7 +24,7 @@ static void sv_on_signal(int sig)
 }
 
 static const char sv_usage[] =
-    "usage: fightd [--port N] [--bind ADDR] [--db PATH] [--rate N]\n"
+    "usage: fightd [--port N] [--bind ADDR] [--db PATH] [--rate N] [--limit NAME=N]...\n"
     "       fightd [--db PATH] check\n"
     "       fightd [--db PATH] attacks\n\n"
     "Serves Fight's players, attacks and loadouts over ENet (UDP).\n\n"
@@ -31,14 +34,18 @@ static const char sv_usage[] =
     "               interface, to host on a LAN)\n"
     "  --db PATH    the SQLite file, default $XDG_DATA_HOME/fight/fight.db or\n"
     "               ~/.local/share/fight/fight.db (the folder is created)\n"
-    "  --rate N     requests per second allowed per connection, default 100\n\n"
+    "  --rate N     requests per second allowed per connection, default 100\n"
+    "  --limit NAME=N  sets one of the limits below (repeat for more)\n\n"
     "Operator commands (they only read the file):\n"
     "  check        integrity check, schema version, every attack validated;\n"
     "               exit status 0 only when the database is sound\n"
     "  attacks      a table of the stored attacks with their derived stats\n\n"
-    "The log (one line per event: UTC time, peer, what happened) goes to standard\n"
-    "error. SIGINT or SIGTERM ends the current frame's transaction, closes the\n"
-    "database and exits 0.\n";
+    "The log (one line per event: UTC time, peer, what happened, with every\n"
+    "control character or byte that is not UTF-8 escaped) goes to standard error.\n"
+    "SIGINT or SIGTERM ends the current frame's transaction, checkpoints and\n"
+    "closes the database and exits 0. Exit status 2: a bad command line; 1: the\n"
+    "server could not start, or a command found a problem.\n\n"
+    "Limits (NAME, default and range, meaning):\n";
 
 static int sv_parse_int(const char *opt, const char *arg, long lo, long hi, int *out)
 {
@@ -128,13 +135,9 @@ static int sv_cmd_attacks(const char *path)
 static int sv_serve(const SvConfig *cfg)
 {
     static Sv sv; /* large (queues, buffers): not on the stack */
-    Err e;
-    if (sv_init(&sv, cfg, &e)) {
-        fprintf(stderr, "fightd: %s\n", e.msg);
-        return 1;
-    }
-    printf("listening on %s\n", sv.addr);
-    fflush(stdout);
+    /* Before the listening line: a script that reads it and sends SIGTERM at
+     * once must get a clean stop. A full disk or a file-size limit fails the
+     * write (and the reply says so); it does not kill the server. */
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = sv_on_signal;
@@ -142,6 +145,14 @@ static int sv_serve(const SvConfig *cfg)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     signal(SIGPIPE, SIG_IGN);
+    signal(SIGXFSZ, SIG_IGN);
+    Err e;
+    if (sv_init(&sv, cfg, &e)) {
+        fprintf(stderr, "fightd: %s\n", e.msg);
+        return 1;
+    }
+    printf("listening on %s\n", sv.addr);
+    fflush(stdout);
     int status = 0;
     /* A frame's transaction is committed before sv_frame returns, so stopping
      * between frames never leaves one half done. */
@@ -153,9 +164,30 @@ static int sv_serve(const SvConfig *cfg)
         }
     }
     if (sv_stop_signal)
-        sv_log(&sv, NULL, "signal %d: shutting down", (int)sv_stop_signal);
+        sv_log_always(&sv, "signal %d: shutting down", (int)sv_stop_signal);
     sv_shutdown(&sv);
     return status;
+}
+
+/* --bind must name an IPv4 address of some host: checked before anything
+ * starts, so that a typo is a usage error. */
+static int sv_check_bind(const char *bind)
+{
+    struct in_addr in;
+    if (inet_pton(AF_INET, bind, &in) == 1)
+        return 0;
+    struct addrinfo hints, *res = NULL;
+    memset(&hints, 0, sizeof hints);
+    hints.ai_family = AF_INET;
+    hints.ai_socktype = SOCK_DGRAM;
+    int rc = getaddrinfo(bind, NULL, &hints, &res);
+    if (res)
+        freeaddrinfo(res);
+    if (rc == 0)
+        return 0;
+    fprintf(stderr, "fightd: --bind %s: not an IPv4 address or a known host name (%s)\n", bind,
+            gai_strerror(rc));
+    return -1;
 }
 
 int main(int argc, char **argv)
@@ -163,12 +195,27 @@ int main(int argc, char **argv)
     SvConfig cfg;
     memset(&cfg, 0, sizeof cfg);
     cfg.port = SV_DEFAULT_PORT;
+    static SvLimits limits;
+    sv_limits_default(&limits);
+    cfg.limits = &limits;
     const char *command = NULL;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *next = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
             fputs(sv_usage, stdout);
+            sv_limits_usage(stdout);
             return 0;
+        } else if (strcmp(a, "--limit") == 0) {
+            Err e;
+            if (!next) {
+                fprintf(stderr, "fightd: --limit needs NAME=N (see fightd --help)\n");
+                return 2;
+            }
+            if (sv_limits_set(&limits, next, &e)) {
+                fprintf(stderr, "fightd: %s\n", e.msg);
+                return 2;
+            }
+            i++;
         } else if (strcmp(a, "--port") == 0) {
             if (sv_parse_int(a, next, 0, 65535, &cfg.port))
                 return 2;
@@ -187,13 +234,20 @@ int main(int argc, char **argv)
             else
                 cfg.db_path = next;
             i++;
-        } else if ((strcmp(a, "check") == 0 || strcmp(a, "attacks") == 0) && !command) {
+        } else if (strcmp(a, "check") == 0 || strcmp(a, "attacks") == 0) {
+            if (command) {
+                fprintf(stderr, "fightd: one command at a time, not \"%s\" and \"%s\"\n", command,
+                        a);
+                return 2;
+            }
             command = a;
         } else {
             fprintf(stderr, "fightd: unknown argument \"%s\" (see fightd --help)\n", a);
             return 2;
         }
     }
+    if (cfg.bind && sv_check_bind(cfg.bind))
+        return 2;
     char path[PATH_MAX_LEN];
     if (!cfg.db_path) {
         Err e;

@@ -49,6 +49,7 @@ endfunction()
 fight_integration_test(test_server)
 fight_integration_test(test_hostile)
 fight_integration_test(test_bot_cli)
+fight_integration_test(test_flood integration/flood.c)
 
 # Motion capture: assimp's BVH importer is the independent reference, linked
 # into the tests only.

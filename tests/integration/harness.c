@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -51,12 +52,19 @@ const char *harness_private_config(const char *name)
 
 static int harness_spawn(Harness *h, int port, const char *const *extra);
 
-int harness_start(Harness *h, const char *db_path, const char *const *extra)
+int harness_start_limited(Harness *h, const char *db_path, const char *const *extra,
+                          long file_limit)
 {
     memset(h, 0, sizeof *h);
     snprintf(h->db, sizeof h->db, "%s", db_path);
     snprintf(h->log, sizeof h->log, "%s.log", db_path);
+    h->file_limit = file_limit;
     return harness_spawn(h, 0, extra);
+}
+
+int harness_start(Harness *h, const char *db_path, const char *const *extra)
+{
+    return harness_start_limited(h, db_path, extra, 0);
 }
 
 int harness_restart(Harness *h, const char *const *extra)
@@ -70,8 +78,9 @@ static int harness_spawn(Harness *h, int port, const char *const *extra)
 {
     char port_arg[16];
     snprintf(port_arg, sizeof port_arg, "%d", port);
-    const char *argv[HARNESS_MAX_ARGS] = {FIGHT_BIN_DIR "/fightd", "--port", port_arg, "--db",
-                                          h->db};
+    const char *bin = getenv("FIGHT_FIGHTD");
+    const char *argv[HARNESS_MAX_ARGS] = {bin && bin[0] ? bin : FIGHT_BIN_DIR "/fightd", "--port",
+                                          port_arg, "--db", h->db};
     int argc = 5;
     for (int i = 0; extra && extra[i] && argc < HARNESS_MAX_ARGS - 1; i++)
         argv[argc++] = extra[i];
@@ -94,6 +103,10 @@ static int harness_spawn(Harness *h, int port, const char *const *extra)
             dup2(log, 2);
         close(out[0]);
         close(out[1]);
+        if (h->file_limit > 0) {
+            struct rlimit lim = {(rlim_t)h->file_limit, (rlim_t)h->file_limit};
+            setrlimit(RLIMIT_FSIZE, &lim);
+        }
         execv(argv[0], (char *const *)argv);
         _exit(127);
     }

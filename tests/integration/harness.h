@@ -1,7 +1,9 @@
 /* harness: the real fightd in a child process, for integration tests.
  *
  * harness_start runs build/bin/fightd --port 0 --db PATH (plus extra
- * arguments) with its log (standard error) in a file, waits for the
+ * arguments; $FIGHT_FIGHTD, when set, names another fightd to run, e.g. an
+ * older build to measure beside this one) with its log (standard error) in a
+ * file, waits for the
  * "listening on ADDR:PORT" line on its standard output and fills h->server
  * with "127.0.0.1:PORT" for cl_connect. harness_stop sends SIGTERM and waits;
  * harness_kill sends SIGKILL (a crash). Each test also gets a private
@@ -21,12 +23,17 @@ typedef struct Harness {
     int port;
     char server[64]; /* "127.0.0.1:PORT" */
     char db[512];
-    char log[512]; /* the server's standard error */
+    char log[512];   /* the server's standard error */
+    long file_limit; /* > 0: RLIMIT_FSIZE of the server, bytes (a full disk) */
 } Harness;
 
 /* Starts fightd on db_path; extra is a NULL-terminated list of more arguments
  * (may be NULL). Returns 0, or -1 with the reason on standard error. */
 int harness_start(Harness *h, const char *db_path, const char *const *extra);
+/* The same with no file of the server's allowed to grow past file_limit
+ * bytes: its writes fail as on a full disk. Restarts keep the limit. */
+int harness_start_limited(Harness *h, const char *db_path, const char *const *extra,
+                          long file_limit);
 /* Starts fightd again on the same database and port as the last run of h (a
  * restart: clients' token files are keyed by the address, so it must stay). */
 int harness_restart(Harness *h, const char *const *extra);

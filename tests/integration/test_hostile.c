@@ -453,21 +453,22 @@ static void test_flood(void **state)
     Err e;
     for (int i = 0; i < FLOOD; i++)
         assert_int_equal(cl_send(&bad, &m, &e), 0);
+    /* Served up to its burst, told once, then ignored: silence, not 400 errors. */
     int ok = 0, limited = 0;
-    for (int i = 0; i < FLOOD; i++) {
-        ProtoMsg r;
-        if (cl_recv(&bad, &r, 5000, &e))
-            fail_msg("flood reply %d: %s", i, e.msg);
+    ProtoMsg r;
+    while (cl_recv(&bad, &r, 1500, &e) == 0) {
         if (r.type == PROTO_LOADOUT)
             ok++;
         else if (r.type == PROTO_ERROR && r.u.error.code == PROTO_E_RATE)
             limited++;
         else
-            fail_msg("flood reply %d: %s", i, proto_type_name(r.type));
+            fail_msg("flood reply %d: %s", ok + limited, proto_type_name(r.type));
     }
-    assert_int_equal(ok + limited, FLOOD);
-    assert_true(limited > 0);
-    assert_true(ok > 0);
+    assert_non_null(strstr(e.msg, "no reply"));
+    assert_int_equal(limited, 1);
+    assert_true(ok > 0 && ok < FLOOD);
+    /* The mute is over: it is served again. */
+    assert_int_equal(cl_call(&bad, &m, PROTO_LOADOUT, &r, &e), 0);
     cases++;
     good_client_is_served();
     cl_close(&bad);

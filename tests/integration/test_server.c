@@ -295,7 +295,7 @@ static void test_sigint_and_operator_commands(void **state)
     assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 2);
     assert_non_null(strstr(err, "--port"));
     snprintf(cmd, sizeof cmd, "%s/fightd --db '%s' --bind 300.1.2.3 --port 0", FIGHT_BIN_DIR, db);
-    assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 1);
+    assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 2);
     assert_non_null(strstr(err, "300.1.2.3"));
     snprintf(cmd, sizeof cmd, "%s/fightd --db '%s.missing' check", FIGHT_BIN_DIR, db);
     assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 1);

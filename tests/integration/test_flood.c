@@ -1,0 +1,561 @@
+/* test_flood: one hostile host against the real fightd, and a good client that
+ * must still be served within a few seconds after (or during) each attack.
+ *
+ * Each case starts its own fightd (its own knobs, a fresh database, a fresh
+ * log) and registers the good client first. The attacks: datagrams over
+ * ENet's MTU, a connect from source port 0 (raw socket), 128 connections that
+ * never say hello (from one address, then from eight), 200 connects that
+ * vanish (from one address, then from 200), a request flood, a reader that
+ * never reads, a registration flood, log injection, and the hello and login
+ * deadlines. "One host" is an address of its own on loopback (127.0.0.2 and
+ * up), as it would be on a network; the good client is 127.0.0.1. */
+#define _GNU_SOURCE /* unshare, CLONE_NEW* */
+#include "test_util.h"
+
+#include "cl_net.h"
+#include "flood.h"
+#include "harness.h"
+#include "mem.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <net/if.h>
+#include <sched.h>
+#include <signal.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#define GOOD_NAME "good client"
+#define SERVER_SLOTS 128        /* sv.h's SV_MAX_PEERS */
+#define SERVED_WITHIN_MS 5000.0 /* "a few seconds", generous for a loaded machine */
+
+static ClNet good;
+static Harness *running; /* killed by the teardown if a case fails midway */
+
+static void start(Harness *h, const char *name, const char *const *extra)
+{
+    char db[512];
+    harness_private_config(name);
+    if (harness_start(h, harness_db_path(db, sizeof db, name), extra))
+        fail_msg("fightd did not start for %s", name);
+    running = h;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    if (running)
+        harness_kill(running);
+    running = NULL;
+    return 0;
+}
+
+/* Connects, logs in (registering the first time) and lists: the whole round a
+ * player makes. Returns the milliseconds it took, or fails the test. */
+static double good_round(const Harness *h, const char *after)
+{
+    double t0 = flood_ms();
+    Err e;
+    if (cl_connect(&good, h->server, "test_flood", 0, &e))
+        fail_msg("after %s the good client could not connect: %s", after, e.msg);
+    if (cl_account(&good, GOOD_NAME, NULL, &e))
+        fail_msg("after %s the good client could not log in: %s", after, e.msg);
+    ProtoAttackListOk page;
+    if (cl_attack_list(&good, PROTO_LIST_MINE, 0, 10, &page, &e))
+        fail_msg("after %s the good client's list failed: %s", after, e.msg);
+    double took = flood_ms() - t0;
+    cl_close(&good);
+    if (took > SERVED_WITHIN_MS)
+        fail_msg("after %s the good client took %.0f ms to be served", after, took);
+    return took;
+}
+
+static int alive(const Harness *h)
+{
+    return h->pid > 0 && waitpid(h->pid, NULL, WNOHANG) == 0;
+}
+
+static void stop(Harness *h)
+{
+    assert_true(alive(h));
+    running = NULL;
+    assert_int_equal(harness_stop(h), 0);
+}
+
+/* Polls the log for text for up to ms. */
+static int log_within(const Harness *h, const char *text, int ms)
+{
+    double end = flood_ms() + ms;
+    do {
+        if (harness_log_has(h, text))
+            return 1;
+        struct timespec pause = {0, 20 * 1000000L};
+        nanosleep(&pause, NULL);
+    } while (flood_ms() < end);
+    return 0;
+}
+
+static void test_oversized_datagrams(void **state)
+{
+    (void)state;
+    Harness h;
+    start(&h, "oversized", NULL);
+    good_round(&h, "starting");
+    /* python3 -c "import socket;socket.socket(2,2).sendto(b'x'*4097,('127.0.0.1',PORT))" */
+    assert_int_equal(flood_datagrams(h.port, 4097, 500), 500);
+    assert_true(flood_datagrams(h.port, 65000, 50) > 0);
+    good_round(&h, "550 datagrams over ENet's MTU");
+    assert_true(alive(&h));
+    assert_true(harness_log_has(&h, "over ENet's 4096-byte limit, dropped; serving on"));
+    /* Logged once a second at most; the summary counts the rest. */
+    assert_true(flood_count_lines(h.log, "network error") <= 5);
+    assert_true(log_within(&h, "network errors not logged", 4000));
+    stop(&h);
+}
+
+/* The port-0 case proper, without cmocka (it may run in a child): NULL when
+ * all went well, else what went wrong (in why, of size ERR_MSG_MAX + 64). */
+static const char *port_zero_case(char *why)
+{
+    Harness h;
+    char db[512];
+    if (harness_start(&h, harness_db_path(db, sizeof db, "port0.db"), NULL))
+        return "fightd did not start";
+    uint8_t connect[512];
+    size_t len = flood_connect_datagram(connect, sizeof connect);
+    const char *fail = NULL;
+    Err e;
+    if (len == 0) {
+        fail = "no ENet connect datagram was captured";
+    } else if (flood_send_from_port0(h.port, connect, len, 20) <= 0) {
+        fail = "the raw socket sent nothing";
+    } else if (!log_within(&h, "dropped a datagram from port 0", 3000)) {
+        fail = "the log does not say the datagram from port 0 was dropped";
+    } else if (cl_connect(&good, h.server, "test_flood", 0, &e)) {
+        snprintf(why, ERR_MSG_MAX + 64, "the good client could not connect: %s", e.msg);
+        fail = why;
+    } else {
+        cl_close(&good);
+        if (!alive(&h))
+            fail = "fightd died";
+    }
+    if (harness_stop(&h) != 0 && !fail)
+        fail = "fightd did not stop cleanly";
+    return fail;
+}
+
+/* Raw sockets need CAP_NET_RAW: root has it; anyone else gets it inside a
+ * user namespace with its own network namespace (its own loopback, brought up
+ * here), where the whole case runs in a child. */
+static int bring_up_loopback(void)
+{
+    int fd = socket(AF_INET, SOCK_DGRAM, 0);
+    struct ifreq ifr;
+    memset(&ifr, 0, sizeof ifr);
+    snprintf(ifr.ifr_name, sizeof ifr.ifr_name, "lo");
+    int ok = fd >= 0 && ioctl(fd, SIOCGIFFLAGS, &ifr) == 0 &&
+             (ifr.ifr_flags |= IFF_UP, ioctl(fd, SIOCSIFFLAGS, &ifr) == 0);
+    if (fd >= 0)
+        close(fd);
+    return ok ? 0 : -1;
+}
+
+static int write_proc(const char *path, const char *text)
+{
+    int fd = open(path, O_WRONLY);
+    if (fd < 0)
+        return -1;
+    ssize_t n = write(fd, text, strlen(text));
+    close(fd);
+    return n == (ssize_t)strlen(text) ? 0 : -1;
+}
+
+/* The user is root of the new namespace; groups cannot be changed in it. */
+static int map_user(uid_t uid, gid_t gid)
+{
+    char map[64];
+    snprintf(map, sizeof map, "0 %ld 1", (long)uid);
+    if (write_proc("/proc/self/uid_map", map) || write_proc("/proc/self/setgroups", "deny"))
+        return -1;
+    snprintf(map, sizeof map, "0 %ld 1", (long)gid);
+    return write_proc("/proc/self/gid_map", map);
+}
+
+static void test_port_zero(void **state)
+{
+    (void)state;
+    char why[ERR_MSG_MAX + 64];
+    harness_private_config("port0");
+    if (geteuid() == 0) {
+        const char *fail = port_zero_case(why);
+        if (fail)
+            fail_msg("a connect from port 0: %s", fail);
+        return;
+    }
+    int pipefd[2];
+    assert_int_equal(pipe(pipefd), 0);
+    uid_t uid = getuid();
+    gid_t gid = getgid();
+    fflush(NULL);
+    pid_t child = fork();
+    assert_true(child >= 0);
+    if (child == 0) {
+        close(pipefd[0]);
+        const char *fail = NULL;
+        if (unshare(CLONE_NEWUSER | CLONE_NEWNET) != 0)
+            fail = "cannot make a user and network namespace (kernel.unprivileged_userns_clone "
+                   "= 0?): run the suite as root to test this";
+        else if (map_user(uid, gid))
+            fail = "cannot map the user into the namespace";
+        else if (bring_up_loopback())
+            fail = "cannot bring up the namespace's loopback";
+        else
+            fail = port_zero_case(why);
+        if (fail && write(pipefd[1], fail, strlen(fail)) < 0)
+            _exit(2);
+        _exit(fail ? 1 : 0);
+    }
+    close(pipefd[1]);
+    char msg[512] = "";
+    ssize_t n = read(pipefd[0], msg, sizeof msg - 1);
+    msg[n > 0 ? n : 0] = '\0';
+    close(pipefd[0]);
+    int status = 0;
+    assert_int_equal(waitpid(child, &status, 0), child);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        fail_msg("a connect from port 0 (in a user namespace): %s", msg[0] ? msg : "crashed");
+}
+
+static void test_idle_connections(void **state)
+{
+    (void)state;
+    Harness h;
+    static const char *const knobs[] = {"--limit", "hello_ms=1500", NULL};
+    start(&h, "idle", knobs);
+    good_round(&h, "starting");
+    /* One host asks for 128 connections and never says hello. */
+    ENetHost *idle = flood_host("127.0.0.2", 128);
+    assert_non_null(idle);
+    FloodCount c = {0, 0, 0};
+    assert_int_equal(flood_connect(idle, h.port, 128), 128);
+    flood_service(idle, 700, &c);
+    assert_int_equal(c.connected, 16); /* per_address */
+    good_round(&h, "one host holding 16 idle connections and asking for 112 more");
+    /* The hello deadline frees them. */
+    flood_service(idle, 2500, &c);
+    assert_int_equal(c.disconnected, 16);
+    assert_true(harness_log_has(&h, "no hello within 1500 ms of connecting"));
+    assert_true(harness_log_has(&h, "refused a connect: 16 connections from this address"));
+    enet_host_destroy(idle);
+    stop(&h);
+
+    /* Eight hosts fill every slot, and the deadline is far away: the oldest
+     * connection that has not logged in makes room for the newcomer. */
+    static const char *const patient[] = {"--limit", "hello_ms=60000", NULL};
+    start(&h, "idle8", patient);
+    good_round(&h, "starting");
+    ENetHost *hosts[8];
+    FloodCount all = {0, 0, 0};
+    for (int i = 0; i < 8; i++) {
+        char ip[32];
+        snprintf(ip, sizeof ip, "127.0.0.%d", 3 + i);
+        hosts[i] = flood_host(ip, 16);
+        assert_non_null(hosts[i]);
+        flood_connect(hosts[i], h.port, 16);
+    }
+    for (int round = 0; round < 10 && all.connected < SERVER_SLOTS; round++)
+        for (int i = 0; i < 8; i++)
+            flood_service(hosts[i], 20, &all);
+    assert_int_equal(all.connected, SERVER_SLOTS);
+    good_round(&h, "eight hosts holding every slot");
+    assert_true(harness_log_has(&h, "makes room for a newcomer"));
+    for (int i = 0; i < 8; i++)
+        enet_host_destroy(hosts[i]);
+    stop(&h);
+}
+
+static void test_vanishing_connects(void **state)
+{
+    (void)state;
+    Harness h;
+    static const char *const knobs[] = {"--limit", "handshake_ms=1000", NULL};
+    start(&h, "vanish", knobs);
+    good_round(&h, "starting");
+    assert_int_equal(flood_vanish("127.0.0.2", h.port, 200), 200);
+    good_round(&h, "200 connects from one host that vanished");
+    /* From 200 hosts, one each: every slot holds a handshake that will never
+     * finish; a newcomer takes the oldest one's place. */
+    for (int i = 0; i < 200; i++) {
+        char ip[32];
+        snprintf(ip, sizeof ip, "127.0.1.%d", 1 + i);
+        assert_int_equal(flood_vanish(ip, h.port, 1), 1);
+    }
+    good_round(&h, "200 connects from 200 hosts that vanished");
+    assert_true(log_within(&h, "evicted an unfinished handshake", 1000));
+    assert_true(log_within(&h, "not finished within 1000 ms", 3000));
+    stop(&h);
+}
+
+static void test_request_flood(void **state)
+{
+    (void)state;
+    Harness h;
+    start(&h, "requests", NULL);
+    good_round(&h, "starting");
+    /* Keep a logged-in good client open to time its lists during the flood. */
+    static ClNet watcher;
+    Err e;
+    if (cl_connect(&watcher, h.server, "test_flood", 0, &e) ||
+        cl_account(&watcher, GOOD_NAME, NULL, &e))
+        fail_msg("watcher: %s", e.msg);
+    ENetHost *bad = flood_host("127.0.0.2", 1);
+    assert_non_null(bad);
+    FloodCount c = {0, 0, 0};
+    flood_connect(bad, h.port, 1);
+    flood_service(bad, 300, &c);
+    assert_int_equal(c.connected, 1);
+    ENetPeer *peer = &bad->peers[0];
+    uint8_t msg[64];
+    size_t len = flood_hello(msg, sizeof msg, 1, "flooder");
+    flood_send(peer, msg, len);
+    len = flood_request(msg, sizeof msg, PROTO_LOADOUT_GET, 2);
+    long lines_before = flood_count_lines(h.log, "127.0.0.2");
+    double worst = 0.0, t0 = flood_ms();
+    int sent = 0;
+    while (!c.disconnected && flood_ms() - t0 < 8000) {
+        for (int i = 0; i < 300; i++, sent++)
+            flood_send(peer, msg, len);
+        flood_service(bad, 30, &c);
+        double l0 = flood_ms();
+        ProtoAttackListOk page;
+        if (cl_attack_list(&watcher, PROTO_LIST_MINE, 0, 10, &page, &e))
+            fail_msg("a list during the flood failed: %s", e.msg);
+        if (flood_ms() - l0 > worst)
+            worst = flood_ms() - l0;
+    }
+    /* Answered up to its burst, told three times, then cut off: not 20,000 replies. */
+    assert_int_equal(c.disconnected, 1);
+    assert_true(sent > 1000);
+    assert_true(c.received < 600);
+    assert_true(worst < 2000.0);
+    long lines = flood_count_lines(h.log, "127.0.0.2") - lines_before;
+    if (lines > 400)
+        fail_msg("%ld log lines for a flood of %d requests", lines, sent);
+    assert_true(harness_log_has(&h, "times: disconnected, and its address may not connect"));
+    /* Its address is banned for a while: a reconnect gets nowhere. */
+    ENetHost *again = flood_host("127.0.0.2", 1);
+    FloodCount c2 = {0, 0, 0};
+    flood_connect(again, h.port, 1);
+    flood_service(again, 1000, &c2);
+    assert_int_equal(c2.connected, 0);
+    assert_true(harness_log_has(&h, "the address is banned"));
+    enet_host_destroy(again);
+    enet_host_destroy(bad);
+    cl_close(&watcher);
+    good_round(&h, "a request flood");
+    /* The summary says what was ignored. */
+    assert_true(log_within(&h, "requests ignored from muted connections", 3000));
+    stop(&h);
+}
+
+static void test_slow_reader(void **state)
+{
+    (void)state;
+    Harness h;
+    static const char *const knobs[] = {"--limit", "queue_kb=64", NULL};
+    start(&h, "slow", knobs);
+    good_round(&h, "starting");
+    static ClNet slow;
+    Err e;
+    if (cl_connect(&slow, h.server, "test_flood", 0, &e) || cl_account(&slow, "slow", NULL, &e))
+        fail_msg("slow reader: %s", e.msg);
+    Rig rig;
+    test_load_rig(&rig);
+    Attack a;
+    test_load_stock(&rig, "thrust.json", &a);
+    for (int i = 0; i < PROTO_LIST_MAX; i++) {
+        snprintf(a.name, sizeof a.name, "page filler number %02d", i);
+        if (cl_attack_save(&slow, 0, 0, &a, NULL, NULL, &e))
+            fail_msg("save %d: %s", i, e.msg);
+    }
+    long rss = flood_rss_kb(h.pid);
+    /* 120 pages of 50 attacks asked for, within the rate, and never read:
+     * about 230 KB of replies for a queue of 64 KiB. */
+    ProtoMsg m;
+    memset(&m, 0, sizeof m);
+    m.type = PROTO_ATTACK_LIST;
+    m.u.list.limit = PROTO_LIST_MAX;
+    for (int i = 0; i < 120; i++)
+        assert_int_equal(cl_send(&slow, &m, &e), 0);
+    assert_true(log_within(&h, "a reader this slow is cut off", 5000));
+    good_round(&h, "a reader that never reads");
+    long after = flood_rss_kb(h.pid);
+    if (after > rss + 32 * 1024)
+        fail_msg("fightd grew from %ld to %ld KiB", rss, after);
+    cl_close(&slow);
+    stop(&h);
+}
+
+static int register_fresh(const Harness *h, int i, Err *e, uint8_t *code)
+{
+    static ClNet c;
+    char name[32];
+    snprintf(name, sizeof name, "flood %d", i);
+    *code = 0;
+    int rc = cl_connect(&c, h->server, "test_flood", 0, e);
+    if (!rc) {
+        rc = cl_account(&c, name, NULL, e);
+        *code = c.last_code;
+    }
+    cl_close(&c);
+    return rc;
+}
+
+static void test_registration_flood(void **state)
+{
+    (void)state;
+    Harness h;
+    start(&h, "register", NULL);
+    good_round(&h, "starting"); /* the first registration from 127.0.0.1 */
+    Err e;
+    uint8_t code = 0;
+    int made = 0;
+    for (int i = 0; i < 30 && register_fresh(&h, i, &e, &code) == 0; i++)
+        made++;
+    assert_int_equal(made, 9); /* register_burst 10, one of them the good client's */
+    assert_int_equal(code, PROTO_E_RATE);
+    assert_non_null(strstr(e.msg, "try again in"));
+    good_round(&h, "a registration flood"); /* logging in is not registering */
+    stop(&h);
+
+    /* Server-wide: many addresses each under their own limit. */
+    static const char *const knobs[] = {"--limit", "register_burst=1000", "--limit",
+                                        "register_global_per_min=5", NULL};
+    start(&h, "register-all", knobs);
+    good_round(&h, "starting");
+    made = 0;
+    for (int i = 0; i < 30 && register_fresh(&h, i, &e, &code) == 0; i++)
+        made++;
+    assert_int_equal(made, 4);
+    assert_int_equal(code, PROTO_E_RATE);
+    assert_non_null(strstr(e.msg, "at most 5 registrations a minute"));
+    good_round(&h, "a server-wide registration flood");
+    stop(&h);
+}
+
+/* Every line of the log is one event: a timestamp, a peer, text with no byte
+ * a terminal would act on. */
+static void check_log_is_clean(const Harness *h)
+{
+    FILE *f = fopen(h->log, "rb");
+    assert_non_null(f);
+    static char line[1 << 16];
+    int n = 0;
+    while (fgets(line, sizeof line, f)) {
+        n++;
+        size_t len = strlen(line);
+        int y, mo, d, hh, mm, ss, ms;
+        if (sscanf(line, "%4d-%2d-%2dT%2d:%2d:%2d.%3dZ ", &y, &mo, &d, &hh, &mm, &ss, &ms) != 7 ||
+            y == 2099)
+            fail_msg("log line %d is not an event: %s", n, line);
+        for (size_t i = 0; i + 1 < len; i++) {
+            unsigned char ch = (unsigned char)line[i];
+            if (ch < 0x20 || ch == 0x7F || ch == 0xFF)
+                fail_msg("log line %d has byte 0x%02X at %zu", n, ch, i);
+        }
+        assert_null(strstr(line, "\xe2\x80\xae"));
+    }
+    fclose(f);
+    assert_true(n > 3);
+}
+
+static void test_log_injection(void **state)
+{
+    (void)state;
+    Harness h;
+    start(&h, "inject", NULL);
+    good_round(&h, "starting");
+    static const char evil[] = "x\n2099-01-01T00:00 f\x1b[2J\xe2\x80\xae\xff\\";
+    Err e;
+    static ClNet c;
+    if (cl_connect(&c, h.server, evil, 0, &e))
+        fail_msg("connect: %s", e.msg);
+    /* A name with an escape and an attack named with a newline: refused, and
+     * their errors logged. */
+    assert_int_equal(cl_account(&c, "esc\x1b]0;owned\x07", NULL, &e), ERR_INVALID);
+    assert_int_equal(cl_account(&c, "injector", NULL, &e), 0);
+    Rig rig;
+    test_load_rig(&rig);
+    Attack a;
+    test_load_stock(&rig, "thrust.json", &a);
+    snprintf(a.name, sizeof a.name, "two\nlines\xe2\x81\xa6");
+    assert_true(cl_attack_save(&c, 0, 1, &a, NULL, NULL, &e) != 0);
+    cl_close(&c);
+    good_round(&h, "log injection");
+    stop(&h);
+    check_log_is_clean(&h);
+    assert_true(harness_log_has(&h, "hello: x\\x0A2099-01-01T00:00 f\\x1B[2J\\u{202E}\\xFF\\\\ "));
+}
+
+static void test_deadlines(void **state)
+{
+    (void)state;
+    Harness h;
+    static const char *const knobs[] = {"--limit", "hello_ms=800", "--limit", "login_ms=1200",
+                                        NULL};
+    start(&h, "deadlines", knobs);
+    good_round(&h, "starting");
+    /* A player who logs in at once stays, past both deadlines. */
+    Err e;
+    if (cl_connect(&good, h.server, "test_flood", 0, &e) || cl_account(&good, GOOD_NAME, NULL, &e))
+        fail_msg("%s", e.msg);
+    ENetHost *mute = flood_host("127.0.0.2", 1), *shy = flood_host("127.0.0.2", 1);
+    FloodCount cm = {0, 0, 0}, cs = {0, 0, 0};
+    flood_connect(mute, h.port, 1);
+    flood_connect(shy, h.port, 1);
+    flood_service(mute, 100, &cm);
+    flood_service(shy, 100, &cs);
+    assert_int_equal(cm.connected + cs.connected, 2);
+    uint8_t msg[64];
+    size_t len = flood_hello(msg, sizeof msg, 1, "shy");
+    flood_send(&shy->peers[0], msg, len);
+    double t0 = flood_ms();
+    while ((!cm.disconnected || !cs.disconnected) && flood_ms() - t0 < 4000) {
+        flood_service(mute, 20, &cm);
+        flood_service(shy, 20, &cs);
+    }
+    assert_int_equal(cm.disconnected, 1);
+    assert_int_equal(cs.disconnected, 1);
+    assert_true(cs.received >= 2); /* hello_ok, then the reason */
+    assert_true(harness_log_has(&h, "no hello within 800 ms of connecting"));
+    assert_true(harness_log_has(&h, "no register or login within 1200 ms of the hello"));
+    ProtoAttackListOk page;
+    assert_int_equal(cl_attack_list(&good, PROTO_LIST_MINE, 0, 10, &page, &e), 0);
+    cl_close(&good);
+    enet_host_destroy(mute);
+    enet_host_destroy(shy);
+    stop(&h);
+}
+
+int main(void)
+{
+    mem_init();
+    signal(SIGPIPE, SIG_IGN);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_teardown(test_oversized_datagrams, teardown),
+        cmocka_unit_test_teardown(test_port_zero, teardown),
+        cmocka_unit_test_teardown(test_idle_connections, teardown),
+        cmocka_unit_test_teardown(test_vanishing_connects, teardown),
+        cmocka_unit_test_teardown(test_request_flood, teardown),
+        cmocka_unit_test_teardown(test_slow_reader, teardown),
+        cmocka_unit_test_teardown(test_registration_flood, teardown),
+        cmocka_unit_test_teardown(test_log_injection, teardown),
+        cmocka_unit_test_teardown(test_deadlines, teardown),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
