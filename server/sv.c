@@ -54,6 +54,28 @@ static void sv_log_addr(Sv *sv, SvAddr *a, const char *peer, const char *fmt, ..
     va_end(ap);
 }
 
+/* A connect refused at the door, or a datagram dropped there: counted for the
+ * summary, and told in a line at most every SV_REFUSAL_LOG_S per address (an
+ * attacker's retransmissions would otherwise fill its log budget). */
+static void sv_log_refusal(Sv *sv, SvAddr *a, const char *peer, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+static void sv_log_refusal(Sv *sv, SvAddr *a, const char *peer, const char *fmt, ...)
+{
+    sv->refused++;
+    double now = sv_now();
+    if (a->refusal_logged > 0.0 && now - a->refusal_logged < SV_REFUSAL_LOG_S)
+        return;
+    a->refusal_logged = now;
+    va_list ap;
+    va_start(ap, fmt);
+    sv_logv(sv, a, peer, fmt, ap);
+    va_end(ap);
+}
+
 void sv_log(Sv *sv, const char *peer, const char *fmt, ...)
 {
     SvAddr *a = NULL;
@@ -107,7 +129,8 @@ static void sv_summary(Sv *sv, double now)
     char line[SV_LOG_TEXT_MAX];
     snprintf(line, sizeof line,
              "in the last %.1f s: %ld log lines suppressed%s, %ld requests ignored from muted "
-             "connections, %ld connects refused at the door, %ld connections evicted to make "
+             "connections, %ld connects or datagrams refused at the door, %ld connections evicted "
+             "to make "
              "room, %ld network errors not logged",
              span, sv->log.lost, most, sv->ignored, sv->refused, sv->evicted, errors);
     sv_log_notice(&sv->log, NULL, line);
@@ -821,9 +844,8 @@ static int sv_door(Sv *sv, const ENetAddress *addr, enet_uint32 cid)
     char ip[32] = "?";
     enet_address_get_host_ip(addr, ip, sizeof ip);
     if (a->banned_until > now) {
-        sv->refused++;
-        sv_log_addr(sv, a, ip, "refused a connect: the address is banned for %d ms more",
-                    (int)((a->banned_until - now) * 1000.0));
+        sv_log_refusal(sv, a, ip, "refused a connect: the address is banned for %d ms more",
+                       (int)((a->banned_until - now) * 1000.0));
         return 0;
     }
     int same = 0;
@@ -854,8 +876,8 @@ static int sv_door(Sv *sv, const ENetAddress *addr, enet_uint32 cid)
         }
     }
     if (same >= sv->limits.per_address) {
-        sv->refused++;
-        sv_log_addr(sv, a, ip, "refused a connect: %d connections from this address already", same);
+        sv_log_refusal(sv, a, ip, "refused a connect: %d connections from this address already",
+                       same);
         return 0;
     }
     if (free_slot)
@@ -878,10 +900,9 @@ static int sv_door(Sv *sv, const ENetAddress *addr, enet_uint32 cid)
                 "for a newcomer");
         return 1;
     }
-    sv->refused++;
-    sv_log_addr(sv, a, ip,
-                "refused a connect: all %d slots hold logged-in players or closing connections",
-                (int)host->peerCount);
+    sv_log_refusal(sv, a, ip,
+                   "refused a connect: all %d slots hold logged-in players or closing connections",
+                   (int)host->peerCount);
     return 0;
 }
 
@@ -895,10 +916,9 @@ static int ENET_CALLBACK sv_intercept(ENetHost *host, ENetEvent *event)
     if (!sv_reachable(from)) {
         char ip[32] = "?";
         enet_address_get_host_ip(from, ip, sizeof ip);
-        sv->refused++;
-        sv_log_addr(sv, sv_addr_get(&sv->addrs, from->host, sv_now()), ip,
-                    "dropped a datagram from port %u of %s: no reply could reach it", from->port,
-                    ip);
+        sv_log_refusal(sv, sv_addr_get(&sv->addrs, from->host, sv_now()), ip,
+                       "dropped a datagram from port %u of %s: no reply could reach it", from->port,
+                       ip);
         return 1;
     }
     const enet_uint8 *data = host->receivedData;

@@ -69,6 +69,7 @@
 #define SV_LOG_SUMMARY_S 2.0           /* at most one summary of suppressed lines per */
 #define SV_NET_ERROR_LOG_S 1.0         /* at most one line about network errors per */
 #define SV_STRIKE_MEMORY_S 60.0        /* a connection's rate strikes are forgotten after */
+#define SV_REFUSAL_LOG_S 5.0           /* one line per address about refused connects per */
 
 typedef struct SvConfig {
     const char *bind;       /* NULL: SV_DEFAULT_BIND */

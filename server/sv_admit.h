@@ -65,6 +65,7 @@ typedef struct SvAddr {
     SvBucket log;  /* log lines */
     long log_lost; /* lines suppressed since the last summary */
     double banned_until;
+    double refusal_logged; /* when a refused connect of its was last logged */
 } SvAddr;
 
 #define SV_ADDR_SLOTS 1024 /* a power of two */

@@ -50,6 +50,8 @@ fight_integration_test(test_server)
 fight_integration_test(test_hostile)
 fight_integration_test(test_bot_cli)
 fight_integration_test(test_flood integration/flood.c)
+fight_integration_test(test_server_files)
+target_link_libraries(test_server_files PRIVATE fight_server) # SQLite, to make foreign files
 
 # Motion capture: assimp's BVH importer is the independent reference, linked
 # into the tests only.

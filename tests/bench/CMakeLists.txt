@@ -2,10 +2,12 @@
 pkg_check_modules(BENCH_CGLM REQUIRED IMPORTED_TARGET cglm)
 pkg_check_modules(BENCH_ASSIMP REQUIRED IMPORTED_TARGET assimp)
 add_executable(fight-bench bench_main.c bench.c bench_slerp.c bench_skin.c bench_bvh.c bench_server.c
-               ${CMAKE_SOURCE_DIR}/tests/integration/harness.c)
+               bench_flood.c ${CMAKE_SOURCE_DIR}/tests/integration/harness.c
+               ${CMAKE_SOURCE_DIR}/tests/integration/flood.c)
 target_link_libraries(fight-bench PRIVATE fight_common fight_client PkgConfig::BENCH_CGLM
                       PkgConfig::BENCH_ASSIMP m)
-# The server group starts the real fightd with the integration tests' harness.
+# The server and flood groups start the real fightd with the integration tests'
+# harness; flood attacks it with their hostile hosts (flood.c).
 target_include_directories(fight-bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/integration)
 set(BENCH_TMP ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 file(MAKE_DIRECTORY ${BENCH_TMP})

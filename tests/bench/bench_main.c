@@ -6,13 +6,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-extern const BenchGroup bench_group_slerp, bench_group_skin, bench_group_bvh, bench_group_server;
+extern const BenchGroup bench_group_slerp, bench_group_skin, bench_group_bvh, bench_group_server,
+    bench_group_flood;
 
 static const BenchGroup *const bench_groups[] = {
-    &bench_group_slerp,
-    &bench_group_skin,
-    &bench_group_bvh,
-    &bench_group_server,
+    &bench_group_slerp,  &bench_group_skin,  &bench_group_bvh,
+    &bench_group_server, &bench_group_flood,
 };
 #define BENCH_GROUP_COUNT (sizeof bench_groups / sizeof bench_groups[0])
 
@@ -43,7 +42,7 @@ static void bench_print_table(const Bench *b)
         if (!r->key[0])
             printf("  # %s\n", r->label);
         else
-            printf("  %-26s %12.4g %-6s %s\n", r->key, r->value, r->unit, r->label);
+            printf("  %-34s %12.4g %-6s %s\n", r->key, r->value, r->unit, r->label);
     }
 }
 
