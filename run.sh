@@ -5,11 +5,17 @@
 #                   the normal build (gcc, warnings as errors), then the ASan + UBSan
 #                   build (clang) with short libFuzzer runs of every harness.
 # Options after the command: --jobs N (default: all cores), --quick (test: the
-# normal build only). Works as root or through sudo on Debian 12.
+# normal build only). Works as root or through sudo on Debian 12, from any
+# folder, with or without git.
+#
+# Each step prints one line ("run.sh: [2/3] build build/ ... ok, 41 s"); its
+# whole output goes to build/logs/COMMAND-STEP.log (test-build.log, ...), and
+# when a step fails the end of that log is shown and run.sh exits 1.
 set -eu
 
 cd "$(dirname "$0")"
 ROOT=$(pwd)
+LOGS=$ROOT/build/logs
 
 PACKAGES="build-essential cmake pkg-config git clang libclang-rt-14-dev
 libcjson-dev libglfw3-dev libenet-dev libsqlite3-dev libepoxy-dev libstb-dev
@@ -18,40 +24,85 @@ libgl1-mesa-dri xvfb xauth sqlite3"
 
 say() { printf '%s\n' "run.sh: $*" >&2; }
 
-install_missing() {
+STEP=0
+STEPS=1
+
+# step SLUG NAME COMMAND...: runs COMMAND with its output in
+# build/logs/COMMAND-SLUG.log, on one line.
+step() {
+    slug=$1
+    name=$2
+    shift 2
+    STEP=$((STEP + 1))
+    log="$LOGS/$COMMAND-$slug.log"
+    printf 'run.sh: [%d/%d] %s ... ' "$STEP" "$STEPS" "$name" >&2
+    start=$(date +%s)
+    if "$@" >"$log" 2>&1; then
+        printf 'ok, %d s%s\n' "$(($(date +%s) - start))" "$(step_summary "$log")" >&2
+        return 0
+    fi
+    printf 'FAILED after %d s\n' "$(($(date +%s) - start))" >&2
+    say "the last 200 lines of $log:"
+    tail -n 200 "$log" >&2
+    say "$name failed (the whole output: $log)"
+    exit 1
+}
+
+# What a finished step's log says in a few words: ctest's count of tests.
+step_summary() {
+    line=$(grep -E '^[0-9]+% tests passed' "$1" 2>/dev/null | tail -n 1) || true
+    [ -n "$line" ] && printf ' (%s)' "$line"
+    return 0
+}
+
+missing_packages() {
     missing=""
     for p in $PACKAGES; do
         if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
             missing="$missing $p"
         fi
     done
+    printf '%s' "$missing"
+}
+
+apt_install() { # apt_install PACKAGES...
+    $SUDO env DEBIAN_FRONTEND=noninteractive apt-get update -q &&
+        $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "$@"
+}
+
+install_missing() {
+    missing=$(missing_packages)
     [ -z "$missing" ] && return 0
-    say "installing:$missing"
     if [ "$(id -u)" -eq 0 ]; then
         SUDO=""
     elif command -v sudo >/dev/null 2>&1; then
         SUDO="sudo"
+        # sudo may ask for a password: ask before the output goes to a log.
+        say "installing with sudo:$missing"
+        sudo -v
     else
         say "missing packages and neither root nor sudo: install them by hand:$missing"
         exit 1
     fi
-    $SUDO env DEBIAN_FRONTEND=noninteractive apt-get update -q
     # shellcheck disable=SC2086
-    $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $missing
+    step install "install$missing" apt_install $missing
 }
 
 JOBS=$(nproc 2>/dev/null || echo 2)
 QUICK=0
 
-build() { # build DIR [cmake options...]
+configure() { # configure DIR [cmake options...]
     dir=$1
     shift
-    cmake -S "$ROOT" -B "$dir" "$@" >/dev/null
-    cmake --build "$dir" -j "$JOBS"
+    cmake -S "$ROOT" -B "$dir" "$@"
 }
 
 cmd_play() {
-    build build -DFIGHT_WERROR=ON
+    STEPS=2
+    [ -n "$(missing_packages)" ] && STEPS=3
+    install_missing
+    step configure "configure build/ (gcc, strict warnings)" configure build -DFIGHT_WERROR=ON
+    step build "build build/" cmake --build build -j "$JOBS"
     if [ -x build/bin/fight ]; then
         # The client starts its own local fightd on the default database.
         exec build/bin/fight --local
@@ -66,34 +117,58 @@ cmd_play() {
     done
 }
 
-cmd_test() {
-    build build -DFIGHT_WERROR=ON
+run_ctest() { # run_ctest DIR TIMEOUT
     xvfb-run -a -s "-screen 0 1280x720x24" \
-        ctest --test-dir build --output-on-failure -j "$JOBS" --timeout 600
-    [ "$QUICK" -eq 1 ] && return 0
-    say "sanitizer build (clang, ASan + UBSan, fuzz harnesses)"
-    build build-asan -DCMAKE_C_COMPILER=clang -DFIGHT_WERROR=ON -DFIGHT_SANITIZE=ON \
-        -DFIGHT_FUZZ=ON -DFIGHT_BUILD_BENCH=OFF
+        ctest --test-dir "$1" --output-on-failure -j "$JOBS" --timeout "$2"
+}
+
+run_ctest_sanitized() {
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-        xvfb-run -a -s "-screen 0 1280x720x24" \
-        ctest --test-dir build-asan --output-on-failure -j "$JOBS" --timeout 900
+        run_ctest build-asan 900
+}
+
+cmd_test() {
+    STEPS=3
+    [ "$QUICK" -eq 1 ] || STEPS=6
+    [ -n "$(missing_packages)" ] && STEPS=$((STEPS + 1))
+    install_missing
+    step configure "configure build/ (gcc, strict warnings)" configure build -DFIGHT_WERROR=ON
+    step build "build build/" cmake --build build -j "$JOBS"
+    step test "test build/" run_ctest build 600
+    [ "$QUICK" -eq 1 ] && { say "all tests passed (--quick: the sanitizer build was not run)"; return 0; }
+    step asan-configure "configure build-asan/ (clang, ASan + UBSan, fuzz harnesses)" \
+        configure build-asan \
+        -DCMAKE_C_COMPILER=clang -DFIGHT_WERROR=ON -DFIGHT_SANITIZE=ON -DFIGHT_FUZZ=ON \
+        -DFIGHT_BUILD_BENCH=OFF
+    step asan-build "build build-asan/" cmake --build build-asan -j "$JOBS"
+    step asan-test "test build-asan/ (with short fuzz runs)" run_ctest_sanitized
     say "all tests passed"
 }
 
 [ $# -ge 1 ] || { say "usage: ./run.sh play|test [--jobs N] [--quick]"; exit 2; }
-command=$1
+COMMAND=$1
 shift
 while [ $# -gt 0 ]; do
     case $1 in
-    --jobs) JOBS=$2; shift 2 ;;
+    --jobs)
+        [ $# -ge 2 ] || { say "--jobs needs a number"; exit 2; }
+        JOBS=$2
+        shift 2
+        ;;
     --quick) QUICK=1; shift ;;
     *) say "unknown option $1"; exit 2 ;;
     esac
 done
+case $JOBS in
+'' | *[!0-9]* | 0) say "--jobs takes a whole number of at least 1, not \"$JOBS\""; exit 2 ;;
+esac
 
-install_missing
-case $command in
+case $COMMAND in
+play | test) ;;
+*) say "unknown command $COMMAND (play or test)"; exit 2 ;;
+esac
+mkdir -p "$LOGS"
+case $COMMAND in
 play) cmd_play ;;
 test) cmd_test ;;
-*) say "unknown command $command (play or test)"; exit 2 ;;
 esac
