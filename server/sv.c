@@ -56,7 +56,9 @@ static void sv_log_addr(Sv *sv, SvAddr *a, const char *peer, const char *fmt, ..
 
 /* A connect refused at the door, or a datagram dropped there: counted for the
  * summary, and told in a line at most every SV_REFUSAL_LOG_S per address (an
- * attacker's retransmissions would otherwise fill its log budget). */
+ * attacker's retransmissions would otherwise fill the log). That line is
+ * charged to the global budget only: the address's own may be spent by the
+ * very flood that earned the refusal. */
 static void sv_log_refusal(Sv *sv, SvAddr *a, const char *peer, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
@@ -72,7 +74,7 @@ static void sv_log_refusal(Sv *sv, SvAddr *a, const char *peer, const char *fmt,
     a->refusal_logged = now;
     va_list ap;
     va_start(ap, fmt);
-    sv_logv(sv, a, peer, fmt, ap);
+    sv_logv(sv, NULL, peer, fmt, ap);
     va_end(ap);
 }
 

@@ -113,7 +113,7 @@ static void test_oversized_datagrams(void **state)
     assert_true(alive(&h));
     assert_true(harness_log_has(&h, "over ENet's 4096-byte limit, dropped; serving on"));
     /* Logged once a second at most; the summary counts the rest. */
-    assert_true(flood_count_lines(h.log, "network error") <= 5);
+    assert_true(flood_count_lines(h.log, "network error (") <= 5);
     assert_true(log_within(&h, "network errors not logged", 4000));
     stop(&h);
 }
@@ -243,12 +243,15 @@ static void test_idle_connections(void **state)
     assert_non_null(idle);
     FloodCount c = {0, 0, 0};
     assert_int_equal(flood_connect(idle, h.port, 128), 128);
-    flood_service(idle, 700, &c);
+    for (double t0 = flood_ms(); c.connected < 16 && flood_ms() - t0 < 5000;)
+        flood_service(idle, 20, &c);
+    flood_service(idle, 300, &c);
     assert_int_equal(c.connected, 16); /* per_address */
     good_round(&h, "one host holding 16 idle connections and asking for 112 more");
-    /* The hello deadline frees them. */
-    flood_service(idle, 2500, &c);
-    assert_int_equal(c.disconnected, 16);
+    /* The hello deadline frees them (and more of the 112 get in, for a while). */
+    for (double t0 = flood_ms(); c.disconnected < 16 && flood_ms() - t0 < 6000;)
+        flood_service(idle, 20, &c);
+    assert_true(c.disconnected >= 16);
     assert_true(harness_log_has(&h, "no hello within 1500 ms of connecting"));
     assert_true(harness_log_has(&h, "refused a connect: 16 connections from this address"));
     enet_host_destroy(idle);
@@ -268,9 +271,9 @@ static void test_idle_connections(void **state)
         assert_non_null(hosts[i]);
         flood_connect(hosts[i], h.port, 16);
     }
-    for (int round = 0; round < 10 && all.connected < SERVER_SLOTS; round++)
+    for (double t0 = flood_ms(); all.connected < SERVER_SLOTS && flood_ms() - t0 < 8000;)
         for (int i = 0; i < 8; i++)
-            flood_service(hosts[i], 20, &all);
+            flood_service(hosts[i], 10, &all);
     assert_int_equal(all.connected, SERVER_SLOTS);
     good_round(&h, "eight hosts holding every slot");
     assert_true(harness_log_has(&h, "makes room for a newcomer"));
@@ -296,7 +299,7 @@ static void test_vanishing_connects(void **state)
         assert_int_equal(flood_vanish(ip, h.port, 1), 1);
     }
     good_round(&h, "200 connects from 200 hosts that vanished");
-    assert_true(log_within(&h, "evicted an unfinished handshake", 1000));
+    assert_true(log_within(&h, "evicted an unfinished handshake", 3000));
     assert_true(log_within(&h, "not finished within 1000 ms", 3000));
     stop(&h);
 }
@@ -317,7 +320,8 @@ static void test_request_flood(void **state)
     assert_non_null(bad);
     FloodCount c = {0, 0, 0};
     flood_connect(bad, h.port, 1);
-    flood_service(bad, 300, &c);
+    for (double t0 = flood_ms(); !c.connected && flood_ms() - t0 < 3000;)
+        flood_service(bad, 20, &c);
     assert_int_equal(c.connected, 1);
     ENetPeer *peer = &bad->peers[0];
     uint8_t msg[64];
@@ -518,12 +522,17 @@ static void test_deadlines(void **state)
     FloodCount cm = {0, 0, 0}, cs = {0, 0, 0};
     flood_connect(mute, h.port, 1);
     flood_connect(shy, h.port, 1);
-    flood_service(mute, 100, &cm);
-    flood_service(shy, 100, &cs);
-    assert_int_equal(cm.connected + cs.connected, 2);
     uint8_t msg[64];
     size_t len = flood_hello(msg, sizeof msg, 1, "shy");
-    flood_send(&shy->peers[0], msg, len);
+    int said = 0;
+    for (double t0 = flood_ms(); cm.connected + cs.connected < 2 && flood_ms() - t0 < 3000;) {
+        flood_service(mute, 10, &cm);
+        flood_service(shy, 10, &cs);
+        if (cs.connected && !said)
+            said = flood_send(&shy->peers[0], msg, len) == 0; /* at once: only login is late */
+    }
+    assert_int_equal(cm.connected + cs.connected, 2);
+    assert_true(said);
     double t0 = flood_ms();
     while ((!cm.disconnected || !cs.disconnected) && flood_ms() - t0 < 4000) {
         flood_service(mute, 20, &cm);

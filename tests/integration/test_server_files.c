@@ -69,8 +69,27 @@ static void test_command_line(void **state)
     expect_exit("check attacks", 2, "one command at a time");
     assert_int_equal(fightd("--help"), 0);
     assert_non_null(strstr(out, "--limit NAME=N"));
-    assert_non_null(strstr(out, "per_address"));
-    assert_non_null(strstr(out, "login_ms"));
+    /* The README's table of limits is the one fightd has: same names, same
+     * defaults, none missing. */
+    static char readme[1 << 17];
+    FILE *f = fopen(FIGHT_DATA_DIR "/../README.md", "rb");
+    assert_non_null(f);
+    readme[fread(readme, 1, sizeof readme - 1, f)] = '\0';
+    fclose(f);
+    const char *line = strstr(out, "Limits (");
+    assert_non_null(line);
+    int limits = 0;
+    while ((line = strchr(line, '\n')) && *++line) {
+        char name[64], row[128];
+        int def = 0;
+        if (sscanf(line, " %63s %d (", name, &def) != 2)
+            continue;
+        snprintf(row, sizeof row, "| `%s` | %d |", name, def);
+        if (!strstr(readme, row))
+            fail_msg("README.md has no row \"%s\" for fightd's limit %s", row, name);
+        limits++;
+    }
+    assert_true(limits >= 13);
 }
 
 static void make_sqlite(const char *path, const char *sql)
