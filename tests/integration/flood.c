@@ -231,17 +231,3 @@ long flood_file_size(const char *path)
     fclose(f);
     return n;
 }
-
-long flood_count_lines(const char *path, const char *needle)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return 0;
-    static char line[1 << 16];
-    long n = 0;
-    while (fgets(line, sizeof line, f))
-        if (!needle || strstr(line, needle))
-            n++;
-    fclose(f);
-    return n;
-}

@@ -5,7 +5,7 @@
  * bound to an address of their own (127.0.0.2, ...: one "host" each on
  * loopback) that connect and then never say hello; connects that vanish
  * before the handshake ends; and raw requests on an ENet peer. Also what the
- * tests measure: a process's resident memory and a file's size. Nothing here
+ * flood benchmark measures: a process's resident memory and a file's size. Nothing here
  * asserts: each call returns what happened, the caller judges.
  */
 #ifndef FIGHT_FLOOD_H
@@ -55,8 +55,6 @@ int flood_send(ENetPeer *peer, const uint8_t *bytes, size_t len);
 /* VmRSS of pid in KiB (0 if unreadable); a file's size (-1 if missing). */
 long flood_rss_kb(pid_t pid);
 long flood_file_size(const char *path);
-/* Lines of a file that contain needle (all lines for NULL). */
-long flood_count_lines(const char *path, const char *needle);
 /* Monotonic milliseconds. */
 double flood_ms(void);
 

@@ -113,7 +113,7 @@ static void test_oversized_datagrams(void **state)
     assert_true(alive(&h));
     assert_true(harness_log_has(&h, "over ENet's 4096-byte limit, dropped; serving on"));
     /* Logged once a second at most; the summary counts the rest. */
-    assert_true(flood_count_lines(h.log, "network error (") <= 5);
+    assert_true(test_count_lines(h.log, "network error (") <= 5);
     assert_true(log_within(&h, "network errors not logged", 4000));
     stop(&h);
 }
@@ -328,7 +328,7 @@ static void test_request_flood(void **state)
     size_t len = flood_hello(msg, sizeof msg, 1, "flooder");
     flood_send(peer, msg, len);
     len = flood_request(msg, sizeof msg, PROTO_LOADOUT_GET, 2);
-    long lines_before = flood_count_lines(h.log, "127.0.0.2");
+    long lines_before = test_count_lines(h.log, "127.0.0.2");
     double worst = 0.0, t0 = flood_ms();
     int sent = 0;
     while (!c.disconnected && flood_ms() - t0 < 8000) {
@@ -347,7 +347,7 @@ static void test_request_flood(void **state)
     assert_true(sent > 1000);
     assert_true(c.received < 600);
     assert_true(worst < 2000.0);
-    long lines = flood_count_lines(h.log, "127.0.0.2") - lines_before;
+    long lines = test_count_lines(h.log, "127.0.0.2") - lines_before;
     if (lines > 400)
         fail_msg("%ld log lines for a flood of %d requests", lines, sent);
     assert_true(harness_log_has(&h, "times: disconnected, and its address may not connect"));

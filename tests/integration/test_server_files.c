@@ -102,20 +102,6 @@ static void make_sqlite(const char *path, const char *sql)
     sqlite3_close(s);
 }
 
-static unsigned mode_of(const char *path)
-{
-    struct stat st;
-    if (stat(path, &st) != 0)
-        fail_msg("%s does not exist", path);
-    return (unsigned)(st.st_mode & 0777);
-}
-
-static int exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
-
 static void test_wrong_files(void **state)
 {
     (void)state;
@@ -151,7 +137,7 @@ static void test_wrong_files(void **state)
     }
     char side[700];
     snprintf(side, sizeof side, "%s-wal", path);
-    assert_false(exists(side));
+    assert_false(test_file_exists(side));
     snprintf(args, sizeof args, "sqlite3 '%s' .tables", path);
     assert_int_equal(test_run(args, NULL, out, sizeof out, err, sizeof err), 0);
     assert_string_equal(out, "notes\n");
@@ -159,7 +145,7 @@ static void test_wrong_files(void **state)
     snprintf(path, sizeof path, "%s/missing.db", dir);
     snprintf(args, sizeof args, "--db '%s' check", path);
     expect_exit(args, 1, "does not exist");
-    assert_false(exists(path));
+    assert_false(test_file_exists(path));
 }
 
 static void save_or_fail(ClNet *c, int i)
@@ -194,17 +180,17 @@ static void test_modes_and_checkpoint(void **state)
         fail_msg("%s", e.msg);
     for (int i = 0; i < 20; i++)
         save_or_fail(&net, i);
-    assert_int_equal(mode_of(db), 0600);
+    assert_int_equal(test_file_mode(db), 0600);
     snprintf(side, sizeof side, "%s-wal", db);
-    assert_int_equal(mode_of(side), 0600);
+    assert_int_equal(test_file_mode(side), 0600);
     snprintf(side, sizeof side, "%s-shm", db);
-    assert_int_equal(mode_of(side), 0600);
+    assert_int_equal(test_file_mode(side), 0600);
     cl_close(&net);
     assert_int_equal(harness_stop(h), 0);
     /* At rest: one file, which alone holds everything. */
-    assert_false(exists(side));
+    assert_false(test_file_exists(side));
     snprintf(side, sizeof side, "%s-wal", db);
-    assert_false(exists(side));
+    assert_false(test_file_exists(side));
     assert_true(harness_log_has(h, "checkpointed: it is one self-contained file"));
     char cmd[2048];
     snprintf(cmd, sizeof cmd,

@@ -585,20 +585,6 @@ static void test_read_only_file(void **state)
     assert_int_equal(WEXITSTATUS(status), 0);
 }
 
-static unsigned mode_of(const char *path)
-{
-    struct stat st;
-    if (stat(path, &st) != 0)
-        fail_msg("stat %s failed", path);
-    return (unsigned)(st.st_mode & 0777);
-}
-
-static int exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
-
 /* The file and its -wal and -shm hold player credentials: 0600 whatever the
  * umask, and a file others could read is made owner-only. */
 static void test_file_modes(void **state)
@@ -610,18 +596,18 @@ static void test_file_modes(void **state)
     Db *db = open_or_fail(path, NULL);
     uint8_t tok[PROTO_TOKEN_BYTES];
     put_or_fail(db, player_or_fail(db, "private", tok), &stock[0]);
-    assert_int_equal(mode_of(path), 0600);
+    assert_int_equal(test_file_mode(path), 0600);
     snprintf(side, sizeof side, "%s-wal", path);
-    assert_int_equal(mode_of(side), 0600);
+    assert_int_equal(test_file_mode(side), 0600);
     snprintf(side, sizeof side, "%s-shm", path);
-    assert_int_equal(mode_of(side), 0600);
+    assert_int_equal(test_file_mode(side), 0600);
     assert_string_equal(db_notice(db), "");
     db_close(db);
     umask(old);
 
     assert_int_equal(chmod(path, 0644), 0);
     db = open_or_fail(path, NULL);
-    assert_int_equal(mode_of(path), 0600);
+    assert_int_equal(test_file_mode(path), 0600);
     assert_non_null(strstr(db_notice(db), "0644"));
     assert_non_null(strstr(db_notice(db), path));
     db_close(db);
@@ -644,7 +630,7 @@ static void test_wrong_paths(void **state)
     snprintf(path, sizeof path, "%s/nothing.db", dir);
     assert_int_equal(db_open(&db, path, &ro, &e), ERR_IO);
     assert_non_null(strstr(e.msg, "does not exist"));
-    assert_false(exists(path)); /* a read-only open creates nothing */
+    assert_false(test_file_exists(path)); /* a read-only open creates nothing */
     snprintf(path, sizeof path, "%s/no/such/folder.db", dir);
     assert_int_equal(db_open(&db, path, NULL, &e), ERR_IO);
     assert_non_null(strstr(e.msg, "folder does not exist"));
@@ -757,12 +743,12 @@ static void test_checkpoint_at_rest(void **state)
     for (int i = 0; i < 40; i++)
         put_or_fail(db, p, &stock[i % 4]);
     snprintf(side, sizeof side, "%s-wal", path);
-    assert_true(exists(side));
+    assert_true(test_file_exists(side));
     Err e;
     assert_int_equal(db_checkpoint(db, &e), 0);
-    assert_false(exists(side));
+    assert_false(test_file_exists(side));
     snprintf(side, sizeof side, "%s-shm", path);
-    assert_false(exists(side));
+    assert_false(test_file_exists(side));
     snprintf(copy, sizeof copy, "%s.copy", path);
     copy_file(path, copy);
     assert_int_equal(count_attacks(copy), 40);
@@ -829,12 +815,12 @@ static void test_checkpoint_on_full_disk(void **state)
     assert_true(WIFEXITED(status));
     assert_int_equal(WEXITSTATUS(status), 0);
     snprintf(side, sizeof side, "%s-wal", path);
-    assert_true(exists(side));
+    assert_true(test_file_exists(side));
     db = open_or_fail(path, NULL);
     Err e;
     assert_int_equal(db_checkpoint(db, &e), 0);
     db_close(db);
-    assert_false(exists(side));
+    assert_false(test_file_exists(side));
     assert_int_equal(count_attacks(path), 5 * 200);
     DbOptions ro = {1, 0};
     db = open_or_fail(path, &ro);

@@ -85,19 +85,6 @@ static void test_escape_cap(void **state)
     (void)n;
 }
 
-static long count_lines(const char *path, const char *needle)
-{
-    FILE *f = fopen(path, "rb");
-    assert_non_null(f);
-    char line[4096];
-    long n = 0;
-    while (fgets(line, sizeof line, f))
-        if (!needle || strstr(line, needle))
-            n++;
-    fclose(f);
-    return n;
-}
-
 static void test_metering(void **state)
 {
     (void)state;
@@ -130,10 +117,10 @@ static void test_metering(void **state)
         wrote_a += sv_log_line(&log, &a, "10.0.0.1:1", "from a", t);
     assert_int_equal(wrote_a, 2);
     fclose(f);
-    assert_int_equal(count_lines(path, NULL), log.written);
-    assert_int_equal(count_lines(path, "from a"), 2 * SV_LOG_ADDR_BURST_S + 2);
-    assert_int_equal(count_lines(path, "a notice"), 1);
-    assert_int_equal(count_lines(path, "Z 10.0.0.2:1 from b"), wrote_b);
+    assert_int_equal(test_count_lines(path, NULL), log.written);
+    assert_int_equal(test_count_lines(path, "from a"), 2 * SV_LOG_ADDR_BURST_S + 2);
+    assert_int_equal(test_count_lines(path, "a notice"), 1);
+    assert_int_equal(test_count_lines(path, "Z 10.0.0.2:1 from b"), wrote_b);
 }
 
 int main(void)

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -76,6 +77,34 @@ void test_write_file(const char *path, const char *text)
         fail_msg("cannot write %s", path);
     fputs(text, f);
     fclose(f);
+}
+
+unsigned test_file_mode(const char *path)
+{
+    struct stat st;
+    if (stat(path, &st) != 0)
+        fail_msg("%s does not exist", path);
+    return (unsigned)(st.st_mode & 0777);
+}
+
+int test_file_exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+long test_count_lines(const char *path, const char *needle)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return 0;
+    static char line[1 << 16];
+    long n = 0;
+    while (fgets(line, sizeof line, f))
+        if (!needle || strstr(line, needle))
+            n++;
+    fclose(f);
+    return n;
 }
 
 static void test_slurp(const char *path, char *out, size_t size)

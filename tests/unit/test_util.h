@@ -45,6 +45,12 @@ void test_load_stock(const Rig *rig, const char *file, Attack *out);
 const char *test_tmp_path(char *buf, size_t size, const char *name);
 /* Writes text to path or fails the test. */
 void test_write_file(const char *path, const char *text);
+/* A file's permission bits (fails the test if it does not exist), whether it
+ * exists, and how many of its lines contain needle (every line for NULL; 0
+ * for a missing file). */
+unsigned test_file_mode(const char *path);
+int test_file_exists(const char *path);
+long test_count_lines(const char *path, const char *needle);
 
 /* Runs a shell command with stdin_text on its standard input (NULL: empty),
  * captures stdout and stderr (each up to out_size - 1 bytes) and returns the
