@@ -41,6 +41,14 @@ typedef enum FloodKind {
 
 static const char *const flood_names[FLOOD_KINDS] = {"requests",  "idle128",    "vanish200",
                                                      "oversized", "slowreader", "register"};
+/* What the server logs when it has dealt with the attacker (NULL: nothing to
+ * wait for): the attack's "dropped_after_ms". */
+static const char *const flood_dealt[FLOOD_KINDS] = {"requests per second 3 times: disconnected",
+                                                     NULL,
+                                                     NULL,
+                                                     NULL,
+                                                     "a reader this slow is cut off",
+                                                     NULL};
 static const char *const flood_what[FLOOD_KINDS] = {
     "a request flood from one connection",
     "one host holding 128 connections that never say hello",
@@ -57,7 +65,7 @@ typedef struct Flood {
     FloodCount count;
     ClNet *slow;
     double last_read, last_connect;
-    int registered, serial;
+    int registered, serial, held;
     uint8_t msg[64];
     size_t len;
 } Flood;
@@ -143,11 +151,14 @@ static void flood_step(Flood *f)
     case FLOOD_IDLE:
         if (f->host) {
             flood_service(f->host, 5, NULL);
+            int held = 0, open = 0;
+            for (size_t i = 0; i < f->host->peerCount; i++) {
+                held += f->host->peers[i].state == ENET_PEER_STATE_CONNECTED;
+                open += f->host->peers[i].state != ENET_PEER_STATE_DISCONNECTED;
+            }
+            f->held = held > f->held ? held : f->held;
             if (now - f->last_connect > 1000.0) { /* take back what was dropped */
-                int held = 0;
-                for (size_t i = 0; i < f->host->peerCount; i++)
-                    held += f->host->peers[i].state != ENET_PEER_STATE_DISCONNECTED;
-                flood_connect(f->host, f->h->port, 128 - held);
+                flood_connect(f->host, f->h->port, 128 - open);
                 f->last_connect = now;
             }
         }
@@ -288,7 +299,7 @@ static void flood_one(Bench *b, FloodKind kind, double attack_ms, double settle_
     flood_start(&f);
     long rss_before = flood_rss_kb(h.pid), rss_peak = rss_before;
     long log_before = flood_file_size(h.log);
-    double t0 = flood_ms(), next_probe = t0 + FLOOD_PROBE_MS;
+    double t0 = flood_ms(), next_probe = t0 + FLOOD_PROBE_MS, dealt = -1.0;
     int died = 0;
     while (flood_ms() - t0 < attack_ms && !died) {
         flood_step(&f);
@@ -298,6 +309,8 @@ static void flood_one(Bench *b, FloodKind kind, double attack_ms, double settle_
             long rss = flood_rss_kb(h.pid);
             rss_peak = rss > rss_peak ? rss : rss_peak;
             died = waitpid(h.pid, NULL, WNOHANG) == h.pid;
+            if (dealt < 0.0 && flood_dealt[kind] && harness_log_has(&h, flood_dealt[kind]))
+                dealt = flood_ms() - t0;
         }
     }
     double took = flood_ms() - t0;
@@ -344,6 +357,11 @@ static void flood_one(Bench *b, FloodKind kind, double attack_ms, double settle_
     flood_add(b, name, "probes", during.n, "", "probes made during the attack");
     if (kind == FLOOD_REGISTER)
         flood_add(b, name, "made", f.registered, "", "players the attacker registered");
+    if (kind == FLOOD_IDLE)
+        flood_add(b, name, "held", f.held, "", "the attacker's connections at most, at once");
+    if (flood_dealt[kind])
+        flood_add(b, name, "dropped_after_ms", dealt, "ms",
+                  "until the log says the attacker was cut off (-1: never)");
     if (!died && harness_stop(&h) != 0)
         bench_note(b, "%s: fightd did not stop cleanly", name);
     if (died)
