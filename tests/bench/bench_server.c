@@ -165,7 +165,14 @@ static void server_run(Bench *b)
     harness_db_path(db, sizeof db, "bench-server.db");
     harness_private_config("bench");
     Harness h;
-    static const char *const fast[] = {"--rate", "1000000", NULL};
+    /* The load generator is one host that registers a player per run and
+     * pipelines thousands of requests: not the abuse the limits are for. */
+    static const char *const fast[] = {"--rate",  "1000000",
+                                       "--limit", "register_burst=100000",
+                                       "--limit", "register_global_per_min=1000000",
+                                       "--limit", "log_per_s=1000000",
+                                       "--limit", "log_global_per_s=1000000",
+                                       NULL};
     if (harness_start(&h, db, fast)) {
         bench_note(b, "fightd did not start: no figures");
         return;
