@@ -8,6 +8,12 @@
  * a PROTO_E_STORAGE error instead. Replies produced while no transaction is
  * open go out at once.
  *
+ * Accounts: hello_ok gives each connection a random challenge; register and
+ * login sign it with the player's Ed25519 key (proto_auth_message), so a
+ * captured login is worth nothing on another connection. Writes go through one
+ * path that finds a retried write id's first answer in the store, or does the
+ * write and keeps its answer in the same transaction.
+ *
  * One host must not stop or starve the server (the limits are SvLimits, see
  * sv_admit.h):
  * - A network error (a datagram over ENet's 4096-byte MTU, a send that fails)
@@ -46,6 +52,7 @@
 #include "rig.h"
 #include "sv_admit.h"
 #include "sv_log.h"
+#include "sv_stats.h"
 
 #include <enet/enet.h>
 #include <stdint.h>
@@ -95,7 +102,8 @@ typedef struct SvPeer {
     /* The connection. */
     double connected_at, hello_at;
     int hello;
-    int64_t player; /* 0: not logged in */
+    uint8_t challenge[PROTO_CHALLENGE_BYTES]; /* sent in hello_ok; register and login sign it */
+    int64_t player;                           /* 0: not logged in */
     char name[PROTO_MAX_NAME + 1];
     SvBucket requests;
     double muted_until;
@@ -128,8 +136,11 @@ typedef struct Sv {
     SvPending pending[SV_BATCH_MAX];
     int npending;
     uint8_t *pending_bytes; /* SV_BATCH_MAX * PROTO_MAX_MESSAGE */
+    SvStats stats;          /* attack stats by their poses */
+    DbAttackPage page;      /* a list's rows */
     ProtoMsg in, out;
     uint8_t buf[PROTO_MAX_MESSAGE];
+    uint8_t stored[PROTO_MAX_MESSAGE]; /* a write's answer, as the store keeps it */
     SvAddrTable addrs;
     SvBucket registrations; /* server-wide */
     SvLog log;

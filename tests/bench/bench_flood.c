@@ -176,12 +176,11 @@ static void flood_step(Flood *f)
         if (!f->slow->connected)
             break;
         if (now - f->last_connect >= 1000.0 / 90.0) {
-            ProtoMsg m;
-            memset(&m, 0, sizeof m);
-            m.type = PROTO_ATTACK_LIST;
-            m.u.list.limit = PROTO_LIST_MAX;
+            /* Raw: cl_send would pace itself and read while it waits. */
+            if (f->len == 0)
+                f->len = flood_request(f->msg, sizeof f->msg, PROTO_ATTACK_LIST, 0x5100);
             Err e;
-            cl_send(f->slow, &m, &e);
+            cl_send_raw(f->slow, f->msg, f->len, PROTO_CHANNEL_RELIABLE, &e);
             f->last_connect = now;
         }
         if (now - f->last_read >= 1000.0) {

@@ -27,13 +27,19 @@ static int bench_fail(const char *what, const Err *e)
     return -1;
 }
 
+/* Attack i. Below BENCH_DISTINCT the poses repeat every 50 attacks (so the
+ * server's stats memo knows them after the first few); from BENCH_DISTINCT
+ * on every attack's poses are its own, never seen before. */
+#define BENCH_DISTINCT 1000000
 static Attack bench_attack(int i)
 {
     Attack a;
     memset(&a, 0, sizeof a);
     snprintf(a.name, sizeof a.name, "bench %d", i);
     a.interp = INTERP_SLERP;
-    a.start.deg[ARM_UPPER] = vec3_make(150.0f, (float)(i % 50), 0.0f);
+    float twist =
+        i < BENCH_DISTINCT ? (float)(i % 50) : -80.0f + (float)(i - BENCH_DISTINCT) * 1e-4f;
+    a.start.deg[ARM_UPPER] = vec3_make(150.0f, twist, 0.0f);
     a.start.deg[ARM_LOWER] = vec3_make(90.0f, 0.0f, 0.0f);
     a.end.deg[ARM_UPPER] = vec3_make(40.0f, 0.0f, 10.0f);
     a.end.deg[ARM_LOWER] = vec3_make(10.0f, 0.0f, 0.0f);
@@ -48,17 +54,20 @@ static int bench_new_player(ClNet *c)
     char name[PROTO_MAX_NAME + 1], server[CL_SERVER_MAX + 1];
     snprintf(name, sizeof name, "bench%d", bench_players++);
     snprintf(server, sizeof server, "%s", c->server);
-    uint8_t token[PROTO_TOKEN_BYTES];
+    ClKey key;
     int64_t id;
     Err e;
     cl_close(c);
-    if (cl_connect(c, server, "fight-bench", 0, &e) || cl_register(c, name, token, &id, &e))
-        return bench_fail("register", &e);
-    return 0;
+    if (cl_cred_new(name, &key))
+        return -1;
+    int rc = cl_connect(c, server, "fight-bench", 0, &e) || cl_register(c, &key, &id, NULL, &e);
+    cl_cred_wipe(&key);
+    return rc ? bench_fail("register", &e) : 0;
 }
 
-/* n saves with up to window in flight; returns the seconds it took. */
-static double bench_saves(ClNet *c, int n, int window)
+/* n saves (attacks first .. first + n - 1) with up to window in flight;
+ * returns the seconds it took. */
+static double bench_saves_from(ClNet *c, int first, int n, int window)
 {
     int sent = 0, acked = 0;
     double t0 = bench_now_ns();
@@ -68,8 +77,8 @@ static double bench_saves(ClNet *c, int n, int window)
             ProtoMsg m;
             memset(&m, 0, sizeof m);
             m.type = PROTO_ATTACK_SAVE;
-            m.u.save.shared = 1;
-            m.u.save.attack = bench_attack(sent);
+            m.u.save.privacy = PROTO_PRIVACY_SHARED;
+            m.u.save.attack = bench_attack(first + sent);
             if (cl_send(c, &m, &e))
                 return bench_fail("send", &e);
             sent++;
@@ -84,6 +93,11 @@ static double bench_saves(ClNet *c, int n, int window)
         acked++;
     }
     return (bench_now_ns() - t0) * 1e-9;
+}
+
+static double bench_saves(ClNet *c, int n, int window)
+{
+    return bench_saves_from(c, 0, n, window);
 }
 
 /* The disk's own rate of small durable writes: 4 KiB written and fsynced. */
@@ -244,6 +258,26 @@ static void server_run(Bench *b)
                   "loadout_get (one tiny read), median: the round-trip floor");
         bench_add(b, "rtt_p99_us", bench_median(n99, runs), "us", "the same, 99th percentile");
     }
+    /* A page whose 50 attacks fightd has not derived the stats of yet: a new
+     * player's own, saved just before with poses of their own, listed once. */
+    double cold[64];
+    for (int r = 0; r < runs && ok; r++) {
+        ok = bench_new_player(&bench_net) == 0 &&
+             bench_saves_from(&bench_net, BENCH_DISTINCT + r * PROTO_LIST_MAX, PROTO_LIST_MAX,
+                              BENCH_SAVE_WINDOW) > 0;
+        ProtoMsg req, reply;
+        memset(&req, 0, sizeof req);
+        req.type = PROTO_ATTACK_LIST;
+        req.u.list.which = PROTO_LIST_MINE;
+        req.u.list.limit = PROTO_LIST_MAX;
+        double t0 = bench_now_ns();
+        ok = ok && cl_call(&bench_net, &req, PROTO_ATTACK_LIST_OK, &reply, &e) == 0 &&
+             reply.u.list_ok.count == PROTO_LIST_MAX;
+        cold[r] = (bench_now_ns() - t0) * 1e-3;
+    }
+    if (ok)
+        bench_add(b, "list_cold_us", bench_median(cold, runs), "us",
+                  "list a page of 50 attacks whose stats the server derives now (not memoised)");
     cl_close(&bench_net);
     if (!ok) {
         bench_note(b, "a list failed: no further figures");
@@ -255,10 +289,10 @@ static void server_run(Bench *b)
     int connects = b->quick ? 5 : 30;
     double conn[64], login[64];
     static ClNet c;
-    uint8_t token[PROTO_TOKEN_BYTES];
+    ClKey key;
     int64_t player = 0;
-    if (cl_connect(&c, h.server, "fight-bench", 0, &e) ||
-        cl_register(&c, "bench connect", token, &player, &e)) {
+    if (cl_cred_new("bench connect", &key) || cl_connect(&c, h.server, "fight-bench", 0, &e) ||
+        cl_register(&c, &key, &player, NULL, &e)) {
         bench_fail("register", &e);
         ok = 0;
     }
@@ -270,13 +304,14 @@ static void server_run(Bench *b)
             double t0 = bench_now_ns();
             ok = cl_connect(&c, h.server, "fight-bench", 0, &e) == 0;
             t[i] = (bench_now_ns() - t0) * 1e-3;
-            ok = ok && cl_login(&c, "bench connect", token, &player, &e) == 0;
+            ok = ok && cl_login(&c, &key, &player, &e) == 0;
             tl[i] = (bench_now_ns() - t0) * 1e-3;
             cl_close(&c);
         }
         conn[r] = bench_median(t, n);
         login[r] = bench_median(tl, n);
     }
+    cl_cred_wipe(&key);
     if (ok) {
         bench_add(b, "connect_us", bench_median(conn, runs), "us",
                   "ENet connect + hello/hello_ok, median");

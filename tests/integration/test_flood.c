@@ -401,12 +401,12 @@ static void test_slow_reader(void **state)
     long rss = flood_rss_kb(h.pid);
     /* 120 pages of 50 attacks asked for, within the rate, and never read:
      * about 230 KB of replies for a queue of 64 KiB. */
-    ProtoMsg m;
-    memset(&m, 0, sizeof m);
-    m.type = PROTO_ATTACK_LIST;
-    m.u.list.limit = PROTO_LIST_MAX;
+    uint8_t list[64];
+    size_t len = flood_request(list, sizeof list, PROTO_ATTACK_LIST, 0x5100);
+    assert_true(len > 0);
+    /* Raw sends: cl_send would pace itself, and read while it waits. */
     for (int i = 0; i < 120; i++)
-        assert_int_equal(cl_send(&slow, &m, &e), 0);
+        assert_int_equal(cl_send_raw(&slow, list, len, PROTO_CHANNEL_RELIABLE, &e), 0);
     assert_true(log_within(&h, "a reader this slow is cut off", 5000));
     good_round(&h, "a reader that never reads");
     long after = flood_rss_kb(h.pid);
