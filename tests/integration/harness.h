@@ -45,6 +45,11 @@ void harness_kill(Harness *h);
 /* 1 if the server's log contains text. */
 int harness_log_has(const Harness *h, const char *text);
 
+/* Another way to write 127.0.0.1 for a client's --server: "localhost" where
+ * the resolver knows it, else "127.1" (a minimal Debian, debootstrap's, has
+ * no /etc/hosts, and there localhost resolves to nothing). */
+const char *harness_loopback_name(void);
+
 /* A fresh db path under the tests' scratch folder (old files removed). */
 const char *harness_db_path(char *buf, size_t size, const char *name);
 /* Points XDG_CONFIG_HOME at a fresh folder named after name; returns it. */

@@ -173,7 +173,7 @@ static void test_one_key_any_address(void **state)
     assert_int_equal(cl_attack_save(&a_net, 0, 0, &stock[1], &id, NULL, &e), 0);
     cl_close(&a_net);
     char at[64];
-    snprintf(at, sizeof at, "localhost:%d", server.port);
+    snprintf(at, sizeof at, "%s:%d", harness_loopback_name(), server.port);
     connect_or_fail(&a_net, at);
     assert_int_equal(cl_login_as(&a_net, "traveller", &e), 0);
     ProtoAttackInfo info;

@@ -284,7 +284,7 @@ static void test_any_address(void **state)
     (void)state;
     assert_int_equal(bot("roamer", "register"), 0);
     char at[64];
-    snprintf(at, sizeof at, "localhost:%d", server.port);
+    snprintf(at, sizeof at, "%s:%d", harness_loopback_name(), server.port);
     assert_int_equal(bot_at(at, "roamer", "save " FIGHT_DATA_DIR "/attacks/thrust.json"), 0);
     assert_null(strstr(err, "registered"));
     assert_int_equal(bot("roamer", "list --mine"), 0);
