@@ -36,6 +36,8 @@ fight_test(test_anim_cli unit/test_anim_cli.c)
 add_dependencies(test_anim_cli fight-anim)
 fight_test(test_proto unit/test_proto.c unit/proto_samples.c)
 fight_test(test_db unit/test_db.c LIBS fight_server)
+fight_test(test_sv_log unit/test_sv_log.c LIBS fight_server)
+fight_test(test_sv_admit unit/test_sv_admit.c LIBS fight_server)
 
 # Integration tests: the real fightd (harness.c starts it on a free port) and
 # the real client library.
@@ -54,6 +56,9 @@ fight_integration_test(test_bot_batch)
 fight_integration_test(test_readme)
 add_dependencies(test_readme fight-anim)
 target_compile_definitions(test_readme PRIVATE FIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+fight_integration_test(test_flood integration/flood.c)
+fight_integration_test(test_server_files)
+target_link_libraries(test_server_files PRIVATE fight_server) # SQLite, to make foreign files
 
 # Motion capture: assimp's BVH importer is the independent reference, linked
 # into the tests only.
