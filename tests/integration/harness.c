@@ -5,11 +5,13 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <netdb.h>
 #include <poll.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -22,6 +24,18 @@ static long harness_ms(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (long)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
+}
+
+const char *harness_loopback_name(void)
+{
+    struct addrinfo hints, *res = NULL;
+    memset(&hints, 0, sizeof hints);
+    hints.ai_family = AF_INET;
+    hints.ai_socktype = SOCK_DGRAM;
+    int rc = getaddrinfo("localhost", NULL, &hints, &res);
+    if (res)
+        freeaddrinfo(res);
+    return rc == 0 ? "localhost" : "127.1";
 }
 
 const char *harness_db_path(char *buf, size_t size, const char *name)
@@ -51,12 +65,19 @@ const char *harness_private_config(const char *name)
 
 static int harness_spawn(Harness *h, int port, const char *const *extra);
 
-int harness_start(Harness *h, const char *db_path, const char *const *extra)
+int harness_start_limited(Harness *h, const char *db_path, const char *const *extra,
+                          long file_limit)
 {
     memset(h, 0, sizeof *h);
     snprintf(h->db, sizeof h->db, "%s", db_path);
     snprintf(h->log, sizeof h->log, "%s.log", db_path);
+    h->file_limit = file_limit;
     return harness_spawn(h, 0, extra);
+}
+
+int harness_start(Harness *h, const char *db_path, const char *const *extra)
+{
+    return harness_start_limited(h, db_path, extra, 0);
 }
 
 int harness_restart(Harness *h, const char *const *extra)
@@ -70,8 +91,9 @@ static int harness_spawn(Harness *h, int port, const char *const *extra)
 {
     char port_arg[16];
     snprintf(port_arg, sizeof port_arg, "%d", port);
-    const char *argv[HARNESS_MAX_ARGS] = {FIGHT_BIN_DIR "/fightd", "--port", port_arg, "--db",
-                                          h->db};
+    const char *bin = getenv("FIGHT_FIGHTD");
+    const char *argv[HARNESS_MAX_ARGS] = {bin && bin[0] ? bin : FIGHT_BIN_DIR "/fightd", "--port",
+                                          port_arg, "--db", h->db};
     int argc = 5;
     for (int i = 0; extra && extra[i] && argc < HARNESS_MAX_ARGS - 1; i++)
         argv[argc++] = extra[i];
@@ -94,6 +116,10 @@ static int harness_spawn(Harness *h, int port, const char *const *extra)
             dup2(log, 2);
         close(out[0]);
         close(out[1]);
+        if (h->file_limit > 0) {
+            struct rlimit lim = {(rlim_t)h->file_limit, (rlim_t)h->file_limit};
+            setrlimit(RLIMIT_FSIZE, &lim);
+        }
         execv(argv[0], (char *const *)argv);
         _exit(127);
     }

@@ -287,7 +287,7 @@ static void test_any_address(void **state)
     (void)state;
     assert_int_equal(bot("roamer", "register"), 0);
     char at[64];
-    snprintf(at, sizeof at, "localhost:%d", server.port);
+    snprintf(at, sizeof at, "%s:%d", harness_loopback_name(), server.port);
     assert_int_equal(bot_at(at, "roamer", "save " FIGHT_DATA_DIR "/attacks/thrust.json"), 0);
     assert_null(strstr(err, "registered"));
     assert_int_equal(bot("roamer", "list --mine"), 0);
@@ -366,7 +366,10 @@ int main(void)
     test_load_rig(&rig);
     harness_private_config("bot");
     char db[512];
-    if (harness_start(&server, harness_db_path(db, sizeof db, "bot.db"), NULL))
+    /* Every player here registers from 127.0.0.1: more than one address may
+     * in a row by default (fightd --limit register_burst). */
+    static const char *const many[] = {"--limit", "register_burst=100", NULL};
+    if (harness_start(&server, harness_db_path(db, sizeof db, "bot.db"), many))
         return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_save_list_get_delete),
