@@ -29,11 +29,27 @@ fight_test(test_attack unit/test_attack.c LIBS PkgConfig::CGLM)
 fight_test(test_json unit/test_json.c)
 fight_test(test_text unit/test_text.c)
 fight_test(test_hit unit/test_hit.c)
+fight_test(test_swing unit/test_swing.c)
+fight_test(test_hash unit/test_hash.c)
+fight_test(test_match unit/test_match.c)
+fight_test(test_script unit/test_script.c)
+fight_test(test_replay unit/test_replay.c)
+fight_test(test_determinism unit/test_determinism.c)
 fight_test(test_fmath unit/test_fmath.c)
 fight_test(test_skin unit/test_skin.c LIBS PkgConfig::CGLM)
 fight_test(test_armmesh unit/test_armmesh.c)
 fight_test(test_anim_cli unit/test_anim_cli.c)
 add_dependencies(test_anim_cli fight-anim)
+fight_test(test_balance_cli unit/test_balance_cli.c)
+add_dependencies(test_balance_cli fight-anim)
+fight_test(test_golden_cli unit/test_golden_cli.c)
+add_dependencies(test_golden_cli fight-anim)
+fight_test(test_readme_combat unit/test_readme_combat.c)
+add_dependencies(test_readme_combat fight-anim)
+# The golden hashes: every match of the checked-in list played again, in this
+# build (gcc, or clang with the sanitizers) and compared to the bit.
+add_test(NAME sim_golden COMMAND fight-anim golden ${CMAKE_CURRENT_SOURCE_DIR}/data/sim_golden.txt
+                                 --data ${FIGHT_DATA_DIR})
 fight_test(test_proto unit/test_proto.c unit/proto_samples.c)
 fight_test(test_db unit/test_db.c LIBS fight_server)
 fight_test(test_sv_log unit/test_sv_log.c LIBS fight_server)
@@ -72,6 +88,26 @@ foreach(t test_bvh test_bvh_cli)
     target_compile_definitions(${t} PRIVATE FIGHT_CMU_BVH_DIR="${FIGHT_CMU_BVH_DIR}"
                                FIGHT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 endforeach()
+
+# The simulation's float rules: the configure-time check on a fixture project
+# (every way to break them must stop the configuration, naming file and
+# header) and the headers' #error under fast-math (tests/sim_check/run.cmake).
+find_program(FIGHT_CLANG clang)
+add_test(NAME sim_float_rules
+    COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sim_check
+            -DCC=${CMAKE_C_COMPILER} -DCLANG=${FIGHT_CLANG} -DCC_ID=${CMAKE_C_COMPILER_ID}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_check/run.cmake)
+# What the simulation library calls: its own code and libc's exact operations
+# only; no libm transcendental, clock, randomness, allocation or ifunc. The
+# self-test runs the same check on fight_common, which must fail it.
+add_test(NAME sim_symbols
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
+            "-DLIBS=$<TARGET_FILE:fight_sim>$<SEMICOLON>$<TARGET_FILE:fight_base>"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_check/symbols.cmake)
+add_test(NAME sim_symbols_selftest
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBS=$<TARGET_FILE:fight_common>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_check/symbols.cmake)
+set_tests_properties(sim_symbols_selftest PROPERTIES WILL_FAIL TRUE)
 
 # The game client's logic without GL (client/fight/'s fight_edcore): the
 # cameras, picking, IK, undo, the editor's swing sampling and chains.

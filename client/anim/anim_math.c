@@ -4,7 +4,7 @@
  * starts a comment) and prints one result per line. */
 #include "anim.h"
 
-#include "quat.h"
+#include "quat_conv.h"
 
 #include <ctype.h>
 #include <math.h>

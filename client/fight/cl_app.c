@@ -3,6 +3,7 @@
 
 #include "mem.h"
 #include "r_target.h"
+#include "rig_file.h"
 
 #include <string.h>
 

@@ -73,7 +73,7 @@ void ed_pick_capsules(const Rig *rig, const Mat4 world[RIG_NODES], Capsule out[4
     static const float taper[ARM_BONES] = {ARMMESH_RADIUS_SHOULDER, ARMMESH_RADIUS_ELBOW,
                                            ARMMESH_RADIUS_WRIST};
     for (int b = 0; b < ARM_BONES; b++) {
-        out[b].a = mat4_get_translation(&world[RIG_UPPER_ARM + b]);
+        out[b].a = mat4_get_translation(&world[b]);
         out[b].b = rig_bone_end(rig, world, b);
         out[b].radius = rig->arm_radius_m * taper[b] * ED_PICK_SLACK;
     }

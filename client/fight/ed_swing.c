@@ -1,7 +1,10 @@
-/* ed_swing: the swing's timing and sampling for the editor (see ed_swing.h). */
+/* ed_swing: the swing's timing and sampling for the editor (see ed_swing.h),
+ * the simulation's motions (swing.h) seen through time. */
 #include "ed_swing.h"
 
 #include "swing.h"
+
+#include <math.h>
 
 float ed_swing_active_s(const AttackStats *st)
 {
@@ -16,50 +19,58 @@ float ed_swing_param(float t_s, float duration_s)
     return s > 0.0f ? (s < 1.0f ? s : 1.0f) : 0.0f;
 }
 
-float ed_swing_s_at(const AttackStats *st, float t_s)
+int ed_swing_substep_at(float t_s)
 {
-    return ed_swing_param(t_s, ed_swing_active_s(st));
+    float n = floorf(t_s * (float)(RULES_TICK_HZ * RULES_SWING_SUBSTEPS));
+    if (!(n > 0.0f))
+        return 0;
+    return n < (float)(RULES_MOVE_MAX_TICKS * RULES_SWING_SUBSTEPS)
+               ? (int)n
+               : RULES_MOVE_MAX_TICKS * RULES_SWING_SUBSTEPS;
+}
+
+/* The active window of a under mode, as the simulation sets it up. */
+static void ed_swing_strike(const Rig *rig, const Attack *a, Interp mode, ArmRot *start,
+                            ArmRot *end, SwingProfile *p)
+{
+    pose_to_rot(&a->start, start);
+    pose_to_rot(&a->end, end);
+    swing_profile(rig, start, end, mode, SWING_STRIKE, RULES_ACTIVE_MIN_TICKS,
+                  RULES_ACTIVE_MAX_TICKS, p);
 }
 
 void ed_swing_sample(const Rig *rig, const Attack *a, Interp interp, const AttackStats *st,
                      EdSwing *out)
 {
-    ArmRot start, end, opp_rest;
-    pose_to_rot(&a->start, &start);
-    pose_to_rot(&a->end, &end);
-    pose_to_rot(&rig->rest, &opp_rest);
-    Mat4 opp_body = swing_opponent_body(RULES_STANDARD_DISTANCE_M);
-    Capsule hurt[HURT_COUNT];
-    rig_hurt_capsules(rig, &opp_body, &opp_rest, hurt);
-    int steps = st->active_ticks * RULES_SWING_SUBSTEPS;
-    if (steps < 1)
-        steps = 1;
-    if (steps > ED_SWING_MAX_SAMPLES - 1)
-        steps = ED_SWING_MAX_SAMPLES - 1;
+    (void)st;
+    ArmRot start, end;
+    SwingProfile p;
+    ed_swing_strike(rig, a, interp, &start, &end, &p);
+    SwingSample samples[ED_SWING_MAX_SAMPLES];
+    int n = swing_sample(rig, &start, &end, interp, &p, samples, ED_SWING_MAX_SAMPLES);
     float dt = 1.0f / (float)(RULES_TICK_HZ * RULES_SWING_SUBSTEPS);
-    out->count = steps + 1;
+    out->count = n;
     out->peak_speed_mps = 0.0f;
     out->peak_index = 0;
-    out->contact_index = -1;
-    out->contact_zone = -1;
-    for (int k = 0; k <= steps; k++) {
-        EdSwingSample *p = &out->sample[k];
-        p->time_s = (float)k * dt;
-        p->s = ed_swing_s_at(st, p->time_s);
-        swing_blade_at(rig, NULL, &start, &end, interp, p->s, &p->base, &p->tip);
-        p->speed_mps = k ? vec3_distance(p->tip, out->sample[k - 1].tip) / dt : 0.0f;
-        if (p->speed_mps > out->peak_speed_mps) {
-            out->peak_speed_mps = p->speed_mps;
+    for (int k = 0; k < n; k++) {
+        EdSwingSample *q = &out->sample[k];
+        q->s = samples[k].s;
+        q->time_s = (float)samples[k].substep * dt;
+        q->base = samples[k].base;
+        q->tip = samples[k].tip;
+        q->speed_mps = samples[k].tip_speed_mps;
+        if (q->speed_mps > out->peak_speed_mps) {
+            out->peak_speed_mps = q->speed_mps;
             out->peak_index = k;
         }
-        for (int z = 0; k > 0 && out->contact_zone < 0 && z < HURT_COUNT; z++) {
-            if (hit_segment_capsule(p->base, p->tip, &hurt[z]) ||
-                hit_segment_capsule(out->sample[k - 1].tip, p->tip, &hurt[z])) {
-                out->contact_index = k;
-                out->contact_zone = z;
-            }
-        }
     }
+    /* The contact is the fight's: the attack played against the dummy. */
+    Attack played = *a;
+    played.interp = interp;
+    AttackStats stats;
+    int k = attack_contact_sample(rig, &played, NULL, &stats);
+    out->contact_index = k >= 0 && k < n ? k : -1;
+    out->contact_zone = out->contact_index >= 0 ? stats.contact_zone : -1;
 }
 
 void ed_swing_ghost_params(int n, float *s)
@@ -80,26 +91,34 @@ EdPhase ed_swing_move_at(const Rig *rig, const Attack *a, const ArmPose *from,
                          const AttackStats *st, float t_s, ArmRot *pose, float *s_out)
 {
     ArmRot rest, begin, start, end;
+    SwingProfile p;
     pose_to_rot(&rig->rest, &rest);
-    pose_to_rot(from ? from : &rig->rest, &begin);
-    pose_to_rot(&a->start, &start);
-    pose_to_rot(&a->end, &end);
     float hz = (float)RULES_TICK_HZ;
     float startup = (float)st->startup_ticks / hz, active = ed_swing_active_s(st);
     float recovery = (float)st->recovery_ticks / hz;
     float s;
     EdPhase phase;
+    ed_swing_strike(rig, a, a->interp, &start, &end, &p);
     if (t_s < startup) {
+        /* as match.c starts an attack: from where the arm is, slerp, a move */
         phase = ED_PHASE_STARTUP;
-        pose_blend(&begin, &start, ed_swing_param(t_s, startup), a->interp, pose);
+        pose_to_rot(from ? from : &rig->rest, &begin);
+        swing_profile(rig, &begin, &start, INTERP_SLERP, SWING_MOVE, RULES_STARTUP_MIN_TICKS,
+                      RULES_STARTUP_MAX_TICKS, &p);
+        swing_pose(&begin, &start, INTERP_SLERP, &p, ed_swing_substep_at(t_s), pose);
         s = 0.0f;
     } else if (t_s < startup + active) {
         phase = ED_PHASE_ACTIVE;
-        s = ed_swing_s_at(st, t_s - startup);
-        pose_blend(&start, &end, s, a->interp, pose);
+        int n = ed_swing_substep_at(t_s - startup);
+        s = swing_s(&p, n);
+        swing_pose(&start, &end, a->interp, &p, n, pose);
     } else if (t_s < startup + active + recovery) {
+        /* and back to rest in at least the recovery's ticks */
         phase = ED_PHASE_RECOVERY;
-        pose_blend(&end, &rest, ed_swing_param(t_s - startup - active, recovery), a->interp, pose);
+        swing_profile(rig, &end, &rest, INTERP_SLERP, SWING_MOVE, st->recovery_ticks,
+                      RULES_MOVE_MAX_TICKS, &p);
+        swing_pose(&end, &rest, INTERP_SLERP, &p, ed_swing_substep_at(t_s - startup - active),
+                   pose);
         s = 1.0f;
     } else {
         phase = ED_PHASE_DONE;

@@ -309,8 +309,8 @@ static void ed_limit_arcs(Ed *ed)
                 rig_blade(ed->rig, world, &base, &tip);
                 at = vec3_lerp(base, tip, 0.35f);
             } else {
-                at = vec3_lerp(mat4_get_translation(&world[RIG_UPPER_ARM + b]),
-                               rig_bone_end(ed->rig, world, b), 0.7f);
+                at = vec3_lerp(mat4_get_translation(&world[b]), rig_bone_end(ed->rig, world, b),
+                               0.7f);
             }
             if (k > 0)
                 r_scene_line(&ed->scene, prev, at, c);
@@ -382,7 +382,7 @@ void ed_view_labels(Ed *ed)
     }
     if (ed->show == ED_SHOW_POSE && ed->drag == ED_DRAG_NONE) {
         rig_world(ed->rig, NULL, &ed->shown, world);
-        Vec3 mid = vec3_lerp(mat4_get_translation(&world[RIG_UPPER_ARM + ed->bone]),
+        Vec3 mid = vec3_lerp(mat4_get_translation(&world[ed->bone]),
                              rig_bone_end(ed->rig, world, ed->bone), 0.5f);
         ed_label_at(ed, mid, 1.0f, 0.9f, 0.5f, pose_bone_name(ed->bone));
     }

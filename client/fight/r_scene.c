@@ -257,23 +257,23 @@ static void r_draw_arm(R *r, const RArm *arm, RMode mode, const float *color, in
     const float *tint = r_tint;
     if (mode == R_MODE_WEIGHTS && !color) {
         shade = R_SHADE_HEAT;
-        heat_joint = RIG_UPPER_ARM + heat_bone;
-    } else if (hit_zone == HURT_UPPER_ARM || hit_zone == HURT_LOWER_ARM) {
+        heat_joint = ARM_UPPER + heat_bone;
+    } else if (hit_zone >= HURT_UPPER_ARM && hit_zone <= HURT_HAND) {
         shade = R_SHADE_TINT;
-        heat_joint = hit_zone == HURT_UPPER_ARM ? RIG_UPPER_ARM : RIG_LOWER_ARM;
+        heat_joint = hit_zone; /* an arm zone is its bone's index */
         tint = r_hit_tint;
     } else if (tint_bone >= 0 && !color) {
         shade = R_SHADE_TINT;
-        heat_joint = RIG_UPPER_ARM + tint_bone;
+        heat_joint = ARM_UPPER + tint_bone;
     }
     for (int p = 0; p < mesh->skin.part_count; p++) {
         const SkinPart *part = &mesh->skin.part[p];
-        int is_blade = part->joint == RIG_WEAPON;
+        int is_blade = part->joint == ARM_WEAPON;
         const float *c = color;
         if (!c)
             c = is_blade ? r_blade_color
-                         : (kind == ARMMESH_SEGMENTS && part->joint >= RIG_UPPER_ARM
-                                ? r_segment_color[part->joint - RIG_UPPER_ARM]
+                         : (kind == ARMMESH_SEGMENTS && part->joint >= ARM_UPPER
+                                ? r_segment_color[part->joint - ARM_UPPER]
                                 : r_skin_color);
         if (kind == ARMMESH_SEGMENTS && part->joint >= 0) {
             /* Figure 2: an object attached to a bone, moved by its matrix. */

@@ -2,6 +2,7 @@
  * feedback read-back (see r_skin.h). */
 #include "r_skin.h"
 
+#include "mat4.h"
 #include "mem.h"
 #include "r_gl.h"
 

@@ -24,7 +24,7 @@ render() { # OUT ATTACK ARGS...
 }
 
 # The five render modes on one pose: the thrust's start key, the elbow bent
-# 100 degrees and the wrist 90, seen close from the right.
+# 150 degrees and the wrist 90, seen close from the right.
 close="--blend 0 --size 320x180 --distance 0.9 --yaw 90 --pitch 5 --target 0.25,1.2,-0.2"
 for mode in segments rigid weighted dqs weights; do
     # shellcheck disable=SC2086 # the options are words

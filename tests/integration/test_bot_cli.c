@@ -226,8 +226,11 @@ static void test_update_keeps_privacy(void **state)
     assert_int_equal(bot("keeper", args), 0);
     assert_string_equal(out, line); /* still private */
     assert_int_equal(bot("tester two", "list --shared"), 0);
-    snprintf(line, sizeof line, "%ld\t", id);
-    assert_null(strstr(out, line)); /* others do not see it */
+    /* Others do not see it: no line starts with its id (a bare "5\t" would
+     * also match another attack's "15\t"). */
+    snprintf(line, sizeof line, "\n%ld\t", id);
+    assert_null(strstr(out, line));
+    assert_int_not_equal(strncmp(out, line + 1, strlen(line + 1)), 0);
     snprintf(args, sizeof args, "save --shared --update %ld %s/attacks/rising_cut.json", id,
              FIGHT_DATA_DIR);
     assert_int_equal(bot("keeper", args), 0);

@@ -25,6 +25,7 @@
 #include "mem.h"
 #include "r_target.h"
 #include "render_util.h"
+#include "swing.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -258,7 +259,7 @@ static void test_author_an_attack(void **state)
     /* Pick the lower arm with a click: selected, nothing to undo. */
     Mat4 world[RIG_NODES];
     shown_world(world);
-    Vec3 mid = vec3_lerp(mat4_get_translation(&world[RIG_LOWER_ARM]),
+    Vec3 mid = vec3_lerp(mat4_get_translation(&world[ARM_LOWER]),
                          rig_bone_end(rig, world, ARM_LOWER), 0.5f);
     double x, y;
     on_screen(mid, &x, &y);
@@ -439,11 +440,22 @@ static void test_author_an_attack(void **state)
     ed_update(ed);
     int startup = ed->stats.startup_ticks, active = ed->stats.active_ticks;
     int recovery = ed->stats.recovery_ticks;
+    /* Half-way through the window in time: the swing's s there as the fight
+     * runs it (it accelerates, so less than 0.5), give or take a tick. */
+    ArmRot from, to;
+    pose_to_rot(&ed->doc.attack.start, &from);
+    pose_to_rot(&ed->doc.attack.end, &to);
+    SwingProfile profile;
+    swing_profile(ed->rig, &from, &to, ed->doc.attack.interp, SWING_STRIKE, RULES_ACTIVE_MIN_TICKS,
+                  RULES_ACTIVE_MAX_TICKS, &profile);
+    const int sub = RULES_SWING_SUBSTEPS, half = active / 2;
+    double s_mid = swing_s(&profile, half * sub);
+    double tick = swing_s(&profile, (half + 1) * sub) - swing_s(&profile, (half - 1) * sub);
     key(GLFW_KEY_SPACE, 0);
     assert_true(ed->playing);
     frames(startup + active / 2 - 2);
     assert_int_equal(ed->phase, ED_PHASE_ACTIVE);
-    assert_float_near(ed->blend, 0.5, 1.0 / active + 1e-3);
+    assert_float_near(ed->blend, s_mid, tick + 1e-3);
     frames(active - active / 2 + recovery / 2);
     assert_int_equal(ed->phase, ED_PHASE_RECOVERY);
     key(GLFW_KEY_SPACE, 0);
@@ -455,7 +467,7 @@ static void test_author_an_attack(void **state)
     key(GLFW_KEY_SPACE, 0);
     frames(4 * (startup + active / 2) - 2);
     assert_int_equal(ed->phase, ED_PHASE_ACTIVE);
-    assert_float_near(ed->blend, 0.5, 1.0 / active + 1e-3);
+    assert_float_near(ed->blend, s_mid, tick + 1e-3);
     key(GLFW_KEY_SPACE, 0);
     click_widget("Slow##slow");
 

@@ -31,7 +31,7 @@ typedef struct GoldenCase {
     const char *args;
 } GoldenCase;
 
-/* The close-up of the thrust's start key (elbow bent 100 degrees, the
+/* The close-up of the thrust's start key (elbow bent 150 degrees, the
  * wrist 90) shows where the modes differ: the joints. */
 #define GOLDEN_CLOSE "--blend 0 --distance 0.9 --yaw 90 --pitch 5 --target 0.25,1.2,-0.2"
 

@@ -1,13 +1,15 @@
 /* test_edswing: the editor's view of a swing in time (ed_swing) and of a
  * chain (ed_chain), held against common/'s attack_stats for every stock
  * attack: the sampled peak tip speed and the first contact are the stats',
- * s runs with time over the active window, a played move passes through its
- * three phases at the stats' tick counts, and a chain's links come out of
- * the previous end pose. */
+ * s runs with time over the active window as the simulation runs it (slow
+ * first: the joints accelerate), a played move passes through its three
+ * phases at the stats' tick counts, and a chain's links come out of the
+ * previous end pose. */
 #include "test_util.h"
 
 #include "ed_chain.h"
 #include "ed_swing.h"
+#include "swing.h"
 
 static const char *const stock[] = {"overhead_cleave.json", "horizontal_slash.json",
                                     "rising_cut.json", "thrust.json", "mocap_jab.json"};
@@ -28,6 +30,10 @@ static void test_samples_match_the_stats(void **state)
         assert_int_equal(sw.count, st.active_ticks * RULES_SWING_SUBSTEPS + 1);
         assert_float_near(sw.sample[0].s, 0.0, 0.0);
         assert_float_near(sw.sample[sw.count - 1].s, 1.0, 1e-6);
+        for (int k = 1; k < sw.count; k++)
+            assert_true(sw.sample[k].s >= sw.sample[k - 1].s);
+        /* it accelerates: the first sub-step is slower than the peak */
+        assert_true(sw.sample[1].speed_mps < 0.5f * sw.peak_speed_mps);
         assert_float_near(sw.peak_speed_mps, st.peak_tip_speed_mps, 1e-3 * st.peak_tip_speed_mps);
         if (st.contact_zone < 0) {
             assert_int_equal(sw.contact_index, -1);
@@ -55,12 +61,19 @@ static void test_s_runs_with_time(void **state)
     st.active_ticks = 12;
     float d = ed_swing_active_s(&st);
     assert_float_near(d, 0.2, 1e-7);
-    assert_float_near(ed_swing_s_at(&st, 0.0f), 0.0, 0.0);
-    assert_float_near(ed_swing_s_at(&st, 0.05f), 0.25, 1e-6);
-    assert_float_near(ed_swing_s_at(&st, 0.2f), 1.0, 1e-6);
-    assert_float_near(ed_swing_s_at(&st, -1.0f), 0.0, 0.0);
-    assert_float_near(ed_swing_s_at(&st, 9.0f), 1.0, 0.0);
+    assert_float_near(ed_swing_param(0.0f, d), 0.0, 0.0);
+    assert_float_near(ed_swing_param(0.05f, d), 0.25, 1e-6);
+    assert_float_near(ed_swing_param(0.2f, d), 1.0, 1e-6);
+    assert_float_near(ed_swing_param(-1.0f, d), 0.0, 0.0);
+    assert_float_near(ed_swing_param(9.0f, d), 1.0, 0.0);
     assert_float_near(ed_swing_param(0.5f, 0.0f), 1.0, 0.0);
+    /* sub-steps: RULES_SWING_SUBSTEPS a tick, rounded down, never negative */
+    assert_int_equal(ed_swing_substep_at(0.0f), 0);
+    assert_int_equal(ed_swing_substep_at(-1.0f), 0);
+    assert_int_equal(ed_swing_substep_at(NAN), 0);
+    assert_int_equal(ed_swing_substep_at(1.5f / (float)(RULES_TICK_HZ * RULES_SWING_SUBSTEPS)), 1);
+    assert_int_equal(ed_swing_substep_at(1.0f), RULES_TICK_HZ * RULES_SWING_SUBSTEPS);
+    assert_int_equal(ed_swing_substep_at(1e9f), RULES_MOVE_MAX_TICKS * RULES_SWING_SUBSTEPS);
     assert_float_near(ed_swing_param(NAN, 1.0f), 0.0, 0.0);
     float s[ED_SWING_MAX_GHOSTS];
     ed_swing_ghost_params(3, s);
@@ -90,13 +103,30 @@ static void test_play_phases(void **state)
         assert_true(test_quat_diff(pose.q[b], want.q[b]) < 1e-6f);
     assert_int_equal(ed_swing_move_at(&rig, &a, NULL, &st, startup + 0.5f * active, &pose, &s),
                      ED_PHASE_ACTIVE);
-    assert_float_near(s, 0.5, 1e-4);
+    /* half-way through in time is less than half-way in s: the strike
+     * accelerates, as in the fight */
     ArmRot start, end;
     pose_to_rot(&a.start, &start);
     pose_to_rot(&a.end, &end);
+    SwingProfile p;
+    swing_profile(&rig, &start, &end, a.interp, SWING_STRIKE, RULES_ACTIVE_MIN_TICKS,
+                  RULES_ACTIVE_MAX_TICKS, &p);
+    assert_int_equal(p.ticks, st.active_ticks);
+    int half = ed_swing_substep_at(0.5f * active);
+    assert_float_near(s, swing_s(&p, half), 0.0);
+    assert_true(s > 0.0f && s < 0.5f);
     pose_blend(&start, &end, s, a.interp, &want);
     for (int b = 0; b < ARM_BONES; b++)
         assert_true(test_quat_diff(pose.q[b], want.q[b]) < 1e-6f);
+    /* the window's last instant is (nearly) the end key; startup's last is
+     * (nearly) the start key */
+    assert_int_equal(ed_swing_move_at(&rig, &a, NULL, &st, startup + active - 1e-4f, &pose, &s),
+                     ED_PHASE_ACTIVE);
+    assert_true(s > 0.95f);
+    assert_int_equal(ed_swing_move_at(&rig, &a, NULL, &st, startup - 1e-4f, &pose, &s),
+                     ED_PHASE_STARTUP);
+    for (int b = 0; b < ARM_BONES; b++)
+        assert_true(test_quat_diff(pose.q[b], start.q[b]) < 0.05f);
     assert_int_equal(
         ed_swing_move_at(&rig, &a, NULL, &st, startup + active + 0.5f * recovery, &pose, &s),
         ED_PHASE_RECOVERY);

@@ -1,6 +1,8 @@
 /* test_util: see test_util.h. */
 #include "test_util.h"
 
+#include "mem.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -38,14 +40,44 @@ Quat test_rng_quat(TestRng *r)
                                     (float)(b * sin(tau * u3)), (float)(b * cos(tau * u3))));
 }
 
+char *test_file_text(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        fail_msg("cannot open %s", path);
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *text = mem_alloc((size_t)n + 1);
+    assert_non_null(text);
+    assert_int_equal(fread(text, 1, (size_t)n, f), (size_t)n);
+    fclose(f);
+    text[n] = '\0';
+    if (len)
+        *len = (size_t)n;
+    return text;
+}
+
+void test_stock_loadout(const Rig *rig, Loadout *lo, int rotate)
+{
+    static const char *const files[4] = {"overhead_cleave.json", "horizontal_slash.json",
+                                         "thrust.json", "rising_cut.json"};
+    memset(lo, 0, sizeof *lo);
+    lo->count = 4;
+    for (int i = 0; i < 4; i++)
+        test_load_stock(rig, files[(i + rotate) % 4], &lo->attack[i]);
+}
+
 ArmPose test_rng_pose(TestRng *r, const Rig *rig)
 {
     ArmPose p;
+    /* One draw a statement: argument order is the compiler's. */
     for (int b = 0; b < ARM_BONES; b++) {
         const RigBone *rb = &rig->bone[b];
-        p.deg[b] = vec3_make(test_rng_float(r, rb->min_deg[0], rb->max_deg[0]),
-                             test_rng_float(r, rb->min_deg[1], rb->max_deg[1]),
-                             test_rng_float(r, rb->min_deg[2], rb->max_deg[2]));
+        float x = test_rng_float(r, rb->min_deg[0], rb->max_deg[0]);
+        float y = test_rng_float(r, rb->min_deg[1], rb->max_deg[1]);
+        float z = test_rng_float(r, rb->min_deg[2], rb->max_deg[2]);
+        p.deg[b] = vec3_make(x, y, z);
     }
     return p;
 }

@@ -17,6 +17,7 @@
 #include "attack.h"
 #include "quat.h"
 #include "json.h"
+#include "match.h"
 #include "rig.h"
 #include "skin.h"
 
@@ -32,6 +33,11 @@ float test_rng_float(TestRng *r, float lo, float hi);
 /* A uniformly distributed random unit quaternion. */
 Quat test_rng_quat(TestRng *r);
 
+/* The four hand-made stock attacks as a loadout, slot 1 the Overhead Cleave,
+ * then the Horizontal Slash, the Thrust, the Rising Cut, turned by rotate
+ * places (slot 1 gets the rotate-th). */
+void test_stock_loadout(const Rig *rig, Loadout *lo, int rotate);
+
 /* A pose with every angle uniform within the rig's limits. */
 ArmPose test_rng_pose(TestRng *r, const Rig *rig);
 
@@ -46,6 +52,9 @@ void test_load_stock(const Rig *rig, const char *file, Attack *out);
 
 /* A path under the test's scratch folder (build/tests/tmp), unique per name. */
 const char *test_tmp_path(char *buf, size_t size, const char *name);
+/* A whole file, zero-terminated (its length in *len unless NULL), mem_alloc'd
+ * (mem_free it), or fails the test. */
+char *test_file_text(const char *path, size_t *len);
 /* Writes text to path or fails the test. */
 void test_write_file(const char *path, const char *text);
 /* A file's permission bits (fails the test if it does not exist), whether it
