@@ -336,6 +336,283 @@ static void proto_r_loadout(ProtoReader *r, ProtoLoadout *l)
         l->attack_id[i] = proto_r_id(r, "loadout.attack_id");
 }
 
+/* An id the wire carries: below 2^63 (a SQLite row id on the server). */
+static void proto_w_id(ProtoWriter *w, uint64_t v, const char *field)
+{
+    if (!w->rc && v > INT64_MAX)
+        w->rc =
+            err_set(w->e, ERR_INVALID, "%s: %llu is over 2^63 - 1", field, (unsigned long long)v);
+    proto_w_u64(w, v, field);
+}
+
+static uint64_t proto_r_u64(ProtoReader *r, const char *f)
+{
+    return proto_r_uint(r, 8, f);
+}
+
+/* A signed byte: -1 .. 1 (a winner). */
+static void proto_w_winner(ProtoWriter *w, int v, const char *field)
+{
+    if (!w->rc && (v < -1 || v > 1))
+        w->rc = err_set(w->e, ERR_INVALID, "%s: %d is not -1, 0 or 1", field, v);
+    proto_w_u8(w, (unsigned)(uint8_t)(int8_t)v, field);
+}
+
+static int8_t proto_r_winner(ProtoReader *r, const char *field)
+{
+    uint8_t u = proto_r_u8(r, field);
+    proto_r_check(r, u <= 1 || u == 0xFF, ERR_INVALID, field, "must be -1, 0 or 1");
+    return u == 0xFF ? (int8_t)-1 : (int8_t)u;
+}
+
+/* A u8 that must be at most max (an enum). */
+static void proto_w_enum(ProtoWriter *w, unsigned v, unsigned max, const char *field)
+{
+    if (!w->rc && v > max)
+        w->rc = err_set(w->e, ERR_INVALID, "%s: %u is over %u", field, v, max);
+    proto_w_u8(w, v, field);
+}
+
+static uint8_t proto_r_enum(ProtoReader *r, unsigned max, const char *field, const char *what)
+{
+    uint8_t v = proto_r_u8(r, field);
+    proto_r_check(r, v <= max, ERR_INVALID, field, what);
+    return v;
+}
+
+/* A request for one page of a list: which list (an enum up to which_max), an
+ * id to start from, and how many (1 .. limit_max). */
+typedef struct ProtoPage {
+    unsigned which_max, limit_max;
+    const char *which, *from, *limit; /* the fields' names */
+    const char *which_rule;
+} ProtoPage;
+
+static const ProtoPage proto_attack_page = {PROTO_LIST_SHARED, PROTO_LIST_MAX,
+                                            "list.which",      "list.after_id",
+                                            "list.limit",      "must be 0 (mine) or 1 (shared)"};
+static const ProtoPage proto_match_page = {
+    PROTO_MATCHES_RECENT,   PROTO_MATCH_LIST_MAX, "match_list.which",
+    "match_list.before_id", "match_list.limit",   "must be 0 (live), 1 (mine) or 2 (recent)"};
+
+static void proto_w_page(ProtoWriter *w, const ProtoPage *pg, unsigned which, uint64_t from,
+                         unsigned limit)
+{
+    if (!w->rc && (which > pg->which_max || limit == 0 || limit > pg->limit_max))
+        w->rc = err_set(w->e, ERR_INVALID, "%s %u or %s %u out of range", pg->which, which,
+                        pg->limit, limit);
+    proto_w_u8(w, which, pg->which);
+    proto_w_id(w, from, pg->from);
+    proto_w_u8(w, limit, pg->limit);
+}
+
+static void proto_r_page(ProtoReader *r, const ProtoPage *pg, uint8_t *which, uint64_t *from,
+                         uint8_t *limit)
+{
+    *which = proto_r_enum(r, pg->which_max, pg->which, pg->which_rule);
+    *from = proto_r_id(r, pg->from);
+    *limit = proto_r_u8(r, pg->limit);
+    proto_r_check(r, *limit >= 1, ERR_INVALID, pg->limit, "must be at least 1");
+    proto_r_check(r, *limit <= pg->limit_max, ERR_LIMIT, pg->limit, "over the page size cap");
+}
+
+static void proto_w_queue(ProtoWriter *w, const ProtoQueue *q)
+{
+    proto_w_enum(w, q->mode, PROTO_QUEUE_BOT, "queue.mode");
+    if (!w->rc && (q->mode == PROTO_QUEUE_BOT) != (q->bot[0] != '\0'))
+        w->rc = err_set(w->e, ERR_INVALID, "queue.bot: a bot name goes with mode 1 only");
+    proto_w_str(w, q->bot, PROTO_MAX_BOT, "queue.bot");
+    proto_w_u8(w, q->rounds_to_win, "queue.rounds_to_win");
+    proto_w_u8(w, q->round_seconds, "queue.round_seconds");
+    proto_w_loadout(w, &q->loadout);
+}
+
+static void proto_r_queue(ProtoReader *r, ProtoQueue *q)
+{
+    q->mode = proto_r_enum(r, PROTO_QUEUE_BOT, "queue.mode", "must be 0 (player) or 1 (bot)");
+    proto_r_str(r, q->bot, PROTO_MAX_BOT, "queue.bot");
+    proto_r_check(r, (q->mode == PROTO_QUEUE_BOT) == (q->bot[0] != '\0'), ERR_INVALID, "queue.bot",
+                  "a bot name goes with mode 1, and only with it");
+    q->rounds_to_win = proto_r_u8(r, "queue.rounds_to_win");
+    q->round_seconds = proto_r_u8(r, "queue.round_seconds");
+    proto_r_loadout(r, &q->loadout);
+}
+
+static void proto_w_names(ProtoWriter *w, const char name[MATCH_FIGHTERS][PROTO_MAX_FIGHTER + 1],
+                          const char *field)
+{
+    for (int f = 0; f < MATCH_FIGHTERS; f++)
+        proto_w_str(w, name[f], PROTO_MAX_FIGHTER, field);
+}
+
+static void proto_r_names(ProtoReader *r, char name[MATCH_FIGHTERS][PROTO_MAX_FIGHTER + 1],
+                          const char *field)
+{
+    for (int f = 0; f < MATCH_FIGHTERS; f++)
+        proto_r_str(r, name[f], PROTO_MAX_FIGHTER, field);
+}
+
+static void proto_w_start(ProtoWriter *w, const ProtoMatchStart *s)
+{
+    proto_w_id(w, s->match_id, "match_start.match_id");
+    proto_w_enum(w, s->side, PROTO_SIDE_SPECTATOR, "match_start.side");
+    proto_w_names(w, s->name, "match_start.name");
+    proto_w_u16(w, s->sim_version, "match_start.sim_version");
+    proto_w_u64(w, s->rig_digest, "match_start.rig_digest");
+    proto_w_u64(w, s->setup_digest, "match_start.setup_digest");
+    const MatchOptions *o = &s->options;
+    if (!w->rc && (o->rounds_to_win < 0 || o->rounds_to_win > 0xFF || o->round_ticks < 0 ||
+                   o->round_ticks > 0xFFFF || o->health < 0 || o->health > 0xFFFF))
+        w->rc = err_set(w->e, ERR_INVALID, "match_start.options: %d, %d, %d do not fit",
+                        o->rounds_to_win, o->round_ticks, o->health);
+    proto_w_u8(w, (unsigned)o->rounds_to_win & 0xFFu, "match_start.rounds_to_win");
+    proto_w_u16(w, (unsigned)o->round_ticks & 0xFFFFu, "match_start.round_ticks");
+    proto_w_u16(w, (unsigned)o->health & 0xFFFFu, "match_start.health");
+    proto_w_u64(w, o->seed, "match_start.seed");
+    proto_w_u8(w, s->input_delay, "match_start.input_delay");
+    proto_w_u16(w, s->lead_ticks, "match_start.lead_ticks");
+    proto_w_u32(w, s->tick, "match_start.tick");
+    for (int f = 0; f < MATCH_FIGHTERS; f++) {
+        if (!w->rc && s->loadout_count[f] > PROTO_LOADOUT_MAX)
+            w->rc = err_set(w->e, ERR_INVALID, "match_start.loadout_count: %u is over %d",
+                            s->loadout_count[f], PROTO_LOADOUT_MAX);
+        proto_w_u8(w, s->loadout_count[f], "match_start.loadout_count");
+        for (unsigned i = 0; !w->rc && i < s->loadout_count[f]; i++)
+            proto_w_attack(w, &s->loadout[f][i]);
+    }
+}
+
+static void proto_r_start(ProtoReader *r, ProtoMatchStart *s)
+{
+    s->match_id = proto_r_id(r, "match_start.match_id");
+    s->side = proto_r_enum(r, PROTO_SIDE_SPECTATOR, "match_start.side",
+                           "must be 0, 1 (a fighter) or 2 (a spectator)");
+    proto_r_names(r, s->name, "match_start.name");
+    s->sim_version = proto_r_u16(r, "match_start.sim_version");
+    s->rig_digest = proto_r_u64(r, "match_start.rig_digest");
+    s->setup_digest = proto_r_u64(r, "match_start.setup_digest");
+    s->options.rounds_to_win = proto_r_u8(r, "match_start.rounds_to_win");
+    s->options.round_ticks = proto_r_u16(r, "match_start.round_ticks");
+    s->options.health = proto_r_u16(r, "match_start.health");
+    s->options.seed = proto_r_u64(r, "match_start.seed");
+    s->input_delay = proto_r_u8(r, "match_start.input_delay");
+    s->lead_ticks = proto_r_u16(r, "match_start.lead_ticks");
+    s->tick = proto_r_u32(r, "match_start.tick");
+    for (int f = 0; f < MATCH_FIGHTERS; f++) {
+        s->loadout_count[f] = proto_r_u8(r, "match_start.loadout_count");
+        if (!proto_r_check(r, s->loadout_count[f] <= PROTO_LOADOUT_MAX, ERR_LIMIT,
+                           "match_start.loadout_count", "more attacks than a loadout holds"))
+            return;
+        for (unsigned i = 0; i < s->loadout_count[f]; i++)
+            proto_r_attack(r, &s->loadout[f][i]);
+    }
+}
+
+static void proto_w_result(ProtoWriter *w, const ProtoResult *res)
+{
+    proto_w_winner(w, res->winner, "result.winner");
+    proto_w_enum(w, res->outcome, PROTO_OUTCOME_UNFINISHED, "result.outcome");
+    proto_w_enum(w, res->reason, PROTO_END_NONE, "result.reason");
+    for (int f = 0; f < MATCH_FIGHTERS; f++)
+        proto_w_u8(w, res->rounds_won[f], "result.rounds_won");
+}
+
+static void proto_r_result(ProtoReader *r, ProtoResult *res)
+{
+    res->winner = proto_r_winner(r, "result.winner");
+    res->outcome = proto_r_enum(r, PROTO_OUTCOME_UNFINISHED, "result.outcome",
+                                "must be 0 (finished), 1 (forfeit) or 2 (unfinished)");
+    res->reason = proto_r_enum(r, PROTO_END_NONE, "result.reason",
+                               "must be 0 (ko), 1 (time), 2 (forfeit) or 3 (none)");
+    for (int f = 0; f < MATCH_FIGHTERS; f++)
+        res->rounds_won[f] = proto_r_u8(r, "result.rounds_won");
+}
+
+static void proto_w_end(ProtoWriter *w, const ProtoMatchEnd *m)
+{
+    proto_w_id(w, m->match_id, "match_end.match_id");
+    proto_w_result(w, &m->result);
+    proto_w_u32(w, m->ticks, "match_end.ticks");
+    proto_w_u64(w, m->final_hash, "match_end.final_hash");
+    proto_w_u32(w, m->worst_late_us, "match_end.worst_late_us");
+    for (int f = 0; f < MATCH_FIGHTERS; f++)
+        proto_w_u32(w, m->repeated[f], "match_end.repeated");
+    for (int f = 0; f < MATCH_FIGHTERS; f++)
+        proto_w_u32(w, m->late[f], "match_end.late");
+    proto_w_enum(w, m->stored, 1, "match_end.stored");
+    proto_w_str(w, m->text, PROTO_MAX_TEXT, "match_end.text");
+}
+
+static void proto_r_end(ProtoReader *r, ProtoMatchEnd *m)
+{
+    m->match_id = proto_r_id(r, "match_end.match_id");
+    proto_r_result(r, &m->result);
+    m->ticks = proto_r_u32(r, "match_end.ticks");
+    m->final_hash = proto_r_u64(r, "match_end.final_hash");
+    m->worst_late_us = proto_r_u32(r, "match_end.worst_late_us");
+    for (int f = 0; f < MATCH_FIGHTERS; f++)
+        m->repeated[f] = proto_r_u32(r, "match_end.repeated");
+    for (int f = 0; f < MATCH_FIGHTERS; f++)
+        m->late[f] = proto_r_u32(r, "match_end.late");
+    m->stored = proto_r_flag(r, "match_end.stored");
+    proto_r_str(r, m->text, PROTO_MAX_TEXT, "match_end.text");
+}
+
+static void proto_w_replay(ProtoWriter *w, const ProtoReplay *p)
+{
+    if (!w->rc && (p->total > REPLAY_MAX_BYTES || p->count > PROTO_REPLAY_CHUNK ||
+                   p->offset > p->total || p->count > p->total - p->offset))
+        w->rc =
+            err_set(w->e, ERR_INVALID, "replay: %u bytes at offset %u of %u break the chunk rules",
+                    p->count, p->offset, p->total);
+    proto_w_id(w, p->match_id, "replay.match_id");
+    proto_w_u32(w, p->total, "replay.total");
+    proto_w_u32(w, p->offset, "replay.offset");
+    proto_w_u16(w, p->count, "replay.count");
+    proto_w_bytes(w, p->bytes, w->rc ? 0 : p->count, "replay.bytes");
+}
+
+static void proto_r_replay(ProtoReader *r, ProtoReplay *p)
+{
+    p->match_id = proto_r_id(r, "replay.match_id");
+    p->total = proto_r_u32(r, "replay.total");
+    proto_r_check(r, p->total <= REPLAY_MAX_BYTES, ERR_LIMIT, "replay.total",
+                  "over the largest replay (REPLAY_MAX_BYTES)");
+    p->offset = proto_r_u32(r, "replay.offset");
+    proto_r_check(r, p->offset <= p->total, ERR_INVALID, "replay.offset", "past the blob's end");
+    p->count = proto_r_u16(r, "replay.count");
+    if (!proto_r_check(r, p->count <= PROTO_REPLAY_CHUNK, ERR_LIMIT, "replay.count",
+                       "over the chunk size cap") ||
+        !proto_r_check(r, p->count <= p->total - p->offset, ERR_INVALID, "replay.count",
+                       "runs past the blob's end"))
+        return;
+    proto_r_bytes(r, p->bytes, p->count, "replay.bytes");
+}
+
+static void proto_w_match_info(ProtoWriter *w, const ProtoMatchInfo *i)
+{
+    proto_w_id(w, i->match_id, "match.match_id");
+    proto_w_enum(w, i->live, 1, "match.live");
+    proto_w_names(w, i->name, "match.name");
+    proto_w_result(w, &i->result);
+    proto_w_u64(w, i->started_at, "match.started_at");
+    proto_w_u32(w, i->ticks, "match.ticks");
+    proto_w_u64(w, i->final_hash, "match.final_hash");
+    proto_w_u16(w, i->spectators, "match.spectators");
+}
+
+static void proto_r_match_info(ProtoReader *r, ProtoMatchInfo *i)
+{
+    i->match_id = proto_r_id(r, "match.match_id");
+    i->live = proto_r_flag(r, "match.live");
+    proto_r_names(r, i->name, "match.name");
+    proto_r_result(r, &i->result);
+    i->started_at = proto_r_u64(r, "match.started_at");
+    i->ticks = proto_r_u32(r, "match.ticks");
+    i->final_hash = proto_r_u64(r, "match.final_hash");
+    i->spectators = proto_r_u16(r, "match.spectators");
+}
+
 /* ---- messages ---- */
 
 int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *e)
@@ -409,13 +686,7 @@ int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *
         proto_w_stats(&w, &m->u.attack.stats);
         break;
     case PROTO_ATTACK_LIST:
-        if (!w.rc && (m->u.list.which > PROTO_LIST_SHARED || m->u.list.limit == 0 ||
-                      m->u.list.limit > PROTO_LIST_MAX))
-            w.rc = err_set(e, ERR_INVALID, "list: which %u or limit %u out of range",
-                           m->u.list.which, m->u.list.limit);
-        proto_w_u8(&w, m->u.list.which, "list.which");
-        proto_w_u64(&w, m->u.list.after_id, "list.after_id");
-        proto_w_u8(&w, m->u.list.limit, "list.limit");
+        proto_w_page(&w, &proto_attack_page, m->u.list.which, m->u.list.after_id, m->u.list.limit);
         break;
     case PROTO_ATTACK_LIST_OK:
         if (!w.rc && m->u.list_ok.count > PROTO_LIST_MAX)
@@ -440,6 +711,7 @@ int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *
         if (!w.rc && (m->u.input.count == 0 || m->u.input.count > PROTO_INPUT_HISTORY))
             w.rc = err_set(e, ERR_INVALID, "input.count: %u is not 1 .. %d", m->u.input.count,
                            PROTO_INPUT_HISTORY);
+        proto_w_id(&w, m->u.input.match_id, "input.match_id");
         proto_w_u32(&w, m->u.input.tick, "input.tick");
         proto_w_u8(&w, m->u.input.count, "input.count");
         for (unsigned i = 0; !w.rc && i < m->u.input.count; i++) {
@@ -448,6 +720,37 @@ int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *
             proto_w_u8(&w, m->u.input.input[i], "input.input");
         }
         break;
+    case PROTO_QUEUE: proto_w_queue(&w, &m->u.queue); break;
+    case PROTO_MATCH_START: proto_w_start(&w, &m->u.start); break;
+    case PROTO_SNAPSHOT:
+        proto_w_id(&w, m->u.snapshot.match_id, "snapshot.match_id");
+        proto_w_u32(&w, m->u.snapshot.tick, "snapshot.tick");
+        proto_w_u64(&w, m->u.snapshot.hash, "snapshot.hash");
+        for (int f = 0; f < MATCH_FIGHTERS; f++)
+            proto_w_u32(&w, m->u.snapshot.input_next[f], "snapshot.input_next");
+        proto_w_bytes(&w, m->u.snapshot.state, PROTO_STATE_BYTES, "snapshot.state");
+        break;
+    case PROTO_MATCH_END: proto_w_end(&w, &m->u.end); break;
+    case PROTO_REPLAY_GET:
+        proto_w_id(&w, m->u.replay_get.match_id, "replay_get.match_id");
+        proto_w_u32(&w, m->u.replay_get.offset, "replay_get.offset");
+        break;
+    case PROTO_REPLAY: proto_w_replay(&w, &m->u.replay); break;
+    case PROTO_MATCH_LIST:
+        proto_w_page(&w, &proto_match_page, m->u.match_list.which, m->u.match_list.before_id,
+                     m->u.match_list.limit);
+        break;
+    case PROTO_MATCH_LIST_OK:
+        if (!w.rc && m->u.match_list_ok.count > PROTO_MATCH_LIST_MAX)
+            w.rc = err_set(e, ERR_INVALID, "match_list_ok.count: %u is over %d",
+                           m->u.match_list_ok.count, PROTO_MATCH_LIST_MAX);
+        proto_w_id(&w, m->u.match_list_ok.next_before, "match_list_ok.next_before");
+        proto_w_u8(&w, m->u.match_list_ok.count, "match_list_ok.count");
+        for (unsigned i = 0; !w.rc && i < m->u.match_list_ok.count; i++)
+            proto_w_match_info(&w, &m->u.match_list_ok.entry[i]);
+        break;
+    case PROTO_WATCH: proto_w_id(&w, m->u.watch.id, "watch.match_id"); break;
+    case PROTO_LEAVE: break;
     default:
         if (!w.rc)
             w.rc = err_set(e, ERR_INVALID, "type %u has no encoding", m->type);
@@ -542,14 +845,8 @@ int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
         proto_r_stats(&r, &m->u.attack.stats);
         break;
     case PROTO_ATTACK_LIST:
-        m->u.list.which = proto_r_u8(&r, "list.which");
-        proto_r_check(&r, m->u.list.which <= PROTO_LIST_SHARED, ERR_INVALID, "list.which",
-                      "must be 0 (mine) or 1 (shared)");
-        m->u.list.after_id = proto_r_id(&r, "list.after_id");
-        m->u.list.limit = proto_r_u8(&r, "list.limit");
-        proto_r_check(&r, m->u.list.limit >= 1, ERR_INVALID, "list.limit", "must be at least 1");
-        proto_r_check(&r, m->u.list.limit <= PROTO_LIST_MAX, ERR_LIMIT, "list.limit",
-                      "over the page size cap");
+        proto_r_page(&r, &proto_attack_page, &m->u.list.which, &m->u.list.after_id,
+                     &m->u.list.limit);
         break;
     case PROTO_ATTACK_LIST_OK:
         m->u.list_ok.next_after = proto_r_id(&r, "list_ok.next_after");
@@ -571,6 +868,7 @@ int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
     case PROTO_LOADOUT_SET:
     case PROTO_LOADOUT: proto_r_loadout(&r, &m->u.loadout); break;
     case PROTO_INPUT:
+        m->u.input.match_id = proto_r_id(&r, "input.match_id");
         m->u.input.tick = proto_r_u32(&r, "input.tick");
         m->u.input.count = proto_r_u8(&r, "input.count");
         proto_r_check(&r, m->u.input.count >= 1, ERR_INVALID, "input.count", "must be at least 1");
@@ -583,6 +881,37 @@ int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
                           "input.input", "reserved bit 7 set");
         }
         break;
+    case PROTO_QUEUE: proto_r_queue(&r, &m->u.queue); break;
+    case PROTO_MATCH_START: proto_r_start(&r, &m->u.start); break;
+    case PROTO_SNAPSHOT:
+        m->u.snapshot.match_id = proto_r_id(&r, "snapshot.match_id");
+        m->u.snapshot.tick = proto_r_u32(&r, "snapshot.tick");
+        m->u.snapshot.hash = proto_r_u64(&r, "snapshot.hash");
+        for (int f = 0; f < MATCH_FIGHTERS; f++)
+            m->u.snapshot.input_next[f] = proto_r_u32(&r, "snapshot.input_next");
+        proto_r_bytes(&r, m->u.snapshot.state, PROTO_STATE_BYTES, "snapshot.state");
+        break;
+    case PROTO_MATCH_END: proto_r_end(&r, &m->u.end); break;
+    case PROTO_REPLAY_GET:
+        m->u.replay_get.match_id = proto_r_id(&r, "replay_get.match_id");
+        m->u.replay_get.offset = proto_r_u32(&r, "replay_get.offset");
+        break;
+    case PROTO_REPLAY: proto_r_replay(&r, &m->u.replay); break;
+    case PROTO_MATCH_LIST:
+        proto_r_page(&r, &proto_match_page, &m->u.match_list.which, &m->u.match_list.before_id,
+                     &m->u.match_list.limit);
+        break;
+    case PROTO_MATCH_LIST_OK:
+        m->u.match_list_ok.next_before = proto_r_id(&r, "match_list_ok.next_before");
+        m->u.match_list_ok.count = proto_r_u8(&r, "match_list_ok.count");
+        if (!proto_r_check(&r, m->u.match_list_ok.count <= PROTO_MATCH_LIST_MAX, ERR_LIMIT,
+                           "match_list_ok.count", "over the page size cap"))
+            break;
+        for (unsigned i = 0; i < m->u.match_list_ok.count; i++)
+            proto_r_match_info(&r, &m->u.match_list_ok.entry[i]);
+        break;
+    case PROTO_WATCH: m->u.watch.id = proto_r_id(&r, "watch.match_id"); break;
+    case PROTO_LEAVE: break;
     default:
         return err_set(e, ERR_NOTFOUND, "type %u is not a message this protocol defines", m->type);
     }
@@ -622,6 +951,10 @@ const char *proto_type_name(int type)
     case PROTO_MATCH_END: return "match_end";
     case PROTO_REPLAY_GET: return "replay_get";
     case PROTO_REPLAY: return "replay";
+    case PROTO_MATCH_LIST: return "match_list";
+    case PROTO_MATCH_LIST_OK: return "match_list_ok";
+    case PROTO_WATCH: return "watch";
+    case PROTO_LEAVE: return "leave";
     default: return "unknown";
     }
 }
@@ -629,9 +962,9 @@ const char *proto_type_name(int type)
 const char *proto_code_name(int code)
 {
     static const char *const names[PROTO_CODE_COUNT] = {
-        "unknown",   "malformed",  "version", "unknown_type", "state",    "not_logged_in",
-        "bad_login", "name_taken", "invalid", "range",        "limit",    "not_found",
-        "denied",    "rate",       "storage", "internal",     "no_player"};
+        "unknown",   "malformed",  "version", "unknown_type", "state",     "not_logged_in",
+        "bad_login", "name_taken", "invalid", "range",        "limit",     "not_found",
+        "denied",    "rate",       "storage", "internal",     "no_player", "busy"};
     return code > 0 && code < PROTO_CODE_COUNT ? names[code] : "unknown";
 }
 
@@ -660,7 +993,8 @@ int proto_code_to_err(int code)
     case PROTO_E_VERSION: return ERR_VERSION;
     case PROTO_E_STATE:
     case PROTO_E_NOT_LOGGED_IN:
-    case PROTO_E_RATE: return ERR_STATE;
+    case PROTO_E_RATE:
+    case PROTO_E_BUSY: return ERR_STATE;
     case PROTO_E_BAD_LOGIN:
     case PROTO_E_DENIED: return ERR_DENIED;
     case PROTO_E_NAME_TAKEN: return ERR_LIMIT;
@@ -684,7 +1018,12 @@ int proto_is_request(int type)
     case PROTO_ATTACK_LIST:
     case PROTO_ATTACK_DELETE:
     case PROTO_LOADOUT_SET:
-    case PROTO_LOADOUT_GET: return 1;
+    case PROTO_LOADOUT_GET:
+    case PROTO_QUEUE:
+    case PROTO_REPLAY_GET:
+    case PROTO_MATCH_LIST:
+    case PROTO_WATCH:
+    case PROTO_LEAVE: return 1;
     default: return 0;
     }
 }

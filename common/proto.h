@@ -7,7 +7,8 @@
  * before anything it counts is read; no byte may follow the last field. A
  * request's id is chosen by the client and echoed in the reply (an ok reply or
  * PROTO_ERROR), so a client may keep several requests in flight. Messages that
- * are not requests (input) carry 0. A request that changes data (a write:
+ * are not requests or their replies (inputs, and the server's pushes:
+ * match_start, snapshot, match_end) carry 0. A request that changes data (a write:
  * attack_save, attack_delete, loadout_set) also carries a write id right after
  * the header, which the server remembers per player so that a retry gets the
  * first answer instead of doing the write twice. docs/protocol.md describes
@@ -24,6 +25,8 @@
 #include "attack.h"
 #include "err.h"
 #include "input.h"
+#include "match.h"
+#include "replay.h"
 
 #include <stddef.h>
 #include <stdint.h>
@@ -31,8 +34,10 @@
 /* Bumped whenever a message changes shape; exchanged in the hello, whose own
  * layout (version, software, software_version) never changes, so that a server
  * can tell a client of any version which version it speaks. 2: key pairs
- * instead of tokens, write ids, privacy "keep", stats in list entries. */
-#define PROTO_VERSION 2
+ * instead of tokens, write ids, privacy "keep", stats in list entries. 3:
+ * matches (queue, match start and end, snapshots, spectators, replays, match
+ * lists), the match id in an input, the busy code. */
+#define PROTO_VERSION 3
 
 /* ENet channels: requests and replies in order and reliably; per-tick traffic
  * unreliable and sequenced (a late input or snapshot is worth nothing). */
@@ -53,6 +58,11 @@
 #define PROTO_LIST_MAX 50        /* attacks in one list page */
 #define PROTO_LOADOUT_MAX 4      /* attacks in a loadout's chain */
 #define PROTO_INPUT_HISTORY 8    /* inputs in one input message, newest first */
+#define PROTO_MAX_FIGHTER 32     /* a fighter's name in a match: a player's, or "bot:NAME" */
+#define PROTO_MAX_BOT 24         /* a stock bot script's name ("aggressive") */
+#define PROTO_MATCH_LIST_MAX 32  /* matches in one list page */
+#define PROTO_REPLAY_CHUNK 7168  /* replay bytes in one replay message */
+#define PROTO_STATE_BYTES ((size_t)MATCH_STATE_BYTES) /* a snapshot's serialised MatchState */
 
 /* What register and login sign: PROTO_AUTH_DOMAIN, the message type, the
  * connection's challenge, the name (u8 length, bytes) and, for register, the
@@ -85,15 +95,18 @@ typedef enum ProtoType {
     PROTO_LOADOUT_SET = 16,
     PROTO_LOADOUT_GET = 17,
     PROTO_LOADOUT = 18,
-    /* Matches (the combat and replay issues). Reserved now so the numbering
-     * never shifts; only the input message is defined yet. */
-    PROTO_QUEUE = 32,
-    PROTO_MATCH_START = 33,
-    PROTO_INPUT = 34,
-    PROTO_SNAPSHOT = 35,
-    PROTO_MATCH_END = 36,
-    PROTO_REPLAY_GET = 37,
-    PROTO_REPLAY = 38
+    /* Matches and replays (protocol 3). */
+    PROTO_QUEUE = 32,       /* find a match: against a player or a server bot */
+    PROTO_MATCH_START = 33, /* server push: a match begins (or you begin watching it) */
+    PROTO_INPUT = 34,       /* channel 1: a fighter's last inputs */
+    PROTO_SNAPSHOT = 35,    /* channel 1, server push: the state after a tick */
+    PROTO_MATCH_END = 36,   /* server push: the result, once stored */
+    PROTO_REPLAY_GET = 37,  /* a stored match's replay blob, a chunk at a time */
+    PROTO_REPLAY = 38,
+    PROTO_MATCH_LIST = 39, /* live matches, your matches, recent matches */
+    PROTO_MATCH_LIST_OK = 40,
+    PROTO_WATCH = 41, /* spectate a live match */
+    PROTO_LEAVE = 42  /* leave the queue, stop watching, or concede the match */
 } ProtoType;
 
 /* Error codes carried by PROTO_ERROR. Numbers are forever. */
@@ -113,9 +126,10 @@ typedef enum ProtoCode {
     PROTO_E_RATE = 13,      /* too many requests: slow down */
     PROTO_E_STORAGE = 14,   /* the database failed; nothing was changed */
     PROTO_E_INTERNAL = 15,  /* a server bug */
-    PROTO_E_NO_PLAYER = 16  /* login with a name no player has on this server */
+    PROTO_E_NO_PLAYER = 16, /* login with a name no player has on this server */
+    PROTO_E_BUSY = 17       /* the server's storage is behind: nothing was done, try again */
 } ProtoCode;
-#define PROTO_CODE_COUNT 17 /* one past the last code */
+#define PROTO_CODE_COUNT 18 /* one past the last code */
 
 /* An attack's privacy in a save: keep what it has (an update; a new attack is
  * shared), shared with every player, or private (for others it does not exist). */
@@ -227,10 +241,129 @@ typedef struct ProtoLoadout {
 } ProtoLoadout; /* PROTO_LOADOUT_SET and PROTO_LOADOUT */
 
 typedef struct ProtoInput {
+    uint64_t match_id;                  /* the match this fighter is in */
     uint32_t tick;                      /* the tick of input[0] */
     uint8_t count;                      /* 1 .. PROTO_INPUT_HISTORY */
     uint8_t input[PROTO_INPUT_HISTORY]; /* input[k] is for tick - k; PROTO_IN_* bits */
 } ProtoInput;
+
+/* Who a queue request wants to fight. */
+typedef enum ProtoQueueMode {
+    PROTO_QUEUE_PLAYER = 0, /* the next player who queues with the same rules */
+    PROTO_QUEUE_BOT = 1     /* a server bot running a stock script, at once */
+} ProtoQueueMode;
+
+typedef struct ProtoQueue {
+    uint8_t mode;                /* ProtoQueueMode */
+    char bot[PROTO_MAX_BOT + 1]; /* PROTO_QUEUE_BOT: the stock script ("counter"); else "" */
+    uint8_t rounds_to_win;       /* 0: the server's default (best of three); else 1 .. 3 */
+    uint8_t round_seconds;       /* 0: the default 60 s; else 1 .. 99 */
+    ProtoLoadout loadout;        /* count 0: the player's stored loadout */
+} ProtoQueue;
+
+/* How a match came out (ProtoMatchEnd.outcome; replay.h's ReplayOutcome). */
+enum {
+    PROTO_OUTCOME_FINISHED = REPLAY_FINISHED,    /* played to its end */
+    PROTO_OUTCOME_FORFEIT = REPLAY_FORFEIT,      /* a fighter left, went silent or conceded */
+    PROTO_OUTCOME_UNFINISHED = REPLAY_UNFINISHED /* stopped without a result (server stopping) */
+};
+
+/* What ended it (ProtoMatchEnd.reason): the deciding round's MatchEnd, or none. */
+enum {
+    PROTO_END_KO = MATCH_END_KO,
+    PROTO_END_TIME = MATCH_END_TIME,
+    PROTO_END_FORFEIT = MATCH_END_FORFEIT,
+    PROTO_END_NONE = 3
+};
+
+#define PROTO_SIDE_SPECTATOR 2 /* ProtoMatchStart.side of a spectator */
+
+typedef struct ProtoMatchStart {
+    uint64_t match_id;
+    uint8_t side; /* 0 or 1: you are this fighter; 2: watching */
+    char name[MATCH_FIGHTERS][PROTO_MAX_FIGHTER + 1]; /* "alice", "bot:counter" */
+    uint16_t sim_version;                             /* RULES_SIM_VERSION of the server */
+    uint64_t rig_digest;                              /* rig_digest of its rig */
+    uint64_t setup_digest;                 /* MatchSetup.digest: check yours against it */
+    MatchOptions options;                  /* resolved: no zeros */
+    uint8_t input_delay;                   /* ticks between an input's making and its tick */
+    uint16_t lead_ticks;                   /* ticks until tick 0 is stepped; 0 once running */
+    uint32_t tick;                         /* the match's tick now (0 at the start) */
+    uint8_t loadout_count[MATCH_FIGHTERS]; /* 1 .. PROTO_LOADOUT_MAX each */
+    Attack loadout[MATCH_FIGHTERS][PROTO_LOADOUT_MAX]; /* the attacks as played */
+} ProtoMatchStart;
+
+typedef struct ProtoSnapshot {
+    uint64_t match_id;
+    uint32_t tick;                       /* the state's tick */
+    uint64_t hash;                       /* match_hash of the state */
+    uint32_t input_next[MATCH_FIGHTERS]; /* one past the newest tick with that fighter's input
+                                            held, 0 if none */
+    uint8_t state[PROTO_STATE_BYTES];    /* match_serialize; check it with match_deserialize */
+} ProtoSnapshot;
+
+/* How a match came out: in match_end and in match lists. */
+typedef struct ProtoResult {
+    int8_t winner;   /* 0, 1, or -1 (a draw, or nobody) */
+    uint8_t outcome; /* PROTO_OUTCOME_* */
+    uint8_t reason;  /* PROTO_END_* */
+    uint8_t rounds_won[MATCH_FIGHTERS];
+} ProtoResult;
+
+typedef struct ProtoMatchEnd {
+    uint64_t match_id;
+    ProtoResult result;
+    uint32_t ticks;                    /* ticks played */
+    uint64_t final_hash;               /* match_hash after the last tick */
+    uint32_t worst_late_us;            /* the server's worst tick lateness in the match */
+    uint32_t repeated[MATCH_FIGHTERS]; /* ticks stepped with no input: the last repeated */
+    uint32_t late[MATCH_FIGHTERS];     /* input messages that came after their ticks */
+    uint8_t stored;                    /* 1: the replay is stored under match_id */
+    char text[PROTO_MAX_TEXT + 1];     /* for a person: "alice wins 2-1 by KO" */
+} ProtoMatchEnd;
+
+typedef struct ProtoReplayGet {
+    uint64_t match_id;
+    uint32_t offset; /* the first byte wanted */
+} ProtoReplayGet;
+
+typedef struct ProtoReplay {
+    uint64_t match_id;
+    uint32_t total;  /* the blob's size, at most REPLAY_MAX_BYTES */
+    uint32_t offset; /* of bytes[0] */
+    uint16_t count;  /* 0 .. PROTO_REPLAY_CHUNK; offset + count <= total */
+    uint8_t bytes[PROTO_REPLAY_CHUNK];
+} ProtoReplay;
+
+/* Which matches a list asks for. */
+typedef enum ProtoMatchWhich {
+    PROTO_MATCHES_LIVE = 0,  /* being played now (watch them) */
+    PROTO_MATCHES_MINE = 1,  /* stored matches the caller fought in */
+    PROTO_MATCHES_RECENT = 2 /* every stored match */
+} ProtoMatchWhich;
+
+typedef struct ProtoMatchList {
+    uint8_t which;      /* ProtoMatchWhich */
+    uint64_t before_id; /* only ids below this one, newest first; 0 from the newest */
+    uint8_t limit;      /* 1 .. PROTO_MATCH_LIST_MAX */
+} ProtoMatchList;
+
+typedef struct ProtoMatchInfo {
+    uint64_t match_id;
+    uint8_t live; /* 1: being played (no result yet: winner -1, unfinished, none); 0: stored */
+    char name[MATCH_FIGHTERS][PROTO_MAX_FIGHTER + 1];
+    ProtoResult result;
+    uint64_t started_at; /* Unix time, seconds */
+    uint32_t ticks;      /* the length (live: so far) */
+    uint64_t final_hash;
+    uint16_t spectators; /* live only */
+} ProtoMatchInfo;
+
+typedef struct ProtoMatchListOk {
+    uint64_t next_before; /* the before_id of the next page, 0 at the end */
+    uint8_t count;
+    ProtoMatchInfo entry[PROTO_MATCH_LIST_MAX];
+} ProtoMatchListOk;
 
 typedef struct ProtoMsg {
     uint8_t type; /* ProtoType */
@@ -250,6 +383,15 @@ typedef struct ProtoMsg {
         ProtoAttackListOk list_ok;
         ProtoLoadout loadout;
         ProtoInput input;
+        ProtoQueue queue;
+        ProtoMatchStart start;
+        ProtoSnapshot snapshot;
+        ProtoMatchEnd end;
+        ProtoReplayGet replay_get;
+        ProtoReplay replay;
+        ProtoMatchList match_list;
+        ProtoMatchListOk match_list_ok;
+        ProtoId watch; /* PROTO_WATCH: the match id */
     } u;
 } ProtoMsg;
 

@@ -261,16 +261,22 @@ static void old_client_hello(uint16_t version, const char *software, char *text,
 static void test_old_client_is_told(void **state)
 {
     (void)state;
-    char text[PROTO_MAX_TEXT + 1];
+    char text[PROTO_MAX_TEXT + 1], want[PROTO_MAX_TEXT + 1];
     old_client_hello(1, "fight-bot", text, sizeof text);
-    assert_string_equal(text, "this server speaks protocol 2, the client protocol 1: update "
-                              "fight-bot");
-    old_client_hello(1, "evil\x1b[2J", text, sizeof text);
-    assert_string_equal(text, "this server speaks protocol 2, the client protocol 1: update the "
-                              "client");
-    old_client_hello(3, "fight", text, sizeof text);
-    assert_string_equal(text, "this server speaks protocol 2, the client protocol 3: update "
-                              "fightd");
+    snprintf(want, sizeof want,
+             "this server speaks protocol %d, the client protocol 1: update fight-bot",
+             PROTO_VERSION);
+    assert_string_equal(text, want);
+    old_client_hello(PROTO_VERSION - 1, "evil\x1b[2J", text, sizeof text);
+    snprintf(want, sizeof want,
+             "this server speaks protocol %d, the client protocol %d: update the client",
+             PROTO_VERSION, PROTO_VERSION - 1);
+    assert_string_equal(text, want);
+    old_client_hello(PROTO_VERSION + 1, "fight", text, sizeof text);
+    snprintf(want, sizeof want,
+             "this server speaks protocol %d, the client protocol %d: update fightd", PROTO_VERSION,
+             PROTO_VERSION + 1);
+    assert_string_equal(text, want);
 }
 
 /* ---- privacy ---- */

@@ -391,9 +391,11 @@ static void test_garbage(void **state)
     expect_bytes(&bad, "trailing bytes", buf, len + 1, 0x8001, PROTO_E_MALFORMED);
     buf[0] = 200;
     expect_bytes(&bad, "unknown message type", buf, len, 0x8001, PROTO_E_UNKNOWN_TYPE);
-    buf[0] = PROTO_SNAPSHOT;
-    expect_bytes(&bad, "reserved message type", buf, PROTO_HEADER_BYTES, 0x8001,
+    buf[0] = 25; /* a number between the attack and the match messages, never assigned */
+    expect_bytes(&bad, "unassigned message type", buf, PROTO_HEADER_BYTES, 0x8001,
                  PROTO_E_UNKNOWN_TYPE);
+    m = msg(PROTO_SNAPSHOT);
+    expect_msg(&bad, "a server's snapshot sent as a request", &m, PROTO_E_UNKNOWN_TYPE);
     m = msg(PROTO_OK);
     expect_msg(&bad, "a reply sent as a request", &m, PROTO_E_UNKNOWN_TYPE);
     uint8_t empty[1] = {PROTO_HELLO};

@@ -6,7 +6,7 @@
 
 #include "proto.h"
 
-#define PROTO_SAMPLES_MAX 32
+#define PROTO_SAMPLES_MAX 48
 
 /* Fills out[0..n) and returns n. */
 int proto_samples(ProtoMsg *out, int max);

@@ -40,12 +40,16 @@ static int decode_exact(const uint8_t *bytes, size_t len, ProtoMsg *m, Err *e)
 static void test_every_type_has_a_sample(void **state)
 {
     (void)state;
-    static const int types[] = {
-        PROTO_HELLO,          PROTO_HELLO_OK,      PROTO_ERROR,    PROTO_REGISTER,
-        PROTO_REGISTER_OK,    PROTO_LOGIN,         PROTO_LOGIN_OK, PROTO_ATTACK_SAVE,
-        PROTO_ATTACK_SAVED,   PROTO_ATTACK_GET,    PROTO_ATTACK,   PROTO_ATTACK_LIST,
-        PROTO_ATTACK_LIST_OK, PROTO_ATTACK_DELETE, PROTO_OK,       PROTO_LOADOUT_SET,
-        PROTO_LOADOUT_GET,    PROTO_LOADOUT,       PROTO_INPUT};
+    static const int types[] = {PROTO_HELLO,          PROTO_HELLO_OK,      PROTO_ERROR,
+                                PROTO_REGISTER,       PROTO_REGISTER_OK,   PROTO_LOGIN,
+                                PROTO_LOGIN_OK,       PROTO_ATTACK_SAVE,   PROTO_ATTACK_SAVED,
+                                PROTO_ATTACK_GET,     PROTO_ATTACK,        PROTO_ATTACK_LIST,
+                                PROTO_ATTACK_LIST_OK, PROTO_ATTACK_DELETE, PROTO_OK,
+                                PROTO_LOADOUT_SET,    PROTO_LOADOUT_GET,   PROTO_LOADOUT,
+                                PROTO_INPUT,          PROTO_QUEUE,         PROTO_MATCH_START,
+                                PROTO_SNAPSHOT,       PROTO_MATCH_END,     PROTO_REPLAY_GET,
+                                PROTO_REPLAY,         PROTO_MATCH_LIST,    PROTO_MATCH_LIST_OK,
+                                PROTO_WATCH,          PROTO_LEAVE};
     for (size_t t = 0; t < sizeof types / sizeof types[0]; t++) {
         int found = 0;
         for (int i = 0; i < nsamples; i++)
@@ -161,6 +165,11 @@ static void test_every_corruption_is_clean(void **state)
     for (int i = 0; i < nsamples; i++) {
         size_t len = encode_or_fail(&samples[i], buf);
         for (size_t pos = 0; pos < len; pos++) {
+            /* A long message (a replay chunk, a match list) is corrupted all
+             * through its first 512 bytes and its last 64, and at every
+             * seventh byte between: its fields repeat. */
+            if (len > 1024 && pos >= 512 && pos + 64 < len && pos % 7 != 0)
+                continue;
             uint8_t orig = buf[pos];
             for (int v = 0; v < 256; v++) {
                 if (v == orig)
@@ -236,8 +245,8 @@ static void test_specific_rejections(void **state)
     /* Unknown and reserved types. */
     uint8_t unknown[PROTO_HEADER_BYTES] = {200, 1, 0, 0, 0};
     assert_int_equal(decode_exact(unknown, sizeof unknown, &out, &e), ERR_NOTFOUND);
-    uint8_t reserved[PROTO_HEADER_BYTES] = {PROTO_SNAPSHOT, 1, 0, 0, 0};
-    assert_int_equal(decode_exact(reserved, sizeof reserved, &out, &e), ERR_NOTFOUND);
+    uint8_t unassigned[PROTO_HEADER_BYTES] = {25, 1, 0, 0, 0}; /* a hole in the numbering */
+    assert_int_equal(decode_exact(unassigned, sizeof unassigned, &out, &e), ERR_NOTFOUND);
     uint8_t zero[PROTO_HEADER_BYTES] = {0, 1, 0, 0, 0};
     assert_int_equal(decode_exact(zero, sizeof zero, &out, &e), ERR_NOTFOUND);
 
@@ -246,14 +255,83 @@ static void test_specific_rejections(void **state)
     buf[PROTO_HEADER_BYTES + 7] = 0x80;
     assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
 
-    /* Input bit 7, an empty history, a too long one. */
+    /* Input bit 7, an empty history, a too long one, a match id of 2^63.
+     * After the header: match id (8), tick (4), count (1), the inputs. */
     len = sample_bytes(PROTO_INPUT, buf, &m);
-    buf[PROTO_HEADER_BYTES + 5] = 0x80;
+    buf[PROTO_HEADER_BYTES + 13] = 0x80;
     assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
     len = sample_bytes(PROTO_INPUT, buf, &m);
-    buf[PROTO_HEADER_BYTES + 4] = 0;
+    buf[PROTO_HEADER_BYTES + 12] = 0;
     assert_true(decode_exact(buf, len, &out, &e) < 0);
-    buf[PROTO_HEADER_BYTES + 4] = PROTO_INPUT_HISTORY + 1;
+    buf[PROTO_HEADER_BYTES + 12] = PROTO_INPUT_HISTORY + 1;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_LIMIT);
+    len = sample_bytes(PROTO_INPUT, buf, &m);
+    buf[PROTO_HEADER_BYTES + 7] = 0x80;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "match_id"));
+
+    /* Matches. A queue of another mode, a bot name against a player, no bot
+     * name against a bot. */
+    len = sample_bytes(PROTO_QUEUE, buf, &m);
+    buf[PROTO_HEADER_BYTES] = 2;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "queue.mode"));
+    buf[PROTO_HEADER_BYTES] = PROTO_QUEUE_PLAYER; /* with the bot's name still there */
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "queue.bot"));
+    memset(&m, 0, sizeof m);
+    m.type = PROTO_QUEUE;
+    m.u.queue.mode = PROTO_QUEUE_BOT;
+    assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
+    m.u.queue.mode = PROTO_QUEUE_PLAYER;
+    len = encode_or_fail(&m, buf);
+    buf[PROTO_HEADER_BYTES] = PROTO_QUEUE_BOT;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    /* A spectator is side 2, nothing is side 3; a loadout of five. */
+    len = sample_bytes(PROTO_MATCH_START, buf, &m);
+    buf[PROTO_HEADER_BYTES + 8] = 3;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "side"));
+    /* A winner of 2, an outcome or reason past the last, stored not a flag.
+     * After the header: match id (8), winner, outcome, reason. */
+    len = sample_bytes(PROTO_MATCH_END, buf, &m);
+    buf[PROTO_HEADER_BYTES + 8] = 2;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "winner"));
+    len = sample_bytes(PROTO_MATCH_END, buf, &m);
+    buf[PROTO_HEADER_BYTES + 9] = PROTO_OUTCOME_UNFINISHED + 1;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    len = sample_bytes(PROTO_MATCH_END, buf, &m);
+    buf[PROTO_HEADER_BYTES + 10] = PROTO_END_NONE + 1;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    /* Replay chunks: over the cap, past the blob's end, a blob over the
+     * largest replay. After the header: match id (8), total (4), offset (4),
+     * count (2). */
+    len = sample_bytes(PROTO_REPLAY, buf, &m);
+    buf[PROTO_HEADER_BYTES + 16] = (uint8_t)((PROTO_REPLAY_CHUNK + 1) & 0xFF);
+    buf[PROTO_HEADER_BYTES + 17] = (uint8_t)((PROTO_REPLAY_CHUNK + 1) >> 8);
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_LIMIT);
+    len = sample_bytes(PROTO_REPLAY, buf, &m);
+    buf[PROTO_HEADER_BYTES + 8] = 10; /* total: 10 + 256 * the old high byte */
+    buf[PROTO_HEADER_BYTES + 9] = 0;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    len = sample_bytes(PROTO_REPLAY, buf, &m);
+    buf[PROTO_HEADER_BYTES + 11] = 0x01; /* total 16 MiB and more */
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_LIMIT);
+    memset(&m, 0, sizeof m);
+    m.type = PROTO_REPLAY;
+    m.u.replay.total = 10;
+    m.u.replay.offset = 8;
+    m.u.replay.count = 3;
+    assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
+    /* A list of which 3, of 0 or too many. */
+    len = sample_bytes(PROTO_MATCH_LIST, buf, &m);
+    buf[PROTO_HEADER_BYTES] = 3;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    len = sample_bytes(PROTO_MATCH_LIST, buf, &m);
+    buf[len - 1] = 0;
+    assert_int_equal(decode_exact(buf, len, &out, &e), ERR_INVALID);
+    buf[len - 1] = PROTO_MATCH_LIST_MAX + 1;
     assert_int_equal(decode_exact(buf, len, &out, &e), ERR_LIMIT);
 
     /* A loadout of five, a page of zero or too many. */
@@ -329,7 +407,7 @@ static void test_encoder_refuses_what_decoder_would(void **state)
     assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), 0);
     m.u.save.privacy = 3;
     assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
-    m.type = PROTO_SNAPSHOT;
+    m.type = 25; /* no message of this number */
     assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
     /* A buffer too small. */
     memset(&m, 0, sizeof m);
@@ -437,6 +515,16 @@ static void test_names_and_codes(void **state)
     assert_true(proto_is_request(PROTO_ATTACK_SAVE));
     assert_false(proto_is_request(PROTO_ATTACK_SAVED));
     assert_false(proto_is_request(PROTO_INPUT));
+    assert_true(proto_is_request(PROTO_QUEUE));
+    assert_true(proto_is_request(PROTO_WATCH));
+    assert_true(proto_is_request(PROTO_LEAVE));
+    assert_true(proto_is_request(PROTO_REPLAY_GET));
+    assert_true(proto_is_request(PROTO_MATCH_LIST));
+    assert_false(proto_is_request(PROTO_SNAPSHOT));
+    assert_false(proto_is_request(PROTO_MATCH_START));
+    assert_false(proto_is_request(PROTO_MATCH_END));
+    assert_false(proto_is_request(PROTO_REPLAY));
+    assert_false(proto_is_write(PROTO_QUEUE));
     assert_true(proto_is_write(PROTO_ATTACK_SAVE));
     assert_true(proto_is_write(PROTO_ATTACK_DELETE));
     assert_true(proto_is_write(PROTO_LOADOUT_SET));
