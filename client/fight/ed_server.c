@@ -39,20 +39,15 @@ int ed_server_poll(EdServer *s)
 {
     if (!s->online)
         return 0;
-    ENetEvent ev;
-    while (enet_host_service(s->net.host, &ev, 0) > 0) {
-        if (ev.type == ENET_EVENT_TYPE_RECEIVE) {
-            enet_packet_destroy(ev.packet); /* a reply that came after its deadline */
-        } else if (ev.type == ENET_EVENT_TYPE_DISCONNECT) {
-            s->net.connected = 0;
-            ed_server_close(s);
-            snprintf(s->status, sizeof s->status,
-                     "offline: %s closed the connection or stopped answering; working on files",
-                     s->address);
-            return 1;
-        }
-    }
-    return 0;
+    /* The client library's poll: it answers ENet's pings and notices a
+     * server that went away, without waiting. */
+    if (cl_poll(&s->net, 0, NULL) >= 0)
+        return 0;
+    ed_server_close(s);
+    snprintf(s->status, sizeof s->status,
+             "offline: %s closed the connection or stopped answering; working on files",
+             s->address);
+    return 1;
 }
 
 static int ed_server_ready(EdServer *s, Err *e)

@@ -4,12 +4,14 @@
  * then those others share), save, load, delete, and the loadout.
  *
  * ed_server_poll, once a frame, keeps the connection alive while the
- * player poses (ENet needs its pings answered). Calls block, but never for long: the connection and
- * every reply have a deadline of ED_SERVER_TIMEOUT_MS, so a server that is down or stops answering
- * costs the window at most that, once. A network failure (ERR_IO) closes the connection and puts
- * the editor offline: it keeps working on files and says so (status), and ed_server_connect tries
- * again. The server's refusals (a rule broken, not yours) are its verdict and keep the connection.
- * When the client library goes non-blocking, this file is what changes.
+ * player poses (ENet needs its pings answered): the client library's cl_poll,
+ * which never waits. Calls block (the library's blocking calls), but never for long: the connection
+ * and every reply have a deadline of ED_SERVER_TIMEOUT_MS, so a server that is down or stops
+ * answering costs the window at most that, once. A network failure (ERR_IO) closes the connection
+ * and puts the editor offline: it keeps working on files and says so (status), and
+ * ed_server_connect tries again. The server's refusals (a rule broken, not yours) are its verdict
+ * and keep the connection. Moving them onto the library's request handles (cl_request, cl_reply) is
+ * what would make the editor never wait at all.
  */
 #ifndef FIGHT_ED_SERVER_H
 #define FIGHT_ED_SERVER_H

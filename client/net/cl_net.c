@@ -1,4 +1,6 @@
-/* cl_net: connecting to fightd and making requests (see cl_net.h). */
+/* cl_net: connecting to fightd, the non-blocking core (the poll, request
+ * handles, the pacing outbox, the inbox) and the blocking calls built on it
+ * (see cl_net.h). */
 #define _POSIX_C_SOURCE 200809L
 #include "cl_net.h"
 
@@ -11,6 +13,11 @@
 #ifndef FIGHT_VERSION
 #define FIGHT_VERSION "0"
 #endif
+
+/* enet_host_service sleeps on the socket for its whole timeout without
+ * resending or checking its peer's timeouts, so a long wait on a server that
+ * has gone quiet would notice nothing: waits are cut into slices of this. */
+#define CL_SERVICE_SLICE_MS 20u
 
 int cl_parse_server(const char *server, char *host, size_t host_size, uint16_t *port, Err *e)
 {
@@ -38,26 +45,423 @@ static enet_uint32 cl_left(enet_uint32 deadline)
     return (int32_t)(deadline - now) > 0 ? deadline - now : 0;
 }
 
-/* One service of the host, waiting at most CL_SERVICE_SLICE_MS of the
- * deadline. enet_host_service sleeps on the socket for its whole timeout
- * without resending or checking its peer's timeouts, so a long wait on a
- * server that has gone quiet would notice nothing: short slices let ENet
- * resend and declare the peer lost on time. */
-#define CL_SERVICE_SLICE_MS 20u
-static int cl_service(ClNet *c, ENetEvent *ev, enet_uint32 deadline)
+static int cl_lost_error(const ClNet *c, Err *e)
 {
-    enet_uint32 left = cl_left(deadline);
-    return enet_host_service(c->host, ev, left < CL_SERVICE_SLICE_MS ? left : CL_SERVICE_SLICE_MS);
+    return err_set(e, ERR_IO,
+                   c->lost ? "the server at %s closed the connection or stopped answering"
+                           : "not connected to %s",
+                   c->server);
 }
 
-static double cl_now(void)
+/* ---- requests in flight ---- */
+
+static ClPendingReq *cl_find(ClNet *c, uint32_t id)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+    for (int i = 0; i < CL_PENDING_MAX; i++)
+        if (c->pending[i].state != CL_REQ_FREE && c->pending[i].id == id)
+            return &c->pending[i];
+    return NULL;
 }
 
-/* Forgets the connection without a goodbye (it is gone, or being replaced). */
+static void cl_free_req(ClNet *c, ClPendingReq *q)
+{
+    if (q->packet)
+        enet_packet_destroy(q->packet);
+    memset(q, 0, sizeof *q);
+    c->pending_count--;
+}
+
+int cl_in_flight(const ClNet *c)
+{
+    return c->pending_count;
+}
+
+/* ---- sending ---- */
+
+/* Hands a packet to ENet, or to the delay line while impaired (a
+ * tick-channel one may be dropped there). Takes the packet either way. */
+static int cl_transmit(ClNet *c, ENetPacket *pk, int channel, Err *e)
+{
+    if (cl_impair_active(&c->impair)) {
+        double due;
+        if (!cl_impair_decide(&c->impair, &c->impair_rng, &c->line_out, channel, cl_now_s(),
+                              &due)) {
+            enet_packet_destroy(pk);
+            return ERR_OK; /* lost on purpose, as a datagram would be */
+        }
+        if (cl_line_hold(&c->line_out, pk, channel, due) == 0)
+            return ERR_OK;
+    }
+    if (enet_peer_send(c->peer, (enet_uint8)channel, pk) < 0) {
+        enet_packet_destroy(pk);
+        return err_set(e, ERR_IO, "cannot send to %s", c->server);
+    }
+    return ERR_OK;
+}
+
+int cl_send_raw(ClNet *c, const uint8_t *bytes, size_t len, int channel, Err *e)
+{
+    if (!c->connected)
+        return cl_lost_error(c, e);
+    ENetPacket *pk = enet_packet_create(
+        bytes, len, channel == PROTO_CHANNEL_RELIABLE ? ENET_PACKET_FLAG_RELIABLE : 0);
+    if (!pk)
+        return err_set(e, ERR_NOMEM, "out of memory for a packet");
+    int rc = cl_transmit(c, pk, channel, e);
+    if (!rc)
+        enet_host_flush(c->host);
+    return rc;
+}
+
+/* One request's worth of the pacing bucket, if it holds one now. */
+static int cl_take_token(ClNet *c)
+{
+    if (c->pace_rate <= 0.0)
+        return 1; /* the hello goes before any rate is known */
+    double now = cl_now_s();
+    c->tokens += (now - c->refill_at) * c->pace_rate;
+    if (c->tokens > c->pace_burst)
+        c->tokens = c->pace_burst;
+    c->refill_at = now;
+    if (c->tokens < 1.0)
+        return 0;
+    c->tokens -= 1.0;
+    return 1;
+}
+
+/* Sends the outbox's requests, oldest first, while the bucket allows. */
+static void cl_drain_outbox(ClNet *c)
+{
+    while (c->connected) {
+        ClPendingReq *first = NULL;
+        for (int i = 0; i < CL_PENDING_MAX; i++) {
+            ClPendingReq *q = &c->pending[i];
+            if (q->state == CL_REQ_QUEUED && (!first || (int32_t)(q->id - first->id) < 0))
+                first = q;
+        }
+        if (!first || !cl_take_token(c))
+            return;
+        enet_uint32 now = enet_time_get();
+        c->paced_ms += (long)(now - first->since);
+        ENetPacket *pk = first->packet;
+        first->packet = NULL;
+        first->state = CL_REQ_SENT;
+        first->since = now;
+        first->deadline = now + (enet_uint32)c->timeout_ms;
+        if (cl_transmit(c, pk, PROTO_CHANNEL_RELIABLE, NULL)) {
+            first->state = CL_REQ_FAILED;
+            first->lost = 1;
+        }
+    }
+}
+
+/* A random write id: 1 .. 2^63 - 1, so ids of separate processes never meet. */
+static uint64_t cl_write_id(void)
+{
+    uint64_t v;
+    randombytes_buf(&v, sizeof v);
+    v &= INT64_MAX;
+    return v ? v : 1;
+}
+
+/* Gives m its request id (and a write its write id) and encodes it into
+ * c->buf; *len its size. */
+static int cl_encode_request(ClNet *c, ProtoMsg *m, size_t *len, Err *e)
+{
+    m->request_id = m->type == PROTO_INPUT ? 0 : c->next_id++;
+    if (c->next_id == 0)
+        c->next_id = 1;
+    if (proto_is_write(m->type) && m->write_id == 0)
+        m->write_id = cl_write_id();
+    int rc = proto_encode(m, c->buf, sizeof c->buf, len, e);
+    return rc ? err_prefix(e, "cannot encode %s", proto_type_name(m->type)) : ERR_OK;
+}
+
+uint32_t cl_request(ClNet *c, ProtoMsg *req, Err *e)
+{
+    if (!c->connected) {
+        cl_lost_error(c, e);
+        return 0;
+    }
+    ClPendingReq *q = NULL;
+    for (int i = 0; i < CL_PENDING_MAX && !q; i++)
+        if (c->pending[i].state == CL_REQ_FREE)
+            q = &c->pending[i];
+    if (!q) {
+        err_set(e, ERR_LIMIT, "%d requests to %s await their replies already", CL_PENDING_MAX,
+                c->server);
+        return 0;
+    }
+    size_t len;
+    if (cl_encode_request(c, req, &len, e))
+        return 0;
+    ENetPacket *pk = enet_packet_create(c->buf, len, ENET_PACKET_FLAG_RELIABLE);
+    if (!pk) {
+        err_set(e, ERR_NOMEM, "out of memory for a packet");
+        return 0;
+    }
+    q->id = req->request_id;
+    q->type = req->type;
+    q->state = CL_REQ_QUEUED;
+    q->since = enet_time_get();
+    q->packet = pk;
+    c->pending_count++;
+    cl_drain_outbox(c);
+    enet_host_flush(c->host);
+    return q->id;
+}
+
+void cl_forget(ClNet *c, uint32_t id)
+{
+    ClPendingReq *q = cl_find(c, id);
+    if (!q)
+        return;
+    if (q->state == CL_REQ_SENT) {
+        q->state = CL_REQ_DROPPED; /* kept until its reply or its deadline */
+        return;
+    }
+    cl_free_req(c, q);
+}
+
+/* ---- receiving ---- */
+
+static void cl_inbox_put(ClNet *c, ENetPacket *pk)
+{
+    if (c->inbox_count == CL_INBOX_MAX) {
+        enet_packet_destroy(c->inbox[c->inbox_head]);
+        c->inbox_head = (c->inbox_head + 1) % CL_INBOX_MAX;
+        c->inbox_count--;
+        c->inbox_dropped++;
+    }
+    c->inbox[(c->inbox_head + c->inbox_count) % CL_INBOX_MAX] = pk;
+    c->inbox_count++;
+}
+
+static int cl_is_push(int type)
+{
+    return type == PROTO_MATCH_START || type == PROTO_SNAPSHOT || type == PROTO_MATCH_END;
+}
+
+/* Files one message that arrived: a reply to its request, a match message
+ * to the session, anything else to the inbox. Takes the packet. */
+static void cl_deliver(ClNet *c, ENetPacket *pk, double now)
+{
+    ProtoMsg *m = &c->scratch;
+    m->type = 0;
+    m->request_id = 0;
+    if (proto_decode_header(pk->data, pk->dataLength, m, NULL) == 0 && m->request_id != 0) {
+        ClPendingReq *q = cl_find(c, m->request_id);
+        if (q && q->state == CL_REQ_DROPPED) {
+            enet_packet_destroy(pk);
+            cl_free_req(c, q);
+            return;
+        }
+        if (q && q->state == CL_REQ_SENT) {
+            if (q->id == c->match.request_id &&
+                proto_decode(pk->data, pk->dataLength, m, NULL) == 0)
+                cl_match_reply(c, m);
+            q->state = CL_REQ_DONE;
+            q->packet = pk;
+            return;
+        }
+    }
+    if (m->request_id == 0 && (cl_is_push(m->type) || m->type == PROTO_ERROR)) {
+        if (proto_decode(pk->data, pk->dataLength, m, NULL) == 0) {
+            if (cl_is_push(m->type) || m->u.error.request_type == PROTO_INPUT) {
+                cl_match_file(c, m, now);
+                enet_packet_destroy(pk);
+                return;
+            }
+            snprintf(c->notice, sizeof c->notice, "%s", m->u.error.text);
+        }
+    }
+    cl_inbox_put(c, pk);
+}
+
+/* A received datagram: straight to cl_deliver, or into the delay line. */
+static void cl_arrived(ClNet *c, ENetPacket *pk, int channel)
+{
+    double now = cl_now_s();
+    if (cl_impair_active(&c->impair)) {
+        double due;
+        if (!cl_impair_decide(&c->impair, &c->impair_rng, &c->line_in, channel, now, &due)) {
+            enet_packet_destroy(pk);
+            return;
+        }
+        if (due > now && cl_line_hold(&c->line_in, pk, channel, due) == 0)
+            return;
+    }
+    cl_deliver(c, pk, now);
+}
+
+/* Releases what the delay lines hold that is due; returns the messages filed. */
+static int cl_release(ClNet *c)
+{
+    int filed = 0, channel;
+    double now = cl_now_s();
+    ENetPacket *pk;
+    while ((pk = cl_line_take(&c->line_out, now, &channel))) {
+        if (!c->connected || enet_peer_send(c->peer, (enet_uint8)channel, pk) < 0)
+            enet_packet_destroy(pk);
+    }
+    while ((pk = cl_line_take(&c->line_in, now, &channel))) {
+        cl_deliver(c, pk, now);
+        filed++;
+    }
+    return filed;
+}
+
+/* Requests past their deadline, or whose connection is gone, fail. */
+static void cl_expire(ClNet *c)
+{
+    enet_uint32 now = enet_time_get();
+    for (int i = 0; i < CL_PENDING_MAX; i++) {
+        ClPendingReq *q = &c->pending[i];
+        int sent = q->state == CL_REQ_SENT || q->state == CL_REQ_DROPPED;
+        if (!c->connected && (sent || q->state == CL_REQ_QUEUED)) {
+            if (q->state == CL_REQ_DROPPED) {
+                cl_free_req(c, q);
+                continue;
+            }
+            if (q->packet)
+                enet_packet_destroy(q->packet);
+            q->packet = NULL;
+            q->state = CL_REQ_FAILED;
+            q->lost = 1;
+        } else if (sent && (int32_t)(now - q->deadline) >= 0) {
+            if (q->state == CL_REQ_DROPPED) {
+                cl_free_req(c, q);
+                continue;
+            }
+            q->state = CL_REQ_FAILED;
+            q->lost = 0;
+        }
+    }
+}
+
+static int cl_event(ClNet *c, const ENetEvent *ev)
+{
+    if (ev->type == ENET_EVENT_TYPE_DISCONNECT) {
+        c->connected = 0;
+        c->lost = 1;
+        return 0;
+    }
+    if (ev->type != ENET_EVENT_TYPE_RECEIVE)
+        return 0;
+    cl_arrived(c, ev->packet, ev->channelID);
+    return 1;
+}
+
+int cl_poll(ClNet *c, int timeout_ms, Err *e)
+{
+    if (!c->host)
+        return cl_lost_error(c, e);
+    enet_uint32 deadline = enet_time_get() + (enet_uint32)(timeout_ms > 0 ? timeout_ms : 0);
+    int filed = 0;
+    for (;;) {
+        filed += cl_release(c);
+        cl_drain_outbox(c);
+        if (!c->connected)
+            break;
+        enet_uint32 wait = filed ? 0u : cl_left(deadline);
+        if (wait > CL_SERVICE_SLICE_MS)
+            wait = CL_SERVICE_SLICE_MS;
+        double held = cl_line_next_due(&c->line_in);
+        double out = cl_line_next_due(&c->line_out);
+        if (out < held)
+            held = out;
+        if (held < 1e299) {
+            double ms = (held - cl_now_s()) * 1000.0;
+            if (ms < (double)wait)
+                wait = ms > 0.0 ? (enet_uint32)ms : 0u;
+        }
+        ENetEvent ev;
+        int r = enet_host_service(c->host, &ev, wait);
+        while (r > 0) {
+            filed += cl_event(c, &ev);
+            r = c->host ? enet_host_check_events(c->host, &ev) : 0;
+        }
+        if (r < 0) {
+            c->connected = 0;
+            c->lost = 1;
+        }
+        cl_expire(c);
+        if (filed || !c->connected || cl_left(deadline) == 0)
+            break;
+    }
+    cl_expire(c);
+    if (c->connected)
+        enet_host_flush(c->host);
+    else
+        return cl_lost_error(c, e);
+    return filed;
+}
+
+/* Decodes a received packet into out and frees it. */
+static int cl_decode(ClNet *c, ENetPacket *pk, ProtoMsg *out, Err *e)
+{
+    Err de;
+    int rc = proto_decode(pk->data, pk->dataLength, out, &de);
+    enet_packet_destroy(pk);
+    if (rc)
+        return err_set(e, rc, "%s sent a malformed message: %s", c->server, de.msg);
+    return ERR_OK;
+}
+
+int cl_reply(ClNet *c, uint32_t id, int expect, ProtoMsg *reply, Err *e)
+{
+    ClPendingReq *q = cl_find(c, id);
+    if (!q || q->state == CL_REQ_DROPPED)
+        return err_set(e, ERR_NOTFOUND, "no request %u awaits a reply", id);
+    if (q->state == CL_REQ_QUEUED || q->state == CL_REQ_SENT)
+        return CL_PENDING;
+    int type = q->type;
+    c->last_code = 0;
+    if (q->state == CL_REQ_FAILED) {
+        int lost = q->lost;
+        cl_free_req(c, q);
+        if (lost)
+            return cl_lost_error(c, e);
+        return err_set(e, ERR_IO, "no reply to %s from %s within %d ms", proto_type_name(type),
+                       c->server, c->timeout_ms);
+    }
+    ENetPacket *pk = q->packet;
+    q->packet = NULL;
+    cl_free_req(c, q);
+    ProtoMsg *m = reply ? reply : &c->scratch;
+    int rc = cl_decode(c, pk, m, e);
+    if (rc)
+        return rc;
+    if (m->type == PROTO_ERROR) {
+        c->last_code = m->u.error.code;
+        return err_set(e, proto_code_to_err(m->u.error.code), "server: %s: %s",
+                       proto_code_name(m->u.error.code), m->u.error.text);
+    }
+    if (m->type != expect)
+        return err_set(e, ERR_INVALID, "%s answered %s with %s, not %s", c->server,
+                       proto_type_name(type), proto_type_name(m->type), proto_type_name(expect));
+    return ERR_OK;
+}
+
+double cl_ping_ms(const ClNet *c)
+{
+    return c->peer && c->connected ? (double)c->peer->roundTripTime : 0.0;
+}
+
+void cl_impair(ClNet *c, const ClImpair *impair)
+{
+    if (impair) {
+        c->impair = *impair;
+        c->impair_rng = impair->seed ? impair->seed : 0x9E3779B97F4A7C15ull;
+    } else {
+        memset(&c->impair, 0, sizeof c->impair);
+    }
+}
+
+/* ---- the connection ---- */
+
+/* Forgets the connection without a goodbye (it is gone, or being replaced):
+ * its requests, its inbox, what the delay lines hold, its session. */
 static void cl_drop(ClNet *c)
 {
     for (; c->inbox_count > 0; c->inbox_count--) {
@@ -65,6 +469,11 @@ static void cl_drop(ClNet *c)
         c->inbox_head = (c->inbox_head + 1) % CL_INBOX_MAX;
     }
     c->inbox_head = 0;
+    for (int i = 0; i < CL_PENDING_MAX; i++)
+        if (c->pending[i].state != CL_REQ_FREE)
+            cl_free_req(c, &c->pending[i]);
+    cl_line_clear(&c->line_out);
+    cl_line_clear(&c->line_in);
     if (!c->host)
         return;
     enet_host_destroy(c->host);
@@ -74,8 +483,8 @@ static void cl_drop(ClNet *c)
     enet_deinitialize();
 }
 
-/* Connects to c->server and says hello within timeout_ms; the pacing bucket
- * starts from what hello_ok announces. */
+/* Connects to c->server (from c->source) and says hello within timeout_ms;
+ * the pacing bucket starts from what hello_ok announces. */
 static int cl_open(ClNet *c, int timeout_ms, Err *e)
 {
     char host[CL_SERVER_MAX + 1];
@@ -85,16 +494,24 @@ static int cl_open(ClNet *c, int timeout_ms, Err *e)
         return rc;
     if (enet_initialize() != 0)
         return err_set(e, ERR_INTERNAL, "ENet failed to initialise");
-    ENetAddress addr;
+    ENetAddress addr, local;
     memset(&addr, 0, sizeof addr);
+    memset(&local, 0, sizeof local);
     if (enet_address_set_host(&addr, host) != 0) {
         enet_deinitialize();
         return err_set(e, ERR_NOTFOUND, "server \"%s\": unknown host", c->server);
     }
     addr.port = port;
-    c->host = enet_host_create(NULL, 1, PROTO_CHANNELS, 0, 0);
+    if (c->source[0] && enet_address_set_host_ip(&local, c->source) != 0) {
+        enet_deinitialize();
+        return err_set(e, ERR_INVALID, "source address \"%s\" is not an IPv4 address", c->source);
+    }
+    c->host = enet_host_create(c->source[0] ? &local : NULL, 1, PROTO_CHANNELS, 0, 0);
     if (!c->host) {
         enet_deinitialize();
+        if (c->source[0])
+            return err_set(e, ERR_IO, "cannot send from %s (not an address of this machine?)",
+                           c->source);
         return err_set(e, ERR_IO, "cannot create a UDP socket");
     }
     c->host->maximumPacketSize = PROTO_MAX_MESSAGE;
@@ -107,9 +524,11 @@ static int cl_open(ClNet *c, int timeout_ms, Err *e)
     enet_uint32 deadline = enet_time_get() + (enet_uint32)timeout_ms;
     ENetEvent ev;
     while (!c->connected) {
-        if (cl_left(deadline) == 0)
+        enet_uint32 left = cl_left(deadline);
+        if (left == 0)
             break;
-        int r = cl_service(c, &ev, deadline);
+        int r = enet_host_service(c->host, &ev,
+                                  left < CL_SERVICE_SLICE_MS ? left : CL_SERVICE_SLICE_MS);
         if (r < 0)
             break;
         if (r > 0 && ev.type == ENET_EVENT_TYPE_CONNECT)
@@ -123,8 +542,13 @@ static int cl_open(ClNet *c, int timeout_ms, Err *e)
         cl_drop(c);
         return err_set(e, ERR_IO, "no fightd answered at %s within %d ms", c->server, timeout_ms);
     }
+    /* Snapshots and inputs are unreliable: ENet's throttle must never drop
+     * them for a round trip that varies (deceleration 0). */
+    enet_peer_throttle_configure(c->peer, ENET_PEER_PACKET_THROTTLE_INTERVAL,
+                                 ENET_PEER_PACKET_THROTTLE_ACCELERATION, 0);
     c->lost = 0;
-    c->pace_rate = 0.0; /* the hello goes before any rate is known */
+    c->pace_rate = 0.0;
+    memset(&c->match, 0, sizeof c->match);
     ProtoMsg req, reply;
     memset(&req, 0, sizeof req);
     req.type = PROTO_HELLO;
@@ -144,22 +568,31 @@ static int cl_open(ClNet *c, int timeout_ms, Err *e)
     if (c->pace_burst < 1.0)
         c->pace_burst = 1.0;
     c->tokens = c->pace_burst - 1.0;
-    c->refill_at = cl_now();
+    c->refill_at = cl_now_s();
     return ERR_OK;
 }
 
-int cl_connect(ClNet *c, const char *server, const char *software, int timeout_ms, Err *e)
+int cl_connect_from(ClNet *c, const char *server, const char *source, const char *software,
+                    int timeout_ms, Err *e)
 {
     memset(c, 0, sizeof *c);
     c->next_id = 1;
     c->timeout_ms = CL_REQUEST_TIMEOUT_MS;
     if (strlen(server) > CL_SERVER_MAX)
         return err_set(e, ERR_LIMIT, "server address is longer than %d bytes", CL_SERVER_MAX);
+    if (source && strlen(source) > CL_SOURCE_MAX)
+        return err_set(e, ERR_LIMIT, "source address is longer than %d bytes", CL_SOURCE_MAX);
     snprintf(c->server, sizeof c->server, "%s", server);
+    snprintf(c->source, sizeof c->source, "%s", source ? source : "");
     snprintf(c->software, sizeof c->software, "%s", software);
     if (sodium_init() < 0)
         return err_set(e, ERR_INTERNAL, "libsodium failed to initialise");
     return cl_open(c, timeout_ms > 0 ? timeout_ms : CL_CONNECT_TIMEOUT_MS, e);
+}
+
+int cl_connect(ClNet *c, const char *server, const char *software, int timeout_ms, Err *e)
+{
+    return cl_connect_from(c, server, NULL, software, timeout_ms, e);
 }
 
 void cl_close(ClNet *c)
@@ -169,7 +602,13 @@ void cl_close(ClNet *c)
     if (!c->host)
         return;
     if (c->peer && c->connected) {
-        /* Say goodbye briefly so the server frees the slot at once. */
+        /* What the delay line holds goes first, then a brief goodbye, so the
+         * server frees the slot at once. */
+        int channel;
+        ENetPacket *pk;
+        while ((pk = cl_line_take(&c->line_out, 1e300, &channel)))
+            if (enet_peer_send(c->peer, (enet_uint8)channel, pk) < 0)
+                enet_packet_destroy(pk);
         enet_peer_disconnect(c->peer, 0);
         ENetEvent ev;
         enet_uint32 deadline = enet_time_get() + 200;
@@ -183,168 +622,26 @@ void cl_close(ClNet *c)
     cl_drop(c);
 }
 
-int cl_send_raw(ClNet *c, const uint8_t *bytes, size_t len, int channel, Err *e)
-{
-    if (!c->connected)
-        return err_set(e, ERR_IO,
-                       c->lost ? "the server at %s closed the connection or stopped answering"
-                               : "not connected to %s",
-                       c->server);
-    ENetPacket *pk = enet_packet_create(
-        bytes, len, channel == PROTO_CHANNEL_RELIABLE ? ENET_PACKET_FLAG_RELIABLE : 0);
-    if (!pk)
-        return err_set(e, ERR_NOMEM, "out of memory for a packet");
-    if (enet_peer_send(c->peer, (enet_uint8)channel, pk) < 0) {
-        enet_packet_destroy(pk);
-        return err_set(e, ERR_IO, "cannot send to %s", c->server);
-    }
-    enet_host_flush(c->host);
-    return ERR_OK;
-}
+/* ---- blocking calls ---- */
 
-/* Services the host until deadline, keeping what arrives in the inbox (a
- * lost connection is noted for the next send or receive). */
-static void cl_wait(ClNet *c, enet_uint32 deadline)
+/* Polls until request id has its answer (or its deadline). */
+static int cl_await(ClNet *c, uint32_t id, int expect, ProtoMsg *reply, Err *e)
 {
-    ENetEvent ev;
-    while (c->connected && cl_left(deadline) > 0) {
-        if (c->inbox_count == CL_INBOX_MAX) {
-            struct timespec ts = {0, (long)CL_SERVICE_SLICE_MS * 1000000L};
-            nanosleep(&ts, NULL); /* a caller that never reads: just wait */
-            continue;
-        }
-        int r = cl_service(c, &ev, deadline);
-        if (r < 0)
-            return;
-        if (r > 0 && ev.type == ENET_EVENT_TYPE_DISCONNECT) {
-            c->connected = 0;
-            c->lost = 1;
-        } else if (r > 0 && ev.type == ENET_EVENT_TYPE_RECEIVE) {
-            c->inbox[(c->inbox_head + c->inbox_count) % CL_INBOX_MAX] = ev.packet;
-            c->inbox_count++;
-        }
-    }
-}
-
-/* Waits, when it must, until the bucket holds a request. */
-static void cl_pace(ClNet *c)
-{
-    if (c->pace_rate <= 0.0)
-        return;
-    double now = cl_now();
-    c->tokens += (now - c->refill_at) * c->pace_rate;
-    if (c->tokens > c->pace_burst)
-        c->tokens = c->pace_burst;
-    c->refill_at = now;
-    if (c->tokens < 1.0) {
-        double wait = (1.0 - c->tokens) / c->pace_rate;
-        enet_uint32 ms = (enet_uint32)(wait * 1000.0) + 1u;
-        cl_wait(c, enet_time_get() + ms);
-        c->paced_ms += (long)ms;
-        c->tokens = 1.0;
-        c->refill_at = cl_now();
-    }
-    c->tokens -= 1.0;
-}
-
-/* A random write id: 1 .. 2^63 - 1, so ids of separate processes never meet. */
-static uint64_t cl_write_id(void)
-{
-    uint64_t v;
-    randombytes_buf(&v, sizeof v);
-    v &= INT64_MAX;
-    return v ? v : 1;
-}
-
-int cl_send(ClNet *c, ProtoMsg *m, Err *e)
-{
-    m->request_id = m->type == PROTO_INPUT ? 0 : c->next_id++;
-    if (proto_is_write(m->type) && m->write_id == 0)
-        m->write_id = cl_write_id();
-    size_t len;
-    int rc = proto_encode(m, c->buf, sizeof c->buf, &len, e);
-    if (rc)
-        return err_prefix(e, "cannot encode %s", proto_type_name(m->type));
-    if (m->type != PROTO_INPUT)
-        cl_pace(c);
-    return cl_send_raw(c, c->buf, len,
-                       m->type == PROTO_INPUT ? PROTO_CHANNEL_TICK : PROTO_CHANNEL_RELIABLE, e);
-}
-
-/* Decodes a received packet into out and frees it. */
-static int cl_take(ClNet *c, ENetPacket *pk, ProtoMsg *out, Err *e)
-{
-    Err de;
-    int rc = proto_decode(pk->data, pk->dataLength, out, &de);
-    enet_packet_destroy(pk);
-    if (rc)
-        return err_set(e, rc, "%s sent a malformed message: %s", c->server, de.msg);
-    return ERR_OK;
-}
-
-int cl_recv(ClNet *c, ProtoMsg *out, int timeout_ms, Err *e)
-{
-    if (c->inbox_count > 0) {
-        ENetPacket *pk = c->inbox[c->inbox_head];
-        c->inbox_head = (c->inbox_head + 1) % CL_INBOX_MAX;
-        c->inbox_count--;
-        return cl_take(c, pk, out, e);
-    }
-    if (!c->connected)
-        return err_set(e, ERR_IO,
-                       c->lost ? "the server at %s closed the connection or stopped answering"
-                               : "not connected to %s",
-                       c->server);
-    enet_uint32 deadline = enet_time_get() + (enet_uint32)(timeout_ms > 0 ? timeout_ms : 0);
-    ENetEvent ev;
     for (;;) {
-        int r = cl_service(c, &ev, deadline);
-        if (r < 0)
-            return err_set(e, ERR_IO, "network error talking to %s", c->server);
-        if (r == 0) {
-            if (cl_left(deadline) == 0)
-                return err_set(e, ERR_IO, "no reply from %s within %d ms", c->server, timeout_ms);
-            continue;
-        }
-        if (ev.type == ENET_EVENT_TYPE_DISCONNECT) {
-            c->connected = 0;
-            c->lost = 1;
-            return err_set(e, ERR_IO, "the server at %s closed the connection or stopped answering",
-                           c->server);
-        }
-        if (ev.type != ENET_EVENT_TYPE_RECEIVE)
-            continue;
-        return cl_take(c, ev.packet, out, e);
+        int rc = cl_reply(c, id, expect, reply, e);
+        if (rc != CL_PENDING)
+            return rc;
+        cl_poll(c, (int)CL_SERVICE_SLICE_MS, NULL);
     }
 }
 
 static int cl_call_once(ClNet *c, ProtoMsg *req, int expect, ProtoMsg *reply, Err *e)
 {
     c->last_code = 0;
-    int rc = cl_send(c, req, e);
-    if (rc)
-        return rc;
-    enet_uint32 deadline = enet_time_get() + (enet_uint32)c->timeout_ms;
-    for (;;) {
-        enet_uint32 left = cl_left(deadline);
-        if (left == 0)
-            return err_set(e, ERR_IO, "no reply to %s from %s within %d ms",
-                           proto_type_name(req->type), c->server, c->timeout_ms);
-        if ((rc = cl_recv(c, reply, (int)left, e)))
-            return rc;
-        if (reply->request_id != req->request_id)
-            continue; /* an answer to something earlier */
-        if (reply->type == PROTO_ERROR) {
-            c->last_code = reply->u.error.code;
-            return err_set(e, proto_code_to_err(reply->u.error.code), "server: %s: %s",
-                           proto_code_name(reply->u.error.code), reply->u.error.text);
-        }
-        if (reply->type != expect)
-            return err_set(e, ERR_INVALID, "%s answered %s with %s, not %s", c->server,
-                           proto_type_name(req->type), proto_type_name(reply->type),
-                           proto_type_name(expect));
-        return ERR_OK;
-    }
+    uint32_t id = cl_request(c, req, e);
+    if (!id)
+        return e ? e->code : ERR_IO;
+    return cl_await(c, id, expect, reply, e);
 }
 
 /* Connects again and logs in with the same key, after a lost connection;
@@ -371,14 +668,20 @@ static int cl_reconnect(ClNet *c, Err *e)
     return ERR_OK;
 }
 
+/* Requests that belong to the connection they were made on: no retry on
+ * another. */
+static int cl_no_retry(int type)
+{
+    return type == PROTO_HELLO || type == PROTO_REGISTER || type == PROTO_LOGIN ||
+           type == PROTO_QUEUE || type == PROTO_WATCH || type == PROTO_LEAVE;
+}
+
 int cl_call(ClNet *c, ProtoMsg *req, int expect, ProtoMsg *reply, Err *e)
 {
     int rc = cl_call_once(c, req, expect, reply, e);
-    /* A lost connection gets one more try on a new one, for every request but
-     * the ones that make a connection. A write repeats its write id, so the
-     * server answers a write it already did as it did then. */
-    if (rc != ERR_IO || !c->lost || req->type == PROTO_HELLO || req->type == PROTO_REGISTER ||
-        req->type == PROTO_LOGIN)
+    /* A lost connection gets one more try on a new one. A write repeats its
+     * write id, so the server answers a write it already did as it did then. */
+    if (rc != ERR_IO || !c->lost || cl_no_retry(req->type))
         return rc;
     if (cl_reconnect(c, e)) {
         c->lost = 1;
@@ -386,6 +689,54 @@ int cl_call(ClNet *c, ProtoMsg *req, int expect, ProtoMsg *reply, Err *e)
     }
     return cl_call_once(c, req, expect, reply, e);
 }
+
+int cl_send(ClNet *c, ProtoMsg *m, Err *e)
+{
+    if (!c->connected)
+        return cl_lost_error(c, e);
+    size_t len;
+    int rc = cl_encode_request(c, m, &len, e);
+    if (rc)
+        return rc;
+    if (m->type != PROTO_INPUT) {
+        /* After what the outbox holds, and within the bucket. */
+        enet_uint32 start = enet_time_get();
+        for (;;) {
+            int queued = 0;
+            for (int i = 0; i < CL_PENDING_MAX && !queued; i++)
+                queued = c->pending[i].state == CL_REQ_QUEUED;
+            if (!queued && cl_take_token(c))
+                break;
+            if (cl_poll(c, 1, e) < 0)
+                return ERR_IO;
+        }
+        c->paced_ms += (long)(enet_time_get() - start);
+    }
+    return cl_send_raw(c, c->buf, len,
+                       m->type == PROTO_INPUT ? PROTO_CHANNEL_TICK : PROTO_CHANNEL_RELIABLE, e);
+}
+
+int cl_recv(ClNet *c, ProtoMsg *out, int timeout_ms, Err *e)
+{
+    enet_uint32 deadline = enet_time_get() + (enet_uint32)(timeout_ms > 0 ? timeout_ms : 0);
+    for (;;) {
+        if (c->inbox_count > 0) {
+            ENetPacket *pk = c->inbox[c->inbox_head];
+            c->inbox_head = (c->inbox_head + 1) % CL_INBOX_MAX;
+            c->inbox_count--;
+            return cl_decode(c, pk, out, e);
+        }
+        if (!c->connected)
+            return cl_lost_error(c, e);
+        enet_uint32 left = cl_left(deadline);
+        if (left == 0)
+            return err_set(e, ERR_IO, "no reply from %s within %d ms", c->server, timeout_ms);
+        if (cl_poll(c, (int)left, NULL) < 0 && c->inbox_count == 0)
+            return cl_lost_error(c, e);
+    }
+}
+
+/* ---- accounts ---- */
 
 static int cl_auth_call(ClNet *c, int type, const ClKey *key, ProtoMsg *reply, Err *e)
 {
@@ -509,6 +860,8 @@ int cl_login_as(ClNet *c, const char *name, Err *e)
     return ERR_OK;
 }
 
+/* ---- attacks and loadouts ---- */
+
 int cl_attack_put(ClNet *c, int64_t id, int shared, const Attack *a, ProtoAttackSaved *out, Err *e)
 {
     ProtoMsg req, reply;
@@ -604,4 +957,78 @@ int cl_loadout_get(ClNet *c, int64_t ids[PROTO_LOADOUT_MAX], int *n, Err *e)
     for (int i = 0; i < *n; i++)
         ids[i] = (int64_t)reply.u.loadout.attack_id[i];
     return ERR_OK;
+}
+
+/* ---- matches and replays ---- */
+
+int cl_match_list(ClNet *c, int which, int64_t before, int limit, ProtoMatchListOk *out, Err *e)
+{
+    ProtoMsg req;
+    memset(&req, 0, sizeof req);
+    req.type = PROTO_MATCH_LIST;
+    req.u.match_list.which = (uint8_t)which;
+    req.u.match_list.before_id = (uint64_t)before;
+    req.u.match_list.limit =
+        (uint8_t)(limit > 0 && limit <= PROTO_MATCH_LIST_MAX ? limit : PROTO_MATCH_LIST_MAX);
+    int rc = cl_call(c, &req, PROTO_MATCH_LIST_OK, &c->msg, e);
+    if (!rc)
+        *out = c->msg.u.match_list_ok;
+    return rc;
+}
+
+int cl_replay_fetch(ClNet *c, int64_t match_id, uint8_t *out, size_t cap, size_t *len, Err *e)
+{
+    *len = 0;
+    /* The first chunk tells the size; then up to CL_REPLAY_WINDOW at once. */
+    ProtoMsg req;
+    memset(&req, 0, sizeof req);
+    req.type = PROTO_REPLAY_GET;
+    req.u.replay_get.match_id = (uint64_t)match_id;
+    int rc = cl_call(c, &req, PROTO_REPLAY, &c->msg, e);
+    if (rc)
+        return rc;
+    size_t total = c->msg.u.replay.total;
+    if (total > cap)
+        return err_set(e, ERR_LIMIT, "the replay of match %lld is %zu bytes, over %zu",
+                       (long long)match_id, total, cap);
+    size_t have = c->msg.u.replay.count;
+    memcpy(out, c->msg.u.replay.bytes, have);
+    uint32_t id[CL_REPLAY_WINDOW];
+    size_t at[CL_REPLAY_WINDOW];
+    size_t next = have;
+    int n = 0, head = 0;
+    while (have < total) {
+        while (n < CL_REPLAY_WINDOW && next < total) {
+            memset(&req, 0, sizeof req);
+            req.type = PROTO_REPLAY_GET;
+            req.u.replay_get.match_id = (uint64_t)match_id;
+            req.u.replay_get.offset = (uint32_t)next;
+            int slot = (head + n) % CL_REPLAY_WINDOW;
+            if (!(id[slot] = cl_request(c, &req, e)))
+                goto fail;
+            at[slot] = next;
+            next += PROTO_REPLAY_CHUNK;
+            n++;
+        }
+        if ((rc = cl_await(c, id[head], PROTO_REPLAY, &c->msg, e))) {
+            head = (head + 1) % CL_REPLAY_WINDOW;
+            n--;
+            goto fail;
+        }
+        const ProtoReplay *r = &c->msg.u.replay;
+        if (r->total != total || r->offset != at[head] || r->count == 0)
+            return err_set(e, ERR_INVALID,
+                           "%s sent a replay chunk of %u bytes at %u of %u, not at %zu of %zu",
+                           c->server, r->count, r->offset, r->total, at[head], total);
+        memcpy(out + r->offset, r->bytes, r->count);
+        have += r->count;
+        head = (head + 1) % CL_REPLAY_WINDOW;
+        n--;
+    }
+    *len = total;
+    return ERR_OK;
+fail:
+    for (; n > 0; n--, head = (head + 1) % CL_REPLAY_WINDOW)
+        cl_forget(c, id[head]);
+    return e ? e->code : ERR_IO;
 }

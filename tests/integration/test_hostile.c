@@ -406,10 +406,14 @@ static void test_garbage(void **state)
     len = encode(&m, buf);
     Err e;
     assert_int_equal(cl_send_raw(&bad, buf, len, PROTO_CHANNEL_TICK, &e), 0);
+    /* The client library files an error about an input with the match
+     * session, not in the inbox. */
+    for (int i = 0; i < 250 && cl_match(&bad)->errors == 0; i++)
+        cl_poll(&bad, 20, NULL);
+    assert_int_equal(cl_match(&bad)->errors, 1);
+    assert_int_equal(cl_match(&bad)->last_error.code, PROTO_E_STATE);
+    assert_int_equal(cl_match(&bad)->last_error.request_type, PROTO_INPUT);
     ProtoMsg r;
-    assert_int_equal(cl_recv(&bad, &r, 5000, &e), 0);
-    assert_int_equal(r.type, PROTO_ERROR);
-    assert_int_equal(r.u.error.code, PROTO_E_STATE);
     cases++;
 
     /* Duplicated messages: the same save twice (its write id too) is one
