@@ -47,11 +47,23 @@ typedef enum DbStmt {
     S_LOADOUT_INSERT,
     S_LOADOUT_GET,
     S_ATTACK_ALL,
+    S_MATCH_NEXT,
+    S_MATCH_CLOSE_LIVE,
+    S_MATCH_PUT,
+    S_MATCH_GET,
+    S_MATCH_REPLAY,
+    S_MATCH_LIST_ALL,
+    S_MATCH_LIST_MINE,
+    S_MATCH_ALL,
     S_COUNT
 } DbStmt;
 
 /* The columns every attack-reading statement returns, in this order. */
 #define DB_ATTACK_COLUMNS "a.id, a.owner, p.name, a.shared, a.name, a.interp, a.poses"
+/* And every match-reading one (db_row_match). */
+#define DB_MATCH_COLUMNS                                                                           \
+    "id, player_a, player_b, name_a, name_b, live, winner, outcome, reason, rounds_a, rounds_b,"   \
+    " started_at, ended_at, ticks, worst_late_us, sim_version, final_hash, length(replay)"
 
 static const char *const db_sql[S_COUNT] = {
     [S_SAVEPOINT] = "SAVEPOINT w",
@@ -92,6 +104,30 @@ static const char *const db_sql[S_COUNT] = {
     [S_LOADOUT_GET] = "SELECT attack FROM loadouts WHERE player = ?1 ORDER BY slot",
     [S_ATTACK_ALL] = "SELECT " DB_ATTACK_COLUMNS
                      " FROM attacks a LEFT JOIN players p ON p.id = a.owner ORDER BY a.id",
+    /* Ids are never used twice: sqlite_sequence remembers the largest ever. */
+    [S_MATCH_NEXT] = "SELECT max(coalesce((SELECT max(id) FROM matches), 0),"
+                     " coalesce((SELECT seq FROM sqlite_sequence WHERE name = 'matches'), 0)) + 1",
+    [S_MATCH_CLOSE_LIVE] = "UPDATE matches SET live = 0, ended_at = ?1 WHERE live = 1",
+    [S_MATCH_PUT] =
+        "INSERT INTO matches (id, player_a, player_b, name_a, name_b, live, winner, outcome,"
+        " reason, rounds_a, rounds_b, started_at, ended_at, ticks, worst_late_us, sim_version,"
+        " final_hash, replay) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14,"
+        " ?15, ?16, ?17, ?18) ON CONFLICT (id) DO UPDATE SET player_a = excluded.player_a,"
+        " player_b = excluded.player_b, name_a = excluded.name_a, name_b = excluded.name_b,"
+        " live = excluded.live, winner = excluded.winner, outcome = excluded.outcome,"
+        " reason = excluded.reason, rounds_a = excluded.rounds_a, rounds_b = excluded.rounds_b,"
+        " started_at = excluded.started_at, ended_at = excluded.ended_at, ticks = excluded.ticks,"
+        " worst_late_us = excluded.worst_late_us, sim_version = excluded.sim_version,"
+        " final_hash = excluded.final_hash, replay = excluded.replay",
+    [S_MATCH_GET] = "SELECT " DB_MATCH_COLUMNS " FROM matches WHERE id = ?1",
+    [S_MATCH_REPLAY] = "SELECT live, length(replay), substr(replay, ?2, ?3) FROM matches"
+                       " WHERE id = ?1",
+    [S_MATCH_LIST_ALL] = "SELECT " DB_MATCH_COLUMNS " FROM matches WHERE live = 0 AND id < ?1"
+                         " ORDER BY id DESC",
+    [S_MATCH_LIST_MINE] = "SELECT " DB_MATCH_COLUMNS " FROM matches WHERE live = 0 AND id < ?1"
+                          " AND (player_a = ?2 OR player_b = ?2) ORDER BY id DESC",
+    [S_MATCH_ALL] = "SELECT " DB_MATCH_COLUMNS ", replay FROM matches WHERE ?1 = 0 OR id = ?1"
+                    " ORDER BY id",
 };
 
 struct Db {
@@ -351,13 +387,52 @@ static int db_migrate_to_3(Db *db, Err *e)
     return db_exec(db, db_schema_v3, e, "schema 3");
 }
 
+/* Version 4: matches as fightd plays them. Each row is written when the
+ * match begins (live 1, the loadouts and options in a replay of no ticks) and
+ * again when it ends (the result and the whole replay); the fighters' names
+ * as they were (a bot has no player row); match ids never used twice. No
+ * fightd before it wrote a match, so the copy of schema 2's rows only keeps
+ * what such a row could say: its winner 0 (none), 1 or 2 becomes -1, 0 or 1. */
+static const char db_schema_v4[] =
+    "CREATE TABLE matches_v4 (id INTEGER PRIMARY KEY AUTOINCREMENT,"
+    " player_a INTEGER REFERENCES players(id) ON DELETE SET NULL,"
+    " player_b INTEGER REFERENCES players(id) ON DELETE SET NULL,"
+    " name_a TEXT NOT NULL, name_b TEXT NOT NULL,"
+    " live INTEGER NOT NULL DEFAULT 0 CHECK (live IN (0, 1)),"
+    " winner INTEGER NOT NULL DEFAULT -1 CHECK (winner BETWEEN -1 AND 1),"
+    " outcome INTEGER NOT NULL DEFAULT 2 CHECK (outcome BETWEEN 0 AND 2),"
+    " reason INTEGER NOT NULL DEFAULT 3 CHECK (reason BETWEEN 0 AND 3),"
+    " rounds_a INTEGER NOT NULL DEFAULT 0 CHECK (rounds_a BETWEEN 0 AND 5),"
+    " rounds_b INTEGER NOT NULL DEFAULT 0 CHECK (rounds_b BETWEEN 0 AND 5),"
+    " started_at INTEGER NOT NULL, ended_at INTEGER NOT NULL DEFAULT 0,"
+    " ticks INTEGER NOT NULL DEFAULT 0 CHECK (ticks >= 0),"
+    " worst_late_us INTEGER NOT NULL DEFAULT 0 CHECK (worst_late_us >= 0),"
+    " sim_version INTEGER NOT NULL, final_hash INTEGER NOT NULL DEFAULT 0,"
+    " replay BLOB NOT NULL);"
+    "INSERT INTO matches_v4 (id, player_a, player_b, name_a, name_b, winner, outcome, reason,"
+    " started_at, ended_at, sim_version, final_hash, replay)"
+    " SELECT m.id, m.player_a, m.player_b, coalesce(pa.name, '?'), coalesce(pb.name, '?'),"
+    " CASE m.winner WHEN 1 THEN 0 WHEN 2 THEN 1 ELSE -1 END, 0, 3, m.started_at, m.ended_at,"
+    " m.sim_version, m.final_hash, m.replay"
+    " FROM matches m LEFT JOIN players pa ON pa.id = m.player_a"
+    " LEFT JOIN players pb ON pb.id = m.player_b;"
+    "DROP TABLE matches;"
+    "ALTER TABLE matches_v4 RENAME TO matches;"
+    "CREATE INDEX matches_by_player_a ON matches (player_a, id);"
+    "CREATE INDEX matches_by_player_b ON matches (player_b, id);";
+
+static int db_migrate_to_4(Db *db, Err *e)
+{
+    return db_exec(db, db_schema_v4, e, "schema 4");
+}
+
 typedef struct DbMigration {
     int to;
     int (*run)(Db *db, Err *e);
 } DbMigration;
 
 static const DbMigration db_migrations[] = {
-    {1, db_migrate_to_1}, {2, db_migrate_to_2}, {3, db_migrate_to_3}};
+    {1, db_migrate_to_1}, {2, db_migrate_to_2}, {3, db_migrate_to_3}, {4, db_migrate_to_4}};
 
 /* Each step runs in its own transaction with foreign keys off (tables are
  * rebuilt), then foreign_key_check proves the result consistent. */
@@ -1143,6 +1218,250 @@ int db_loadout_get(Db *db, int64_t player, int64_t ids[PROTO_LOADOUT_MAX], int *
     return rc;
 }
 
+/* ---- matches ---- */
+
+int db_match_next_id(Db *db, int64_t *id, Err *e)
+{
+    int rc = db_ready(db, e);
+    if (rc)
+        return rc;
+    sqlite3_stmt *st = db_stmt(db, S_MATCH_NEXT);
+    if (sqlite3_step(st) == SQLITE_ROW)
+        *id = sqlite3_column_int64(st, 0);
+    else
+        rc = db_fail(db, e, "finding the next match id");
+    sqlite3_reset(st);
+    return rc;
+}
+
+int db_match_close_live(Db *db, int *closed, Err *e)
+{
+    *closed = 0;
+    int rc = db_write_begin(db, e);
+    if (rc)
+        return rc;
+    sqlite3_stmt *st = db_stmt(db, S_MATCH_CLOSE_LIVE);
+    sqlite3_bind_int64(st, 1, (sqlite3_int64)time(NULL));
+    rc = db_run(db, S_MATCH_CLOSE_LIVE, e, "closing matches left live");
+    if (!rc)
+        *closed = sqlite3_changes(db->sql);
+    return db_write_end(db, rc, e);
+}
+
+static void db_bind_player(sqlite3_stmt *st, int col, int64_t player)
+{
+    if (player > 0)
+        sqlite3_bind_int64(st, col, player);
+    else
+        sqlite3_bind_null(st, col);
+}
+
+int db_match_put(Db *db, const DbMatch *m, const uint8_t *replay, size_t len, Err *e)
+{
+    if (m->id <= 0 || len == 0 || len > REPLAY_MAX_BYTES)
+        return err_set(e, ERR_INVALID, "match %lld: id or replay of %zu bytes out of range",
+                       (long long)m->id, len);
+    int rc = db_write_begin(db, e);
+    if (rc)
+        return rc;
+    sqlite3_stmt *st = db_stmt(db, S_MATCH_PUT);
+    sqlite3_bind_int64(st, 1, m->id);
+    db_bind_player(st, 2, m->player[0]);
+    db_bind_player(st, 3, m->player[1]);
+    sqlite3_bind_text(st, 4, m->name[0], -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 5, m->name[1], -1, SQLITE_STATIC);
+    sqlite3_bind_int(st, 6, m->live ? 1 : 0);
+    sqlite3_bind_int(st, 7, m->result.winner);
+    sqlite3_bind_int(st, 8, m->result.outcome);
+    sqlite3_bind_int(st, 9, m->result.reason);
+    sqlite3_bind_int(st, 10, m->result.rounds_won[0]);
+    sqlite3_bind_int(st, 11, m->result.rounds_won[1]);
+    sqlite3_bind_int64(st, 12, m->started_at);
+    sqlite3_bind_int64(st, 13, m->ended_at);
+    sqlite3_bind_int64(st, 14, m->ticks);
+    sqlite3_bind_int64(st, 15, m->worst_late_us);
+    sqlite3_bind_int(st, 16, m->sim_version);
+    sqlite3_bind_int64(st, 17, (sqlite3_int64)m->final_hash); /* the bits, as a signed integer */
+    sqlite3_bind_blob(st, 18, replay, (int)len, SQLITE_STATIC);
+    rc = db_run(db, S_MATCH_PUT, e, "storing a match");
+    return db_write_end(db, rc, e);
+}
+
+/* Reads DB_MATCH_COLUMNS into out and checks them. */
+static int db_row_match(Db *db, sqlite3_stmt *st, DbMatch *out, Err *e)
+{
+    memset(out, 0, sizeof *out);
+    out->id = sqlite3_column_int64(st, 0);
+    for (int f = 0; f < MATCH_FIGHTERS; f++) {
+        out->player[f] = sqlite3_column_int64(st, 1 + f);
+        const unsigned char *s = sqlite3_column_text(st, 3 + f);
+        size_t n = (size_t)sqlite3_column_bytes(st, 3 + f);
+        if (sqlite3_column_type(st, 3 + f) != SQLITE_TEXT || !s || n > PROTO_MAX_FIGHTER ||
+            memchr(s, 0, n))
+            return err_set(e, ERR_INVALID,
+                           "%s: match %lld: fighter %d's name is not a text of at most %d bytes",
+                           db->path, (long long)out->id, f, PROTO_MAX_FIGHTER);
+        memcpy(out->name[f], s, n);
+        out->name[f][n] = '\0';
+    }
+    out->live = sqlite3_column_int(st, 5);
+    int winner = sqlite3_column_int(st, 6), outcome = sqlite3_column_int(st, 7),
+        reason = sqlite3_column_int(st, 8), ra = sqlite3_column_int(st, 9),
+        rb = sqlite3_column_int(st, 10);
+    sqlite3_int64 ticks = sqlite3_column_int64(st, 13), late = sqlite3_column_int64(st, 14),
+                  bytes = sqlite3_column_int64(st, 17);
+    if ((out->live != 0 && out->live != 1) || winner < -1 || winner > 1 || outcome < 0 ||
+        outcome > PROTO_OUTCOME_UNFINISHED || reason < 0 || reason > PROTO_END_NONE || ra < 0 ||
+        ra > MATCH_MAX_ROUNDS || rb < 0 || rb > MATCH_MAX_ROUNDS || ticks < 0 ||
+        ticks > MATCH_MAX_TICKS || late < 0 || late > UINT32_MAX || bytes < 1 ||
+        bytes > REPLAY_MAX_BYTES)
+        return err_set(e, ERR_INVALID,
+                       "%s: match %lld: a field is out of its range (live %d, winner %d, outcome "
+                       "%d, reason %d, rounds %d-%d, ticks %lld, replay %lld bytes)",
+                       db->path, (long long)out->id, out->live, winner, outcome, reason, ra, rb,
+                       (long long)ticks, (long long)bytes);
+    out->result.winner = (int8_t)winner;
+    out->result.outcome = (uint8_t)outcome;
+    out->result.reason = (uint8_t)reason;
+    out->result.rounds_won[0] = (uint8_t)ra;
+    out->result.rounds_won[1] = (uint8_t)rb;
+    out->started_at = sqlite3_column_int64(st, 11);
+    out->ended_at = sqlite3_column_int64(st, 12);
+    out->ticks = (uint32_t)ticks;
+    out->worst_late_us = (uint32_t)late;
+    out->sim_version = sqlite3_column_int(st, 15);
+    out->final_hash = (uint64_t)sqlite3_column_int64(st, 16);
+    out->replay_bytes = (uint32_t)bytes;
+    return ERR_OK;
+}
+
+int db_match_get(Db *db, int64_t id, DbMatch *out, Err *e)
+{
+    int rc = db_ready(db, e);
+    if (rc)
+        return rc;
+    sqlite3_stmt *st = db_stmt(db, S_MATCH_GET);
+    sqlite3_bind_int64(st, 1, id);
+    int step = sqlite3_step(st);
+    if (step == SQLITE_ROW)
+        rc = db_row_match(db, st, out, e);
+    else if (step == SQLITE_DONE)
+        rc = err_set(e, ERR_NOTFOUND, "there is no match %lld", (long long)id);
+    else
+        rc = db_fail(db, e, "reading a match");
+    sqlite3_reset(st);
+    return rc;
+}
+
+int db_match_replay(Db *db, int64_t id, uint32_t offset, uint8_t *out, size_t cap, uint32_t *total,
+                    uint32_t *n, Err *e)
+{
+    *total = *n = 0;
+    int rc = db_ready(db, e);
+    if (rc)
+        return rc;
+    sqlite3_stmt *st = db_stmt(db, S_MATCH_REPLAY);
+    sqlite3_bind_int64(st, 1, id);
+    sqlite3_bind_int64(st, 2, (sqlite3_int64)offset + 1); /* substr counts from 1 */
+    sqlite3_bind_int64(st, 3, (sqlite3_int64)cap);
+    int step = sqlite3_step(st);
+    if (step == SQLITE_DONE) {
+        rc = err_set(e, ERR_NOTFOUND, "there is no match %lld", (long long)id);
+    } else if (step != SQLITE_ROW) {
+        rc = db_fail(db, e, "reading a replay");
+    } else if (sqlite3_column_int(st, 0) != 0) {
+        rc = err_set(e, ERR_NOTFOUND,
+                     "match %lld is being played: watch it, its replay is "
+                     "stored when it ends",
+                     (long long)id);
+    } else {
+        sqlite3_int64 len = sqlite3_column_int64(st, 1);
+        const void *bytes = sqlite3_column_blob(st, 2);
+        size_t got = (size_t)sqlite3_column_bytes(st, 2);
+        if (len < 1 || len > REPLAY_MAX_BYTES || got > cap)
+            rc = err_set(e, ERR_INVALID, "%s: match %lld: a replay of %lld bytes", db->path,
+                         (long long)id, (long long)len);
+        else if (offset > (uint64_t)len)
+            rc = err_set(e, ERR_RANGE,
+                         "offset %u is past the end of match %lld's replay (%lld "
+                         "bytes)",
+                         offset, (long long)id, (long long)len);
+        else {
+            if (got)
+                memcpy(out, bytes, got);
+            *total = (uint32_t)len;
+            *n = (uint32_t)got;
+        }
+    }
+    sqlite3_reset(st);
+    return rc;
+}
+
+int db_match_list(Db *db, int64_t player, int64_t before, int limit, DbMatchPage *out, Err *e)
+{
+    out->count = 0;
+    out->next_before = 0;
+    out->skipped = 0;
+    out->skipped_msg[0] = '\0';
+    int rc = db_ready(db, e);
+    if (rc)
+        return rc;
+    if (limit < 1 || limit > PROTO_MATCH_LIST_MAX)
+        return err_set(e, ERR_LIMIT, "a page holds 1 to %d matches, not %d", PROTO_MATCH_LIST_MAX,
+                       limit);
+    sqlite3_stmt *st = db_stmt(db, player > 0 ? S_MATCH_LIST_MINE : S_MATCH_LIST_ALL);
+    sqlite3_bind_int64(st, 1, before > 0 ? before : INT64_MAX);
+    if (player > 0)
+        sqlite3_bind_int64(st, 2, player);
+    int step;
+    while ((step = sqlite3_step(st)) == SQLITE_ROW) {
+        DbMatch spare, *m = out->count < limit ? &out->match[out->count] : &spare;
+        Err row_err;
+        if (db_row_match(db, st, m, &row_err)) {
+            if (out->skipped++ == 0)
+                snprintf(out->skipped_msg, sizeof out->skipped_msg, "%s", row_err.msg);
+            continue;
+        }
+        if (out->count == limit) {
+            out->next_before = out->match[limit - 1].id;
+            break;
+        }
+        out->count++;
+    }
+    if (step != SQLITE_ROW && step != SQLITE_DONE)
+        rc = db_fail(db, e, "listing matches");
+    sqlite3_reset(st);
+    return rc;
+}
+
+int db_match_each(Db *db, int64_t only, DbEachMatch each, void *ctx, Err *e)
+{
+    int rc = db_ready(db, e);
+    if (rc)
+        return rc;
+    sqlite3_stmt *st = db_stmt(db, S_MATCH_ALL);
+    sqlite3_bind_int64(st, 1, only);
+    int step, found = 0;
+    while ((step = sqlite3_step(st)) == SQLITE_ROW) {
+        DbMatch m;
+        Err row_err;
+        found++;
+        int bad = db_row_match(db, st, &m, &row_err);
+        const uint8_t *blob = sqlite3_column_blob(st, 18);
+        size_t len = (size_t)sqlite3_column_bytes(st, 18);
+        if (!bad && sqlite3_column_type(st, 18) != SQLITE_BLOB)
+            bad = err_set(&row_err, ERR_INVALID, "%s: match %lld: the replay is not a blob",
+                          db->path, (long long)m.id);
+        each(ctx, &m, blob, len, bad ? row_err.msg : NULL);
+    }
+    if (step != SQLITE_DONE)
+        rc = db_fail(db, e, "reading matches");
+    else if (only > 0 && !found)
+        rc = err_set(e, ERR_NOTFOUND, "there is no match %lld", (long long)only);
+    sqlite3_reset(st);
+    return rc;
+}
+
 /* ---- operator commands ---- */
 
 static void db_say(DbReport report, void *ctx, const char *fmt, ...)
@@ -1205,6 +1524,19 @@ static void db_check_attack(void *ctx, const DbAttack *a, const char *bad)
     }
 }
 
+static void db_check_match(void *ctx, const DbMatch *m, const uint8_t *replay, size_t len,
+                           const char *bad)
+{
+    DbCheckCtx *c = ctx;
+    (void)m;
+    (void)replay;
+    (void)len;
+    if (bad) {
+        c->problems++;
+        db_say(c->report, c->ctx, "%s", bad);
+    }
+}
+
 int db_check(Db *db, DbReport report, void *ctx, Err *e)
 {
     int problems = 0;
@@ -1219,7 +1551,8 @@ int db_check(Db *db, DbReport report, void *ctx, Err *e)
                DB_SCHEMA_VERSION);
     } else {
         DbCheckCtx c = {report, ctx, 0};
-        if ((rc = db_attack_each(db, db_check_attack, &c, e)))
+        if ((rc = db_attack_each(db, db_check_attack, &c, e)) ||
+            (rc = db_match_each(db, 0, db_check_match, &c, e)))
             return rc;
         problems += c.problems;
     }

@@ -5,9 +5,10 @@
  * (version 1 kept an attack as its JSON text; version 2 keeps the two poses as a
  * 72-byte blob, a shared flag, and adds the matches table; version 3 keeps a
  * public key per player instead of a token's hash, and the answers of recent
- * writes). The connection runs in WAL mode with synchronous=FULL, foreign keys
- * on and a busy timeout (db_checkpoint, and db_close, return the file to
- * rollback-journal mode, so a copy at rest reads without a -shm file); every
+ * writes; version 4 keeps matches as fightd plays them: the fighters' names,
+ * the result, the length, the server's worst tick lateness, the replay). The connection runs in WAL
+ * mode with synchronous=FULL, foreign keys on and a busy timeout (db_checkpoint, and db_close,
+ * return the file to rollback-journal mode, so a copy at rest reads without a -shm file); every
  * statement is prepared once and bound, never formatted. A Fight file carries
  * PRAGMA application_id DB_APPLICATION_ID; db_open refuses other SQLite files
  * rather than add tables to them.
@@ -47,7 +48,7 @@
 
 #include <stdint.h>
 
-#define DB_SCHEMA_VERSION 3
+#define DB_SCHEMA_VERSION 4
 /* PRAGMA application_id of a Fight database: "FGHT". */
 #define DB_APPLICATION_ID 0x46474854
 #define DB_MAX_ATTACKS_PER_PLAYER 256
@@ -168,8 +169,60 @@ int db_attack_delete(Db *db, int64_t owner, int64_t id, Err *e);
 int db_loadout_set(Db *db, int64_t player, const int64_t *ids, int n, Err *e);
 int db_loadout_get(Db *db, int64_t player, int64_t ids[PROTO_LOADOUT_MAX], int *n, Err *e);
 
+/* Matches. A row is written when the match begins (live 1; its replay holds
+ * the loadouts and options and no ticks) and again when it ends (live 0, the
+ * result, the whole replay): db_match_put does either, by id. Ids are given
+ * by the server, from db_match_next_id, and never used twice. */
+typedef struct DbMatch {
+    int64_t id;
+    int64_t player[MATCH_FIGHTERS]; /* 0: a server bot (or a player deleted since) */
+    char name[MATCH_FIGHTERS][PROTO_MAX_FIGHTER + 1]; /* as they were: "alice", "bot:counter" */
+    int live;                                         /* begun, not ended */
+    ProtoResult result;
+    int64_t started_at, ended_at; /* Unix seconds; ended_at 0 while live */
+    uint32_t ticks;
+    uint32_t worst_late_us; /* the server's worst tick lateness while it ran */
+    int sim_version;
+    uint64_t final_hash;
+    uint32_t replay_bytes; /* read only: the stored blob's size */
+} DbMatch;
+
+/* The id the next match gets: one past any ever stored. */
+int db_match_next_id(Db *db, int64_t *id, Err *e);
+/* Matches a server left live (it was killed): no longer live, unfinished,
+ * their replay as it was written at the start. *closed counts them. */
+int db_match_close_live(Db *db, int *closed, Err *e);
+/* Inserts or replaces match m->id with replay[0..len) (1 .. REPLAY_MAX_BYTES). */
+int db_match_put(Db *db, const DbMatch *m, const uint8_t *replay, size_t len, Err *e);
+/* One match without its replay. ERR_NOTFOUND "there is no match N". */
+int db_match_get(Db *db, int64_t id, DbMatch *out, Err *e);
+/* Up to cap bytes of match id's replay from offset into out (*n of them);
+ * *total the blob's size. ERR_NOTFOUND for no such match or a live one,
+ * ERR_RANGE for an offset past the end. */
+int db_match_replay(Db *db, int64_t id, uint32_t offset, uint8_t *out, size_t cap, uint32_t *total,
+                    uint32_t *n, Err *e);
+
+/* One page of stored (not live) matches, newest first, ids below before (0:
+ * from the newest): player's (player > 0) or everyone's. A row that breaks
+ * the rules is left out and counted, like attacks. */
+typedef struct DbMatchPage {
+    int count;
+    int64_t next_before; /* the before of the next page, 0 at the end */
+    DbMatch match[PROTO_MATCH_LIST_MAX];
+    int skipped;
+    char skipped_msg[ERR_MSG_MAX];
+} DbMatchPage;
+int db_match_list(Db *db, int64_t player, int64_t before, int limit, DbMatchPage *out, Err *e);
+
+/* Calls each(ctx, match, replay, len, bad) for every match (only == 0) or for
+ * match only, in id order, live ones included; a row that breaks the rules is
+ * passed with bad holding its message. ERR_NOTFOUND when only names none. */
+typedef void (*DbEachMatch)(void *ctx, const DbMatch *m, const uint8_t *replay, size_t len,
+                            const char *bad);
+int db_match_each(Db *db, int64_t only, DbEachMatch each, void *ctx, Err *e);
+
 /* The operator's check: PRAGMA integrity_check, foreign_key_check, the schema
- * version and every attack row validated. Writes one line per finding to report
+ * version and every attack and match row validated. Writes one line per finding to report
  * (a callback, may be NULL) and returns 0 only when all is sound. */
 typedef void (*DbReport)(void *ctx, const char *line);
 int db_check(Db *db, DbReport report, void *ctx, Err *e);

@@ -522,6 +522,10 @@ static void write_v2(const char *path, uint8_t salts[2][OLD_SALT_BYTES])
     }
     sqlite3_finalize(st);
     raw_exec(s, "INSERT INTO loadouts VALUES (1, 0, 11), (1, 1, 10)");
+    /* No fightd wrote a match into schema 2's table; one made by hand shows
+     * what the migration keeps of it. */
+    raw_exec(s, "INSERT INTO matches VALUES (5, 1, 2, 2, 1700000000, 1700000100, 2, "
+                "X'4652504C', 12345)");
     sqlite3_close(s);
 }
 
@@ -542,7 +546,18 @@ static void test_migration_from_v2(void **state)
     db_close(db);
 
     db = open_or_fail(path, NULL);
-    assert_int_equal(db_schema_version(db), 3);
+    assert_int_equal(db_schema_version(db), DB_SCHEMA_VERSION);
+    DbMatch old;
+    assert_int_equal(db_match_get(db, 5, &old, &e), 0);
+    assert_string_equal(old.name[0], "veteran");
+    assert_string_equal(old.name[1], "old friend");
+    assert_int_equal(old.result.winner, 1); /* schema 2's winner 2 */
+    assert_int_equal(old.live, 0);
+    assert_true(old.final_hash == 12345);
+    assert_int_equal(old.replay_bytes, 4);
+    int64_t next = 0;
+    assert_int_equal(db_match_next_id(db, &next, &e), 0);
+    assert_int_equal(next, 6);
     uint8_t key[PROTO_KEY_BYTES];
     int64_t id = 0;
     int created = 0;
@@ -586,6 +601,153 @@ static void test_migration_from_v2(void **state)
     assert_string_equal(cols, "id,name,created_at,public_key");
     db = open_or_fail(path, &ro);
     assert_int_equal(db_check(db, NULL, NULL, &e), 0);
+    db_close(db);
+}
+
+/* A match as the server writes it at its start (live, a replay of no ticks
+ * stands in) and at its end. */
+static DbMatch match_row(int64_t id, int64_t a, int64_t b, int live)
+{
+    DbMatch m;
+    memset(&m, 0, sizeof m);
+    m.id = id;
+    m.player[0] = a;
+    m.player[1] = b;
+    snprintf(m.name[0], sizeof m.name[0], "%s", a ? "alice" : "bot:counter");
+    snprintf(m.name[1], sizeof m.name[1], "%s", b ? "bob" : "bot:aggressive");
+    m.live = live;
+    m.result.winner = live ? -1 : 1;
+    m.result.outcome = live ? PROTO_OUTCOME_UNFINISHED : PROTO_OUTCOME_FINISHED;
+    m.result.reason = live ? PROTO_END_NONE : PROTO_END_KO;
+    m.result.rounds_won[1] = live ? 0 : 2;
+    m.started_at = 1767225600 + id;
+    m.ended_at = live ? 0 : m.started_at + 30;
+    m.ticks = live ? 0 : 1800 + (uint32_t)id;
+    m.worst_late_us = live ? 0 : 250;
+    m.sim_version = RULES_SIM_VERSION;
+    m.final_hash = live ? 0 : 0xF000000000000000ull + (uint64_t)id; /* the top bit set */
+    return m;
+}
+
+static void put_match_or_fail(Db *db, const DbMatch *m, size_t replay_len)
+{
+    static uint8_t blob[REPLAY_MAX_BYTES];
+    for (size_t i = 0; i < replay_len; i++)
+        blob[i] = (uint8_t)(i * 31 + (size_t)m->id);
+    Err e;
+    if (db_match_put(db, m, blob, replay_len, &e))
+        fail_msg("match %lld: %s", (long long)m->id, e.msg);
+}
+
+/* Matches: ids one past the largest ever, the row of a live match replaced by
+ * its end, live rows out of the lists, pages newest first, mine and everyone's,
+ * a replay read in chunks, rows a killed server left live closed, and a row
+ * that breaks the rules left out and reported. */
+static void test_matches(void **state)
+{
+    (void)state;
+    char path[512];
+    Db *db = open_or_fail(fresh(path, sizeof path, "matches.db"), NULL);
+    uint8_t key[PROTO_KEY_BYTES];
+    int64_t alice = player_or_fail(db, "alice", key), bob = player_or_fail(db, "bob", key);
+    Err e;
+    int64_t next = 0;
+    assert_int_equal(db_match_next_id(db, &next, &e), 0);
+    assert_int_equal(next, 1);
+    for (int64_t id = 1; id <= 40; id++) {
+        DbMatch m = match_row(id, id % 3 ? alice : 0, id % 2 ? bob : 0, 1);
+        put_match_or_fail(db, &m, 60);
+        if (id != 40) {
+            m = match_row(id, id % 3 ? alice : 0, id % 2 ? bob : 0, 0);
+            put_match_or_fail(db, &m, 1000 + (size_t)id);
+        }
+    }
+    assert_int_equal(db_match_next_id(db, &next, &e), 0);
+    assert_int_equal(next, 41);
+    DbMatch got;
+    assert_int_equal(db_match_get(db, 7, &got, &e), 0);
+    assert_int_equal(got.live, 0);
+    assert_int_equal(got.player[0], alice);
+    assert_int_equal(got.player[1], bob);
+    assert_string_equal(got.name[0], "alice");
+    assert_int_equal(got.result.winner, 1);
+    assert_int_equal(got.result.rounds_won[1], 2);
+    assert_int_equal(got.ticks, 1807);
+    assert_true(got.final_hash == 0xF000000000000007ull);
+    assert_int_equal(got.replay_bytes, 1007);
+    assert_int_equal(db_match_get(db, 99, &got, &e), ERR_NOTFOUND);
+    assert_non_null(strstr(e.msg, "there is no match 99"));
+
+    /* Everyone's, newest first, without the live one; then alice's. */
+    static DbMatchPage page;
+    assert_int_equal(db_match_list(db, 0, 0, 32, &page, &e), 0);
+    assert_int_equal(page.count, 32);
+    assert_int_equal(page.match[0].id, 39);
+    assert_int_equal(page.match[31].id, 8);
+    assert_int_equal(page.next_before, 8);
+    assert_int_equal(db_match_list(db, 0, page.next_before, 32, &page, &e), 0);
+    assert_int_equal(page.count, 7);
+    assert_int_equal(page.next_before, 0);
+    int mine = 0;
+    for (int64_t before = 0;;) {
+        assert_int_equal(db_match_list(db, alice, before, 5, &page, &e), 0);
+        for (int i = 0; i < page.count; i++) {
+            assert_true(page.match[i].id % 3 != 0);
+            mine++;
+        }
+        if (!(before = page.next_before))
+            break;
+    }
+    assert_int_equal(mine, 26); /* 1 .. 39 but the multiples of 3 */
+    assert_int_equal(db_match_list(db, 0, 0, 0, &page, &e), ERR_LIMIT);
+
+    /* The replay in chunks, and the errors of reading one. */
+    static uint8_t chunk[PROTO_REPLAY_CHUNK];
+    uint32_t total = 0, n = 0;
+    assert_int_equal(db_match_replay(db, 7, 0, chunk, 600, &total, &n, &e), 0);
+    assert_int_equal(total, 1007);
+    assert_int_equal(n, 600);
+    assert_int_equal(chunk[1], (uint8_t)(31 + 7));
+    assert_int_equal(db_match_replay(db, 7, 600, chunk, 600, &total, &n, &e), 0);
+    assert_int_equal(n, 407);
+    assert_int_equal(chunk[0], (uint8_t)(600 * 31 + 7));
+    assert_int_equal(db_match_replay(db, 7, 1007, chunk, 600, &total, &n, &e), 0);
+    assert_int_equal(n, 0);
+    assert_int_equal(db_match_replay(db, 7, 1008, chunk, 600, &total, &n, &e), ERR_RANGE);
+    assert_int_equal(db_match_replay(db, 40, 0, chunk, 600, &total, &n, &e), ERR_NOTFOUND);
+    assert_non_null(strstr(e.msg, "being played"));
+    assert_int_equal(db_match_replay(db, 41, 0, chunk, 600, &total, &n, &e), ERR_NOTFOUND);
+
+    /* A server killed with match 40 live: the next one closes it. */
+    int closed = 0;
+    assert_int_equal(db_match_close_live(db, &closed, &e), 0);
+    assert_int_equal(closed, 1);
+    assert_int_equal(db_match_get(db, 40, &got, &e), 0);
+    assert_int_equal(got.live, 0);
+    assert_int_equal(got.result.outcome, PROTO_OUTCOME_UNFINISHED);
+    assert_true(got.ended_at > 0);
+    assert_int_equal(db_match_replay(db, 40, 0, chunk, 600, &total, &n, &e), 0);
+    assert_int_equal(total, 60);
+    db_close(db);
+
+    /* A row broken by hand is left out of a page and named by the check. */
+    sqlite3 *s = NULL;
+    assert_int_equal(sqlite3_open(path, &s), SQLITE_OK);
+    raw_exec(s,
+             "PRAGMA ignore_check_constraints = ON;"
+             "UPDATE matches SET name_a = 'a name much longer than thirty-two bytes' WHERE id = 39;"
+             "UPDATE matches SET ticks = 99999999 WHERE id = 38");
+    sqlite3_close(s);
+    db = open_or_fail(path, NULL);
+    assert_int_equal(db_match_list(db, 0, 0, 5, &page, &e), 0);
+    assert_int_equal(page.count, 5);
+    assert_int_equal(page.match[0].id, 40);
+    assert_int_equal(page.match[1].id, 37);
+    assert_int_equal(page.skipped, 2);
+    assert_non_null(strstr(page.skipped_msg, "match 39"));
+    assert_int_equal(db_match_get(db, 38, &got, &e), ERR_INVALID);
+    assert_int_equal(db_check(db, NULL, NULL, &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "2 problems"));
     db_close(db);
 }
 
@@ -1301,6 +1463,7 @@ int main(void)
         cmocka_unit_test(test_failed_migration_changes_nothing),
         cmocka_unit_test(test_migration_from_v2),
         cmocka_unit_test(test_privacy_and_names),
+        cmocka_unit_test(test_matches),
         cmocka_unit_test(test_remembered_writes),
         cmocka_unit_test(test_newer_schema_is_refused),
         cmocka_unit_test(test_not_a_database),
