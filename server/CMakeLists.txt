@@ -4,10 +4,12 @@ pkg_check_modules(ENET REQUIRED IMPORTED_TARGET libenet)
 pkg_check_modules(SQLITE REQUIRED IMPORTED_TARGET sqlite3)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 
-add_library(fight_server STATIC db.c sv.c sv_admit.c sv_log.c sv_stats.c)
+find_package(Threads REQUIRED)
+add_library(fight_server STATIC db.c sv.c sv_admit.c sv_log.c sv_match.c sv_queue.c sv_stats.c
+            sv_store.c)
 target_include_directories(fight_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fight_server PUBLIC fight_common PkgConfig::ENET PkgConfig::SQLITE
-                      PkgConfig::SODIUM)
+                      PkgConfig::SODIUM Threads::Threads)
 target_compile_definitions(fight_server PRIVATE FIGHT_VERSION="${PROJECT_VERSION}")
 
 add_executable(fightd sv_main.c)

@@ -1,11 +1,10 @@
-/* sv: the server loop, its peers, the door, deadlines, rate limits and request
- * handlers (see sv.h).
+/* sv: the network thread: its peers, the door, deadlines, rate limits, the
+ * tick, and the hand-over of requests to the storage thread and of its answers
+ * to the peers (see sv.h).
  *
- * A handler reads sv->in and fills sv->out with the reply (an ok message or an
- * error); sv_reply encodes it and sends it now or queues it behind the open
- * transaction. Handlers never send on their own. Sending may drop the peer (its
- * queue over queue_kb): after a reply, code that uses p->peer checks it. */
-#define _POSIX_C_SOURCE 200809L
+ * Sending may drop the peer (its queue over queue_kb): after a send, code that
+ * uses p->peer checks it. */
+#define _GNU_SOURCE
 #include "sv.h"
 
 #include "mem.h"
@@ -13,19 +12,23 @@
 
 #include <arpa/inet.h>
 #include <errno.h>
+#include <math.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sodium.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <string.h>
 #include <sys/socket.h>
+#include <sys/timerfd.h>
 #include <time.h>
+#include <unistd.h>
 
 #ifndef FIGHT_VERSION
 #define FIGHT_VERSION "0"
 #endif
 
-static double sv_now(void)
+double sv_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -83,7 +86,7 @@ void sv_log(Sv *sv, const char *peer, const char *fmt, ...)
 {
     SvAddr *a = NULL;
     /* Handlers pass p->addr: that names the slot, and so the address to charge. */
-    for (int i = 0; peer && i < SV_MAX_PEERS; i++)
+    for (int i = 0; peer && i < sv->npeers; i++)
         if (peer == sv->peer[i].addr) {
             a = sv_addr_get(&sv->addrs, sv->peer[i].ip, sv_now());
             break;
@@ -141,9 +144,8 @@ static void sv_summary(Sv *sv, double now)
     sv->net_errors_logged = sv->net_errors;
 }
 
-/* ---- replies ---- */
+/* ---- sending ---- */
 
-static void sv_commit(Sv *sv);
 static void sv_drop(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
@@ -189,184 +191,90 @@ static void sv_send_bytes(SvPeer *p, const uint8_t *bytes, size_t len)
         enet_packet_destroy(pk);
 }
 
-/* Encodes sv->out for the request in sv->in and sends or queues it. */
-static void sv_reply(Sv *sv, SvPeer *p, int logs_in)
+SvPeer *sv_peer_of(Sv *sv, int slot, uint32_t serial)
 {
-    sv->out.request_id = sv->in.request_id;
+    if (slot < 0 || slot >= sv->npeers)
+        return NULL;
+    SvPeer *p = &sv->peer[slot];
+    return p->peer && p->serial == serial ? p : NULL;
+}
+
+void sv_send(Sv *sv, SvPeer *p, ProtoMsg *m)
+{
     size_t len = 0;
     Err e;
-    if (proto_encode(&sv->out, sv->buf, sizeof sv->buf, &len, &e)) {
-        sv_log(sv, p->addr, "BUG: reply %s does not encode: %s", proto_type_name(sv->out.type),
-               e.msg);
-        memset(&sv->out.u, 0, sizeof sv->out.u);
-        sv->out.type = PROTO_ERROR;
-        sv->out.u.error.code = PROTO_E_INTERNAL;
-        sv->out.u.error.request_type = sv->in.type;
-        snprintf(sv->out.u.error.text, sizeof sv->out.u.error.text, "the reply failed to encode");
-        if (proto_encode(&sv->out, sv->buf, sizeof sv->buf, &len, NULL))
-            return;
-    }
-    if (db_in_transaction(sv->db) && sv->npending == SV_BATCH_MAX)
-        sv_commit(sv); /* the queue is full: this request's write is done, commit it too */
-    if (!db_in_transaction(sv->db)) {
-        sv_send_bytes(p, sv->buf, len);
+    if (proto_encode(m, sv->buf, sizeof sv->buf, &len, &e)) {
+        sv_log(sv, p->addr, "BUG: %s does not encode: %s", proto_type_name(m->type), e.msg);
         return;
     }
-    SvPending *q = &sv->pending[sv->npending];
-    q->slot = (int)(p - sv->peer);
-    q->serial = p->serial;
-    q->type = sv->in.type;
-    q->request_id = sv->in.request_id;
-    q->logs_in = logs_in;
-    q->len = len;
-    memcpy(sv->pending_bytes + (size_t)sv->npending * PROTO_MAX_MESSAGE, sv->buf, len);
-    sv->npending++;
+    sv_send_bytes(p, sv->buf, len);
 }
 
-/* Makes sv->out the error reply to the request in sv->in, text for the
- * client, and logs it with detail (NULL: the same text). */
-static void sv_fail_text(Sv *sv, SvPeer *p, uint8_t code, const char *text, const char *detail)
+void sv_vrefuse(Sv *sv, SvPeer *p, uint8_t request_type, uint32_t request_id, uint8_t code,
+                const char *fmt, va_list ap)
 {
-    memset(&sv->out, 0, sizeof sv->out);
-    sv->out.type = PROTO_ERROR;
-    sv->out.u.error.code = code;
-    sv->out.u.error.request_type = sv->in.type;
-    snprintf(sv->out.u.error.text, sizeof sv->out.u.error.text, "%s", text);
-    sv_log(sv, p->addr, "%s #%u: %s: %s", proto_type_name(sv->in.type), sv->in.request_id,
-           proto_code_name(code), detail ? detail : sv->out.u.error.text);
+    ProtoMsg *m = &sv->out;
+    memset(m, 0, sizeof *m);
+    m->type = PROTO_ERROR;
+    m->request_id = request_id;
+    m->u.error.code = code;
+    m->u.error.request_type = request_type;
+    vsnprintf(m->u.error.text, sizeof m->u.error.text, fmt, ap);
+    sv_log(sv, p->addr, "%s #%u: %s: %s", proto_type_name(request_type), request_id,
+           proto_code_name(code), m->u.error.text);
+    sv_send(sv, p, m);
 }
 
-static void sv_vfail(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, va_list ap)
+void sv_refuse(Sv *sv, SvPeer *p, uint8_t request_type, uint32_t request_id, uint8_t code,
+               const char *fmt, ...)
 {
-    char text[PROTO_MAX_TEXT + 1];
-    vsnprintf(text, sizeof text, fmt, ap);
-    sv_fail_text(sv, p, code, text, NULL);
+    va_list ap;
+    va_start(ap, fmt);
+    sv_vrefuse(sv, p, request_type, request_id, code, fmt, ap);
+    va_end(ap);
 }
 
-/* sv_fail makes sv->out the error reply and logs it; sv_error also sends it. */
-static void sv_fail(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 4, 5)))
-#endif
-    ;
+/* An error reply to the request in sv->in, logged. */
 static void sv_error(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
 #endif
     ;
 
-static void sv_fail(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    sv_vfail(sv, p, code, fmt, ap);
-    va_end(ap);
-}
-
 static void sv_error(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
 {
+    uint8_t type = sv->in.type;
+    uint32_t id = sv->in.request_id;
     va_list ap;
     va_start(ap, fmt);
-    sv_vfail(sv, p, code, fmt, ap);
+    sv_vrefuse(sv, p, type, id, code, fmt, ap);
     va_end(ap);
-    sv_reply(sv, p, 0);
 }
 
-/* A store message as a client may see it: the server's file is its own
- * business, so "PATH: " goes and any other mention of PATH reads "the
- * database". What the store said about the failure (disk full, corrupt row)
- * stays: that is the error's kind. */
-static void sv_client_text(const Sv *sv, const char *msg, char *out, size_t cap)
+int sv_job(Sv *sv, const SvPeer *p, int kind, const void *body, size_t len, const void *more,
+           size_t more_len)
 {
-    const char *path = sv->cfg.db_path;
-    size_t plen = strlen(path), o = 0;
-    while (*msg && o + 1 < cap) {
-        if (plen && strncmp(msg, path, plen) == 0) {
-            msg += plen;
-            const char *instead = "the database";
-            if (msg[0] == ':' && msg[1] == ' ') {
-                msg += 2;
-                instead = "";
-            }
-            size_t n = strlen(instead);
-            if (o + n >= cap)
-                break;
-            memcpy(out + o, instead, n);
-            o += n;
-            continue;
-        }
-        out[o++] = *msg++;
+    /* One record: the job, then body and more (a match's record and its
+     * replay) copied together. */
+    static uint8_t joined[SV_QUEUE_RECORD_MAX];
+    SvJob job;
+    memset(&job, 0, sizeof job);
+    job.kind = (uint8_t)kind;
+    job.slot = -1;
+    if (p) {
+        job.slot = (int32_t)(p - sv->peer);
+        job.serial = p->serial;
+        job.ip = p->ip;
+        memcpy(job.addr, p->addr, sizeof job.addr);
+        memcpy(job.challenge, p->challenge, sizeof job.challenge);
     }
-    out[o] = '\0';
-}
-
-/* The reply for a failed store call: the rule code, or storage for the file's
- * own trouble. read_side: ERR_INVALID from a read means a corrupt row. The
- * client's text leaves out the file's path; the log keeps the whole message. */
-static void sv_db_fail(Sv *sv, SvPeer *p, const Err *e, int read_side)
-{
-    uint8_t code = proto_code_from_err(e->code);
-    if (read_side && e->code == ERR_INVALID)
-        code = PROTO_E_STORAGE;
-    char text[PROTO_MAX_TEXT + 1];
-    sv_client_text(sv, e->msg, text, sizeof text);
-    sv_fail_text(sv, p, code, text, e->msg);
-}
-
-static void sv_db_error(Sv *sv, SvPeer *p, const Err *e, int read_side)
-{
-    sv_db_fail(sv, p, e, read_side);
-    sv_reply(sv, p, 0);
-}
-
-static void sv_begin_write(Sv *sv)
-{
-    Err e;
-    if (!db_in_transaction(sv->db) && db_begin(sv->db, &e))
-        sv_log(sv, NULL, "cannot begin a transaction (each write commits alone): %s", e.msg);
-}
-
-/* Commits the frame's writes and releases the queued replies. */
-static void sv_commit(Sv *sv)
-{
-    if (!db_in_transaction(sv->db))
-        return;
-    Err e;
-    int rc = db_commit(sv->db, &e);
-    sv->commits++;
-    if (rc)
-        sv_log(sv, NULL, "commit failed, %d replies become storage errors: %s", sv->npending,
-               e.msg);
-    char text[PROTO_MAX_TEXT + 1] = "";
-    if (rc) {
-        memcpy(text, "not saved: ", 11);
-        sv_client_text(sv, e.msg, text + 11, sizeof text - 11);
-    }
-    for (int i = 0; i < sv->npending; i++) {
-        SvPending *q = &sv->pending[i];
-        SvPeer *p = &sv->peer[q->slot];
-        if (!p->peer || p->serial != q->serial)
-            continue; /* gone before the commit */
-        if (!rc) {
-            sv_send_bytes(p, sv->pending_bytes + (size_t)i * PROTO_MAX_MESSAGE, q->len);
-            continue;
-        }
-        if (q->logs_in) {
-            p->player = 0;
-            p->name[0] = '\0';
-        }
-        ProtoMsg m;
-        memset(&m, 0, sizeof m);
-        m.type = PROTO_ERROR;
-        m.request_id = q->request_id;
-        m.u.error.code = PROTO_E_STORAGE;
-        m.u.error.request_type = q->type;
-        snprintf(m.u.error.text, sizeof m.u.error.text, "%s", text);
-        size_t len;
-        if (!proto_encode(&m, sv->buf, sizeof sv->buf, &len, NULL))
-            sv_send_bytes(p, sv->buf, len);
-    }
-    sv->npending = 0;
+    if (!more_len)
+        return sv_queue_try_put(&sv->jobs, &job, sizeof job, body, len);
+    if (len + more_len > sizeof joined)
+        return -1;
+    memcpy(joined, body, len);
+    memcpy(joined + len, more, more_len);
+    return sv_queue_try_put(&sv->jobs, &job, sizeof job, joined, len + more_len);
 }
 
 /* Asks ENet to close p after what is queued has gone (no-op once dropped). */
@@ -376,16 +284,7 @@ static void sv_close_later(SvPeer *p)
         enet_peer_disconnect_later(p->peer, 0);
 }
 
-/* ---- handlers ---- */
-
-static int sv_need_login(Sv *sv, SvPeer *p)
-{
-    if (p->player)
-        return 1;
-    sv_error(sv, p, PROTO_E_NOT_LOGGED_IN, "%s needs a login: register or log in first",
-             proto_type_name(sv->in.type));
-    return 0;
-}
+/* ---- hello ---- */
 
 /* The hello's program name, for a message to it: as sent when it is a clean
  * name, else a neutral word. */
@@ -407,8 +306,7 @@ static void sv_on_hello(Sv *sv, SvPeer *p)
         sv_error(sv, p, PROTO_E_VERSION,
                  "this server speaks protocol %d, the client protocol %u: update %s", PROTO_VERSION,
                  h->version, h->version < PROTO_VERSION ? sv_software(h) : "fightd");
-        sv_commit(sv); /* the error must be queued before the disconnect */
-        sv_close_later(p);
+        sv_close_later(p); /* after the error, which is queued already */
         return;
     }
     p->hello = 1;
@@ -424,359 +322,8 @@ static void sv_on_hello(Sv *sv, SvPeer *p)
     memcpy(ok->challenge, p->challenge, sizeof ok->challenge);
     ok->rate = (uint32_t)sv->cfg.rate;
     ok->burst = (uint32_t)sv->cfg.rate * SV_BURST_SECONDS;
-    sv_reply(sv, p, 0);
-}
-
-static int sv_check_player_name(Sv *sv, SvPeer *p, const char *name)
-{
-    Err e;
-    int rc = text_check_name(name, PROTO_MAX_NAME, "player name", &e);
-    if (rc)
-        sv_error(sv, p, proto_code_from_err(rc), "%s", e.msg);
-    return rc == 0;
-}
-
-_Static_assert(PROTO_KEY_BYTES == crypto_sign_PUBLICKEYBYTES, "an Ed25519 public key");
-_Static_assert(PROTO_SIG_BYTES == crypto_sign_BYTES, "an Ed25519 signature");
-
-/* Does the request's signature verify with key over this connection's
- * challenge (and, for register, the key itself)? */
-static int sv_signed(const Sv *sv, const SvPeer *p, const uint8_t key[PROTO_KEY_BYTES])
-{
-    const ProtoAuth *a = &sv->in.u.auth;
-    uint8_t msg[PROTO_AUTH_MESSAGE_MAX];
-    size_t len =
-        proto_auth_message(sv->in.type, p->challenge, a->name,
-                           sv->in.type == PROTO_REGISTER ? a->public_key : NULL, msg, sizeof msg);
-    return len > 0 && crypto_sign_verify_detached(a->signature, msg, len, key) == 0;
-}
-
-static void sv_logged_in(SvPeer *p, int64_t id, const char *name)
-{
-    p->player = id;
-    snprintf(p->name, sizeof p->name, "%s", name);
-}
-
-static void sv_on_register(Sv *sv, SvPeer *p)
-{
-    const ProtoAuth *a = &sv->in.u.auth;
-    if (p->player) {
-        sv_error(sv, p, PROTO_E_STATE, "already logged in as \"%s\"", p->name);
-        return;
-    }
-    if (p->registered >= SV_MAX_REGISTER) {
-        sv_error(sv, p, PROTO_E_LIMIT, "a connection registers at most %d players",
-                 SV_MAX_REGISTER);
-        return;
-    }
-    if (!sv_check_player_name(sv, p, a->name))
-        return;
-    /* The signature proves the key's owner asked, on this connection: a
-     * registration seen on the wire cannot be replayed to log in elsewhere. */
-    if (!sv_signed(sv, p, a->public_key)) {
-        sv_error(sv, p, PROTO_E_BAD_LOGIN,
-                 "the signature does not verify with the public key sent for this connection");
-        return;
-    }
-    if (!sv_admit_register(sv, p))
-        return;
-    sv_begin_write(sv);
-    int64_t id = 0;
-    int created = 0;
-    Err e;
-    int rc = db_player_register(sv->db, a->name, a->public_key, &id, &created, &e);
-    if (rc == ERR_STATE) {
-        sv_error(sv, p, PROTO_E_NAME_TAKEN, "%s", e.msg);
-        return;
-    }
-    if (rc) {
-        sv_db_error(sv, p, &e, 0);
-        return;
-    }
-    p->registered += created;
-    sv_logged_in(p, id, a->name);
-    sv_log(sv, p->addr, "register #%u: \"%s\" is player %lld%s", sv->in.request_id, a->name,
-           (long long)id, created ? "" : " (registered before with this key)");
-    memset(&sv->out, 0, sizeof sv->out);
-    sv->out.type = PROTO_REGISTER_OK;
-    sv->out.u.player.player_id = (uint64_t)id;
-    sv->out.u.player.created = (uint8_t)created;
-    sv_reply(sv, p, 1);
-}
-
-static void sv_on_login(Sv *sv, SvPeer *p)
-{
-    const ProtoAuth *a = &sv->in.u.auth;
-    if (p->player) {
-        sv_error(sv, p, PROTO_E_STATE, "already logged in as \"%s\"", p->name);
-        return;
-    }
-    uint8_t key[PROTO_KEY_BYTES];
-    int64_t id = 0;
-    Err e;
-    int rc = db_player_key(sv->db, a->name, key, &id, &e);
-    if (rc == ERR_NOTFOUND || rc == ERR_DENIED) {
-        sv_error(sv, p, rc == ERR_NOTFOUND ? PROTO_E_NO_PLAYER : PROTO_E_BAD_LOGIN, "%s", e.msg);
-        return;
-    }
-    if (rc) {
-        sv_db_error(sv, p, &e, 1);
-        return;
-    }
-    if (!sv_signed(sv, p, key)) {
-        sv_error(sv, p, PROTO_E_BAD_LOGIN,
-                 "the signature does not verify: \"%s\" is registered with another key", a->name);
-        return;
-    }
-    sv_logged_in(p, id, a->name);
-    sv_log(sv, p->addr, "login #%u: \"%s\" (player %lld)", sv->in.request_id, a->name,
-           (long long)id);
-    memset(&sv->out, 0, sizeof sv->out);
-    sv->out.type = PROTO_LOGIN_OK;
-    sv->out.u.player.player_id = (uint64_t)id;
-    sv_reply(sv, p, 0);
-}
-
-/* A write's work: makes sv->out its reply and returns 0, or makes it the
- * error (logged) and returns nonzero. It runs inside the request's scope. */
-typedef int (*SvWrite)(Sv *sv, SvPeer *p);
-
-/* BLAKE2b of the request after its header, so a retry (another request id,
- * the same write) is told from a reuse of the id for something else. */
-static void sv_request_hash(Sv *sv, uint8_t hash[DB_REQUEST_HASH_BYTES])
-{
-    size_t len = 0;
-    memset(hash, 0, DB_REQUEST_HASH_BYTES);
-    if (proto_encode(&sv->in, sv->stored, sizeof sv->stored, &len, NULL) == 0)
-        crypto_generichash(hash, DB_REQUEST_HASH_BYTES, sv->stored + PROTO_HEADER_BYTES,
-                           len - PROTO_HEADER_BYTES, NULL, 0);
-}
-
-/* Every write: a retried write id gets its first answer from the store;
- * otherwise the write runs and its answer is kept with it, in one transaction,
- * so either both are on disk or neither. */
-static void sv_on_write(Sv *sv, SvPeer *p, SvWrite write)
-{
-    if (!sv_need_login(sv, p))
-        return;
-    sv_begin_write(sv);
-    DbWriteKey k;
-    k.player = p->player;
-    k.write_id = sv->in.write_id;
-    sv_request_hash(sv, k.request_hash);
-    size_t len = 0;
-    Err e;
-    int rc = db_write_find(sv->db, &k, sv->stored, sizeof sv->stored, &len, &e);
-    if (rc == ERR_STATE) {
-        sv_error(sv, p, PROTO_E_INVALID, "%s", e.msg);
-        return;
-    }
-    if (rc) {
-        sv_db_error(sv, p, &e, 1);
-        return;
-    }
-    if (len > 0) {
-        if (proto_decode(sv->stored, len, &sv->out, &e)) {
-            sv_error(sv, p, PROTO_E_STORAGE, "the answer kept for write %llu is corrupt: %s",
-                     (unsigned long long)k.write_id, e.msg);
-            return;
-        }
-        sv_log(sv, p->addr, "%s #%u: write %llu again: its first answer (%s)",
-               proto_type_name(sv->in.type), sv->in.request_id, (unsigned long long)k.write_id,
-               proto_type_name(sv->out.type));
-        sv_reply(sv, p, 0);
-        return;
-    }
-    if (db_request_begin(sv->db, &e)) {
-        sv_db_error(sv, p, &e, 0);
-        return;
-    }
-    int failed = write(sv, p);
-    len = 0;
-    if (!failed) {
-        sv->out.request_id = 0;
-        if (proto_encode(&sv->out, sv->stored, sizeof sv->stored, &len, &e))
-            failed = err_set(&e, ERR_INTERNAL, "the answer does not encode: %s", e.msg);
-    }
-    rc = db_request_end(sv->db, failed, &k, sv->stored, len, &e);
-    if (rc && !failed)
-        sv_db_fail(sv, p, &e, 0); /* the write was undone with its answer */
-    sv_reply(sv, p, 0);
-}
-
-static int sv_do_save(Sv *sv, SvPeer *p)
-{
-    const ProtoAttackSave *s = &sv->in.u.save;
-    int privacy =
-        s->privacy == PROTO_PRIVACY_KEEP ? DB_KEEP_PRIVACY : s->privacy == PROTO_PRIVACY_SHARED;
-    int64_t id = (int64_t)s->attack_id;
-    int shared = 0;
-    Err e;
-    int rc = db_attack_save(sv->db, p->player, privacy, &s->attack, &id, &shared, &e);
-    if (rc == ERR_STATE) {
-        sv_fail(sv, p, PROTO_E_NAME_TAKEN, "%s", e.msg);
-        return rc;
-    }
-    if (rc) {
-        sv_db_fail(sv, p, &e, 0);
-        return rc;
-    }
-    sv_log(sv, p->addr, "attack_save #%u: %s attack %lld \"%s\" (%s)", sv->in.request_id,
-           s->attack_id ? "updated" : "created", (long long)id, s->attack.name,
-           shared ? "shared" : "private");
-    memset(&sv->out, 0, sizeof sv->out);
-    sv->out.type = PROTO_ATTACK_SAVED;
-    sv->out.u.saved.attack_id = (uint64_t)id;
-    sv->out.u.saved.shared = (uint8_t)shared;
-    /* The stats are the server's own: computed from the poses just checked. */
-    sv_stats_of(&sv->stats, &sv->rig, &s->attack, &sv->out.u.saved.stats);
-    return 0;
-}
-
-static void sv_on_get(Sv *sv, SvPeer *p)
-{
-    if (!sv_need_login(sv, p))
-        return;
-    DbAttack a;
-    Err e;
-    int64_t id = (int64_t)sv->in.u.id.id;
-    int rc = db_attack_get(sv->db, id, &a, &e);
-    if (!rc && !a.shared && a.owner_id != p->player)
-        rc = err_set(&e, ERR_NOTFOUND, "there is no attack %lld", (long long)id); /* private */
-    if (rc) {
-        sv_db_error(sv, p, &e, 1);
-        return;
-    }
-    memset(&sv->out, 0, sizeof sv->out);
-    sv->out.type = PROTO_ATTACK;
-    ProtoAttackInfo *info = &sv->out.u.attack;
-    info->attack_id = (uint64_t)a.id;
-    snprintf(info->owner, sizeof info->owner, "%s", a.owner);
-    info->shared = (uint8_t)a.shared;
-    info->attack = a.attack;
-    sv_stats_of(&sv->stats, &sv->rig, &a.attack, &info->stats);
-    sv_log(sv, p->addr, "attack_get #%u: attack %lld", sv->in.request_id, (long long)id);
-    sv_reply(sv, p, 0);
-}
-
-static void sv_on_list(Sv *sv, SvPeer *p)
-{
-    if (!sv_need_login(sv, p))
-        return;
-    const ProtoAttackList *l = &sv->in.u.list;
-    DbAttackPage *page = &sv->page;
-    Err e;
-    if (db_attack_list(sv->db, p->player, l->which, (int64_t)l->after_id, l->limit, page, &e)) {
-        sv_db_error(sv, p, &e, 1);
-        return;
-    }
-    if (page->skipped)
-        sv_log(sv, p->addr, "attack_list #%u: left out %d corrupt attack%s: %s", sv->in.request_id,
-               page->skipped, page->skipped == 1 ? "" : "s", page->skipped_msg);
-    memset(&sv->out, 0, sizeof sv->out);
-    sv->out.type = PROTO_ATTACK_LIST_OK;
-    ProtoAttackListOk *ok = &sv->out.u.list_ok;
-    ok->next_after = (uint64_t)page->next_after;
-    ok->count = (uint8_t)page->count;
-    for (int i = 0; i < page->count; i++) {
-        const DbAttack *a = &page->attack[i];
-        ProtoListEntry *en = &ok->entry[i];
-        en->attack_id = (uint64_t)a->id;
-        snprintf(en->name, sizeof en->name, "%s", a->attack.name);
-        snprintf(en->owner, sizeof en->owner, "%s", a->owner);
-        en->shared = (uint8_t)a->shared;
-        sv_stats_of(&sv->stats, &sv->rig, &a->attack, &en->stats);
-    }
-    sv_log(sv, p->addr, "attack_list #%u: %s after %llu: %u attacks", sv->in.request_id,
-           l->which == PROTO_LIST_MINE ? "mine" : "shared", (unsigned long long)l->after_id,
-           ok->count);
-    sv_reply(sv, p, 0);
-}
-
-static void sv_ok(Sv *sv)
-{
-    memset(&sv->out, 0, sizeof sv->out);
-    sv->out.type = PROTO_OK;
-}
-
-static int sv_do_delete(Sv *sv, SvPeer *p)
-{
-    int64_t id = (int64_t)sv->in.u.id.id;
-    Err e;
-    int rc = db_attack_delete(sv->db, p->player, id, &e);
-    if (rc) {
-        sv_db_fail(sv, p, &e, 0);
-        return rc;
-    }
-    sv_log(sv, p->addr, "attack_delete #%u: attack %lld", sv->in.request_id, (long long)id);
-    sv_ok(sv);
-    return 0;
-}
-
-static int sv_do_loadout_set(Sv *sv, SvPeer *p)
-{
-    const ProtoLoadout *l = &sv->in.u.loadout;
-    int64_t ids[PROTO_LOADOUT_MAX];
-    for (int i = 0; i < l->count; i++)
-        ids[i] = (int64_t)l->attack_id[i];
-    Err e;
-    int rc = db_loadout_set(sv->db, p->player, ids, l->count, &e);
-    if (rc) {
-        sv_db_fail(sv, p, &e, 0);
-        return rc;
-    }
-    sv_log(sv, p->addr, "loadout_set #%u: %u attacks", sv->in.request_id, l->count);
-    sv_ok(sv);
-    return 0;
-}
-
-static void sv_on_loadout_get(Sv *sv, SvPeer *p)
-{
-    if (!sv_need_login(sv, p))
-        return;
-    int64_t ids[PROTO_LOADOUT_MAX];
-    int n = 0;
-    Err e;
-    if (db_loadout_get(sv->db, p->player, ids, &n, &e)) {
-        sv_db_error(sv, p, &e, 1);
-        return;
-    }
-    memset(&sv->out, 0, sizeof sv->out);
-    sv->out.type = PROTO_LOADOUT;
-    sv->out.u.loadout.count = (uint8_t)n;
-    for (int i = 0; i < n; i++)
-        sv->out.u.loadout.attack_id[i] = (uint64_t)ids[i];
-    sv_log(sv, p->addr, "loadout_get #%u: %d attacks", sv->in.request_id, n);
-    sv_reply(sv, p, 0);
-}
-
-/* ---- admission ---- */
-
-int sv_admit_register(Sv *sv, SvPeer *p)
-{
-    const SvLimits *l = &sv->limits;
-    double now = sv_now();
-    SvAddr *a = sv_addr_get(&sv->addrs, p->ip, now);
-    double rate = 1.0 / l->register_every_s, cap = l->register_burst;
-    double grate = l->register_global_per_min / 60.0, gcap = l->register_global_per_min;
-    double wait = sv_bucket_wait(&a->reg, rate, cap, now);
-    if (wait > 0.0) {
-        sv_error(sv, p, PROTO_E_RATE,
-                 "registrations from one address: %d in a row, then one every %d s: try again "
-                 "in %d s",
-                 l->register_burst, l->register_every_s, (int)(wait + 0.999));
-        return 0;
-    }
-    wait = sv_bucket_wait(&sv->registrations, grate, gcap, now);
-    if (wait > 0.0) {
-        sv_error(sv, p, PROTO_E_RATE,
-                 "the server takes at most %d registrations a minute: try again in %d s",
-                 l->register_global_per_min, (int)(wait + 0.999));
-        return 0;
-    }
-    sv_bucket_take(&a->reg, rate, cap, now);
-    sv_bucket_take(&sv->registrations, grate, gcap, now);
-    return 1;
+    sv->out.request_id = sv->in.request_id;
+    sv_send(sv, p, &sv->out);
 }
 
 /* 1 when p's next request is to be handled; 0 when it is dropped unread (p is
@@ -849,6 +396,7 @@ static void sv_drop(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
      * not hide why it was dropped. */
     sv_log_addr(sv, NULL, p->addr, "dropped%s%s%s: %s%s", p->player ? " (\"" : "",
                 p->player ? p->name : "", p->player ? "\")" : "", why, ignored);
+    sv_match_gone(sv, p);
     if (!code) {
         enet_peer_disconnect_now(p->peer, 0);
         sv_slot_clear(p);
@@ -875,20 +423,47 @@ static void sv_malformed(Sv *sv, SvPeer *p, uint8_t code, const Err *e)
     if (p->malformed == SV_MAX_MALFORMED) {
         sv_error(sv, p, PROTO_E_MALFORMED, "%d malformed messages: disconnecting",
                  SV_MAX_MALFORMED);
-        sv_commit(sv);
         sv_close_later(p);
     }
+}
+
+/* A request the storage thread answers, handed on in its turn; a full queue
+ * is answered at once. */
+static void sv_forward(Sv *sv, SvPeer *p, const ENetPacket *pk)
+{
+    if (sv_job(sv, p, SV_JOB_REQUEST, pk->data, pk->dataLength, NULL, 0) == 0) {
+        if (sv->in.type == PROTO_REGISTER || sv->in.type == PROTO_LOGIN)
+            p->auth_pending++;
+        return;
+    }
+    sv->busy++;
+    sv_error(sv, p, PROTO_E_BUSY,
+             "the server's storage is behind (%ld requests wait for it): nothing was done, try "
+             "again",
+             sv_queue_count(&sv->jobs));
 }
 
 static void sv_on_packet(Sv *sv, SvPeer *p, const ENetPacket *pk, int channel)
 {
     if (p->malformed >= SV_MAX_MALFORMED)
         return; /* being dropped */
+    memset(&sv->in, 0, PROTO_HEADER_BYTES + 16);
+    Err e;
+    /* Inputs are per-tick traffic: their own budget, never the request rate. */
+    ProtoMsg head;
+    if (proto_decode_header(pk->data, pk->dataLength, &head, NULL) == 0 &&
+        head.type == PROTO_INPUT) {
+        if (proto_decode(pk->data, pk->dataLength, &sv->in, &e)) {
+            sv->in.type = PROTO_INPUT;
+            sv_malformed(sv, p, PROTO_E_MALFORMED, &e);
+            return;
+        }
+        sv_match_input(sv, p, &sv->in.u.input);
+        return;
+    }
     sv->requests++;
-    memset(&sv->in, 0, sizeof sv->in);
     if (!sv_admit_request(sv, p, pk))
         return;
-    Err e;
     int rc = proto_decode(pk->data, pk->dataLength, &sv->in, &e);
     if (rc) {
         uint8_t code = rc == ERR_NOTFOUND ? PROTO_E_UNKNOWN_TYPE
@@ -896,10 +471,6 @@ static void sv_on_packet(Sv *sv, SvPeer *p, const ENetPacket *pk, int channel)
                        : rc == ERR_LIMIT  ? PROTO_E_LIMIT
                                           : PROTO_E_MALFORMED;
         sv_malformed(sv, p, code, &e);
-        return;
-    }
-    if (sv->in.type == PROTO_INPUT) {
-        sv_error(sv, p, PROTO_E_STATE, "input outside a match: there is no match in progress");
         return;
     }
     if (!proto_is_request(sv->in.type)) {
@@ -920,18 +491,7 @@ static void sv_on_packet(Sv *sv, SvPeer *p, const ENetPacket *pk, int channel)
         sv_error(sv, p, PROTO_E_STATE, "send hello first");
         return;
     }
-    switch (sv->in.type) {
-    case PROTO_REGISTER: sv_on_register(sv, p); break;
-    case PROTO_LOGIN: sv_on_login(sv, p); break;
-    case PROTO_ATTACK_SAVE: sv_on_write(sv, p, sv_do_save); break;
-    case PROTO_ATTACK_GET: sv_on_get(sv, p); break;
-    case PROTO_ATTACK_LIST: sv_on_list(sv, p); break;
-    case PROTO_ATTACK_DELETE: sv_on_write(sv, p, sv_do_delete); break;
-    case PROTO_LOADOUT_SET: sv_on_write(sv, p, sv_do_loadout_set); break;
-    case PROTO_LOADOUT_GET: sv_on_loadout_get(sv, p); break;
-    default:
-        sv_error(sv, p, PROTO_E_UNKNOWN_TYPE, "%s is not served yet", proto_type_name(sv->in.type));
-    }
+    sv_forward(sv, p, pk);
 }
 
 static void sv_on_connect(Sv *sv, ENetPeer *peer)
@@ -959,6 +519,7 @@ static void sv_on_disconnect(Sv *sv, ENetPeer *peer)
         snprintf(ignored, sizeof ignored, " (%ld requests ignored while muted)", p->ignored);
     sv_log(sv, p->addr, "disconnected%s%s%s%s", p->player ? " (\"" : "", p->player ? p->name : "",
            p->player ? "\")" : "", ignored);
+    sv_match_gone(sv, p);
     sv_slot_clear(p);
 }
 
@@ -1139,7 +700,8 @@ static void sv_watch(Sv *sv)
             continue;
         if (!p->hello && now - p->connected_at > l->hello_ms / 1000.0)
             sv_drop(sv, p, PROTO_E_STATE, "no hello within %d ms of connecting", l->hello_ms);
-        else if (p->hello && !p->player && now - p->hello_at > l->login_ms / 1000.0)
+        else if (p->hello && !p->player && !p->auth_pending &&
+                 now - p->hello_at > l->login_ms / 1000.0)
             sv_drop(sv, p, PROTO_E_STATE, "no register or login within %d ms of the hello",
                     l->login_ms);
     }
@@ -1198,29 +760,161 @@ static void sv_net_error(Sv *sv, int err)
                n, ENET_PROTOCOL_MAXIMUM_MTU);
 }
 
+/* ---- the storage thread's answers ---- */
+
+/* One result: a reply to send, a login to take note of, a line to log, a
+ * request only this thread can answer. */
+static void sv_on_result(Sv *sv, const SvResult *r, const uint8_t *body, size_t len)
+{
+    if (r->kind == SV_RESULT_LOG || r->kind == SV_RESULT_NOTICE) {
+        const char *text = len ? (const char *)body : "";
+        if (r->kind == SV_RESULT_NOTICE)
+            sv_log_notice(&sv->log, NULL, text);
+        else
+            sv_log_line(&sv->log, r->slot >= 0 ? sv_addr_get(&sv->addrs, r->ip, sv_now()) : NULL,
+                        r->addr, text, sv_now());
+        return;
+    }
+    if (r->kind == SV_RESULT_STORED) {
+        SvStored stored;
+        if (len == sizeof stored) {
+            memcpy(&stored, body, sizeof stored);
+            sv_match_stored(sv, &stored);
+        }
+        return;
+    }
+    if (r->kind == SV_RESULT_DRAINED) {
+        sv->stopping = 2;
+        return;
+    }
+    SvPeer *p = sv_peer_of(sv, r->slot, r->serial);
+    if (r->request_type == PROTO_REGISTER || r->request_type == PROTO_LOGIN) {
+        if (p && r->kind == SV_RESULT_REPLY && p->auth_pending > 0)
+            p->auth_pending--;
+    }
+    if (!p || p->peer->state != ENET_PEER_STATE_CONNECTED)
+        return; /* gone (or closing) before its answer */
+    switch (r->kind) {
+    case SV_RESULT_REPLY: sv_send_bytes(p, body, len); break;
+    case SV_RESULT_LOGIN:
+        p->player = r->player;
+        snprintf(p->name, sizeof p->name, "%s", r->name);
+        break;
+    case SV_RESULT_QUEUE:
+        if (len == sizeof(SvTicket)) {
+            static SvTicket ticket;
+            memcpy(&ticket, body, sizeof ticket);
+            sv_match_queue(sv, p, r->player, r->name, r->request_id, &ticket);
+        }
+        break;
+    case SV_RESULT_PASS:
+        if (proto_decode(body, len, &sv->in, NULL) == 0)
+            sv_match_request(sv, p, &sv->in);
+        break;
+    default: break;
+    }
+}
+
+/* Hands on what the storage thread has answered (a bounded number a frame,
+ * so that a flood of answers cannot hold a tick up). */
+static void sv_results(Sv *sv)
+{
+    sv_queue_clear_wake(&sv->results);
+    for (int n = 0; n < SV_RESULTS_PER_FRAME; n++) {
+        size_t len = sv_queue_try_take(&sv->results, sv->result_buf, SV_QUEUE_RECORD_MAX);
+        if (len < sizeof(SvResult))
+            return;
+        SvResult r;
+        memcpy(&r, sv->result_buf, sizeof r);
+        sv_on_result(sv, &r, sv->result_buf + sizeof r, len - sizeof r);
+    }
+}
+
+/* ---- the tick ---- */
+
+/* Arms the timer for the next tick's deadline. */
+static void sv_arm_timer(Sv *sv)
+{
+    struct itimerspec its;
+    memset(&its, 0, sizeof its);
+    double whole = floor(sv->next_tick);
+    its.it_value.tv_sec = (time_t)whole;
+    its.it_value.tv_nsec = (long)((sv->next_tick - whole) * 1e9);
+    if (its.it_value.tv_nsec >= 1000000000L)
+        its.it_value.tv_nsec = 999999999L;
+    timerfd_settime(sv->timer_fd, TFD_TIMER_ABSTIME, &its, NULL);
+}
+
+/* Runs the ticks that are due; each one's lateness is how long after its
+ * deadline it began. */
+static void sv_ticks(Sv *sv)
+{
+    const double period = 1.0 / SV_TICK_HZ;
+    double now = sv_now();
+    for (int n = 0; n < SV_CATCH_UP_TICKS && now >= sv->next_tick; n++) {
+        double late = now - sv->next_tick;
+        if (late > sv->late_worst_s)
+            sv->late_worst_s = late;
+        if (late >= period)
+            sv->late_ticks++;
+        sv_match_tick(sv, late);
+        sv->ticks++;
+        sv->next_tick += period;
+        now = sv_now();
+    }
+    if (now - sv->next_tick > 1.0) {
+        /* Stopped for a second or more (a debugger, a suspended process):
+         * the lost ticks are not run in a burst; the matches resume. */
+        sv_log(sv, NULL, "the tick fell %.1f s behind: it starts again from now",
+               now - sv->next_tick);
+        sv->next_tick = now + period;
+    }
+    sv_watch(sv);
+}
+
+/* Waits for a datagram, an answer of the storage thread, or the next tick's
+ * deadline, at most timeout_ms. */
+static void sv_wait(Sv *sv, int timeout_ms)
+{
+    sv_arm_timer(sv);
+    struct pollfd fds[3] = {{(int)sv->host->socket, POLLIN, 0},
+                            {sv_queue_wake_fd(&sv->results), POLLIN, 0},
+                            {sv->timer_fd, POLLIN, 0}};
+    if (sv_now() >= sv->next_tick)
+        return;
+    if (poll(fds, 3, timeout_ms) > 0 && (fds[2].revents & POLLIN)) {
+        uint64_t expirations;
+        if (read(sv->timer_fd, &expirations, sizeof expirations) < 0) {
+            /* EAGAIN: it was read already */
+        }
+    }
+}
+
 int sv_frame(Sv *sv, int timeout_ms, Err *e)
 {
     (void)e;
+    sv_ticks(sv);
+    sv_results(sv);
     ENetEvent ev;
-    enet_uint32 wait = timeout_ms < 0 ? 0u : (enet_uint32)timeout_ms;
     /* Errors count against the frame's budget too, so a flood of bad
-     * datagrams cannot keep the frame from its commit. */
-    for (int n = 0; n < SV_EVENTS_PER_FRAME; n++) {
-        errno = 0;
-        int rc = enet_host_service(sv->host, &ev, wait);
-        wait = 0;
-        if (rc == 0)
-            break;
+     * datagrams cannot keep the frame from its tick. The first call sends and
+     * receives; what else it received comes out without another pass over
+     * every peer. */
+    errno = 0;
+    int rc = enet_host_service(sv->host, &ev, 0);
+    for (int n = 0; n < SV_EVENTS_PER_FRAME && rc != 0; n++) {
         if (rc < 0) {
             int err = errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR ? 0 : errno;
             sv_net_error(sv, err);
+            errno = 0;
+            rc = enet_host_service(sv->host, &ev, 0);
             continue;
         }
         sv_event(sv, &ev);
+        rc = enet_host_check_events(sv->host, &ev);
     }
-    sv_commit(sv);
-    sv_watch(sv);
     enet_host_flush(sv->host);
+    sv_wait(sv, timeout_ms);
     return ERR_OK;
 }
 
@@ -1231,9 +925,27 @@ static void ENET_CALLBACK sv_enet_no_memory(void)
     /* ENet checks for NULL after calling this; the default would abort(). */
 }
 
+static void sv_free(Sv *sv)
+{
+    sv_match_free(sv);
+    sv_store_free(&sv->store);
+    sv_queue_free(&sv->jobs);
+    sv_queue_free(&sv->results);
+    mem_free(sv->result_buf);
+    mem_free(sv->peer);
+    sv->result_buf = NULL;
+    sv->peer = NULL;
+    if (sv->timer_fd >= 0)
+        close(sv->timer_fd);
+    sv->timer_fd = -1;
+    db_close(sv->db);
+    sv->db = NULL;
+}
+
 int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
 {
     memset(sv, 0, sizeof *sv);
+    sv->timer_fd = -1;
     sv->cfg = *cfg;
     if (!sv->cfg.bind)
         sv->cfg.bind = SV_DEFAULT_BIND;
@@ -1245,24 +957,42 @@ int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
         sv_limits_default(&sv->limits);
     sv->cfg.limits = &sv->limits;
     sv_log_init(&sv->log, cfg->log, sv->limits.log_per_s, sv->limits.log_global_per_s);
-    for (int i = 0; i < SV_MAX_PEERS; i++)
-        sv->peer[i].sv = sv;
     if (cfg->port < 0 || cfg->port > 65535)
         return err_set(e, ERR_RANGE, "--port %d is not 0 .. 65535", cfg->port);
-    int rc = rig_load_builtin(&sv->rig, e);
-    if (rc)
-        return rc;
     if (sodium_init() < 0)
         return err_set(e, ERR_INTERNAL, "libsodium failed to initialise");
-    if ((rc = sv_stats_init(&sv->stats, e)))
-        return rc;
-    sv->pending_bytes = mem_alloc((size_t)SV_BATCH_MAX * PROTO_MAX_MESSAGE);
-    if (!sv->pending_bytes) {
-        sv_stats_free(&sv->stats);
+    sv->npeers = sv->limits.peers;
+    sv->peer = mem_calloc((size_t)sv->npeers, sizeof *sv->peer);
+    sv->result_buf = mem_alloc(SV_QUEUE_RECORD_MAX);
+    if (!sv->peer || !sv->result_buf) {
+        sv_free(sv);
         return err_set(e, ERR_NOMEM, "out of memory");
     }
+    for (int i = 0; i < sv->npeers; i++)
+        sv->peer[i].sv = sv;
+    int rc;
     if ((rc = db_open(&sv->db, cfg->db_path, NULL, e)))
         goto fail;
+    int closed = 0;
+    Err ce;
+    if (db_match_close_live(sv->db, &closed, &ce))
+        sv_log_always(sv, "%s", ce.msg);
+    else if (closed)
+        sv_log_always(sv,
+                      "%d match%s left live by a server that stopped abruptly: stored as "
+                      "unfinished",
+                      closed, closed == 1 ? "" : "es");
+    if ((rc = sv_match_init(sv, sv->npeers, sv->db, e)) ||
+        (rc = sv_queue_init(&sv->jobs, SV_JOBS_BYTES, 0, e)) ||
+        (rc = sv_queue_init(&sv->results, SV_RESULTS_BYTES, 1, e)) ||
+        (rc = sv_store_init(&sv->store, sv->db, sv->cfg.db_path, &sv->limits, sv->npeers, &sv->jobs,
+                            &sv->results, e)))
+        goto fail;
+    sv->timer_fd = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
+    if (sv->timer_fd < 0) {
+        rc = err_set(e, ERR_IO, "timerfd: %s", strerror(errno));
+        goto fail;
+    }
     ENetCallbacks calls = {mem_alloc, mem_free, sv_enet_no_memory};
     if (enet_initialize_with_callbacks(ENET_VERSION, &calls) != 0) {
         rc = err_set(e, ERR_INTERNAL, "ENet failed to initialise");
@@ -1276,7 +1006,7 @@ int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
         goto fail_enet;
     }
     addr.port = (enet_uint16)cfg->port;
-    sv->host = enet_host_create(&addr, SV_MAX_PEERS, PROTO_CHANNELS, 0, 0);
+    sv->host = enet_host_create(&addr, (size_t)sv->npeers, PROTO_CHANNELS, 0, 0);
     if (!sv->host) {
         rc = err_set(e, ERR_IO, "cannot listen on %s:%d (in use, or not an address of this host?)",
                      sv->cfg.bind, cfg->port);
@@ -1303,15 +1033,18 @@ int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
     const char *note = db_notice(sv->db);
     if (note[0])
         sv_log_always(sv, "%s", note);
+    /* From here the database is the storage thread's. */
+    if ((rc = sv_store_start(&sv->store, e))) {
+        enet_host_destroy(sv->host);
+        sv->host = NULL;
+        goto fail_enet;
+    }
+    sv->next_tick = sv_now() + 1.0 / SV_TICK_HZ;
     return ERR_OK;
 fail_enet:
     enet_deinitialize();
 fail:
-    db_close(sv->db);
-    sv->db = NULL;
-    mem_free(sv->pending_bytes);
-    sv->pending_bytes = NULL;
-    sv_stats_free(&sv->stats);
+    sv_free(sv);
     return rc;
 }
 
@@ -1319,8 +1052,21 @@ void sv_shutdown(Sv *sv)
 {
     if (!sv->host)
         return;
-    sv_commit(sv);
-    for (int i = 0; i < SV_MAX_PEERS; i++)
+    /* The matches end unfinished and are stored; the storage thread answers
+     * every job it holds, then stops; what it answered goes out. */
+    sv->stopping = 1;
+    sv_match_stop(sv);
+    double give_up = sv_now() + 30.0;
+    while (sv_job(sv, NULL, SV_JOB_STOP, NULL, 0, NULL, 0) != 0 && sv_now() < give_up) {
+        sv_frame(sv, 5, NULL);
+        sv_match_stop(sv); /* records that did not fit the queue yet */
+    }
+    while (sv->stopping != 2 && sv_now() < give_up)
+        sv_frame(sv, 5, NULL);
+    sv_results(sv);
+    sv_store_join(&sv->store);
+    sv_results(sv);
+    for (int i = 0; i < sv->npeers; i++)
         if (sv->peer[i].peer)
             enet_peer_disconnect(sv->peer[i].peer, 0);
     enet_host_flush(sv->host);
@@ -1333,10 +1079,10 @@ void sv_shutdown(Sv *sv)
     else
         sv_log_always(sv, "database %s checkpointed: it is one self-contained file",
                       sv->cfg.db_path);
-    db_close(sv->db);
-    sv->db = NULL;
-    mem_free(sv->pending_bytes);
-    sv->pending_bytes = NULL;
-    sv_stats_free(&sv->stats);
-    sv_log_always(sv, "stopped after %ld requests and %ld commits", sv->requests, sv->commits);
+    sv_log_always(sv,
+                  "stopped after %ld requests and %ld commits; %ld matches (%ld forfeits, %ld "
+                  "unfinished); worst tick lateness %.0f us, %ld ticks a tick or more late",
+                  sv->requests, sv->store.commits, sv->matches.started, sv->matches.forfeits,
+                  sv->matches.unfinished, sv->late_worst_s * 1e6, sv->late_ticks);
+    sv_free(sv);
 }

@@ -1,18 +1,23 @@
-/* sv: fightd's network loop: the ENet host, its peers, and the requests they send.
+/* sv: fightd's network thread: the ENet host, its peers, the door, deadlines,
+ * rate limits, the tick that steps the matches (sv_match.h), and the storage
+ * thread behind it (sv_store.h).
  *
- * One thread. sv_frame waits for the first event, then drains what else has
- * arrived (at most SV_EVENTS_PER_FRAME), handling each request as it comes.
- * Writes share one database transaction per frame (group commit): their replies
- * wait in a queue until db_commit returns, and are sent only then, so an
- * acknowledged write is on disk; if the commit fails every waiting reply becomes
- * a PROTO_E_STORAGE error instead. Replies produced while no transaction is
- * open go out at once.
+ * Two threads. This one is the only one that touches ENet, and it never waits
+ * for the disk. Each frame (sv_frame) runs the ticks that are due (SV_TICK_HZ
+ * a second on absolute deadlines of CLOCK_MONOTONIC, each one's lateness
+ * measured: how long after its deadline it began), hands on what the storage
+ * thread answered, and services ENet until the next deadline, woken at once
+ * by a datagram, an answer or the deadline (poll on the socket, the results'
+ * eventfd and a timerfd). Every request but hello goes to the storage thread
+ * (sv_store.h), which answers them in the order each connection sent them,
+ * with group commit: an acknowledged write is on disk. When its job queue is
+ * full a request is answered `busy` at once. Inputs stay here: they are
+ * per-tick traffic with a budget of their own (sv_match.h).
  *
  * Accounts: hello_ok gives each connection a random challenge; register and
  * login sign it with the player's Ed25519 key (proto_auth_message), so a
- * captured login is worth nothing on another connection. Writes go through one
- * path that finds a retried write id's first answer in the store, or does the
- * write and keeps its answer in the same transaction.
+ * captured login is worth nothing on another connection. The storage thread
+ * checks the signatures and tells this one who logged in.
  *
  * One host must not stop or starve the server (the limits are SvLimits, see
  * sv_admit.h):
@@ -29,10 +34,11 @@
  *   of SV_BURST_SECONDS worth). The first request over it is answered with a
  *   rate error; the requests of the next mute_ms are dropped unread; the
  *   strikes-th time the connection is dropped and its address banned.
- *   SV_MAX_MALFORMED malformed messages drop it too.
- * - What waits to be sent to a connection (the bytes ENet holds for it, until
- *   acknowledged) is capped at queue_kb; a reader that slow is dropped.
- * - Registrations are metered per address and server-wide (sv_admit_register).
+ *   SV_MAX_MALFORMED malformed messages drop it too. Inputs do not count.
+ * - What waits to be sent to a connection (the reliable bytes ENet holds for
+ *   it, until acknowledged) is capped at queue_kb; a reader that slow is
+ *   dropped. Snapshots are unreliable and do not count.
+ * - Registrations are metered per address and server-wide (sv_store.h).
  * - The log is one escaped line per event, metered per address and globally
  *   (sv_log.h), with a summary of what was suppressed.
  *
@@ -40,8 +46,11 @@
  * whole life (peer->data points at it), so the intercept and the deadlines see
  * handshakes that have not produced an ENet event yet.
  *
- * Life cycle: sv_init, then sv_frame until the caller wants to stop (the
- * transaction of a frame always ends within that frame), then sv_shutdown.
+ * Life cycle: sv_init (opens and migrates the database, binds, starts the
+ * storage thread), then sv_frame until the caller wants to stop, then
+ * sv_shutdown (the live matches end unfinished and are stored, the storage
+ * thread drains its jobs, every answer goes out, the database is
+ * checkpointed).
  */
 #ifndef FIGHT_SV_H
 #define FIGHT_SV_H
@@ -52,17 +61,22 @@
 #include "rig.h"
 #include "sv_admit.h"
 #include "sv_log.h"
-#include "sv_stats.h"
+#include "sv_match.h"
+#include "sv_queue.h"
+#include "sv_store.h"
 
 #include <enet/enet.h>
+#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 
 #define SV_DEFAULT_PORT 7777
 #define SV_DEFAULT_BIND "127.0.0.1"
-#define SV_MAX_PEERS 128 /* ENet peers: connections and handshakes together */
-#define SV_BATCH_MAX 64  /* replies waiting for one commit */
+#define SV_MAX_PEERS 128 /* the default of the peers limit: connections and handshakes */
 #define SV_EVENTS_PER_FRAME 256
+#define SV_RESULTS_PER_FRAME 1024 /* storage answers handed on in one frame */
+#define SV_TICK_HZ RULES_TICK_HZ
+#define SV_CATCH_UP_TICKS 8 /* late ticks run back to back in one frame, at most */
 #define SV_DEFAULT_RATE 100 /* requests per second per connection */
 #define SV_BURST_SECONDS 2  /* a full bucket holds this many seconds of requests */
 #define SV_MAX_MALFORMED 16 /* malformed messages before a peer is dropped */
@@ -70,7 +84,6 @@
  * purpose: an oversized message reaches the codec and gets a limit error
  * naming its size, instead of vanishing unacknowledged. */
 #define SV_MAX_PACKET (64 * 1024)
-#define SV_MAX_REGISTER 4              /* registrations per connection */
 #define SV_PEER_TIMEOUT_MS 10000       /* a silent peer is dropped after this */
 #define SV_MAX_WAITING_DATA (1u << 20) /* bytes a peer may have in flight to us */
 #define SV_LOG_SUMMARY_S 2.0           /* at most one summary of suppressed lines per */
@@ -111,52 +124,56 @@ typedef struct SvPeer {
     double strike_at; /* the last one */
     long ignored;     /* requests dropped unread while muted */
     int malformed;
-    int registered;
-    size_t queued; /* bytes handed to ENet for this connection and not yet acknowledged */
+    int auth_pending; /* registers and logins the storage thread has not answered yet */
+    size_t queued;    /* bytes handed to ENet for this connection and not yet acknowledged */
+    /* Matches (sv_match.c). */
+    int match;             /* 1 + the index of the match fought or watched; 0: none */
+    int side;              /* 0, 1: its fighter; PROTO_SIDE_SPECTATOR: watching */
+    int waiting;           /* in the queue for a match */
+    SvBucket input_errors; /* errors about its inputs, at most SV_INPUT_ERRORS_PER_S a second */
+    long input_errors_lost;
 } SvPeer;
-
-typedef struct SvPending {
-    int slot;
-    uint32_t serial;
-    uint8_t type; /* the request's */
-    uint32_t request_id;
-    int logs_in; /* a register reply: undo the peer's login if the commit fails */
-    size_t len;
-} SvPending;
 
 typedef struct Sv {
     SvConfig cfg;
     SvLimits limits;
     ENetHost *host;
-    Db *db;
-    Rig rig;
+    Db *db;        /* the storage thread's while it runs */
     char addr[64]; /* "127.0.0.1:7777" as bound */
     uint32_t serial;
-    SvPeer peer[SV_MAX_PEERS];
-    SvPending pending[SV_BATCH_MAX];
-    int npending;
-    uint8_t *pending_bytes; /* SV_BATCH_MAX * PROTO_MAX_MESSAGE */
-    SvStats stats;          /* attack stats by their poses */
-    DbAttackPage page;      /* a list's rows */
+    int npeers;
+    SvPeer *peer; /* npeers slots */
+    SvQueue jobs, results;
+    SvStore store;
+    uint8_t *result_buf; /* SV_QUEUE_RECORD_MAX */
+    SvMatches matches;
     ProtoMsg in, out;
     uint8_t buf[PROTO_MAX_MESSAGE];
-    uint8_t stored[PROTO_MAX_MESSAGE]; /* a write's answer, as the store keeps it */
     SvAddrTable addrs;
-    SvBucket registrations; /* server-wide */
     SvLog log;
+    /* The tick. */
+    int timer_fd;
+    double next_tick; /* the deadline of the next tick, monotonic seconds */
+    uint64_t ticks;
+    double late_worst_s; /* since the start */
+    long late_ticks;     /* ticks that began a whole tick or more after their deadline */
     double summary_at;
     long net_errors, net_errors_logged; /* errors ENet reported; how many of them a line told */
     double net_error_at;
-    long refused, evicted;  /* connects dropped at the door; connections that made room */
-    long ignored;           /* requests dropped unread (muted), since the last summary */
-    long requests, commits; /* counters for the log */
+    long refused, evicted; /* connects dropped at the door; connections that made room */
+    long ignored;          /* requests dropped unread (muted), since the last summary */
+    long requests, busy;   /* counters for the log */
+    int stopping;          /* 1 shutting down, 2 the storage thread has drained */
 } Sv;
 
-/* Opens the database (migrating it) and binds the host. sv->addr says where. */
+/* Opens the database (migrating it), binds the host and starts the storage
+ * thread. sv->addr says where. */
 int sv_init(Sv *sv, const SvConfig *cfg, Err *e);
-/* One frame: waits up to timeout_ms for traffic, handles it, commits, sends. */
+/* One frame: the ticks that are due, the storage thread's answers, then what
+ * arrives until the next tick's deadline (timeout_ms at most). */
 int sv_frame(Sv *sv, int timeout_ms, Err *e);
-/* Tells every peer goodbye, closes the database and the host. */
+/* Ends the live matches (unfinished, stored), lets the storage thread finish,
+ * sends what is left, tells every peer goodbye, checkpoints and closes. */
 void sv_shutdown(Sv *sv);
 
 /* A log line "2024-01-31T12:00:00.123Z PEER what" (PEER "-" for none). A
@@ -174,11 +191,25 @@ void sv_log_always(Sv *sv, const char *fmt, ...)
 #endif
     ;
 
-/* The register handler's admission check, made once the request is well
- * formed and before the store is touched: 1 when p may register now; else p
- * has been answered with a rate error saying when it may try again. Every
- * attempt that gets this far counts (a name taken too), per address and
- * server-wide. */
-int sv_admit_register(Sv *sv, SvPeer *p);
+/* For sv_match.c: sends m (its request id as set) reliably to p; sends p an
+ * error about a message of type request_type (request_id as given, 0 for
+ * none) and logs it. */
+void sv_send(Sv *sv, SvPeer *p, ProtoMsg *m);
+void sv_refuse(Sv *sv, SvPeer *p, uint8_t request_type, uint32_t request_id, uint8_t code,
+               const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 6, 7)))
+#endif
+    ;
+void sv_vrefuse(Sv *sv, SvPeer *p, uint8_t request_type, uint32_t request_id, uint8_t code,
+                const char *fmt, va_list ap);
+/* Puts a job for the storage thread (body, then more, as one record): 0, or
+ * -1 when its queue is full. p may be NULL (a job about no connection). */
+int sv_job(Sv *sv, const SvPeer *p, int kind, const void *body, size_t len, const void *more,
+           size_t more_len);
+/* The peer in slot with serial, or NULL when that connection is gone. */
+SvPeer *sv_peer_of(Sv *sv, int slot, uint32_t serial);
+/* Monotonic seconds. */
+double sv_now(void);
 
 #endif

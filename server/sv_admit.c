@@ -32,6 +32,8 @@ static const SvLimitInfo sv_limit_info[] = {
     SV_LIMIT(register_global_per_min, 60, 1, 1000000, "registrations per minute, all addresses"),
     SV_LIMIT(log_per_s, 20, 1, 1000000, "log lines per second per address (bursts of 10 s)"),
     SV_LIMIT(log_global_per_s, 200, 1, 1000000, "log lines per second in all (bursts of 5 s)"),
+    SV_LIMIT(peers, 128, 2, 1024, "connections and handshakes at once, from all addresses"),
+    SV_LIMIT(forfeit_ms, 3000, 200, 60000, "a fighter whose inputs stop this long forfeits"),
 };
 
 #define SV_LIMIT_COUNT (sizeof sv_limit_info / sizeof sv_limit_info[0])

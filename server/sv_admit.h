@@ -33,6 +33,8 @@ typedef struct SvLimits {
     int register_global_per_min; /* registrations per minute from all addresses together */
     int log_per_s;               /* log lines per second per address (bursts of 10 s worth) */
     int log_global_per_s;        /* log lines per second in all (bursts of 5 s worth) */
+    int peers;                   /* ENet peers: connections and handshakes together */
+    int forfeit_ms;              /* a fighter with no input for this long forfeits */
 } SvLimits;
 
 #define SV_LOG_ADDR_BURST_S 10
