@@ -78,6 +78,7 @@ add_library(fight_common STATIC
     proto.c
     quat_batch.c
     quat_conv.c
+    replay_text.c
     retarget.c
     rig_file.c
     script_file.c

@@ -815,12 +815,15 @@ static void sv_on_result(Sv *sv, const SvResult *r, const uint8_t *body, size_t 
     }
 }
 
-/* Hands on what the storage thread has answered (a bounded number a frame,
- * so that a flood of answers cannot hold a tick up). */
+/* Hands on what the storage thread has answered, until the next tick is due
+ * (a burst of answers, 64 matches beginning at once, waits for the frame
+ * after the tick rather than hold the tick up). */
 static void sv_results(Sv *sv)
 {
     sv_queue_clear_wake(&sv->results);
     for (int n = 0; n < SV_RESULTS_PER_FRAME; n++) {
+        if ((n & 7) == 7 && sv_now() >= sv->next_tick)
+            return; /* what is left: sv_wait does not wait for it */
         size_t len = sv_queue_try_take(&sv->results, sv->result_buf, SV_QUEUE_RECORD_MAX);
         if (len < sizeof(SvResult))
             return;
@@ -855,8 +858,13 @@ static void sv_ticks(Sv *sv)
         double late = now - sv->next_tick;
         if (late > sv->late_worst_s)
             sv->late_worst_s = late;
-        if (late >= period)
+        if (late >= period) {
+            /* Rare, and what an operator must hear of: the machine is too
+             * busy for the matches' clock. */
             sv->late_ticks++;
+            sv_log(sv, NULL, "tick %llu began %.1f ms late (a tick is %.1f ms)",
+                   (unsigned long long)sv->ticks, late * 1e3, period * 1e3);
+        }
         sv_match_tick(sv, late);
         sv->ticks++;
         sv->next_tick += period;
@@ -880,7 +888,9 @@ static void sv_wait(Sv *sv, int timeout_ms)
     struct pollfd fds[3] = {{(int)sv->host->socket, POLLIN, 0},
                             {sv_queue_wake_fd(&sv->results), POLLIN, 0},
                             {sv->timer_fd, POLLIN, 0}};
-    if (sv_now() >= sv->next_tick)
+    /* Answers or events still waiting (a frame cut short by its tick) are
+     * taken at once. */
+    if (sv_now() >= sv->next_tick || sv->events_left || sv_queue_count(&sv->results) > 0)
         return;
     if (poll(fds, 3, timeout_ms) > 0 && (fds[2].revents & POLLIN)) {
         uint64_t expirations;
@@ -901,8 +911,13 @@ int sv_frame(Sv *sv, int timeout_ms, Err *e)
      * receives; what else it received comes out without another pass over
      * every peer. */
     errno = 0;
+    sv->events_left = 0;
     int rc = enet_host_service(sv->host, &ev, 0);
     for (int n = 0; n < SV_EVENTS_PER_FRAME && rc != 0; n++) {
+        if ((n & 15) == 15 && sv_now() >= sv->next_tick) {
+            sv->events_left = 1; /* the rest stays queued in ENet for the next frame */
+            break;
+        }
         if (rc < 0) {
             int err = errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR ? 0 : errno;
             sv_net_error(sv, err);

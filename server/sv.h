@@ -164,6 +164,7 @@ typedef struct Sv {
     long ignored;          /* requests dropped unread (muted), since the last summary */
     long requests, busy;   /* counters for the log */
     int stopping;          /* 1 shutting down, 2 the storage thread has drained */
+    int events_left;       /* the last frame left ENet events for the next */
 } Sv;
 
 /* Opens the database (migrating it), binds the host and starts the storage

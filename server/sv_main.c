@@ -7,6 +7,8 @@
 
 #include "mem.h"
 #include "path.h"
+#include "replay_text.h"
+#include "rig_file.h"
 
 #include <arpa/inet.h>
 #include <errno.h>
@@ -26,8 +28,11 @@ static void sv_on_signal(int sig)
 static const char sv_usage[] =
     "usage: fightd [--port N] [--bind ADDR] [--db PATH] [--rate N] [--limit NAME=N]...\n"
     "       fightd [--db PATH] check\n"
-    "       fightd [--db PATH] attacks\n\n"
-    "Serves Fight's players, attacks and loadouts over ENet (UDP).\n\n"
+    "       fightd [--db PATH] attacks\n"
+    "       fightd [--db PATH] replay MATCH_ID | --all\n\n"
+    "Serves Fight's players, attacks, loadouts and matches over ENet (UDP): it\n"
+    "referees matches at 60 ticks a second on one thread and keeps the SQLite\n"
+    "file on another, so that no tick waits for the disk.\n\n"
     "  --port N     UDP port, default 7777; 0 takes a free port. The first line on\n"
     "               standard output is always \"listening on ADDR:PORT\".\n"
     "  --bind ADDR  IPv4 address to listen on, default 127.0.0.1 (0.0.0.0: every\n"
@@ -39,7 +44,10 @@ static const char sv_usage[] =
     "Operator commands (they only read the file):\n"
     "  check        integrity check, schema version, every attack validated;\n"
     "               exit status 0 only when the database is sound\n"
-    "  attacks      a table of the stored attacks with their derived stats\n\n"
+    "  attacks      a table of the stored attacks with their derived stats\n"
+    "  replay ID    re-simulates stored match ID: each round's result and the\n"
+    "               final hash; exit status 1 when it does not match the record\n"
+    "  replay --all the same for every stored match, and a count at the end\n\n"
     "The log (one line per event: UTC time, peer, what happened, with every\n"
     "control character or byte that is not UTF-8 escaped) goes to standard error.\n"
     "SIGINT or SIGTERM ends the current frame's transaction, checkpoints and\n"
@@ -132,6 +140,70 @@ static int sv_cmd_attacks(const char *path)
     return 0;
 }
 
+typedef struct SvReplays {
+    Rig rig;
+    Replay replay;
+    long verified, mismatched, corrupt, other_rules;
+} SvReplays;
+
+static void sv_replay_row(void *ctx, const DbMatch *m, const uint8_t *blob, size_t len,
+                          const char *bad)
+{
+    SvReplays *t = ctx;
+    char label[48];
+    snprintf(label, sizeof label, "match %lld", (long long)m->id);
+    if (bad) {
+        printf("%s: CORRUPT: %s\n", label, bad);
+        t->corrupt++;
+        return;
+    }
+    Err e;
+    if (replay_decode(blob, len, &t->replay, &e)) {
+        printf("%s: CORRUPT: the replay does not decode: %s\n", label, e.msg);
+        t->corrupt++;
+        return;
+    }
+    ReplayCheck check;
+    int rc = replay_verify(&t->replay, &t->rig, &check, &e);
+    /* A finished row also names its final hash: it must be the replay's. */
+    if (rc == ERR_OK && !m->live && m->ticks > 0 && m->final_hash != t->replay.final_hash)
+        rc = err_set(&e, ERR_MISMATCH, "the match's row says final hash %016llx",
+                     (unsigned long long)m->final_hash);
+    const char *names[MATCH_FIGHTERS] = {m->name[0], m->name[1]};
+    replay_print(stdout, label, &t->replay, &check, rc, e.msg, names);
+    if (rc == ERR_OK)
+        t->verified++;
+    else if (rc == ERR_VERSION)
+        t->other_rules++;
+    else
+        t->mismatched++;
+}
+
+static int sv_cmd_replay(const char *path, int64_t id)
+{
+    Db *db;
+    Err e;
+    DbOptions opt = {1, 0};
+    static SvReplays t;
+    memset(&t, 0, sizeof t);
+    if (rig_load_builtin(&t.rig, &e) || db_open(&db, path, &opt, &e)) {
+        fprintf(stderr, "fightd replay: %s\n", e.msg);
+        return 1;
+    }
+    int rc = db_match_each(db, id, sv_replay_row, &t, &e);
+    db_close(db);
+    if (rc) {
+        fprintf(stderr, "fightd replay: %s\n", e.msg);
+        return 1;
+    }
+    if (id == 0)
+        printf("fightd replay: %ld matches: %ld verified, %ld mismatched, %ld corrupt, %ld "
+               "recorded under other rules (not re-simulated)\n",
+               t.verified + t.mismatched + t.corrupt + t.other_rules, t.verified, t.mismatched,
+               t.corrupt, t.other_rules);
+    return t.mismatched || t.corrupt ? 1 : 0;
+}
+
 static int sv_serve(const SvConfig *cfg)
 {
     static Sv sv; /* large (queues, buffers): not on the stack */
@@ -199,6 +271,7 @@ int main(int argc, char **argv)
     sv_limits_default(&limits);
     cfg.limits = &limits;
     const char *command = NULL;
+    int64_t replay_id = -1; /* 0: --all */
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *next = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
@@ -234,6 +307,28 @@ int main(int argc, char **argv)
             else
                 cfg.db_path = next;
             i++;
+        } else if (strcmp(a, "replay") == 0) {
+            if (command) {
+                fprintf(stderr, "fightd: one command at a time, not \"%s\" and \"%s\"\n", command,
+                        a);
+                return 2;
+            }
+            command = a;
+            char *end = NULL;
+            errno = 0;
+            long long v = next ? strtoll(next, &end, 10) : 0;
+            if (next && strcmp(next, "--all") == 0) {
+                replay_id = 0;
+            } else if (!next || end == next || *end != '\0' || errno || v < 1) {
+                fprintf(stderr,
+                        "fightd: replay needs a match id (a whole number from 1) or "
+                        "--all, not \"%s\"\n",
+                        next ? next : "");
+                return 2;
+            } else {
+                replay_id = (int64_t)v;
+            }
+            i++;
         } else if (strcmp(a, "check") == 0 || strcmp(a, "attacks") == 0) {
             if (command) {
                 fprintf(stderr, "fightd: one command at a time, not \"%s\" and \"%s\"\n", command,
@@ -261,6 +356,8 @@ int main(int argc, char **argv)
     }
     if (command && strcmp(command, "check") == 0)
         return sv_cmd_check(cfg.db_path);
+    if (command && strcmp(command, "replay") == 0)
+        return sv_cmd_replay(cfg.db_path, replay_id);
     if (command)
         return sv_cmd_attacks(cfg.db_path);
     return sv_serve(&cfg);

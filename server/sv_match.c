@@ -36,10 +36,9 @@ int sv_match_init(Sv *sv, int capacity, Db *db, Err *e)
     }
     for (int i = 0; i < capacity; i++)
         ms->match[i].replay = &ms->replays[i];
-    Rig rig;
-    int rc = rig_load_builtin(&rig, e);
+    int rc = rig_load_builtin(&ms->rig, e);
     if (!rc)
-        rc = stock_loadout(&rig, &ms->stock, e);
+        rc = stock_loadout(&ms->rig, &ms->stock, e);
     for (int i = 0; !rc && i < ms->nbots; i++)
         rc = stock_bot_compile(stock_bot_name(i), &ms->bot[i], e);
     if (!rc)
@@ -240,10 +239,7 @@ static int sv_begin(Sv *sv, SvMatch *m, const Loadout lo[MATCH_FIGHTERS], int ro
     o.rounds_to_win = rounds_to_win;
     o.round_ticks = round_seconds * SV_TICK_HZ;
     randombytes_buf(&o.seed, sizeof o.seed);
-    Rig rig;
-    int rc = rig_load_builtin(&rig, e);
-    if (!rc)
-        rc = match_setup(&m->setup, &rig, lo, &o, e);
+    int rc = match_setup(&m->setup, &sv->matches.rig, lo, &o, e);
     if (rc) {
         m->phase = SV_MATCH_FREE;
         return rc;

@@ -122,6 +122,7 @@ typedef struct SvMatches {
     Replay *replays; /* one per match slot */
     int nwaiting;
     SvWaiting *waiting;
+    Rig rig; /* the built-in rig, loaded once */
     int nbots;
     ScriptProgram *bot; /* the stock scripts, compiled */
     Loadout stock;

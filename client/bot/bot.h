@@ -15,6 +15,7 @@
 
 #include "cl_net.h"
 #include "rig.h"
+#include "script.h"
 
 #include <stdint.h>
 
@@ -36,6 +37,76 @@ typedef struct BotCommand {
  * (bot_account.c). */
 extern const BotCommand bot_cmd_register, bot_cmd_save, bot_cmd_list, bot_cmd_get, bot_cmd_delete,
     bot_cmd_loadout;
+/* The match commands: play, duel, swarm (bot_match.c); replay, verify,
+ * matches, watch (bot_replay.c). */
+extern const BotCommand bot_cmd_play, bot_cmd_duel, bot_cmd_swarm, bot_cmd_replay, bot_cmd_verify,
+    bot_cmd_matches, bot_cmd_watch;
+
+/* ---- a scripted fighter on its own connection (bot_fighter.c) ---- */
+
+typedef enum BotPhase {
+    BOT_IDLE = 0,     /* connected, no match asked for */
+    BOT_QUEUED = 1,   /* the queue request is on its way, or answered: waiting for a match */
+    BOT_FIGHTING = 2, /* the match is on: the script gives every tick's input */
+    BOT_FAILED = 3    /* the connection is lost, or a request was refused (error says) */
+} BotPhase;
+
+typedef struct BotFighter {
+    ClNet net;
+    char name[PROTO_MAX_NAME + 1];
+    const ScriptProgram *prog;
+    ScriptBot bot;
+    ProtoQueue queue; /* what it asks for, every match */
+    int phase;
+    uint32_t request;      /* the queue request's handle */
+    ProtoMatchStart start; /* of the match on, or the last one */
+    ProtoMatchEnd end;     /* of the last match */
+    long matches;          /* matches it began */
+    char error[ERR_MSG_MAX + 128];
+} BotFighter;
+
+/* Connects (from source, NULL: any address), logs in as name (registering
+ * it when this machine or the server does not know it) and makes sure the
+ * player has a loadout: one without gets the stock attacks saved and put in
+ * it (*gave 1). prog plays every match; q is the queue request to send. */
+int bot_fighter_open(BotFighter *f, const char *server, const char *source, const char *name,
+                     const ScriptProgram *prog, const ProtoQueue *q, int *gave, Err *e);
+void bot_fighter_close(BotFighter *f);
+/* Sends the queue request (BOT_IDLE to BOT_QUEUED). */
+int bot_fighter_queue(BotFighter *f, Err *e);
+/* Drives f without waiting: polls its connection, follows the match, gives
+ * the script's inputs. 1 when a match ended just now (f->end), 0 otherwise,
+ * -1 when f failed (f->error). */
+int bot_fighter_step(BotFighter *f);
+/* Waits until one of the fighters' connections has something to read, or
+ * timeout_ms; ready[i] (may be NULL) says which. */
+void bot_fighters_wait(BotFighter *const *f, int n, int timeout_ms, int *ready);
+
+/* A stored match checked: its replay fetched on c, decoded, re-simulated
+ * (replay_verify) and compared with the final hash its match_end gave; the
+ * last state's counts, for summaries. */
+typedef struct BotChecked {
+    int rc;                /* ERR_OK: verified */
+    char why[ERR_MSG_MAX]; /* else what */
+    uint32_t ticks;
+    uint64_t final_hash;
+    int winner;
+    int rounds_won[MATCH_FIGHTERS];
+    int hits[MATCH_FIGHTERS], parries[MATCH_FIGHTERS], clashes[MATCH_FIGHTERS];
+    int damage[MATCH_FIGHTERS];
+    size_t bytes; /* the blob's size */
+} BotChecked;
+int bot_check_match(ClNet *c, const Rig *rig, int64_t match_id, uint64_t want_hash,
+                    BotChecked *out);
+
+/* A bot script from FILE, or one of the stock scripts by name ("counter",
+ * when no such file exists); messages name FILE and line. */
+int bot_load_script(const char *arg, ScriptProgram *out, Err *e);
+
+/* Options every match command takes: --rounds N and --round-seconds S into
+ * q; 1 when argv[*i] was one of them (and its value taken), 0 when not, -1
+ * for a bad value (told). */
+int bot_rules_option(const char *cmd, int argc, char **argv, int *i, ProtoQueue *q);
 
 /* Connects to bot->server and logs in as bot->name, registering it first when
  * create is set (*registered, may be NULL, says whether the server made a new
@@ -45,5 +116,7 @@ int bot_login(Bot *bot, int create, int *registered);
 
 /* A positive attack id from arg, or -1 with a message naming what. */
 int64_t bot_parse_id(const char *arg, const char *what);
+/* The same for any count or id: kind names it ("a match id"). */
+int64_t bot_parse_number(const char *arg, const char *what, const char *kind);
 
 #endif

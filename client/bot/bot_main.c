@@ -9,22 +9,28 @@
 #include <string.h>
 
 static const BotCommand *const bot_commands[] = {
-    &bot_cmd_register, &bot_cmd_save,   &bot_cmd_list,
-    &bot_cmd_get,      &bot_cmd_delete, &bot_cmd_loadout,
+    &bot_cmd_register, &bot_cmd_save,    &bot_cmd_list,  &bot_cmd_get,   &bot_cmd_delete,
+    &bot_cmd_loadout,  &bot_cmd_play,    &bot_cmd_duel,  &bot_cmd_swarm, &bot_cmd_replay,
+    &bot_cmd_verify,   &bot_cmd_matches, &bot_cmd_watch,
 };
 #define BOT_COMMAND_COUNT (sizeof bot_commands / sizeof bot_commands[0])
 
-int64_t bot_parse_id(const char *arg, const char *what)
+int64_t bot_parse_number(const char *arg, const char *what, const char *kind)
 {
     char *end = NULL;
     errno = 0;
     long long v = strtoll(arg, &end, 10);
     if (end == arg || *end != '\0' || errno || v < 1) {
-        fprintf(stderr, "fight-bot: %s \"%s\" is not an attack id (a whole number from 1)\n", what,
-                arg);
+        fprintf(stderr, "fight-bot: %s \"%s\" is not %s (a whole number from 1)\n", what, arg,
+                kind);
         return -1;
     }
     return (int64_t)v;
+}
+
+int64_t bot_parse_id(const char *arg, const char *what)
+{
+    return bot_parse_number(arg, what, "an attack id");
 }
 
 /* NAME as the shell reads it back: bare when it is plain, else quoted. */

@@ -122,8 +122,7 @@ uint32_t cl_match_next_tick(const ClNet *c)
 {
     const ClMatch *m = &c->match;
     double t = floor(cl_match_server_tick(c)) + m->start.input_delay;
-    uint32_t tick = t > 0.0 ? (uint32_t)t : 0u;
-    return tick > m->input_next ? tick : m->input_next;
+    return t > 0.0 ? (uint32_t)t : 0u;
 }
 
 int cl_match_input(ClNet *c, uint32_t tick, uint8_t bits, Err *e)

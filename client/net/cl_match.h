@@ -115,7 +115,8 @@ const MatchState *cl_match_state(const struct ClNet *c);
 /* The tick the server is at now, as a real number (negative in the lead-in). */
 double cl_match_server_tick(const struct ClNet *c);
 /* The tick an input made now is for: the server's tick now plus the input
- * delay, never below 0 nor below the next tick still to give. */
+ * delay (0 in the lead-in). Every tick from input_next up to it is due an
+ * input; a caller that gives one a tick calls cl_match_input for each. */
 uint32_t cl_match_next_tick(const struct ClNet *c);
 /* Records bits (PROTO_IN_* / INPUT_*) as the input of tick and sends the
  * last PROTO_INPUT_HISTORY ticks. tick must be at least input_next (ticks in

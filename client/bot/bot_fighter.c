@@ -1,0 +1,263 @@
+/* bot_fighter: a bot script fighting on its own connection, through the
+ * client library's match session, and the check of a stored match's replay
+ * (see bot.h). */
+#define _POSIX_C_SOURCE 200809L
+#include "bot.h"
+
+#include "botmatch.h"
+#include "script_file.h"
+#include "stock.h"
+
+#include <errno.h>
+#include <poll.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+int bot_load_script(const char *arg, ScriptProgram *out, Err *e)
+{
+    struct stat st;
+    if (stat(arg, &st) == 0 || !stock_bot_source(arg, NULL))
+        return script_load_file(arg, out, e);
+    return stock_bot_compile(arg, out, e);
+}
+
+int bot_rules_option(const char *cmd, int argc, char **argv, int *i, ProtoQueue *q)
+{
+    const char *a = argv[*i];
+    int rounds = strcmp(a, "--rounds") == 0;
+    if (!rounds && strcmp(a, "--round-seconds") != 0)
+        return 0;
+    int hi = rounds ? RULES_ROUNDS_TO_WIN_MAX : RULES_ROUND_MAX_TICKS / RULES_TICK_HZ;
+    char *end = NULL;
+    errno = 0;
+    long v = *i + 1 < argc ? strtol(argv[*i + 1], &end, 10) : 0;
+    if (*i + 1 >= argc || end == argv[*i + 1] || *end != '\0' || errno || v < 1 || v > hi) {
+        fprintf(stderr, "fight-bot %s: %s needs a whole number in 1 .. %d, not \"%s\"\n", cmd, a,
+                hi, *i + 1 < argc ? argv[*i + 1] : "");
+        return -1;
+    }
+    if (rounds)
+        q->rounds_to_win = (uint8_t)v;
+    else
+        q->round_seconds = (uint8_t)v;
+    (*i)++;
+    return 1;
+}
+
+/* ---- the loadout ---- */
+
+/* The player's own attack called name, or 0. */
+static int64_t bot_find_attack(ClNet *c, const char *name, Err *e, int *failed)
+{
+    static ProtoAttackListOk page;
+    int64_t after = 0;
+    *failed = 0;
+    do {
+        if (cl_attack_list(c, PROTO_LIST_MINE, after, PROTO_LIST_MAX, &page, e)) {
+            *failed = 1;
+            return 0;
+        }
+        for (int i = 0; i < page.count; i++)
+            if (strcmp(page.entry[i].name, name) == 0)
+                return (int64_t)page.entry[i].attack_id;
+        after = (int64_t)page.next_after;
+    } while (after > 0);
+    return 0;
+}
+
+/* A player with no loadout gets the stock one: its attacks saved (or found,
+ * saved before) and set in order. */
+static int bot_ensure_loadout(BotFighter *f, int *gave, Err *e)
+{
+    int64_t ids[PROTO_LOADOUT_MAX];
+    int n = 0;
+    if (gave)
+        *gave = 0;
+    int rc = cl_loadout_get(&f->net, ids, &n, e);
+    if (rc || n > 0)
+        return rc;
+    Rig rig;
+    static Loadout stock;
+    if ((rc = rig_load_builtin(&rig, e)) || (rc = stock_loadout(&rig, &stock, e)))
+        return rc;
+    for (int i = 0; i < stock.count; i++) {
+        int failed = 0;
+        ids[i] = bot_find_attack(&f->net, stock.attack[i].name, e, &failed);
+        if (failed)
+            return e ? e->code : ERR_IO;
+        if (!ids[i] && (rc = cl_attack_save(&f->net, 0, 1, &stock.attack[i], &ids[i], NULL, e)))
+            return err_prefix(e, "saving the stock attack \"%s\"", stock.attack[i].name);
+    }
+    if ((rc = cl_loadout_set(&f->net, ids, stock.count, e)))
+        return rc;
+    if (gave)
+        *gave = 1;
+    return ERR_OK;
+}
+
+/* ---- a fighter ---- */
+
+int bot_fighter_open(BotFighter *f, const char *server, const char *source, const char *name,
+                     const ScriptProgram *prog, const ProtoQueue *q, int *gave, Err *e)
+{
+    memset(f, 0, sizeof *f);
+    snprintf(f->name, sizeof f->name, "%s", name);
+    f->prog = prog;
+    f->queue = *q;
+    int rc = cl_connect_from(&f->net, server, source, "fight-bot", 0, e);
+    if (!rc)
+        rc = cl_account(&f->net, name, NULL, e);
+    if (!rc && q->loadout.count == 0)
+        rc = bot_ensure_loadout(f, gave, e);
+    if (rc) {
+        cl_close(&f->net);
+        f->phase = BOT_FAILED;
+        snprintf(f->error, sizeof f->error, "%s", e ? e->msg : "failed");
+    }
+    return rc;
+}
+
+void bot_fighter_close(BotFighter *f)
+{
+    cl_close(&f->net);
+}
+
+int bot_fighter_queue(BotFighter *f, Err *e)
+{
+    f->request = cl_queue(&f->net, &f->queue, e);
+    if (!f->request)
+        return e ? e->code : ERR_STATE;
+    f->phase = BOT_QUEUED;
+    return ERR_OK;
+}
+
+static int bot_fighter_fail(BotFighter *f, const char *what, const char *why)
+{
+    f->phase = BOT_FAILED;
+    snprintf(f->error, sizeof f->error, "%s%s%s", what, what[0] ? ": " : "", why);
+    return -1;
+}
+
+int bot_fighter_step(BotFighter *f)
+{
+    if (f->phase == BOT_FAILED)
+        return -1;
+    Err e;
+    if (cl_poll(&f->net, 0, &e) < 0)
+        return bot_fighter_fail(f, f->phase == BOT_FIGHTING ? "during the match" : "", e.msg);
+    const ClMatch *m = cl_match(&f->net);
+    if (f->phase == BOT_QUEUED) {
+        if (f->request) {
+            int rc = cl_reply(&f->net, f->request, PROTO_OK, NULL, &e);
+            if (rc != CL_PENDING)
+                f->request = 0;
+            if (rc && rc != CL_PENDING)
+                return bot_fighter_fail(f, "queue", e.msg);
+        }
+        if (m->phase == CL_MATCH_NONE && m->last_error.code)
+            return bot_fighter_fail(f, "queue", m->last_error.text);
+        if (m->phase == CL_MATCH_LIVE || m->phase == CL_MATCH_OVER) {
+            f->start = m->start;
+            f->matches++;
+            script_bot_init(&f->bot, f->prog, botmatch_seed(m->start.options.seed, m->side));
+            f->phase = BOT_FIGHTING;
+            if (!m->setup_ok)
+                return bot_fighter_fail(f, "match start", m->bad_msg);
+        }
+    }
+    if (f->phase != BOT_FIGHTING)
+        return 0;
+    if (m->phase == CL_MATCH_LIVE) {
+        /* Every tick up to the one an input made now is for gets the
+         * script's decision on the newest state. */
+        for (uint32_t due = cl_match_next_tick(&f->net); m->input_next <= due;) {
+            uint8_t bits =
+                script_bot_tick(f->prog, &f->bot, &m->setup, cl_match_state(&f->net), m->side);
+            if (cl_match_input(&f->net, m->input_next, bits, &e))
+                return bot_fighter_fail(f, "input", e.msg);
+        }
+        return 0;
+    }
+    if (m->phase == CL_MATCH_OVER) {
+        f->end = m->end;
+        cl_match_done(&f->net);
+        f->phase = BOT_IDLE;
+        return 1;
+    }
+    return bot_fighter_fail(f, "match", "the session left the match without its end");
+}
+
+void bot_fighters_wait(BotFighter *const *f, int n, int timeout_ms, int *ready)
+{
+    enum { MAX = 1024 };
+    struct pollfd fds[MAX];
+    int map[MAX];
+    int k = 0;
+    for (int i = 0; i < n && k < MAX; i++) {
+        if (ready)
+            ready[i] = 0;
+        if (f[i]->phase == BOT_FAILED || !f[i]->net.host)
+            continue;
+        fds[k].fd = (int)f[i]->net.host->socket;
+        fds[k].events = POLLIN;
+        fds[k].revents = 0;
+        map[k++] = i;
+    }
+    if (k == 0 || poll(fds, (nfds_t)k, timeout_ms) <= 0)
+        return;
+    for (int j = 0; ready && j < k; j++)
+        if (fds[j].revents)
+            ready[map[j]] = 1;
+}
+
+/* ---- checking a stored match ---- */
+
+int bot_check_match(ClNet *c, const Rig *rig, int64_t match_id, uint64_t want_hash, BotChecked *out)
+{
+    static uint8_t blob[REPLAY_MAX_BYTES];
+    static Replay replay;
+    static MatchSetup setup;
+    memset(out, 0, sizeof *out);
+    out->winner = -1;
+    Err e;
+    size_t len = 0;
+    int rc = cl_replay_fetch(c, match_id, blob, sizeof blob, &len, &e);
+    if (!rc)
+        rc = replay_decode(blob, len, &replay, &e);
+    ReplayCheck check;
+    if (!rc)
+        rc = replay_verify(&replay, rig, &check, &e);
+    if (!rc && replay.final_hash != want_hash)
+        rc = err_set(&e, ERR_MISMATCH,
+                     "the replay's final hash is %016llx, the match's end said %016llx",
+                     (unsigned long long)replay.final_hash, (unsigned long long)want_hash);
+    out->bytes = len;
+    out->rc = rc;
+    if (rc) {
+        snprintf(out->why, sizeof out->why, "%s", e.msg);
+        return rc;
+    }
+    /* The last state's counts: the inputs stepped again. */
+    MatchState st;
+    if ((rc = replay_setup(&replay, rig, &setup, &e))) {
+        out->rc = rc;
+        snprintf(out->why, sizeof out->why, "%s", e.msg);
+        return rc;
+    }
+    match_start(&setup, &st);
+    for (uint32_t t = 0; t < replay.ticks; t++)
+        match_step(&setup, &st, replay.input[t], NULL);
+    out->ticks = replay.ticks;
+    out->final_hash = replay.final_hash;
+    out->winner = replay.winner;
+    for (int f = 0; f < MATCH_FIGHTERS; f++) {
+        out->rounds_won[f] = st.fighter[f].rounds_won;
+        out->hits[f] = st.fighter[f].hits;
+        out->parries[f] = st.fighter[f].parries;
+        out->clashes[f] = st.fighter[f].clashes;
+        out->damage[f] = st.fighter[f].damage;
+    }
+    return ERR_OK;
+}

@@ -1,0 +1,255 @@
+/* bot_replay: fight-bot's commands about stored and live matches: replay
+ * (fetch a replay into a file), verify (re-simulate a file offline), matches
+ * (the lists) and watch (spectate). */
+#define _POSIX_C_SOURCE 200809L
+#include "bot.h"
+
+#include "file.h"
+#include "mem.h"
+#include "replay_text.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+/* ---- replay ---- */
+
+static int bot_run_replay(Bot *bot, int argc, char **argv)
+{
+    const char *out = NULL, *id_arg = NULL;
+    for (int i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "--out") == 0 && i + 1 < argc && !out) {
+            out = argv[++i];
+        } else if (argv[i][0] != '-' && !id_arg) {
+            id_arg = argv[i];
+        } else {
+            fprintf(stderr, "fight-bot replay: unexpected \"%s\" (see fight-bot replay --help)\n",
+                    argv[i]);
+            return 2;
+        }
+    }
+    if (!id_arg || !out) {
+        fprintf(stderr, "fight-bot replay: MATCH_ID and --out FILE, please\n");
+        return 2;
+    }
+    int64_t id = bot_parse_number(id_arg, "MATCH_ID", "a match id");
+    if (id < 0)
+        return 2;
+    if (bot_login(bot, 0, NULL))
+        return 1;
+    static uint8_t blob[REPLAY_MAX_BYTES];
+    static Replay r;
+    size_t len = 0;
+    Err e;
+    if (cl_replay_fetch(&bot->net, id, blob, sizeof blob, &len, &e)) {
+        fprintf(stderr, "fight-bot replay: %s\n", e.msg);
+        return 1;
+    }
+    /* Checked before it is written: a file of this command always decodes. */
+    if (replay_decode(blob, len, &r, &e)) {
+        fprintf(stderr, "fight-bot replay: match %lld's replay from %s does not decode: %s\n",
+                (long long)id, bot->server, e.msg);
+        return 1;
+    }
+    FILE *f = fopen(out, "wb");
+    int ok = f && fwrite(blob, 1, len, f) == len;
+    if (f && fclose(f) != 0)
+        ok = 0;
+    if (!ok) {
+        fprintf(stderr, "fight-bot replay: cannot write %s\n", out);
+        return 1;
+    }
+    printf("match %lld: %zu bytes written to %s (%u ticks, final hash %016llx)\n", (long long)id,
+           len, out, r.ticks, (unsigned long long)r.final_hash);
+    return 0;
+}
+
+const BotCommand bot_cmd_replay = {
+    "replay", "fetch a stored match's replay into a file",
+    "usage: fight-bot replay MATCH_ID --out FILE\n\n"
+    "Fetches match MATCH_ID's replay (the blob of docs/replay.md, a chunk at a\n"
+    "time), checks that it decodes and writes it to FILE:\n"
+    "  match ID: BYTES bytes written to FILE (T ticks, final hash H)\n"
+    "fight-bot verify FILE re-simulates it offline. Logs in as NAME (--as).\n",
+    bot_run_replay};
+
+/* ---- verify ---- */
+
+static int bot_run_verify(Bot *bot, int argc, char **argv)
+{
+    if (argc != 1 || argv[0][0] == '-') {
+        fprintf(stderr,
+                "fight-bot verify: exactly one FILE, please (see fight-bot verify --help)\n");
+        return 2;
+    }
+    size_t len = 0;
+    Err e;
+    char *blob = NULL;
+    if (file_read(argv[0], REPLAY_MAX_BYTES, &blob, &len, &e)) {
+        fprintf(stderr, "fight-bot verify: %s\n", e.msg);
+        return 1;
+    }
+    static Replay r;
+    int rc = replay_decode((const uint8_t *)blob, len, &r, &e);
+    mem_free(blob);
+    if (rc) {
+        fprintf(stderr, "fight-bot verify: %s: %s\n", argv[0], e.msg);
+        return 1;
+    }
+    ReplayCheck check;
+    rc = replay_verify(&r, &bot->rig, &check, &e);
+    replay_print(stdout, argv[0], &r, &check, rc, e.msg, NULL);
+    return rc ? 1 : 0;
+}
+
+const BotCommand bot_cmd_verify = {
+    "verify", "re-simulate a replay file offline",
+    "usage: fight-bot verify FILE\n\n"
+    "Decodes the replay in FILE (from fight-bot replay) and re-simulates it with\n"
+    "this build's simulation, no server needed: prints each round's result, the\n"
+    "match's and the final hash with its verdict (verified, MISMATCH and the\n"
+    "first checkpoint that differs, or not re-simulated: recorded under other\n"
+    "rules). Exit status 0 only when it verified.\n",
+    bot_run_verify};
+
+/* ---- matches ---- */
+
+static void bot_print_match(const ProtoMatchInfo *m)
+{
+    char when[32] = "?";
+    time_t t = (time_t)m->started_at;
+    struct tm tm;
+    if (gmtime_r(&t, &tm))
+        strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    char result[200];
+    if (m->live) {
+        snprintf(result, sizeof result, "live (%u watching)", m->spectators);
+    } else {
+        int won[MATCH_FIGHTERS] = {m->result.rounds_won[0], m->result.rounds_won[1]};
+        const char *names[MATCH_FIGHTERS] = {m->name[0], m->name[1]};
+        replay_result_text(m->result.winner, won, names, result, sizeof result);
+        size_t used = strlen(result);
+        snprintf(result + used, sizeof result - used, " (%s)",
+                 replay_outcome_name(m->result.outcome));
+    }
+    printf("%llu\t%s\t%s\t%s\t%u\t%s\t%016llx\n", (unsigned long long)m->match_id, m->name[0],
+           m->name[1], result, m->ticks, when, (unsigned long long)m->final_hash);
+}
+
+static int bot_run_matches(Bot *bot, int argc, char **argv)
+{
+    int which = PROTO_MATCHES_RECENT;
+    long limit = 0;
+    for (int i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "--live") == 0)
+            which = PROTO_MATCHES_LIVE;
+        else if (strcmp(argv[i], "--mine") == 0)
+            which = PROTO_MATCHES_MINE;
+        else if (strcmp(argv[i], "--recent") == 0)
+            which = PROTO_MATCHES_RECENT;
+        else if (strcmp(argv[i], "--limit") == 0 && i + 1 < argc &&
+                 (limit = bot_parse_number(argv[i + 1], "--limit", "a count")) > 0)
+            i++;
+        else {
+            fprintf(stderr, "fight-bot matches: unexpected \"%s\" (see fight-bot matches --help)\n",
+                    argv[i]);
+            return 2;
+        }
+    }
+    if (bot_login(bot, 0, NULL))
+        return 1;
+    static ProtoMatchListOk page;
+    int64_t before = 0;
+    long shown = 0;
+    do {
+        Err e;
+        if (cl_match_list(&bot->net, which, before, PROTO_MATCH_LIST_MAX, &page, &e)) {
+            fprintf(stderr, "fight-bot matches: %s\n", e.msg);
+            return 1;
+        }
+        for (int i = 0; i < page.count && (!limit || shown < limit); i++, shown++)
+            bot_print_match(&page.entry[i]);
+        before = (int64_t)page.next_before;
+    } while (before > 0 && (!limit || shown < limit));
+    return 0;
+}
+
+const BotCommand bot_cmd_matches = {
+    "matches", "list live matches, your matches or recent ones",
+    "usage: fight-bot matches [--recent | --mine | --live] [--limit N]\n\n"
+    "One tab-separated line per match, newest first:\n"
+    "  ID FIGHTER_A FIGHTER_B RESULT TICKS STARTED FINAL_HASH\n"
+    "RESULT is \"alice wins 2-1 (finished)\", \"a draw, 1-1 (finished)\", \"... (forfeit)\"\n"
+    "or, for a match being played, \"live (N watching)\"; STARTED is UTC.\n\n"
+    "  --recent   every stored match (the default)\n"
+    "  --mine     the stored matches NAME (--as) fought in\n"
+    "  --live     the matches being played now (fight-bot watch ID follows one)\n"
+    "  --limit N  the newest N only\n",
+    bot_run_matches};
+
+/* ---- watch ---- */
+
+static int bot_run_watch(Bot *bot, int argc, char **argv)
+{
+    if (argc != 1) {
+        fprintf(stderr, "fight-bot watch: exactly one MATCH_ID, please\n");
+        return 2;
+    }
+    int64_t id = bot_parse_number(argv[0], "MATCH_ID", "a match id");
+    if (id < 0)
+        return 2;
+    if (bot_login(bot, 0, NULL))
+        return 1;
+    ClNet *c = &bot->net;
+    Err e;
+    uint32_t req = cl_watch(c, id, &e);
+    int rc = req ? ERR_OK : ERR_STATE;
+    while (!rc && (rc = cl_reply(c, req, PROTO_OK, NULL, &e)) == CL_PENDING)
+        cl_poll(c, 20, NULL);
+    if (rc) {
+        fprintf(stderr, "fight-bot watch: %s\n", e.msg);
+        return 1;
+    }
+    const ClMatch *m = cl_match(c);
+    int told = 0;
+    while (m->phase == CL_MATCH_QUEUED || m->phase == CL_MATCH_LIVE) {
+        if (cl_poll(c, 100, &e) < 0) {
+            fprintf(stderr, "fight-bot watch: %s\n", e.msg);
+            return 1;
+        }
+        if (m->phase == CL_MATCH_LIVE && !told) {
+            printf("watching match %lld: %s vs %s, from tick %u\n", (long long)id, m->start.name[0],
+                   m->start.name[1], m->start.tick);
+            fflush(stdout);
+            told = 1;
+        }
+    }
+    if (m->phase != CL_MATCH_OVER) {
+        fprintf(stderr, "fight-bot watch: the match left without its end\n");
+        return 1;
+    }
+    const ClSnapshot *last = cl_match_snapshot(c, 0);
+    printf("match %lld: %s after %u ticks; final hash %016llx\n", (long long)id, m->end.text,
+           m->end.ticks, (unsigned long long)m->end.final_hash);
+    printf("saw %ld snapshots (every one checked), %ld came late, %ld failed the check; the last "
+           "is of tick %u%s\n",
+           m->snapshots, m->stale, m->bad, last ? last->tick : 0,
+           last && last->tick == m->end.ticks && last->hash == m->end.final_hash
+               ? ", its hash the final hash"
+               : "");
+    return m->bad ? 1 : 0;
+}
+
+const BotCommand bot_cmd_watch = {
+    "watch", "spectate a live match to its end",
+    "usage: fight-bot watch MATCH_ID\n\n"
+    "Watches live match MATCH_ID (fight-bot matches --live lists them) through\n"
+    "the snapshots the fighters get, checking each one against the match's\n"
+    "setup and its hash, and prints the end:\n"
+    "  watching match ID: A vs B, from tick T\n"
+    "  match ID: RESULT after T ticks; final hash H\n"
+    "  saw N snapshots (every one checked), ...\n"
+    "Exit status 1 when a snapshot failed its check or the match was lost.\n",
+    bot_run_watch};
