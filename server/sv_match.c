@@ -445,11 +445,12 @@ static void sv_end(Sv *sv, SvMatch *m, int outcome, int winner, const char *why)
     ms->unfinished += outcome == PROTO_OUTCOME_UNFINISHED;
 }
 
-/* f leaves m (gone, conceded, silent): a forfeit, the other wins unless it
- * is gone too. */
-static void sv_forfeit(Sv *sv, SvMatch *m, int f, const char *how)
+/* f leaves m (its connection gone, conceded, silent): a forfeit, the other
+ * wins unless it is gone too. A fighter still connected hears the end. */
+static void sv_forfeit(Sv *sv, SvMatch *m, int f, const char *how, int gone)
 {
-    m->fighter[f].gone = 1;
+    if (gone)
+        m->fighter[f].gone = 1;
     int other = 1 - f;
     int winner = m->fighter[other].gone ? -1 : other;
     char why[96];
@@ -533,7 +534,7 @@ static void sv_step(Sv *sv, SvMatch *m, double now)
         if (!fi->bot && now - fi->heard > silence) {
             char how[64];
             snprintf(how, sizeof how, "sent no input for %d ms", sv->limits.forfeit_ms);
-            sv_forfeit(sv, m, f, how);
+            sv_forfeit(sv, m, f, how, 0);
             return;
         }
     }
@@ -706,7 +707,7 @@ static void sv_leave(Sv *sv, SvPeer *p, const ProtoMsg *req)
         sv_unwatch(m, p);
         p->match = 0;
     } else if (m && m->phase != SV_MATCH_STORING) {
-        sv_forfeit(sv, m, p->side, "conceded");
+        sv_forfeit(sv, m, p->side, "conceded", 0);
     } else if (m) {
         sv_refuse(sv, p, PROTO_LEAVE, req->request_id, PROTO_E_STATE,
                   "match %lld is over: its end is on its way", (long long)m->id);
@@ -784,7 +785,7 @@ void sv_match_gone(Sv *sv, SvPeer *p)
         m->fighter[p->side].gone = 1;
         return;
     }
-    sv_forfeit(sv, m, p->side, "left");
+    sv_forfeit(sv, m, p->side, "left", 1);
 }
 
 int sv_match_stop(Sv *sv)

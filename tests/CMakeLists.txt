@@ -76,6 +76,10 @@ target_compile_definitions(test_readme PRIVATE FIGHT_SOURCE_DIR="${CMAKE_SOURCE_
 fight_integration_test(test_flood integration/flood.c)
 fight_integration_test(test_server_files)
 target_link_libraries(test_server_files PRIVATE fight_server) # SQLite, to make foreign files
+# Matches: whole matches, forfeits, loss, spectators, replays (match_util.c
+# drives the clients); the store directly, to plant a large replay.
+fight_integration_test(test_matches integration/match_util.c)
+target_link_libraries(test_matches PRIVATE fight_server)
 
 # Motion capture: assimp's BVH importer is the independent reference, linked
 # into the tests only.

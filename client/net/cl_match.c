@@ -41,10 +41,11 @@ static uint32_t cl_match_ask(ClNet *c, ProtoMsg *req, Err *e)
     uint32_t id = cl_request(c, req, e);
     if (!id)
         return 0;
+    /* The match before is forgotten: its snapshots are not this one's. */
     ClMatch *m = &c->match;
+    memset(m, 0, sizeof *m);
     m->phase = CL_MATCH_QUEUED;
     m->request_id = id;
-    m->last_error.code = 0;
     return id;
 }
 
