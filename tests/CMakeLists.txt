@@ -55,6 +55,8 @@ fight_test(test_proto unit/test_proto.c unit/proto_samples.c)
 fight_test(test_db unit/test_db.c LIBS fight_server)
 fight_test(test_sv_log unit/test_sv_log.c LIBS fight_server)
 fight_test(test_sv_admit unit/test_sv_admit.c LIBS fight_server)
+fight_test(test_sv_queue unit/test_sv_queue.c LIBS fight_server)
+fight_test(test_impair unit/test_impair.c LIBS fight_client)
 
 # Integration tests: the real fightd (harness.c starts it on a free port) and
 # the real client library.
@@ -64,7 +66,7 @@ function(fight_integration_test name)
     add_dependencies(${name} fightd fight-bot)
 endfunction()
 fight_integration_test(test_server)
-fight_integration_test(test_hostile)
+fight_integration_test(test_hostile integration/match_util.c)
 fight_integration_test(test_bot_cli)
 fight_integration_test(test_accounts)
 fight_integration_test(test_bot_batch)
@@ -80,6 +82,14 @@ target_link_libraries(test_server_files PRIVATE fight_server) # SQLite, to make 
 # drives the clients); the store directly, to plant a large replay.
 fight_integration_test(test_matches integration/match_util.c)
 target_link_libraries(test_matches PRIVATE fight_server)
+# The load test: 128 bots in 64 matches for 30 s and four savers. Alone, so
+# that no other test of this suite shares the cores with it; the sanitizer
+# build reports its lateness instead of asserting the one-tick bound.
+fight_integration_test(test_load)
+set_tests_properties(test_load PROPERTIES RUN_SERIAL TRUE TIMEOUT 400)
+if(FIGHT_SANITIZE)
+    target_compile_definitions(test_load PRIVATE FIGHT_TEST_SANITIZED=1)
+endif()
 
 # Motion capture: assimp's BVH importer is the independent reference, linked
 # into the tests only.

@@ -147,7 +147,7 @@ int mu_drive(MuFighter *const *f, int n, int timeout_ms)
 int mu_until(MuFighter *const *f, int n, int (*cond)(void *ctx), void *ctx, int timeout_ms)
 {
     double deadline = cl_now_s() + timeout_ms / 1000.0;
-    while (!cond(ctx)) {
+    while (!cond || !cond(ctx)) {
         if (cl_now_s() > deadline)
             return 0;
         for (int i = 0; i < n; i++)

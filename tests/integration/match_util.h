@@ -46,7 +46,8 @@ int mu_watch(MuFighter *f, int64_t id, Err *e);
  * or -1 on the timeout or a lost connection (told on stdout). Each records
  * the snapshots it sees. */
 int mu_drive(MuFighter *const *f, int n, int timeout_ms);
-/* Polls every fighter until cond(ctx) holds or timeout_ms; 1 when it held. */
+/* Polls every fighter until cond(ctx) holds or timeout_ms (cond NULL: for
+ * timeout_ms); 1 when it held. */
 int mu_until(MuFighter *const *f, int n, int (*cond)(void *ctx), void *ctx, int timeout_ms);
 
 /* The stored replay of match id, fetched on c and decoded into r. */

@@ -7,6 +7,7 @@
 
 #include "cl_net.h"
 #include "harness.h"
+#include "match_util.h"
 #include "mem.h"
 
 #include <math.h>
@@ -513,6 +514,182 @@ static void test_garbage(void **state)
     good_client_is_served();
 }
 
+/* ---- matches ---- */
+
+static MuFighter fighter, hostile, peeker;
+
+/* A queue request from c, answered with want. */
+static void expect_queue(ClNet *c, const char *label, int mode, const char *bot, int rounds, int n,
+                         const int64_t *ids, uint8_t want)
+{
+    ProtoMsg m = msg(PROTO_QUEUE);
+    m.u.queue.mode = (uint8_t)mode;
+    if (bot)
+        snprintf(m.u.queue.bot, sizeof m.u.queue.bot, "%s", bot);
+    m.u.queue.rounds_to_win = (uint8_t)rounds;
+    m.u.queue.loadout.count = (uint8_t)n;
+    for (int i = 0; i < n; i++)
+        m.u.queue.loadout.attack_id[i] = (uint64_t)ids[i];
+    uint8_t buf[PROTO_MAX_MESSAGE];
+    m.request_id = 0x7000u + (uint32_t)cases;
+    size_t len = encode(&m, buf);
+    expect_bytes(c, label, buf, len, m.request_id, want);
+}
+
+/* An input of f's, built by hand, answered with the error want (filed with
+ * the session, request type input). */
+static void expect_input_error(MuFighter *f, const char *label, uint64_t match_id, uint32_t tick,
+                               uint8_t want, const char *text)
+{
+    ProtoMsg m = msg(PROTO_INPUT);
+    m.u.input.match_id = match_id;
+    m.u.input.tick = tick;
+    m.u.input.count = 1;
+    uint8_t buf[64];
+    size_t len = encode(&m, buf);
+    long before = cl_match(&f->net)->errors;
+    Err e;
+    if (cl_send_raw(&f->net, buf, len, PROTO_CHANNEL_TICK, &e))
+        fail_msg("%s: %s", label, e.msg);
+    MuFighter *one[1] = {f};
+    for (int i = 0; i < 100 && cl_match(&f->net)->errors == before; i++)
+        mu_until(one, 1, NULL, NULL, 20);
+    const ProtoError *err = &cl_match(&f->net)->last_error;
+    if (cl_match(&f->net)->errors == before)
+        fail_msg("%s: no error", label);
+    if (err->code != want || err->request_type != PROTO_INPUT || !strstr(err->text, text))
+        fail_msg("%s: got %s \"%s\", wanted %s \"...%s...\"", label, proto_code_name(err->code),
+                 err->text, proto_code_name(want), text);
+    cases++;
+    /* Errors about inputs are at most 4 a second: the next case waits its turn. */
+    mu_until(one, 1, NULL, NULL, 260);
+}
+
+static int never(void *ctx)
+{
+    (void)ctx;
+    return 0;
+}
+
+static int reached_tick(void *ctx)
+{
+    const MuFighter *f = ctx;
+    const ClSnapshot *s = cl_match_snapshot(&f->net, 0);
+    return cl_match(&f->net)->phase == CL_MATCH_LIVE && s && s->tick >= 200;
+}
+
+static void test_match_hostile(void **state)
+{
+    (void)state;
+    static uint8_t guard = PROTO_IN_GUARD;
+    Err e;
+    /* A queue before any login; then rules and loadouts that break the rules. */
+    open_client(&bad, NULL);
+    expect_queue(&bad, "queue before login", PROTO_QUEUE_BOT, "counter", 0, 0, NULL,
+                 PROTO_E_NOT_LOGGED_IN);
+    cl_close(&bad);
+    open_client(&bad, "no loadout yet");
+    expect_queue(&bad, "a queue with an empty loadout", PROTO_QUEUE_BOT, "counter", 0, 0, NULL,
+                 PROTO_E_INVALID);
+    int64_t foreign = good_attack; /* the well-behaved player's shared attack */
+    expect_queue(&bad, "a queue with another player's shared attack", PROTO_QUEUE_BOT, "counter", 0,
+                 1, &foreign, PROTO_E_DENIED);
+    foreign = bad_private; /* the third party's private one */
+    expect_queue(&bad, "a queue with another player's private attack", PROTO_QUEUE_BOT, "counter",
+                 0, 1, &foreign, PROTO_E_NOT_FOUND);
+    int64_t mine = 0;
+    if (cl_attack_save(&bad, 0, 1, &cleave, &mine, NULL, &e))
+        fail_msg("%s", e.msg);
+    expect_queue(&bad, "a queue for a bot that is no stock script", PROTO_QUEUE_BOT, "berserk", 0,
+                 1, &mine, PROTO_E_NOT_FOUND);
+    expect_queue(&bad, "a queue for four rounds to win", PROTO_QUEUE_BOT, "counter", 4, 1, &mine,
+                 PROTO_E_RANGE);
+    cl_close(&bad);
+    good_client_is_served();
+
+    /* A match that must go on through what follows. */
+    mu_player(&fighter, server.server, NULL, "fighter");
+    fighter.input = mu_input_const;
+    fighter.ctx = &guard;
+    if (mu_queue(&fighter, PROTO_QUEUE_BOT, "defensive", 1, 15, &e))
+        fail_msg("%s", e.msg);
+    MuFighter *one[1] = {&fighter};
+    if (!mu_until(one, 1, reached_tick, &fighter, 10000))
+        fail_msg("the match did not reach tick 200");
+    uint64_t id = fighter.start.match_id;
+    /* Inputs from someone in no match, and for a match the sender is not in. */
+    mu_player(&hostile, server.server, NULL, "hostile");
+    expect_input_error(&hostile, "an input for a match one is not in", id, 300, PROTO_E_STATE,
+                       "outside a match");
+    hostile.input = mu_input_const;
+    hostile.ctx = &guard;
+    if (mu_queue(&hostile, PROTO_QUEUE_BOT, "defensive", 1, 15, &e))
+        fail_msg("%s", e.msg);
+    MuFighter *two[2] = {&fighter, &hostile};
+    mu_until(two, 2, NULL, NULL, 300);
+    expect_input_error(&hostile, "an input for another's match", id, 300, PROTO_E_DENIED,
+                       "not in match");
+    /* Ticks far ahead and far behind its own match. */
+    uint64_t own = cl_match(&hostile.net)->start.match_id;
+    expect_input_error(&hostile, "an input 500 ticks ahead", own, 500, PROTO_E_RANGE, "ahead");
+    if (!mu_until(two, 2, reached_tick, &hostile, 10000))
+        fail_msg("the hostile player's match did not reach tick 200");
+    expect_input_error(&hostile, "an input far behind", own, 5, PROTO_E_RANGE, "behind");
+    /* A flood: one rate error, the rest dropped, the match goes on. */
+    ProtoMsg m = msg(PROTO_INPUT);
+    m.u.input.match_id = own;
+    m.u.input.tick = cl_match_next_tick(&hostile.net);
+    m.u.input.count = 1;
+    uint8_t buf[64];
+    size_t len = encode(&m, buf);
+    long before = cl_match(&hostile.net)->errors;
+    for (int i = 0; i < 3000; i++)
+        assert_int_equal(cl_send_raw(&hostile.net, buf, len, PROTO_CHANNEL_TICK, &e), 0);
+    mu_until(two, 2, never, NULL, 1000);
+    assert_true(cl_match(&hostile.net)->errors >= before + 1);
+    assert_int_equal(cl_match(&hostile.net)->last_error.code, PROTO_E_RATE);
+    assert_int_equal(cl_match(&hostile.net)->phase, CL_MATCH_LIVE);
+    cases++;
+    /* A second queue and a watch while fighting; then it concedes. */
+    expect_queue(&hostile.net, "a second queue while fighting", PROTO_QUEUE_BOT, "counter", 0, 0,
+                 NULL, PROTO_E_STATE);
+    ProtoMsg w = msg(PROTO_WATCH);
+    w.u.watch.id = id;
+    expect_msg(&hostile.net, "watching while fighting", &w, PROTO_E_STATE);
+    cl_forget(&hostile.net, cl_leave(&hostile.net, &e));
+    /* A spectator's inputs. */
+    mu_player(&peeker, server.server, NULL, "peeker");
+    if (mu_watch(&peeker, (int64_t)id, &e))
+        fail_msg("watch: %s", e.msg);
+    MuFighter *three[3] = {&fighter, &hostile, &peeker};
+    mu_until(three, 3, NULL, NULL, 200);
+    expect_input_error(&peeker, "a spectator's input", id, cl_match_next_tick(&peeker.net),
+                       PROTO_E_DENIED, "spectator");
+    /* Queue, watch and leave at the wrong moments. */
+    expect_queue(&peeker.net, "a queue while watching", PROTO_QUEUE_BOT, "counter", 0, 0, NULL,
+                 PROTO_E_STATE);
+    w.u.watch.id = 999999;
+    cl_close(&bad);
+    open_client(&bad, "no loadout yet");
+    expect_msg(&bad, "watching a match that is not live", &w, PROTO_E_NOT_FOUND);
+    ProtoMsg leave = msg(PROTO_LEAVE);
+    expect_msg(&bad, "leaving nothing", &leave, PROTO_E_STATE);
+    cl_close(&bad);
+    /* Through all of it the first match went on to its end, and so did the
+     * hostile player's (which it conceded above). */
+    if (mu_drive(three, 3, 30000))
+        fail_msg("a match did not end");
+    assert_int_equal(fighter.end.result.outcome, PROTO_OUTCOME_FINISHED);
+    assert_int_equal(fighter.end.stored, 1);
+    assert_true(peeker.end.match_id == id);
+    assert_int_equal(hostile.end.result.outcome, PROTO_OUTCOME_FORFEIT);
+    printf("match %llu went on: %s\n", (unsigned long long)id, fighter.end.text);
+    cl_close(&fighter.net);
+    cl_close(&hostile.net);
+    cl_close(&peeker.net);
+    good_client_is_served();
+}
+
 static void test_flood(void **state)
 {
     (void)state;
@@ -559,13 +736,15 @@ int main(void)
     load_attack();
     harness_private_config("hostile");
     char db[512];
-    if (harness_start(&server, harness_db_path(db, sizeof db, "hostile.db"), NULL))
+    /* More players than one address may register in a row by default. */
+    static const char *const args[] = {"--limit", "register_burst=100", NULL};
+    if (harness_start(&server, harness_db_path(db, sizeof db, "hostile.db"), args))
         return 1;
     setup_players();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_session_rules), cmocka_unit_test(test_wrong_version),
         cmocka_unit_test(test_bad_attacks),   cmocka_unit_test(test_garbage),
-        cmocka_unit_test(test_flood),
+        cmocka_unit_test(test_match_hostile), cmocka_unit_test(test_flood),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);
     harness_kill(&server);
