@@ -913,20 +913,19 @@ int sv_frame(Sv *sv, int timeout_ms, Err *e)
     errno = 0;
     sv->events_left = 0;
     int rc = enet_host_service(sv->host, &ev, 0);
-    for (int n = 0; n < SV_EVENTS_PER_FRAME && rc != 0; n++) {
-        if ((n & 15) == 15 && sv_now() >= sv->next_tick) {
-            sv->events_left = 1; /* the rest stays queued in ENet for the next frame */
-            break;
-        }
+    for (int n = 1; rc != 0; n++) {
         if (rc < 0) {
             int err = errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR ? 0 : errno;
             sv_net_error(sv, err);
-            errno = 0;
-            rc = enet_host_service(sv->host, &ev, 0);
-            continue;
+        } else {
+            sv_event(sv, &ev); /* an event taken out of ENet is always handled */
         }
-        sv_event(sv, &ev);
-        rc = enet_host_check_events(sv->host, &ev);
+        if (n == SV_EVENTS_PER_FRAME || ((n & 15) == 0 && sv_now() >= sv->next_tick)) {
+            sv->events_left = 1; /* the rest stays queued in ENet for the next frame */
+            break;
+        }
+        errno = 0;
+        rc = rc < 0 ? enet_host_service(sv->host, &ev, 0) : enet_host_check_events(sv->host, &ev);
     }
     enet_host_flush(sv->host);
     sv_wait(sv, timeout_ms);
@@ -955,6 +954,7 @@ static void sv_free(Sv *sv)
     sv->timer_fd = -1;
     db_close(sv->db);
     sv->db = NULL;
+    sv_log_stop_writer(&sv->log);
 }
 
 int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
@@ -974,8 +974,15 @@ int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
     sv_log_init(&sv->log, cfg->log, sv->limits.log_per_s, sv->limits.log_global_per_s);
     if (cfg->port < 0 || cfg->port > 65535)
         return err_set(e, ERR_RANGE, "--port %d is not 0 .. 65535", cfg->port);
-    if (sodium_init() < 0)
+    /* The log's file is written by a thread of its own: the network thread
+     * must not wait for a disk. */
+    int rc = sv_log_start_writer(&sv->log, e);
+    if (rc)
+        return rc;
+    if (sodium_init() < 0) {
+        sv_log_stop_writer(&sv->log);
         return err_set(e, ERR_INTERNAL, "libsodium failed to initialise");
+    }
     sv->npeers = sv->limits.peers;
     sv->peer = mem_calloc((size_t)sv->npeers, sizeof *sv->peer);
     sv->result_buf = mem_alloc(SV_QUEUE_RECORD_MAX);
@@ -985,7 +992,6 @@ int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
     }
     for (int i = 0; i < sv->npeers; i++)
         sv->peer[i].sv = sv;
-    int rc;
     if ((rc = db_open(&sv->db, cfg->db_path, NULL, e)))
         goto fail;
     int closed = 0;

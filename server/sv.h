@@ -76,10 +76,10 @@
 #define SV_EVENTS_PER_FRAME 256
 #define SV_RESULTS_PER_FRAME 1024 /* storage answers handed on in one frame */
 #define SV_TICK_HZ RULES_TICK_HZ
-#define SV_CATCH_UP_TICKS 8 /* late ticks run back to back in one frame, at most */
-#define SV_DEFAULT_RATE 100 /* requests per second per connection */
-#define SV_BURST_SECONDS 2  /* a full bucket holds this many seconds of requests */
-#define SV_MAX_MALFORMED 16 /* malformed messages before a peer is dropped */
+#define SV_CATCH_UP_TICKS 8    /* late ticks run back to back in one frame, at most */
+#define SV_DEFAULT_RATE 100    /* requests per second per connection */
+#define SV_BURST_SECONDS 2     /* a full bucket holds this many seconds of requests */
+#define SV_MAX_MALFORMED 16    /* malformed messages before a peer is dropped */
 /* The largest packet ENet reassembles for us. Bigger than PROTO_MAX_MESSAGE on
  * purpose: an oversized message reaches the codec and gets a limit error
  * naming its size, instead of vanishing unacknowledged. */

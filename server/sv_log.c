@@ -90,10 +90,57 @@ static void sv_log_write(SvLog *log, const char *peer, const char *text)
     char when[32];
     strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%S", &tm);
     sv_log_escape(text, strlen(text), log->escaped, sizeof log->escaped);
-    fprintf(log->out, "%s.%03ldZ %s %s\n", when, ts.tv_nsec / 1000000L, peer ? peer : "-",
-            log->escaped);
-    fflush(log->out);
+    int n = snprintf(log->line, sizeof log->line, "%s.%03ldZ %s %s\n", when, ts.tv_nsec / 1000000L,
+                     peer ? peer : "-", log->escaped);
+    size_t len = n < 0 ? 0 : (size_t)n < sizeof log->line ? (size_t)n : sizeof log->line - 1;
+    if (log->writing) {
+        if (sv_queue_try_put(&log->queue, log->line, len, NULL, 0) != 0) {
+            log->lost++; /* the writer is behind: told in the next summary */
+            return;
+        }
+    } else {
+        fwrite(log->line, 1, len, log->out);
+        fflush(log->out);
+    }
     log->written++;
+}
+
+static void *sv_log_writer(void *arg)
+{
+    SvLog *log = arg;
+    static char line[SV_LOG_ESCAPED_MAX + 96];
+    size_t len;
+    while ((len = sv_queue_take(&log->queue, line, sizeof line)) > 0) {
+        fwrite(line, 1, len, log->out);
+        /* The lines waiting go out together; a pause flushes them. */
+        if (sv_queue_count(&log->queue) == 0)
+            fflush(log->out);
+    }
+    fflush(log->out);
+    return NULL;
+}
+
+int sv_log_start_writer(SvLog *log, Err *e)
+{
+    int rc = sv_queue_init(&log->queue, SV_LOG_QUEUE_BYTES, 0, e);
+    if (rc)
+        return rc;
+    if ((rc = pthread_create(&log->writer, NULL, sv_log_writer, log))) {
+        sv_queue_free(&log->queue);
+        return err_set(e, ERR_INTERNAL, "cannot start the log's writer: %s", strerror(rc));
+    }
+    log->writing = 1;
+    return ERR_OK;
+}
+
+void sv_log_stop_writer(SvLog *log)
+{
+    if (!log->writing)
+        return;
+    sv_queue_close(&log->queue);
+    pthread_join(log->writer, NULL);
+    sv_queue_free(&log->queue);
+    log->writing = 0;
 }
 
 int sv_log_line(SvLog *log, SvAddr *addr, const char *peer, const char *text, double now)

@@ -15,12 +15,23 @@
  * is counted as suppressed. Notices (start, stop, signals) are never
  * suppressed. The caller writes the summary of what was suppressed
  * (sv_log_notice) from the counts kept here.
+ *
+ * Writing: a thread that must not wait for a disk (fightd's network thread:
+ * appending to a file can wait for the file system's journal while another
+ * thread fsyncs, ~100 ms) starts the log's writer (sv_log_start_writer): each
+ * line is then made in full by the caller and handed to the writer thread
+ * through a queue; a full queue loses the line (counted as suppressed, in the
+ * next summary). Without a writer, lines are written at once. Only one thread
+ * calls the functions below.
  */
 #ifndef FIGHT_SV_LOG_H
 #define FIGHT_SV_LOG_H
 
 #include "err.h"
 #include "sv_admit.h"
+#include "sv_queue.h"
+
+#include <pthread.h>
 
 #include <stddef.h>
 #include <stdio.h>
@@ -37,7 +48,13 @@ typedef struct SvLog {
     long written; /* lines written, ever */
     char text[SV_LOG_TEXT_MAX];
     char escaped[SV_LOG_ESCAPED_MAX];
+    char line[SV_LOG_ESCAPED_MAX + 96]; /* a whole line, time and peer included */
+    int writing;                        /* the writer thread runs */
+    SvQueue queue;                      /* lines for it */
+    pthread_t writer;
 } SvLog;
+
+#define SV_LOG_QUEUE_BYTES (1u << 20)
 
 void sv_log_init(SvLog *log, FILE *out, int per_address_per_s, int global_per_s);
 
@@ -51,5 +68,9 @@ size_t sv_log_escape(const char *in, size_t len, char *out, size_t cap);
 int sv_log_line(SvLog *log, SvAddr *addr, const char *peer, const char *text, double now);
 /* Writes one line that no limit suppresses. */
 void sv_log_notice(SvLog *log, const char *peer, const char *text);
+
+/* Starts the writer thread; stop writes what it holds and ends it. */
+int sv_log_start_writer(SvLog *log, Err *e);
+void sv_log_stop_writer(SvLog *log);
 
 #endif

@@ -58,7 +58,7 @@
     120                     /* a newest input further behind is an error, not a late datagram */
 #define SV_INPUT_RING 256   /* ticks of inputs held per fighter (> AHEAD) */
 #define SV_INPUT_PER_TICK 4 /* input messages a fighter may send a tick */
-#define SV_INPUT_BURST 128 /* a client catching up after a stall sends many at once */
+#define SV_INPUT_BURST 128  /* a client catching up after a stall sends many at once */
 #define SV_INPUT_ERRORS_PER_S 4
 #define SV_SPECTATORS_MAX 32
 #define SV_BOT_PREFIX "bot:"

@@ -4,7 +4,8 @@ pkg_check_modules(BENCH_ASSIMP REQUIRED IMPORTED_TARGET assimp)
 add_executable(fight-bench bench_main.c bench.c bench_slerp.c bench_skin.c bench_bvh.c bench_server.c
                bench_render.c bench_combat.c bench_flood.c
                ${CMAKE_SOURCE_DIR}/tests/integration/harness.c
-               ${CMAKE_SOURCE_DIR}/tests/integration/flood.c)
+               ${CMAKE_SOURCE_DIR}/tests/integration/flood.c
+               ${CMAKE_SOURCE_DIR}/tests/integration/match_util.c)
 target_link_libraries(fight-bench PRIVATE fight_common fight_client PkgConfig::BENCH_CGLM
                       PkgConfig::BENCH_ASSIMP m)
 # The server and flood groups start the real fightd with the integration tests'

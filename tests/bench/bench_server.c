@@ -2,14 +2,20 @@
  * saves acknowledged per second (pipelined, so group commit can batch them,
  * beside one save at a time and beside the disk's own fsync rate), the
  * latency of listing with 10,000 stored attacks (beside a request that touches
- * no table), and connection setup. The server is the real build/bin/fightd,
- * started by the integration tests' harness on a fresh database. */
+ * no table), connection setup, and the CPU a live match costs the server per
+ * tick with 64 of them on (beside the bare simulation's tick). The server is the real
+ * build/bin/fightd, started by the integration tests' harness on a fresh database. */
 #define _POSIX_C_SOURCE 200809L
 #include "bench.h"
 
+#include "botmatch.h"
 #include "cl_net.h"
 #include "harness.h"
+#include "match_util.h"
+#include "rig_file.h"
+#include "stock.h"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -324,5 +330,188 @@ static void server_run(Bench *b)
         bench_note(b, "fightd did not stop cleanly");
 }
 
+/* ---- matches: the server's CPU per live match per tick ---- */
+
+#define BENCH_MATCHES 64
+#define BENCH_FIGHTERS (2 * BENCH_MATCHES)
+
+/* CPU seconds fightd (every thread of it) has used: /proc/PID/task/N/schedstat
+ * counts each thread's time on a CPU in nanoseconds. */
+static double bench_cpu_s(pid_t pid)
+{
+    char dir[64];
+    snprintf(dir, sizeof dir, "/proc/%ld/task", (long)pid);
+    DIR *d = opendir(dir);
+    if (!d)
+        return -1.0;
+    double total = 0.0;
+    struct dirent *de;
+    while ((de = readdir(d))) {
+        if (de->d_name[0] == '.')
+            continue;
+        char path[400];
+        snprintf(path, sizeof path, "%s/%.255s/schedstat", dir, de->d_name);
+        FILE *f = fopen(path, "r");
+        unsigned long long ns = 0;
+        if (f && fscanf(f, "%llu", &ns) == 1)
+            total += (double)ns * 1e-9;
+        if (f)
+            fclose(f);
+    }
+    closedir(d);
+    return total;
+}
+
+static MuFighter bench_fighter[BENCH_FIGHTERS];
+static MuScript bench_script[BENCH_FIGHTERS];
+
+static int bench_all_live(void *ctx)
+{
+    (void)ctx;
+    for (int i = 0; i < BENCH_FIGHTERS; i++) {
+        const ClSnapshot *s = cl_match_snapshot(&bench_fighter[i].net, 0);
+        if (cl_match(&bench_fighter[i].net)->phase != CL_MATCH_LIVE || !s || s->tick < 30)
+            return 0;
+    }
+    return 1;
+}
+
+static uint32_t bench_newest_tick(int i)
+{
+    const ClSnapshot *s = cl_match_snapshot(&bench_fighter[i].net, 0);
+    return s ? s->tick : 0;
+}
+
+/* The bare simulation's cost of one tick, and what the server adds to it
+ * besides the network (the replay's record, the hash and the snapshot's
+ * serialised state), microseconds, over a recorded match's inputs. */
+static void bench_sim_tick(Bench *b, double *bare_us, double *server_us)
+{
+    static MatchSetup setup;
+    static Replay replay, rec;
+    static ScriptProgram bots[2];
+    Rig rig;
+    Loadout lo[2];
+    Err e;
+    *bare_us = *server_us = 0.0;
+    if (rig_load_builtin(&rig, &e) || stock_loadout(&rig, &lo[0], &e) ||
+        stock_bot_compile("random", &bots[0], &e) || stock_bot_compile("counter", &bots[1], &e))
+        return;
+    lo[1] = lo[0];
+    MatchOptions o = {1, 99 * RULES_TICK_HZ, 0, 11};
+    if (match_setup(&setup, &rig, lo, &o, &e))
+        return;
+    const ScriptProgram *pair[2] = {&bots[0], &bots[1]};
+    MatchState st;
+    botmatch_play(&setup, pair, &st, &replay, NULL);
+    int runs = b->quick ? 1 : b->runs;
+    double bare[1000], full[1000];
+    static uint8_t bytes[MATCH_STATE_BYTES];
+    for (int r = 0; r < runs && r < 1000; r++) {
+        double t0 = bench_now_ns();
+        match_start(&setup, &st);
+        for (uint32_t t = 0; t < replay.ticks; t++)
+            match_step(&setup, &st, replay.input[t], NULL);
+        bare[r] = (bench_now_ns() - t0) * 1e-3 / replay.ticks;
+        bench_consume(&st, sizeof st);
+        uint64_t h = 0;
+        t0 = bench_now_ns();
+        match_start(&setup, &st);
+        replay_begin(&rec, &setup);
+        for (uint32_t t = 0; t < replay.ticks; t++) {
+            match_step(&setup, &st, replay.input[t], NULL);
+            replay_record(&rec, replay.input[t], &st);
+            h ^= match_hash(&st);
+            match_serialize(&st, bytes);
+        }
+        full[r] = (bench_now_ns() - t0) * 1e-3 / replay.ticks;
+        bench_consume(&h, sizeof h);
+        bench_consume(bytes, sizeof bytes);
+    }
+    *bare_us = bench_median(bare, runs);
+    *server_us = bench_median(full, runs);
+}
+
+static void server_matches(Bench *b)
+{
+    char db[600];
+    harness_db_path(db, sizeof db, "bench-matches.db");
+    Harness h;
+    static const char *const args[] = {"--limit", "peers=256",
+                                       "--limit", "per_address=256",
+                                       "--limit", "register_burst=100000",
+                                       "--limit", "register_global_per_min=1000000",
+                                       "--limit", "log_per_s=1000000",
+                                       "--limit", "log_global_per_s=1000000",
+                                       NULL};
+    if (harness_start(&h, db, args)) {
+        bench_note(b, "fightd did not start: no match figures");
+        return;
+    }
+    static ScriptProgram random_bot;
+    Err e;
+    if (stock_bot_compile("random", &random_bot, &e)) {
+        harness_kill(&h);
+        return;
+    }
+    MuFighter *all[BENCH_FIGHTERS];
+    for (int i = 0; i < BENCH_FIGHTERS; i++) {
+        char name[32];
+        snprintf(name, sizeof name, "bench fighter %d", i);
+        all[i] = &bench_fighter[i];
+        mu_player(&bench_fighter[i], h.server, NULL, name);
+        bench_script[i] = (MuScript){&random_bot, {0}, &bench_fighter[i].net, 0};
+        bench_fighter[i].input = mu_input_script;
+        bench_fighter[i].ctx = &bench_script[i];
+    }
+    /* Pairs in order: 64 matches of one 99-second round, on at once. */
+    for (int i = 0; i < BENCH_FIGHTERS; i++)
+        if (mu_queue(&bench_fighter[i], PROTO_QUEUE_PLAYER, NULL, 1, 99, &e)) {
+            bench_fail("queue", &e);
+            harness_kill(&h);
+            return;
+        }
+    if (!mu_until(all, BENCH_FIGHTERS, bench_all_live, NULL, 10000)) {
+        bench_note(b, "the 64 matches did not all begin: no match figures");
+        harness_kill(&h);
+        return;
+    }
+    int runs = b->quick ? 1 : (b->runs > 9 ? 9 : b->runs);
+    int window_ms = b->quick ? 300 : 2000;
+    double per[16];
+    for (int r = 0; r < runs; r++) {
+        uint32_t t0 = bench_newest_tick(0);
+        double c0 = bench_cpu_s(h.pid);
+        mu_until(all, BENCH_FIGHTERS, NULL, NULL, window_ms);
+        double c1 = bench_cpu_s(h.pid);
+        uint32_t t1 = bench_newest_tick(0);
+        per[r] = t1 > t0 && c0 >= 0.0 ? (c1 - c0) * 1e6 / ((double)(t1 - t0) * BENCH_MATCHES) : 0;
+    }
+    double bare_us, server_us;
+    bench_sim_tick(b, &bare_us, &server_us);
+    bench_note(b,
+               "%d matches of two clients each (the stock random script, one 99-second "
+               "round), fightd's CPU over %d windows of %d ms while they ran, by "
+               "/proc/PID/task/*/schedstat",
+               BENCH_MATCHES, runs, window_ms);
+    bench_add(b, "match_tick_us", bench_median(per, runs), "us",
+              "fightd's CPU per live match per tick: its two inputs in, the step, the replay, "
+              "the snapshot out to both (target 16)");
+    bench_add(b, "sim_tick_us", bare_us, "us", "the bare match_step of one tick, in-process");
+    bench_add(b, "sim_tick_server_us", server_us, "us",
+              "match_step + replay_record + match_hash + match_serialize: the tick without "
+              "the network");
+    for (int i = 0; i < BENCH_FIGHTERS; i++)
+        cl_close(&bench_fighter[i].net);
+    harness_stop(&h);
+}
+
+static void server_group(Bench *b)
+{
+    server_run(b);
+    server_matches(b);
+}
+
 const BenchGroup bench_group_server = {
-    "server", "fightd on loopback: durable saves/s, list latency, connects", server_run};
+    "server", "fightd on loopback: durable saves/s, list latency, connects, match ticks",
+    server_group};
