@@ -19,7 +19,11 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <string.h>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
+#include <sys/syscall.h>
 #include <sys/timerfd.h>
 #include <time.h>
 #include <unistd.h>
@@ -957,6 +961,38 @@ static void sv_free(Sv *sv)
     sv_log_stop_writer(&sv->log);
 }
 
+/* The network thread's priority (see sv_init); called after the other
+ * threads are made, which would otherwise inherit it. */
+static void sv_raise_priority(Sv *sv)
+{
+    if (sv->cfg.normal_priority) {
+        sv_log_always(sv, "the network thread runs at normal priority (--normal-priority)");
+        return;
+    }
+    struct sched_param sp;
+    memset(&sp, 0, sizeof sp);
+    sp.sched_priority = SV_RT_PRIORITY;
+    int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+    if (rc == 0) {
+        sv->priority = 2;
+        sv_log_always(sv,
+                      "the network thread runs at real-time priority (SCHED_FIFO %d): a busy "
+                      "machine does not delay its ticks",
+                      SV_RT_PRIORITY);
+        return;
+    }
+    if (setpriority(PRIO_PROCESS, (id_t)syscall(SYS_gettid), SV_NICE_PRIORITY) == 0) {
+        sv->priority = 1;
+        sv_log_always(sv,
+                      "the network thread runs at nice %d (a real-time priority is not "
+                      "allowed: %s)",
+                      SV_NICE_PRIORITY, strerror(rc));
+        return;
+    }
+    sv_log_always(sv, "the network thread runs at normal priority (this user may not raise it: %s)",
+                  strerror(rc));
+}
+
 int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
 {
     memset(sv, 0, sizeof *sv);
@@ -1060,6 +1096,7 @@ int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
         sv->host = NULL;
         goto fail_enet;
     }
+    sv_raise_priority(sv);
     sv->next_tick = sv_now() + 1.0 / SV_TICK_HZ;
     return ERR_OK;
 fail_enet:

@@ -76,10 +76,12 @@
 #define SV_EVENTS_PER_FRAME 256
 #define SV_RESULTS_PER_FRAME 1024 /* storage answers handed on in one frame */
 #define SV_TICK_HZ RULES_TICK_HZ
-#define SV_CATCH_UP_TICKS 8    /* late ticks run back to back in one frame, at most */
-#define SV_DEFAULT_RATE 100    /* requests per second per connection */
-#define SV_BURST_SECONDS 2     /* a full bucket holds this many seconds of requests */
-#define SV_MAX_MALFORMED 16    /* malformed messages before a peer is dropped */
+#define SV_CATCH_UP_TICKS 8 /* late ticks run back to back in one frame, at most */
+#define SV_RT_PRIORITY 10   /* SCHED_FIFO priority of the network thread, when allowed */
+#define SV_NICE_PRIORITY (-10)
+#define SV_DEFAULT_RATE 100 /* requests per second per connection */
+#define SV_BURST_SECONDS 2  /* a full bucket holds this many seconds of requests */
+#define SV_MAX_MALFORMED 16 /* malformed messages before a peer is dropped */
 /* The largest packet ENet reassembles for us. Bigger than PROTO_MAX_MESSAGE on
  * purpose: an oversized message reaches the codec and gets a limit error
  * naming its size, instead of vanishing unacknowledged. */
@@ -98,6 +100,7 @@ typedef struct SvConfig {
     int rate;               /* 0: SV_DEFAULT_RATE */
     FILE *log;              /* NULL: stderr */
     const SvLimits *limits; /* NULL: sv_limits_default */
+    int normal_priority;    /* 1: do not ask for a real-time priority (see sv_init) */
 } SvConfig;
 
 struct Sv;
@@ -165,10 +168,17 @@ typedef struct Sv {
     long requests, busy;   /* counters for the log */
     int stopping;          /* 1 shutting down, 2 the storage thread has drained */
     int events_left;       /* the last frame left ENet events for the next */
+    int priority;          /* the network thread's: 2 real-time, 1 raised nice, 0 normal */
 } Sv;
 
 /* Opens the database (migrating it), binds the host and starts the storage
- * thread. sv->addr says where. */
+ * thread. sv->addr says where. Then, unless cfg->normal_priority, it asks the
+ * kernel to run the calling thread (the network thread) at real-time
+ * priority (SCHED_FIFO SV_RT_PRIORITY), or failing that at nice
+ * SV_NICE_PRIORITY, so that a busy machine cannot delay a tick: the thread
+ * sleeps between its deadlines and uses little CPU. Which it got is logged
+ * (an unprivileged user gets neither, and runs as it is); the storage and log
+ * threads keep the normal priority. */
 int sv_init(Sv *sv, const SvConfig *cfg, Err *e);
 /* One frame: the ticks that are due, the storage thread's answers, then what
  * arrives until the next tick's deadline (timeout_ms at most). */

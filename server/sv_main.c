@@ -27,6 +27,7 @@ static void sv_on_signal(int sig)
 
 static const char sv_usage[] =
     "usage: fightd [--port N] [--bind ADDR] [--db PATH] [--rate N] [--limit NAME=N]...\n"
+    "              [--normal-priority]\n"
     "       fightd [--db PATH] check\n"
     "       fightd [--db PATH] attacks\n"
     "       fightd [--db PATH] replay MATCH_ID | --all\n\n"
@@ -40,7 +41,10 @@ static const char sv_usage[] =
     "  --db PATH    the SQLite file, default $XDG_DATA_HOME/fight/fight.db or\n"
     "               ~/.local/share/fight/fight.db (the folder is created)\n"
     "  --rate N     requests per second allowed per connection, default 100\n"
-    "  --limit NAME=N  sets one of the limits below (repeat for more)\n\n"
+    "  --limit NAME=N  sets one of the limits below (repeat for more)\n"
+    "  --normal-priority  do not ask for a real-time priority for the network\n"
+    "               thread (by default it does, so that a busy machine cannot delay a\n"
+    "               tick; it falls back to nice -10, then to normal, and logs which)\n\n"
     "Operator commands (they only read the file):\n"
     "  check        integrity check, schema version, every attack validated;\n"
     "               exit status 0 only when the database is sound\n"
@@ -289,6 +293,8 @@ int main(int argc, char **argv)
                 return 2;
             }
             i++;
+        } else if (strcmp(a, "--normal-priority") == 0) {
+            cfg.normal_priority = 1;
         } else if (strcmp(a, "--port") == 0) {
             if (sv_parse_int(a, next, 0, 65535, &cfg.port))
                 return 2;

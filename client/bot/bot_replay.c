@@ -205,8 +205,8 @@ static int bot_run_watch(Bot *bot, int argc, char **argv)
     ClNet *c = &bot->net;
     Err e;
     uint32_t req = cl_watch(c, id, &e);
-    int rc = req ? ERR_OK : ERR_STATE;
-    while (!rc && (rc = cl_reply(c, req, PROTO_OK, NULL, &e)) == CL_PENDING)
+    int rc = req ? CL_PENDING : ERR_STATE;
+    while (rc == CL_PENDING && (rc = cl_reply(c, req, PROTO_OK, NULL, &e)) == CL_PENDING)
         cl_poll(c, 20, NULL);
     if (rc) {
         fprintf(stderr, "fight-bot watch: %s\n", e.msg);

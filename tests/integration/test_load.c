@@ -6,10 +6,13 @@
  * (the worst lateness the match ends report, and the server's own over the
  * whole run); the figures are printed.
  *
- * The strict bound on lateness holds in the normal build. The sanitizer
- * build runs the same load with its server, swarm and savers each several
- * times slower, on a machine shared with other work: there the bound is
- * reported, not asserted, and everything else is (see the README, "Tests").
+ * The strict bound on lateness is asserted in the normal build, and in the
+ * sanitizer build when fightd's network thread got its real-time priority
+ * (root, or a user allowed SCHED_FIFO): the sanitizer build's server, swarm
+ * and savers are each several times slower, and on a machine shared with
+ * other work an unprivileged sanitized server cannot be sure of its ticks;
+ * there the bound is reported and everything else asserted (README,
+ * "Tests").
  *
  * fightd runs with --limit peers=256 (the swarm and the savers are 132
  * connections) and registration limits a swarm needs on its first run
@@ -185,8 +188,10 @@ static void test_load(void **state)
          p99 = number_after(out, "p99 ");
     /* The server's own, over every tick of the run. */
     long server_worst = -1, late_ticks = -1;
+    int realtime = 0;
     {
         char *log = test_file_text(server.log, NULL);
+        realtime = strstr(log, "runs at real-time priority") != NULL;
         const char *stop = strstr(log, "stopped after");
         if (stop) {
             server_worst = number_after(stop, "worst tick lateness ");
@@ -194,6 +199,7 @@ static void test_load(void **state)
         }
         mem_free(log);
     }
+    printf("load: fightd's network thread at %s priority\n", realtime ? "real-time" : "normal");
     printf("load: %d bots, %ld matches, %.0f s; savers: %ld saves acknowledged (%.0f a second), "
            "%ld refused; tick lateness: match ends worst %ld us, p99 %ld us; the server's worst "
            "over the run %ld us, %ld ticks a tick or more late\n",
@@ -210,11 +216,12 @@ static void test_load(void **state)
     /* The savers were busy the whole time: at least half their allowance. */
     assert_true((double)saved / span > SAVERS * 0.9 * 100 * 0.5);
     assert_true(worst >= 0 && p99 >= 0 && server_worst >= 0);
-    if (STRICT_LATENESS) {
+    if (STRICT_LATENESS || realtime) {
         assert_true(worst < 1000000 / RULES_TICK_HZ);
         assert_true(server_worst < 1000000 / RULES_TICK_HZ);
     } else {
-        printf("(sanitizer build: the one-tick bound on lateness is reported, not asserted)\n");
+        printf("(sanitizer build without a real-time priority: the one-tick bound on lateness "
+               "is reported, not asserted)\n");
     }
     mem_free(out);
 }

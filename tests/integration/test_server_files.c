@@ -67,8 +67,15 @@ static void test_command_line(void **state)
     expect_exit("--whatever", 2, "unknown argument \"--whatever\"");
     expect_exit("check check", 2, "one command at a time");
     expect_exit("check attacks", 2, "one command at a time");
+    expect_exit("replay", 2, "replay needs a match id");
+    expect_exit("replay 0", 2, "replay needs a match id");
+    expect_exit("replay twelve", 2, "not \"twelve\"");
+    expect_exit("replay 1 check", 2, "one command at a time");
+    expect_exit("check replay --all", 2, "one command at a time");
     assert_int_equal(fightd("--help"), 0);
     assert_non_null(strstr(out, "--limit NAME=N"));
+    assert_non_null(strstr(out, "--normal-priority"));
+    assert_non_null(strstr(out, "replay MATCH_ID | --all"));
     /* The README's table of limits is the one fightd has: same names, same
      * defaults, none missing. */
     static char readme[1 << 17];
