@@ -117,6 +117,15 @@ if(TARGET fight_edcore)
     endforeach()
 endif()
 
+# Fight and replay mode without GL (client/fight/'s fight_fmcore): the key
+# bindings, the rules the HUD reads, the practice and replay sources, and the
+# prediction against a simulated server.
+if(TARGET fight_fmcore)
+    foreach(t test_fm_keys test_fm_rules test_fm_local test_fm_predict test_rp_replay)
+        fight_test(${t} unit/${t}.c LIBS fight_fmcore)
+    endforeach()
+endif()
+
 # Render tests: real OpenGL (Mesa llvmpipe under Xvfb; each re-runs itself
 # under xvfb-run when there is no display), the real fight program and
 # fightd. Mesa's own allocations that outlive the process are suppressed for

@@ -1,10 +1,14 @@
-# fight: the game's window, renderer, ImGui panels and attack editor (fights
-# and replays join as modes of the same program). Three targets, so that each
-# test links exactly what it tests:
+# fight: the game's window, renderer, ImGui panels, the attack editor, fight
+# mode and replay mode, one program. Four targets, so that each test links
+# exactly what it tests:
 #   fight_edcore  the editor's logic without GL: camera math, picking, IK,
 #                 undo, swing sampling, chains (unit-tested with cmocka)
-#   fight_app     window, renderer, the ImGui wrapper, the editor, `fight render`
-#                 and the benchmark command; the render and UI tests link it
+#   fight_fmcore  fight and replay mode without GL: the sources of states
+#                 (practice, replay), prediction, the key bindings, the rules
+#                 the HUD reads (unit-tested with cmocka)
+#   fight_app     window, renderer, the ImGui wrapper, the editor, the fight
+#                 room, `fight render` and the benchmark command; the render
+#                 and UI tests link it
 #   fight         cl_main.c: the command line
 pkg_check_modules(FIGHT_GLFW REQUIRED IMPORTED_TARGET glfw3>=3.3)
 pkg_check_modules(FIGHT_EPOXY REQUIRED IMPORTED_TARGET epoxy)
@@ -60,6 +64,10 @@ add_library(fight_edcore STATIC cam.c ed_pick.c ed_ik.c ed_undo.c ed_swing.c ed_
 target_include_directories(fight_edcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fight_edcore PUBLIC fight_common)
 
+add_library(fight_fmcore STATIC fm_keys.c fm_local.c fm_predict.c fm_rules.c fm_show.c rp_replay.c)
+target_include_directories(fight_fmcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fight_fmcore PUBLIC fight_common)
+
 add_library(fight_app STATIC
     cl_app.c cl_args.c cl_assets.c cl_bench.c cl_config.c cl_edit.c cl_render.c cl_view.c cl_win.c
     r_gl.c r_scene.c r_skin.c r_target.c
@@ -67,7 +75,7 @@ add_library(fight_app STATIC
     ed_edit.c ed_panels.c ed_server.c ed_view.c
     ${FIGHT_ASSET_SOURCES})
 target_include_directories(fight_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(fight_app PUBLIC fight_edcore fight_client PkgConfig::FIGHT_GLFW
+target_link_libraries(fight_app PUBLIC fight_edcore fight_fmcore fight_client PkgConfig::FIGHT_GLFW
                       PkgConfig::FIGHT_EPOXY PkgConfig::FIGHT_STB ${FIGHT_IMGUI_TARGET} ${CMAKE_DL_LIBS})
 target_compile_definitions(fight_app PRIVATE FIGHT_VERSION="${PROJECT_VERSION}")
 

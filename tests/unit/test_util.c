@@ -2,6 +2,7 @@
 #include "test_util.h"
 
 #include "mem.h"
+#include "script_file.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -105,6 +106,15 @@ void test_load_stock(const Rig *rig, const char *file, Attack *out)
     snprintf(path, sizeof path, "%s/attacks/%s", FIGHT_DATA_DIR, file);
     Err e;
     if (attack_load_file(rig, path, out, &e))
+        fail_msg("%s", e.msg);
+}
+
+void test_load_bot(const char *name, ScriptProgram *out)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/bots/%s.bot", FIGHT_DATA_DIR, name);
+    Err e;
+    if (script_load_file(path, out, &e))
         fail_msg("%s", e.msg);
 }
 

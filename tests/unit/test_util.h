@@ -19,6 +19,7 @@
 #include "json.h"
 #include "match.h"
 #include "rig.h"
+#include "script.h"
 #include "skin.h"
 
 /* xorshift64*: deterministic, so a failing property case can be replayed. */
@@ -49,6 +50,9 @@ void test_load_rig(Rig *rig);
 
 /* Loads data/attacks/FILE (a stock attack) or fails the test with its message. */
 void test_load_stock(const Rig *rig, const char *file, Attack *out);
+
+/* Compiles the stock bot script data/bots/NAME.bot or fails the test. */
+void test_load_bot(const char *name, ScriptProgram *out);
 
 /* A path under the test's scratch folder (build/tests/tmp), unique per name. */
 const char *test_tmp_path(char *buf, size_t size, const char *name);
