@@ -24,10 +24,10 @@ extern const AnimCommand anim_cmd_attack;
 /* The motion capture commands: bvh, import-bvh (anim_bvh.c). */
 extern const AnimCommand anim_cmd_bvh, anim_cmd_import_bvh;
 
-/* The simulation's commands: balance (anim_balance.c), golden (anim_golden.c);
- * ANIM_SIM_COMMANDS is their entries in anim_main.c's table. */
-extern const AnimCommand anim_cmd_balance, anim_cmd_golden;
-#define ANIM_SIM_COMMANDS &anim_cmd_balance, &anim_cmd_golden
+/* The simulation's commands: balance (anim_balance.c), golden and match
+ * (anim_golden.c); ANIM_SIM_COMMANDS is their entries in anim_main.c's table. */
+extern const AnimCommand anim_cmd_balance, anim_cmd_golden, anim_cmd_match;
+#define ANIM_SIM_COMMANDS &anim_cmd_balance, &anim_cmd_golden, &anim_cmd_match
 
 /* Parses a whole argument as a whole number in [0, max]; 0 or -1 with a
  * message on stderr naming the argument (anim_sim.c). */

@@ -95,8 +95,9 @@ static int golden_load(Golden *g, const char *dir)
     return 0;
 }
 
-/* Plays one match; 0, or -1 with a message when its description is bad. */
-static int golden_play(const Golden *g, GoldenMatch *m, const char *where)
+/* Plays one match (recorded into replay when not NULL); 0, or -1 with a
+ * message when its description is bad. */
+static int golden_play(const Golden *g, GoldenMatch *m, const char *where, Replay *replay)
 {
     Loadout lo[2];
     memset(lo, 0, sizeof lo);
@@ -113,7 +114,7 @@ static int golden_play(const Golden *g, GoldenMatch *m, const char *where)
     }
     const ScriptProgram *bots[2] = {&g->bot[m->bot[0]], &g->bot[m->bot[1]]};
     MatchState st;
-    m->ticks = botmatch_play(&setup, bots, &st, NULL, NULL);
+    m->ticks = botmatch_play(&setup, bots, &st, replay, NULL);
     m->hash = match_hash(&st);
     return 0;
 }
@@ -158,6 +159,39 @@ static int golden_bot_index(const char *name, size_t len)
     return -1;
 }
 
+/* bots=A,B and loadouts=DIGITS,DIGITS of a match; -1 with a message. */
+static int golden_parse_bots(const char *bots, GoldenMatch *m, const char *where)
+{
+    const char *comma = strchr(bots, ',');
+    if (!comma || (m->bot[0] = golden_bot_index(bots, (size_t)(comma - bots))) < 0 ||
+        (m->bot[1] = golden_bot_index(comma + 1, strlen(comma + 1))) < 0) {
+        fprintf(stderr,
+                "%s: bots=%s: expected two of aggressive, defensive, chain_heavy, "
+                "counter, random\n",
+                where, bots);
+        return -1;
+    }
+    return 0;
+}
+
+static int golden_parse_loadouts(const char *loads, GoldenMatch *m, const char *where)
+{
+    const char *comma = strchr(loads, ',');
+    size_t l0 = comma ? (size_t)(comma - loads) : 0, l1 = comma ? strlen(comma + 1) : 0;
+    int ok = comma && l0 >= 1 && l0 <= MATCH_LOADOUT_MAX && l1 >= 1 && l1 <= MATCH_LOADOUT_MAX;
+    for (const char *p = loads; ok && *p; p++)
+        ok = *p == ',' || (*p >= '1' && *p <= '0' + GOLDEN_ATTACKS);
+    if (!ok) {
+        fprintf(stderr, "%s: loadouts=%s: expected two lists of 1 to 4 digits from 1 to 5\n", where,
+                loads);
+        return -1;
+    }
+    memset(m->loadout, 0, sizeof m->loadout);
+    memcpy(m->loadout[0], loads, l0);
+    memcpy(m->loadout[1], comma + 1, l1);
+    return 0;
+}
+
 /* One match line; -1 with a message naming the line when it is malformed. */
 static int golden_parse_line(const char *line, GoldenMatch *m, const char *where)
 {
@@ -179,28 +213,7 @@ static int golden_parse_line(const char *line, GoldenMatch *m, const char *where
     m->seed = seed;
     m->ticks = ticks;
     m->hash = hash;
-    char *comma = strchr(bots, ',');
-    if (!comma || (m->bot[0] = golden_bot_index(bots, (size_t)(comma - bots))) < 0 ||
-        (m->bot[1] = golden_bot_index(comma + 1, strlen(comma + 1))) < 0) {
-        fprintf(stderr,
-                "%s: bots=%s: expected two of aggressive, defensive, chain_heavy, "
-                "counter, random\n",
-                where, bots);
-        return -1;
-    }
-    comma = strchr(loads, ',');
-    size_t l0 = comma ? (size_t)(comma - loads) : 0, l1 = comma ? strlen(comma + 1) : 0;
-    int ok = comma && l0 >= 1 && l0 <= MATCH_LOADOUT_MAX && l1 >= 1 && l1 <= MATCH_LOADOUT_MAX;
-    for (const char *p = loads; ok && *p; p++)
-        ok = *p == ',' || (*p >= '1' && *p <= '0' + GOLDEN_ATTACKS);
-    if (!ok) {
-        fprintf(stderr, "%s: loadouts=%s: expected two lists of 1 to 4 digits from 1 to 5\n", where,
-                loads);
-        return -1;
-    }
-    memcpy(m->loadout[0], loads, l0);
-    memcpy(m->loadout[1], comma + 1, l1);
-    return 0;
+    return golden_parse_bots(bots, m, where) || golden_parse_loadouts(loads, m, where) ? -1 : 0;
 }
 
 static int golden_check(const Golden *g, const char *path)
@@ -273,7 +286,7 @@ static int golden_check(const Golden *g, const char *path)
                 break;
             }
             got = want;
-            if (golden_play(g, &got, where)) {
+            if (golden_play(g, &got, where, NULL)) {
                 status = 1;
                 break;
             }
@@ -346,7 +359,7 @@ static int golden_write(const Golden *g, const char *path, int matches, int forc
     for (int i = 1; i <= matches; i++) {
         GoldenMatch m;
         golden_describe(i, &m);
-        if (golden_play(g, &m, "fight-anim golden")) {
+        if (golden_play(g, &m, "fight-anim golden", NULL)) {
             fclose(out);
             remove(tmp);
             return 1;
@@ -427,3 +440,123 @@ const AnimCommand anim_cmd_golden = {
     "  --matches N  how many matches --write plays\n"
     "  --data DIR   where the stock bots and attacks are\n",
     anim_run_golden};
+
+/* ---- fight-anim match: one bot match played offline, its replay written ---- */
+
+static int golden_write_blob(const char *path, const uint8_t *blob, size_t len)
+{
+    char tmp[1100];
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    FILE *out = fopen(tmp, "wb");
+    int ok = out && fwrite(blob, 1, len, out) == len;
+    ok = out && fclose(out) == 0 && ok;
+    if (!ok || rename(tmp, path) != 0) {
+        perror(path);
+        remove(tmp);
+        return -1;
+    }
+    return 0;
+}
+
+static int anim_run_match(int argc, char **argv)
+{
+    GoldenMatch m;
+    memset(&m, 0, sizeof m);
+    m.rounds = RULES_ROUNDS_TO_WIN;
+    m.round_ticks = RULES_ROUND_TICKS;
+    memcpy(m.loadout[0], "1234", 4);
+    memcpy(m.loadout[1], "1234", 4);
+    const char *dir = FIGHT_DATA_DIR, *out = NULL, *bots = NULL;
+    for (int i = 0; i < argc; i++) {
+        const char *o = argv[i];
+        if (o[0] != '-' || i + 1 >= argc) {
+            fprintf(stderr, "fight-anim match: %s \"%s\" (see --help)\n",
+                    o[0] == '-' ? "a value is missing after" : "unexpected argument", o);
+            return 2;
+        }
+        const char *v = argv[++i];
+        uint64_t n = 0;
+        if (strcmp(o, "--bots") == 0) {
+            bots = v;
+            if (golden_parse_bots(v, &m, "fight-anim match: --bots"))
+                return 2;
+        } else if (strcmp(o, "--loadouts") == 0) {
+            if (golden_parse_loadouts(v, &m, "fight-anim match: --loadouts"))
+                return 2;
+        } else if (strcmp(o, "--seed") == 0) {
+            if (anim_parse_uint(v, o, UINT64_MAX, &m.seed))
+                return 2;
+        } else if (strcmp(o, "--rounds") == 0) {
+            if (anim_parse_uint(v, o, RULES_ROUNDS_TO_WIN_MAX, &n) || n == 0)
+                return 2;
+            m.rounds = (int)n;
+        } else if (strcmp(o, "--round-ticks") == 0) {
+            if (anim_parse_uint(v, o, RULES_ROUND_MAX_TICKS, &n) || n < RULES_ROUND_MIN_TICKS) {
+                fprintf(stderr, "fight-anim match: --round-ticks takes %d to %d\n",
+                        RULES_ROUND_MIN_TICKS, RULES_ROUND_MAX_TICKS);
+                return 2;
+            }
+            m.round_ticks = (int)n;
+        } else if (strcmp(o, "--out") == 0) {
+            out = v;
+        } else if (strcmp(o, "--data") == 0) {
+            dir = v;
+        } else {
+            fprintf(stderr, "fight-anim match: unknown option \"%s\"\n", o);
+            return 2;
+        }
+    }
+    if (!bots) {
+        fprintf(stderr, "fight-anim match: --bots A,B is missing (see --help)\n");
+        return 2;
+    }
+    static Golden g;
+    static Replay replay;
+    if (golden_load(&g, dir) || golden_play(&g, &m, "fight-anim match", &replay))
+        return 1;
+    char line[GOLDEN_LINE_MAX];
+    golden_format_line(&m, line, sizeof line);
+    fputs(line, stdout);
+    for (int r = 0; r < replay.round_count; r++) {
+        const MatchRound *mr = &replay.round[r];
+        printf("round %d: %s by %s at tick %u, health %d - %d\n", r + 1,
+               mr->winner < 0 ? "a draw" : golden_bot_names[m.bot[mr->winner]],
+               match_end_name(mr->reason), (unsigned)mr->tick, mr->health[0], mr->health[1]);
+    }
+    printf("winner: %s\n",
+           replay.winner < 0 ? "none (a draw)" : golden_bot_names[m.bot[replay.winner]]);
+    if (out) {
+        static uint8_t blob[REPLAY_MAX_BYTES];
+        size_t len = 0;
+        Err e;
+        if (replay_encode(&replay, blob, sizeof blob, &len, &e)) {
+            fprintf(stderr, "fight-anim match: %s\n", e.msg);
+            return 1;
+        }
+        if (golden_write_blob(out, blob, len))
+            return 1;
+        printf("wrote %s (%zu bytes)\n", out, len);
+    }
+    return fflush(stdout) == 0 ? 0 : 1;
+}
+
+const AnimCommand anim_cmd_match = {
+    "match", "play two stock bots against each other and write the replay",
+    "usage: fight-anim match --bots A,B [--seed S] [--loadouts DIGITS,DIGITS]\n"
+    "                        [--rounds N] [--round-ticks T] [--out FILE] [--data DIR]\n\n"
+    "Plays one bot match offline, as the golden hashes do (botmatch_play): fighter\n"
+    "0 runs the stock script A, fighter 1 the stock script B (aggressive, defensive,\n"
+    "chain_heavy, counter, random, from DIR/bots). Prints the match as a golden-hash\n"
+    "line (seed, bots, loadouts, rounds, round_ticks, ticks, the last state's\n"
+    "hash), each round's result and the winner; --out writes its replay (the blob\n"
+    "of docs/replay.md, which `fight replay FILE` plays).\n\n"
+    "  --seed S         the bots' random choices (default 0)\n"
+    "  --loadouts L,L   stock attacks by number, slot 1 first: 1 overhead_cleave,\n"
+    "                   2 horizontal_slash, 3 thrust, 4 rising_cut, 5 mocap_jab\n"
+    "                   (default 1234,1234)\n"
+    "  --rounds N       rounds to win, 1 to 3 (default 2)\n"
+    "  --round-ticks T  a round's time limit in ticks, 60 to 5940 (default 3600)\n"
+    "  --out FILE       write the replay there\n"
+    "  --data DIR       where the stock bots and attacks are (default the source\n"
+    "                   tree's data/)\n",
+    anim_run_match};

@@ -1,6 +1,8 @@
 /* cl: the fight program's commands and what they share.
  *
  *   fight [edit] [ATTACK.json] [--server HOST:PORT] [--as NAME]   the editor
+ *   fight fight [--bot NAME] [--attack FILE]... ...                 a practice match
+ *   fight replay FILE [--tick N] ...                                a replay
  *   fight render --attack FILE --blend T ... --out FILE.png         headless picture
  *   fight bench [...]                                               fight-bench's probe
  *
@@ -28,6 +30,8 @@ typedef struct ClCommand {
 } ClCommand;
 
 extern const ClCommand cl_cmd_edit;
+extern const ClCommand cl_cmd_fight;
+extern const ClCommand cl_cmd_replay;
 extern const ClCommand cl_cmd_render;
 extern const ClCommand cl_cmd_bench;
 

@@ -20,23 +20,33 @@ const char *asset_find(const char *name, size_t *len)
     return NULL;
 }
 
-static int asset_is_stock(int i)
+static int asset_in(int i, const char *folder)
 {
-    return strncmp(asset_table[i].name, asset_stock_prefix, sizeof asset_stock_prefix - 1) == 0;
+    return strncmp(asset_table[i].name, folder, strlen(folder)) == 0;
+}
+
+int asset_folder_count(const char *folder)
+{
+    int n = 0;
+    for (int i = 0; i < asset_table_count; i++)
+        n += asset_in(i, folder);
+    return n;
+}
+
+const char *asset_folder_name(const char *folder, int k)
+{
+    for (int i = 0; i < asset_table_count; i++)
+        if (asset_in(i, folder) && k-- == 0)
+            return asset_table[i].name;
+    return NULL;
 }
 
 int asset_stock_count(void)
 {
-    int n = 0;
-    for (int i = 0; i < asset_table_count; i++)
-        n += asset_is_stock(i);
-    return n;
+    return asset_folder_count(asset_stock_prefix);
 }
 
 const char *asset_stock_name(int k)
 {
-    for (int i = 0; i < asset_table_count; i++)
-        if (asset_is_stock(i) && k-- == 0)
-            return asset_table[i].name;
-    return NULL;
+    return asset_folder_name(asset_stock_prefix, k);
 }

@@ -25,4 +25,9 @@ const char *asset_find(const char *name, size_t *len);
 int asset_stock_count(void);
 const char *asset_stock_name(int i);
 
+/* The same for any folder of data/ ("bots/"): the files under it, in the
+ * table's order (file-name order). */
+int asset_folder_count(const char *folder);
+const char *asset_folder_name(const char *folder, int i);
+
 #endif

@@ -8,6 +8,15 @@
  *   fps R F                the editor at --size (1280x720) with the default
  *                          arm, ghosts, trail and dummy, the swing playing in
  *                          a loop, vsync off: --frames frames per run
+ *   fight_fps R F          the fight room at --size: a practice match of two
+ *                          bots (an autopilot plays the player), both fighters
+ *                          in first person, the HUD with the frame data panel,
+ *                          the hitbox overlay on; --frames frames per run
+ *   press_ms R T           a practice match against a bot that never attacks:
+ *                          slot 1 pressed (a synthetic left click through
+ *                          win_push) every 90 frames, and the time from the
+ *                          frame that read it to the first frame that shows
+ *                          the attack (the room's FmLatency)
  *   gpu_lbs_ms R T         one GPU skinning pass of --vertices vertices
  *   gpu_dqs_ms R T         (transform feedback into a buffer, glFinish)
  *   cpu_lbs_ms R T         common/skin.h's best path on the same skin and
@@ -18,8 +27,12 @@
 #include "cl.h"
 
 #include "cl_app.h"
+#include "cl_room.h"
 #include "ed_edit.h"
 #include "mem.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
 
 #include <stdio.h>
 #include <string.h>
@@ -122,6 +135,64 @@ static int bench_skinning(ClApp *app, const BenchArgs *a, Err *e)
     return rc;
 }
 
+/* Frames of the room the window is in, timed on the wall clock. */
+static double bench_room_frames(ClRoom *room, int frames, double *last)
+{
+    double t0 = cl_monotonic_s();
+    for (int i = 0; i < frames; i++) {
+        win_poll(&room->app->win);
+        double now = cl_monotonic_s();
+        cl_room_frame(room, (float)(now - *last));
+        *last = now;
+        win_swap(&room->app->win);
+    }
+    glFinish();
+    return frames / (cl_monotonic_s() - t0);
+}
+
+static int bench_fight(ClApp *app, const ClRun *run, const BenchArgs *a, Err *e)
+{
+    ClRoom room;
+    cl_room_init(&room, app, NULL);
+    ClPractice p;
+    memset(&p, 0, sizeof p);
+    p.bot = "counter";
+    p.autopilot = "chain_heavy";
+    p.fight.hitboxes = 1;
+    p.fight.training = 1;
+    int rc = cl_room_practice(&room, &p, e);
+    double last = cl_monotonic_s();
+    for (int r = 0; !rc && r < a->runs && !*run->stop; r++) {
+        if (r == 0)
+            bench_room_frames(&room, BENCH_WARMUP_FRAMES, &last);
+        if (room.fm->show.state.phase == MATCH_OVER && fm_rematch(room.fm, e))
+            break;
+        printf("fight_fps %d %.3f\n", r, bench_room_frames(&room, a->frames, &last));
+    }
+    /* From a press to the screen: against a bot that never attacks. */
+    p.autopilot = NULL;
+    p.bot = "defensive";
+    if (!rc)
+        rc = cl_room_practice(&room, &p, e);
+    int measured = 0;
+    for (int i = 0; !rc && measured < a->runs && i < 90 * (a->runs + 4) && !*run->stop; i++) {
+        if (i % 90 == 45) {
+            WinEvent ev = {
+                .type = WIN_EV_BUTTON, .key = GLFW_MOUSE_BUTTON_LEFT, .action = GLFW_PRESS};
+            win_push(&app->win, &ev);
+            bench_room_frames(&room, 1, &last);
+            ev.action = GLFW_RELEASE;
+            win_push(&app->win, &ev);
+        }
+        int before = room.fm->latency.count;
+        bench_room_frames(&room, 1, &last);
+        if (room.fm->latency.count > before)
+            printf("press_ms %d %.3f\n", measured++, room.fm->latency.last_ms);
+    }
+    cl_room_close(&room);
+    return rc;
+}
+
 static int bench_parse(int argc, char **argv, BenchArgs *a)
 {
     *a = (BenchArgs){7, 240, 100000, 1280, 720, 0};
@@ -200,6 +271,8 @@ static int bench_run(const ClRun *run, int argc, char **argv)
     }
     printf("fb %dx%d\nrenderer %s\n", app.win.fb_width, app.win.fb_height, app.win.gl_renderer);
     if (!rc && !a.first_frame)
+        rc = bench_fight(&app, run, &a, &e);
+    if (!rc && !a.first_frame)
         rc = bench_skinning(&app, &a, &e);
     if (rc)
         fprintf(stderr, "fight bench: %s\n", e.msg);
@@ -217,7 +290,9 @@ const ClCommand cl_cmd_bench = {
     "The probe behind fight-bench's render group (run that instead: it launches\n"
     "this and reports medians). Prints one \"key run value\" line per sample:\n"
     "first_frame_at_s, fps (the editor at WxH, default 1280x720, vsync off,\n"
-    "--frames per run, default 240), gpu_lbs_ms, gpu_dqs_ms, cpu_lbs_ms,\n"
+    "--frames per run, default 240), fight_fps (a practice match of two bots in\n"
+    "first person, HUD and hitbox overlay), press_ms (a click to the frame that\n"
+    "shows the attack), gpu_lbs_ms, gpu_dqs_ms, cpu_lbs_ms,\n"
     "cpu_dqs_ms (skinning --vertices vertices, default 100000). --first-frame\n"
     "stops after the first frame.\n",
     bench_run};

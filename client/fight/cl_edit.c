@@ -1,39 +1,15 @@
 /* cl_edit: `fight edit` (and plain `fight`): the attack editor in a window
- * until the player quits or a signal asks it to end. */
+ * until the player quits or a signal asks it to end; its Fight button opens
+ * a practice match in the same window (cl_room.h). */
 #include "cl.h"
 
 #include "cl_app.h"
+#include "cl_room.h"
 #include "ed_edit.h"
 #include "mem.h"
-#include "r_target.h"
 
 #include <stdlib.h>
 #include <string.h>
-
-#define EDIT_MAX_DT_S 0.1f /* a stalled frame does not jump the swing */
-
-/* --screenshot: frames drawn in a hidden window into an offscreen target of
- * the window's size, the last one written as a PNG. */
-static int edit_screenshot(Ed *ed, ClApp *app, const char *out, int frames, Err *e)
-{
-    RTarget t;
-    int rc = r_target_init(&t, app->win.fb_width, app->win.fb_height, e);
-    if (rc)
-        return rc;
-    for (int i = 0; i < frames; i++) {
-        win_poll(&app->win);
-        r_target_bind(&t);
-        ed_frame(ed, &app->win, app->r, 1.0f / RULES_TICK_HZ);
-    }
-    size_t bytes = (size_t)t.width * (size_t)t.height * 4;
-    uint8_t *rgba = mem_alloc(bytes);
-    rc = rgba ? r_target_read(&t, rgba, e) : err_set(e, ERR_NOMEM, "out of memory");
-    if (!rc)
-        rc = r_png_write(out, rgba, t.width, t.height, e);
-    mem_free(rgba);
-    r_target_free(&t);
-    return rc;
-}
 
 static int edit_run(const ClRun *run, int argc, char **argv)
 {
@@ -91,32 +67,25 @@ static int edit_run(const ClRun *run, int argc, char **argv)
     }
     if (!ed->server.online)
         fprintf(stderr, "fight: %s\n", ed->server.status);
+    ClRoom room;
+    cl_room_init(&room, &app, ed);
+    int rc = 0;
     if (shot) {
-        int rc = edit_screenshot(ed, &app, shot, frames, &e);
+        rc = cl_room_screenshot(&room, shot, frames, &e);
         if (rc)
             fprintf(stderr, "fight: %s\n", e.msg);
-        ed_shutdown(ed);
-        mem_free(ed);
-        cl_app_close(&app);
-        return rc ? 1 : 0;
+    } else {
+        cl_room_run(&room, run);
     }
-    double last = win_time();
-    while (!*run->stop && !ed_done(ed)) {
-        win_poll(&app.win);
-        double now = win_time();
-        float dt = (float)(now - last);
-        last = now;
-        ed_frame(ed, &app.win, app.r, dt < 0.0f ? 0.0f : (dt > EDIT_MAX_DT_S ? EDIT_MAX_DT_S : dt));
-        win_swap(&app.win);
-    }
+    cl_room_close(&room);
     int dirty = ed_dirty(ed);
-    if (*run->stop && dirty)
+    if (!shot && *run->stop && dirty)
         fprintf(stderr, "fight: stopped by a signal; the unsaved changes to \"%s\" are lost\n",
                 ed->doc.attack.name);
     ed_shutdown(ed);
     mem_free(ed);
     cl_app_close(&app);
-    return 0;
+    return rc ? 1 : 0;
 }
 
 const ClCommand cl_cmd_edit = {
@@ -125,7 +94,8 @@ const ClCommand cl_cmd_edit = {
     "Opens the attack editor on ATTACK.json (fight-attack/1), or on the stock\n"
     "Overhead Cleave. Pose the arm, set the start and end keys, watch the swing and\n"
     "its stats, save to a file; with a server, save, load and delete attacks there\n"
-    "and edit your loadout. F1 in the editor shows the keys and the mouse.\n\n"
+    "and edit your loadout. F1 in the editor shows the keys and the mouse; \"Fight\n"
+    "a bot\" (F5) opens a practice match with your loadout, and brings you back.\n\n"
     "  --server HOST:PORT  a fightd to save to (default $FIGHT_SERVER; none: files only)\n"
     "  --as NAME           the player there (default $FIGHT_NAME, else $USER); the\n"
     "                      first connection registers NAME, as fight-bot does\n"

@@ -16,18 +16,22 @@ static void cl_on_signal(int sig)
     cl_stop = 1;
 }
 
-static const ClCommand *const cl_commands[] = {&cl_cmd_edit, &cl_cmd_render, &cl_cmd_bench};
+static const ClCommand *const cl_commands[] = {&cl_cmd_edit, &cl_cmd_fight, &cl_cmd_replay,
+                                               &cl_cmd_render, &cl_cmd_bench};
 #define CL_COMMAND_COUNT (sizeof cl_commands / sizeof cl_commands[0])
 
 static void cl_usage(FILE *out)
 {
     fprintf(out,
             "usage: fight [edit] [ATTACK.json] [--server HOST:PORT] [--as NAME]\n"
+            "       fight fight [--bot NAME] [--attack FILE]... [options]\n"
+            "       fight replay FILE [--tick N] [options]\n"
             "       fight render --attack FILE --blend T --out FILE.png [options]\n"
             "       fight COMMAND --help\n\n"
             "Fight's game client. With no command it opens the attack editor (on ATTACK.json,\n"
             "or on a stock attack): pose the arm, set the start and end keys, watch the swing\n"
-            "and its stats, save it to a file or to a server.\n\ncommands:\n");
+            "and its stats, save it to a file or to a server, and fight a bot with it.\n\n"
+            "commands:\n");
     for (size_t i = 0; i < CL_COMMAND_COUNT; i++)
         if (cl_commands[i]->summary)
             fprintf(out, "  %-8s %s\n", cl_commands[i]->name, cl_commands[i]->summary);

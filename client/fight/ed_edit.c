@@ -3,16 +3,16 @@
 #include "ed_edit.h"
 
 #include "cl_assets.h"
+#include "cl_file.h"
+#include "cl_practice.h"
 #include "ed_ik.h"
 #include "mem.h"
 #include "retarget.h"
 #include "ui.h"
 
-#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
-#include <unistd.h>
 
 #define ED_STOCK_DEFAULT "attacks/overhead_cleave.json"
 
@@ -96,6 +96,11 @@ int ed_init(Ed *ed, const Rig *rig, const EdArgs *args, Err *e)
     for (int i = 0; i < asset_stock_count(); i++)
         if (strcmp(asset_stock_name(i), ED_STOCK_DEFAULT) == 0)
             ed->stock = i;
+    for (int i = 0; i < cl_bot_count(); i++) {
+        char name[CL_BOT_NAME_MAX];
+        if (strcmp(cl_bot_name(i, name), CL_DEFAULT_BOT) == 0)
+            ed->fight_bot = i;
+    }
     ed_adopt(ed, &a);
     snprintf(ed->path_field, sizeof ed->path_field, "%s",
              ed->path[0] ? ed->path : "my_attack.json");
@@ -319,30 +324,6 @@ void ed_open_stock(Ed *ed, int i)
     ed_say(ed, 0, "stock attack \"%s\" (data/%s): save it under a name of your own", a.name, name);
 }
 
-/* Writes text to path whole or not at all: a temporary file beside it, synced,
- * then renamed over it, so a failure never leaves half an attack behind. */
-static int ed_write_atomic(const char *path, const char *text, Err *e)
-{
-    char tmp[PATH_MAX_LEN + 32];
-    if (snprintf(tmp, sizeof tmp, "%s.%ld.tmp", path, (long)getpid()) >= (int)sizeof tmp)
-        return err_set(e, ERR_LIMIT, "%s: the path is too long", path);
-    FILE *f = fopen(tmp, "w");
-    if (!f)
-        return err_set(e, ERR_IO, "cannot write %s: %s", path, strerror(errno));
-    size_t len = strlen(text);
-    int ok = fwrite(text, 1, len, f) == len;
-    ok = fflush(f) == 0 && ok;
-    ok = fsync(fileno(f)) == 0 && ok;
-    int err = errno;
-    ok = fclose(f) == 0 && ok;
-    if (!ok || rename(tmp, path) != 0) {
-        err = err ? err : errno;
-        remove(tmp);
-        return err_set(e, ERR_IO, "cannot write %s: %s", path, strerror(err ? err : EIO));
-    }
-    return ERR_OK;
-}
-
 int ed_save_file(Ed *ed, const char *path, Err *e)
 {
     if (!path || !path[0])
@@ -353,7 +334,7 @@ int ed_save_file(Ed *ed, const char *path, Err *e)
     char *text = attack_to_json(&ed->doc.attack);
     if (!text)
         return err_set(e, ERR_NOMEM, "out of memory");
-    rc = ed_write_atomic(path, text, e);
+    rc = cl_write_atomic(path, text, strlen(text), e);
     mem_free(text);
     if (rc)
         return rc;
@@ -455,6 +436,21 @@ int ed_chain_load(Ed *ed, Err *e)
     }
     ed->chain = c;
     return ERR_OK;
+}
+
+void ed_fight(Ed *ed)
+{
+    ed->fight_request = 1;
+}
+
+int ed_fight_loadout(const Ed *ed, Loadout *out)
+{
+    memset(out, 0, sizeof *out);
+    for (int i = 0; i < ed->chain.count && i < MATCH_LOADOUT_MAX; i++)
+        out->attack[out->count++] = ed->chain.link[i].attack;
+    if (out->count == 0)
+        out->attack[out->count++] = ed->doc.attack;
+    return out->count;
 }
 
 void ed_guide_dismiss(Ed *ed)

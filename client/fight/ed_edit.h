@@ -30,6 +30,7 @@
 #include "ed_server.h"
 #include "ed_swing.h"
 #include "ed_undo.h"
+#include "match.h"
 #include "r_scene.h"
 
 #define ED_MESSAGE_MAX (ERR_MSG_MAX + 128)
@@ -104,6 +105,9 @@ typedef struct Ed {
     EdChain chain;
     int list_pick; /* the server list's selected row, or -1 */
 
+    int fight_bot;     /* the stock bot the Fight button plays against */
+    int fight_request; /* the Fight button was pressed: the program opens the match */
+
     Cfg cfg;
     int guide_open;
     int quit_dialog;
@@ -176,6 +180,12 @@ void ed_say(Ed *ed, int error, const char *fmt, ...)
 /* 1 when the attack differs from the one last saved or opened. */
 int ed_dirty(const Ed *ed);
 void ed_guide_dismiss(Ed *ed);
+/* Asks for a practice match against the chosen bot with this loadout: the
+ * chain when it has attacks, else the attack being edited alone. The
+ * program (cl_room.h) opens it after the frame. */
+void ed_fight(Ed *ed);
+/* That loadout; returns how many attacks it has. */
+int ed_fight_loadout(const Ed *ed, Loadout *out);
 
 /* Brings the derived state (stats, swings) up to date with the document. */
 void ed_update(Ed *ed);

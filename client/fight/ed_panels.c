@@ -6,6 +6,7 @@
 #include "ed_edit.h"
 
 #include "cl_assets.h"
+#include "cl_practice.h"
 #include "retarget.h"
 #include "text.h"
 #include "ui.h"
@@ -393,6 +394,26 @@ static void ed_panel_server(Ed *ed)
     }
 }
 
+/* The way into fight mode: a practice match against a stock bot with the
+ * loadout above (or the attack being edited). */
+static void ed_panel_fight(Ed *ed)
+{
+    int n = cl_bot_count();
+    char names[16][CL_BOT_NAME_MAX];
+    const char *items[16];
+    for (int i = 0; i < n && i < 16; i++)
+        items[i] = cl_bot_name(i, names[i]);
+    ui_separator();
+    if (ui_button("Fight a bot (F5)##fight"))
+        ed_fight(ed);
+    ui_tooltip(ed->chain.count ? "a practice match with this loadout"
+                               : "a practice match with the attack being edited (the loadout "
+                                 "is empty)");
+    ui_same_line();
+    ui_next_width(-1.0f);
+    ui_combo("##fight_bot", &ed->fight_bot, items, n < 16 ? n : 16);
+}
+
 static void ed_panel_chain(Ed *ed)
 {
     EdChain *c = &ed->chain;
@@ -461,7 +482,7 @@ static void ed_panel_message(Ed *ed, float w, float h)
 
 static void ed_panel_guide(Ed *ed, float w, float h)
 {
-    float gw = 560.0f, gh = 440.0f;
+    float gw = 560.0f, gh = 462.0f;
     if (ui_begin("Welcome to the attack editor##guide", (w - gw) * 0.5f, (h - gh) * 0.5f, gw, gh,
                  UI_WIN_FIXED)) {
         ui_text_wrapped("Pose the arm in two keys, the start and the end of a swing; the game "
@@ -482,6 +503,7 @@ static void ed_panel_guide(Ed *ed, float w, float h)
         ui_text("N            SLERP or NLERP between the keys");
         ui_text("Ctrl+Z, Ctrl+Shift+Z   undo, redo;  Ctrl+S save");
         ui_text("M render mode, G ghosts, T trail, O dummy, C camera");
+        ui_text("F5           fight a bot with the loadout (the chain)");
         ui_spacing();
         ui_text_wrapped("The stats on the right follow every change. Save to a file below, or to "
                         "a server with --server HOST:PORT. F1 shows this again.");
@@ -551,6 +573,7 @@ void ed_panels(Ed *ed, Win *win)
             ed_panel_server(ed);
         if (ui_collapsing("Loadout (chain)##chain", 1))
             ed_panel_chain(ed);
+        ed_panel_fight(ed);
     }
     ui_end();
     float bx = pw + 2.0f * m, bw = w - 2.0f * bx;

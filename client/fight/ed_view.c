@@ -123,6 +123,7 @@ static void ed_view_key(Ed *ed, int key, int mods)
         break;
     }
     case GLFW_KEY_HOME: ed_camera_reset(ed); break;
+    case GLFW_KEY_F5: ed_fight(ed); break;
     case GLFW_KEY_F1:
     case GLFW_KEY_H: ed->guide_open = !ed->guide_open; break;
     case GLFW_KEY_ESCAPE:

@@ -147,6 +147,7 @@ int fm_local_open(FmLocal *m, const FmLocalDesc *desc, double now_s, Err *e)
              desc->autopilot ? "you (autopilot)" : "you");
     snprintf(m->src.name[1 - desc->me], sizeof m->src.name[0], "bot: %.50s",
              desc->bot_name ? desc->bot_name : "script");
+    m->desc.bot_name = NULL; /* the caller's: read here only */
     fm_local_begin(m, now_s);
     return ERR_OK;
 }

@@ -32,7 +32,7 @@ typedef struct FmLocalDesc {
     MatchOptions options;            /* zero fields: the defaults (best of three, 60 s) */
     int me;                          /* 0 or 1 */
     const ScriptProgram *bot;        /* the opponent's script (kept by pointer) */
-    const char *bot_name;            /* "counter": shown as "bot: counter" */
+    const char *bot_name;            /* "counter": shown as "bot: counter" (read at open) */
     const ScriptProgram *autopilot;  /* plays the player's fighter instead of the input, or NULL */
 } FmLocalDesc;
 

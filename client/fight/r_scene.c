@@ -78,6 +78,52 @@ void r_scene_marker(RScene *s, Vec3 at, float radius_m, const float color[4])
     memcpy(m->color, color, sizeof m->color);
 }
 
+void r_scene_quad(RScene *s, Vec3 a, Vec3 b, Vec3 c, Vec3 d, const float color[4])
+{
+    if (s->quad_count >= R_MAX_QUADS)
+        return;
+    RQuad *q = &s->quad[s->quad_count++];
+    q->p[0] = a;
+    q->p[1] = b;
+    q->p[2] = c;
+    q->p[3] = d;
+    memcpy(q->color, color, sizeof q->color);
+}
+
+void r_scene_capsule(RScene *s, const Capsule *c, const float color[4])
+{
+    enum { SEG = 12 };
+    Vec3 axis = vec3_sub(c->b, c->a);
+    Vec3 u = vec3_length(axis) > 1e-6f ? vec3_normalize(axis) : vec3_make(0.0f, 1.0f, 0.0f);
+    Vec3 helper = fabsf(u.y) < 0.9f ? vec3_make(0.0f, 1.0f, 0.0f) : vec3_make(1.0f, 0.0f, 0.0f);
+    Vec3 p = vec3_normalize(vec3_cross(u, helper)), q = vec3_cross(u, p);
+    Vec3 ends[3] = {vec3_sub(c->a, vec3_scale(u, c->radius)), vec3_lerp(c->a, c->b, 0.5f),
+                    vec3_add(c->b, vec3_scale(u, c->radius))};
+    /* Rings at both ends of the straight part and in the middle; the tips'
+     * points and four lines along the sides close it. */
+    Vec3 centre[3] = {c->a, ends[1], c->b};
+    for (int r = 0; r < 3; r++) {
+        for (int j = 0; j < SEG; j++) {
+            float a0 = 2.0f * R_PI * (float)j / SEG, a1 = 2.0f * R_PI * (float)(j + 1) / SEG;
+            Vec3 v0 = vec3_add(
+                centre[r],
+                vec3_scale(vec3_add(vec3_scale(p, cosf(a0)), vec3_scale(q, sinf(a0))), c->radius));
+            Vec3 v1 = vec3_add(
+                centre[r],
+                vec3_scale(vec3_add(vec3_scale(p, cosf(a1)), vec3_scale(q, sinf(a1))), c->radius));
+            r_scene_line(s, v0, v1, color);
+        }
+    }
+    for (int k = 0; k < 4; k++) {
+        Vec3 side = k == 0 ? p : (k == 1 ? q : (k == 2 ? vec3_neg(p) : vec3_neg(q)));
+        Vec3 a = vec3_add(c->a, vec3_scale(side, c->radius));
+        Vec3 b = vec3_add(c->b, vec3_scale(side, c->radius));
+        r_scene_line(s, a, b, color);
+        r_scene_line(s, a, ends[0], color);
+        r_scene_line(s, b, ends[2], color);
+    }
+}
+
 /* ---- The dummy's capsules and the marker sphere, one static mesh ---- */
 
 /* A capsule from a to b: two hemispheres of R_CAPSULE_HALF_RINGS + 1 rings
@@ -292,18 +338,30 @@ static Mat4 r_dummy_body(const RScene *s)
     return swing_opponent_body(s->opponent_m > 0.0f ? s->opponent_m : RULES_STANDARD_DISTANCE_M);
 }
 
+/* A body placed by body: its torso and head (the zone hit in red), then its
+ * arm in mode (arm_color NULL: the mode's own colours). */
+static void r_draw_figure(R *r, const Mat4 *body, const RArm *arm, RMode mode, int parts,
+                          const float *body_color, const float *arm_color, int hit_zone)
+{
+    if (parts & R_PART_TORSO) {
+        r_skin_set(&r->skin, R_SKIN_MODEL, body, hit_zone == HURT_TORSO ? r_hit_color : body_color,
+                   R_SHADE_PLAIN, -1, NULL);
+        r_skin_draw(&r->dummy_gpu, 0, r->dummy_torso_indices);
+    }
+    if (parts & R_PART_HEAD) {
+        r_skin_set(&r->skin, R_SKIN_MODEL, body, hit_zone == HURT_HEAD ? r_hit_color : body_color,
+                   R_SHADE_PLAIN, -1, NULL);
+        r_skin_draw(&r->dummy_gpu, r->dummy_head_first, r->dummy_head_indices);
+    }
+    if (parts & R_PART_ARM)
+        r_draw_arm(r, arm, mode, arm_color, -1, 0, hit_zone);
+}
+
 static void r_draw_dummy(R *r, const RScene *s, const RArm *arm)
 {
     Mat4 body = r_dummy_body(s);
-    r_skin_set(&r->skin, R_SKIN_MODEL, &body,
-               s->opponent_hit_zone == HURT_TORSO ? r_hit_color : r_dummy_color, R_SHADE_PLAIN, -1,
-               NULL);
-    r_skin_draw(&r->dummy_gpu, 0, r->dummy_torso_indices);
-    r_skin_set(&r->skin, R_SKIN_MODEL, &body,
-               s->opponent_hit_zone == HURT_HEAD ? r_hit_color : r_dummy_color, R_SHADE_PLAIN, -1,
-               NULL);
-    r_skin_draw(&r->dummy_gpu, r->dummy_head_first, r->dummy_head_indices);
-    r_draw_arm(r, arm, R_MODE_WEIGHTED, r_dummy_color, -1, 0, s->opponent_hit_zone);
+    r_draw_figure(r, &body, arm, R_MODE_WEIGHTED, R_PART_ALL, r_dummy_color, r_dummy_color,
+                  s->opponent_hit_zone);
 }
 
 static void r_draw_body(R *r, const RScene *s)
@@ -356,6 +414,19 @@ static void r_draw_lines(R *r, const RScene *s)
         r_flat_put(&r->flat[n++], s->line[i].b, c[0], c[1], c[2], c[3]);
     }
     r_flat_draw(r, GL_LINES, n);
+}
+
+static void r_draw_quads(R *r, const RScene *s)
+{
+    int n = 0;
+    for (int i = 0; i < s->quad_count; i++) {
+        const RQuad *q = &s->quad[i];
+        const float *c = q->color;
+        static const int tri[6] = {0, 1, 2, 0, 2, 3};
+        for (int k = 0; k < 6; k++)
+            r_flat_put(&r->flat[n++], q->p[tri[k]], c[0], c[1], c[2], c[3]);
+    }
+    r_flat_draw(r, GL_TRIANGLES, n);
 }
 
 static void r_draw_trail(R *r, const RScene *s)
@@ -451,6 +522,11 @@ static void r_draw_scene(R *r, const RScene *s, const Cam *cam, int width, int h
     }
     for (int g = 0; g < ghosts; g++)
         r_arm_prepare(r, &arms[2 + g], ghost_mode, &s->ghost[g].pose, NULL);
+    int fighters = s->fighter_count < R_MAX_FIGHTERS ? s->fighter_count : R_MAX_FIGHTERS;
+    RArm *fighter_arms = &arms[2 + R_MAX_GHOSTS];
+    for (int f = 0; f < fighters; f++)
+        r_arm_prepare(r, &fighter_arms[f], s->fighter[f].mode, &s->fighter[f].arm,
+                      &s->fighter[f].body);
     r_skin_slots_upload(&r->skin);
 
     glEnable(GL_CULL_FACE);
@@ -463,6 +539,11 @@ static void r_draw_scene(R *r, const RScene *s, const Cam *cam, int width, int h
         r_draw_dummy(r, s, &arms[1]);
     if (!s->hide_arm)
         r_draw_arm(r, &arms[0], s->mode, NULL, s->tint_bone, s->heat_bone, -1);
+    for (int f = 0; f < fighters; f++) {
+        const RFighter *fi = &s->fighter[f];
+        r_draw_figure(r, &fi->body, &fighter_arms[f], fi->mode, fi->parts, fi->body_color, NULL,
+                      fi->hit_zone);
+    }
     r_draw_markers(r, s);
 
     /* Ghosts: each one's nearest surface only (a depth pass, then colour where
@@ -483,7 +564,11 @@ static void r_draw_scene(R *r, const RScene *s, const Cam *cam, int width, int h
     glUseProgram(r->flat_program);
     glUniformMatrix4fv(r->flat_view_proj, 1, GL_FALSE, vp.m);
     r_draw_trail(r, s);
+    r_draw_quads(r, s);
+    if (s->lines_on_top)
+        glDisable(GL_DEPTH_TEST);
     r_draw_lines(r, s);
+    glEnable(GL_DEPTH_TEST);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
     glBindVertexArray(0);

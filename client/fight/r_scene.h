@@ -15,8 +15,10 @@
  *             map: blue 0, green, yellow, red 1)
  *
  * Fighter space, metres; the fighter at the origin facing -Z, the opponent at
- * z = -distance facing +Z. Needs a current GL 3.3 context; R owns its GL
- * objects and the arm meshes (r_init, r_shutdown).
+ * z = -distance facing +Z. Fight mode places its two fighters in the world
+ * instead (RScene.fighter, each with its body matrix), with the hitbox
+ * overlay's capsules as lines and its swept blade as translucent quads. Needs a current GL 3.3
+ * context; R owns its GL objects and the arm meshes (r_init, r_shutdown).
  */
 #ifndef FIGHT_R_SCENE_H
 #define FIGHT_R_SCENE_H
@@ -31,6 +33,8 @@
 #define R_MAX_TRAIL 512
 #define R_MAX_MARKERS 64
 #define R_MAX_LINES 1024 /* line segments */
+#define R_MAX_QUADS 512  /* translucent quads (the hitbox overlay's swept blade) */
+#define R_MAX_FIGHTERS 2 /* fighters placed in the world (fight mode) */
 
 typedef enum RMode {
     R_MODE_SEGMENTS = 0,
@@ -57,6 +61,24 @@ typedef struct RLine {
     float color[4];
 } RLine;
 
+typedef struct RQuad {
+    Vec3 p[4]; /* in order around it */
+    float color[4];
+} RQuad;
+
+/* What of a fighter to draw (RFighter.parts). */
+enum { R_PART_ARM = 1, R_PART_TORSO = 2, R_PART_HEAD = 4, R_PART_ALL = 7 };
+
+/* A fighter anywhere in the world, posed: fight mode's two. */
+typedef struct RFighter {
+    Mat4 body; /* placement (match_body) */
+    ArmRot arm;
+    RMode mode;          /* how the arm is drawn */
+    int parts;           /* R_PART_*: first person leaves out the player's own head */
+    float body_color[4]; /* torso and head */
+    int hit_zone;        /* HURT_* drawn in red (a hit just landed), or -1 */
+} RFighter;
+
 typedef struct RScene {
     RMode mode;
     ArmRot arm;
@@ -77,6 +99,11 @@ typedef struct RScene {
     RMarker marker[R_MAX_MARKERS];
     int line_count;
     RLine line[R_MAX_LINES];
+    int quad_count;
+    RQuad quad[R_MAX_QUADS];
+    int lines_on_top;  /* lines are not hidden by surfaces (the hitbox overlay) */
+    int fighter_count; /* fighters in the world, beside (or instead of) the arm above */
+    RFighter fighter[R_MAX_FIGHTERS];
     int body;              /* the fighter's own body: 0 none, 1 torso, 2 torso and head */
     int opponent;          /* draw the dummy */
     float opponent_m;      /* its distance; 0 means RULES_STANDARD_DISTANCE_M */
@@ -109,7 +136,8 @@ typedef struct R {
     GLint flat_view_proj, floor_view_proj, floor_half, floor_eye;
     GLuint flat_vao, flat_vbo, floor_vao, floor_vbo;
     RFlatVertex flat[6 * R_MAX_TRAIL + 2 * R_MAX_LINES];
-    RArm arms[R_MAX_GHOSTS + 2]; /* this frame's: the fighter's, the dummy's, the ghosts */
+    /* This frame's: the fighter's, the dummy's, the ghosts, the fighters'. */
+    RArm arms[R_MAX_GHOSTS + 2 + R_MAX_FIGHTERS];
     int msaa;            /* samples to antialias with in a framebuffer of R's own (0: none) */
     RTarget msaa_target; /* that framebuffer, resized with the view */
 } R;
@@ -131,8 +159,12 @@ void r_draw(R *r, const RScene *scene, const Cam *cam, int width, int height);
 
 /* An empty scene: the arm at rest in weighted mode, no ghosts, no trail. */
 void r_scene_init(RScene *s, const Rig *rig);
-/* Appends a line or a marker (silently ignored when full). */
+/* Appends a line, a marker or a quad (silently ignored when full). */
 void r_scene_line(RScene *s, Vec3 a, Vec3 b, const float color[4]);
 void r_scene_marker(RScene *s, Vec3 at, float radius_m, const float color[4]);
+void r_scene_quad(RScene *s, Vec3 a, Vec3 b, Vec3 c, Vec3 d, const float color[4]);
+/* A capsule's outline in lines: rings at both ends and the middle, and four
+ * lines along it (the hitbox overlay). */
+void r_scene_capsule(RScene *s, const Capsule *c, const float color[4]);
 
 #endif

@@ -193,6 +193,9 @@ int ui_begin(const char *title, float x, float y, float w, float h, int flags)
         f |= ImGuiWindowFlags_NoTitleBar;
     if (flags & UI_WIN_TRANSPARENT)
         ImGui::SetNextWindowBgAlpha(0.55f);
+    if (flags & UI_WIN_NO_INPUT)
+        f |= ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoFocusOnAppearing |
+             ImGuiWindowFlags_NoBringToFrontOnFocus;
     ImGui::SetNextWindowPos(ImVec2(x, y), ImGuiCond_Always);
     if (flags & UI_WIN_AUTOSIZE)
         ImGui::SetNextWindowSizeConstraints(ImVec2(w, 0.0f), ImVec2(w, h > 0.0f ? h : 1e6f));
@@ -376,6 +379,45 @@ void ui_label(float x, float y, float r, float g, float b, const char *text)
     ImU32 c = ImGui::GetColorU32(ImVec4(r, g, b, 1.0f));
     dl->AddText(ImVec2(x + 1.0f, y + 1.0f), shadow, text);
     dl->AddText(ImVec2(x, y), c, text);
+}
+
+void ui_text_big(float scale, float r, float g, float b, const char *text)
+{
+    ImGui::SetWindowFontScale(scale);
+    ImGui::TextColored(ImVec4(r, g, b, 1.0f), "%s", text);
+    ImGui::SetWindowFontScale(1.0f);
+}
+
+void ui_bar(float fraction, float w, float h, float r, float g, float b, const char *text)
+{
+    ImGui::PushStyleColor(ImGuiCol_PlotHistogram, ImVec4(r, g, b, 1.0f));
+    ImGui::ProgressBar(fraction, ImVec2(w > 0.0f ? w : -1.0f, h), text);
+    ImGui::PopStyleColor();
+}
+
+void ui_segments(const float *length, const float (*rgb)[3], int count, float w, float h,
+                 float marker)
+{
+    if (w <= 0.0f)
+        w = ImGui::GetContentRegionAvail().x;
+    ImVec2 at = ImGui::GetCursorScreenPos();
+    ImDrawList *dl = ImGui::GetWindowDrawList();
+    float total = 0.0f;
+    for (int i = 0; i < count; i++)
+        total += length[i] > 0.0f ? length[i] : 0.0f;
+    float x = at.x;
+    for (int i = 0; i < count && total > 0.0f; i++) {
+        float seg = w * (length[i] > 0.0f ? length[i] : 0.0f) / total;
+        ImU32 c = ImGui::GetColorU32(ImVec4(rgb[i][0], rgb[i][1], rgb[i][2], 1.0f));
+        dl->AddRectFilled(ImVec2(x, at.y), ImVec2(x + seg - 1.0f, at.y + h), c);
+        x += seg;
+    }
+    if (marker >= 0.0f && marker <= 1.0f) {
+        float mx = at.x + w * marker;
+        dl->AddLine(ImVec2(mx, at.y - 2.0f), ImVec2(mx, at.y + h + 2.0f),
+                    IM_COL32(255, 255, 255, 255), 2.0f);
+    }
+    ImGui::Dummy(ImVec2(w, h));
 }
 
 } // extern "C"

@@ -44,6 +44,7 @@ extern "C" { /* the C headers below too: ui.cpp links against their C functions 
 #define UI_WIN_AUTOSIZE 2 /* the height follows the contents */
 #define UI_WIN_NO_TITLE 4
 #define UI_WIN_TRANSPARENT 8
+#define UI_WIN_NO_INPUT 16 /* the mouse goes through it (the fight HUD) */
 
 /* The font file to use (ui_font.c, in C: it reads the embedded
  * data/fonts.txt): $FIGHT_FONT when set, else the first listed file that can
@@ -126,6 +127,17 @@ void ui_plot(const char *label, const float *values, int count, float vmax, floa
 
 /* Text drawn over the 3D view (behind the panels), at a screen point. */
 void ui_label(float x, float y, float r, float g, float b, const char *text);
+
+/* Text at scale times the font's size (a banner, the round timer). */
+void ui_text_big(float scale, float r, float g, float b, const char *text);
+/* A bar filled to fraction (0 to 1) in a colour, w x h (w 0: the panel's
+ * width), with text over it. */
+void ui_bar(float fraction, float w, float h, float r, float g, float b, const char *text);
+/* A bar cut into count segments of the given lengths (each in its rgb), and
+ * a white mark at fraction marker of the whole (none when outside [0, 1]):
+ * an attack's startup, active and recovery frames. */
+void ui_segments(const float *length, const float (*rgb)[3], int count, float w, float h,
+                 float marker);
 
 #ifdef __cplusplus
 }

@@ -7,6 +7,14 @@
  *   render_fps_editor_720p  the editor at 1280x720 with the default arm,
  *                           ghosts, trail and dummy, the swing playing, vsync
  *                           off (target: 60 or more under llvmpipe)
+ *   render_fps_fight_720p   fight mode at 1280x720: a practice match of two
+ *                           bots seen from the player's eyes, both fighters,
+ *                           the HUD with the frame data panel, the hitbox
+ *                           overlay on, vsync off (target: 60 or more)
+ *   render_press_to_screen_practice_ms  a click (through win_push) to the
+ *                           first frame that shows the attack, in a practice
+ *                           match: the frame loop's stamps, which the network
+ *                           phase's input_to_screen_ms reads the same way
  *   render_gpu_lbs_100k_ms  one GPU skinning pass of 100,000 vertices through
  *   render_gpu_dqs_100k_ms  transform feedback, beside
  *   render_cpu_lbs_100k_ms  common/skin.h's best CPU path on the same skin and
@@ -29,14 +37,17 @@
 #define BENCH_FIGHT FIGHT_BIN_DIR "/fight"
 #define BENCH_MAX_SAMPLES 256
 
+#define RENDER_KEYS 8
+
 typedef struct RenderSamples {
-    int n[6];
-    double v[6][BENCH_MAX_SAMPLES];
+    int n[RENDER_KEYS];
+    double v[RENDER_KEYS][BENCH_MAX_SAMPLES];
     char cpu_path[32];
 } RenderSamples;
 
-static const char *const render_keys[6] = {"first_frame_at_s", "fps",        "gpu_lbs_ms",
-                                           "gpu_dqs_ms",       "cpu_lbs_ms", "cpu_dqs_ms"};
+static const char *const render_keys[RENDER_KEYS] = {"first_frame_at_s", "fps",        "gpu_lbs_ms",
+                                                     "gpu_dqs_ms",       "cpu_lbs_ms", "cpu_dqs_ms",
+                                                     "fight_fps",        "press_ms"};
 
 static double bench_render_now_s(void)
 {
@@ -78,7 +89,7 @@ static int bench_render_spawn(const char *const *args, RenderSamples *s, double 
             continue;
         if (sscanf(line, "%63s %d %lf", key, &run, &v) != 3)
             continue;
-        for (int k = 0; k < 6; k++)
+        for (int k = 0; k < RENDER_KEYS; k++)
             if (strcmp(key, render_keys[k]) == 0 && s->n[k] < BENCH_MAX_SAMPLES)
                 s->v[k][s->n[k]++] = v;
     }
@@ -131,13 +142,19 @@ static void bench_render(Bench *b)
         return;
     }
     bench_note(b,
-               "%d launches; the editor %s frames a run; skinning %s vertices, 4 influences, "
-               "64 joints; llvmpipe on every core",
+               "%d launches; the editor and fight mode %s frames a run; skinning %s vertices, "
+               "4 influences, 64 joints; llvmpipe on every core",
                launches, b->quick ? "10" : "240", b->quick ? "5,000" : "100,000");
     bench_add(b, "render_first_frame_ms", bench_median(launch_ms, ok), "ms",
               "launch (fork + exec) to the editor's first frame on screen");
     bench_add(b, "render_fps_editor_720p", bench_median(s.v[1], s.n[1]), "fps",
               "editor 1280x720: arm, ghosts, trail, dummy, panels; target 60");
+    if (s.n[6])
+        bench_add(b, "render_fps_fight_720p", bench_median(s.v[6], s.n[6]), "fps",
+                  "fight mode 1280x720: both fighters, HUD, frame data, hitboxes; target 60");
+    if (s.n[7])
+        bench_add(b, "render_press_to_screen_practice_ms", bench_median(s.v[7], s.n[7]), "ms",
+                  "a click to the first frame showing the attack (practice, vsync off)");
     char label[BENCH_LABEL_MAX];
     bench_add(b, "render_gpu_lbs_100k_ms", bench_median(s.v[2], s.n[2]), "ms",
               "GPU skinning pass, linear blend (transform feedback, finished)");
@@ -150,5 +167,7 @@ static void bench_render(Bench *b)
 }
 
 const BenchGroup bench_group_render = {
-    "render", "the client: editor frames per second, first frame, GPU vs CPU skinning",
+    "render",
+    "the client: editor and fight mode frames per second, first frame, GPU vs CPU "
+    "skinning",
     bench_render};

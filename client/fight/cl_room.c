@@ -1,0 +1,212 @@
+/* cl_room: the editor, the fight room and the way between them (see
+ * cl_room.h). */
+#include "cl_room.h"
+
+#include "cl_practice.h"
+#include "mem.h"
+#include "r_target.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#define ROOM_MAX_DT_S 0.1f /* a stalled frame does not jump the swing */
+
+void cl_room_init(ClRoom *room, ClApp *app, Ed *ed)
+{
+    memset(room, 0, sizeof *room);
+    room->app = app;
+    room->ed = ed;
+}
+
+static void cl_room_close_fight(ClRoom *room)
+{
+    if (room->fm) {
+        fm_shutdown(room->fm);
+        mem_free(room->fm);
+        room->fm = NULL;
+    }
+    mem_free(room->bot);
+    mem_free(room->autopilot);
+    room->bot = room->autopilot = NULL;
+}
+
+int cl_room_open(ClRoom *room, FmSource *src, const FmDesc *desc, Err *e)
+{
+    Fm *fm = mem_calloc(1, sizeof *fm);
+    if (!fm) {
+        src->ops->close(src);
+        mem_free(src);
+        return err_set(e, ERR_NOMEM, "out of memory for the fight room");
+    }
+    FmDesc d = *desc;
+    d.rig = &room->app->rig;
+    d.from_editor = room->ed != NULL;
+    int rc = fm_init(fm, src, &d, e);
+    if (rc) {
+        fm_shutdown(fm);
+        mem_free(fm);
+        return rc;
+    }
+    for (int i = 0; i < fm->keys.error_count && i < FM_KEYS_MAX_ERRORS; i++)
+        fprintf(stderr, "fight: keys: %s\n", fm->keys.error[i]);
+    if (fm->keys.error_count)
+        fprintf(stderr, "fight: keys: %d line%s refused; the default keys stand for %s\n",
+                fm->keys.error_count, fm->keys.error_count > 1 ? "s" : "",
+                fm->keys.error_count > 1 ? "them" : "it");
+    room->fm = fm;
+    return ERR_OK;
+}
+
+int cl_room_practice(ClRoom *room, const ClPractice *p, Err *e)
+{
+    cl_room_close_fight(room);
+    room->bot = mem_alloc(sizeof *room->bot);
+    if (p->autopilot)
+        room->autopilot = mem_alloc(sizeof *room->autopilot);
+    FmLocal *m = mem_calloc(1, sizeof *m);
+    if (!room->bot || (p->autopilot && !room->autopilot) || !m) {
+        mem_free(m);
+        cl_room_close_fight(room);
+        return err_set(e, ERR_NOMEM, "out of memory for the practice match");
+    }
+    char bot_name[CL_BOT_NAME_MAX], pilot_name[CL_BOT_NAME_MAX];
+    FmLocalDesc d;
+    memset(&d, 0, sizeof d);
+    d.rig = &room->app->rig;
+    int rc = cl_bot_load(p->bot ? p->bot : CL_DEFAULT_BOT, room->bot, bot_name, e);
+    if (!rc && p->autopilot)
+        rc = cl_bot_load(p->autopilot, room->autopilot, pilot_name, e);
+    if (!rc && p->loadout.count == 0)
+        rc = cl_stock_loadout(d.rig, &d.loadout[0], e);
+    else
+        d.loadout[0] = p->loadout;
+    if (!rc)
+        rc = cl_stock_loadout(d.rig, &d.loadout[1], e);
+    d.options = p->options;
+    d.me = 0;
+    d.bot = room->bot;
+    d.bot_name = bot_name;
+    d.autopilot = p->autopilot ? room->autopilot : NULL;
+    if (!rc)
+        rc = fm_local_open(m, &d, 0.0, e);
+    if (rc) {
+        mem_free(m);
+        cl_room_close_fight(room);
+        return rc;
+    }
+    return cl_room_open(room, &m->src, &p->fight, e);
+}
+
+int cl_room_replay(ClRoom *room, const char *path, const FmDesc *desc, Err *e)
+{
+    cl_room_close_fight(room);
+    RpReplay *rp = mem_calloc(1, sizeof *rp);
+    if (!rp)
+        return err_set(e, ERR_NOMEM, "out of memory for the replay");
+    int rc = rp_open_file(rp, &room->app->rig, path, e);
+    if (rc) {
+        mem_free(rp);
+        return rc;
+    }
+    return cl_room_open(room, &rp->src, desc, e);
+}
+
+/* The editor's Fight button: its loadout against the bot it chose. */
+static void cl_room_editor_fight(ClRoom *room)
+{
+    Ed *ed = room->ed;
+    ed->fight_request = 0;
+    ClPractice p;
+    memset(&p, 0, sizeof p);
+    ed_fight_loadout(ed, &p.loadout);
+    char bot[CL_BOT_NAME_MAX];
+    p.bot = cl_bot_name(ed->fight_bot, bot);
+    p.fight = room->editor_fight;
+    Err e;
+    if (cl_room_practice(room, &p, &e)) {
+        ed_say(ed, 1, "fight: %s", e.msg);
+        return;
+    }
+    if (!room->fm->message[0])
+        fm_say(room->fm, 0, "%s against bot: %s",
+               ed->chain.count ? "your loadout"
+                               : "the attack being edited alone (the loadout is "
+                                 "empty)",
+               bot);
+}
+
+void cl_room_frame(ClRoom *room, float dt)
+{
+    ClApp *app = room->app;
+    if (dt < 0.0f)
+        dt = 0.0f;
+    else if (dt > ROOM_MAX_DT_S)
+        dt = ROOM_MAX_DT_S;
+    if (room->fm) {
+        fm_frame(room->fm, &app->win, app->r, dt);
+        int to = fm_exit(room->fm);
+        if (to == FM_STAY)
+            return;
+        cl_room_close_fight(room);
+        if (!room->ed)
+            room->quit = 1;
+        else
+            room->ed->title[0] = '\0'; /* the editor's title again */
+        /* FM_QUIT with the editor behind: the window's close request stays for
+         * the editor, which asks about unsaved changes. */
+        return;
+    }
+    if (!room->ed) {
+        room->quit = 1;
+        return;
+    }
+    ed_frame(room->ed, &app->win, app->r, dt);
+    if (ed_done(room->ed))
+        room->quit = 1;
+    else if (room->ed->fight_request)
+        cl_room_editor_fight(room);
+}
+
+int cl_room_done(const ClRoom *room)
+{
+    return room->quit;
+}
+
+void cl_room_run(ClRoom *room, const ClRun *run)
+{
+    double last = win_time();
+    while (!*run->stop && !cl_room_done(room)) {
+        win_poll(&room->app->win);
+        double now = win_time();
+        cl_room_frame(room, (float)(now - last));
+        last = now;
+        win_swap(&room->app->win);
+    }
+}
+
+int cl_room_screenshot(ClRoom *room, const char *out, int frames, Err *e)
+{
+    ClApp *app = room->app;
+    RTarget t;
+    int rc = r_target_init(&t, app->win.fb_width, app->win.fb_height, e);
+    if (rc)
+        return rc;
+    for (int i = 0; i < frames && !cl_room_done(room); i++) {
+        win_poll(&app->win);
+        r_target_bind(&t);
+        cl_room_frame(room, 1.0f / RULES_TICK_HZ);
+    }
+    size_t bytes = (size_t)t.width * (size_t)t.height * 4;
+    uint8_t *rgba = mem_alloc(bytes);
+    rc = rgba ? r_target_read(&t, rgba, e) : err_set(e, ERR_NOMEM, "out of memory");
+    if (!rc)
+        rc = r_png_write(out, rgba, t.width, t.height, e);
+    mem_free(rgba);
+    r_target_free(&t);
+    return rc;
+}
+
+void cl_room_close(ClRoom *room)
+{
+    cl_room_close_fight(room);
+}

@@ -1,0 +1,520 @@
+/* fm_hud: the fight room's HUD and panels (see fm_fight.h). Everything here
+ * reads the state the room shows this frame (fm->show) and acts through the
+ * fm_* and rp_* calls, so the buttons, the keys and the tests act alike.
+ * Widget labels are what the UI tests click (ui_rect). */
+#include "fm_fight.h"
+
+#include "ui.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#define FM_MARGIN 8.0f
+#define FM_SIDE_W 300.0f
+#define FM_HEALTH_W 290.0f
+#define FM_FRAMES_W 370.0f
+
+static const float fm_phase_rgb[3][3] = {
+    {0.95f, 0.75f, 0.25f}, /* startup */
+    {0.95f, 0.30f, 0.25f}, /* active */
+    {0.35f, 0.55f, 0.95f}  /* recovery */
+};
+
+/* "you", "the bot" from a side's name. */
+static const char *fm_name(const Fm *fm, int f)
+{
+    return fm->src->name[f];
+}
+
+static int fm_left(const Fm *fm)
+{
+    return fm_me(fm);
+}
+
+/* ---- The top: health, the clock, the rounds ---- */
+
+static void fm_hud_health(Fm *fm, int f, float x, float y, int right)
+{
+    const MatchState *st = &fm->show.state;
+    const Fighter *fi = &st->fighter[f];
+    const MatchSetup *s = fm->src->setup;
+    char label[32];
+    snprintf(label, sizeof label, "##health%d", f);
+    if (ui_begin(label, x, y, FM_HEALTH_W, 0.0f,
+                 UI_WIN_FIXED | UI_WIN_NO_TITLE | UI_WIN_TRANSPARENT | UI_WIN_NO_INPUT |
+                     UI_WIN_AUTOSIZE)) {
+        char pips[16] = "";
+        for (int r = 0; r < s->options.rounds_to_win && r < 3; r++)
+            strcat(pips, r < fi->rounds_won ? "(*) " : "( ) ");
+        if (right) {
+            ui_text("%s   %s", pips, fm_name(fm, f));
+        } else {
+            ui_text("%s   %s", fm_name(fm, f), pips);
+        }
+        float frac = s->options.health > 0 ? (float)fi->health / (float)s->options.health : 0.0f;
+        char text[32];
+        snprintf(text, sizeof text, "%d / %d", fi->health, s->options.health);
+        float red = frac < 0.5f ? 0.9f : 0.9f - (frac - 0.5f) * 1.2f;
+        float green = frac > 0.5f ? 0.8f : 0.2f + frac * 1.2f;
+        ui_bar(frac, -1.0f, 18.0f, red, green, 0.2f, text);
+    }
+    ui_end();
+}
+
+static void fm_hud_clock(Fm *fm, float cx, float y)
+{
+    const MatchState *st = &fm->show.state;
+    const MatchSetup *s = fm->src->setup;
+    if (ui_begin("##clock", cx - 55.0f, y, 110.0f, 0.0f,
+                 UI_WIN_FIXED | UI_WIN_NO_TITLE | UI_WIN_TRANSPARENT | UI_WIN_NO_INPUT |
+                     UI_WIN_AUTOSIZE)) {
+        char clock[16];
+        if (st->phase == MATCH_FIGHT) {
+            int left_ticks = s->options.round_ticks - st->phase_tick;
+            if (left_ticks < 0)
+                left_ticks = 0;
+            snprintf(clock, sizeof clock, "%d", (left_ticks + RULES_TICK_HZ - 1) / RULES_TICK_HZ);
+        } else {
+            snprintf(clock, sizeof clock, "--"); /* between rounds, and over */
+        }
+        ui_text_big(2.0f, 1.0f, 1.0f, 1.0f, clock);
+        ui_text("round %d", st->round + 1);
+    }
+    ui_end();
+}
+
+/* ---- The player's attack and frame, the chain ---- */
+
+static void fm_hud_frame_line(const Fm *fm, int f, char *out, size_t size)
+{
+    const Fighter *fi = &fm->show.fighter[f].fighter;
+    FmFrame fr;
+    fm_frame_of(fm->src->setup, fi, f, &fr);
+    const char *state = match_state_name(fi->state);
+    if (fr.frames)
+        snprintf(out, size, "%s %d/%d", state, fr.frame, fr.frames);
+    else if (fi->state == FIGHTER_GUARD)
+        snprintf(out, size, "guard%s", fi->guard_up ? " (up)" : " (raising)");
+    else
+        snprintf(out, size, "%s", state);
+}
+
+static void fm_hud_attack(Fm *fm, float x, float y, float w)
+{
+    int me = fm_left(fm);
+    const MatchSetup *s = fm->src->setup;
+    const Fighter *fi = &fm->show.fighter[me].fighter;
+    FmFrame fr;
+    fm_frame_of(s, fi, me, &fr);
+    if (ui_begin("Attack##hud", x, y, w, 0.0f,
+                 UI_WIN_FIXED | UI_WIN_TRANSPARENT | UI_WIN_NO_INPUT | UI_WIN_AUTOSIZE)) {
+        char line[64];
+        fm_hud_frame_line(fm, me, line, sizeof line);
+        if (fr.slot >= 0) {
+            ui_heading(s->attack[me][fr.slot].attack.name);
+            int startup =
+                fi->state == FIGHTER_STARTUP ? fi->state_ticks : fm->startup_seen[me][fr.slot];
+            ui_text("%s", line);
+            ui_text("startup %d  active %d  recovery %d", startup, fr.active_ticks,
+                    fr.recovery_ticks);
+            float len[3] = {(float)startup, (float)fr.active_ticks, (float)fr.recovery_ticks};
+            float before = fi->state == FIGHTER_ACTIVE
+                               ? len[0]
+                               : (fi->state == FIGHTER_RECOVERY ? len[0] + len[1] : 0.0f);
+            float total = len[0] + len[1] + len[2];
+            float mark = total > 0.0f ? (before + (float)fi->state_tick) / total : -1.0f;
+            ui_segments(len, fm_phase_rgb, 3, 0.0f, 10.0f, mark);
+            ui_text("chain: link %d of %d, %d%% damage", fi->chain + 1, RULES_CHAIN_MAX,
+                    fm_chain_damage_pct(fi->chain));
+        } else {
+            ui_heading("no attack");
+            ui_text("%s", line);
+            ui_text_color(0.7f, 0.7f, 0.7f, "chain: none");
+        }
+    }
+    ui_end();
+}
+
+static void fm_hud_chain(Fm *fm, float x, float y, float w)
+{
+    int me = fm_left(fm);
+    const MatchSetup *s = fm->src->setup;
+    FmChainOption opt[MATCH_LOADOUT_MAX];
+    fm_chain_options(s, &fm->show.state, me, opt);
+    if (ui_begin("What a press does now##chain", x, y, w, 0.0f,
+                 UI_WIN_FIXED | UI_WIN_TRANSPARENT | UI_WIN_NO_INPUT | UI_WIN_AUTOSIZE)) {
+        for (int slot = 0; slot < MATCH_LOADOUT_MAX; slot++) {
+            const FmChainOption *o = &opt[slot];
+            char keys[64];
+            fm_keys_describe(&fm->keys, FM_ACT_ATTACK1 + slot, keys, sizeof keys);
+            if (o->kind == FM_CHAIN_EMPTY) {
+                ui_text_color(0.45f, 0.45f, 0.45f, "%d  (empty slot)", slot + 1);
+                continue;
+            }
+            const char *name = s->attack[me][slot].attack.name;
+            char what[96];
+            float r = 0.6f, g = 0.6f, b = 0.6f;
+            switch (o->kind) {
+            case FM_CHAIN_FRESH:
+                snprintf(what, sizeof what, "starts: out in %d", o->startup_ticks);
+                r = g = b = 0.92f;
+                break;
+            case FM_CHAIN_NOW:
+                snprintf(what, sizeof what, "CHAINS NOW: link %d, out in %d, %d%%", o->link + 1,
+                         o->startup_ticks, o->damage_pct);
+                r = b = 0.45f;
+                g = 1.0f;
+                break;
+            case FM_CHAIN_QUEUED:
+                snprintf(what, sizeof what, "queued: link %d, out in %d, %d%%", o->link + 1,
+                         o->startup_ticks, o->damage_pct);
+                r = 1.0f;
+                g = 0.85f;
+                b = 0.3f;
+                break;
+            case FM_CHAIN_SOON:
+                snprintf(what, sizeof what, "chains in %d ticks", o->in_ticks);
+                r = g = 0.8f;
+                b = 0.5f;
+                break;
+            default: snprintf(what, sizeof what, "not now"); break;
+            }
+            ui_text_color(r, g, b, "%d  %s: %s", slot + 1, name, what);
+            ui_same_line();
+            ui_text_color(0.55f, 0.55f, 0.55f, "(%s)", keys);
+        }
+    }
+    ui_end();
+}
+
+/* ---- The corner: the link, the match, the keys ---- */
+
+static void fm_hud_corner(Fm *fm)
+{
+    FmLink link;
+    fm->src->ops->link(fm->src, &link);
+    if (ui_begin("##corner", FM_MARGIN, FM_MARGIN, 260.0f, 0.0f,
+                 UI_WIN_FIXED | UI_WIN_NO_TITLE | UI_WIN_TRANSPARENT | UI_WIN_NO_INPUT |
+                     UI_WIN_AUTOSIZE)) {
+        if (link.online)
+            ui_text("ping %.0f ms  loss %.1f%%", (double)link.ping_ms, (double)link.loss_pct);
+        else
+            ui_text_color(0.7f, 0.7f, 0.7f, "offline");
+        if (fm->replay)
+            ui_text("replay: %s", fm->replay->name);
+        else if (fm->src->match_id[0])
+            ui_text("match %s", fm->src->match_id);
+        else
+            ui_text("%s: %s", fm->src->ops->kind, fm->src->name[1 - fm_me(fm)]);
+        char hit[32], fr[32], cam[32], menu[32];
+        fm_keys_describe(&fm->keys, FM_ACT_HITBOXES, hit, sizeof hit);
+        fm_keys_describe(&fm->keys, FM_ACT_FRAMES, fr, sizeof fr);
+        fm_keys_describe(&fm->keys, FM_ACT_CAMERA, cam, sizeof cam);
+        fm_keys_describe(&fm->keys, FM_ACT_MENU, menu, sizeof menu);
+        ui_text_color(0.65f, 0.65f, 0.65f, "%s menu  %s hitboxes%s", menu, hit,
+                      fm->hitboxes ? " (on)" : "");
+        ui_text_color(0.65f, 0.65f, 0.65f, "%s frame data  %s camera", fr, cam);
+        if (fm->latency.count)
+            ui_text_color(0.65f, 0.65f, 0.65f, "press to screen %.0f ms", fm->latency.last_ms);
+    }
+    ui_end();
+}
+
+/* ---- Training: both fighters' frame data, the last hit, the log ---- */
+
+static void fm_hud_frames(Fm *fm, float w, float h)
+{
+    const MatchSetup *s = fm->src->setup;
+    const MatchState *st = &fm->show.state;
+    if (ui_begin("Frame data##frames", w - FM_FRAMES_W - FM_MARGIN, 80.0f, FM_FRAMES_W, h * 0.55f,
+                 UI_WIN_FIXED | UI_WIN_TRANSPARENT | UI_WIN_NO_INPUT)) {
+        ui_text("tick %u   distance %.3f m", (unsigned)st->tick,
+                (double)match_distance_mm(st) * 0.001);
+        for (int k = 0; k < MATCH_FIGHTERS; k++) {
+            int f = k == 0 ? fm_left(fm) : 1 - fm_left(fm);
+            const Fighter *fi = &fm->show.fighter[f].fighter;
+            char line[64];
+            fm_hud_frame_line(fm, f, line, sizeof line);
+            ui_separator();
+            ui_heading(fm_name(fm, f));
+            ui_text("%s", line);
+            if (fi->slot >= 0 && fi->slot < s->loadout_count[f])
+                ui_text("%s, link %d", s->attack[f][fi->slot].attack.name, fi->chain + 1);
+            ui_text("attacks %d  hits %d  damage %d  parries %d", fi->attacks, fi->hits, fi->damage,
+                    fi->parries);
+        }
+        ui_separator();
+        const MatchEvent *ev = &fm->last_hit.ev;
+        if (ev->kind) {
+            ui_heading("last hit");
+            ui_text_wrapped("%s %s the %s at tick %u: %d damage at %.1f m/s (link %d, %d%%)",
+                            fm_name(fm, ev->fighter),
+                            ev->kind == MATCH_EV_HIT ? "hit" : "was guarded on",
+                            rig_hurt_name(ev->zone), (unsigned)fm->last_hit.tick, ev->damage,
+                            (double)ev->speed_mps, ev->chain + 1, fm_chain_damage_pct(ev->chain));
+        } else {
+            ui_text_color(0.7f, 0.7f, 0.7f, "no hit yet");
+        }
+        ui_separator();
+        for (int i = fm->log_count - 1; i >= 0; i--) {
+            const FmLogLine *l = &fm->log[i];
+            float c = l->fighter == fm_left(fm) ? 1.0f : 0.75f;
+            ui_text_color(c, c, l->fighter < 0 ? 0.6f : c, "%5u %s", (unsigned)l->tick, l->text);
+        }
+    }
+    ui_end();
+}
+
+/* ---- Banners: a round starting, a round won ---- */
+
+static void fm_banner(float w, float h, const char *text, const char *small)
+{
+    if (ui_begin("##banner", w * 0.5f - 200.0f, h * 0.30f, 400.0f, 0.0f,
+                 UI_WIN_FIXED | UI_WIN_NO_TITLE | UI_WIN_TRANSPARENT | UI_WIN_NO_INPUT |
+                     UI_WIN_AUTOSIZE)) {
+        ui_text_big(2.4f, 1.0f, 0.85f, 0.4f, text);
+        if (small)
+            ui_text("%s", small);
+    }
+    ui_end();
+}
+
+static void fm_hud_banners(Fm *fm, float w, float h)
+{
+    const MatchState *st = &fm->show.state;
+    char text[64], small[96];
+    if (fm->menu_open && fm->local) {
+        fm_banner(w, h, "Paused", NULL);
+    } else if (st->phase == MATCH_FIGHT && st->phase_tick < RULES_TICK_HZ) {
+        snprintf(text, sizeof text, "Round %d", st->round + 1);
+        fm_banner(w, h, text, st->phase_tick < RULES_TICK_HZ / 2 ? NULL : "Fight!");
+    } else if (st->phase == MATCH_BREAK && st->round_count > 0) {
+        const MatchRound *r = &st->rounds[st->round_count - 1];
+        snprintf(text, sizeof text, "%s", r->reason == MATCH_END_KO ? "KO" : "Time");
+        if (r->winner < 0)
+            snprintf(small, sizeof small, "round %d is a draw", st->round_count);
+        else
+            snprintf(small, sizeof small, "round %d to %s", st->round_count,
+                     fm_name(fm, r->winner));
+        fm_banner(w, h, text, small);
+    }
+}
+
+/* ---- Saving a practice match's replay ---- */
+
+static void fm_save_row(Fm *fm, const char *tag)
+{
+    char field[40], button[40];
+    snprintf(field, sizeof field, "##replay_path%s", tag);
+    snprintf(button, sizeof button, "Save replay%s", tag);
+    ui_next_width(230.0f);
+    ui_input_text(field, fm->save_path, sizeof fm->save_path);
+    ui_same_line();
+    if (ui_button(button)) {
+        Err e;
+        if (fm_save_replay(fm, fm->save_path, &e))
+            fm_say(fm, 1, "%s", e.msg);
+    }
+}
+
+static void fm_leave_buttons(Fm *fm, const char *tag)
+{
+    char label[48];
+    if (fm->desc.from_editor) {
+        snprintf(label, sizeof label, "Back to the editor%s", tag);
+        if (ui_button(label))
+            fm->exit = FM_BACK;
+    } else {
+        snprintf(label, sizeof label, "Quit%s", tag);
+        if (ui_button(label))
+            fm->exit = FM_QUIT;
+    }
+}
+
+/* ---- The menu (practice: paused) ---- */
+
+static void fm_hud_menu(Fm *fm, float w, float h)
+{
+    float mw = 460.0f;
+    if (ui_begin("Menu##menu", (w - mw) * 0.5f, h * 0.40f, mw, 0.0f,
+                 UI_WIN_FIXED | UI_WIN_AUTOSIZE)) {
+        char menu[32];
+        fm_keys_describe(&fm->keys, FM_ACT_MENU, menu, sizeof menu);
+        if (fm->local)
+            ui_text("The match is paused. %s resumes.", menu);
+        if (ui_button("Resume##menu"))
+            fm_menu(fm, 0);
+        if (fm->src->ops->rematch) {
+            ui_same_line();
+            if (ui_button("Rematch##menu")) {
+                Err e;
+                if (fm_rematch(fm, &e))
+                    fm_say(fm, 1, "%s", e.msg);
+            }
+        }
+        ui_same_line();
+        fm_leave_buttons(fm, "##menu");
+        if (fm->local) {
+            ui_separator();
+            ui_text("The replay so far:");
+            fm_save_row(fm, "##menu");
+        }
+        ui_separator();
+        ui_heading("Keys");
+        for (int a = 0; a < FM_ACTIONS; a++) {
+            char keys[64];
+            fm_keys_describe(&fm->keys, a, keys, sizeof keys);
+            ui_text("%-11s %s", fm_action_name(a), keys);
+        }
+        ui_text_color(0.65f, 0.65f, 0.65f, "%s",
+                      fm->keys.path[0] ? fm->keys.path
+                                       : "the defaults (keys.conf in the config folder "
+                                         "changes them: README, \"Keys\")");
+    }
+    ui_end();
+}
+
+/* ---- The end of a match ---- */
+
+static void fm_hud_end(Fm *fm, float w, float h)
+{
+    const MatchState *st = &fm->show.state;
+    int me = fm_me(fm);
+    float ew = 480.0f;
+    if (ui_begin("The match is over##end", (w - ew) * 0.5f, h * 0.24f, ew, 0.0f,
+                 UI_WIN_FIXED | UI_WIN_AUTOSIZE)) {
+        char head[96];
+        int mine = st->fighter[me].rounds_won, theirs = st->fighter[1 - me].rounds_won;
+        if (st->winner < 0)
+            snprintf(head, sizeof head, "A draw, %d - %d", mine, theirs);
+        else if (st->winner == me)
+            snprintf(head, sizeof head, "You win, %d - %d", mine, theirs);
+        else
+            snprintf(head, sizeof head, "%s wins, %d - %d", fm_name(fm, st->winner), theirs, mine);
+        ui_text_big(1.8f, 1.0f, 0.85f, 0.4f, head);
+        for (int r = 0; r < st->round_count; r++) {
+            const MatchRound *mr = &st->rounds[r];
+            ui_text("round %d: %s by %s at tick %u, health %d - %d", r + 1,
+                    mr->winner < 0 ? "a draw" : fm_name(fm, mr->winner), match_end_name(mr->reason),
+                    (unsigned)mr->tick, mr->health[me], mr->health[1 - me]);
+        }
+        if (fm->src->match_id[0])
+            ui_text("match id %s", fm->src->match_id);
+        else
+            ui_text_color(0.7f, 0.7f, 0.7f, "a local match: no match id, nothing stored");
+        ui_text("final hash %016llx", (unsigned long long)match_hash(st));
+        if (fm->src->ops->rematch) {
+            if (ui_button("Rematch##end")) {
+                Err e;
+                if (fm_rematch(fm, &e))
+                    fm_say(fm, 1, "%s", e.msg);
+            }
+            ui_same_line();
+        }
+        fm_leave_buttons(fm, "##end");
+        if (fm->local)
+            fm_save_row(fm, "##end");
+    }
+    ui_end();
+}
+
+/* ---- Replay mode: the transport and the hash check ---- */
+
+static void fm_hud_replay(Fm *fm, float w, float h)
+{
+    RpReplay *rp = fm->replay;
+    float bw = w - 2.0f * FM_MARGIN, bh = 5.6f * ui_line_height();
+    if (ui_begin("Replay##replay", FM_MARGIN, h - bh - FM_MARGIN, bw, bh,
+                 UI_WIN_FIXED | UI_WIN_NO_TITLE | UI_WIN_TRANSPARENT)) {
+        if (ui_button("|<##replay"))
+            rp_seek(rp, 0.0);
+        ui_same_line();
+        if (ui_button("<##replay"))
+            rp_step(rp, -1);
+        ui_same_line();
+        if (ui_button(rp->playing ? "Pause##replay" : "Play##replay"))
+            rp_play(rp, !rp->playing);
+        ui_same_line();
+        if (ui_button(">##replay"))
+            rp_step(rp, 1);
+        ui_same_line();
+        if (ui_button(">|##replay"))
+            rp_seek(rp, (double)rp->ticks);
+        ui_same_line();
+        static const char *const speed[RP_SPEEDS] = {"1/4x##speed", "1/2x##speed", "1x##speed",
+                                                     "2x##speed", "4x##speed"};
+        for (int i = 0; i < RP_SPEEDS; i++) {
+            if (ui_radio(speed[i], rp->speed == i))
+                rp->speed = i;
+            ui_same_line();
+        }
+        uint32_t t = rp_tick(rp);
+        ui_text("tick %u / %u  (%.2f s)", (unsigned)t, (unsigned)rp->ticks,
+                (double)t / RULES_TICK_HZ);
+        float pos = (float)rp->pos;
+        ui_next_width(-1.0f);
+        if (ui_slider("##scrub", &pos, 0.0f, (float)rp->ticks, "") & UI_CHANGED) {
+            rp->playing = 0;
+            rp_seek(rp, (double)(int)(pos + 0.5f));
+        }
+        if (rp->check == RP_VERIFIED)
+            ui_text_color(0.45f, 1.0f, 0.45f, "%s", rp->check_msg);
+        else
+            ui_text_color(1.0f, 0.45f, 0.4f, "%s", rp->check_msg);
+        uint32_t at = 0;
+        int agrees = 0;
+        if (rp_checkpoint_before(rp, t, &at, &agrees) >= 0)
+            ui_text_color(agrees ? 0.75f : 1.0f, agrees ? 0.75f : 0.45f, agrees ? 0.75f : 0.4f,
+                          "hash here %016llx; the checkpoint at tick %u %s",
+                          (unsigned long long)match_hash(&rp->cur), (unsigned)at,
+                          agrees ? "agrees" : "differs");
+        else
+            ui_text_color(0.75f, 0.75f, 0.75f, "hash here %016llx",
+                          (unsigned long long)match_hash(&rp->cur));
+    }
+    ui_end();
+}
+
+static void fm_hud_message(Fm *fm, float w, float y)
+{
+    if (!fm->message[0] || fm->message_age_s > (fm->message_error ? 15.0f : 6.0f))
+        return;
+    float mw = w * 0.6f;
+    if (ui_begin("##message", (w - mw) * 0.5f, y, mw, 0.0f,
+                 UI_WIN_FIXED | UI_WIN_NO_TITLE | UI_WIN_TRANSPARENT | UI_WIN_NO_INPUT |
+                     UI_WIN_AUTOSIZE)) {
+        if (fm->message_error)
+            ui_text_color(1.0f, 0.45f, 0.4f, "%s", fm->message);
+        else
+            ui_text_wrapped("%s", fm->message);
+    }
+    ui_end();
+}
+
+void fm_hud(Fm *fm, Win *win)
+{
+    float w = (float)win->width, h = (float)win->height;
+    int left = fm_left(fm);
+    float cx = w * 0.5f;
+    fm_hud_health(fm, left, cx - 65.0f - FM_HEALTH_W, FM_MARGIN, 0);
+    fm_hud_health(fm, 1 - left, cx + 65.0f, FM_MARGIN, 1);
+    fm_hud_clock(fm, cx, FM_MARGIN);
+    fm_hud_corner(fm);
+    if (fm->frames_panel)
+        fm_hud_frames(fm, w, h);
+    float bottom = fm->replay ? h - 5.6f * ui_line_height() - 2.0f * FM_MARGIN : h - FM_MARGIN;
+    float panel_h = 6.6f * ui_line_height();
+    fm_hud_attack(fm, FM_MARGIN, bottom - panel_h, FM_SIDE_W);
+    if (fm->src->me >= 0)
+        fm_hud_chain(fm, FM_SIDE_W + 2.0f * FM_MARGIN, bottom - panel_h,
+                     w - FM_SIDE_W - 3.0f * FM_MARGIN > 620.0f ? 620.0f
+                                                               : w - FM_SIDE_W - 3.0f * FM_MARGIN);
+    fm_hud_banners(fm, w, h);
+    fm_hud_message(fm, w, bottom - panel_h - 2.4f * ui_line_height());
+    if (fm->replay)
+        fm_hud_replay(fm, w, h);
+    if (fm->menu_open)
+        fm_hud_menu(fm, w, h);
+    else if (fm->show.state.phase == MATCH_OVER && fm->src->me >= 0)
+        fm_hud_end(fm, w, h);
+}
