@@ -133,7 +133,7 @@ endif()
 if(TARGET fight)
     pkg_check_modules(RT_STB REQUIRED IMPORTED_TARGET stb)
     function(fight_render_test name)
-        fight_test(${name} render/${name}.c render/render_util.c ${ARGN}
+        fight_test(${name} render/${name}.c render/render_util.c render/ui_drive.c ${ARGN}
                    LIBS fight_app PkgConfig::RT_STB)
         target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/render)
         target_compile_definitions(${name} PRIVATE
@@ -145,8 +145,13 @@ if(TARGET fight)
             "CMOCKA_MESSAGE_OUTPUT=stdout;LP_NUM_THREADS=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/render/lsan.supp:print_suppressions=0")
     endfunction()
     fight_render_test(test_golden)
+    add_dependencies(test_golden fight-anim) # it makes the committed replay again
     fight_render_test(test_gpu_skin)
     fight_render_test(test_fight_cli)
+    fight_render_test(test_fight_ui)
+    foreach(t test_fight_ui test_golden test_fight_cli)
+        target_compile_definitions(${t} PRIVATE FIGHT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+    endforeach()
     fight_render_test(test_editor_ui integration/harness.c)
     target_include_directories(test_editor_ui PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
     add_dependencies(test_editor_ui fightd)

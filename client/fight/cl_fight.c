@@ -42,7 +42,7 @@ static int fight_common_option(int argc, char **argv, int *i, FightArgs *a)
     if (!(v = cl_option_value(argc, argv, i)))
         return -1;
     if (strcmp(o, "--size") == 0)
-        return cl_parse_size(v, o, 320, 4096, &a->width, &a->height) ? -1 : 1;
+        return cl_parse_size(v, o, 160, 4096, &a->width, &a->height) ? -1 : 1;
     if (strcmp(o, "--frames") == 0)
         return cl_parse_int(v, o, 1, 100000, &a->frames) ? -1 : 1;
     if (strcmp(o, "--screenshot") == 0) {
@@ -140,6 +140,16 @@ static int fight_run(const ClRun *run, int argc, char **argv)
         if (o[0] != '-' || !o[1]) {
             fprintf(stderr, "fight fight: unexpected argument \"%s\" (see fight fight --help)\n",
                     o);
+            return 2;
+        }
+        static const char *const takes_value[] = {"--bot",    "--autopilot", "--replay-out",
+                                                  "--attack", "--rounds",    "--round-time",
+                                                  "--health", "--seed"};
+        int known = 0;
+        for (size_t k = 0; k < sizeof takes_value / sizeof takes_value[0]; k++)
+            known |= strcmp(o, takes_value[k]) == 0;
+        if (!known) {
+            fprintf(stderr, "fight fight: unknown option \"%s\" (see fight fight --help)\n", o);
             return 2;
         }
         if (!(v = cl_option_value(argc, argv, &i)))
@@ -270,6 +280,10 @@ static int replay_run(const ClRun *run, int argc, char **argv)
         if (strcmp(o, "--paused") == 0) {
             ra.play = 0;
             continue;
+        }
+        if (strcmp(o, "--tick") != 0 && strcmp(o, "--speed") != 0) {
+            fprintf(stderr, "fight replay: unknown option \"%s\" (see fight replay --help)\n", o);
+            return 2;
         }
         if (!(v = cl_option_value(argc, argv, &i)))
             return 2;

@@ -296,11 +296,19 @@ static void fm_take_event(Fm *fm, const FmEvent *fe)
         fm_log(fm, fe->tick, -1, "round %d", fm->show.state.round + 1);
         break;
     case MATCH_EV_ATTACK:
+        if (f >= 0 && f < MATCH_FIGHTERS)
+            fm->attack_tick[f] = fe->tick;
         if (ev->chain > 0)
             fm_log(fm, fe->tick, f, "%s: %s, link %d (%d%%)", fm_who(fm, f),
                    fm_attack_name(fm, f, ev->slot), ev->chain + 1, fm_chain_damage_pct(ev->chain));
         else
             fm_log(fm, fe->tick, f, "%s: %s", fm_who(fm, f), fm_attack_name(fm, f, ev->slot));
+        break;
+    case MATCH_EV_SWING:
+        /* The startup just done: from the attack's event to this one. */
+        if (f >= 0 && f < MATCH_FIGHTERS && ev->slot >= 0 && ev->slot < MATCH_LOADOUT_MAX &&
+            fm->attack_tick[f] && fe->tick > fm->attack_tick[f])
+            fm->startup_seen[f][ev->slot] = (int)(fe->tick - fm->attack_tick[f]);
         break;
     case MATCH_EV_HIT:
     case MATCH_EV_GUARDED:

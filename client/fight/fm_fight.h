@@ -100,6 +100,7 @@ typedef struct Fm {
     int hit_zone[MATCH_FIGHTERS];
     uint32_t hit_tick[MATCH_FIGHTERS];
     int startup_seen[MATCH_FIGHTERS][MATCH_LOADOUT_MAX]; /* each slot's last startup, ticks */
+    uint32_t attack_tick[MATCH_FIGHTERS];                /* the tick of each one's last attack */
     FmLatency latency;
     char save_path[PATH_MAX_LEN];
     int saved_auto;

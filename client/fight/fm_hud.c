@@ -13,6 +13,7 @@
 #define FM_SIDE_W 300.0f
 #define FM_HEALTH_W 290.0f
 #define FM_FRAMES_W 370.0f
+#define FM_WIDE_W 1000.0f /* narrower windows leave out the corner and the chain panel */
 
 static const float fm_phase_rgb[3][3] = {
     {0.95f, 0.75f, 0.25f}, /* startup */
@@ -33,14 +34,14 @@ static int fm_left(const Fm *fm)
 
 /* ---- The top: health, the clock, the rounds ---- */
 
-static void fm_hud_health(Fm *fm, int f, float x, float y, int right)
+static void fm_hud_health(Fm *fm, int f, float x, float y, float width, int right)
 {
     const MatchState *st = &fm->show.state;
     const Fighter *fi = &st->fighter[f];
     const MatchSetup *s = fm->src->setup;
     char label[32];
     snprintf(label, sizeof label, "##health%d", f);
-    if (ui_begin(label, x, y, FM_HEALTH_W, 0.0f,
+    if (ui_begin(label, x, y, width, 0.0f,
                  UI_WIN_FIXED | UI_WIN_NO_TITLE | UI_WIN_TRANSPARENT | UI_WIN_NO_INPUT |
                      UI_WIN_AUTOSIZE)) {
         char pips[16] = "";
@@ -222,11 +223,13 @@ static void fm_hud_corner(Fm *fm)
 
 /* ---- Training: both fighters' frame data, the last hit, the log ---- */
 
-static void fm_hud_frames(Fm *fm, float w, float h)
+static void fm_hud_frames(Fm *fm, float w, float h, float bottom)
 {
     const MatchSetup *s = fm->src->setup;
     const MatchState *st = &fm->show.state;
-    if (ui_begin("Frame data##frames", w - FM_FRAMES_W - FM_MARGIN, 80.0f, FM_FRAMES_W, h * 0.55f,
+    float fw = FM_FRAMES_W < w * 0.45f ? FM_FRAMES_W : w * 0.45f;
+    float fh = h * 0.55f < bottom - 80.0f - FM_MARGIN ? h * 0.55f : bottom - 80.0f - FM_MARGIN;
+    if (ui_begin("Frame data##frames", w - fw - FM_MARGIN, 80.0f, fw, fh,
                  UI_WIN_FIXED | UI_WIN_TRANSPARENT | UI_WIN_NO_INPUT)) {
         ui_text("tick %u   distance %.3f m", (unsigned)st->tick,
                 (double)match_distance_mm(st) * 0.001);
@@ -494,18 +497,24 @@ static void fm_hud_message(Fm *fm, float w, float y)
 void fm_hud(Fm *fm, Win *win)
 {
     float w = (float)win->width, h = (float)win->height;
-    int left = fm_left(fm);
-    float cx = w * 0.5f;
-    fm_hud_health(fm, left, cx - 65.0f - FM_HEALTH_W, FM_MARGIN, 0);
-    fm_hud_health(fm, 1 - left, cx + 65.0f, FM_MARGIN, 1);
+    int left = fm_left(fm), wide = w >= FM_WIDE_W;
+    float cx = w * 0.5f, hw = cx - 65.0f - FM_MARGIN;
+    if (hw > FM_HEALTH_W)
+        hw = FM_HEALTH_W;
+    fm_hud_health(fm, left, cx - 65.0f - hw, FM_MARGIN, hw, 0);
+    fm_hud_health(fm, 1 - left, cx + 65.0f, FM_MARGIN, hw, 1);
     fm_hud_clock(fm, cx, FM_MARGIN);
-    fm_hud_corner(fm);
-    if (fm->frames_panel)
-        fm_hud_frames(fm, w, h);
+    if (wide)
+        fm_hud_corner(fm);
     float bottom = fm->replay ? h - 5.6f * ui_line_height() - 2.0f * FM_MARGIN : h - FM_MARGIN;
+    if (fm->frames_panel)
+        fm_hud_frames(fm, w, h, bottom);
     float panel_h = 6.6f * ui_line_height();
-    fm_hud_attack(fm, FM_MARGIN, bottom - panel_h, FM_SIDE_W);
-    if (fm->src->me >= 0)
+    /* A short window has room for the attack panel only below the top. */
+    if (bottom - panel_h > 5.0f * ui_line_height())
+        fm_hud_attack(fm, FM_MARGIN, bottom - panel_h,
+                      FM_SIDE_W < w * 0.45f ? FM_SIDE_W : w * 0.45f);
+    if (fm->src->me >= 0 && wide)
         fm_hud_chain(fm, FM_SIDE_W + 2.0f * FM_MARGIN, bottom - panel_h,
                      w - FM_SIDE_W - 3.0f * FM_MARGIN > 620.0f ? 620.0f
                                                                : w - FM_SIDE_W - 3.0f * FM_MARGIN);

@@ -25,6 +25,7 @@
 #include "mem.h"
 #include "r_target.h"
 #include "render_util.h"
+#include "ui_drive.h"
 #include "swing.h"
 
 #define GLFW_INCLUDE_NONE
@@ -49,109 +50,6 @@ static void frame(void)
     ed_frame(t.ed, &t.app.win, t.app.r, 1.0f / 60.0f);
 }
 
-static void frames(int n)
-{
-    for (int i = 0; i < n; i++)
-        frame();
-}
-
-static void push(WinEvent ev)
-{
-    win_push(&t.app.win, &ev);
-}
-
-static void move(double x, double y)
-{
-    push((WinEvent){.type = WIN_EV_MOVE, .x = x, .y = y});
-    frame();
-}
-
-static void button(int b, int action, int mods)
-{
-    push((WinEvent){.type = WIN_EV_BUTTON, .key = b, .action = action, .mods = mods});
-    frame();
-}
-
-static void click_at(double x, double y, int mods)
-{
-    move(x, y);
-    button(GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, mods);
-    button(GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, mods);
-    frame();
-}
-
-static void key_event(int key, int action, int mods)
-{
-    push((WinEvent){.type = WIN_EV_KEY, .key = key, .action = action, .mods = mods});
-}
-
-/* A key, with Ctrl and/or Shift held around it as a keyboard sends them. */
-static void key(int k, int mods)
-{
-    if (mods & GLFW_MOD_CONTROL)
-        key_event(GLFW_KEY_LEFT_CONTROL, GLFW_PRESS, GLFW_MOD_CONTROL);
-    if (mods & GLFW_MOD_SHIFT)
-        key_event(GLFW_KEY_LEFT_SHIFT, GLFW_PRESS, mods);
-    frame();
-    key_event(k, GLFW_PRESS, mods);
-    frame();
-    key_event(k, GLFW_RELEASE, mods);
-    if (mods & GLFW_MOD_SHIFT)
-        key_event(GLFW_KEY_LEFT_SHIFT, GLFW_RELEASE, mods & ~GLFW_MOD_SHIFT);
-    if (mods & GLFW_MOD_CONTROL)
-        key_event(GLFW_KEY_LEFT_CONTROL, GLFW_RELEASE, 0);
-    frame();
-}
-
-static void type_text(const char *s)
-{
-    for (; *s; s++)
-        push((WinEvent){.type = WIN_EV_CHAR, .codepoint = (unsigned char)*s});
-    frame();
-}
-
-static void widget_centre(const char *label, double *x, double *y)
-{
-    float rx, ry, rw, rh;
-    if (ui_rect(label, &rx, &ry, &rw, &rh))
-        fail_msg("no widget \"%s\" on screen", label);
-    *x = rx + rw * 0.5f;
-    *y = ry + rh * 0.5f;
-}
-
-static void click_widget(const char *label)
-{
-    double x, y;
-    widget_centre(label, &x, &y);
-
-    click_at(x, y, 0);
-}
-
-/* Ctrl+click turns a slider into a number field; the text comes in selected. */
-static void type_into_slider(const char *label, const char *number)
-{
-    double x, y;
-    widget_centre(label, &x, &y);
-    move(x, y);
-    key_event(GLFW_KEY_LEFT_CONTROL, GLFW_PRESS, GLFW_MOD_CONTROL);
-    frame();
-    button(GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, GLFW_MOD_CONTROL);
-    button(GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, GLFW_MOD_CONTROL);
-    key_event(GLFW_KEY_LEFT_CONTROL, GLFW_RELEASE, 0);
-    frame();
-    key('A', GLFW_MOD_CONTROL);
-    type_text(number);
-    key(GLFW_KEY_ENTER, 0);
-}
-
-static void type_into_field(const char *label, const char *text)
-{
-    click_widget(label);
-    key('A', GLFW_MOD_CONTROL);
-    type_text(text);
-    key(GLFW_KEY_ENTER, 0);
-}
-
 /* Where p is on screen; fails if it is behind the camera or under a panel
  * (where a click would reach the panel, not the 3D view). */
 static void on_screen(Vec3 p, double *x, double *y)
@@ -163,7 +61,7 @@ static void on_screen(Vec3 p, double *x, double *y)
                  (double)p.z);
     *x = fx;
     *y = fy;
-    move(*x, *y);
+    drive_move(*x, *y);
     if (ui_wants_mouse())
         fail_msg("(%.0f, %.0f) is under a panel", *x, *y);
 }
@@ -200,7 +98,7 @@ static void open_editor(const char *server)
     Err e;
     if (ed_init(t.ed, &t.app.rig, &args, &e))
         fail_msg("ed_init: %s", e.msg);
-    frames(2);
+    drive_frames(2);
 }
 
 static void close_editor(void)
@@ -219,6 +117,7 @@ static int setup(void **state)
         return -1;
     Err e;
     ClAppDesc d = {.title = "test_editor_ui", .width = 1280, .height = 720, .hidden = 1};
+    drive_init(&t.app.win, frame);
     if (cl_app_open(&t.app, &d, &e) ||
         r_target_init(&t.target, t.app.win.fb_width, t.app.win.fb_height, &e)) {
         fprintf(stderr, "test_editor_ui: %s\n", e.msg);
@@ -249,7 +148,7 @@ static void test_author_an_attack(void **state)
 
     /* The guide greets a new player and stays dismissed. */
     assert_true(ed->guide_open);
-    click_widget("Got it##guide");
+    drive_click_widget("Got it##guide");
     assert_false(ed->guide_open);
     char conf[600], text[256], err[64];
     snprintf(conf, sizeof conf, "cat '%s/fight/fight.conf'", t.config);
@@ -264,36 +163,36 @@ static void test_author_an_attack(void **state)
     double x, y;
     on_screen(mid, &x, &y);
     assert_int_equal(ed->bone, ARM_UPPER);
-    click_at(x, y, 0);
+    drive_click_at(x, y, 0);
     assert_int_equal(ed->bone, ARM_LOWER);
     assert_false(ed_undo_can_undo(&ed->undo));
 
     /* Drag it: up 40 px is +20 degrees of X, right 30 px +15 of Y. */
     ArmPose before = ed->doc.pose;
-    move(x, y);
-    button(GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, 0);
+    drive_move(x, y);
+    drive_button(GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, 0);
     for (int i = 1; i <= 4; i++)
-        move(x + 30.0 * i / 4, y - 40.0 * i / 4);
-    button(GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, 0);
+        drive_move(x + 30.0 * i / 4, y - 40.0 * i / 4);
+    drive_button(GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, 0);
     assert_pose(&ed->doc.pose, ARM_LOWER, before.deg[ARM_LOWER].x + 20.0f,
                 before.deg[ARM_LOWER].y + 15.0f, 0.0f);
     assert_pose(&ed->doc.pose, ARM_UPPER, before.deg[ARM_UPPER].x, 0.0f, 0.0f);
     assert_string_equal(ed_undo_next_undo(&ed->undo), "turn lower_arm");
 
     /* Type exact angles; one past its limit is held at the limit. */
-    type_into_slider("X [-60, 180]##upper_arm.x", "42.5");
+    drive_type_into_slider("X [-60, 180]##upper_arm.x", "42.5");
     assert_pose(&ed->doc.pose, ARM_UPPER, 42.5f, 0.0f, 0.0f);
     assert_string_equal(ed_undo_next_undo(&ed->undo), "set upper_arm.x");
-    type_into_slider("X [0, 150]##lower_arm.x", "170");
+    drive_type_into_slider("X [0, 150]##lower_arm.x", "170");
     assert_float_near(ed->doc.pose.deg[ARM_LOWER].x, 150.0, 0.0);
 
     /* The start key, then a second pose as the end key (E on the keyboard). */
-    click_widget("Set start (S)");
+    drive_click_widget("Set start (S)");
     ArmPose want_start = {{{42.5f, 0, 0}, {150.0f, 15.0f, 0}, {0, 0, 0}}};
     assert_memory_equal(&ed->doc.attack.start, &want_start, sizeof want_start);
-    type_into_slider("X [-60, 180]##upper_arm.x", "100");
-    type_into_slider("X [0, 150]##lower_arm.x", "10");
-    key(GLFW_KEY_E, 0);
+    drive_type_into_slider("X [-60, 180]##upper_arm.x", "100");
+    drive_type_into_slider("X [0, 150]##lower_arm.x", "10");
+    drive_key(GLFW_KEY_E, 0);
     ArmPose want_end = {{{100.0f, 0, 0}, {10.0f, 15.0f, 0}, {0, 0, 0}}};
     assert_memory_equal(&ed->doc.attack.end, &want_end, sizeof want_end);
     assert_int_equal(ed->doc.key, ED_KEY_END);
@@ -303,11 +202,11 @@ static void test_author_an_attack(void **state)
     assert_int_equal(ed->stats.active_ticks, st.active_ticks);
 
     /* NLERP, by the panel and by N. */
-    click_widget("NLERP##interp");
+    drive_click_widget("NLERP##interp");
     assert_int_equal(ed->doc.attack.interp, INTERP_NLERP);
-    key(GLFW_KEY_N, 0);
+    drive_key(GLFW_KEY_N, 0);
     assert_int_equal(ed->doc.attack.interp, INTERP_SLERP);
-    key(GLFW_KEY_N, 0);
+    drive_key(GLFW_KEY_N, 0);
     assert_int_equal(ed->doc.attack.interp, INTERP_NLERP);
 
     /* Drag the blade tip: IK puts the tip where the cursor's ray meets the
@@ -319,12 +218,12 @@ static void test_author_an_attack(void **state)
     rig_blade(rig, world, &base, &tip);
     on_screen(tip, &x, &y);
     assert_int_equal(ed->hover, ED_PICK_TIP);
-    button(GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, 0);
+    drive_button(GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, 0);
     assert_int_equal(ed->drag, ED_DRAG_TIP);
     double tx = x - 40.0, ty = y + 30.0;
     for (int i = 1; i <= 5; i++)
-        move(x + (tx - x) * i / 5, y + (ty - y) * i / 5);
-    button(GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, 0);
+        drive_move(x + (tx - x) * i / 5, y + (ty - y) * i / 5);
+    drive_button(GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, 0);
     Vec3 f, r, u;
     Cam *cam = &ed->cam[ed->cam_kind];
     cam_basis(cam, &f, &r, &u);
@@ -346,22 +245,22 @@ static void test_author_an_attack(void **state)
 
     /* Undo takes the drag back; redo makes it again; undo once more. */
     ArmPose after_ik = ed->doc.pose;
-    key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
+    drive_key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
     assert_memory_equal(&ed->doc.pose, &before_ik, sizeof before_ik);
-    key(GLFW_KEY_Z, GLFW_MOD_CONTROL | GLFW_MOD_SHIFT);
+    drive_key(GLFW_KEY_Z, GLFW_MOD_CONTROL | GLFW_MOD_SHIFT);
     assert_memory_equal(&ed->doc.pose, &after_ik, sizeof after_ik);
-    key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
+    drive_key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
     assert_memory_equal(&ed->doc.pose, &before_ik, sizeof before_ik);
 
     /* Rename, and save to a file through the File panel. */
-    type_into_field("Name##name", "Test Cleave");
+    drive_type_into_field("Name##name", "Test Cleave");
     assert_string_equal(ed->doc.attack.name, "Test Cleave");
     char path[512];
     test_tmp_path(path, sizeof path, "editor_ui.json");
     remove(path);
-    type_into_field("File##path", path);
+    drive_type_into_field("File##path", path);
     assert_string_equal(ed->path_field, path);
-    click_widget("Save##file");
+    drive_click_widget("Save##file");
     Attack want = {"Test Cleave", INTERP_NLERP, want_start, want_end};
     Attack on_disk;
     if (attack_load_file(rig, path, &on_disk, &e))
@@ -371,7 +270,7 @@ static void test_author_an_attack(void **state)
     assert_false(ed_dirty(ed));
 
     /* Save to the server, shared; the verdict names the new id. */
-    click_widget("Save to server##server");
+    drive_click_widget("Save to server##server");
     if (!(ed->server_id > 0))
         fail_msg("not saved to the server: %s", ed->message);
     assert_non_null(strstr(ed->message, "server: saved #"));
@@ -382,11 +281,11 @@ static void test_author_an_attack(void **state)
     int64_t id = ed->server_id;
 
     /* Into the chain, and the chain into the loadout. */
-    click_widget("Add this attack##chain");
+    drive_click_widget("Add this attack##chain");
 
     assert_int_equal(ed->chain.count, 1);
     assert_int_equal(ed->chain.link[0].server_id, id);
-    click_widget("Save loadout##chain");
+    drive_click_widget("Save loadout##chain");
     assert_false(ed->message_error);
 
     /* What the server holds, asked by a client of its own. */
@@ -411,17 +310,17 @@ static void test_author_an_attack(void **state)
     /* The server goes away while editing: the save says so, the editor goes
      * offline and keeps working on files. */
     harness_kill(&t.h);
-    key(GLFW_KEY_S, GLFW_MOD_SHIFT); /* the start key back on the arm */
-    type_into_slider("Z [-45, 160]##upper_arm.z", "30");
-    key(GLFW_KEY_S, 0);
+    drive_key(GLFW_KEY_S, GLFW_MOD_SHIFT); /* the start key back on the arm */
+    drive_type_into_slider("Z [-45, 160]##upper_arm.z", "30");
+    drive_key(GLFW_KEY_S, 0);
     assert_float_near(ed->doc.attack.start.deg[ARM_UPPER].z, 30.0, 0.0);
-    click_widget("Save to server##server");
+    drive_click_widget("Save to server##server");
     assert_false(ed->server.online);
     assert_true(ed->message_error);
     assert_non_null(strstr(ed->server.status, "offline"));
     assert_non_null(strstr(ed->server.status, "working on files"));
     assert_non_null(strstr(ed->title, "offline"));
-    click_widget("Save##file");
+    drive_click_widget("Save##file");
     if (attack_load_file(rig, path, &on_disk, &e))
         fail_msg("the file saved offline: %s", e.msg);
     assert_same_attack(&on_disk, &ed->doc.attack);
@@ -430,7 +329,7 @@ static void test_author_an_attack(void **state)
     /* Back again: Connect, and the attack saved before is there. */
     if (harness_restart(&t.h, NULL))
         fail_msg("fightd did not restart");
-    click_widget("Connect##server");
+    drive_click_widget("Connect##server");
     assert_true(ed->server.online);
     assert_non_null(ed_server_find(&ed->server, id));
 
@@ -451,35 +350,35 @@ static void test_author_an_attack(void **state)
     const int sub = RULES_SWING_SUBSTEPS, half = active / 2;
     double s_mid = swing_s(&profile, half * sub);
     double tick = swing_s(&profile, (half + 1) * sub) - swing_s(&profile, (half - 1) * sub);
-    key(GLFW_KEY_SPACE, 0);
+    drive_key(GLFW_KEY_SPACE, 0);
     assert_true(ed->playing);
-    frames(startup + active / 2 - 2);
+    drive_frames(startup + active / 2 - 2);
     assert_int_equal(ed->phase, ED_PHASE_ACTIVE);
     assert_float_near(ed->blend, s_mid, tick + 1e-3);
-    frames(active - active / 2 + recovery / 2);
+    drive_frames(active - active / 2 + recovery / 2);
     assert_int_equal(ed->phase, ED_PHASE_RECOVERY);
-    key(GLFW_KEY_SPACE, 0);
+    drive_key(GLFW_KEY_SPACE, 0);
     assert_false(ed->playing);
-    click_widget("Slow##slow");
+    drive_click_widget("Slow##slow");
     assert_true(ed->slow);
-    key(GLFW_KEY_P, 0); /* back to the pose, so Space starts over */
+    drive_key(GLFW_KEY_P, 0); /* back to the pose, so Space starts over */
     assert_int_equal(ed->show, ED_SHOW_POSE);
-    key(GLFW_KEY_SPACE, 0);
-    frames(4 * (startup + active / 2) - 2);
+    drive_key(GLFW_KEY_SPACE, 0);
+    drive_frames(4 * (startup + active / 2) - 2);
     assert_int_equal(ed->phase, ED_PHASE_ACTIVE);
     assert_float_near(ed->blend, s_mid, tick + 1e-3);
-    key(GLFW_KEY_SPACE, 0);
-    click_widget("Slow##slow");
+    drive_key(GLFW_KEY_SPACE, 0);
+    drive_click_widget("Slow##slow");
 
     /* Quitting with unsaved changes asks first. */
-    type_into_field("Name##name", "Test Cleave 2");
+    drive_type_into_field("Name##name", "Test Cleave 2");
     win_set_should_close(&t.app.win, 1);
-    frames(2);
+    drive_frames(2);
     assert_true(ed->quit_dialog);
     assert_false(ed_done(ed));
-    click_widget("Cancel##quit");
+    drive_click_widget("Cancel##quit");
     assert_false(ed->quit_dialog);
-    click_widget("Save##file");
+    drive_click_widget("Save##file");
     win_set_should_close(&t.app.win, 1);
     frame();
     assert_true(ed_done(ed));
@@ -501,7 +400,7 @@ static void test_server_down(void **state)
     assert_non_null(strstr(ed->server.status, "working on files"));
     assert_true(ed->message_error);
     double x, y;
-    widget_centre("Connect##server", &x, &y);
+    drive_widget_centre("Connect##server", &x, &y);
     char path[512];
     test_tmp_path(path, sizeof path, "editor_offline.json");
     remove(path);

@@ -2,8 +2,13 @@
  * errors (exit 2), and the bad input it must refuse with a message naming
  * what is wrong (exit 1): no display, a display that is not there, a display
  * without OpenGL 3.3, a bad or missing attack file, no font, a PNG that
- * cannot be written. fight render writes the size asked for; the editor's
- * screenshot too; SIGTERM and SIGINT end the editor cleanly (exit 0). */
+ * cannot be written, an unknown or broken bot script, a file that is not a
+ * replay (with its offset), a keys file that is missing; a keys file with bad
+ * lines is named line by line and the match still opens. fight render writes
+ * the size asked for; the editor's, fight's and replay's screenshots too; a
+ * practice match played to its end writes its replay, which fight replay
+ * verifies; SIGTERM and SIGINT end the editor, a fight and a replay cleanly
+ * (exit 0). */
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
@@ -16,6 +21,7 @@
 
 #define FIGHT FIGHT_BIN_DIR "/fight"
 #define THRUST FIGHT_DATA_DIR "/attacks/thrust.json"
+#define REPLAY FIGHT_TEST_DATA_DIR "/replays/aggressive_counter_7.replay"
 
 static char out[8192], err[8192];
 
@@ -45,6 +51,15 @@ static void test_help(void **state)
     assert_non_null(strstr(out, "first-person"));
     expect(FIGHT " edit --help", 0, NULL);
     assert_non_null(strstr(out, "--as NAME"));
+    assert_non_null(strstr(out, "Fight"));
+    expect(FIGHT " fight --help", 0, NULL);
+    assert_non_null(strstr(out, "--bot NAME|FILE"));
+    assert_non_null(strstr(out, "keys.conf"));
+    expect(FIGHT " replay --help", 0, NULL);
+    assert_non_null(strstr(out, "--tick N"));
+    assert_non_null(strstr(out, "Shift+Left"));
+    expect(FIGHT " --help", 0, NULL);
+    assert_non_null(strstr(out, "fight replay FILE"));
 }
 
 static void test_usage_errors(void **state)
@@ -71,6 +86,21 @@ static void test_usage_errors(void **state)
     expect(FIGHT " edit a.json b.json", 2, "one ATTACK.json at a time");
     expect(FIGHT " edit --wat", 2, "unknown option \"--wat\"");
     expect(FIGHT " edit --server", 2, "--server needs a value");
+    expect(FIGHT " fight --rounds 4", 2, "--rounds: 4 is outside [1, 3]");
+    expect(FIGHT " fight --round-time 0", 2, "--round-time: 0 is outside [1, 99]");
+    expect(FIGHT " fight --health x", 2, "--health: \"x\" is not a whole number");
+    expect(FIGHT " fight --camera top", 2, "--camera \"top\" is not eyes, other or side");
+    expect(FIGHT " fight --mode weights", 2, "--mode \"weights\"");
+    expect(FIGHT " fight --bot", 2, "--bot needs a value");
+    expect(FIGHT " fight --wat", 2, "unknown option \"--wat\"");
+    expect(FIGHT " fight extra", 2, "unexpected argument \"extra\"");
+    expect(FIGHT " fight --attack a --attack b --attack c --attack d --attack e", 2,
+           "at most 4 --attack");
+    expect(FIGHT " replay", 2, "FILE is missing");
+    expect(FIGHT " replay a.replay b.replay", 2, "one FILE at a time");
+    expect(FIGHT " replay " REPLAY " --speed 3", 2, "--speed 3 is not 0.25, 0.5, 1, 2 or 4");
+    expect(FIGHT " replay " REPLAY " --tick -1", 2, "--tick: -1 is outside");
+    expect(FIGHT " replay " REPLAY " --wat", 2, "unknown option \"--wat\"");
 }
 
 static void test_render_writes_the_size(void **state)
@@ -98,6 +128,76 @@ static void test_render_writes_the_size(void **state)
     assert_int_equal(rt_png_size(png, &w, &h), 0);
     assert_int_equal(w, 640);
     assert_int_equal(h, 360);
+}
+
+/* fight fight's and fight replay's screenshots; a practice match played to
+ * its end by an autopilot writes its replay, and fight replay verifies it. */
+static void test_fight_and_replay_screenshots(void **state)
+{
+    (void)state;
+    char png[512], cfg[512], rp[512], cmd[2048];
+    test_tmp_path(png, sizeof png, "cli_fight.png");
+    test_tmp_path(cfg, sizeof cfg, "cli_fight_config");
+    test_tmp_path(rp, sizeof rp, "cli_fight.replay");
+    remove(png);
+    remove(rp);
+    snprintf(cmd, sizeof cmd,
+             "XDG_CONFIG_HOME=%s " FIGHT " fight --autopilot aggressive --bot chain-heavy "
+             "--rounds 1 --round-time 5 --seed 4 --replay-out %s --size 400x240 --frames 500 "
+             "--screenshot %s",
+             cfg, rp, png);
+    expect(cmd, 0, NULL);
+    int w = 0, h = 0;
+    assert_int_equal(rt_png_size(png, &w, &h), 0);
+    assert_int_equal(w, 400);
+    assert_int_equal(h, 240);
+    snprintf(cmd, sizeof cmd, FIGHT " replay %s --tick 10 --size 400x240 --screenshot %s", rp, png);
+    expect(cmd, 0, NULL);
+    assert_non_null(strstr(out, "300 ticks; verified: 5 checkpoints")); /* 5 s, by time */
+    assert_non_null(strstr(out, "tick 10 hash "));
+    /* A replay of another's making: the committed one. */
+    snprintf(cmd, sizeof cmd, FIGHT " replay " REPLAY " --paused --screenshot %s", png);
+    expect(cmd, 0, NULL);
+    assert_non_null(strstr(out, "743 ticks; verified: 12 checkpoints"));
+}
+
+static void test_bad_bots_replays_and_keys(void **state)
+{
+    (void)state;
+    char bad[512], cmd[2048], cfg[512], want[700];
+    test_tmp_path(cfg, sizeof cfg, "cli_keys_config");
+    expect(FIGHT " fight --bot nosuch --screenshot x.png", 1,
+           "no stock bot \"nosuch\" (the stock bots: aggressive, chain_heavy, counter, "
+           "defensive, random; or a .bot file)");
+    test_tmp_path(bad, sizeof bad, "cli_bad.bot");
+    test_write_file(bad, "# a bot\natack 1\n");
+    snprintf(cmd, sizeof cmd, FIGHT " fight --bot %s --screenshot x.png", bad);
+    snprintf(want, sizeof want, "%s:2: unknown statement \"atack\"", bad);
+    expect(cmd, 1, want);
+    snprintf(cmd, sizeof cmd, FIGHT " fight --autopilot %s --screenshot x.png", bad);
+    expect(cmd, 1, want);
+    expect(FIGHT " fight --attack /nonexistent/a.json --screenshot x.png", 1,
+           "/nonexistent/a.json");
+    expect(FIGHT " replay /nonexistent/x.replay", 1, "/nonexistent/x.replay");
+    test_tmp_path(bad, sizeof bad, "cli_junk.replay");
+    test_write_file(bad, "JUNK and more");
+    snprintf(cmd, sizeof cmd, FIGHT " replay %s", bad);
+    snprintf(want, sizeof want, "%s: replay: offset 0: not a replay", bad);
+    expect(cmd, 1, want);
+    /* --keys: must be there; its bad lines are named and the match opens. */
+    expect(FIGHT " fight --keys /nonexistent/keys.conf --screenshot x.png", 1,
+           "/nonexistent/keys.conf");
+    test_tmp_path(bad, sizeof bad, "cli_keys.conf");
+    test_write_file(bad, "attack1 q\nblock space\nguard z z\n");
+    char png[512];
+    test_tmp_path(png, sizeof png, "cli_keys.png");
+    snprintf(cmd, sizeof cmd, "XDG_CONFIG_HOME=%s " FIGHT " fight --keys %s --screenshot %s", cfg,
+             bad, png);
+    snprintf(want, sizeof want, "%s:2: \"block\" is not an action", bad);
+    expect(cmd, 0, want);
+    snprintf(want, sizeof want, "%s:3: guard: z is given twice", bad);
+    assert_non_null(strstr(err, want));
+    assert_non_null(strstr(err, "2 lines refused; the default keys stand for them"));
 }
 
 static void test_bad_attack_file(void **state)
@@ -158,8 +258,9 @@ static void test_no_font_no_file(void **state)
            "/nonexistent/dir/x.png: cannot write the PNG");
 }
 
-/* Starts the editor, signals it after a moment, and waits for its status. */
-static int signalled_exit(int sig)
+/* Starts fight with args, signals it after a moment, and waits for its
+ * status. */
+static int signalled_exit(int sig, const char *a1, const char *a2)
 {
     char cfg[512];
     test_tmp_path(cfg, sizeof cfg, "cli_signal_config");
@@ -170,7 +271,7 @@ static int signalled_exit(int sig)
         setenv("XDG_CONFIG_HOME", cfg, 1);
         freopen("/dev/null", "w", stdout);
         freopen("/dev/null", "w", stderr);
-        execl(FIGHT, "fight", "edit", (char *)NULL);
+        execl(FIGHT, "fight", a1, a2, (char *)NULL);
         _exit(127);
     }
     struct timespec pause = {1, 500 * 1000000L};
@@ -186,15 +287,17 @@ static int signalled_exit(int sig)
     }
     kill(pid, SIGKILL);
     waitpid(pid, NULL, 0);
-    fail_msg("fight edit did not end within 10 s of signal %d", sig);
+    fail_msg("fight %s did not end within 10 s of signal %d", a1, sig);
     return -1;
 }
 
 static void test_signals_end_it(void **state)
 {
     (void)state;
-    assert_int_equal(signalled_exit(SIGTERM), 0);
-    assert_int_equal(signalled_exit(SIGINT), 0);
+    assert_int_equal(signalled_exit(SIGTERM, "edit", NULL), 0);
+    assert_int_equal(signalled_exit(SIGINT, "edit", NULL), 0);
+    assert_int_equal(signalled_exit(SIGTERM, "fight", NULL), 0);
+    assert_int_equal(signalled_exit(SIGINT, "replay", REPLAY), 0);
 }
 
 int main(int argc, char **argv)
@@ -204,6 +307,8 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_help),
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_render_writes_the_size),
+        cmocka_unit_test(test_fight_and_replay_screenshots),
+        cmocka_unit_test(test_bad_bots_replays_and_keys),
         cmocka_unit_test(test_bad_attack_file),
         cmocka_unit_test(test_no_display),
         cmocka_unit_test(test_no_gl33),

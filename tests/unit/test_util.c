@@ -2,6 +2,7 @@
 #include "test_util.h"
 
 #include "mem.h"
+#include "replay.h"
 #include "script_file.h"
 
 #include <math.h>
@@ -116,6 +117,28 @@ void test_load_bot(const char *name, ScriptProgram *out)
     Err e;
     if (script_load_file(path, out, &e))
         fail_msg("%s", e.msg);
+}
+
+uint32_t test_replay_hashes(const char *path, uint64_t *hash)
+{
+    size_t len;
+    char *text = test_file_text(path, &len);
+    static Replay r; /* large; tests run one at a time */
+    static MatchSetup s;
+    Rig rig;
+    Err e;
+    test_load_rig(&rig);
+    if (replay_decode((const uint8_t *)text, len, &r, &e) || replay_setup(&r, &rig, &s, &e))
+        fail_msg("%s: %s", path, e.msg);
+    mem_free(text);
+    MatchState st;
+    match_start(&s, &st);
+    hash[0] = match_hash(&st);
+    for (uint32_t k = 0; k < r.ticks; k++) {
+        match_step(&s, &st, r.input[k], NULL);
+        hash[k + 1] = match_hash(&st);
+    }
+    return r.ticks;
 }
 
 const char *test_tmp_path(char *buf, size_t size, const char *name)

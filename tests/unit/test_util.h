@@ -54,6 +54,11 @@ void test_load_stock(const Rig *rig, const char *file, Attack *out);
 /* Compiles the stock bot script data/bots/NAME.bot or fails the test. */
 void test_load_bot(const char *name, ScriptProgram *out);
 
+/* Re-simulates the replay file at path: hash[t] gets match_hash after t
+ * ticks (room for MATCH_MAX_TICKS + 1); returns its ticks. Fails the test on
+ * a bad file. */
+uint32_t test_replay_hashes(const char *path, uint64_t *hash);
+
 /* A path under the test's scratch folder (build/tests/tmp), unique per name. */
 const char *test_tmp_path(char *buf, size_t size, const char *name);
 /* A whole file, zero-terminated (its length in *len unless NULL), mem_alloc'd
