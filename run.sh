@@ -104,8 +104,9 @@ cmd_play() {
     step configure "configure build/ (gcc, strict warnings)" configure build -DFIGHT_WERROR=ON
     step build "build build/" cmake --build build -j "$JOBS"
     if [ -x build/bin/fight ]; then
-        # The attack editor on a stock attack, working on files. (Fights
-        # against a local server come with the fight mode.)
+        # The attack editor on a stock attack, working on files; its "Fight a
+        # bot" (F5) opens a practice match against a local bot and comes back.
+        # (Fights on a local server come with the network.)
         exec build/bin/fight edit
     fi
     say "the game client (fight) was not built (FIGHT_BUILD_CLIENT is off); the"

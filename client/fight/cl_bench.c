@@ -12,11 +12,11 @@
  *                          bots (an autopilot plays the player), both fighters
  *                          in first person, the HUD with the frame data panel,
  *                          the hitbox overlay on; --frames frames per run
- *   press_ms R T           a practice match against a bot that never attacks:
- *                          slot 1 pressed (a synthetic left click through
- *                          win_push) every 90 frames, and the time from the
- *                          frame that read it to the first frame that shows
- *                          the attack (the room's FmLatency)
+ *   press_ms R T           a practice match against the defensive bot: slot 1
+ *                          pressed (a synthetic left click through win_push)
+ *                          45 frames after the fighter is idle again, and the
+ *                          time from the frame that read it to the first frame
+ *                          that shows the attack (the room's FmLatency)
  *   gpu_lbs_ms R T         one GPU skinning pass of --vertices vertices
  *   gpu_dqs_ms R T         (transform feedback into a buffer, glFinish)
  *   cpu_lbs_ms R T         common/skin.h's best path on the same skin and
@@ -169,14 +169,19 @@ static int bench_fight(ClApp *app, const ClRun *run, const BenchArgs *a, Err *e)
             break;
         printf("fight_fps %d %.3f\n", r, bench_room_frames(&room, a->frames, &last));
     }
-    /* From a press to the screen: against a bot that never attacks. */
+    /* From a press to the screen: against a bot that mostly guards. */
     p.autopilot = NULL;
     p.bot = "defensive";
     if (!rc)
         rc = cl_room_practice(&room, &p, e);
     int measured = 0;
-    for (int i = 0; !rc && measured < a->runs && i < 90 * (a->runs + 4) && !*run->stop; i++) {
-        if (i % 90 == 45) {
+    int wait = 45;
+    for (int i = 0; !rc && measured < a->runs && i < 200 * (a->runs + 4) && !*run->stop; i++) {
+        /* A press a while after the fighter is idle again: one that acts. */
+        const Fighter *me = &room.fm->show.fighter[0].fighter;
+        wait = me->state == FIGHTER_IDLE ? wait - 1 : 45;
+        if (wait == 0) {
+            wait = 45;
             WinEvent ev = {
                 .type = WIN_EV_BUTTON, .key = GLFW_MOUSE_BUTTON_LEFT, .action = GLFW_PRESS};
             win_push(&app->win, &ev);

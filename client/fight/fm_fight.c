@@ -16,6 +16,7 @@
 
 #define FM_FLASH_TICKS 18        /* a zone hit stays red this long (0.3 s of play) */
 #define FM_LATENCY_GIVE_UP_S 1.0 /* a press that did nothing by then is not measured */
+#define FM_LATENCY_TICKS 3       /* nor one that has not shown within this many ticks shown */
 #define FM_SIDE_DISTANCE_M 3.4f
 
 static const float fm_body_color[MATCH_FIGHTERS][4] = {{0.42f, 0.40f, 0.38f, 1.0f},
@@ -64,7 +65,7 @@ int fm_init(Fm *fm, FmSource *src, const FmDesc *desc, Err *e)
         fm->replay = (RpReplay *)src;
     fm->hitboxes = desc->hitboxes;
     fm->frames_panel = desc->training;
-    fm->camera = desc->camera;
+    fm->camera = (int)desc->camera;
     fm->latency.last_ms = -1.0;
     snprintf(fm->save_path, sizeof fm->save_path, "%s",
              desc->replay_out ? desc->replay_out : "practice.replay");
@@ -202,14 +203,16 @@ static void fm_toggle(Fm *fm, int action)
     }
 }
 
-/* The latency probe: a slot pressed while none is being measured. */
+/* The latency probe: a slot pressed. A press that has not shown by then did
+ * nothing at once (the fighter was busy, or it queued a link for later), and
+ * the next press is measured instead. */
 static void fm_latency_press(Fm *fm, int action)
 {
-    if (action < FM_ACT_ATTACK1 || action > FM_ACT_ATTACK4 || fm->latency.pending ||
-        fm->src->me < 0)
+    if (action < FM_ACT_ATTACK1 || action > FM_ACT_ATTACK4 || fm->src->me < 0)
         return;
     fm->latency.pending = 1;
     fm->latency.press_s = fm->now_s;
+    fm->latency.press_tick = fm->show.state.tick;
     fm->latency.attacks = fm->show.fighter[fm->src->me].fighter.attacks;
 }
 
@@ -453,8 +456,9 @@ static void fm_measure(Fm *fm)
         l->sum_ms += l->last_ms;
         l->count++;
         l->pending = 0;
-    } else if (fm->now_s - l->press_s > FM_LATENCY_GIVE_UP_S) {
-        l->pending = 0; /* a press the fighter could not take */
+    } else if (fm->show.state.tick > l->press_tick + FM_LATENCY_TICKS ||
+               fm->now_s - l->press_s > FM_LATENCY_GIVE_UP_S) {
+        l->pending = 0; /* a press that did nothing at once */
     }
 }
 

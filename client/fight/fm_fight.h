@@ -60,9 +60,10 @@ typedef struct FmLogLine {
 /* From a key press to the first frame that shows what it did. */
 typedef struct FmLatency {
     int pending;
-    double press_s; /* the room time of the frame that read the press */
-    int attacks;    /* the player's attack count before it */
-    double last_ms; /* the last one measured, or < 0 */
+    double press_s;      /* the room time of the frame that read the press */
+    uint32_t press_tick; /* the tick shown then */
+    int attacks;         /* the player's attack count before it */
+    double last_ms;      /* the last one measured, or < 0 */
     int count;
     double sum_ms;
 } FmLatency;

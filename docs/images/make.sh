@@ -1,6 +1,7 @@
 #!/bin/sh
 # docs/images/make.sh: the README's pictures, drawn by `fight render` from the
-# stock attacks, and one screenshot of the editor. After a build:
+# stock attacks, and screenshots of the editor, fight mode and replay mode.
+# After a build:
 #
 #   docs/images/make.sh [BUILD_DIR]     (default: build)
 #
@@ -42,10 +43,21 @@ render first-person.png horizontal_slash.json --blend 0.5 --size 480x270 --camer
     --opponent --trail
 
 # The editor itself, without the new player's guide (a config that says it
-# was dismissed).
+# was dismissed); fight mode and replay mode use the same config (no keys.conf).
 config=$(mktemp -d)
 mkdir -p "$config/fight"
 printf 'guide_dismissed 1\n' > "$config/fight/fight.conf"
 XDG_CONFIG_HOME=$config "$fight" edit --size 1280x720 --screenshot "$here/editor.png" 2>/dev/null
-rm -rf "$config"
 echo "make.sh: editor.png"
+
+# Fight mode: a practice match of two bots (an autopilot plays the player)
+# seen from the player's eyes a second in, the HUD, the frame data and the
+# hitbox overlay on; and replay mode on the committed replay, from the side,
+# at its first parry.
+XDG_CONFIG_HOME=$config "$fight" fight --autopilot chain_heavy --seed 3 --hitboxes \
+    --training --frames 60 --size 1280x720 --screenshot "$here/fight.png" 2>/dev/null
+echo "make.sh: fight.png"
+"$fight" replay "$root/tests/data/replays/aggressive_counter_7.replay" --tick 252 --hitboxes \
+    --training --camera side --size 1280x720 --screenshot "$here/replay.png" >/dev/null
+echo "make.sh: replay.png"
+rm -rf "$config"

@@ -334,12 +334,16 @@ static void test_the_key_file(void **state)
     press(GLFW_KEY_J, 0);
     drive_frames(3);
     assert_int_equal(m->st.fighter[0].attacks, 0);
-    /* Q is. */
+    /* Q is. The room's probe times it: the tick of the frame that read it
+     * is drawn one frame later (the room draws one tick behind). */
+    assert_int_equal(fm->latency.count, 0);
     press(GLFW_KEY_Q, 1);
     press(GLFW_KEY_Q, 0);
     drive_frames(2);
     assert_int_equal(m->st.fighter[0].attacks, 1);
     assert_int_equal(m->st.fighter[0].slot, 0);
+    assert_int_equal(fm->latency.count, 1);
+    assert_float_near(fm->latency.last_ms, 1000.0 / 60.0, 0.01);
     /* The guard kept its default, Space. */
     while (m->st.fighter[0].state != FIGHTER_IDLE)
         drive_frames(1);
