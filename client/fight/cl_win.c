@@ -96,6 +96,12 @@ static void win_on_scroll(GLFWwindow *g, double x, double y)
     win_push(win_of(g), &ev);
 }
 
+static void win_on_focus(GLFWwindow *g, int focused)
+{
+    WinEvent ev = {.type = WIN_EV_FOCUS, .action = focused ? 1 : 0};
+    win_push(win_of(g), &ev);
+}
+
 static void win_refresh_sizes(Win *w)
 {
     glfwGetWindowSize(w->glfw, &w->width, &w->height);
@@ -200,6 +206,7 @@ int win_open(Win *w, const WinDesc *desc, Err *e)
     glfwSetMouseButtonCallback(w->glfw, win_on_button);
     glfwSetCursorPosCallback(w->glfw, win_on_move);
     glfwSetScrollCallback(w->glfw, win_on_scroll);
+    glfwSetWindowFocusCallback(w->glfw, win_on_focus);
     win_refresh_sizes(w);
     double x = 0.0, y = 0.0;
     glfwGetCursorPos(w->glfw, &x, &y);

@@ -34,7 +34,8 @@ typedef enum WinEventType {
     WIN_EV_CHAR,    /* codepoint: text input */
     WIN_EV_BUTTON,  /* key = button (GLFW_MOUSE_BUTTON_*), action, mods */
     WIN_EV_MOVE,    /* x, y: the cursor, window units */
-    WIN_EV_SCROLL   /* x, y: offsets */
+    WIN_EV_SCROLL,  /* x, y: offsets */
+    WIN_EV_FOCUS    /* action: 1 the window got the keyboard, 0 it lost it */
 } WinEventType;
 
 typedef struct WinEvent {

@@ -264,7 +264,8 @@ void ed_view_input(Ed *ed, const WinEvent *events, int count, int ui_mouse, int 
             if (!ui_mouse && !modal)
                 cam_zoom(ed_cam(ed), powf(0.9f, (float)ev->y));
             break;
-        case WIN_EV_CHAR: break;
+        case WIN_EV_CHAR:
+        case WIN_EV_FOCUS: break;
         }
     }
     ed->hover = ed->drag == ED_DRAG_NONE && !ui_mouse

@@ -222,6 +222,15 @@ static void fm_input(Fm *fm, const WinEvent *ev, int count, int ui_mouse, int ui
     for (int i = 0; i < count; i++) {
         const WinEvent *v = &ev[i];
         int code = 0;
+        if (v->type == WIN_EV_FOCUS && !v->action) {
+            /* The keys let go elsewhere will not come back up here: nothing
+             * is held any more, and a practice match waits in its menu. */
+            fm_input_release(&fm->input);
+            if (fm->local && !fm->menu_open && fm->show.state.phase != MATCH_OVER)
+                fm_menu(fm, 1);
+            playing = 0;
+            continue;
+        }
         if (v->type == WIN_EV_KEY && v->action != GLFW_REPEAT) {
             if (ui_keys)
                 continue;

@@ -288,6 +288,14 @@ static void fm_hud_banners(Fm *fm, float w, float h)
     char text[64], small[96];
     if (fm->menu_open && fm->local) {
         fm_banner(w, h, "Paused", NULL);
+    } else if (st->phase == MATCH_OVER && fm->replay) {
+        if (st->winner < 0)
+            snprintf(text, sizeof text, "A draw");
+        else
+            snprintf(text, sizeof text, "%s wins", fm_name(fm, st->winner));
+        snprintf(small, sizeof small, "%d - %d in rounds", st->fighter[0].rounds_won,
+                 st->fighter[1].rounds_won);
+        fm_banner(w, h, text, small);
     } else if (st->phase == MATCH_FIGHT && st->phase_tick < RULES_TICK_HZ) {
         snprintf(text, sizeof text, "Round %d", st->round + 1);
         fm_banner(w, h, text, st->phase_tick < RULES_TICK_HZ / 2 ? NULL : "Fight!");

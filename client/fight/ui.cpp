@@ -120,7 +120,8 @@ void ui_input(const WinEvent *events, int count)
             if (ev->key >= 0 && ev->key < WIN_BUTTONS && ev->action == GLFW_PRESS)
                 ui.pressed[ev->key] = 1;
             break;
-        case WIN_EV_MOVE: break;
+        case WIN_EV_MOVE:
+        case WIN_EV_FOCUS: break;
         }
     }
 }

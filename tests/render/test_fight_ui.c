@@ -9,7 +9,8 @@
  *    chain indicator says a link is open): every input byte the simulation
  *    got is the one the keys made, the outcome is the same inputs re-simulated
  *    headless with the same bot, and the end screen saves a replay that
- *    verifies; then a rematch, the pause menu (the clock stops), and quit.
+ *    verifies; then a rematch, the pause menu (the clock stops), the window
+ *    losing the keyboard (nothing stays held, the match pauses), and quit.
  *  - The editor's "Fight a bot" button and F5: the editor's attack, or its
  *    chain, is the player's loadout; "Back to the editor" returns to it as it
  *    was.
@@ -257,6 +258,18 @@ static void test_a_whole_match(void **state)
     assert_false(fm->menu_open);
     drive_frames(5);
     assert_true(m->st.tick > at);
+    /* The window loses the keyboard while W is held: nothing stays held, and
+     * the match waits in its menu. */
+    press(GLFW_KEY_W, 1);
+    drive_frames(1);
+    assert_true(fm_input_byte(&fm->input) & INPUT_FORWARD);
+    drive_push((WinEvent){.type = WIN_EV_FOCUS, .action = 0});
+    drive_frames(1);
+    assert_int_equal(fm_input_byte(&fm->input), 0);
+    assert_true(fm->menu_open);
+    drive_push((WinEvent){.type = WIN_EV_FOCUS, .action = 1});
+    drive_click_widget("Resume##menu");
+    assert_false(fm->menu_open);
     /* Quit from the menu ends the room (there is no editor behind it). */
     drive_key(GLFW_KEY_ESCAPE, 0);
     drive_click_widget("Quit##menu");
