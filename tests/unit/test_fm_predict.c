@@ -19,11 +19,14 @@
  *  - most ticks are predicted right under 100 ms of round trip;
  *  - the smoothing: a correction never moves the drawn fighter at the moment
  *    it arrives, the offset decays as exp(-t / tau), and no frame moves the
- *    drawn blade tip by much more than the prediction itself moved it.
+ *    drawn blade tip by much more than the prediction itself moved it;
+ *  - the opponent's side, FmTimeline: snapshots at jittered times drawn
+ *    between the two around a moment, held at both ends.
  */
 #include "test_util.h"
 
 #include "fm_predict.h"
+#include "input.h"
 #include "replay.h"
 
 #define HISTORY 8 /* inputs per packet, as PROTO_INPUT_HISTORY */
@@ -363,9 +366,66 @@ static void test_jitter_and_late_inputs(void **state)
     run_case(&d);
 }
 
+/* The opponent's side: snapshots kept with their irregular arrival times
+ * and drawn between the two around a moment (now minus the interpolation
+ * delay), held at both ends, across the ring's wrap. */
+static void test_timeline(void **state)
+{
+    (void)state;
+    Rig rig;
+    test_load_rig(&rig);
+    Loadout lo[2];
+    test_stock_loadout(&rig, &lo[0], 0);
+    test_stock_loadout(&rig, &lo[1], 1);
+    static MatchSetup setup;
+    Err e;
+    if (match_setup(&setup, &rig, lo, NULL, &e))
+        fail_msg("%s", e.msg);
+    static FmTimeline tl;
+    fm_timeline_reset(&tl);
+    const MatchState *from, *to;
+    float alpha;
+    assert_int_equal(fm_timeline_sample(&tl, 1.0, &from, &to, &alpha), ERR_STATE);
+    assert_null(fm_timeline_newest(&tl));
+    MatchState st;
+    match_start(&setup, &st);
+    TestRng rng;
+    test_rng_seed(&rng, 77);
+    double at[200];
+    uint8_t in[2] = {INPUT_FORWARD, INPUT_SLOT2};
+    for (int i = 0; i < 200; i++) {
+        match_step(&setup, &st, in, NULL);
+        /* 16.7 ms apart on average, jittered by up to 10 ms */
+        at[i] = (i ? at[i - 1] : 0.0) + 0.0167 + (double)test_rng_float(&rng, -0.005f, 0.005f);
+        fm_timeline_push(&tl, &st, at[i]);
+    }
+    assert_int_equal(tl.count, FM_TIMELINE_TICKS);
+    assert_int_equal(fm_timeline_newest(&tl)->tick, 200);
+    int oldest = 200 - FM_TIMELINE_TICKS;
+    /* Before the oldest kept, after the newest: held there. */
+    assert_int_equal(fm_timeline_sample(&tl, 0.0, &from, &to, &alpha), ERR_OK);
+    assert_true(from == to && from->tick == (uint32_t)oldest + 1 && alpha == 0.0f);
+    fm_timeline_sample(&tl, at[199] + 1.0, &from, &to, &alpha);
+    assert_true(from == to && from->tick == 200 && alpha == 1.0f);
+    /* Between: the two around it, alpha its share of their gap. */
+    for (int i = oldest + 1; i < 199; i++) {
+        double t = at[i] + 0.3 * (at[i + 1] - at[i]);
+        fm_timeline_sample(&tl, t, &from, &to, &alpha);
+        assert_int_equal(from->tick, i + 1);
+        assert_int_equal(to->tick, i + 2);
+        assert_float_near(alpha, 0.3, 1e-4);
+        FmFighterView v;
+        fm_view_fighter(&setup, from, to, alpha, 1, &v);
+        float z0 = (float)from->fighter[1].z_mm * 0.001f, z1 = (float)to->fighter[1].z_mm * 0.001f;
+        assert_float_near(v.z_m, z0 + 0.3f * (z1 - z0), 1e-4);
+        assert_int_equal(v.fighter.state, from->fighter[1].state); /* the nearer tick */
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_timeline),
         cmocka_unit_test(test_no_latency),
         cmocka_unit_test(test_100ms_with_loss),
         cmocka_unit_test(test_jitter_and_late_inputs),
