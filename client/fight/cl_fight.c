@@ -127,7 +127,7 @@ static int fight_open_practice(ClRoom *room, void *what, Err *e)
 
 static int fight_run(const ClRun *run, int argc, char **argv)
 {
-    static PracticeArgs pa; /* a Loadout is large for a stack frame: once per run */
+    PracticeArgs pa;
     memset(&pa, 0, sizeof pa);
     FightArgs a = {.frames = 3, .width = 1280, .height = 720};
     for (int i = 0; i < argc; i++) {
