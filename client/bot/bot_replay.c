@@ -12,7 +12,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 /* ---- replay ---- */
 
@@ -118,22 +117,9 @@ const BotCommand bot_cmd_verify = {
 
 static void bot_print_match(const ProtoMatchInfo *m)
 {
-    char when[32] = "?";
-    time_t t = (time_t)m->started_at;
-    struct tm tm;
-    if (gmtime_r(&t, &tm))
-        strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
-    char result[200];
-    if (m->live) {
-        snprintf(result, sizeof result, "live (%u watching)", m->spectators);
-    } else {
-        int won[MATCH_FIGHTERS] = {m->result.rounds_won[0], m->result.rounds_won[1]};
-        const char *names[MATCH_FIGHTERS] = {m->name[0], m->name[1]};
-        replay_result_text(m->result.winner, won, names, result, sizeof result);
-        size_t used = strlen(result);
-        snprintf(result + used, sizeof result - used, " (%s)",
-                 replay_outcome_name(m->result.outcome));
-    }
+    char when[32], result[200];
+    cl_match_info_when(m, when, sizeof when);
+    cl_match_info_result(m, result, sizeof result);
     printf("%llu\t%s\t%s\t%s\t%u\t%s\t%016llx\n", (unsigned long long)m->match_id, m->name[0],
            m->name[1], result, m->ticks, when, (unsigned long long)m->final_hash);
 }

@@ -4,6 +4,7 @@
 #include "cl_match.h"
 
 #include "cl_net.h"
+#include "replay_text.h"
 #include "rig_file.h"
 
 #include <math.h>
@@ -312,4 +313,28 @@ void cl_match_reply(ClNet *c, const ProtoMsg *msg)
     m->errors++;
     if (m->phase == CL_MATCH_QUEUED)
         m->phase = CL_MATCH_NONE;
+}
+
+void cl_match_info_result(const ProtoMatchInfo *m, char *out, size_t cap)
+{
+    if (m->live) {
+        snprintf(out, cap, "live (%u watching)", m->spectators);
+        return;
+    }
+    int won[MATCH_FIGHTERS] = {m->result.rounds_won[0], m->result.rounds_won[1]};
+    const char *names[MATCH_FIGHTERS] = {m->name[0], m->name[1]};
+    replay_result_text(m->result.winner, won, names, out, cap);
+    size_t used = strlen(out);
+    if (used < cap)
+        snprintf(out + used, cap - used, " (%s)", replay_outcome_name(m->result.outcome));
+}
+
+void cl_match_info_when(const ProtoMatchInfo *m, char *out, size_t cap)
+{
+    time_t t = (time_t)m->started_at;
+    struct tm tm;
+    if (cap == 0)
+        return;
+    if (!gmtime_r(&t, &tm) || strftime(out, cap, "%Y-%m-%dT%H:%M:%SZ", &tm) == 0)
+        snprintf(out, cap, "?");
 }

@@ -128,6 +128,12 @@ int cl_match_input(struct ClNet *c, uint32_t tick, uint8_t bits, Err *e);
  * snapshot never came (0 .. 1). */
 double cl_match_loss(const struct ClNet *c);
 
+/* A match list's entry (cl_match_list) in words, as fight-bot matches and
+ * fight's lists print it: its result ("live (2 watching)", "alice wins 2-1
+ * (finished)") and when it started ("2026-12-24T19:50:19Z", UTC). */
+void cl_match_info_result(const ProtoMatchInfo *m, char *out, size_t cap);
+void cl_match_info_when(const ProtoMatchInfo *m, char *out, size_t cap);
+
 /* cl_net.c's hooks: a match message arrived (match_start, snapshot,
  * match_end, or an error about the match), and a reply to the session's own
  * request. Not for callers. */
