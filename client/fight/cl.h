@@ -2,7 +2,10 @@
  *
  *   fight [edit] [ATTACK.json] [--server HOST:PORT] [--as NAME]   the editor
  *   fight fight [--bot NAME] [--attack FILE]... ...                 a practice match
+ *   fight fight --server HOST:PORT [--bot NAME | --queue]          a match on a server
  *   fight replay FILE [--tick N] ...                                a replay
+ *   fight replay --server HOST:PORT MATCH_ID                        a stored match's
+ *   fight watch [MATCH_ID] --server HOST:PORT                       spectate
  *   fight render --attack FILE --blend T ... --out FILE.png         headless picture
  *   fight bench [...]                                               fight-bench's probe
  *
@@ -32,6 +35,7 @@ typedef struct ClCommand {
 extern const ClCommand cl_cmd_edit;
 extern const ClCommand cl_cmd_fight;
 extern const ClCommand cl_cmd_replay;
+extern const ClCommand cl_cmd_watch;
 extern const ClCommand cl_cmd_render;
 extern const ClCommand cl_cmd_bench;
 

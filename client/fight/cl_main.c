@@ -16,8 +16,8 @@ static void cl_on_signal(int sig)
     cl_stop = 1;
 }
 
-static const ClCommand *const cl_commands[] = {&cl_cmd_edit, &cl_cmd_fight, &cl_cmd_replay,
-                                               &cl_cmd_render, &cl_cmd_bench};
+static const ClCommand *const cl_commands[] = {&cl_cmd_edit,   &cl_cmd_fight,  &cl_cmd_replay,
+                                               &cl_cmd_watch,  &cl_cmd_render, &cl_cmd_bench};
 #define CL_COMMAND_COUNT (sizeof cl_commands / sizeof cl_commands[0])
 
 static void cl_usage(FILE *out)
@@ -25,7 +25,10 @@ static void cl_usage(FILE *out)
     fprintf(out,
             "usage: fight [edit] [ATTACK.json] [--server HOST:PORT] [--as NAME]\n"
             "       fight fight [--bot NAME] [--attack FILE]... [options]\n"
+            "       fight fight --server HOST:PORT [--bot NAME | --queue]\n"
             "       fight replay FILE [--tick N] [options]\n"
+            "       fight replay --server HOST:PORT MATCH_ID | --list mine|recent\n"
+            "       fight watch [MATCH_ID] --server HOST:PORT\n"
             "       fight render --attack FILE --blend T --out FILE.png [options]\n"
             "       fight COMMAND --help\n\n"
             "Fight's game client. With no command it opens the attack editor (on ATTACK.json,\n"

@@ -97,18 +97,53 @@ int cl_room_practice(ClRoom *room, const ClPractice *p, Err *e)
     return cl_room_open(room, &m->src, &p->fight, e);
 }
 
-int cl_room_replay(ClRoom *room, const char *path, const FmDesc *desc, Err *e)
+int cl_room_net(ClRoom *room, const FmNetDesc *net, const FmDesc *desc, Err *e)
+{
+    cl_room_close_fight(room);
+    FmNet *m = mem_calloc(1, sizeof *m);
+    if (!m) {
+        if (net->own_net) {
+            cl_close(net->net);
+            mem_free(net->net);
+        }
+        return err_set(e, ERR_NOMEM, "out of memory for the match");
+    }
+    FmNetDesc d = *net;
+    d.rig = &room->app->rig;
+    int rc = fm_net_open(m, &d, e);
+    if (rc) {
+        mem_free(m);
+        return rc;
+    }
+    return cl_room_open(room, &m->src, desc, e);
+}
+
+/* A replay from a file (path) or from memory (blob, named name). */
+static int cl_room_open_replay(ClRoom *room, const char *path, const uint8_t *blob, size_t len,
+                               const char *name, const FmDesc *desc, Err *e)
 {
     cl_room_close_fight(room);
     RpReplay *rp = mem_calloc(1, sizeof *rp);
     if (!rp)
         return err_set(e, ERR_NOMEM, "out of memory for the replay");
-    int rc = rp_open_file(rp, &room->app->rig, path, e);
+    int rc = path ? rp_open_file(rp, &room->app->rig, path, e)
+                  : rp_open(rp, &room->app->rig, blob, len, name, e);
     if (rc) {
         mem_free(rp);
         return rc;
     }
     return cl_room_open(room, &rp->src, desc, e);
+}
+
+int cl_room_replay(ClRoom *room, const char *path, const FmDesc *desc, Err *e)
+{
+    return cl_room_open_replay(room, path, NULL, 0, NULL, desc, e);
+}
+
+int cl_room_replay_blob(ClRoom *room, const uint8_t *blob, size_t len, const char *name,
+                        const FmDesc *desc, Err *e)
+{
+    return cl_room_open_replay(room, NULL, blob, len, name, desc, e);
 }
 
 /* The editor's Fight button: its loadout against the bot it chose. */

@@ -39,8 +39,13 @@ void cl_room_init(ClRoom *room, ClApp *app, Ed *ed);
 int cl_room_open(ClRoom *room, FmSource *src, const FmDesc *desc, Err *e);
 /* Opens a practice match (the bot compiled, the match set up). */
 int cl_room_practice(ClRoom *room, const ClPractice *p, Err *e);
-/* Opens a replay file. */
+/* Opens a match on a server (fm_net.h; desc->net owned when desc->own_net). */
+int cl_room_net(ClRoom *room, const FmNetDesc *net, const FmDesc *desc, Err *e);
+/* Opens a replay file, or a replay blob (a match fetched from a server; name
+ * names it in messages and the title). */
 int cl_room_replay(ClRoom *room, const char *path, const FmDesc *desc, Err *e);
+int cl_room_replay_blob(ClRoom *room, const uint8_t *blob, size_t len, const char *name,
+                        const FmDesc *desc, Err *e);
 /* One frame of the room the window is in (and a move to another when asked). */
 void cl_room_frame(ClRoom *room, float dt);
 int cl_room_done(const ClRoom *room);

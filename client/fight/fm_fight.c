@@ -63,6 +63,8 @@ int fm_init(Fm *fm, FmSource *src, const FmDesc *desc, Err *e)
         fm->local = (FmLocal *)src;
     else if (strcmp(src->ops->kind, "replay") == 0)
         fm->replay = (RpReplay *)src;
+    else if (strcmp(src->ops->kind, "network") == 0)
+        fm->net = (FmNet *)src;
     fm->hitboxes = desc->hitboxes;
     fm->frames_panel = desc->training;
     fm->camera = (int)desc->camera;
@@ -96,6 +98,7 @@ void fm_shutdown(Fm *fm)
     fm->src = NULL;
     fm->local = NULL;
     fm->replay = NULL;
+    fm->net = NULL;
 }
 
 void fm_menu(Fm *fm, int open)
@@ -119,7 +122,7 @@ int fm_rematch(Fm *fm, Err *e)
     fm->log_count = 0;
     memset(fm->startup_seen, 0, sizeof fm->startup_seen);
     fm_input_release(&fm->input);
-    fm_say(fm, 0, "rematch: the same bot, another seed");
+    fm_say(fm, 0, "%s", fm->net ? "rematch: queued again" : "rematch: the same bot, another seed");
     return ERR_OK;
 }
 

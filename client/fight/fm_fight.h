@@ -1,6 +1,6 @@
 /* fm_fight: the fight room, fight mode and replay mode in one window, around
  * a source of states (fm_source.h): a practice match against a bot, a replay,
- * and later a match on a server.
+ * or a match on a server (fought or watched).
  *
  *   fm_fight.c  the room: its frame (the player's keys to the source, the
  *               source's ticks to the screen), the cameras, the scene (both
@@ -30,6 +30,7 @@
 #include "cl_win.h"
 #include "fm_keys.h"
 #include "fm_local.h"
+#include "fm_net.h"
 #include "fm_rules.h"
 #include "r_scene.h"
 #include "rp_replay.h"
@@ -86,6 +87,7 @@ typedef struct Fm {
     FmSource *src;    /* owned: closed and freed by fm_shutdown */
     FmLocal *local;   /* src, when it is a practice match */
     RpReplay *replay; /* src, when it is a replay */
+    FmNet *net;       /* src, when it is a match on a server */
     FmDesc desc;
     FmKeys keys;
     FmInput input;

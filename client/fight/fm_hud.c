@@ -353,6 +353,9 @@ static void fm_hud_menu(Fm *fm, float w, float h)
         fm_keys_describe(&fm->keys, FM_ACT_MENU, menu, sizeof menu);
         if (fm->local)
             ui_text("The match is paused. %s resumes.", menu);
+        else if (fm->net && fm->net->state == FM_NET_LIVE)
+            ui_text("The match goes on while this is open (%s closes it); leaving concedes.",
+                    menu);
         if (ui_button("Resume##menu"))
             fm_menu(fm, 0);
         if (fm->src->ops->rematch) {
@@ -409,8 +412,11 @@ static void fm_hud_end(Fm *fm, float w, float h)
                     mr->winner < 0 ? "a draw" : fm_name(fm, mr->winner), match_end_name(mr->reason),
                     (unsigned)mr->tick, mr->health[me], mr->health[1 - me]);
         }
+        if (fm->net)
+            ui_text_wrapped("server: %s", fm->net->end.text);
         if (fm->src->match_id[0])
-            ui_text("match id %s", fm->src->match_id);
+            ui_text("match id %s%s", fm->src->match_id,
+                    fm->net && fm->net->end.stored ? " (stored: replay mode lists it)" : "");
         else
             ui_text_color(0.7f, 0.7f, 0.7f, "a local match: no match id, nothing stored");
         ui_text("final hash %016llx", (unsigned long long)match_hash(st));
@@ -486,6 +492,23 @@ static void fm_hud_replay(Fm *fm, float w, float h)
     ui_end();
 }
 
+/* The source's status: waiting for the server, a forfeit, a lost connection. */
+static void fm_hud_status(Fm *fm, float w, float h)
+{
+    const FmSource *src = fm->src;
+    if (!src->status[0])
+        return;
+    float mw = w * 0.6f;
+    if (ui_begin("##status", (w - mw) * 0.5f, h * 0.16f, mw, 0.0f,
+                 UI_WIN_FIXED | UI_WIN_NO_TITLE | UI_WIN_NO_INPUT | UI_WIN_AUTOSIZE)) {
+        if (src->status_error)
+            ui_text_color(1.0f, 0.45f, 0.4f, "%s", src->status);
+        else
+            ui_text_wrapped("%s", src->status);
+    }
+    ui_end();
+}
+
 static void fm_hud_message(Fm *fm, float w, float y)
 {
     if (!fm->message[0] || fm->message_age_s > (fm->message_error ? 15.0f : 6.0f))
@@ -527,6 +550,7 @@ void fm_hud(Fm *fm, Win *win)
                      w - FM_SIDE_W - 3.0f * FM_MARGIN > 620.0f ? 620.0f
                                                                : w - FM_SIDE_W - 3.0f * FM_MARGIN);
     fm_hud_banners(fm, w, h);
+    fm_hud_status(fm, w, h);
     fm_hud_message(fm, w, bottom - panel_h - 2.4f * ui_line_height());
     if (fm->replay)
         fm_hud_replay(fm, w, h);

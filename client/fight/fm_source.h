@@ -11,9 +11,10 @@
  *             shared simulation at RULES_TICK_HZ from the player's input
  *   replay    rp_replay.h: a replay blob re-simulated, with playback, scrubbing
  *             and the hash check
- *   network   (the next phase) the server's snapshots: the player's own fighter
+ *   network   fm_net.h: the server's snapshots: the player's own fighter
  *             predicted with the simulation (fm_predict.h), the opponent drawn
- *             between snapshots (FmTimeline below, with an interpolation delay)
+ *             between snapshots (FmTimeline below, with an interpolation
+ *             delay); or both drawn between snapshots when watching
  *
  * A source is a struct whose first member is an FmSource (its ops, setup and
  * what the room reads), so an FmSource pointer is the source itself. What a
@@ -36,6 +37,7 @@
 #define FM_EVENTS_MAX 64     /* events a frame can carry from the source to the room */
 #define FM_MATCH_ID_MAX 64
 #define FM_NAME_MAX 64
+#define FM_STATUS_MAX 192
 /* The blade's samples over a swing shown by the hitbox overlay: the start of
  * every tick of the window so far, then each sub-step of the last one. */
 #define FM_SWEEP_MAX (RULES_ACTIVE_MAX_TICKS + RULES_SWING_SUBSTEPS + 2)
@@ -133,6 +135,10 @@ struct FmSource {
     char match_id[FM_MATCH_ID_MAX];         /* the server's id; "" for a local match */
     char name[MATCH_FIGHTERS][FM_NAME_MAX]; /* "you", "bot: counter", a player's name */
     FmEventQueue events;
+    /* A line the HUD shows over the scene while it is not "" ("waiting for
+     * the match to start", "connection lost"); status_error: in red. */
+    char status[FM_STATUS_MAX];
+    int status_error;
 };
 
 #endif
