@@ -170,6 +170,68 @@ static void cl_room_editor_fight(ClRoom *room)
                bot);
 }
 
+/* The loadout a server match is queued with: the chain's attacks when every
+ * one is saved on the server (the attack being edited when the chain is
+ * empty and it is saved there), else the player's stored loadout there (the
+ * stock attacks when it is empty). */
+static int cl_room_server_loadout(ClRoom *room, ProtoLoadout *out, const char **what, Err *e)
+{
+    Ed *ed = room->ed;
+    memset(out, 0, sizeof *out);
+    int all = ed->chain.count > 0;
+    for (int i = 0; i < ed->chain.count; i++)
+        all &= ed->chain.link[i].server_id > 0;
+    if (all) {
+        out->count = (uint8_t)ed->chain.count;
+        for (int i = 0; i < ed->chain.count; i++)
+            out->attack_id[i] = (uint64_t)ed->chain.link[i].server_id;
+        *what = "your chain";
+        return ERR_OK;
+    }
+    if (ed->chain.count == 0 && ed->server_id > 0 && !ed_dirty(ed)) {
+        out->count = 1;
+        out->attack_id[0] = (uint64_t)ed->server_id;
+        *what = "the attack being edited";
+        return ERR_OK;
+    }
+    int gave = 0;
+    int rc = fm_net_ensure_loadout(&ed->server.net, &room->app->rig, &gave, e);
+    *what = gave ? "the stock loadout (saved as yours on the server)"
+                 : (ed->chain.count ? "your loadout on the server (the chain has attacks not "
+                                      "saved there)"
+                                    : "your loadout on the server");
+    return rc;
+}
+
+static void cl_room_editor_server_fight(ClRoom *room)
+{
+    Ed *ed = room->ed;
+    ed->fight_request = 0;
+    if (!ed->server.online) {
+        ed_say(ed, 1, "fight a server bot: %s", ed->server.status);
+        return;
+    }
+    FmNetDesc d;
+    memset(&d, 0, sizeof d);
+    d.net = &ed->server.net;
+    d.queue.mode = PROTO_QUEUE_BOT;
+    char bot[CL_BOT_NAME_MAX];
+    snprintf(d.queue.bot, sizeof d.queue.bot, "%s", cl_bot_name(ed->fight_bot, bot));
+    const char *what = "";
+    Err e;
+    int rc = cl_room_server_loadout(room, &d.queue.loadout, &what, &e);
+    if (!rc)
+        rc = cl_room_net(room, &d, &room->editor_fight, &e);
+    if (rc) {
+        ed_say(ed, 1, "fight a server bot: %s", e.msg);
+        if (e.code == ERR_IO)
+            ed_server_poll(&ed->server);
+        return;
+    }
+    if (!room->fm->message[0])
+        fm_say(room->fm, 0, "%s against the server's bot: %s", what, d.queue.bot);
+}
+
 void cl_room_frame(ClRoom *room, float dt)
 {
     ClApp *app = room->app;
@@ -198,6 +260,8 @@ void cl_room_frame(ClRoom *room, float dt)
     ed_frame(room->ed, &app->win, app->r, dt);
     if (ed_done(room->ed))
         room->quit = 1;
+    else if (room->ed->fight_request == ED_FIGHT_SERVER)
+        cl_room_editor_server_fight(room);
     else if (room->ed->fight_request)
         cl_room_editor_fight(room);
 }

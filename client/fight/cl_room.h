@@ -2,8 +2,10 @@
  * editor and the fight room (fight mode and replay mode, fm_fight.h).
  *
  * `fight edit` starts in the editor; its "Fight a bot" button (or F5) opens a
- * practice match with the editor's loadout, and "Back to the editor" returns
- * to the editor as it was left. `fight fight` and `fight replay` start in the
+ * practice match with the editor's loadout, "Fight a server bot" (F6, when
+ * online) a match against the server's bot on the editor's connection, and
+ * "Back to the editor" returns to the editor as it was left (conceding a
+ * server match still on). `fight fight` and `fight replay` start in the
  * fight room, and quitting it ends the program. The room owns what the fight
  * room needs to outlive a frame: the bot scripts of a practice match.
  */

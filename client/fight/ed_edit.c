@@ -440,7 +440,16 @@ int ed_chain_load(Ed *ed, Err *e)
 
 void ed_fight(Ed *ed)
 {
-    ed->fight_request = 1;
+    ed->fight_request = ED_FIGHT_LOCAL;
+}
+
+void ed_fight_server(Ed *ed)
+{
+    if (!ed->server.online) {
+        ed_say(ed, 1, "fight a server bot: %s", ed->server.status);
+        return;
+    }
+    ed->fight_request = ED_FIGHT_SERVER;
 }
 
 int ed_fight_loadout(const Ed *ed, Loadout *out)

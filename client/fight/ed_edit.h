@@ -106,7 +106,7 @@ typedef struct Ed {
     int list_pick; /* the server list's selected row, or -1 */
 
     int fight_bot;     /* the stock bot the Fight button plays against */
-    int fight_request; /* the Fight button was pressed: the program opens the match */
+    int fight_request; /* ED_FIGHT_*: a Fight button was pressed; the program opens the match */
 
     Cfg cfg;
     int guide_open;
@@ -177,6 +177,8 @@ void ed_say(Ed *ed, int error, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
+enum { ED_FIGHT_NONE = 0, ED_FIGHT_LOCAL = 1, ED_FIGHT_SERVER = 2 };
+
 /* 1 when the attack differs from the one last saved or opened. */
 int ed_dirty(const Ed *ed);
 void ed_guide_dismiss(Ed *ed);
@@ -184,6 +186,10 @@ void ed_guide_dismiss(Ed *ed);
  * chain when it has attacks, else the attack being edited alone. The
  * program (cl_room.h) opens it after the frame. */
 void ed_fight(Ed *ed);
+/* The same against the chosen bot run by the server (online only: a real
+ * match, refereed and stored there, with the player's loadout as the
+ * server knows it: the chain's attacks when each is saved there). */
+void ed_fight_server(Ed *ed);
 /* That loadout; returns how many attacks it has. */
 int ed_fight_loadout(const Ed *ed, Loadout *out);
 

@@ -412,6 +412,11 @@ static void ed_panel_fight(Ed *ed)
     ui_same_line();
     ui_next_width(-1.0f);
     ui_combo("##fight_bot", &ed->fight_bot, items, n < 16 ? n : 16);
+    if (ed->server.online) {
+        if (ui_button("Fight a server bot (F6)##fight"))
+            ed_fight_server(ed);
+        ui_tooltip("a real match on the server against this bot: refereed and stored there");
+    }
 }
 
 static void ed_panel_chain(Ed *ed)
@@ -504,6 +509,7 @@ static void ed_panel_guide(Ed *ed, float w, float h)
         ui_text("Ctrl+Z, Ctrl+Shift+Z   undo, redo;  Ctrl+S save");
         ui_text("M render mode, G ghosts, T trail, O dummy, C camera");
         ui_text("F5           fight a bot with the loadout (the chain)");
+        ui_text("F6           the same against the server's bot (online)");
         ui_spacing();
         ui_text_wrapped("The stats on the right follow every change. Save to a file below, or to "
                         "a server with --server HOST:PORT. F1 shows this again.");
