@@ -77,11 +77,29 @@ void drive_type_text(const char *s)
     drive_frame();
 }
 
+/* A widget below (or above) the window's edge is in a panel that scrolls:
+ * the wheel over that panel (DRIVE_EDGE in from the window's edge, past the
+ * panels' margins) brings it in, as a player would scroll. */
+#define DRIVE_SCROLLS_MAX 40
+#define DRIVE_EDGE 32.0f
+
 void drive_widget_centre(const char *label, double *x, double *y)
 {
     float rx, ry, rw, rh;
-    if (ui_rect(label, &rx, &ry, &rw, &rh))
-        fail_msg("no widget \"%s\" on screen", label);
+    for (int scrolls = 0;; scrolls++) {
+        if (ui_rect(label, &rx, &ry, &rw, &rh))
+            fail_msg("no widget \"%s\" on screen", label);
+        float bottom = (float)drive_win->height;
+        int below = ry + rh > bottom, above = ry < 0.0f;
+        if (!below && !above)
+            break;
+        if (scrolls == DRIVE_SCROLLS_MAX)
+            fail_msg("widget \"%s\" stays off screen (at y %.0f) after %d turns of the wheel",
+                     label, (double)ry, scrolls);
+        drive_move(rx + rw * 0.5f, below ? bottom - DRIVE_EDGE : DRIVE_EDGE);
+        drive_push((WinEvent){.type = WIN_EV_SCROLL, .x = 0.0, .y = below ? -1.0 : 1.0});
+        drive_frame();
+    }
     *x = rx + rw * 0.5f;
     *y = ry + rh * 0.5f;
 }

@@ -21,8 +21,9 @@ void drive_click_at(double x, double y, int mods);
 /* A key, with Ctrl and/or Shift held around it as a keyboard sends them. */
 void drive_key(int key, int mods);
 void drive_type_text(const char *s);
-/* The centre of the widget labelled label; fails the test if it is not on
- * screen. */
+/* The centre of the widget labelled label, scrolled into the window first
+ * when its panel has it below or above the edge; fails the test if it is
+ * not there. */
 void drive_widget_centre(const char *label, double *x, double *y);
 void drive_click_widget(const char *label);
 /* Ctrl+click turns a slider into a number field; the text comes in selected. */

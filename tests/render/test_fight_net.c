@@ -1,0 +1,517 @@
+/* test_fight_net: fight mode on a real fightd (harness.c), the client driven
+ * as a player drives it: synthetic keys through win_push into a hidden
+ * window, a frame at a time, at the display's pace (the server's clock is
+ * real time).
+ *
+ *  - A whole match against the server's aggressive bot with 30 ms +- 10 ms
+ *    added each way and 5% of the datagrams lost (the client library's
+ *    test-only impairment): the match ends on the end screen with the
+ *    server's result and match id; the stored replay verifies and holds the
+ *    inputs the keys made (but for the ticks the server says it had to
+ *    repeat); the player's fighter as predicted is the server's at that tick
+ *    in most frames, more often than the newest snapshot's would be, and
+ *    corrections happened; the rematch queues again and a new match starts;
+ *    quitting concedes it (the server stores a forfeit).
+ *  - Replay mode on a match fetched from the server: an idle player against
+ *    the chain-heavy bot (no random draws, so its pictures are the same every
+ *    run): every tick
+ *    scrubbed to has the hash of a headless re-simulation of the fetched
+ *    blob, and tick 150 from the side matches its golden image.
+ *  - The editor online: "Fight a server bot" plays a server match with the
+ *    editor's chain as the loadout (the attacks it saved there), the HUD
+ *    shows the link; "Back to the editor" concedes; a server killed during a
+ *    match is said plainly ("connection lost") and the editor goes offline.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "test_util.h"
+
+#include "cl_app.h"
+#include "cl_online.h"
+#include "cl_room.h"
+#include "fm_rules.h"
+#include "harness.h"
+#include "input.h"
+#include "mem.h"
+#include "r_target.h"
+#include "render_util.h"
+#include "ui_drive.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <sys/stat.h>
+#include <time.h>
+
+#define RT_TOLERANCE 8
+#define RT_BUDGET_PER_MILLE 4
+
+typedef struct T {
+    ClApp app;
+    RTarget target;
+    ClRoom room;
+    Ed *ed;
+    Harness h;
+    Rig rig;
+    double next_frame_s;
+} T;
+
+static T t;
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* A frame of 1/60 s, no sooner than the display would draw it. */
+static void frame(void)
+{
+    double wait = t.next_frame_s - now_s();
+    if (wait > 0.0 && wait < 1.0) {
+        struct timespec ts = {0, (long)(wait * 1e9)};
+        nanosleep(&ts, NULL);
+    }
+    double n = now_s();
+    t.next_frame_s = (t.next_frame_s > n - 0.05 ? t.next_frame_s : n) + 1.0 / 60.0;
+    win_poll(&t.app.win);
+    r_target_bind(&t.target);
+    cl_room_frame(&t.room, 1.0f / 60.0f);
+}
+
+static void press(int code, int down)
+{
+    if (code >= FM_MOUSE)
+        drive_push((WinEvent){.type = WIN_EV_BUTTON,
+                              .key = code - FM_MOUSE,
+                              .action = down ? GLFW_PRESS : GLFW_RELEASE});
+    else
+        drive_key_event(code, down ? GLFW_PRESS : GLFW_RELEASE, 0);
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    harness_private_config("fight_net");
+    char db[512];
+    Err e;
+    if (harness_start(&t.h, harness_db_path(db, sizeof db, "fight_net.db"), NULL))
+        return -1;
+    ClAppDesc d = {.title = "test_fight_net", .width = 1280, .height = 720, .hidden = 1};
+    if (cl_app_open(&t.app, &d, &e) ||
+        r_target_init(&t.target, t.app.win.fb_width, t.app.win.fb_height, &e)) {
+        fprintf(stderr, "test_fight_net: %s\n", e.msg);
+        return -1;
+    }
+    test_load_rig(&t.rig);
+    drive_init(&t.app.win, frame);
+    cl_room_init(&t.room, &t.app, NULL);
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    cl_room_close(&t.room);
+    if (t.ed) {
+        ed_shutdown(t.ed);
+        mem_free(t.ed);
+    }
+    r_target_free(&t.target);
+    cl_app_close(&t.app);
+    harness_stop(&t.h);
+    return 0;
+}
+
+/* A connection logged in as name with the stock loadout on the server. */
+static ClNet *player(const char *name)
+{
+    Err e;
+    ClNet *c = cl_online_connect(t.h.server, name, &e);
+    if (!c)
+        fail_msg("%s", e.msg);
+    int gave = 0;
+    if (fm_net_ensure_loadout(c, &t.rig, &gave, &e))
+        fail_msg("%s", e.msg);
+    return c;
+}
+
+static FmNet *open_match(ClNet *c, const char *bot, int seconds)
+{
+    FmNetDesc d;
+    memset(&d, 0, sizeof d);
+    d.net = c;
+    d.own_net = 1;
+    d.queue.mode = PROTO_QUEUE_BOT;
+    snprintf(d.queue.bot, sizeof d.queue.bot, "%s", bot);
+    d.queue.rounds_to_win = 1;
+    d.queue.round_seconds = (uint8_t)seconds;
+    FmDesc fd;
+    memset(&fd, 0, sizeof fd);
+    Err e;
+    cl_room_init(&t.room, &t.app, t.ed);
+    if (cl_room_net(&t.room, &d, &fd, &e))
+        fail_msg("%s", e.msg);
+    assert_non_null(t.room.fm);
+    assert_non_null(t.room.fm->net);
+    return t.room.fm->net;
+}
+
+/* Frames until the match has started (fails after 5 s). */
+static void until_live(FmNet *m)
+{
+    double end = now_s() + 5.0;
+    while (m->state == FM_NET_WAITING) {
+        assert_true(now_s() < end);
+        frame();
+    }
+    assert_int_equal(m->state, FM_NET_LIVE);
+}
+
+/* The stored match's replay, fetched on its own connection and decoded. */
+static size_t fetch(int64_t id, uint8_t *blob, Replay *r)
+{
+    Err e;
+    ClNet *c = cl_online_connect(t.h.server, "fetcher", &e);
+    if (!c)
+        fail_msg("%s", e.msg);
+    size_t len = 0;
+    if (cl_replay_fetch(c, id, blob, REPLAY_MAX_BYTES, &len, &e) ||
+        replay_decode(blob, len, r, &e))
+        fail_msg("match %lld: %s", (long long)id, e.msg);
+    cl_online_free(c);
+    return len;
+}
+
+/* The fighter f at every tick of replay r, re-simulated headless. */
+static uint32_t truth(const Replay *r, int f, Fighter *out, uint64_t *hash)
+{
+    static MatchSetup s;
+    Err e;
+    if (match_setup(&s, &t.rig, r->loadout, &r->options, &e))
+        fail_msg("%s", e.msg);
+    MatchState st;
+    match_start(&s, &st);
+    for (uint32_t k = 0; k <= r->ticks; k++) {
+        if (out)
+            out[k] = st.fighter[f];
+        if (hash)
+            hash[k] = match_hash(&st);
+        if (k < r->ticks)
+            match_step(&s, &st, r->input[k], NULL);
+    }
+    return r->ticks;
+}
+
+/* ---- A whole match under latency and loss ---- */
+
+static uint8_t sent[MATCH_MAX_TICKS];
+static Fighter predicted[MATCH_MAX_TICKS + 1], newest[MATCH_MAX_TICKS + 1],
+    real[MATCH_MAX_TICKS + 1];
+static uint8_t seen[MATCH_MAX_TICKS + 1];
+static uint8_t blob[REPLAY_MAX_BYTES];
+static Replay replay;
+
+static void test_whole_match_impaired(void **state)
+{
+    (void)state;
+    ClNet *c = player("alice");
+    ClImpair imp = {.loss_pct = 5, .latency_ms = 30, .jitter_ms = 10, .seed = 7};
+    cl_impair(c, &imp);
+    FmNet *m = open_match(c, "aggressive", 12);
+    Fm *fm = t.room.fm;
+    assert_non_null(strstr(m->src.status, "aggressive")); /* "starting a match against..." */
+    until_live(m);
+    int me = m->src.me;
+    assert_true(me == 0 || me == 1);
+    assert_string_equal(m->src.status, "");
+    uint32_t recorded = 0;
+    int w_down = 0, space_down = 0, attacks = 0, frames = 0;
+    double end = now_s() + 40.0;
+    while (m->state == FM_NET_LIVE) {
+        assert_true(now_s() < end);
+        const MatchState *st = &fm->show.state;
+        const Fighter *mine = &st->fighter[me], *bot = &st->fighter[1 - me];
+        int free_to_act = mine->state == FIGHTER_IDLE || mine->state == FIGHTER_GUARD;
+        int want_w = match_distance_mm(st) > 1350 && free_to_act;
+        int want_guard =
+            free_to_act && (bot->state == FIGHTER_STARTUP || bot->state == FIGHTER_ACTIVE);
+        if (want_w != w_down)
+            press(GLFW_KEY_W, w_down = want_w);
+        if (want_guard != space_down)
+            press(GLFW_KEY_SPACE, space_down = want_guard);
+        if (!want_guard && !want_w && mine->state == FIGHTER_IDLE && frames % 15 == 0) {
+            press(FM_MOUSE + GLFW_MOUSE_BUTTON_LEFT, 1);
+            press(FM_MOUSE + GLFW_MOUSE_BUTTON_LEFT, 0);
+        }
+        frame();
+        frames++;
+        /* What the session sent, tick by tick. */
+        const ClMatch *cm = cl_match(c);
+        for (; recorded < cm->input_next && recorded < MATCH_MAX_TICKS; recorded++)
+            sent[recorded] = cm->input[recorded % CL_INPUT_RING];
+        if (m->state == FM_NET_LIVE && m->predict.head.tick <= MATCH_MAX_TICKS) {
+            uint32_t h = m->predict.head.tick;
+            predicted[h] = m->predict.head.fighter[me];
+            newest[h] = m->last.fighter[me];
+            seen[h] = 1;
+        }
+        attacks = fm->show.state.fighter[me].attacks;
+    }
+    assert_int_equal(m->state, FM_NET_OVER);
+    const ProtoMatchEnd *pe = &m->end;
+    printf("match %s: %u ticks, %s; %d frames, %d attacks, %u corrections, %ld snapshots lost "
+           "of %ld, %u repeated, %u late, lead %d\n",
+           m->src.match_id, (unsigned)pe->ticks, pe->text, frames, attacks,
+           (unsigned)m->predict.corrections, c->line_in.dropped, cl_match(c)->snapshots,
+           (unsigned)pe->repeated[me], (unsigned)pe->late[me], m->lead);
+    assert_true(attacks > 2);
+    assert_int_equal(pe->result.outcome, PROTO_OUTCOME_FINISHED);
+    assert_true(pe->stored);
+    /* The client shows the server's result. */
+    drive_frames(2);
+    assert_int_equal(fm->show.state.phase, MATCH_OVER);
+    assert_int_equal(fm->show.state.winner, pe->result.winner);
+    for (int f = 0; f < MATCH_FIGHTERS; f++)
+        assert_int_equal(fm->show.state.fighter[f].rounds_won, pe->result.rounds_won[f]);
+    char id[32];
+    snprintf(id, sizeof id, "%llu", (unsigned long long)pe->match_id);
+    assert_string_equal(m->src.match_id, id);
+    FmLink link;
+    m->src.ops->link(&m->src, &link);
+    assert_true(link.online);
+    double x, y;
+    drive_widget_centre("Rematch##end", &x, &y);
+
+    /* The stored replay verifies and holds the keys' inputs. */
+    fetch((int64_t)pe->match_id, blob, &replay);
+    ReplayCheck check;
+    Err e;
+    if (replay_verify(&replay, &t.rig, &check, &e))
+        fail_msg("%s", e.msg);
+    assert_true(replay.final_hash == pe->final_hash);
+    assert_int_equal(replay.winner, pe->result.winner);
+    assert_int_equal(replay.ticks, pe->ticks);
+    uint32_t differ = 0;
+    for (uint32_t k = 0; k < replay.ticks; k++)
+        differ += k < recorded && replay.input[k][me] != sent[k];
+    printf("inputs: %u of %u ticks differ from what the keys made\n", (unsigned)differ,
+           (unsigned)replay.ticks);
+    assert_true(differ <= pe->repeated[me]);
+
+    /* The prediction against the server's own states. */
+    truth(&replay, me, real, NULL);
+    int frames_seen = 0, right = 0, naive_right = 0;
+    for (uint32_t k = 1; k <= replay.ticks; k++) {
+        if (!seen[k])
+            continue;
+        frames_seen++;
+        right += memcmp(&predicted[k], &real[k], sizeof real[k]) == 0;
+        naive_right += memcmp(&newest[k], &real[k], sizeof real[k]) == 0;
+    }
+    printf("prediction: %d of %d ticks as the server had them (the newest snapshot: %d)\n", right,
+           frames_seen, naive_right);
+    assert_true(frames_seen > (int)replay.ticks / 2);
+    assert_true(right * 10 >= frames_seen * 7);
+    assert_true(right > naive_right);
+    assert_true(m->predict.corrections > 0);
+
+    /* Rematch: queued again, a new match. */
+    drive_click_widget("Rematch##end");
+    until_live(m);
+    assert_int_equal(m->matches, 2);
+    assert_string_not_equal(m->src.match_id, id);
+    char second[FM_MATCH_ID_MAX];
+    snprintf(second, sizeof second, "%s", m->src.match_id);
+    drive_frames(30);
+    /* Quitting concedes: the server stores a forfeit for the bot. */
+    drive_key(GLFW_KEY_ESCAPE, 0);
+    assert_true(fm->menu_open);
+    drive_click_widget("Quit##menu");
+    assert_true(cl_room_done(&t.room));
+    ClNet *a = cl_online_connect(t.h.server, "alice", &e);
+    assert_non_null(a);
+    static ProtoMatchListOk list;
+    double until = now_s() + 5.0;
+    int found = 0;
+    while (!found && now_s() < until) {
+        if (cl_match_list(a, PROTO_MATCHES_MINE, 0, 10, &list, &e))
+            fail_msg("%s", e.msg);
+        for (int i = 0; i < list.count; i++)
+            if (list.entry[i].match_id == strtoull(second, NULL, 10) && !list.entry[i].live) {
+                found = 1;
+                assert_int_equal(list.entry[i].result.outcome, PROTO_OUTCOME_FORFEIT);
+                assert_int_equal(list.entry[i].result.winner, 1 - me);
+            }
+        if (!found)
+            cl_poll(a, 100, NULL);
+    }
+    assert_true(found);
+    cl_online_free(a);
+}
+
+/* ---- Replay mode on a match from the server ---- */
+
+static uint64_t hash_at[MATCH_MAX_TICKS + 1];
+
+static void test_replay_from_server(void **state)
+{
+    (void)state;
+    /* An idle player against the chain-heavy bot, whose script draws no
+     * random numbers: the same fight every run whatever seed the server
+     * picks (the seed changes the hashes, not the fighters). */
+    FmNet *m = open_match(player("idle"), "chain_heavy", 10);
+    until_live(m);
+    double end = now_s() + 30.0;
+    while (m->state == FM_NET_LIVE) {
+        assert_true(now_s() < end);
+        frame();
+    }
+    assert_int_equal(m->state, FM_NET_OVER);
+    int64_t id = (int64_t)m->end.match_id;
+    uint64_t final_hash = m->end.final_hash;
+    assert_true(m->end.stored);
+    cl_room_close(&t.room);
+
+    size_t len = fetch(id, blob, &replay);
+    uint32_t ticks = truth(&replay, 0, NULL, hash_at);
+    assert_true(hash_at[ticks] == final_hash);
+    assert_true(ticks > 150);
+    FmDesc d;
+    memset(&d, 0, sizeof d);
+    d.no_hud = 1;
+    d.camera = FM_CAM_SIDE;
+    cl_room_init(&t.room, &t.app, NULL);
+    Err e;
+    if (cl_room_replay_blob(&t.room, blob, len, "match", &d, &e))
+        fail_msg("%s", e.msg);
+    RpReplay *rp = t.room.fm->replay;
+    assert_non_null(rp);
+    assert_int_equal(rp->check, RP_VERIFIED);
+    assert_int_equal(rp->ticks, ticks);
+    rp_play(rp, 0);
+    const uint32_t at[] = {0, 1, 37, 150, ticks / 2, ticks - 1, ticks};
+    for (size_t i = 0; i < sizeof at / sizeof at[0]; i++) {
+        rp_seek(rp, (double)at[i]);
+        drive_frames(1);
+        assert_int_equal(rp_tick(rp), at[i]);
+        assert_true(match_hash(&rp->cur) == hash_at[at[i]]);
+    }
+    /* Tick 150 from the side, against its golden image. */
+    rp_seek(rp, 150.0);
+    drive_frames(2);
+    size_t bytes = (size_t)t.target.width * (size_t)t.target.height * 4;
+    uint8_t *rgba = mem_alloc(bytes);
+    assert_non_null(rgba);
+    char actual[512], diff[512], golden[512];
+    test_tmp_path(actual, sizeof actual, "fight_net_replay_150.png");
+    test_tmp_path(diff, sizeof diff, "fight_net_replay_150_diff.png");
+    snprintf(golden, sizeof golden, "%s/server_replay_150_side.png", FIGHT_GOLDEN_DIR);
+    int update = getenv("FIGHT_GOLDEN_UPDATE") != NULL;
+    if (r_target_read(&t.target, rgba, &e) ||
+        r_png_write(update ? golden : actual, rgba, t.target.width, t.target.height, &e))
+        fail_msg("%s", e.msg);
+    mem_free(rgba);
+    if (update) {
+        printf("test_fight_net: wrote %s\n", golden);
+    } else {
+        RtCompare cmp;
+        long budget = (long)t.target.width * t.target.height * RT_BUDGET_PER_MILLE / 1000;
+        if (rt_compare_png(actual, golden, RT_TOLERANCE, budget, diff, &cmp))
+            fail_msg("tick 150 differs from %s: %ld pixels over %d levels (budget %ld); see %s",
+                     golden, cmp.over, RT_TOLERANCE, budget, diff);
+    }
+    cl_room_close(&t.room);
+}
+
+/* ---- The editor online ---- */
+
+static void ed_frame_only(void)
+{
+    frame();
+}
+
+static void test_from_the_editor(void **state)
+{
+    (void)state;
+    /* The editor's attack saved on the server and put in its chain. */
+    static const char *args_name = "editor";
+    EdArgs args = {NULL, t.h.server, args_name};
+    Err e;
+    t.ed = mem_calloc(1, sizeof *t.ed);
+    assert_non_null(t.ed);
+    if (ed_init(t.ed, &t.rig, &args, &e))
+        fail_msg("%s", e.msg);
+    ed_guide_dismiss(t.ed);
+    if (!t.ed->server.online)
+        fail_msg("the editor is not online: %s", t.ed->server.status);
+    cl_room_init(&t.room, &t.app, t.ed);
+    drive_init(&t.app.win, ed_frame_only);
+    drive_frames(2);
+    drive_click_widget("Save to server##server");
+    if (!(t.ed->server_id > 0))
+        fail_msg("not saved to the server: %s", t.ed->message);
+    drive_click_widget("Add this attack##chain");
+    if (t.ed->chain.count != 1)
+        fail_msg("the chain has %d attacks: %s", t.ed->chain.count, t.ed->message);
+    assert_true(t.ed->chain.link[0].server_id == t.ed->server_id);
+
+    drive_click_widget("Fight a server bot (F6)##fight");
+    Fm *fm = t.room.fm;
+    assert_non_null(fm);
+    assert_non_null(fm->net);
+    FmNet *m = fm->net;
+    assert_int_equal(m->desc.queue.mode, PROTO_QUEUE_BOT);
+    assert_int_equal(m->desc.queue.loadout.count, 1);
+    assert_true((int64_t)m->desc.queue.loadout.attack_id[0] == t.ed->server_id);
+    assert_non_null(strstr(fm->message, "your chain"));
+    until_live(m);
+    assert_int_equal(m->setup.loadout_count[m->src.me], 1);
+    drive_frames(60);
+    FmLink link;
+    m->src.ops->link(&m->src, &link);
+    assert_true(link.online);
+    assert_true(link.ping_ms > 0.0f);
+    /* Back to the editor concedes. */
+    drive_key(GLFW_KEY_ESCAPE, 0);
+    drive_click_widget("Back to the editor##menu");
+    assert_null(t.room.fm);
+    assert_true(t.ed->server.online);
+
+    /* Again; the server dies during the match. */
+    drive_key(GLFW_KEY_F6, 0);
+    fm = t.room.fm;
+    assert_non_null(fm);
+    m = fm->net;
+    assert_non_null(m);
+    until_live(m);
+    drive_frames(20);
+    harness_kill(&t.h);
+    double end = now_s() + CL_PEER_TIMEOUT_MS / 1000.0 + 8.0;
+    while (m->state != FM_NET_FAILED) {
+        assert_true(now_s() < end);
+        frame();
+    }
+    printf("status: %s\n", m->src.status);
+    assert_non_null(strstr(m->src.status, "connection lost"));
+    assert_non_null(strstr(m->src.status, "forfeited"));
+    assert_true(m->src.status_error);
+    drive_frames(2);
+    drive_key(GLFW_KEY_ESCAPE, 0);
+    drive_click_widget("Back to the editor##menu");
+    assert_null(t.room.fm);
+    drive_frames(2);
+    assert_false(t.ed->server.online);
+    assert_non_null(strstr(t.ed->server.status, "offline"));
+}
+
+int main(int argc, char **argv)
+{
+    rt_need_display(argc, argv);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_whole_match_impaired),
+        cmocka_unit_test(test_replay_from_server),
+        cmocka_unit_test(test_from_the_editor),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
