@@ -1,6 +1,7 @@
 #!/bin/sh
 # run.sh: the two commands of the README.
-#   ./run.sh play   install what is missing, build, open the game's attack editor
+#   ./run.sh play   install what is missing, build, start a local fightd and open
+#                   the game's attack editor logged in to it (fight play)
 #   ./run.sh test   install what is missing, build, run the whole test suite:
 #                   the normal build (gcc, warnings as errors), then the ASan + UBSan
 #                   build (clang) with short libFuzzer runs of every harness.
@@ -104,10 +105,11 @@ cmd_play() {
     step configure "configure build/ (gcc, strict warnings)" configure build -DFIGHT_WERROR=ON
     step build "build build/" cmake --build build -j "$JOBS"
     if [ -x build/bin/fight ]; then
-        # The attack editor on a stock attack, working on files; its "Fight a
-        # bot" (F5) opens a practice match against a local bot and comes back.
-        # (Fights on a local server come with the network.)
-        exec build/bin/fight edit
+        # fight play: a local fightd (the one already running on port 7777, or
+        # one it starts on the default database and stops when you quit), the
+        # attack editor logged in to it, "Fight a server bot" (F6) one click
+        # away. Without a display it says so in one line and exits 1.
+        exec build/bin/fight play
     fi
     say "the game client (fight) was not built (FIGHT_BUILD_CLIENT is off); the"
     say "server is build/bin/fightd, the account and attack tool is build/bin/fight-bot"

@@ -70,8 +70,8 @@ target_include_directories(fight_fmcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fight_fmcore PUBLIC fight_common)
 
 add_library(fight_app STATIC
-    cl_app.c cl_args.c cl_assets.c cl_bench.c cl_config.c cl_edit.c cl_fight.c cl_file.c cl_online.c
-    cl_practice.c
+    cl_app.c cl_args.c cl_assets.c cl_bench.c cl_config.c cl_edit.c cl_fight.c cl_fightd.c cl_file.c
+    cl_online.c cl_play.c cl_practice.c
     cl_render.c cl_room.c cl_view.c cl_win.c
     r_gl.c r_scene.c r_skin.c r_target.c
     ui.cpp ui_font.c

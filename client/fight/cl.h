@@ -6,6 +6,7 @@
  *   fight replay FILE [--tick N] ...                                a replay
  *   fight replay --server HOST:PORT MATCH_ID                        a stored match's
  *   fight watch [MATCH_ID] --server HOST:PORT                       spectate
+ *   fight play [--port N] [--db PATH] [--as NAME]                   a local fightd, the editor
  *   fight render --attack FILE --blend T ... --out FILE.png         headless picture
  *   fight bench [...]                                               fight-bench's probe
  *
@@ -16,6 +17,9 @@
  */
 #ifndef FIGHT_CL_H
 #define FIGHT_CL_H
+
+#include "cl_app.h"
+#include "ed_edit.h"
 
 #include <signal.h>
 #include <stdio.h>
@@ -36,6 +40,7 @@ extern const ClCommand cl_cmd_edit;
 extern const ClCommand cl_cmd_fight;
 extern const ClCommand cl_cmd_replay;
 extern const ClCommand cl_cmd_watch;
+extern const ClCommand cl_cmd_play;
 extern const ClCommand cl_cmd_render;
 extern const ClCommand cl_cmd_bench;
 
@@ -46,6 +51,13 @@ int cl_parse_int(const char *arg, const char *what, int lo, int hi, int *out);
 int cl_parse_size(const char *arg, const char *what, int lo, int hi, int *w, int *h);
 /* argv[*i + 1] for option argv[*i] (and *i advanced), or NULL with a message. */
 const char *cl_option_value(int argc, char **argv, int *i);
+
+/* The editor in app's window until the player quits (or, with shot, its
+ * screenshot after frames frames): fight edit's and fight play's. The
+ * server's status line goes to standard error when offline, and when online
+ * too if say is given (its prefix, "fight play"). Returns the exit status. */
+int cl_edit_session(const ClRun *run, ClApp *app, const EdArgs *args, const char *shot,
+                    int frames, const char *say);
 
 /* Seconds on CLOCK_MONOTONIC: the clock of ClRun.launch_s and of fight-bench. */
 double cl_monotonic_s(void);

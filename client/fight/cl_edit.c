@@ -58,17 +58,27 @@ static int edit_run(const ClRun *run, int argc, char **argv)
         fprintf(stderr, "fight: %s\n", e.msg);
         return 1;
     }
+    int rc = cl_edit_session(run, &app, &args, shot, frames, NULL);
+    cl_app_close(&app);
+    return rc;
+}
+
+int cl_edit_session(const ClRun *run, ClApp *app, const EdArgs *args, const char *shot,
+                    int frames, const char *say)
+{
+    Err e;
     Ed *ed = mem_calloc(1, sizeof *ed);
-    if (!ed || ed_init(ed, &app.rig, &args, &e)) {
+    if (!ed || ed_init(ed, &app->rig, args, &e)) {
         fprintf(stderr, "fight: %s\n", ed ? e.msg : "out of memory");
         mem_free(ed);
-        cl_app_close(&app);
         return 1;
     }
     if (!ed->server.online)
-        fprintf(stderr, "fight: %s\n", ed->server.status);
+        fprintf(stderr, "%s: %s\n", say ? say : "fight", ed->server.status);
+    else if (say)
+        fprintf(stderr, "%s: %s\n", say, ed->server.status);
     ClRoom room;
-    cl_room_init(&room, &app, ed);
+    cl_room_init(&room, app, ed);
     int rc = 0;
     if (shot) {
         rc = cl_room_screenshot(&room, shot, frames, &e);
@@ -84,7 +94,6 @@ static int edit_run(const ClRun *run, int argc, char **argv)
                 ed->doc.attack.name);
     ed_shutdown(ed);
     mem_free(ed);
-    cl_app_close(&app);
     return rc ? 1 : 0;
 }
 

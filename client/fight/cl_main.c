@@ -16,14 +16,16 @@ static void cl_on_signal(int sig)
     cl_stop = 1;
 }
 
-static const ClCommand *const cl_commands[] = {&cl_cmd_edit,   &cl_cmd_fight,  &cl_cmd_replay,
-                                               &cl_cmd_watch,  &cl_cmd_render, &cl_cmd_bench};
+static const ClCommand *const cl_commands[] = {&cl_cmd_edit,  &cl_cmd_play,   &cl_cmd_fight,
+                                               &cl_cmd_replay, &cl_cmd_watch, &cl_cmd_render,
+                                               &cl_cmd_bench};
 #define CL_COMMAND_COUNT (sizeof cl_commands / sizeof cl_commands[0])
 
 static void cl_usage(FILE *out)
 {
     fprintf(out,
             "usage: fight [edit] [ATTACK.json] [--server HOST:PORT] [--as NAME]\n"
+            "       fight play [--port N] [--db PATH] [--as NAME]\n"
             "       fight fight [--bot NAME] [--attack FILE]... [options]\n"
             "       fight fight --server HOST:PORT [--bot NAME | --queue]\n"
             "       fight replay FILE [--tick N] [options]\n"
