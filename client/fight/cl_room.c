@@ -232,6 +232,42 @@ static void cl_room_editor_server_fight(ClRoom *room)
         fm_say(room->fm, 0, "%s against the server's bot: %s", what, d.queue.bot);
 }
 
+/* The Matches window's Watch and Replay: a live match spectated on the
+ * editor's connection, or a stored one fetched and opened in replay mode. */
+static void cl_room_editor_match(ClRoom *room)
+{
+    Ed *ed = room->ed;
+    int watch = ed->fight_request == ED_FIGHT_WATCH;
+    int64_t id = ed->fight_match;
+    ed->fight_request = 0;
+    Err e;
+    int rc;
+    if (watch) {
+        FmNetDesc d;
+        memset(&d, 0, sizeof d);
+        d.net = &ed->server.net;
+        d.watch = id;
+        rc = cl_room_net(room, &d, &room->editor_fight, &e);
+    } else {
+        uint8_t *blob = mem_alloc(REPLAY_MAX_BYTES);
+        size_t len = 0;
+        char name[64];
+        snprintf(name, sizeof name, "match %lld", (long long)id);
+        rc = !blob ? err_set(&e, ERR_NOMEM, "out of memory for the replay")
+                   : ed_server_replay(&ed->server, id, blob, &len, &e);
+        if (!rc)
+            rc = cl_room_replay_blob(room, blob, len, name, &room->editor_fight, &e);
+        mem_free(blob);
+    }
+    if (rc) {
+        ed_say(ed, 1, "%s match %lld: %s", watch ? "watching" : "replaying", (long long)id, e.msg);
+        if (e.code == ERR_IO)
+            ed_server_poll(&ed->server);
+        return;
+    }
+    ed->matches_open = 0;
+}
+
 void cl_room_frame(ClRoom *room, float dt)
 {
     ClApp *app = room->app;
@@ -262,6 +298,9 @@ void cl_room_frame(ClRoom *room, float dt)
         room->quit = 1;
     else if (room->ed->fight_request == ED_FIGHT_SERVER)
         cl_room_editor_server_fight(room);
+    else if (room->ed->fight_request == ED_FIGHT_WATCH ||
+             room->ed->fight_request == ED_FIGHT_REPLAY)
+        cl_room_editor_match(room);
     else if (room->ed->fight_request)
         cl_room_editor_fight(room);
 }

@@ -5,7 +5,8 @@
  * practice match with the editor's loadout, "Fight a server bot" (F6, when
  * online) a match against the server's bot on the editor's connection, and
  * "Back to the editor" returns to the editor as it was left (conceding a
- * server match still on). `fight fight` and `fight replay` start in the
+ * server match still on). Its Matches window (F7) opens a live match to
+ * watch, or a stored one fetched into replay mode, the same way. `fight fight` and `fight replay` start in the
  * fight room, and quitting it ends the program. The room owns what the fight
  * room needs to outlive a frame: the bot scripts of a practice match.
  */

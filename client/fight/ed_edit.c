@@ -80,6 +80,7 @@ int ed_init(Ed *ed, const Rig *rig, const EdArgs *args, Err *e)
     ed->loop = 1;
     ed->shared = 1;
     ed->list_pick = -1;
+    ed->matches_pick = -1;
     ed->hover = -1;
     ed->cam_kind = CAM_ORBIT;
     ed_camera_reset(ed);
@@ -450,6 +451,40 @@ void ed_fight_server(Ed *ed)
         return;
     }
     ed->fight_request = ED_FIGHT_SERVER;
+}
+
+int ed_matches_list(Ed *ed, int which, Err *e)
+{
+    ed->matches_which = which;
+    ed->matches_pick = -1;
+    ed->matches.count = 0;
+    return ed_server_matches(&ed->server, which, &ed->matches, e);
+}
+
+void ed_matches_toggle(Ed *ed)
+{
+    if (ed->matches_open) {
+        ed->matches_open = 0;
+        return;
+    }
+    if (!ed->server.online) {
+        ed_say(ed, 1, "matches: %s", ed->server.status);
+        return;
+    }
+    Err e;
+    ed->matches_open = 1;
+    if (ed_matches_list(ed, ed->matches_which, &e))
+        ed_say(ed, 1, "matches: %s", e.msg);
+}
+
+void ed_matches_open_pick(Ed *ed)
+{
+    int pick = ed->matches_pick;
+    if (pick < 0 || pick >= ed->matches.count)
+        return;
+    const ProtoMatchInfo *m = &ed->matches.entry[pick];
+    ed->fight_match = (int64_t)m->match_id;
+    ed->fight_request = m->live ? ED_FIGHT_WATCH : ED_FIGHT_REPLAY;
 }
 
 int ed_fight_loadout(const Ed *ed, Loadout *out)

@@ -105,8 +105,16 @@ typedef struct Ed {
     EdChain chain;
     int list_pick; /* the server list's selected row, or -1 */
 
-    int fight_bot;     /* the stock bot the Fight button plays against */
-    int fight_request; /* ED_FIGHT_*: a Fight button was pressed; the program opens the match */
+    int fight_bot;       /* the stock bot the Fight button plays against */
+    int fight_request;   /* ED_FIGHT_*: a Fight button was pressed; the program opens the match */
+    int64_t fight_match; /* ED_FIGHT_WATCH, ED_FIGHT_REPLAY: the match */
+
+    /* The Matches window (F7, online): the server's live matches to watch,
+     * the player's and everyone's stored ones to replay. */
+    int matches_open;
+    int matches_which;        /* PROTO_MATCHES_*: the list shown */
+    ProtoMatchListOk matches; /* as last fetched */
+    int matches_pick;         /* the selected row, or -1 */
 
     Cfg cfg;
     int guide_open;
@@ -177,7 +185,13 @@ void ed_say(Ed *ed, int error, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
-enum { ED_FIGHT_NONE = 0, ED_FIGHT_LOCAL = 1, ED_FIGHT_SERVER = 2 };
+enum {
+    ED_FIGHT_NONE = 0,
+    ED_FIGHT_LOCAL = 1,  /* a practice match (F5) */
+    ED_FIGHT_SERVER = 2, /* the server's bot (F6) */
+    ED_FIGHT_WATCH = 3,  /* spectate live match fight_match */
+    ED_FIGHT_REPLAY = 4  /* replay stored match fight_match */
+};
 
 /* 1 when the attack differs from the one last saved or opened. */
 int ed_dirty(const Ed *ed);
@@ -190,6 +204,15 @@ void ed_fight(Ed *ed);
  * match, refereed and stored there, with the player's loadout as the
  * server knows it: the chain's attacks when each is saved there). */
 void ed_fight_server(Ed *ed);
+/* The Matches window: opens it (online only) on the list it showed last,
+ * fetched again, or closes it. */
+void ed_matches_toggle(Ed *ed);
+/* Fetches list which (PROTO_MATCHES_*) into the window; the selection goes. */
+int ed_matches_list(Ed *ed, int which, Err *e);
+/* Asks the program to open the selected match: watching a live one,
+ * replaying a stored one (replay mode, fetched from the server). */
+void ed_matches_open_pick(Ed *ed);
+
 /* That loadout; returns how many attacks it has. */
 int ed_fight_loadout(const Ed *ed, Loadout *out);
 

@@ -416,7 +416,76 @@ static void ed_panel_fight(Ed *ed)
         if (ui_button("Fight a server bot (F6)##fight"))
             ed_fight_server(ed);
         ui_tooltip("a real match on the server against this bot: refereed and stored there");
+        ui_same_line();
+        if (ui_button("Matches (F7)##fight"))
+            ed_matches_toggle(ed);
+        ui_tooltip("watch a live match on the server, or replay a stored one");
     }
+}
+
+/* The Matches window's contents: a list, its rows, what the selected one
+ * opens. */
+static void ed_panel_matches_list(Ed *ed)
+{
+    static const char *const lists[] = {"Live (watch)##matches", "Mine##matches",
+                                        "Recent##matches"};
+    Err e;
+    for (int i = 0; i < 3; i++) {
+        if (i)
+            ui_same_line();
+        if (ui_radio(lists[i], ed->matches_which == i) && ed_matches_list(ed, i, &e))
+            ed_say(ed, 1, "matches: %s", e.msg);
+    }
+    ui_same_line();
+    if (ui_button("Refresh##matches") && ed_matches_list(ed, ed->matches_which, &e))
+        ed_say(ed, 1, "matches: %s", e.msg);
+    ui_separator();
+    for (int i = 0; i < ed->matches.count; i++) {
+        const ProtoMatchInfo *m = &ed->matches.entry[i];
+        char what[200], when[32], row[320];
+        cl_match_info_result(m, what, sizeof what);
+        cl_match_info_when(m, when, sizeof when);
+        snprintf(row, sizeof row, "#%llu  %s vs %s  %s  %.1f s  %s###mrow%d",
+                 (unsigned long long)m->match_id, m->name[0], m->name[1], what,
+                 (double)m->ticks / RULES_TICK_HZ, when, i);
+        if (ui_selectable(row, ed->matches_pick == i))
+            ed->matches_pick = i;
+    }
+    if (ed->matches.count == 0)
+        ui_text_color(0.7f, 0.7f, 0.7f, "%s",
+                      ed->matches_which == PROTO_MATCHES_LIVE   ? "no live match now"
+                      : ed->matches_which == PROTO_MATCHES_MINE ? "no stored match of yours yet"
+                                                                : "no stored match yet");
+    ui_separator();
+    int pick = ed->matches_pick >= 0 && ed->matches_pick < ed->matches.count ? ed->matches_pick
+                                                                              : -1;
+    int live = pick >= 0 && ed->matches.entry[pick].live;
+    ui_begin_disabled(pick < 0 || !live);
+    if (ui_button("Watch##matches"))
+        ed_matches_open_pick(ed);
+    ui_end_disabled();
+    ui_same_line();
+    ui_begin_disabled(pick < 0 || live);
+    if (ui_button("Replay##matches"))
+        ed_matches_open_pick(ed);
+    ui_end_disabled();
+    ui_same_line();
+    if (ui_button("Close##matches"))
+        ed->matches_open = 0;
+    ui_text_wrapped("Watching shows both fighters from the server's snapshots to the match's end; "
+                    "a replay is fetched and re-simulated here (its hash checked), with pause, "
+                    "scrub, step and speed.");
+}
+
+static void ed_panel_matches(Ed *ed, float w, float h)
+{
+    float mw = 700.0f, mh = 400.0f;
+    if (mw > w - 40.0f)
+        mw = w - 40.0f;
+    if (ui_begin("Matches on the server##matches", (w - mw) * 0.5f, (h - mh) * 0.5f, mw, mh,
+                 UI_WIN_FIXED))
+        ed_panel_matches_list(ed);
+    ui_end();
 }
 
 static void ed_panel_chain(Ed *ed)
@@ -510,6 +579,7 @@ static void ed_panel_guide(Ed *ed, float w, float h)
         ui_text("M render mode, G ghosts, T trail, O dummy, C camera");
         ui_text("F5           fight a bot with the loadout (the chain)");
         ui_text("F6           the same against the server's bot (online)");
+        ui_text("F7           the server's matches: watch one live, replay one");
         ui_spacing();
         ui_text_wrapped("The stats on the right follow every change. Save to a file below, or to "
                         "a server with --server HOST:PORT. F1 shows this again.");
@@ -593,6 +663,8 @@ void ed_panels(Ed *ed, Win *win)
     ui_end();
     ed_panel_message(ed, w, h - bar_h - m);
     ed_panel_question(ed, w, h);
+    if (ed->matches_open)
+        ed_panel_matches(ed, w, h);
     if (ed->guide_open)
         ed_panel_guide(ed, w, h);
 }

@@ -162,3 +162,19 @@ const ProtoListEntry *ed_server_find(const EdServer *s, int64_t id)
             return &s->list[i];
     return NULL;
 }
+
+int ed_server_matches(EdServer *s, int which, ProtoMatchListOk *out, Err *e)
+{
+    int rc = ed_server_ready(s, e);
+    return rc ? rc
+              : ed_server_done(s, cl_match_list(&s->net, which, 0, PROTO_MATCH_LIST_MAX, out, e),
+                               e);
+}
+
+int ed_server_replay(EdServer *s, int64_t match_id, uint8_t *out, size_t *len, Err *e)
+{
+    int rc = ed_server_ready(s, e);
+    return rc ? rc
+              : ed_server_done(s, cl_replay_fetch(&s->net, match_id, out, REPLAY_MAX_BYTES, len, e),
+                               e);
+}

@@ -1,7 +1,8 @@
 /* ed_server: everything the editor says to a fightd, behind one small
  * interface: connect and log in (registering the name on first use, the token
  * kept by cl_cred), list the attacks (the player's own, private or shared,
- * then those others share), save, load, delete, and the loadout.
+ * then those others share), save, load, delete, the loadout, and the
+ * matches (the lists, a stored match's replay).
  *
  * ed_server_poll, once a frame, keeps the connection alive while the
  * player poses (ENet needs its pings answered): the client library's cl_poll,
@@ -54,6 +55,12 @@ int ed_server_get(EdServer *s, int64_t id, ProtoAttackInfo *out, Err *e);
 int ed_server_delete(EdServer *s, int64_t id, Err *e);
 int ed_server_loadout_get(EdServer *s, int64_t ids[PROTO_LOADOUT_MAX], int *n, Err *e);
 int ed_server_loadout_set(EdServer *s, const int64_t *ids, int n, Err *e);
+
+/* A page of the server's matches (PROTO_MATCHES_*: live, the player's own
+ * stored ones, every stored one), newest first; and a stored match's replay
+ * blob into out[0 .. REPLAY_MAX_BYTES) (fight mode's replay mode plays it). */
+int ed_server_matches(EdServer *s, int which, ProtoMatchListOk *out, Err *e);
+int ed_server_replay(EdServer *s, int64_t match_id, uint8_t *out, size_t *len, Err *e);
 
 /* The list entry of attack id, or NULL. */
 const ProtoListEntry *ed_server_find(const EdServer *s, int64_t id);

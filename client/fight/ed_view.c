@@ -125,6 +125,7 @@ static void ed_view_key(Ed *ed, int key, int mods)
     case GLFW_KEY_HOME: ed_camera_reset(ed); break;
     case GLFW_KEY_F5: ed_fight(ed); break;
     case GLFW_KEY_F6: ed_fight_server(ed); break;
+    case GLFW_KEY_F7: ed_matches_toggle(ed); break;
     case GLFW_KEY_F1:
     case GLFW_KEY_H: ed->guide_open = !ed->guide_open; break;
     case GLFW_KEY_ESCAPE:

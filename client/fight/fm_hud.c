@@ -328,6 +328,12 @@ static void fm_save_row(Fm *fm, const char *tag)
     }
 }
 
+/* A spectator has no rematch to ask for: the players choose. */
+static int fm_can_rematch(const Fm *fm)
+{
+    return fm->src->ops->rematch && !(fm->net && fm->net->desc.watch > 0);
+}
+
 static void fm_leave_buttons(Fm *fm, const char *tag)
 {
     char label[48];
@@ -354,11 +360,11 @@ static void fm_hud_menu(Fm *fm, float w, float h)
         if (fm->local)
             ui_text("The match is paused. %s resumes.", menu);
         else if (fm->net && fm->net->state == FM_NET_LIVE)
-            ui_text("The match goes on while this is open (%s closes it); leaving concedes.",
-                    menu);
+            ui_text("The match goes on while this is open (%s closes it); %s.", menu,
+                    fm->src->me < 0 ? "leaving stops watching" : "leaving concedes");
         if (ui_button("Resume##menu"))
             fm_menu(fm, 0);
-        if (fm->src->ops->rematch) {
+        if (fm_can_rematch(fm)) {
             ui_same_line();
             if (ui_button("Rematch##menu")) {
                 Err e;
@@ -401,6 +407,9 @@ static void fm_hud_end(Fm *fm, float w, float h)
         int mine = st->fighter[me].rounds_won, theirs = st->fighter[1 - me].rounds_won;
         if (st->winner < 0)
             snprintf(head, sizeof head, "A draw, %d - %d", mine, theirs);
+        else if (fm->src->me < 0) /* watching: neither side is "you" */
+            snprintf(head, sizeof head, "%s wins, %d - %d", fm_name(fm, st->winner),
+                     st->fighter[st->winner].rounds_won, st->fighter[1 - st->winner].rounds_won);
         else if (st->winner == me)
             snprintf(head, sizeof head, "You win, %d - %d", mine, theirs);
         else
@@ -420,7 +429,7 @@ static void fm_hud_end(Fm *fm, float w, float h)
         else
             ui_text_color(0.7f, 0.7f, 0.7f, "a local match: no match id, nothing stored");
         ui_text("final hash %016llx", (unsigned long long)match_hash(st));
-        if (fm->src->ops->rematch) {
+        if (fm_can_rematch(fm)) {
             if (ui_button("Rematch##end")) {
                 Err e;
                 if (fm_rematch(fm, &e))
@@ -556,6 +565,6 @@ void fm_hud(Fm *fm, Win *win)
         fm_hud_replay(fm, w, h);
     if (fm->menu_open)
         fm_hud_menu(fm, w, h);
-    else if (fm->show.state.phase == MATCH_OVER && fm->src->me >= 0)
-        fm_hud_end(fm, w, h);
+    else if (fm->show.state.phase == MATCH_OVER && (fm->src->me >= 0 || fm->net))
+        fm_hud_end(fm, w, h); /* a player's, or a spectator's of a server match */
 }

@@ -43,7 +43,10 @@ void ui_note(const char *label)
     if (ui.rect_count[t] >= UI_MAX_RECTS)
         return;
     UiRect *r = &ui.rect[t][ui.rect_count[t]++];
-    std::snprintf(r->label, sizeof r->label, "%s", label);
+    // "text###id": ImGui's id is "###id" alone (the text changes), and so is
+    // the name ui_rect finds it by.
+    const char *id = std::strstr(label, "###");
+    std::snprintf(r->label, sizeof r->label, "%s", id ? id : label);
     ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
     r->x = a.x;
     r->y = a.y;

@@ -14,7 +14,9 @@
  * edit just finished: the slider let go, the field left or Enter pressed),
  * which is where the editor records an undo step. Every widget made here
  * notes its rectangle under its label, so a test can find where to click
- * (ui_rect). Labels follow ImGui's rules: "Text##id" shows "Text".
+ * (ui_rect). Labels follow ImGui's rules: "Text##id" shows "Text";
+ * "Text###id" too, and its id is "###id" alone (for rows whose text
+ * changes), which is also the name ui_rect finds it by.
  *
  * The font is the first of data/fonts.txt's files that can be read, or
  * $FIGHT_FONT; ui_init fails with the list it tried when there is none.

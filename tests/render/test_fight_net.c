@@ -17,6 +17,13 @@
  *    run): every tick
  *    scrubbed to has the hash of a headless re-simulation of the fetched
  *    blob, and tick 150 from the side matches its golden image.
+ *  - The editor's Matches window (F7): a live match (another player, standing
+ *    still, against the server's aggressive bot) listed and watched to its
+ *    end, both fighters from the
+ *    snapshots, ending on the hash the player's own session got, with no
+ *    rematch for a spectator; the same match under Recent, replayed in
+ *    replay mode, verified, its last tick on the final hash; Mine lists only
+ *    the player's stored matches.
  *  - The editor online: "Fight a server bot" plays a server match with the
  *    editor's chain as the loadout (the attacks it saved there), the HUD
  *    shows the link; "Back to the editor" concedes; a server killed during a
@@ -34,6 +41,7 @@
 #include "mem.h"
 #include "r_target.h"
 #include "render_util.h"
+#include "ui.h"
 #include "ui_drive.h"
 
 #define GLFW_INCLUDE_NONE
@@ -53,6 +61,7 @@ typedef struct T {
     Harness h;
     Rig rig;
     double next_frame_s;
+    ClNet *other; /* another player's connection, kept alive by every frame */
 } T;
 
 static T t;
@@ -75,6 +84,17 @@ static void frame(void)
     double n = now_s();
     t.next_frame_s = (t.next_frame_s > n - 0.05 ? t.next_frame_s : n) + 1.0 / 60.0;
     win_poll(&t.app.win);
+    if (t.other) {
+        /* The other player stands still, and says so every frame (a player
+         * who sends nothing forfeits). */
+        cl_poll(t.other, 0, NULL);
+        const ClMatch *cm = cl_match(t.other);
+        uint32_t due = cl_match_next_tick(t.other);
+        Err e;
+        if (cm->phase == CL_MATCH_LIVE && cm->side < MATCH_FIGHTERS && due >= cm->input_next &&
+            cl_match_input(t.other, due, 0, &e))
+            fail_msg("the other player's input: %s", e.msg);
+    }
     r_target_bind(&t.target);
     cl_room_frame(&t.room, 1.0f / 60.0f);
 }
@@ -431,12 +451,10 @@ static void ed_frame_only(void)
     frame();
 }
 
-static void test_from_the_editor(void **state)
+/* The editor, online as name. */
+static void open_editor(const char *name)
 {
-    (void)state;
-    /* The editor's attack saved on the server and put in its chain. */
-    static const char *args_name = "editor";
-    EdArgs args = {NULL, t.h.server, args_name};
+    EdArgs args = {NULL, t.h.server, name};
     Err e;
     t.ed = mem_calloc(1, sizeof *t.ed);
     assert_non_null(t.ed);
@@ -448,6 +466,157 @@ static void test_from_the_editor(void **state)
     cl_room_init(&t.room, &t.app, t.ed);
     drive_init(&t.app.win, ed_frame_only);
     drive_frames(2);
+}
+
+static void close_editor(void)
+{
+    cl_room_close(&t.room);
+    ed_shutdown(t.ed);
+    mem_free(t.ed);
+    t.ed = NULL;
+}
+
+/* The Matches window's row of match id, or -1. */
+static int matches_row(int64_t id)
+{
+    for (int i = 0; i < t.ed->matches.count; i++)
+        if ((int64_t)t.ed->matches.entry[i].match_id == id)
+            return i;
+    return -1;
+}
+
+static void click_row(int row)
+{
+    char label[32];
+    snprintf(label, sizeof label, "###mrow%d", row);
+    drive_click_widget(label);
+    assert_int_equal(t.ed->matches_pick, row);
+}
+
+static void test_matches_window(void **state)
+{
+    (void)state;
+    /* A live match to watch: "duelist", standing still, against the
+     * server's aggressive bot. */
+    ClNet *duel = player("duelist");
+    ProtoQueue q;
+    memset(&q, 0, sizeof q);
+    q.mode = PROTO_QUEUE_BOT;
+    snprintf(q.bot, sizeof q.bot, "aggressive");
+    q.rounds_to_win = 1;
+    q.round_seconds = 6;
+    Err e;
+    if (!cl_queue(duel, &q, &e))
+        fail_msg("%s", e.msg);
+    double end = now_s() + 5.0;
+    while (cl_match(duel)->phase != CL_MATCH_LIVE) {
+        assert_true(now_s() < end);
+        cl_poll(duel, 20, NULL);
+    }
+    t.other = duel;
+    int64_t id = (int64_t)cl_match(duel)->start.match_id;
+
+    /* The editor as alice, whose matches the first test stored. F7 opens
+     * the live list; its row of the duel, Watch. */
+    open_editor("alice");
+    drive_key(GLFW_KEY_F7, 0);
+    assert_true(t.ed->matches_open);
+    assert_int_equal(t.ed->matches_which, PROTO_MATCHES_LIVE);
+    int row = matches_row(id);
+    if (row < 0)
+        fail_msg("live match %lld is not in the list (%d rows)", (long long)id,
+                 t.ed->matches.count);
+    assert_true(t.ed->matches.entry[row].live);
+    click_row(row);
+    drive_click_widget("Watch##matches");
+    Fm *fm = t.room.fm;
+    assert_non_null(fm);
+    assert_non_null(fm->net);
+    FmNet *m = fm->net;
+    assert_true(m->desc.watch == id);
+    assert_false(t.ed->matches_open);
+    until_live(m);
+    assert_int_equal(m->src.me, -1);
+    assert_string_equal(m->src.name[0], "duelist");
+    assert_string_equal(m->src.name[1], "bot:aggressive");
+    /* Both fighters come from the server's snapshots, to the end. */
+    uint32_t shown_first = fm->show.state.tick, shown_last = shown_first;
+    int went_back = 0;
+    end = now_s() + 15.0;
+    while (m->state == FM_NET_LIVE) {
+        assert_true(now_s() < end);
+        frame();
+        went_back += fm->show.state.tick + 1 < shown_last;
+        shown_last = fm->show.state.tick;
+    }
+    assert_int_equal(m->state, FM_NET_OVER);
+    assert_int_equal(went_back, 0);
+    assert_true(shown_last > shown_first + 60);
+    assert_true((int64_t)m->end.match_id == id);
+    assert_int_equal(m->end.result.outcome, PROTO_OUTCOME_FINISHED);
+    uint64_t final_hash = m->end.final_hash;
+    uint32_t ticks = m->end.ticks;
+    /* The duelist's own session ends on the same hash. */
+    end = now_s() + 5.0;
+    while (cl_match(duel)->phase != CL_MATCH_OVER) {
+        assert_true(now_s() < end);
+        cl_poll(duel, 20, NULL);
+    }
+    assert_true(cl_match(duel)->end.final_hash == final_hash);
+    drive_frames(2);
+    float rx, ry, rw, rh;
+    assert_int_equal(ui_rect("Rematch##end", &rx, &ry, &rw, &rh), ERR_NOTFOUND);
+    drive_click_widget("Back to the editor##end");
+    assert_null(t.room.fm);
+
+    /* Recent: the match just watched, stored; Replay plays it in replay
+     * mode, checked against its hash. */
+    drive_key(GLFW_KEY_F7, 0);
+    assert_true(t.ed->matches_open);
+    drive_click_widget("Recent##matches");
+    assert_int_equal(t.ed->matches_which, PROTO_MATCHES_RECENT);
+    row = matches_row(id);
+    assert_true(row >= 0);
+    assert_false(t.ed->matches.entry[row].live);
+    click_row(row);
+    drive_click_widget("Replay##matches");
+    fm = t.room.fm;
+    assert_non_null(fm);
+    RpReplay *rp = fm->replay;
+    assert_non_null(rp);
+    assert_int_equal(rp->check, RP_VERIFIED);
+    assert_int_equal(rp->ticks, ticks);
+    rp_seek(rp, (double)ticks);
+    drive_frames(1);
+    assert_true(match_hash(&rp->cur) == final_hash);
+    drive_key(GLFW_KEY_ESCAPE, 0);
+    drive_click_widget("Back to the editor##menu");
+    assert_null(t.room.fm);
+
+    /* Mine: alice's stored matches, hers every one. */
+    drive_key(GLFW_KEY_F7, 0);
+    drive_click_widget("Mine##matches");
+    assert_int_equal(t.ed->matches_which, PROTO_MATCHES_MINE);
+    assert_true(t.ed->matches.count >= 2);
+    for (int i = 0; i < t.ed->matches.count; i++) {
+        const ProtoMatchInfo *mi = &t.ed->matches.entry[i];
+        assert_false(mi->live);
+        assert_true(strcmp(mi->name[0], "alice") == 0 || strcmp(mi->name[1], "alice") == 0);
+    }
+    assert_int_equal(matches_row(id), -1);
+    drive_click_widget("Close##matches");
+    assert_false(t.ed->matches_open);
+
+    t.other = NULL;
+    cl_online_free(duel);
+    close_editor();
+}
+
+static void test_from_the_editor(void **state)
+{
+    (void)state;
+    /* The editor's attack saved on the server and put in its chain. */
+    open_editor("editor");
     drive_click_widget("Save to server##server");
     if (!(t.ed->server_id > 0))
         fail_msg("not saved to the server: %s", t.ed->message);
@@ -511,6 +680,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_whole_match_impaired),
         cmocka_unit_test(test_replay_from_server),
+        cmocka_unit_test(test_matches_window),
         cmocka_unit_test(test_from_the_editor),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
