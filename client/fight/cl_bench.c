@@ -17,6 +17,12 @@
  *                          45 frames after the fighter is idle again, and the
  *                          time from the frame that read it to the first frame
  *                          that shows the attack (the room's FmLatency)
+ *   net_press_ms R T       with --server: the same in a match against that
+ *                          fightd's defensive bot (--presses presses, 0.75 s
+ *                          of idle before each), to the first frame drawn
+ *                          after the server's snapshot with the attack came
+ *   net_predicted_ms R T   and to the first frame that draws it predicted
+ *   net_ping_ms 0 T        ENet's round trip at the end
  *   gpu_lbs_ms R T         one GPU skinning pass of --vertices vertices
  *   gpu_dqs_ms R T         (transform feedback into a buffer, glFinish)
  *   cpu_lbs_ms R T         common/skin.h's best path on the same skin and
@@ -27,6 +33,7 @@
 #include "cl.h"
 
 #include "cl_app.h"
+#include "cl_online.h"
 #include "cl_room.h"
 #include "ed_edit.h"
 #include "mem.h"
@@ -42,6 +49,8 @@
 
 typedef struct BenchArgs {
     int runs, frames, vertices, width, height, first_frame;
+    const char *server; /* --server: the network probe's fightd, or NULL */
+    int presses;        /* --presses: its presses (default 4 * runs) */
 } BenchArgs;
 
 /* xorshift64*, the same numbers on every machine. */
@@ -150,6 +159,17 @@ static double bench_room_frames(ClRoom *room, int frames, double *last)
     return frames / (cl_monotonic_s() - t0);
 }
 
+/* Slot 1 as a player presses it: a left click through win_push, down for a
+ * frame. */
+static void bench_click(ClRoom *room, double *last)
+{
+    WinEvent ev = {.type = WIN_EV_BUTTON, .key = GLFW_MOUSE_BUTTON_LEFT, .action = GLFW_PRESS};
+    win_push(&room->app->win, &ev);
+    bench_room_frames(room, 1, last);
+    ev.action = GLFW_RELEASE;
+    win_push(&room->app->win, &ev);
+}
+
 static int bench_fight(ClApp *app, const ClRun *run, const BenchArgs *a, Err *e)
 {
     ClRoom room;
@@ -182,12 +202,7 @@ static int bench_fight(ClApp *app, const ClRun *run, const BenchArgs *a, Err *e)
         wait = me->state == FIGHTER_IDLE ? wait - 1 : 45;
         if (wait == 0) {
             wait = 45;
-            WinEvent ev = {
-                .type = WIN_EV_BUTTON, .key = GLFW_MOUSE_BUTTON_LEFT, .action = GLFW_PRESS};
-            win_push(&app->win, &ev);
-            bench_room_frames(&room, 1, &last);
-            ev.action = GLFW_RELEASE;
-            win_push(&app->win, &ev);
+            bench_click(&room, &last);
         }
         int before = room.fm->latency.count;
         bench_room_frames(&room, 1, &last);
@@ -198,9 +213,75 @@ static int bench_fight(ClApp *app, const ClRun *run, const BenchArgs *a, Err *e)
     return rc;
 }
 
+/* From a press to the screen on a server: a match against its defensive
+ * bot over the loopback, slot 1 clicked after 0.75 s of the fighter idle; a
+ * sample for the first frame drawing the attack (predicted) and one for the
+ * first frame after the server's snapshot with it came. */
+static int bench_net(ClApp *app, const ClRun *run, const BenchArgs *a, Err *e)
+{
+    ClNet *c = cl_online_connect(a->server, "bench", e);
+    if (!c)
+        return e->code;
+    int gave = 0;
+    int rc = fm_net_ensure_loadout(c, &app->rig, &gave, e);
+    if (rc) {
+        cl_online_free(c);
+        return rc;
+    }
+    FmNetDesc d;
+    memset(&d, 0, sizeof d);
+    d.net = c;
+    d.own_net = 1;
+    d.queue.mode = PROTO_QUEUE_BOT;
+    snprintf(d.queue.bot, sizeof d.queue.bot, "defensive");
+    d.queue.rounds_to_win = RULES_ROUNDS_TO_WIN_MAX;
+    d.queue.round_seconds = RULES_ROUND_MAX_TICKS / RULES_TICK_HZ;
+    ClRoom room;
+    cl_room_init(&room, app, NULL);
+    FmDesc fd;
+    memset(&fd, 0, sizeof fd);
+    if ((rc = cl_room_net(&room, &d, &fd, e)))
+        return rc;
+    double last = cl_monotonic_s(), idle_since = last, give_up = last + 30.0 + a->presses * 3.0;
+    int measured = 0, predicted = 0;
+    while (!rc && measured < a->presses && !*run->stop && cl_monotonic_s() < give_up) {
+        FmNet *m = room.fm->net;
+        if (m->state == FM_NET_FAILED) {
+            rc = err_set(e, ERR_IO, "the match on %s: %s", a->server, m->src.status);
+            break;
+        }
+        if (m->state == FM_NET_OVER && (rc = fm_rematch(room.fm, e)))
+            break;
+        double now = cl_monotonic_s();
+        int idle = m->state == FM_NET_LIVE &&
+                   room.fm->show.fighter[m->src.me].fighter.state == FIGHTER_IDLE &&
+                   m->last.fighter[m->src.me].state == FIGHTER_IDLE &&
+                   !room.fm->latency.server_pending;
+        if (!idle)
+            idle_since = now;
+        if (idle && now - idle_since > 0.75) {
+            idle_since = now;
+            bench_click(&room, &last);
+        }
+        int before = room.fm->latency.count, server_before = room.fm->latency.server_count;
+        bench_room_frames(&room, 1, &last);
+        if (room.fm->latency.count > before)
+            printf("net_predicted_ms %d %.3f\n", predicted++, room.fm->latency.last_ms);
+        if (room.fm->latency.server_count > server_before)
+            printf("net_press_ms %d %.3f\n", measured++, room.fm->latency.server_last_ms);
+    }
+    if (!rc && measured < a->presses && !*run->stop)
+        rc = err_set(e, ERR_STATE, "%d of %d presses shown by the server in time", measured,
+                     a->presses);
+    if (!rc)
+        printf("net_ping_ms 0 %.3f\n", cl_ping_ms(room.fm->net->desc.net));
+    cl_room_close(&room);
+    return rc;
+}
+
 static int bench_parse(int argc, char **argv, BenchArgs *a)
 {
-    *a = (BenchArgs){7, 240, 100000, 1280, 720, 0};
+    *a = (BenchArgs){7, 240, 100000, 1280, 720, 0, NULL, 0};
     for (int i = 0; i < argc; i++) {
         const char *o = argv[i], *v;
         if (strcmp(o, "--first-frame") == 0) {
@@ -210,7 +291,11 @@ static int bench_parse(int argc, char **argv, BenchArgs *a)
         if (!(v = cl_option_value(argc, argv, &i)))
             return -1;
         int bad;
-        if (strcmp(o, "--runs") == 0)
+        if (strcmp(o, "--server") == 0)
+            a->server = v, bad = 0;
+        else if (strcmp(o, "--presses") == 0)
+            bad = cl_parse_int(v, o, 1, 1000, &a->presses);
+        else if (strcmp(o, "--runs") == 0)
             bad = cl_parse_int(v, o, 1, 1000, &a->runs);
         else if (strcmp(o, "--frames") == 0)
             bad = cl_parse_int(v, o, 1, 100000, &a->frames);
@@ -231,6 +316,8 @@ static int bench_run(const ClRun *run, int argc, char **argv)
     BenchArgs a;
     if (bench_parse(argc, argv, &a))
         return 2;
+    if (!a.presses)
+        a.presses = 4 * a.runs;
     ClApp app;
     Err e;
     ClAppDesc desc = {"Fight (bench)", a.width, a.height, 0, 1};
@@ -277,6 +364,8 @@ static int bench_run(const ClRun *run, int argc, char **argv)
     printf("fb %dx%d\nrenderer %s\n", app.win.fb_width, app.win.fb_height, app.win.gl_renderer);
     if (!rc && !a.first_frame)
         rc = bench_fight(&app, run, &a, &e);
+    if (!rc && !a.first_frame && a.server)
+        rc = bench_net(&app, run, &a, &e);
     if (!rc && !a.first_frame)
         rc = bench_skinning(&app, &a, &e);
     if (rc)
@@ -291,13 +380,16 @@ static int bench_run(const ClRun *run, int argc, char **argv)
 
 const ClCommand cl_cmd_bench = {
     "bench", NULL,
-    "usage: fight bench [--first-frame] [--runs N] [--frames N] [--vertices N] [--size WxH]\n\n"
+    "usage: fight bench [--first-frame] [--runs N] [--frames N] [--vertices N] [--size WxH]\n"
+    "                   [--server HOST:PORT [--presses N]]\n\n"
     "The probe behind fight-bench's render group (run that instead: it launches\n"
     "this and reports medians). Prints one \"key run value\" line per sample:\n"
     "first_frame_at_s, fps (the editor at WxH, default 1280x720, vsync off,\n"
     "--frames per run, default 240), fight_fps (a practice match of two bots in\n"
     "first person, HUD and hitbox overlay), press_ms (a click to the frame that\n"
-    "shows the attack), gpu_lbs_ms, gpu_dqs_ms, cpu_lbs_ms,\n"
+    "shows the attack), with --server net_press_ms and net_predicted_ms (the\n"
+    "same against that server's bot: to the frame after the server's answer, and\n"
+    "to the predicted frame), gpu_lbs_ms, gpu_dqs_ms, cpu_lbs_ms,\n"
     "cpu_dqs_ms (skinning --vertices vertices, default 100000). --first-frame\n"
     "stops after the first frame.\n",
     bench_run};

@@ -16,7 +16,8 @@
 
 #define FM_FLASH_TICKS 18        /* a zone hit stays red this long (0.3 s of play) */
 #define FM_LATENCY_GIVE_UP_S 1.0 /* a press that did nothing by then is not measured */
-#define FM_LATENCY_TICKS 3       /* nor one that has not shown within this many ticks shown */
+#define FM_LATENCY_TICKS 3       /* nor one that has not shown within this many ticks shown
+                                  * (locally: on a server the input delay comes first) */
 #define FM_SIDE_DISTANCE_M 3.4f
 
 static const float fm_body_color[MATCH_FIGHTERS][4] = {{0.42f, 0.40f, 0.38f, 1.0f},
@@ -69,6 +70,7 @@ int fm_init(Fm *fm, FmSource *src, const FmDesc *desc, Err *e)
     fm->frames_panel = desc->training;
     fm->camera = (int)desc->camera;
     fm->latency.last_ms = -1.0;
+    fm->latency.server_last_ms = -1.0;
     snprintf(fm->save_path, sizeof fm->save_path, "%s",
              desc->replay_out ? desc->replay_out : "practice.replay");
     r_scene_init(&fm->scene, desc->rig);
@@ -214,6 +216,7 @@ static void fm_latency_press(Fm *fm, int action)
     if (action < FM_ACT_ATTACK1 || action > FM_ACT_ATTACK4 || fm->src->me < 0)
         return;
     fm->latency.pending = 1;
+    fm->latency.server_pending = fm->net != NULL;
     fm->latency.press_s = fm->now_s;
     fm->latency.press_tick = fm->show.state.tick;
     fm->latency.attacks = fm->show.fighter[fm->src->me].fighter.attacks;
@@ -460,6 +463,16 @@ static void fm_build_scene(Fm *fm)
 static void fm_measure(Fm *fm)
 {
     FmLatency *l = &fm->latency;
+    if (l->server_pending) {
+        /* The newest snapshot has the attack begun: the server answered. */
+        if (fm->net->last.fighter[fm->src->me].attacks > l->attacks) {
+            l->server_last_ms = (fm->now_s - l->press_s) * 1000.0;
+            l->server_count++;
+            l->server_pending = 0;
+        } else if (fm->now_s - l->press_s > FM_LATENCY_GIVE_UP_S) {
+            l->server_pending = 0;
+        }
+    }
     if (!l->pending)
         return;
     const Fighter *me = &fm->show.fighter[fm->src->me].fighter;
@@ -468,9 +481,11 @@ static void fm_measure(Fm *fm)
         l->sum_ms += l->last_ms;
         l->count++;
         l->pending = 0;
-    } else if (fm->show.state.tick > l->press_tick + FM_LATENCY_TICKS ||
+    } else if ((!fm->net && fm->show.state.tick > l->press_tick + FM_LATENCY_TICKS) ||
                fm->now_s - l->press_s > FM_LATENCY_GIVE_UP_S) {
-        l->pending = 0; /* a press that did nothing at once */
+        /* A press that did nothing at once (the server will not show it
+         * either). */
+        l->pending = l->server_pending = 0;
     }
 }
 

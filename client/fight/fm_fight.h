@@ -58,7 +58,10 @@ typedef struct FmLogLine {
     char text[FM_LOG_TEXT];
 } FmLogLine;
 
-/* From a key press to the first frame that shows what it did. */
+/* From a key press to the first frame that shows what it did. On a server
+ * there are two such frames: the first that draws the attack (predicted,
+ * after the input delay) and the first drawn once the server's answer, a
+ * snapshot with the attack begun, has come (server_*). */
 typedef struct FmLatency {
     int pending;
     double press_s;      /* the room time of the frame that read the press */
@@ -67,6 +70,9 @@ typedef struct FmLatency {
     double last_ms;      /* the last one measured, or < 0 */
     int count;
     double sum_ms;
+    int server_pending;
+    double server_last_ms; /* or < 0 */
+    int server_count;
 } FmLatency;
 
 /* Zero fields are the defaults. */

@@ -13,8 +13,14 @@
  *                           overlay on, vsync off (target: 60 or more)
  *   render_press_to_screen_practice_ms  a click (through win_push) to the
  *                           first frame that shows the attack, in a practice
- *                           match: the frame loop's stamps, which the network
- *                           phase's input_to_screen_ms reads the same way
+ *                           match: the frame loop's stamps
+ *   render_input_to_screen_ms  the same click in a match against a fightd's
+ *                           defensive bot over the loopback (a harness fightd
+ *                           started for it), to the first frame drawn after
+ *                           the server's snapshot with the attack came:
+ *                           median of RENDER_NET_PRESSES presses
+ *   render_input_to_screen_predicted_ms  and to the first frame that draws
+ *                           it predicted (after the input delay)
  *   render_gpu_lbs_100k_ms  one GPU skinning pass of 100,000 vertices through
  *   render_gpu_dqs_100k_ms  transform feedback, beside
  *   render_cpu_lbs_100k_ms  common/skin.h's best CPU path on the same skin and
@@ -26,6 +32,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "bench.h"
 
+#include "harness.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <sys/types.h>
@@ -36,8 +44,9 @@
 
 #define BENCH_FIGHT FIGHT_BIN_DIR "/fight"
 #define BENCH_MAX_SAMPLES 256
+#define RENDER_NET_PRESSES 40 /* presses measured against the server's bot */
 
-#define RENDER_KEYS 8
+#define RENDER_KEYS 11
 
 typedef struct RenderSamples {
     int n[RENDER_KEYS];
@@ -45,9 +54,9 @@ typedef struct RenderSamples {
     char cpu_path[32];
 } RenderSamples;
 
-static const char *const render_keys[RENDER_KEYS] = {"first_frame_at_s", "fps",        "gpu_lbs_ms",
-                                                     "gpu_dqs_ms",       "cpu_lbs_ms", "cpu_dqs_ms",
-                                                     "fight_fps",        "press_ms"};
+static const char *const render_keys[RENDER_KEYS] = {
+    "first_frame_at_s", "fps",      "gpu_lbs_ms",   "gpu_dqs_ms",       "cpu_lbs_ms", "cpu_dqs_ms",
+    "fight_fps",        "press_ms", "net_press_ms", "net_predicted_ms", "net_ping_ms"};
 
 static double bench_render_now_s(void)
 {
@@ -129,15 +138,30 @@ static void bench_render(Bench *b)
         }
         launch_ms[ok++] = (s.v[0][before] - t0) * 1000.0;
     }
-    char runs[16];
+    char runs[16], presses[16];
     snprintf(runs, sizeof runs, "%d", b->quick ? 1 : b->runs);
+    snprintf(presses, sizeof presses, "%d", b->quick ? 3 : RENDER_NET_PRESSES);
+    /* input_to_screen_ms: a fightd on the loopback for fight bench --server. */
+    Harness h;
+    memset(&h, 0, sizeof h);
+    char db[512];
+    harness_private_config("bench-render");
+    int net = access(FIGHT_BIN_DIR "/fightd", X_OK) == 0 &&
+              harness_start(&h, harness_db_path(db, sizeof db, "bench-render.db"), NULL) == 0;
+    if (!net)
+        bench_note(b, "render: no fightd to start: input_to_screen_ms is not measured");
     const char *const args[] = {BENCH_FIGHT,  "bench",
                                 "--runs",     runs,
                                 "--frames",   b->quick ? "10" : "240",
                                 "--vertices", b->quick ? "5000" : "100000",
+                                "--presses",  presses,
+                                net ? "--server" : NULL, h.server,
                                 NULL};
     double t0;
-    if (bench_render_spawn(args, &s, &t0) != 0 || !s.n[1] || !s.n[2]) {
+    int status = bench_render_spawn(args, &s, &t0);
+    if (net)
+        harness_stop(&h);
+    if (status != 0 || !s.n[1] || !s.n[2]) {
         bench_note(b, "render: fight bench failed");
         return;
     }
@@ -155,6 +179,16 @@ static void bench_render(Bench *b)
     if (s.n[7])
         bench_add(b, "render_press_to_screen_practice_ms", bench_median(s.v[7], s.n[7]), "ms",
                   "a click to the first frame showing the attack (practice, vsync off)");
+    if (s.n[8]) {
+        char label[BENCH_LABEL_MAX];
+        snprintf(label, sizeof label,
+                 "a click to the first frame after the server's answer (loopback, %d presses, "
+                 "ping %.0f ms)",
+                 s.n[8], s.n[10] ? s.v[10][0] : -1.0);
+        bench_add(b, "render_input_to_screen_ms", bench_median(s.v[8], s.n[8]), "ms", label);
+        bench_add(b, "render_input_to_screen_predicted_ms", bench_median(s.v[9], s.n[9]), "ms",
+                  "the same click to the first frame drawing it predicted");
+    }
     char label[BENCH_LABEL_MAX];
     bench_add(b, "render_gpu_lbs_100k_ms", bench_median(s.v[2], s.n[2]), "ms",
               "GPU skinning pass, linear blend (transform feedback, finished)");
