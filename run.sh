@@ -118,10 +118,27 @@ cmd_play() {
     done
 }
 
-run_ctest() { # run_ctest DIR TIMEOUT
-    xvfb-run -a -s "-screen 0 1280x720x24" \
-        ctest --test-dir "$1" --output-on-failure -j "$JOBS" --timeout "$2"
-}
+# run_ctest DIR TIMEOUT: ctest under an Xvfb of its own for the render tests.
+# Xvfb chooses a free display itself (-displayfd) and tells us which, so two
+# test runs on one machine never race for one display as `xvfb-run -a` can
+# (both pick :99, one loses its server mid-run). The server goes with the run.
+run_ctest() (
+    dfile=$(mktemp)
+    Xvfb -displayfd 3 -screen 0 1280x720x24 -nolisten tcp 3>"$dfile" 2>"$LOGS/xvfb.log" &
+    xpid=$!
+    trap 'kill "$xpid" 2>/dev/null; wait "$xpid" 2>/dev/null; rm -f "$dfile"' EXIT
+    tries=0
+    while [ ! -s "$dfile" ]; do
+        kill -0 "$xpid" 2>/dev/null || { echo "run.sh: Xvfb did not start:"; cat "$LOGS/xvfb.log"; exit 1; }
+        tries=$((tries + 1))
+        [ "$tries" -le 100 ] || { echo "run.sh: Xvfb named no display in 10 s"; exit 1; }
+        sleep 0.1
+    done
+    DISPLAY=:$(head -n 1 "$dfile")
+    export DISPLAY
+    echo "run.sh: the render tests draw on Xvfb at $DISPLAY"
+    ctest --test-dir "$1" --output-on-failure -j "$JOBS" --timeout "$2"
+)
 
 run_ctest_sanitized() {
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \

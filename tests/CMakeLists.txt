@@ -85,8 +85,12 @@ fight_integration_test(test_matches integration/match_util.c)
 target_link_libraries(test_matches PRIVATE fight_server)
 # The load test: 128 bots in 64 matches for 30 s and four savers. Alone, so
 # that no other test of this suite shares the cores with it; the sanitizer
-# build reports its lateness instead of asserting the one-tick bound.
+# build reports its lateness instead of asserting the one-tick bound (unless
+# fightd got its real-time priority). A thread of the test probes the
+# machine's own stalls, which a tick may be late by.
 fight_integration_test(test_load)
+find_package(Threads REQUIRED)
+target_link_libraries(test_load PRIVATE Threads::Threads)
 set_tests_properties(test_load PROPERTIES RUN_SERIAL TRUE TIMEOUT 400)
 if(FIGHT_SANITIZE)
     target_compile_definitions(test_load PRIVATE FIGHT_TEST_SANITIZED=1)

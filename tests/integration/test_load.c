@@ -14,6 +14,14 @@
  * there the bound is reported and everything else asserted (README,
  * "Tests").
  *
+ * A tick is allowed to be late by what the machine itself stalled, and no
+ * more: a probe thread here (at the server's priority) sleeps 1 ms at a time
+ * for the whole run and keeps its worst oversleep. A virtual machine can
+ * freeze every thread for ~100 ms while the host writes a big file back (seen
+ * here while the sanitizer build linked beside the test); no server can keep
+ * its ticks through that, and the probe sees the same freeze. The p99 of
+ * lateness must still be under one tick.
+ *
  * fightd runs with --limit peers=256 (the swarm and the savers are 132
  * connections) and registration limits a swarm needs on its first run
  * (fight-bot swarm --help).
@@ -26,6 +34,8 @@
 #include "mem.h"
 
 #include <fcntl.h>
+#include <pthread.h>
+#include <sched.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
@@ -107,6 +117,33 @@ static void saver_step(Saver *s)
     }
 }
 
+/* The machine's own stalls (above): the worst oversleep of a 1 ms sleep. */
+typedef struct Probe {
+    pthread_t thread;
+    volatile int stop; /* set by the test, read by the probe: a flag, no ordering needed */
+    int realtime;      /* the probe runs at SCHED_FIFO, as fightd's network thread asks */
+    long worst_us, stalls;
+} Probe;
+static Probe probe;
+
+static void *probe_main(void *arg)
+{
+    Probe *p = arg;
+    struct sched_param sp = {.sched_priority = 1};
+    p->realtime = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+    while (!p->stop) {
+        double t = cl_now_s();
+        struct timespec ms = {0, 1000000L};
+        nanosleep(&ms, NULL);
+        long over = (long)((cl_now_s() - t) * 1e6) - 1000;
+        if (over > p->worst_us)
+            p->worst_us = over;
+        if (over >= 1000000 / RULES_TICK_HZ)
+            p->stalls++;
+    }
+    return NULL;
+}
+
 /* The number after key in text ("matches: 70 started"), or -1. */
 static long number_after(const char *text, const char *key)
 {
@@ -154,6 +191,7 @@ static void test_load(void **state)
     /* The savers save until the swarm is done. */
     double t0 = cl_now_s();
     int status = 0;
+    assert_int_equal(pthread_create(&probe.thread, NULL, probe_main, &probe), 0);
     for (;;) {
         pid_t r = waitpid(pid, &status, WNOHANG);
         if (r == pid)
@@ -169,6 +207,8 @@ static void test_load(void **state)
         nanosleep(&pause, NULL);
     }
     double span = cl_now_s() - t0;
+    probe.stop = 1;
+    pthread_join(probe.thread, NULL);
     long saved = 0, refused = 0;
     for (int k = 0; k < SAVERS; k++) {
         saved += savers[k].saved;
@@ -200,6 +240,9 @@ static void test_load(void **state)
         mem_free(log);
     }
     printf("load: fightd's network thread at %s priority\n", realtime ? "real-time" : "normal");
+    printf("load: the machine's own stalls (a %s 1 ms sleep): worst oversleep %ld us, %ld of a "
+           "tick or more\n",
+           probe.realtime ? "real-time" : "normal-priority", probe.worst_us, probe.stalls);
     printf("load: %d bots, %ld matches, %.0f s; savers: %ld saves acknowledged (%.0f a second), "
            "%ld refused; tick lateness: match ends worst %ld us, p99 %ld us; the server's worst "
            "over the run %ld us, %ld ticks a tick or more late\n",
@@ -216,9 +259,14 @@ static void test_load(void **state)
     /* The savers were busy the whole time: at least half their allowance. */
     assert_true((double)saved / span > SAVERS * 0.9 * 100 * 0.5);
     assert_true(worst >= 0 && p99 >= 0 && server_worst >= 0);
+    assert_true(p99 < 1000000 / RULES_TICK_HZ);
     if (STRICT_LATENESS || realtime) {
-        assert_true(worst < 1000000 / RULES_TICK_HZ);
-        assert_true(server_worst < 1000000 / RULES_TICK_HZ);
+        long bound = 1000000 / RULES_TICK_HZ + probe.worst_us;
+        if (probe.worst_us >= 1000000 / RULES_TICK_HZ)
+            printf("(the machine itself stalled %ld us: a tick may be that much later)\n",
+                   probe.worst_us);
+        assert_true(worst < bound);
+        assert_true(server_worst < bound);
     } else {
         printf("(sanitizer build without a real-time priority: the one-tick bound on lateness "
                "is reported, not asserted)\n");
