@@ -885,18 +885,33 @@ static void sv_ticks(Sv *sv)
 }
 
 /* Waits for a datagram, an answer of the storage thread, or the next tick's
- * deadline, at most timeout_ms. */
+ * deadline, at most timeout_ms.
+ *
+ * While matches run, the socket is served at most every SV_BATCH_S: every
+ * fighter sends an input a tick, and a frame per datagram would cost a poll,
+ * a pass of ENet over every peer and an empty recvmsg each time; a
+ * millisecond's datagrams are taken in one frame instead. An input waits at
+ * most that (it has the input delay, 50 ms, to arrive), and so does a
+ * request; with no match on, each datagram is served as it comes. */
 static void sv_wait(Sv *sv, int timeout_ms)
 {
     sv_arm_timer(sv);
-    struct pollfd fds[3] = {{(int)sv->host->socket, POLLIN, 0},
-                            {sv_queue_wake_fd(&sv->results), POLLIN, 0},
-                            {sv->timer_fd, POLLIN, 0}};
+    struct pollfd fds[3] = {{sv_queue_wake_fd(&sv->results), POLLIN, 0},
+                            {sv->timer_fd, POLLIN, 0},
+                            {(int)sv->host->socket, POLLIN, 0}};
     /* Answers or events still waiting (a frame cut short by its tick) are
      * taken at once. */
-    if (sv_now() >= sv->next_tick || sv->events_left || sv_queue_count(&sv->results) > 0)
+    double now = sv_now();
+    if (now >= sv->next_tick || sv->events_left || sv_queue_count(&sv->results) > 0)
         return;
-    if (poll(fds, 3, timeout_ms) > 0 && (fds[2].revents & POLLIN)) {
+    nfds_t n = 3;
+    double rest = SV_BATCH_S - (now - sv->served_at);
+    if (sv->matches.live > 0 && rest > 0) {
+        n = 2; /* the socket is not watched: the next frame serves it */
+        int ms = (int)(rest * 1000.0) + 1;
+        timeout_ms = ms < timeout_ms ? ms : timeout_ms;
+    }
+    if (poll(fds, n, timeout_ms) > 0 && (fds[1].revents & POLLIN)) {
         uint64_t expirations;
         if (read(sv->timer_fd, &expirations, sizeof expirations) < 0) {
             /* EAGAIN: it was read already */
@@ -916,6 +931,7 @@ int sv_frame(Sv *sv, int timeout_ms, Err *e)
      * every peer. */
     errno = 0;
     sv->events_left = 0;
+    sv->served_at = sv_now();
     int rc = enet_host_service(sv->host, &ev, 0);
     for (int n = 1; rc != 0; n++) {
         if (rc < 0) {

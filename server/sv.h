@@ -75,6 +75,7 @@
 #define SV_MAX_PEERS 128 /* the default of the peers limit: connections and handshakes */
 #define SV_EVENTS_PER_FRAME 256
 #define SV_RESULTS_PER_FRAME 1024 /* storage answers handed on in one frame */
+#define SV_BATCH_S 0.001 /* while matches run, the socket is served at most this often */
 #define SV_TICK_HZ RULES_TICK_HZ
 #define SV_CATCH_UP_TICKS 8 /* late ticks run back to back in one frame, at most */
 #define SV_RT_PRIORITY 10   /* SCHED_FIFO priority of the network thread, when allowed */
@@ -168,6 +169,7 @@ typedef struct Sv {
     long requests, busy;   /* counters for the log */
     int stopping;          /* 1 shutting down, 2 the storage thread has drained */
     int events_left;       /* the last frame left ENet events for the next */
+    double served_at;      /* when the last frame took what the socket held */
     int priority;          /* the network thread's: 2 real-time, 1 raised nice, 0 normal */
 } Sv;
 

@@ -543,11 +543,13 @@ static void sv_step(Sv *sv, SvMatch *m, double now)
 void sv_match_tick(Sv *sv, double late)
 {
     double now = sv_now();
+    sv->matches.live = 0;
     for (int i = 0; i < sv->matches.capacity; i++) {
         SvMatch *m = &sv->matches.match[i];
         switch (m->phase) {
         case SV_MATCH_LEAD:
         case SV_MATCH_RUNNING:
+            sv->matches.live++;
             if (late > m->worst_late_s)
                 m->worst_late_s = late;
             if (m->phase == SV_MATCH_LEAD && --m->lead > 0)

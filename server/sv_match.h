@@ -130,6 +130,7 @@ typedef struct SvMatches {
     uint8_t *blob; /* REPLAY_MAX_BYTES: a record's replay */
     uint8_t *snap; /* PROTO_MAX_MESSAGE: a snapshot's bytes */
     long started, finished, forfeits, unfinished, not_stored;
+    int live; /* matches in their lead-in or running, as of the last tick */
 } SvMatches;
 
 struct Sv;
