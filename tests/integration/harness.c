@@ -186,7 +186,7 @@ void harness_kill(Harness *h)
     h->pid = 0;
 }
 
-int harness_log_has(const Harness *h, const char *text)
+static int log_holds(const Harness *h, const char *text)
 {
     FILE *f = fopen(h->log, "rb");
     if (!f)
@@ -196,4 +196,15 @@ int harness_log_has(const Harness *h, const char *text)
     fclose(f);
     buf[n] = '\0';
     return strstr(buf, text) != NULL;
+}
+
+int harness_log_has(const Harness *h, const char *text)
+{
+    for (int waited = 0;; waited += 20) {
+        if (log_holds(h, text))
+            return 1;
+        if (waited >= HARNESS_LOG_WAIT_MS)
+            return 0;
+        poll(NULL, 0, 20);
+    }
 }

@@ -42,7 +42,10 @@ int harness_restart(Harness *h, const char *const *extra);
 int harness_stop(Harness *h);
 /* SIGKILL and reap. */
 void harness_kill(Harness *h);
-/* 1 if the server's log contains text. */
+/* 1 if the server's log contains text. fightd writes its log from a thread
+ * of its own, so a line of an event just seen may still be on its way: this
+ * looks again for up to HARNESS_LOG_WAIT_MS before it says 0. */
+#define HARNESS_LOG_WAIT_MS 2000
 int harness_log_has(const Harness *h, const char *text);
 
 /* Another way to write 127.0.0.1 for a client's --server: "localhost" where
