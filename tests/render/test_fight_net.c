@@ -24,6 +24,11 @@
  *    rematch for a spectator; the same match under Recent, replayed in
  *    replay mode, verified, its last tick on the final hash; Mine lists only
  *    the player's stored matches.
+ *  - The commands on a server, from the outside: fight replay --list mine
+ *    (a line a match, the player's forfeits among them), fight watch --list
+ *    and fight watch with nothing live, fight replay --server MATCH_ID
+ *    fetched and verified into a screenshot, a match that is not there, and
+ *    the usage errors of fight fight --server and fight watch.
  *  - The editor online: "Fight a server bot" plays a server match with the
  *    editor's chain as the loadout (the attacks it saved there), the HUD
  *    shows the link; "Back to the editor" concedes; a server killed during a
@@ -612,6 +617,66 @@ static void test_matches_window(void **state)
     close_editor();
 }
 
+/* ---- The commands on a server ---- */
+
+static char out[16384], err[4096];
+
+static int fight_cmd(const char *args)
+{
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "%s/fight %s", FIGHT_BIN_DIR, args);
+    return test_run(cmd, NULL, out, sizeof out, err, sizeof err);
+}
+
+static void test_commands_on_a_server(void **state)
+{
+    (void)state;
+    char args[900], line[128], shot[512];
+    /* alice's stored matches, a line each, the id first. */
+    snprintf(args, sizeof args, "replay --server %s --as alice --list mine", t.h.server);
+    if (fight_cmd(args) != 0)
+        fail_msg("fight %s: %s", args, err);
+    long lines = 0;
+    for (const char *p = out; *p; p++)
+        lines += *p == '\n';
+    assert_true(lines >= 2);
+    assert_non_null(strstr(out, "alice"));
+    assert_non_null(strstr(out, "(forfeit)"));
+    assert_null(strstr(out, "live ("));
+    long first_id = strtol(out, NULL, 10);
+    assert_true(first_id > 0);
+    /* Nothing live now: the list says so, and watch without an id fails. */
+    snprintf(args, sizeof args, "watch --list --server %s", t.h.server);
+    assert_int_equal(fight_cmd(args), 0);
+    snprintf(line, sizeof line, "%s: no live match", t.h.server);
+    assert_non_null(strstr(out, line));
+    snprintf(args, sizeof args, "watch --server %s --screenshot /dev/null", t.h.server);
+    assert_int_equal(fight_cmd(args), 1);
+    assert_non_null(strstr(err, "has no live match to watch now"));
+    /* A stored match through replay mode, headless: fetched and verified. */
+    test_tmp_path(shot, sizeof shot, "server_replay_cli.png");
+    snprintf(args, sizeof args, "replay --server %s %ld --screenshot '%s' --frames 2", t.h.server,
+             first_id, shot);
+    if (fight_cmd(args) != 0)
+        fail_msg("fight %s: %s", args, err);
+    assert_non_null(strstr(out, "verified"));
+    assert_true(test_file_exists(shot));
+    /* What is refused, and how. */
+    snprintf(args, sizeof args, "replay --server %s 999999 --screenshot '%s'", t.h.server, shot);
+    assert_int_equal(fight_cmd(args), 1);
+    assert_non_null(strstr(err, "999999"));
+    snprintf(args, sizeof args, "fight --server %s --attack x.json", t.h.server);
+    assert_int_equal(fight_cmd(args), 2);
+    assert_non_null(strstr(err, "--attack is for a practice match"));
+    assert_int_equal(fight_cmd("fight --queue"), 2);
+    assert_non_null(strstr(err, "--queue needs --server"));
+    snprintf(args, sizeof args, "fight --server %s --queue --bot counter", t.h.server);
+    assert_int_equal(fight_cmd(args), 2);
+    assert_non_null(strstr(err, "not both"));
+    assert_int_equal(fight_cmd("watch"), 2);
+    assert_non_null(strstr(err, "no server"));
+}
+
 static void test_from_the_editor(void **state)
 {
     (void)state;
@@ -681,6 +746,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_whole_match_impaired),
         cmocka_unit_test(test_replay_from_server),
         cmocka_unit_test(test_matches_window),
+        cmocka_unit_test(test_commands_on_a_server),
         cmocka_unit_test(test_from_the_editor),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
