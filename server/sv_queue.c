@@ -23,7 +23,16 @@ int sv_queue_init(SvQueue *q, size_t cap, int wake, Err *e)
         q->ring = NULL;
         return err_set(e, ERR_IO, "eventfd: %s", strerror(err));
     }
-    pthread_mutex_init(&q->lock, NULL);
+    /* Priority inheritance: the network thread runs at a real-time priority
+     * and takes this lock for a memcpy; without it, a storage or log thread
+     * preempted while holding the lock (by any busy process on the machine)
+     * holds the tick back for as long as the scheduler leaves it waiting:
+     * 20 to 37 ms seen in test_load while the swarm verified its replays. */
+    pthread_mutexattr_t attr;
+    pthread_mutexattr_init(&attr);
+    pthread_mutexattr_setprotocol(&attr, PTHREAD_PRIO_INHERIT);
+    pthread_mutex_init(&q->lock, &attr);
+    pthread_mutexattr_destroy(&attr);
     pthread_cond_init(&q->readable, NULL);
     pthread_cond_init(&q->writable, NULL);
     return ERR_OK;

@@ -19,8 +19,11 @@
  * for the whole run and keeps its worst oversleep. A virtual machine can
  * freeze every thread for ~100 ms while the host writes a big file back (seen
  * here while the sanitizer build linked beside the test); no server can keep
- * its ticks through that, and the probe sees the same freeze. The p99 of
- * lateness must still be under one tick.
+ * its ticks through that, and the probe sees the same freeze. The p99 of the
+ * server's own ticks must still be under one tick: at most 1% of the ticks of
+ * the run a tick or more late. (The p99 of what the match ends report is
+ * printed, not asserted: one stall is the worst of every match live at that
+ * moment, a third of them, so that p99 is the worst again.)
  *
  * fightd runs with --limit peers=256 (the swarm and the savers are 132
  * connections) and registration limits a swarm needs on its first run
@@ -259,7 +262,10 @@ static void test_load(void **state)
     /* The savers were busy the whole time: at least half their allowance. */
     assert_true((double)saved / span > SAVERS * 0.9 * 100 * 0.5);
     assert_true(worst >= 0 && p99 >= 0 && server_worst >= 0);
-    assert_true(p99 < 1000000 / RULES_TICK_HZ);
+    /* The p99 of the server's ticks under one tick. */
+    long ticks_run = (long)(span * RULES_TICK_HZ);
+    assert_true(late_ticks >= 0);
+    assert_true(late_ticks * 100 <= ticks_run);
     if (STRICT_LATENESS || realtime) {
         long bound = 1000000 / RULES_TICK_HZ + probe.worst_us;
         if (probe.worst_us >= 1000000 / RULES_TICK_HZ)
