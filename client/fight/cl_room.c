@@ -97,18 +97,53 @@ int cl_room_practice(ClRoom *room, const ClPractice *p, Err *e)
     return cl_room_open(room, &m->src, &p->fight, e);
 }
 
-int cl_room_replay(ClRoom *room, const char *path, const FmDesc *desc, Err *e)
+int cl_room_net(ClRoom *room, const FmNetDesc *net, const FmDesc *desc, Err *e)
+{
+    cl_room_close_fight(room);
+    FmNet *m = mem_calloc(1, sizeof *m);
+    if (!m) {
+        if (net->own_net) {
+            cl_close(net->net);
+            mem_free(net->net);
+        }
+        return err_set(e, ERR_NOMEM, "out of memory for the match");
+    }
+    FmNetDesc d = *net;
+    d.rig = &room->app->rig;
+    int rc = fm_net_open(m, &d, e);
+    if (rc) {
+        mem_free(m);
+        return rc;
+    }
+    return cl_room_open(room, &m->src, desc, e);
+}
+
+/* A replay from a file (path) or from memory (blob, named name). */
+static int cl_room_open_replay(ClRoom *room, const char *path, const uint8_t *blob, size_t len,
+                               const char *name, const FmDesc *desc, Err *e)
 {
     cl_room_close_fight(room);
     RpReplay *rp = mem_calloc(1, sizeof *rp);
     if (!rp)
         return err_set(e, ERR_NOMEM, "out of memory for the replay");
-    int rc = rp_open_file(rp, &room->app->rig, path, e);
+    int rc = path ? rp_open_file(rp, &room->app->rig, path, e)
+                  : rp_open(rp, &room->app->rig, blob, len, name, e);
     if (rc) {
         mem_free(rp);
         return rc;
     }
     return cl_room_open(room, &rp->src, desc, e);
+}
+
+int cl_room_replay(ClRoom *room, const char *path, const FmDesc *desc, Err *e)
+{
+    return cl_room_open_replay(room, path, NULL, 0, NULL, desc, e);
+}
+
+int cl_room_replay_blob(ClRoom *room, const uint8_t *blob, size_t len, const char *name,
+                        const FmDesc *desc, Err *e)
+{
+    return cl_room_open_replay(room, NULL, blob, len, name, desc, e);
 }
 
 /* The editor's Fight button: its loadout against the bot it chose. */
@@ -133,6 +168,104 @@ static void cl_room_editor_fight(ClRoom *room)
                                : "the attack being edited alone (the loadout is "
                                  "empty)",
                bot);
+}
+
+/* The loadout a server match is queued with: the chain's attacks when every
+ * one is saved on the server (the attack being edited when the chain is
+ * empty and it is saved there), else the player's stored loadout there (the
+ * stock attacks when it is empty). */
+static int cl_room_server_loadout(ClRoom *room, ProtoLoadout *out, const char **what, Err *e)
+{
+    Ed *ed = room->ed;
+    memset(out, 0, sizeof *out);
+    int all = ed->chain.count > 0;
+    for (int i = 0; i < ed->chain.count; i++)
+        all &= ed->chain.link[i].server_id > 0;
+    if (all) {
+        out->count = (uint8_t)ed->chain.count;
+        for (int i = 0; i < ed->chain.count; i++)
+            out->attack_id[i] = (uint64_t)ed->chain.link[i].server_id;
+        *what = "your chain";
+        return ERR_OK;
+    }
+    if (ed->chain.count == 0 && ed->server_id > 0 && !ed_dirty(ed)) {
+        out->count = 1;
+        out->attack_id[0] = (uint64_t)ed->server_id;
+        *what = "the attack being edited";
+        return ERR_OK;
+    }
+    int gave = 0;
+    int rc = fm_net_ensure_loadout(&ed->server.net, &room->app->rig, &gave, e);
+    *what = gave ? "the stock loadout (saved as yours on the server)"
+                 : (ed->chain.count ? "your loadout on the server (the chain has attacks not "
+                                      "saved there)"
+                                    : "your loadout on the server");
+    return rc;
+}
+
+static void cl_room_editor_server_fight(ClRoom *room)
+{
+    Ed *ed = room->ed;
+    ed->fight_request = 0;
+    if (!ed->server.online) {
+        ed_say(ed, 1, "fight a server bot: %s", ed->server.status);
+        return;
+    }
+    FmNetDesc d;
+    memset(&d, 0, sizeof d);
+    d.net = &ed->server.net;
+    d.queue.mode = PROTO_QUEUE_BOT;
+    char bot[CL_BOT_NAME_MAX];
+    snprintf(d.queue.bot, sizeof d.queue.bot, "%s", cl_bot_name(ed->fight_bot, bot));
+    const char *what = "";
+    Err e;
+    int rc = cl_room_server_loadout(room, &d.queue.loadout, &what, &e);
+    if (!rc)
+        rc = cl_room_net(room, &d, &room->editor_fight, &e);
+    if (rc) {
+        ed_say(ed, 1, "fight a server bot: %s", e.msg);
+        if (e.code == ERR_IO)
+            ed_server_poll(&ed->server);
+        return;
+    }
+    if (!room->fm->message[0])
+        fm_say(room->fm, 0, "%s against the server's bot: %s", what, d.queue.bot);
+}
+
+/* The Matches window's Watch and Replay: a live match spectated on the
+ * editor's connection, or a stored one fetched and opened in replay mode. */
+static void cl_room_editor_match(ClRoom *room)
+{
+    Ed *ed = room->ed;
+    int watch = ed->fight_request == ED_FIGHT_WATCH;
+    int64_t id = ed->fight_match;
+    ed->fight_request = 0;
+    Err e;
+    int rc;
+    if (watch) {
+        FmNetDesc d;
+        memset(&d, 0, sizeof d);
+        d.net = &ed->server.net;
+        d.watch = id;
+        rc = cl_room_net(room, &d, &room->editor_fight, &e);
+    } else {
+        uint8_t *blob = mem_alloc(REPLAY_MAX_BYTES);
+        size_t len = 0;
+        char name[64];
+        snprintf(name, sizeof name, "match %lld", (long long)id);
+        rc = !blob ? err_set(&e, ERR_NOMEM, "out of memory for the replay")
+                   : ed_server_replay(&ed->server, id, blob, &len, &e);
+        if (!rc)
+            rc = cl_room_replay_blob(room, blob, len, name, &room->editor_fight, &e);
+        mem_free(blob);
+    }
+    if (rc) {
+        ed_say(ed, 1, "%s match %lld: %s", watch ? "watching" : "replaying", (long long)id, e.msg);
+        if (e.code == ERR_IO)
+            ed_server_poll(&ed->server);
+        return;
+    }
+    ed->matches_open = 0;
 }
 
 void cl_room_frame(ClRoom *room, float dt)
@@ -163,6 +296,11 @@ void cl_room_frame(ClRoom *room, float dt)
     ed_frame(room->ed, &app->win, app->r, dt);
     if (ed_done(room->ed))
         room->quit = 1;
+    else if (room->ed->fight_request == ED_FIGHT_SERVER)
+        cl_room_editor_server_fight(room);
+    else if (room->ed->fight_request == ED_FIGHT_WATCH ||
+             room->ed->fight_request == ED_FIGHT_REPLAY)
+        cl_room_editor_match(room);
     else if (room->ed->fight_request)
         cl_room_editor_fight(room);
 }

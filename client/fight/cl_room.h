@@ -2,8 +2,11 @@
  * editor and the fight room (fight mode and replay mode, fm_fight.h).
  *
  * `fight edit` starts in the editor; its "Fight a bot" button (or F5) opens a
- * practice match with the editor's loadout, and "Back to the editor" returns
- * to the editor as it was left. `fight fight` and `fight replay` start in the
+ * practice match with the editor's loadout, "Fight a server bot" (F6, when
+ * online) a match against the server's bot on the editor's connection, and
+ * "Back to the editor" returns to the editor as it was left (conceding a
+ * server match still on). Its Matches window (F7) opens a live match to
+ * watch, or a stored one fetched into replay mode, the same way. `fight fight` and `fight replay` start in the
  * fight room, and quitting it ends the program. The room owns what the fight
  * room needs to outlive a frame: the bot scripts of a practice match.
  */
@@ -39,8 +42,13 @@ void cl_room_init(ClRoom *room, ClApp *app, Ed *ed);
 int cl_room_open(ClRoom *room, FmSource *src, const FmDesc *desc, Err *e);
 /* Opens a practice match (the bot compiled, the match set up). */
 int cl_room_practice(ClRoom *room, const ClPractice *p, Err *e);
-/* Opens a replay file. */
+/* Opens a match on a server (fm_net.h; desc->net owned when desc->own_net). */
+int cl_room_net(ClRoom *room, const FmNetDesc *net, const FmDesc *desc, Err *e);
+/* Opens a replay file, or a replay blob (a match fetched from a server; name
+ * names it in messages and the title). */
 int cl_room_replay(ClRoom *room, const char *path, const FmDesc *desc, Err *e);
+int cl_room_replay_blob(ClRoom *room, const uint8_t *blob, size_t len, const char *name,
+                        const FmDesc *desc, Err *e);
 /* One frame of the room the window is in (and a move to another when asked). */
 void cl_room_frame(ClRoom *room, float dt);
 int cl_room_done(const ClRoom *room);

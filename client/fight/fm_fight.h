@@ -1,6 +1,6 @@
 /* fm_fight: the fight room, fight mode and replay mode in one window, around
  * a source of states (fm_source.h): a practice match against a bot, a replay,
- * and later a match on a server.
+ * or a match on a server (fought or watched).
  *
  *   fm_fight.c  the room: its frame (the player's keys to the source, the
  *               source's ticks to the screen), the cameras, the scene (both
@@ -30,6 +30,7 @@
 #include "cl_win.h"
 #include "fm_keys.h"
 #include "fm_local.h"
+#include "fm_net.h"
 #include "fm_rules.h"
 #include "r_scene.h"
 #include "rp_replay.h"
@@ -57,7 +58,10 @@ typedef struct FmLogLine {
     char text[FM_LOG_TEXT];
 } FmLogLine;
 
-/* From a key press to the first frame that shows what it did. */
+/* From a key press to the first frame that shows what it did. On a server
+ * there are two such frames: the first that draws the attack (predicted,
+ * after the input delay) and the first drawn once the server's answer, a
+ * snapshot with the attack begun, has come (server_*). */
 typedef struct FmLatency {
     int pending;
     double press_s;      /* the room time of the frame that read the press */
@@ -66,6 +70,9 @@ typedef struct FmLatency {
     double last_ms;      /* the last one measured, or < 0 */
     int count;
     double sum_ms;
+    int server_pending;
+    double server_last_ms; /* or < 0 */
+    int server_count;
 } FmLatency;
 
 /* Zero fields are the defaults. */
@@ -86,6 +93,7 @@ typedef struct Fm {
     FmSource *src;    /* owned: closed and freed by fm_shutdown */
     FmLocal *local;   /* src, when it is a practice match */
     RpReplay *replay; /* src, when it is a replay */
+    FmNet *net;       /* src, when it is a match on a server */
     FmDesc desc;
     FmKeys keys;
     FmInput input;
