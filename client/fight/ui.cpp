@@ -24,9 +24,14 @@ struct UiRect {
     float x, y, w, h;
 };
 
+struct UiLine {
+    char panel[UI_LABEL_MAX];
+    char text[UI_KEPT_TEXT];
+};
+
 // ImGui's own state is global; so is what this wrapper adds to it. Two
-// tables of rectangles: the frame being built, and the last one finished
-// (what ui_rect answers from).
+// tables of rectangles, and of kept lines: the frame being built, and the
+// last one finished (what ui_rect and ui_drawn answer from).
 struct UiState {
     GLFWwindow *window;
     int started;
@@ -34,8 +39,31 @@ struct UiState {
     int building, done;
     UiRect rect[2][UI_MAX_RECTS];
     int rect_count[2];
+    int keep;                 // ui_keep_text
+    char panel[UI_LABEL_MAX]; // the title of the panel being drawn
+    UiLine line[2][UI_KEPT_LINES];
+    int line_count[2];
 };
 UiState ui;
+
+// A line of text drawn in the panel being built, when tests keep them.
+void ui_keepv(const char *fmt, va_list ap)
+{
+    int t = ui.building;
+    if (!ui.keep || ui.line_count[t] >= UI_KEPT_LINES)
+        return;
+    UiLine *l = &ui.line[t][ui.line_count[t]++];
+    std::snprintf(l->panel, sizeof l->panel, "%s", ui.panel);
+    std::vsnprintf(l->text, sizeof l->text, fmt, ap);
+}
+
+void ui_keep(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    ui_keepv(fmt, ap);
+    va_end(ap);
+}
 
 void ui_note(const char *label)
 {
@@ -145,6 +173,7 @@ void ui_frame_begin(const Win *win, float dt)
         io.DeltaTime = dt;
     ui.building = ui.done ^ 1;
     ui.rect_count[ui.building] = 0;
+    ui.line_count[ui.building] = 0;
     ImGui::NewFrame();
 }
 
@@ -186,8 +215,25 @@ int ui_rect(const char *label, float *x, float *y, float *w, float *h)
     return ERR_NOTFOUND;
 }
 
+void ui_keep_text(int on)
+{
+    ui.keep = on != 0;
+}
+
+const char *ui_drawn(const char *panel, int n)
+{
+    int t = ui.done;
+    for (int i = 0; i < ui.line_count[t]; i++) {
+        const UiLine *l = &ui.line[t][i];
+        if (std::strcmp(l->panel, panel) == 0 && n-- == 0)
+            return l->text;
+    }
+    return nullptr;
+}
+
 int ui_begin(const char *title, float x, float y, float w, float h, int flags)
 {
+    std::snprintf(ui.panel, sizeof ui.panel, "%s", title);
     ImGuiWindowFlags f = 0;
     if (flags & UI_WIN_FIXED)
         f |= ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse;
@@ -210,6 +256,7 @@ int ui_begin(const char *title, float x, float y, float w, float h, int flags)
 
 void ui_end(void)
 {
+    ui.panel[0] = '\0';
     ImGui::End();
 }
 
@@ -219,6 +266,9 @@ void ui_text(const char *fmt, ...)
     va_start(ap, fmt);
     ImGui::TextV(fmt, ap);
     va_end(ap);
+    va_start(ap, fmt);
+    ui_keepv(fmt, ap);
+    va_end(ap);
 }
 
 void ui_text_color(float r, float g, float b, const char *fmt, ...)
@@ -226,6 +276,9 @@ void ui_text_color(float r, float g, float b, const char *fmt, ...)
     va_list ap;
     va_start(ap, fmt);
     ImGui::TextColoredV(ImVec4(r, g, b, 1.0f), fmt, ap);
+    va_end(ap);
+    va_start(ap, fmt);
+    ui_keepv(fmt, ap);
     va_end(ap);
 }
 
@@ -235,11 +288,15 @@ void ui_text_wrapped(const char *fmt, ...)
     va_start(ap, fmt);
     ImGui::TextWrappedV(fmt, ap);
     va_end(ap);
+    va_start(ap, fmt);
+    ui_keepv(fmt, ap);
+    va_end(ap);
 }
 
 void ui_heading(const char *text)
 {
     ImGui::TextColored(ImVec4(1.0f, 0.80f, 0.40f, 1.0f), "%s", text);
+    ui_keep("%s", text);
 }
 
 void ui_separator(void)
@@ -390,6 +447,7 @@ void ui_text_big(float scale, float r, float g, float b, const char *text)
     ImGui::SetWindowFontScale(scale);
     ImGui::TextColored(ImVec4(r, g, b, 1.0f), "%s", text);
     ImGui::SetWindowFontScale(1.0f);
+    ui_keep("%s", text);
 }
 
 void ui_bar(float fraction, float w, float h, float r, float g, float b, const char *text)
@@ -397,6 +455,8 @@ void ui_bar(float fraction, float w, float h, float r, float g, float b, const c
     ImGui::PushStyleColor(ImGuiCol_PlotHistogram, ImVec4(r, g, b, 1.0f));
     ImGui::ProgressBar(fraction, ImVec2(w > 0.0f ? w : -1.0f, h), text);
     ImGui::PopStyleColor();
+    if (text)
+        ui_keep("%s", text);
 }
 
 void ui_segments(const float *length, const float (*rgb)[3], int count, float w, float h,

@@ -74,6 +74,19 @@ float ui_line_height(void);
  * it; 0, or ERR_NOTFOUND. */
 int ui_rect(const char *label, float *x, float *y, float *w, float *h);
 
+/* What the panels said, for tests. With ui_keep_text(1) every piece of text
+ * a panel draws (ui_text and its kin, a heading, big text, a bar's text) is
+ * kept as a line under the title its ui_begin had, in the order drawn; text
+ * put on the same line with ui_same_line is a line of its own. ui_drawn
+ * answers from the last finished frame, like ui_rect. Off after ui_init:
+ * play keeps nothing. At most UI_KEPT_LINES lines a frame, each cut to
+ * UI_KEPT_TEXT - 1 bytes. */
+#define UI_KEPT_LINES 256
+#define UI_KEPT_TEXT 192
+void ui_keep_text(int on);
+/* The n-th line (from 0) that the panel titled panel drew, or NULL. */
+const char *ui_drawn(const char *panel, int n);
+
 /* Windows. ui_begin returns 1 when the contents are visible; ui_end always. */
 int ui_begin(const char *title, float x, float y, float w, float h, int flags);
 void ui_end(void);
