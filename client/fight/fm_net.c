@@ -136,9 +136,11 @@ static void fm_net_snapshots(FmNet *m)
     }
 }
 
-/* match_end: the state shown is the end. A lost last snapshot is stepped to
- * with the inputs held; a forfeit (which the simulation never plays) is
- * marked over with the server's result. */
+/* match_end: the state shown is the end. A finished match's last snapshot
+ * came before it (reliably: docs/protocol.md), and the prediction took it;
+ * a forfeit's last snapshots may be lost: stepped to with the inputs held,
+ * and (the simulation never plays a forfeit) marked over with the server's
+ * result. */
 static void fm_net_end(FmNet *m, const ClMatch *cm)
 {
     m->end = cm->end;
