@@ -13,7 +13,8 @@
  *                          in first person, the HUD with the frame data panel,
  *                          the hitbox overlay on; --frames frames per run
  *   press_ms R T           a practice match against the defensive bot: slot 1
- *                          pressed (a synthetic left click through win_push)
+ *                          pressed (a synthetic press of its key, J by
+ *                          default, through win_push)
  *                          45 frames after the fighter is idle again, and the
  *                          time from the frame that read it to the first frame
  *                          that shows the attack (the room's FmLatency)
@@ -159,11 +160,21 @@ static double bench_room_frames(ClRoom *room, int frames, double *last)
     return frames / (cl_monotonic_s() - t0);
 }
 
-/* Slot 1 as a player presses it: a left click through win_push, down for a
- * frame. */
-static void bench_click(ClRoom *room, double *last)
+/* Slot 1 as a player presses it: its first keyboard key (J by default; a
+ * mouse button only when keys.conf left it none) through win_push, down for
+ * a frame. */
+static void bench_press(ClRoom *room, double *last)
 {
-    WinEvent ev = {.type = WIN_EV_BUTTON, .key = GLFW_MOUSE_BUTTON_LEFT, .action = GLFW_PRESS};
+    const int *codes = room->fm->keys.key[FM_ACT_ATTACK1];
+    int code = codes[0];
+    for (int i = FM_KEYS_PER_ACTION - 1; i >= 0; i--)
+        if (codes[i] > 0 && codes[i] < FM_MOUSE)
+            code = codes[i];
+    WinEvent ev = {.type = WIN_EV_KEY, .key = code, .action = GLFW_PRESS};
+    if (code >= FM_MOUSE) {
+        ev.type = WIN_EV_BUTTON;
+        ev.key = code - FM_MOUSE;
+    }
     win_push(&room->app->win, &ev);
     bench_room_frames(room, 1, last);
     ev.action = GLFW_RELEASE;
@@ -202,7 +213,7 @@ static int bench_fight(ClApp *app, const ClRun *run, const BenchArgs *a, Err *e)
         wait = me->state == FIGHTER_IDLE ? wait - 1 : 45;
         if (wait == 0) {
             wait = 45;
-            bench_click(&room, &last);
+            bench_press(&room, &last);
         }
         int before = room.fm->latency.count;
         bench_room_frames(&room, 1, &last);
@@ -214,9 +225,9 @@ static int bench_fight(ClApp *app, const ClRun *run, const BenchArgs *a, Err *e)
 }
 
 /* From a press to the screen on a server: a match against its defensive
- * bot over the loopback, slot 1 clicked after 0.75 s of the fighter idle; a
- * sample for the first frame drawing the attack (predicted) and one for the
- * first frame after the server's snapshot with it came. */
+ * bot over the loopback, slot 1's key pressed after 0.75 s of the fighter
+ * idle; a sample for the first frame drawing the attack (predicted) and one
+ * for the first frame after the server's snapshot with it came. */
 static int bench_net(ClApp *app, const ClRun *run, const BenchArgs *a, Err *e)
 {
     ClNet *c = cl_online_connect(a->server, "bench", e);
@@ -261,7 +272,7 @@ static int bench_net(ClApp *app, const ClRun *run, const BenchArgs *a, Err *e)
             idle_since = now;
         if (idle && now - idle_since > 0.75) {
             idle_since = now;
-            bench_click(&room, &last);
+            bench_press(&room, &last);
         }
         int before = room.fm->latency.count, server_before = room.fm->latency.server_count;
         bench_room_frames(&room, 1, &last);
@@ -386,8 +397,8 @@ const ClCommand cl_cmd_bench = {
     "this and reports medians). Prints one \"key run value\" line per sample:\n"
     "first_frame_at_s, fps (the editor at WxH, default 1280x720, vsync off,\n"
     "--frames per run, default 240), fight_fps (a practice match of two bots in\n"
-    "first person, HUD and hitbox overlay), press_ms (a click to the frame that\n"
-    "shows the attack), with --server net_press_ms and net_predicted_ms (the\n"
+    "first person, HUD and hitbox overlay), press_ms (slot 1's key, J, to the frame\n"
+    "that shows the attack), with --server net_press_ms and net_predicted_ms (the\n"
     "same against that server's bot: to the frame after the server's answer, and\n"
     "to the predicted frame), gpu_lbs_ms, gpu_dqs_ms, cpu_lbs_ms,\n"
     "cpu_dqs_ms (skinning --vertices vertices, default 100000). --first-frame\n"

@@ -11,13 +11,15 @@
  *                           bots seen from the player's eyes, both fighters,
  *                           the HUD with the frame data panel, the hitbox
  *                           overlay on, vsync off (target: 60 or more)
- *   render_press_to_screen_practice_ms  a click (through win_push) to the
- *                           first frame that shows the attack, in a practice
- *                           match: the frame loop's stamps
- *   render_input_to_screen_ms  the same click in a match against a fightd's
- *                           defensive bot over the loopback (a harness fightd
- *                           started for it), to the first frame drawn after
- *                           the server's snapshot with the attack came:
+ *   render_press_to_screen_practice_ms  a key press (slot 1's key, J by
+ *                           default, through win_push) to the first frame
+ *                           that shows the attack, in a practice match: the
+ *                           frame loop's stamps
+ *   render_input_to_screen_ms  the same key press in a match against a
+ *                           fightd's defensive bot over the loopback (a
+ *                           harness fightd started for it), to the first
+ *                           frame drawn after the server's snapshot with the
+ *                           attack came:
  *                           median of RENDER_NET_PRESSES presses
  *   render_input_to_screen_predicted_ms  and to the first frame that draws
  *                           it predicted (after the input delay)
@@ -178,16 +180,16 @@ static void bench_render(Bench *b)
                   "fight mode 1280x720: both fighters, HUD, frame data, hitboxes; target 60");
     if (s.n[7])
         bench_add(b, "render_press_to_screen_practice_ms", bench_median(s.v[7], s.n[7]), "ms",
-                  "a click to the first frame showing the attack (practice, vsync off)");
+                  "a key press to the first frame showing the attack (practice, vsync off)");
     if (s.n[8]) {
         char label[BENCH_LABEL_MAX];
         snprintf(label, sizeof label,
-                 "a click to the first frame after the server's answer (loopback, %d presses, "
-                 "ping %.0f ms)",
+                 "a key press to the first frame after the server's answer (loopback, %d "
+                 "presses, ping %.0f ms)",
                  s.n[8], s.n[10] ? s.v[10][0] : -1.0);
         bench_add(b, "render_input_to_screen_ms", bench_median(s.v[8], s.n[8]), "ms", label);
         bench_add(b, "render_input_to_screen_predicted_ms", bench_median(s.v[9], s.n[9]), "ms",
-                  "the same click to the first frame drawing it predicted");
+                  "the same key press to the first frame drawing it predicted");
     }
     char label[BENCH_LABEL_MAX];
     bench_add(b, "render_gpu_lbs_100k_ms", bench_median(s.v[2], s.n[2]), "ms",
