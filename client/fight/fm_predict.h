@@ -2,7 +2,7 @@
  * reconciled with the server's states, and the corrections smoothed so that
  * nothing snaps on screen.
  *
- * The network source (the next phase) drives it; nothing here knows about
+ * The network source (fm_net.h) drives it; nothing here knows about
  * packets or clocks, only ticks:
  *
  *   fm_predict_input(p, tick, byte)   the input the player gave for the step
