@@ -10,8 +10,11 @@
  *    inputs the keys made (but for the ticks the server says it had to
  *    repeat); the player's fighter as predicted is the server's at that tick
  *    in most frames, more often than the newest snapshot's would be, and
- *    corrections happened; the rematch queues again and a new match starts;
- *    quitting concedes it (the server stores a forfeit).
+ *    corrections happened, and once the match is over its own state is the
+ *    server's end (the fighter, the hash, the winner); the HUD's text, with
+ *    the frame data panel open, says what the state shown holds every frame,
+ *    ping and loss among it (the loss above 0); the rematch queues again and
+ *    a new match starts; quitting concedes it (the server stores a forfeit).
  *  - Replay mode on a match fetched from the server: an idle player against
  *    the chain-heavy bot (no random draws, so its pictures are the same every
  *    run): every tick
@@ -42,6 +45,7 @@
 #include "cl_room.h"
 #include "fm_rules.h"
 #include "harness.h"
+#include "hud_check.h"
 #include "input.h"
 #include "mem.h"
 #include "r_target.h"
@@ -161,7 +165,8 @@ static ClNet *player(const char *name)
     return c;
 }
 
-static FmNet *open_match(ClNet *c, const char *bot, int seconds)
+/* training: the frame data panel open from the start (fight --training). */
+static FmNet *open_match(ClNet *c, const char *bot, int seconds, int training)
 {
     FmNetDesc d;
     memset(&d, 0, sizeof d);
@@ -173,6 +178,7 @@ static FmNet *open_match(ClNet *c, const char *bot, int seconds)
     d.queue.round_seconds = (uint8_t)seconds;
     FmDesc fd;
     memset(&fd, 0, sizeof fd);
+    fd.training = training;
     Err e;
     cl_room_init(&t.room, &t.app, t.ed);
     if (cl_room_net(&t.room, &d, &fd, &e))
@@ -243,7 +249,7 @@ static void test_whole_match_impaired(void **state)
     ClNet *c = player("alice");
     ClImpair imp = {.loss_pct = 5, .latency_ms = 30, .jitter_ms = 10, .seed = 7};
     cl_impair(c, &imp);
-    FmNet *m = open_match(c, "aggressive", 12);
+    FmNet *m = open_match(c, "aggressive", 12, 1);
     Fm *fm = t.room.fm;
     assert_non_null(strstr(m->src.status, "aggressive")); /* "starting a match against..." */
     until_live(m);
@@ -252,6 +258,11 @@ static void test_whole_match_impaired(void **state)
     assert_string_equal(m->src.status, "");
     uint32_t recorded = 0;
     int w_down = 0, space_down = 0, attacks = 0, frames = 0;
+    /* The HUD, every frame held to what it was drawn from (hud_check). */
+    hud_keep();
+    HudTally ty;
+    memset(&ty, 0, sizeof ty);
+    HudSeen hud;
     double end = now_s() + 40.0;
     while (m->state == FM_NET_LIVE) {
         assert_true(now_s() < end);
@@ -271,6 +282,7 @@ static void test_whole_match_impaired(void **state)
         }
         frame();
         frames++;
+        hud_tally(&ty, fm, &hud);
         /* What the session sent, tick by tick. */
         const ClMatch *cm = cl_match(c);
         for (; recorded < cm->input_next && recorded < MATCH_MAX_TICKS; recorded++)
@@ -293,12 +305,29 @@ static void test_whole_match_impaired(void **state)
     assert_true(attacks > 2);
     assert_int_equal(pe->result.outcome, PROTO_OUTCOME_FINISHED);
     assert_true(pe->stored);
+    /* The HUD during the match: the clock went down and never up within a
+     * round, ping and loss were shown, the loss above 0 (5% of the
+     * snapshots are dropped), the frame data panel open throughout
+     * (training). */
+    hud_tally_print(&ty);
+    assert_int_equal(ty.frames, frames);
+    assert_true(ty.clock_down >= 1 && ty.clock_down >= (int)pe->ticks / RULES_TICK_HZ - 2);
+    assert_int_equal(ty.clock_up, 0);
+    assert_true(ty.ping_shown > frames / 2);
+    assert_true(ty.loss_shown > 0);
+    assert_int_equal(ty.frames_open, frames);
     /* The client shows the server's result. */
     drive_frames(2);
     assert_int_equal(fm->show.state.phase, MATCH_OVER);
     assert_int_equal(fm->show.state.winner, pe->result.winner);
     for (int f = 0; f < MATCH_FIGHTERS; f++)
         assert_int_equal(fm->show.state.fighter[f].rounds_won, pe->result.rounds_won[f]);
+    /* ... and so does the HUD: no clock, the winner's round filled. */
+    hud_check(fm, &hud);
+    assert_int_equal(hud.clock, -1);
+    for (int f = 0; f < MATCH_FIGHTERS; f++)
+        assert_int_equal(hud.rounds_won[f], pe->result.rounds_won[f]);
+    assert_int_equal(hud.rounds_won[0] + hud.rounds_won[1], pe->result.winner >= 0 ? 1 : 0);
     char id[32];
     snprintf(id, sizeof id, "%llu", (unsigned long long)pe->match_id);
     assert_string_equal(m->src.match_id, id);
@@ -340,6 +369,17 @@ static void test_whole_match_impaired(void **state)
     assert_true(right * 10 >= frames_seen * 7);
     assert_true(right > naive_right);
     assert_true(m->predict.corrections > 0);
+    /* Once the last snapshot is in (a finished match's comes reliably,
+     * before match_end), the prediction's own state is the server's end:
+     * the player's fighter as the server had it, the same hash, and the
+     * outcome it reached is the server's. */
+    const MatchState *ended = &m->predict.head;
+    assert_int_equal(ended->tick, replay.ticks);
+    assert_memory_equal(&ended->fighter[me], &real[replay.ticks], sizeof real[0]);
+    assert_true(match_hash(ended) == pe->final_hash);
+    assert_int_equal(ended->phase, MATCH_OVER);
+    assert_int_equal(ended->winner, replay.winner);
+    assert_int_equal(ended->winner, pe->result.winner);
 
     /* Rematch: queued again, a new match. */
     drive_click_widget("Rematch##end");
@@ -385,7 +425,7 @@ static void test_replay_from_server(void **state)
     /* An idle player against the chain-heavy bot, whose script draws no
      * random numbers: the same fight every run whatever seed the server
      * picks (the seed changes the hashes, not the fighters). */
-    FmNet *m = open_match(player("idle"), "chain_heavy", 10);
+    FmNet *m = open_match(player("idle"), "chain_heavy", 10, 0);
     until_live(m);
     double end = now_s() + 30.0;
     while (m->state == FM_NET_LIVE) {

@@ -8,9 +8,13 @@
  *    guarding with Space, attacking with the mouse, linking with K when the
  *    chain indicator says a link is open): every input byte the simulation
  *    got is the one the keys made, the outcome is the same inputs re-simulated
- *    headless with the same bot, and the end screen saves a replay that
- *    verifies; then a rematch, the pause menu (the clock stops), the window
- *    losing the keyboard (nothing stays held, the match pauses), and quit.
+ *    headless with the same bot; every frame the HUD's text as drawn says
+ *    what the state shown holds (hud_check.h), the clock counts down, a round
+ *    won fills a pip, the chain counter shows a link, F opens the frame data
+ *    panel and its last hit is the health lost; and the end screen saves a
+ *    replay that verifies; then a rematch, the pause menu (the clock stops),
+ *    the window losing the keyboard (nothing stays held, the match pauses),
+ *    and quit.
  *  - The editor's "Fight a bot" button and F5: the editor's attack, or its
  *    chain, is the player's loadout; "Back to the editor" returns to it as it
  *    was.
@@ -28,6 +32,7 @@
 #include "cl_app.h"
 #include "cl_room.h"
 #include "fm_rules.h"
+#include "hud_check.h"
 #include "input.h"
 #include "mem.h"
 #include "r_target.h"
@@ -132,15 +137,29 @@ static void open_practice(const char *bot, MatchOptions o)
 static void test_a_whole_match(void **state)
 {
     (void)state;
-    MatchOptions o = {1, 20 * RULES_TICK_HZ, 0, 11};
+    /* Two rounds to win, 10 s each: a round is won, and the HUD says so. */
+    MatchOptions o = {2, 10 * RULES_TICK_HZ, 0, 11};
     open_practice("aggressive", o);
     Fm *fm = t.room.fm;
     FmLocal *m = fm->local;
     const MatchSetup *setup = &m->setup;
     static uint8_t sent[MATCH_MAX_TICKS];
+    static int health_at[MATCH_MAX_TICKS + 1][MATCH_FIGHTERS];
+    HudTally ty;
+    memset(&ty, 0, sizeof ty);
+    hud_keep();
+    int hits_checked = 0;
+    unsigned hit_last = 0;
     int w_down = 0, space_down = 0, links_pressed = 0, linked = 0, attacks = 0;
+    for (int f = 0; f < MATCH_FIGHTERS; f++)
+        health_at[m->st.tick][f] = m->st.fighter[f].health;
     for (int n = 0; m->st.phase != MATCH_OVER; n++) {
         assert_true(n < 6000);
+        if (n == 30) {
+            /* F: the frame data panel, as training has it. */
+            press(GLFW_KEY_F, 1);
+            press(GLFW_KEY_F, 0);
+        }
         /* The player sees what the room shows. */
         const MatchState *st = &fm->show.state;
         const Fighter *me = &st->fighter[0], *bot = &st->fighter[1];
@@ -183,12 +202,41 @@ static void test_a_whole_match(void **state)
         assert_int_equal(m->st.tick, tick + 1); /* one tick a frame */
         linked |= m->st.fighter[0].chain > 0;
         attacks = m->st.fighter[0].attacks;
+        for (int f = 0; f < MATCH_FIGHTERS; f++)
+            health_at[m->st.tick][f] = m->st.fighter[f].health;
+        HudSeen seen;
+        hud_tally(&ty, fm, &seen);
+        assert_false(seen.online); /* a practice match: "offline" in the corner */
+        if (seen.hit_kind == MATCH_EV_HIT && seen.hit_tick != hit_last) {
+            /* The last hit as the panel says it: the health the state lost then. */
+            int hurt = 1 - seen.hit_by, t_hit = (int)seen.hit_tick;
+            assert_true(t_hit > 0 && t_hit <= (int)m->st.tick);
+            int lost = health_at[t_hit - 1][hurt] - health_at[t_hit][hurt];
+            if (!(lost == seen.hit_damage || (health_at[t_hit][hurt] == 0 && lost > 0)))
+                fail_msg("the panel says %d damage at tick %u; fighter %d lost %d then",
+                         seen.hit_damage, seen.hit_tick, hurt, lost);
+            hit_last = seen.hit_tick;
+            hits_checked++;
+        }
     }
     printf("the match: %u ticks, winner %d, %d attacks, %d links pressed\n", (unsigned)m->st.tick,
            m->st.winner, attacks, links_pressed);
     assert_true(attacks > 3);
     assert_true(links_pressed > 0);
     assert_true(linked);
+    /* What the HUD showed: the clock went down a second at a time and never
+     * up within a round, a round won filled a pip while the match went on,
+     * the chain counter showed a link, F opened the frame data panel, and
+     * its last hit was the health lost. */
+    hud_tally_print(&ty);
+    printf("the HUD's last hit held to the health lost %d times\n", hits_checked);
+    assert_true(ty.clock_down >= 3);
+    assert_int_equal(ty.clock_up, 0);
+    assert_true(ty.pips_in_play > 0);
+    assert_true(ty.chain_seen > 0);
+    assert_int_equal(ty.frames_shut, 30);
+    assert_true(ty.frames_open > 0);
+    assert_true(hits_checked > 0);
 
     /* The simulation got the keys' bytes... */
     static uint8_t blob[REPLAY_MAX_BYTES];
