@@ -56,6 +56,7 @@ static int mu_answer(MuFighter *f, uint32_t id, Err *e)
     if (!rc) {
         f->over = 0;
         f->seen_ticks = 0;
+        f->hold_next = 0;
         memset(f->hash, 0, sizeof f->hash);
     }
     return rc;
@@ -78,6 +79,36 @@ int mu_watch(MuFighter *f, int64_t id, Err *e)
     return mu_answer(f, cl_watch(&f->net, id, e), e);
 }
 
+/* Sends f's inputs up to tick due, skipping the held stretch: each message
+ * carries the history of up to PROTO_INPUT_HISTORY ticks, none of them held. */
+static int mu_send_holding(MuFighter *f, const ClMatch *m, uint32_t due)
+{
+    uint32_t resume = f->hold_from + f->hold_ticks;
+    for (; f->hold_next <= due; f->hold_next++) {
+        uint32_t t = f->hold_next;
+        if (t >= f->hold_from && t < resume)
+            continue;
+        uint32_t reach = t >= resume ? t - resume + 1 : t + 1; /* ticks it may carry */
+        ProtoMsg msg;
+        memset(&msg, 0, sizeof msg);
+        msg.type = PROTO_INPUT;
+        msg.u.input.match_id = m->start.match_id;
+        msg.u.input.tick = t;
+        msg.u.input.count = (uint8_t)(reach < PROTO_INPUT_HISTORY ? reach : PROTO_INPUT_HISTORY);
+        for (unsigned k = 0; k < msg.u.input.count; k++)
+            msg.u.input.input[k] = (uint8_t)(f->input(f->ctx, m->side, t - k) & INPUT_ALL);
+        uint8_t buf[64];
+        size_t len = 0;
+        Err e;
+        if (proto_encode(&msg, buf, sizeof buf, &len, &e) ||
+            cl_send_raw(&f->net, buf, len, PROTO_CHANNEL_TICK, &e)) {
+            printf("match_util: input: %s\n", e.msg);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 /* One look at f: what arrived recorded, the inputs due given. */
 static int mu_step(MuFighter *f)
 {
@@ -98,7 +129,9 @@ static int mu_step(MuFighter *f)
         f->start = m->start;
         if (f->input && m->side < PROTO_SIDE_SPECTATOR) {
             uint32_t due = cl_match_next_tick(&f->net) + (uint32_t)f->ahead;
-            while (m->input_next <= due)
+            if (f->hold_ticks && mu_send_holding(f, m, due) < 0)
+                return -1;
+            while (!f->hold_ticks && m->input_next <= due)
                 if (cl_match_input(&f->net, m->input_next, f->input(f->ctx, m->side, m->input_next),
                                    &e)) {
                     printf("match_util: input: %s\n", e.msg);

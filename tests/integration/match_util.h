@@ -5,8 +5,11 @@
  *
  * A MuFighter is one connection and what it saw: every snapshot's tick and
  * hash (the library keeps only the newest few), its match_start and
- * match_end. mu_drive runs any number of them, each giving the input that
- * its MuInput says for every due tick, until all are over or a deadline.
+ * match_end. It may hold back a stretch of its inputs for good (hold_from,
+ * hold_ticks), as a long loss would: the server must step those ticks with
+ * the last input it has. mu_drive runs any number of them, each giving the
+ * input that its MuInput says for every due tick, until all are over or a
+ * deadline.
  */
 #ifndef FIGHT_MATCH_UTIL_H
 #define FIGHT_MATCH_UTIL_H
@@ -31,6 +34,13 @@ typedef struct MuFighter {
     uint64_t hash[MU_TICKS_MAX]; /* by tick: the hash of its snapshot, 0 when none came */
     ProtoMatchStart start;
     ProtoMatchEnd end;
+    /* A stretch lost for good: when hold_ticks > 0 no message carries the
+     * inputs of ticks [hold_from, hold_from + hold_ticks), and no later
+     * message's history reaches back into them. The messages are then made
+     * here, not by cl_match_input, and input is asked again for the ticks of
+     * each one's history: it must give a tick's bits from the tick alone. */
+    uint32_t hold_from, hold_ticks;
+    uint32_t hold_next; /* holding: the next tick to send */
 } MuFighter;
 
 /* Connects (from source, NULL: any), logs in as name (registering it) and,

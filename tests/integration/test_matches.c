@@ -3,7 +3,8 @@
  * A match against a server bot played to its end, stored, listed and its
  * replay verified; forfeits (a connection gone, inputs gone silent, a leave)
  * and the server carrying on; 2% loss on the tick channel changing nothing
- * against the same inputs without loss; a spectator seeing the hashes the
+ * against the same inputs without loss; a stretch of inputs that never
+ * arrives stepped with the last input the server had; a spectator seeing the hashes the
  * fighter sees; a replay bigger than one message fetched in chunks; fightd
  * replay on what was stored, and on a replay broken on disk. */
 #define _POSIX_C_SOURCE 200809L
@@ -304,6 +305,75 @@ static void test_loss_changes_no_outcome(void **state)
     }
 }
 
+/* ---- a stretch of inputs that never arrives ---- */
+
+#define HOLD_FROM 60
+#define HOLD_TICKS 40 /* five times the history a message carries */
+
+/* A tick's bits from the tick alone: back, forward, nothing, guard, over
+ * and over. The tick before the stretch (59) is a guard, the one after it
+ * (100) a step back; the stretch itself would be steps forward, but those
+ * are never sent. */
+static uint8_t hold_input(void *ctx, int side, uint32_t tick)
+{
+    (void)ctx;
+    (void)side;
+    static const uint8_t cycle[4] = {PROTO_IN_BACK, PROTO_IN_FORWARD, 0, PROTO_IN_GUARD};
+    if (tick >= HOLD_FROM && tick < HOLD_FROM + HOLD_TICKS)
+        return PROTO_IN_FORWARD;
+    return cycle[tick % 4];
+}
+
+static void test_missing_inputs_repeat_the_last(void **state)
+{
+    (void)state;
+    mu_player(&a, server.server, NULL, "holder");
+    mu_player(&b, server.server, NULL, "steady");
+    static uint8_t guard = PROTO_IN_GUARD;
+    a.input = hold_input;
+    b.input = mu_input_const;
+    b.ctx = &guard;
+    /* A second ahead, as in the loss test: a stall of the machine must not
+     * make any other input late, so that the stretch is the only one missing. */
+    a.ahead = b.ahead = RULES_TICK_HZ;
+    a.hold_from = HOLD_FROM;
+    a.hold_ticks = HOLD_TICKS;
+    Err e;
+    assert_int_equal(mu_queue(&a, PROTO_QUEUE_PLAYER, NULL, 1, ROUND_S, &e), 0);
+    assert_int_equal(mu_queue(&b, PROTO_QUEUE_PLAYER, NULL, 1, ROUND_S, &e), 0);
+    MuFighter *both[2] = {&a, &b};
+    assert_int_equal(mu_drive(both, 2, 20000), 0);
+    assert_true(a.end.match_id == b.end.match_id);
+    assert_int_equal(a.end.result.outcome, PROTO_OUTCOME_FINISHED);
+    assert_true(a.end.ticks > HOLD_FROM + HOLD_TICKS);
+    int side = a.start.side;
+    /* The server counted the stretch, and nothing else, as repeated. */
+    assert_int_equal(a.end.repeated[side], HOLD_TICKS);
+    assert_int_equal(a.end.repeated[1 - side], 0);
+    static Replay r;
+    mu_fetch_replay(&a.net, (int64_t)a.end.match_id, &r);
+    assert_int_equal(r.ticks, a.end.ticks);
+    /* Every tick stepped what was sent; the stretch, the guard of tick 59. */
+    uint8_t last = hold_input(NULL, side, HOLD_FROM - 1);
+    assert_int_equal(last, PROTO_IN_GUARD);
+    for (uint32_t t = 0; t < r.ticks; t++) {
+        int held = t >= HOLD_FROM && t < HOLD_FROM + HOLD_TICKS;
+        uint8_t want = held ? last : hold_input(NULL, side, t);
+        if (r.input[t][side] != want || r.input[t][1 - side] != PROTO_IN_GUARD)
+            fail_msg("tick %u%s: stepped %02x for holder, %02x for steady; wanted %02x, %02x", t,
+                     held ? " (held back)" : "", r.input[t][side], r.input[t][1 - side], want,
+                     PROTO_IN_GUARD);
+    }
+    /* And the match replays to the hash its end announced. */
+    if (replay_verify(&r, &rig, NULL, &e))
+        fail_msg("replay of match %llu: %s", (unsigned long long)a.end.match_id, e.msg);
+    assert_true(r.final_hash == a.end.final_hash);
+    printf("held back ticks %d .. %d: the server repeated the guard of tick %d on all %u\n",
+           HOLD_FROM, HOLD_FROM + HOLD_TICKS - 1, HOLD_FROM - 1, a.end.repeated[side]);
+    stored_ids[nstored++] = (int64_t)a.end.match_id;
+    close_all();
+}
+
 /* ---- spectators ---- */
 
 static int watcher_live(void *ctx)
@@ -508,6 +578,7 @@ int main(void)
         cmocka_unit_test(test_bot_match_is_stored_and_replays),
         cmocka_unit_test(test_forfeits),
         cmocka_unit_test(test_loss_changes_no_outcome),
+        cmocka_unit_test(test_missing_inputs_repeat_the_last),
         cmocka_unit_test(test_spectator_sees_the_same_hashes),
         cmocka_unit_test(test_replay_in_chunks_and_fightd_replay),
     };
