@@ -382,18 +382,15 @@ int sv_store_admit_register(SvStore *st)
     return 1;
 }
 
-#define SV_MAX_REGISTER 4 /* registrations per connection */
-
 static void st_on_register(SvStore *st)
 {
     const ProtoAuth *a = &st->in.u.auth;
     SvSession *s = st_session(st);
+    /* A registration logs the connection in, so a connection makes one player
+     * at most; one that tries name after taken name draws on its address's
+     * budget like any other (sv_store_admit_register). */
     if (s->player) {
         st_error(st, PROTO_E_STATE, "already logged in as \"%s\"", s->name);
-        return;
-    }
-    if (s->registered >= SV_MAX_REGISTER) {
-        st_error(st, PROTO_E_LIMIT, "a connection registers at most %d players", SV_MAX_REGISTER);
         return;
     }
     Err e;
@@ -423,7 +420,6 @@ static void st_on_register(SvStore *st)
         st_db_error(st, &e, 0);
         return;
     }
-    s->registered += created;
     st_logged_in(st, id, a->name, 1);
     st_log(st, "register #%u: \"%s\" is player %lld%s", st->in.request_id, a->name, (long long)id,
            created ? "" : " (registered before with this key)");

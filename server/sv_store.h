@@ -111,7 +111,6 @@ typedef struct SvSession {
     uint32_t serial; /* the connection it is about */
     int64_t player;  /* 0: not logged in */
     char name[PROTO_MAX_NAME + 1];
-    int registered; /* players it made */
 } SvSession;
 
 /* One result waiting for the batch's commit. */

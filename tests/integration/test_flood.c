@@ -6,9 +6,10 @@
  * ENet's MTU, a connect from source port 0 (raw socket), 128 connections that
  * never say hello (from one address, then from eight), 200 connects that
  * vanish (from one address, then from 200), a request flood, a reader that
- * never reads, a registration flood, log injection, and the hello and login
- * deadlines. "One host" is an address of its own on loopback (127.0.0.2 and
- * up), as it would be on a network; the good client is 127.0.0.1. */
+ * never reads, a registration flood, one connection registering again and
+ * again, log injection, and the hello and login deadlines. "One host" is an
+ * address of its own on loopback (127.0.0.2 and up), as it would be on a
+ * network; the good client is 127.0.0.1. */
 #define _GNU_SOURCE /* unshare, CLONE_NEW* */
 #include "test_util.h"
 
@@ -463,6 +464,56 @@ static void test_registration_flood(void **state)
     stop(&h);
 }
 
+/* A connection makes one player at most (a registration logs it in), and one
+ * that tries name after taken name draws on its address's budget: no limit per
+ * connection is needed beside the address's. */
+static void test_one_connection_registers_once(void **state)
+{
+    (void)state;
+    Harness h;
+    start(&h, "register-conn", NULL);
+    good_round(&h, "starting"); /* registration 1 of register_burst from 127.0.0.1 */
+    static ClNet c;
+    ClKey mine, second, thief;
+    assert_int_equal(cl_cred_new("one conn", &mine), 0);
+    assert_int_equal(cl_cred_new("one conn two", &second), 0);
+    assert_int_equal(cl_cred_new(GOOD_NAME, &thief), 0); /* another key for a taken name */
+    Err e;
+    int64_t player = 0;
+    int created = 0;
+    assert_int_equal(cl_connect(&c, h.server, "test_flood", 0, &e), 0);
+    assert_int_equal(cl_register(&c, &mine, &player, &created, &e), 0); /* registration 2 */
+    assert_true(created);
+    assert_int_not_equal(cl_register(&c, &second, &player, &created, &e), 0);
+    assert_int_equal(c.last_code, PROTO_E_STATE);
+    assert_non_null(strstr(e.msg, "already logged in as \"one conn\""));
+    cl_close(&c);
+    /* One connection, the same taken name over and over. */
+    assert_int_equal(cl_connect(&c, h.server, "test_flood", 0, &e), 0);
+    int taken = 0;
+    for (int i = 0; i < 30; i++) {
+        if (cl_register(&c, &thief, &player, &created, &e) == 0)
+            fail_msg("\"%s\" was registered again with another key", GOOD_NAME);
+        if (c.last_code != PROTO_E_NAME_TAKEN)
+            break;
+        taken++;
+    }
+    assert_int_equal(taken, 8); /* register_burst 10: the good client, "one conn", these */
+    assert_int_equal(c.last_code, PROTO_E_RATE);
+    assert_non_null(strstr(e.msg, "try again in"));
+    cl_close(&c);
+    /* The refused registration made nobody. */
+    assert_int_equal(cl_connect(&c, h.server, "test_flood", 0, &e), 0);
+    assert_int_not_equal(cl_login(&c, &second, &player, &e), 0);
+    assert_int_equal(c.last_code, PROTO_E_NO_PLAYER);
+    cl_close(&c);
+    cl_cred_wipe(&mine);
+    cl_cred_wipe(&second);
+    cl_cred_wipe(&thief);
+    good_round(&h, "a connection's registrations");
+    stop(&h);
+}
+
 /* Every line of the log is one event: a timestamp, a peer, text with no byte
  * a terminal would act on. */
 static void check_log_is_clean(const Harness *h)
@@ -574,6 +625,7 @@ int main(void)
         cmocka_unit_test_teardown(test_request_flood, teardown),
         cmocka_unit_test_teardown(test_slow_reader, teardown),
         cmocka_unit_test_teardown(test_registration_flood, teardown),
+        cmocka_unit_test_teardown(test_one_connection_registers_once, teardown),
         cmocka_unit_test_teardown(test_log_injection, teardown),
         cmocka_unit_test_teardown(test_deadlines, teardown),
     };
