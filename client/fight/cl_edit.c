@@ -7,6 +7,7 @@
 #include "cl_room.h"
 #include "ed_edit.h"
 #include "mem.h"
+#include "rig_file.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -51,8 +52,18 @@ static int edit_run(const ClRun *run, int argc, char **argv)
     if (!args.name || !args.name[0])
         args.name = "player";
 
-    ClApp app;
     Err e;
+    if (args.file) {
+        /* A bad file is refused before any window opens (ed_init reads it
+         * again, into the window's rig). */
+        Rig rig;
+        Attack a;
+        if (rig_load_builtin(&rig, &e) || attack_load_file(&rig, args.file, &a, &e)) {
+            fprintf(stderr, "fight: %s\n", e.msg);
+            return 1;
+        }
+    }
+    ClApp app;
     ClAppDesc desc = {.title = "Fight", .width = width, .height = height, .hidden = shot != NULL};
     if (cl_app_open(&app, &desc, &e)) {
         fprintf(stderr, "fight: %s\n", e.msg);

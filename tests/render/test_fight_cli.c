@@ -217,6 +217,9 @@ static void test_bad_attack_file(void **state)
     expect(cmd, 1, want);
     snprintf(cmd, sizeof cmd, FIGHT " edit %s --screenshot x.png", bad);
     expect(cmd, 1, want);
+    /* Before any window: without a display the file is what is refused. */
+    snprintf(cmd, sizeof cmd, "env -u DISPLAY -u WAYLAND_DISPLAY " FIGHT " edit %s", bad);
+    expect(cmd, 1, want);
     expect(FIGHT " render --attack /nonexistent/a.json --blend 0 --out x.png", 1,
            "/nonexistent/a.json");
     test_write_file(bad, "{ \"format\": \"fight-attack/1\", ");
