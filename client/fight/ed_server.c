@@ -77,7 +77,7 @@ int ed_server_connect(EdServer *s, Err *e)
         return rc;
     }
     snprintf(s->status, sizeof s->status, "online: %s as %s%s", s->address, s->name,
-             registered ? " (registered just now; the token is kept)" : "");
+             registered ? " (registered just now; its key pair is kept on this machine)" : "");
     return ed_server_refresh(s, e);
 }
 

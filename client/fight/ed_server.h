@@ -1,8 +1,8 @@
 /* ed_server: everything the editor says to a fightd, behind one small
- * interface: connect and log in (registering the name on first use, the token
- * kept by cl_cred), list the attacks (the player's own, private or shared,
- * then those others share), save, load, delete, the loadout, and the
- * matches (the lists, a stored match's replay).
+ * interface: connect and log in (registering the name on first use, with a
+ * key pair that cl_cred keeps), list the attacks (the player's own, private
+ * or shared, then those others share), save, load, delete, the loadout, and
+ * the matches (the lists, a stored match's replay).
  *
  * ed_server_poll, once a frame, keeps the connection alive while the
  * player poses (ENet needs its pings answered): the client library's cl_poll,
