@@ -49,6 +49,7 @@ static void ed_adopt(Ed *ed, const Attack *a)
     ed->show = ED_SHOW_POSE;
     ed->playing = 0;
     ed->blend = 0.0f;
+    ed->clamped = 0; /* no angle of the new attack was held at a limit yet */
     ed->derived_valid = 0;
 }
 

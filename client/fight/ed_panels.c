@@ -78,8 +78,10 @@ static void ed_panel_bones(Ed *ed)
                     ed_set_angle(ed, b, a, ed_pose_angle(&ed->doc.pose, b, a), 1);
             }
             if (held) {
+                char tag[64];
+                snprintf(tag, sizeof tag, "limit##%s.%c", pose_bone_name(b), "xyz"[a]);
                 ui_same_line();
-                ui_text_color(1.0f, 0.5f, 0.3f, "limit");
+                ui_tag(tag, 1.0f, 0.5f, 0.3f);
             }
         }
     }
@@ -335,18 +337,12 @@ static void ed_panel_server(Ed *ed)
         return;
     }
     for (int i = 0; i < sv->list_count; i++) {
-        const ProtoListEntry *le = &sv->list[i];
         if (i == 0 && sv->mine_count)
             ui_text_color(0.8f, 0.8f, 0.8f, "yours:");
         if (i == sv->mine_count)
             ui_text_color(0.8f, 0.8f, 0.8f, "shared by others:");
         char row[128];
-        if (i < sv->mine_count)
-            snprintf(row, sizeof row, "#%llu %s (%s)##row%d", (unsigned long long)le->attack_id,
-                     le->name, le->shared ? "shared" : "private", i);
-        else
-            snprintf(row, sizeof row, "#%llu %s by %s##row%d", (unsigned long long)le->attack_id,
-                     le->name, le->owner, i);
+        ed_server_row_label(sv, i, row, sizeof row);
         if (ui_selectable(row, ed->list_pick == i))
             ed->list_pick = i;
     }
@@ -388,8 +384,13 @@ static void ed_panel_server(Ed *ed)
         ui_text("#%lld", (long long)ed->server_id);
         ui_same_line();
         if (ui_small_button("as new##server")) {
+            /* A refused copy leaves the document the server attack it was. */
+            int64_t was = ed->server_id;
             ed->server_id = 0;
-            ed_say_err(ed, ed_server_save_doc(ed, &e), &e);
+            int rc = ed_server_save_doc(ed, &e);
+            if (rc)
+                ed->server_id = was;
+            ed_say_err(ed, rc, &e);
         }
     }
 }

@@ -163,6 +163,17 @@ const ProtoListEntry *ed_server_find(const EdServer *s, int64_t id)
     return NULL;
 }
 
+void ed_server_row_label(const EdServer *s, int i, char *label, size_t size)
+{
+    const ProtoListEntry *le = &s->list[i];
+    if (i < s->mine_count)
+        snprintf(label, size, "#%llu %s (%s)##row%d", (unsigned long long)le->attack_id, le->name,
+                 le->shared ? "shared" : "private", i);
+    else
+        snprintf(label, size, "#%llu %s by %s##row%d", (unsigned long long)le->attack_id, le->name,
+                 le->owner, i);
+}
+
 int ed_server_matches(EdServer *s, int which, ProtoMatchListOk *out, Err *e)
 {
     int rc = ed_server_ready(s, e);

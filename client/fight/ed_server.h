@@ -64,5 +64,9 @@ int ed_server_replay(EdServer *s, int64_t match_id, uint8_t *out, size_t *len, E
 
 /* The list entry of attack id, or NULL. */
 const ProtoListEntry *ed_server_find(const EdServer *s, int64_t id);
+/* The Server panel's label for list row i: "#ID NAME (shared)" or
+ * "(private)" for the player's own, "#ID NAME by OWNER" for the others',
+ * with "##rowI" as its widget id (the UI test clicks rows by it). */
+void ed_server_row_label(const EdServer *s, int i, char *label, size_t size);
 
 #endif

@@ -229,6 +229,14 @@ void ui_text_color(float r, float g, float b, const char *fmt, ...)
     va_end(ap);
 }
 
+void ui_tag(const char *label, float r, float g, float b)
+{
+    const char *end = std::strstr(label, "##");
+    int len = end ? (int)(end - label) : (int)std::strlen(label);
+    ImGui::TextColored(ImVec4(r, g, b, 1.0f), "%.*s", len, label);
+    ui_note(label);
+}
+
 void ui_text_wrapped(const char *fmt, ...)
 {
     va_list ap;

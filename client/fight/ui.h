@@ -93,6 +93,9 @@ void ui_text_wrapped(const char *fmt, ...)
     __attribute__((format(printf, 1, 2)))
 #endif
     ;
+/* Coloured text that a test can find: label's text before "##" is shown, and
+ * ui_rect finds it by the whole label (a state tag, such as "limit##bone.x"). */
+void ui_tag(const char *label, float r, float g, float b);
 void ui_heading(const char *text);
 void ui_separator(void);
 void ui_same_line(void);
