@@ -14,6 +14,12 @@
  * server that is down. Every step checks the document it should have made, and the end
  * checks the attack on disk and on the server against the values the steps
  * put in.
+ *
+ * Beside that script, each on a fresh editor: the keys 1, 2, 3, the right
+ * button's Z drag and a drag stopped by the joint limits (with the "limit"
+ * tags); the blend slider and Left/Right against common's reference SLERP;
+ * Loop on and off; Open in the File panel; and the Server panel's Load,
+ * Delete and a refusal by the server shown in the message line.
  */
 #include "test_util.h"
 
@@ -23,8 +29,10 @@
 #include "ed_pick.h"
 #include "harness.h"
 #include "mem.h"
+#include "quat_batch.h"
 #include "r_target.h"
 #include "render_util.h"
+#include "ui.h"
 #include "ui_drive.h"
 #include "swing.h"
 
@@ -92,6 +100,8 @@ static void open_editor(const char *server)
 {
     if (t.ed)
         close_editor(); /* a test that failed half way left its editor */
+    /* The window is the tests' own: the last test's quit is not this editor's. */
+    win_set_should_close(&t.app.win, 0);
     t.ed = mem_calloc(1, sizeof *t.ed);
     assert_non_null(t.ed);
     EdArgs args = {NULL, server, "tester"};
@@ -385,6 +395,436 @@ static void test_author_an_attack(void **state)
     close_editor();
 }
 
+/* ---- The interactions beside the main script, each on a fresh editor ---- */
+
+/* A fresh editor with the guide out of the way (F1 closes it without
+ * remembering: the first test is the one that dismisses it for good). */
+static Ed *open_posing(const char *server)
+{
+    open_editor(server);
+    if (t.ed->guide_open)
+        drive_key(GLFW_KEY_F1, 0);
+    assert_false(t.ed->guide_open);
+    return t.ed;
+}
+
+/* A spot of the 3D view with nothing under it, near the middle, so that a
+ * press there turns the selected bone without picking another. */
+static void empty_spot(double *x, double *y)
+{
+    for (double sy = 260.0; sy <= 460.0; sy += 40.0)
+        for (double sx = 560.0; sx <= 720.0; sx += 40.0) {
+            drive_move(sx, sy);
+            if (!ui_wants_mouse() && t.ed->hover == ED_PICK_NOTHING) {
+                *x = sx;
+                *y = sy;
+                return;
+            }
+        }
+    fail_msg("no empty spot in the middle of the 3D view");
+}
+
+/* A drag with button from an empty spot by (dx, dy) pixels, in steps. */
+static void drag_by(int button, double dx, double dy)
+{
+    double x = 0.0, y = 0.0;
+    empty_spot(&x, &y);
+    drive_button(button, GLFW_PRESS, 0);
+    const int steps = 8;
+    for (int i = 1; i <= steps; i++)
+        drive_move(x + dx * i / steps, y + dy * i / steps);
+    drive_button(button, GLFW_RELEASE, 0);
+    assert_int_equal(t.ed->drag, ED_DRAG_NONE);
+}
+
+/* The "limit" tag beside an angle's slider was drawn in the last frame. */
+static int limit_shown(const char *angle)
+{
+    char label[64];
+    float x, y, w, h;
+    snprintf(label, sizeof label, "limit##%s", angle);
+    return ui_rect(label, &x, &y, &w, &h) == 0;
+}
+
+static int limit_held(int bone, int axis)
+{
+    return (t.ed->clamped >> (bone * 3 + axis)) & 1;
+}
+
+/* Keys 1, 2 and 3 (and the keypad's) pick the bones; the right button turns
+ * the selected one about Z; a left drag far past a joint limit stops on it,
+ * and "limit" shows beside the slider while the angle is held there. */
+static void test_pick_turn_and_limits(void **state)
+{
+    (void)state;
+    Ed *ed = open_posing(NULL);
+    assert_int_equal(ed->bone, ARM_UPPER);
+    drive_key(GLFW_KEY_2, 0);
+    assert_int_equal(ed->bone, ARM_LOWER);
+    drive_key(GLFW_KEY_3, 0);
+    assert_int_equal(ed->bone, ARM_HAND);
+    drive_key(GLFW_KEY_1, 0);
+    assert_int_equal(ed->bone, ARM_UPPER);
+    drive_key(GLFW_KEY_KP_3, 0);
+    assert_int_equal(ed->bone, ARM_HAND);
+    drive_key(GLFW_KEY_KP_2, 0);
+    assert_int_equal(ed->bone, ARM_LOWER);
+    assert_false(ed_undo_can_undo(&ed->undo));
+
+    /* Right drag: right 40 px is +20 degrees of Z; the 24 px down turn
+     * nothing, and no other angle moves. */
+    drive_key(GLFW_KEY_1, 0);
+    ArmPose want = ed->doc.pose;
+    want.deg[ARM_UPPER].z += 20.0f;
+    drag_by(GLFW_MOUSE_BUTTON_RIGHT, 40.0, 24.0);
+    for (int b = 0; b < ARM_BONES; b++)
+        assert_pose(&ed->doc.pose, b, want.deg[b].x, want.deg[b].y, want.deg[b].z);
+    assert_string_equal(ed_undo_next_undo(&ed->undo), "turn upper_arm");
+    /* and back the other way, past nothing */
+    want.deg[ARM_UPPER].z -= 15.0f;
+    drag_by(GLFW_MOUSE_BUTTON_RIGHT, -30.0, -10.0);
+    for (int b = 0; b < ARM_BONES; b++)
+        assert_pose(&ed->doc.pose, b, want.deg[b].x, want.deg[b].y, want.deg[b].z);
+
+    /* The lower arm (X [0, 150], Y [-90, 90]) from X 100, Y 0: up 200 px
+     * would be X 200 and right 200 px Y 100; both stop on their limits. */
+    drive_key(GLFW_KEY_2, 0);
+    assert_float_near(ed->doc.pose.deg[ARM_LOWER].x, 100.0, 0.0);
+    assert_float_near(ed->doc.pose.deg[ARM_LOWER].y, 0.0, 0.0);
+    assert_false(limit_shown("lower_arm.x"));
+    drag_by(GLFW_MOUSE_BUTTON_LEFT, 200.0, -200.0);
+    assert_float_near(ed->doc.pose.deg[ARM_LOWER].x, 150.0, 0.0);
+    assert_float_near(ed->doc.pose.deg[ARM_LOWER].y, 90.0, 0.0);
+    assert_true(limit_held(ARM_LOWER, 0));
+    assert_true(limit_held(ARM_LOWER, 1));
+    assert_true(limit_shown("lower_arm.x"));
+    assert_true(limit_shown("lower_arm.y"));
+    assert_false(limit_shown("upper_arm.x"));
+    Err e;
+    if (pose_check(ed->rig, &ed->doc.pose, "after the drag", NULL, &e))
+        fail_msg("%s", e.msg);
+    /* Held, not wound up: 200 px back left is Y -10 (from the limit, not
+     * from the 100 the cursor went to), and 400 px down stops X at 0. */
+    drag_by(GLFW_MOUSE_BUTTON_LEFT, -200.0, 400.0);
+    assert_float_near(ed->doc.pose.deg[ARM_LOWER].x, 0.0, 0.0);
+    assert_float_near(ed->doc.pose.deg[ARM_LOWER].y, -10.0, 1e-4);
+    assert_true(limit_held(ARM_LOWER, 0));
+    assert_false(limit_held(ARM_LOWER, 1));
+    assert_true(limit_shown("lower_arm.x"));
+    assert_false(limit_shown("lower_arm.y"));
+    /* Off the limit, the tag goes. */
+    drag_by(GLFW_MOUSE_BUTTON_LEFT, 0.0, -20.0);
+    assert_float_near(ed->doc.pose.deg[ARM_LOWER].x, 10.0, 1e-4);
+    assert_false(limit_held(ARM_LOWER, 0));
+    assert_false(limit_shown("lower_arm.x"));
+    close_editor();
+}
+
+/* The preview at blend s against common's double-precision reference
+ * SLERP of the two keys, bone by bone. */
+static void assert_shown_is_slerp(const Attack *a, float s)
+{
+    for (int k = 0; k < ARM_BONES; k++) {
+        Quat qa = quat_from_euler_deg(a->start.deg[k]), qb = quat_from_euler_deg(a->end.deg[k]);
+        double da[4] = {qa.x, qa.y, qa.z, qa.w}, db[4] = {qb.x, qb.y, qb.z, qb.w}, ref[4];
+        quat_slerp_ref(da, db, (double)s, ref);
+        Quat got = t.ed->shown.q[k];
+        assert_float_near(got.x, ref[0], 1e-5);
+        assert_float_near(got.y, ref[1], 1e-5);
+        assert_float_near(got.z, ref[2], 1e-5);
+        assert_float_near(got.w, ref[3], 1e-5);
+    }
+}
+
+/* The blend slider (typed into) and Left/Right show the swing at that
+ * blend: the arm as shown is the SLERP of the keys there. */
+static void test_blend_preview(void **state)
+{
+    (void)state;
+    Ed *ed = open_posing(NULL);
+    const Attack *a = &ed->doc.attack;
+    assert_int_equal(a->interp, INTERP_SLERP);
+    assert_int_equal(ed->show, ED_SHOW_POSE);
+    ArmRot start;
+    pose_to_rot(&a->start, &start);
+    assert_memory_equal(&ed->shown, &start, sizeof start);
+
+    drive_type_into_slider("Blend##blend", "0.3");
+    assert_int_equal(ed->show, ED_SHOW_PREVIEW);
+    assert_float_near(ed->blend, 0.3, 1e-6);
+    assert_true(memcmp(&ed->shown, &start, sizeof start) != 0);
+    assert_shown_is_slerp(a, ed->blend);
+    drive_key(GLFW_KEY_RIGHT, 0);
+    assert_float_near(ed->blend, 0.35, 1e-6);
+    assert_shown_is_slerp(a, ed->blend);
+    drive_key(GLFW_KEY_LEFT, GLFW_MOD_SHIFT);
+    assert_float_near(ed->blend, 0.34, 1e-6);
+    assert_shown_is_slerp(a, ed->blend);
+    drive_type_into_slider("Blend##blend", "1");
+    assert_float_near(ed->blend, 1.0, 0.0);
+    assert_shown_is_slerp(a, 1.0f);
+    drive_key(GLFW_KEY_RIGHT, 0); /* held at the end key */
+    assert_float_near(ed->blend, 1.0, 0.0);
+    /* Nothing of this is an edit. */
+    assert_false(ed_undo_can_undo(&ed->undo));
+    assert_false(ed_dirty(ed));
+    close_editor();
+}
+
+/* Loop on: play runs past the end, starts over and goes on; Loop off (the
+ * checkbox, then L): it stops at the end and stays there. */
+static void test_loop(void **state)
+{
+    (void)state;
+    Ed *ed = open_posing(NULL);
+    assert_true(ed->loop);
+    drive_click_widget("Loop (L)##loop");
+    assert_false(ed->loop);
+    drive_key(GLFW_KEY_L, 0);
+    assert_true(ed->loop);
+    float length = ed_swing_move_s(&ed->stats);
+    /* one pass at 60 frames a second, with the pause between passes */
+    int pass = (int)((length + ED_LOOP_PAUSE_S) * 60.0f) + 1;
+    assert_true(pass > 10);
+
+    drive_key(GLFW_KEY_SPACE, 0);
+    assert_true(ed->playing);
+    int wraps = 0, again = 0;
+    float last = ed->play_s;
+    for (int i = 0; i < 3 * pass && again < 10; i++) {
+        drive_frames(1);
+        assert_true(ed->playing);
+        if (ed->play_s < last) {
+            wraps++;
+            assert_true(ed->play_s < 0.1f);
+        } else if (wraps) {
+            again++; /* going on after the wrap */
+        }
+        last = ed->play_s;
+    }
+    assert_int_equal(wraps, 1);
+    assert_int_equal(again, 10);
+    assert_int_equal(ed->phase, ED_PHASE_STARTUP);
+
+    drive_key(GLFW_KEY_L, 0);
+    assert_false(ed->loop);
+    assert_true(ed->playing);
+    last = ed->play_s;
+    int stopped_at = -1;
+    for (int i = 0; i < 2 * pass && stopped_at < 0; i++) {
+        drive_frames(1);
+        assert_true(ed->play_s >= last); /* no wrap */
+        last = ed->play_s;
+        if (!ed->playing)
+            stopped_at = i;
+    }
+    assert_true(stopped_at >= 0);
+    assert_float_near(ed->play_s, length, 0.0);
+    assert_int_equal(ed->phase, ED_PHASE_DONE);
+    drive_frames(pass);
+    assert_false(ed->playing);
+    assert_float_near(ed->play_s, length, 0.0);
+    close_editor();
+}
+
+/* Open in the File panel reads the file named in File: after asking, since
+ * the attack has unsaved changes; a file that is not there changes nothing
+ * and says why. */
+static void test_open_from_the_file_panel(void **state)
+{
+    (void)state;
+    Ed *ed = open_posing(NULL);
+    char path[512];
+    test_tmp_path(path, sizeof path, "editor_open.json");
+    test_write_file(path,
+                    "{\n  \"format\": \"fight-attack/1\",\n  \"name\": \"Opened Lunge\",\n"
+                    "  \"interp\": \"nlerp\",\n"
+                    "  \"start\": { \"upper_arm\": [30, 20, 10], \"lower_arm\": [40, 5, 0], "
+                    "\"hand\": [10, -5, 3] },\n"
+                    "  \"end\": { \"upper_arm\": [95.5, -12, 40], \"lower_arm\": [15, -30, 0], "
+                    "\"hand\": [-60, 12, -8] }\n}\n");
+    Attack want = {"Opened Lunge",
+                   INTERP_NLERP,
+                   {{{30, 20, 10}, {40, 5, 0}, {10, -5, 3}}},
+                   {{{95.5f, -12, 40}, {15, -30, 0}, {-60, 12, -8}}}};
+
+    /* Unsaved changes: a start key with an angle held at its limit. */
+    drive_type_into_slider("X [-60, 180]##upper_arm.x", "200");
+    assert_true(limit_shown("upper_arm.x"));
+    drive_key(GLFW_KEY_S, 0);
+    assert_true(ed_dirty(ed));
+    Attack changed = ed->doc.attack;
+
+    char missing[600];
+    snprintf(missing, sizeof missing, "%s.missing", path);
+    remove(missing);
+    drive_type_into_field("File##path", missing);
+    drive_click_widget("Open##file");
+    assert_int_equal(ed->pending, ED_OPEN_FILE);
+    assert_same_attack(&ed->doc.attack, &changed);
+    drive_click_widget("Drop them and open##open");
+    assert_int_equal(ed->pending, ED_OPEN_NONE);
+    assert_true(ed->message_error);
+    assert_non_null(strstr(ed->message, missing));
+    assert_same_attack(&ed->doc.attack, &changed);
+
+    drive_type_into_field("File##path", path);
+    drive_click_widget("Open##file");
+    assert_int_equal(ed->pending, ED_OPEN_FILE);
+    assert_same_attack(&ed->doc.attack, &changed); /* it asks first */
+    drive_click_widget("Drop them and open##open");
+    assert_same_attack(&ed->doc.attack, &want);
+    assert_memory_equal(&ed->doc.pose, &want.start, sizeof want.start);
+    assert_string_equal(ed->path, path);
+    assert_false(ed_dirty(ed));
+    assert_false(ed->message_error);
+    assert_non_null(strstr(ed->message, "opened"));
+    assert_false(limit_shown("upper_arm.x")); /* the old attack's tag went with it */
+    assert_false(ed_undo_can_undo(&ed->undo));
+    Attack on_disk;
+    Err e;
+    if (attack_load_file(ed->rig, path, &on_disk, &e))
+        fail_msg("%s", e.msg);
+    assert_same_attack(&ed->doc.attack, &on_disk);
+
+    /* Unchanged, Open asks nothing: the same file again is read at once. */
+    drive_click_widget("Open##file");
+    assert_int_equal(ed->pending, ED_OPEN_NONE);
+    assert_same_attack(&ed->doc.attack, &want);
+    close_editor();
+}
+
+/* The server list's row of attack id, clicked; fails when it is not listed. */
+static void click_server_row(int64_t id)
+{
+    const EdServer *sv = &t.ed->server;
+    const ProtoListEntry *le = ed_server_find(sv, id);
+    if (!le)
+        fail_msg("attack %lld is not in the editor's server list", (long long)id);
+    int i = (int)(le - sv->list);
+    char row[128];
+    ed_server_row_label(sv, i, row, sizeof row);
+    drive_click_widget(row);
+    assert_int_equal(t.ed->list_pick, i);
+}
+
+static int mine_named(const char *name)
+{
+    const EdServer *sv = &t.ed->server;
+    int n = 0;
+    for (int i = 0; i < sv->mine_count; i++)
+        n += strcmp(sv->list[i].name, name) == 0;
+    return n;
+}
+
+/* The Server panel against a real fightd: load another player's shared
+ * attack, save a copy of one's own, the server's refusal of a second copy
+ * of the same name (in the message line), and delete (gone from the
+ * server); Delete does nothing on another player's attack. */
+static void test_server_load_delete_refuse(void **state)
+{
+    (void)state;
+    if (!t.h.pid && harness_restart(&t.h, NULL))
+        fail_msg("fightd did not restart");
+
+    /* Another player shares an attack. */
+    ClNet rival;
+    Err e;
+    if (cl_connect(&rival, t.h.server, "test_editor_ui", 0, &e) ||
+        cl_account(&rival, "rival", NULL, &e))
+        fail_msg("%s", e.msg);
+    Attack lunge = {"Rival Lunge",
+                    INTERP_SLERP,
+                    {{{120, 10, 20}, {90, 0, 0}, {5, 0, 0}}},
+                    {{{70, -20, 5}, {20, 10, 0}, {-40, 5, 10}}}};
+    int64_t rid = 0;
+    AttackStats st;
+    if (cl_attack_save(&rival, 0, 1, &lunge, &rid, &st, &e))
+        fail_msg("%s", e.msg);
+
+    Ed *ed = open_posing(t.h.server);
+    assert_true(ed->server.online);
+    /* The verdicts are under test here, not the editor's 1.5 s deadline
+     * (test_author_an_attack loses the server): a loaded machine gets time. */
+    ed->server.net.timeout_ms = 30000;
+    drive_click_widget("Refresh##server");
+    const ProtoListEntry *le = ed_server_find(&ed->server, rid);
+    assert_non_null(le);
+    assert_true(le - ed->server.list >= ed->server.mine_count);
+    assert_string_equal(le->owner, "rival");
+
+    /* Load: the keys are the rival's; saving would make a copy. */
+    click_server_row(rid);
+    drive_click_widget("Load##server");
+    assert_same_attack(&ed->doc.attack, &lunge);
+    assert_int_equal(ed->server_id, 0);
+    assert_false(ed->message_error);
+    char verdict[160];
+    snprintf(verdict, sizeof verdict, "server: loaded #%lld \"Rival Lunge\" by rival (shared)",
+             (long long)rid);
+    assert_non_null(strstr(ed->message, verdict));
+
+    drive_click_widget("Save to server##server");
+    if (!(ed->server_id > 0))
+        fail_msg("not saved to the server: %s", ed->message);
+    int64_t mine = ed->server_id;
+    assert_true(mine != rid);
+    assert_non_null(strstr(ed->message, "server: saved #"));
+    if (mine_named("Rival Lunge") != 1)
+        fail_msg("%d of the player's listed attacks are \"Rival Lunge\" (%s; %s)",
+                 mine_named("Rival Lunge"), ed->server.status, ed->message);
+
+    /* "as new" with the same name: the server refuses, and the editor shows
+     * its words; still online, still the attack it was. */
+    drive_click_widget("as new##server");
+    assert_true(ed->message_error);
+    char refusal[160];
+    snprintf(refusal, sizeof refusal,
+             "you already have an attack named \"Rival Lunge\" (attack %lld)", (long long)mine);
+    if (!strstr(ed->message, refusal))
+        fail_msg("the message line: %s", ed->message);
+    assert_non_null(strstr(ed->message, "server: "));
+    assert_true(ed->server.online);
+    assert_int_equal(ed->server_id, mine);
+    drive_click_widget("Refresh##server");
+    assert_int_equal(mine_named("Rival Lunge"), 1);
+
+    /* Delete is for one's own attacks: on the rival's row it does nothing. */
+    click_server_row(rid);
+    char before[ED_MESSAGE_MAX];
+    snprintf(before, sizeof before, "%s", ed->message);
+    drive_click_widget("Delete##server");
+    assert_string_equal(ed->message, before);
+    assert_non_null(ed_server_find(&ed->server, rid));
+
+    /* Delete one's own: the verdict, and it is gone from the server. */
+    click_server_row(mine);
+    drive_click_widget("Delete##server");
+    if (ed->message_error)
+        fail_msg("not deleted: %s (online %d, pick %d of %d mine)", ed->message, ed->server.online,
+                 ed->list_pick, ed->server.mine_count);
+    snprintf(verdict, sizeof verdict, "server: deleted #%lld", (long long)mine);
+    assert_string_equal(ed->message, verdict);
+    assert_null(ed_server_find(&ed->server, mine));
+    assert_int_equal(ed->server_id, 0);
+    assert_int_equal(ed->list_pick, -1);
+    ProtoAttackInfo info;
+    assert_int_equal(cl_attack_get(&rival, mine, &info, &e), ERR_NOTFOUND);
+    ProtoAttackListOk page;
+    int64_t after = 0;
+    do {
+        if (cl_attack_list(&rival, PROTO_LIST_SHARED, after, PROTO_LIST_MAX, &page, &e))
+            fail_msg("%s", e.msg);
+        for (int i = 0; i < page.count; i++)
+            assert_true((int64_t)page.entry[i].attack_id != mine);
+        after = (int64_t)page.next_after;
+    } while (after > 0);
+    if (cl_attack_get(&rival, rid, &info, &e))
+        fail_msg("the rival's attack: %s", e.msg);
+    cl_close(&rival);
+    close_editor();
+}
+
 /* A server that is down from the start: the editor opens offline, says so,
  * and saves files. */
 static void test_server_down(void **state)
@@ -421,6 +861,11 @@ int main(int argc, char **argv)
     rt_need_display(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_author_an_attack),
+        cmocka_unit_test(test_pick_turn_and_limits),
+        cmocka_unit_test(test_blend_preview),
+        cmocka_unit_test(test_loop),
+        cmocka_unit_test(test_open_from_the_file_panel),
+        cmocka_unit_test(test_server_load_delete_refuse),
         cmocka_unit_test(test_server_down),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
