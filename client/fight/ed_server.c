@@ -77,7 +77,7 @@ int ed_server_connect(EdServer *s, Err *e)
         return rc;
     }
     snprintf(s->status, sizeof s->status, "online: %s as %s%s", s->address, s->name,
-             registered ? " (registered just now; the key is kept)" : "");
+             registered ? " (registered just now; its key pair is kept on this machine)" : "");
     return ed_server_refresh(s, e);
 }
 
@@ -161,6 +161,17 @@ const ProtoListEntry *ed_server_find(const EdServer *s, int64_t id)
         if ((int64_t)s->list[i].attack_id == id)
             return &s->list[i];
     return NULL;
+}
+
+void ed_server_row_label(const EdServer *s, int i, char *label, size_t size)
+{
+    const ProtoListEntry *le = &s->list[i];
+    if (i < s->mine_count)
+        snprintf(label, size, "#%llu %s (%s)##row%d", (unsigned long long)le->attack_id, le->name,
+                 le->shared ? "shared" : "private", i);
+    else
+        snprintf(label, size, "#%llu %s by %s##row%d", (unsigned long long)le->attack_id, le->name,
+                 le->owner, i);
 }
 
 int ed_server_matches(EdServer *s, int which, ProtoMatchListOk *out, Err *e)

@@ -1,8 +1,8 @@
 /* ed_server: everything the editor says to a fightd, behind one small
- * interface: connect and log in (registering the name on first use, the token
- * kept by cl_cred), list the attacks (the player's own, private or shared,
- * then those others share), save, load, delete, the loadout, and the
- * matches (the lists, a stored match's replay).
+ * interface: connect and log in (registering the name on first use, with a
+ * key pair that cl_cred keeps), list the attacks (the player's own, private
+ * or shared, then those others share), save, load, delete, the loadout, and
+ * the matches (the lists, a stored match's replay).
  *
  * ed_server_poll, once a frame, keeps the connection alive while the
  * player poses (ENet needs its pings answered): the client library's cl_poll,
@@ -64,5 +64,9 @@ int ed_server_replay(EdServer *s, int64_t match_id, uint8_t *out, size_t *len, E
 
 /* The list entry of attack id, or NULL. */
 const ProtoListEntry *ed_server_find(const EdServer *s, int64_t id);
+/* The Server panel's label for list row i: "#ID NAME (shared)" or
+ * "(private)" for the player's own, "#ID NAME by OWNER" for the others',
+ * with "##rowI" as its widget id (the UI test clicks rows by it). */
+void ed_server_row_label(const EdServer *s, int i, char *label, size_t size);
 
 #endif
