@@ -49,7 +49,6 @@ static void ed_adopt(Ed *ed, const Attack *a)
     ed->show = ED_SHOW_POSE;
     ed->playing = 0;
     ed->blend = 0.0f;
-    ed->clamped = 0; /* no angle of the new attack was held at a limit yet */
     ed->derived_valid = 0;
 }
 
@@ -180,6 +179,17 @@ void ed_select_bone(Ed *ed, int bone)
         ed->bone = bone;
 }
 
+int ed_at_limit(const Rig *rig, const ArmPose *pose, int bone, int axis)
+{
+    if (bone < 0 || bone >= ARM_BONES || axis < 0 || axis > 2)
+        return 0;
+    const RigBone *rb = &rig->bone[bone];
+    float lo = rb->min_deg[axis], hi = rb->max_deg[axis];
+    const Vec3 *d = &pose->deg[bone];
+    float v = axis == 0 ? d->x : (axis == 1 ? d->y : d->z);
+    return hi - lo >= 0.5f && (v <= lo || v >= hi);
+}
+
 void ed_set_angle(Ed *ed, int bone, int axis, float deg, int commit)
 {
     if (bone < 0 || bone >= ARM_BONES || axis < 0 || axis > 2)
@@ -189,14 +199,10 @@ void ed_set_angle(Ed *ed, int bone, int axis, float deg, int commit)
                          : (axis == 1 ? &ed->doc.pose.deg[bone].y : &ed->doc.pose.deg[bone].z);
     const RigBone *rb = &ed->rig->bone[bone];
     float lo = rb->min_deg[axis], hi = rb->max_deg[axis];
-    int bit = 1 << (bone * 3 + axis);
     if (!(deg >= lo))
         deg = lo;
     else if (deg > hi)
         deg = hi;
-    ed->clamped &= ~bit;
-    if (deg == lo || deg == hi)
-        ed->clamped |= bit;
     *v = deg;
     if (commit) {
         char what[ED_UNDO_WHAT_MAX];

@@ -91,7 +91,6 @@ typedef struct Ed {
     EdDoc drag_before;
     Vec3 ik_target, ik_plane_point;
     float ik_error_m;
-    int clamped; /* bit bone * 3 + axis: angles the last change held at a limit */
     int hover;   /* EdPickWhat under the cursor */
 
     /* Derived from doc (ed_update when it changes). */
@@ -156,6 +155,11 @@ void ed_grab_shown(Ed *ed);
 /* An angle of the working pose, held within its joint limit; commit records
  * an undo step named after the angle. */
 void ed_set_angle(Ed *ed, int bone, int axis, float deg, int commit);
+/* 1 when pose holds that angle at one end of its joint's range (a joint that
+ * does not turn about the axis has no limit to show): what the "limit" tag
+ * says, taken from the pose itself so that undo, redo, IK and opening a file
+ * never leave a tag behind. */
+int ed_at_limit(const Rig *rig, const ArmPose *pose, int bone, int axis);
 void ed_set_key(Ed *ed, EdKey key);  /* the working pose becomes that key */
 void ed_take_key(Ed *ed, EdKey key); /* that key comes onto the arm */
 void ed_set_interp(Ed *ed, Interp mode);

@@ -61,7 +61,7 @@ static void ed_panel_bones(Ed *ed)
         for (int a = 0; a < 3; a++) {
             char label[64];
             static const char axis[3] = {'X', 'Y', 'Z'};
-            int held = (ed->clamped >> (b * 3 + a)) & 1;
+            int held = ed_at_limit(ed->rig, &shown, b, a);
             snprintf(label, sizeof label, "%c [%g, %g]##%s.%c", axis[a], (double)rb->min_deg[a],
                      (double)rb->max_deg[a], pose_bone_name(b), "xyz"[a]);
             float v = ed_pose_angle(&shown, b, a);

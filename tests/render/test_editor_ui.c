@@ -448,7 +448,7 @@ static int limit_shown(const char *angle)
 
 static int limit_held(int bone, int axis)
 {
-    return (t.ed->clamped >> (bone * 3 + axis)) & 1;
+    return ed_at_limit(t.ed->rig, &t.ed->doc.pose, bone, axis);
 }
 
 /* Keys 1, 2 and 3 (and the keypad's) pick the bones; the right button turns
