@@ -15,8 +15,9 @@
  * "Tests").
  *
  * A tick is allowed to be late by what the machine itself stalled, and no
- * more: a probe thread here (at the server's priority) sleeps 1 ms at a time
- * for the whole run and keeps its worst oversleep. A virtual machine can
+ * more: a probe thread here on each processor (at a real-time priority, as
+ * the server's) sleeps 1 ms at a time for the whole run and keeps its worst
+ * oversleep. A virtual machine can
  * freeze every thread for ~100 ms while the host writes a big file back (seen
  * here while the sanitizer build linked beside the test); no server can keep
  * its ticks through that, and the probe sees the same freeze. The p99 of the
@@ -29,7 +30,7 @@
  * connections) and registration limits a swarm needs on its first run
  * (fight-bot swarm --help).
  */
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE
 #include "test_util.h"
 
 #include "cl_net.h"
@@ -120,20 +121,35 @@ static void saver_step(Saver *s)
     }
 }
 
-/* The machine's own stalls (above): the worst oversleep of a 1 ms sleep. */
+/* The machine's own stalls (above): the worst oversleep of a 1 ms sleep, on
+ * each processor. A virtual machine's processors stall one at a time (the
+ * host runs something else on that one): a timer armed on a stalled one
+ * fires only when it runs again, and a probe on the other saw nothing (seen:
+ * fightd's tick 103 ms late while one unpinned probe saw 12 ms, during heavy
+ * writeback on the host). So there is a probe pinned to each processor. */
+#define PROBES_MAX 16
 typedef struct Probe {
     pthread_t thread;
+    int cpu;           /* the processor it is pinned to, or -1 */
     volatile int stop; /* set by the test, read by the probe: a flag, no ordering needed */
     int realtime;      /* the probe runs at SCHED_FIFO, as fightd's network thread asks */
     long worst_us, stalls;
 } Probe;
-static Probe probe;
+static Probe probes[PROBES_MAX];
+static int probe_count;
 
 static void *probe_main(void *arg)
 {
     Probe *p = arg;
     struct sched_param sp = {.sched_priority = 1};
     p->realtime = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+    if (p->cpu >= 0) {
+        cpu_set_t set;
+        CPU_ZERO(&set);
+        CPU_SET((size_t)p->cpu, &set);
+        if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) != 0)
+            p->cpu = -1; /* not allowed there: it measures wherever it runs */
+    }
     while (!p->stop) {
         double t = cl_now_s();
         struct timespec ms = {0, 1000000L};
@@ -194,7 +210,21 @@ static void test_load(void **state)
     /* The savers save until the swarm is done. */
     double t0 = cl_now_s();
     int status = 0;
-    assert_int_equal(pthread_create(&probe.thread, NULL, probe_main, &probe), 0);
+    {
+        cpu_set_t allowed;
+        CPU_ZERO(&allowed);
+        if (sched_getaffinity(0, sizeof allowed, &allowed) != 0)
+            CPU_SET(0, &allowed);
+        for (int cpu = 0; cpu < CPU_SETSIZE && probe_count < PROBES_MAX; cpu++) {
+            if (!CPU_ISSET((size_t)cpu, &allowed))
+                continue;
+            probes[probe_count].cpu = cpu;
+            assert_int_equal(pthread_create(&probes[probe_count].thread, NULL, probe_main,
+                                            &probes[probe_count]),
+                             0);
+            probe_count++;
+        }
+    }
     for (;;) {
         pid_t r = waitpid(pid, &status, WNOHANG);
         if (r == pid)
@@ -210,8 +240,17 @@ static void test_load(void **state)
         nanosleep(&pause, NULL);
     }
     double span = cl_now_s() - t0;
-    probe.stop = 1;
-    pthread_join(probe.thread, NULL);
+    Probe probe = {.realtime = 1}; /* the worst of them */
+    for (int k = 0; k < probe_count; k++) {
+        probes[k].stop = 1;
+        pthread_join(probes[k].thread, NULL);
+        printf("load: the probe on processor %d: worst oversleep %ld us\n", probes[k].cpu,
+               probes[k].worst_us);
+        probe.realtime &= probes[k].realtime;
+        probe.stalls += probes[k].stalls;
+        if (probes[k].worst_us > probe.worst_us)
+            probe.worst_us = probes[k].worst_us;
+    }
     long saved = 0, refused = 0;
     for (int k = 0; k < SAVERS; k++) {
         saved += savers[k].saved;
@@ -243,9 +282,10 @@ static void test_load(void **state)
         mem_free(log);
     }
     printf("load: fightd's network thread at %s priority\n", realtime ? "real-time" : "normal");
-    printf("load: the machine's own stalls (a %s 1 ms sleep): worst oversleep %ld us, %ld of a "
-           "tick or more\n",
-           probe.realtime ? "real-time" : "normal-priority", probe.worst_us, probe.stalls);
+    printf("load: the machine's own stalls (a %s 1 ms sleep on each of %d processors): worst "
+           "oversleep %ld us, %ld of a tick or more\n",
+           probe.realtime ? "real-time" : "normal-priority", probe_count, probe.worst_us,
+           probe.stalls);
     printf("load: %d bots, %ld matches, %.0f s; savers: %ld saves acknowledged (%.0f a second), "
            "%ld refused; tick lateness: match ends worst %ld us, p99 %ld us; the server's worst "
            "over the run %ld us, %ld ticks a tick or more late\n",
