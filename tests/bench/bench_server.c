@@ -376,10 +376,22 @@ static int bench_all_live(void *ctx)
     return 1;
 }
 
-static uint32_t bench_newest_tick(int i)
+/* The match ticks fightd has stepped so far, over every match: the newest
+ * tick each fighter has seen, kept once its match is over (a random bot can
+ * KO the other before the 99 seconds are up, and a match that ended must not
+ * count as still stepping), summed and halved (two fighters see each
+ * match). */
+static double bench_ticks_stepped(void)
 {
-    const ClSnapshot *s = cl_match_snapshot(&bench_fighter[i].net, 0);
-    return s ? s->tick : 0;
+    static uint32_t newest[BENCH_FIGHTERS];
+    uint64_t sum = 0;
+    for (int i = 0; i < BENCH_FIGHTERS; i++) {
+        const ClSnapshot *s = cl_match_snapshot(&bench_fighter[i].net, 0);
+        if (s && s->tick > newest[i])
+            newest[i] = s->tick;
+        sum += newest[i];
+    }
+    return (double)sum / 2.0;
 }
 
 /* The bare simulation's cost of one tick, and what the server adds to it
@@ -448,9 +460,15 @@ static void server_matches(Bench *b)
         bench_note(b, "fightd did not start: no match figures");
         return;
     }
-    static ScriptProgram random_bot;
+    /* The stock defensive script on both sides: it swings only at a swing,
+     * so no match ends by KO and all 64 stay live for every window (with the
+     * random script matches ended by KO during the windows, and the server's
+     * fixed costs were shared by fewer). The traffic is the same: an input
+     * each way and a snapshot to both, every tick; what the simulation costs
+     * in a fight with hits is sim_tick_server_us. */
+    static ScriptProgram live_bot;
     Err e;
-    if (stock_bot_compile("random", &random_bot, &e)) {
+    if (stock_bot_compile("defensive", &live_bot, &e)) {
         harness_kill(&h);
         return;
     }
@@ -460,7 +478,7 @@ static void server_matches(Bench *b)
         snprintf(name, sizeof name, "bench fighter %d", i);
         all[i] = &bench_fighter[i];
         mu_player(&bench_fighter[i], h.server, NULL, name);
-        bench_script[i] = (MuScript){&random_bot, {0}, &bench_fighter[i].net, 0};
+        bench_script[i] = (MuScript){&live_bot, {0}, &bench_fighter[i].net, 0};
         bench_fighter[i].input = mu_input_script;
         bench_fighter[i].ctx = &bench_script[i];
     }
@@ -480,17 +498,23 @@ static void server_matches(Bench *b)
     int window_ms = b->quick ? 300 : 2000;
     double per[16];
     for (int r = 0; r < runs; r++) {
-        uint32_t t0 = bench_newest_tick(0);
+        double t0 = bench_ticks_stepped();
         double c0 = bench_cpu_s(h.pid);
         mu_until(all, BENCH_FIGHTERS, NULL, NULL, window_ms);
         double c1 = bench_cpu_s(h.pid);
-        uint32_t t1 = bench_newest_tick(0);
-        per[r] = t1 > t0 && c0 >= 0.0 ? (c1 - c0) * 1e6 / ((double)(t1 - t0) * BENCH_MATCHES) : 0;
+        double t1 = bench_ticks_stepped();
+        if (t1 <= t0 || c0 < 0.0) {
+            bench_note(b, "no match stepped in a window, or fightd's CPU unreadable: no match "
+                          "figures");
+            harness_kill(&h);
+            return;
+        }
+        per[r] = (c1 - c0) * 1e6 / (t1 - t0);
     }
     double bare_us, server_us;
     bench_sim_tick(b, &bare_us, &server_us);
     bench_note(b,
-               "%d matches of two clients each (the stock random script, one 99-second "
+               "%d matches of two clients each (the stock defensive script, one 99-second "
                "round), fightd's CPU over %d windows of %d ms while they ran, by "
                "/proc/PID/task/*/schedstat",
                BENCH_MATCHES, runs, window_ms);
