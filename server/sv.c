@@ -889,10 +889,12 @@ static void sv_ticks(Sv *sv)
  *
  * While matches run, the socket is served at most every SV_BATCH_S: every
  * fighter sends an input a tick, and a frame per datagram would cost a poll,
- * a pass of ENet over every peer and an empty recvmsg each time; a
- * millisecond's datagrams are taken in one frame instead. An input waits at
- * most that (it has the input delay, 50 ms, to arrive), and so does a
- * request; with no match on, each datagram is served as it comes. */
+ * a pass of ENet over every peer and an empty recvmsg each time; two
+ * milliseconds' datagrams are taken in one frame instead (against one
+ * millisecond's: 16.5 and 21.8 us of CPU per match tick against 19.8 and 27.0
+ * us, in alternate runs of fight-bench server). An input waits at most that
+ * (it has the input delay, 50 ms, to arrive), and so does a request; with no
+ * match on, each datagram is served as it comes. */
 static void sv_wait(Sv *sv, int timeout_ms)
 {
     sv_arm_timer(sv);

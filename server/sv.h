@@ -75,7 +75,7 @@
 #define SV_MAX_PEERS 128 /* the default of the peers limit: connections and handshakes */
 #define SV_EVENTS_PER_FRAME 256
 #define SV_RESULTS_PER_FRAME 1024 /* storage answers handed on in one frame */
-#define SV_BATCH_S 0.001 /* while matches run, the socket is served at most this often */
+#define SV_BATCH_S 0.002 /* while matches run, the socket is served at most this often */
 #define SV_TICK_HZ RULES_TICK_HZ
 #define SV_CATCH_UP_TICKS 8 /* late ticks run back to back in one frame, at most */
 #define SV_RT_PRIORITY 10   /* SCHED_FIFO priority of the network thread, when allowed */
