@@ -794,9 +794,17 @@ static int match_check_fighter(const MatchSetup *s, const MatchState *st, int f,
     MATCH_REQUIRE((fi->held & ~INPUT_ALL) == 0, "held input has bit 7 set");
     MATCH_REQUIRE(fi->rounds_won >= 0 && fi->rounds_won <= s->options.rounds_to_win,
                   "rounds won out of range");
+    /* Each count grows by at most one a tick, and the damage dealt by at
+     * most the other's health a round: a count past that is no state a match
+     * reaches, and stepping it on would overflow (fuzz_state found one at
+     * 0x7fffffff). */
     MATCH_REQUIRE(fi->attacks >= 0 && fi->hits >= 0 && fi->damage >= 0 && fi->parries >= 0 &&
                       fi->clashes >= 0,
                   "a count is negative");
+    MATCH_REQUIRE(fi->attacks <= MATCH_MAX_TICKS && fi->hits <= MATCH_MAX_TICKS &&
+                      fi->parries <= MATCH_MAX_TICKS && fi->clashes <= MATCH_MAX_TICKS &&
+                      (int64_t)fi->damage <= (int64_t)s->options.health * MATCH_MAX_ROUNDS,
+                  "a count is more than a match can reach");
     MATCH_REQUIRE(match_rot_ok(&fi->motion.from) && match_rot_ok(&fi->motion.to) &&
                       match_rot_ok(&fi->arm),
                   "a pose is not unit rotations");

@@ -593,6 +593,16 @@ static void test_serialize(void **state)
     assert_int_equal(match_deserialize(&p->setup, bad, sizeof bad, &back, &e), ERR_RANGE);
     assert_string_equal(e.msg, "match state: fighter 1: state clock out of range");
     x = p->st;
+    x.fighter[1].damage = 0x7fffffff; /* fuzz_state's: a hit would overflow it */
+    match_serialize(&x, bad);
+    assert_int_equal(match_deserialize(&p->setup, bad, sizeof bad, &back, &e), ERR_RANGE);
+    assert_string_equal(e.msg, "match state: fighter 1: a count is more than a match can reach");
+    x = p->st;
+    x.fighter[0].hits = MATCH_MAX_TICKS + 1;
+    match_serialize(&x, bad);
+    assert_int_equal(match_deserialize(&p->setup, bad, sizeof bad, &back, &e), ERR_RANGE);
+    assert_string_equal(e.msg, "match state: fighter 0: a count is more than a match can reach");
+    x = p->st;
     x.phase = 7;
     match_serialize(&x, bad);
     assert_int_equal(match_deserialize(&p->setup, bad, sizeof bad, &back, &e), ERR_RANGE);
