@@ -179,15 +179,25 @@ void ed_select_bone(Ed *ed, int bone)
         ed->bone = bone;
 }
 
+float ed_pose_angle(const ArmPose *pose, int bone, int axis)
+{
+    const Vec3 *d = &pose->deg[bone];
+    return axis == 0 ? d->x : (axis == 1 ? d->y : d->z);
+}
+
+int ed_axis_turns(const Rig *rig, int bone, int axis)
+{
+    const RigBone *rb = &rig->bone[bone];
+    return rb->max_deg[axis] - rb->min_deg[axis] >= 0.5f;
+}
+
 int ed_at_limit(const Rig *rig, const ArmPose *pose, int bone, int axis)
 {
-    if (bone < 0 || bone >= ARM_BONES || axis < 0 || axis > 2)
+    if (bone < 0 || bone >= ARM_BONES || axis < 0 || axis > 2 || !ed_axis_turns(rig, bone, axis))
         return 0;
     const RigBone *rb = &rig->bone[bone];
-    float lo = rb->min_deg[axis], hi = rb->max_deg[axis];
-    const Vec3 *d = &pose->deg[bone];
-    float v = axis == 0 ? d->x : (axis == 1 ? d->y : d->z);
-    return hi - lo >= 0.5f && (v <= lo || v >= hi);
+    float v = ed_pose_angle(pose, bone, axis);
+    return v <= rb->min_deg[axis] || v >= rb->max_deg[axis];
 }
 
 void ed_set_angle(Ed *ed, int bone, int axis, float deg, int commit)

@@ -91,7 +91,7 @@ typedef struct Ed {
     EdDoc drag_before;
     Vec3 ik_target, ik_plane_point;
     float ik_error_m;
-    int hover;   /* EdPickWhat under the cursor */
+    int hover; /* EdPickWhat under the cursor */
 
     /* Derived from doc (ed_update when it changes). */
     EdDoc derived_for;
@@ -160,6 +160,11 @@ void ed_set_angle(Ed *ed, int bone, int axis, float deg, int commit);
  * says, taken from the pose itself so that undo, redo, IK and opening a file
  * never leave a tag behind. */
 int ed_at_limit(const Rig *rig, const ArmPose *pose, int bone, int axis);
+/* An angle of a pose by its axis (0 X, 1 Y, 2 Z). */
+float ed_pose_angle(const ArmPose *pose, int bone, int axis);
+/* 1 when the joint turns about the axis at all (its range is half a degree
+ * or more): the Pose panel's slider is live, and a limit can be shown. */
+int ed_axis_turns(const Rig *rig, int bone, int axis);
 void ed_set_key(Ed *ed, EdKey key);  /* the working pose becomes that key */
 void ed_take_key(Ed *ed, EdKey key); /* that key comes onto the arm */
 void ed_set_interp(Ed *ed, Interp mode);

@@ -22,11 +22,6 @@ static const char *const ed_mode_items[R_MODES] = {"rigid segments (fig. 2)", "r
                                                    "weighted skin (fig. 4)", "dual quaternion skin",
                                                    "weight heat map"};
 
-static float ed_pose_angle(const ArmPose *p, int b, int axis)
-{
-    return axis == 0 ? p->deg[b].x : (axis == 1 ? p->deg[b].y : p->deg[b].z);
-}
-
 static void ed_say_err(Ed *ed, int rc, const Err *e)
 {
     if (rc)
@@ -66,7 +61,7 @@ static void ed_panel_bones(Ed *ed)
                      (double)rb->max_deg[a], pose_bone_name(b), "xyz"[a]);
             float v = ed_pose_angle(&shown, b, a);
             ui_next_width(150.0f);
-            if (rb->max_deg[a] - rb->min_deg[a] < 0.5f) {
+            if (!ed_axis_turns(ed->rig, b, a)) {
                 ui_begin_disabled(1);
                 ui_slider(label, &v, rb->min_deg[a], rb->min_deg[a] + 1.0f, "%.1f" ED_DEG);
                 ui_end_disabled();
