@@ -269,14 +269,18 @@ static void test_whole_match_impaired(void **state)
         const MatchState *st = &fm->show.state;
         const Fighter *mine = &st->fighter[me], *bot = &st->fighter[1 - me];
         int free_to_act = mine->state == FIGHTER_IDLE || mine->state == FIGHTER_GUARD;
+        /* Close in; guard the bot's swings; swing into every opening (the
+         * bot idle or recovering), from guard too. The aggressive bot is
+         * seldom open, so an opening is taken on the frame it is seen. */
         int want_w = match_distance_mm(st) > 1350 && free_to_act;
         int want_guard =
             free_to_act && (bot->state == FIGHTER_STARTUP || bot->state == FIGHTER_ACTIVE);
+        int want_swing = free_to_act && !want_w && !want_guard;
         if (want_w != w_down)
             press(GLFW_KEY_W, w_down = want_w);
         if (want_guard != space_down)
             press(GLFW_KEY_SPACE, space_down = want_guard);
-        if (!want_guard && !want_w && mine->state == FIGHTER_IDLE && frames % 15 == 0) {
+        if (want_swing) {
             press(FM_MOUSE + GLFW_MOUSE_BUTTON_LEFT, 1);
             press(FM_MOUSE + GLFW_MOUSE_BUTTON_LEFT, 0);
         }
@@ -302,8 +306,8 @@ static void test_whole_match_impaired(void **state)
            m->src.match_id, (unsigned)pe->ticks, pe->text, frames, attacks,
            (unsigned)m->predict.corrections, c->line_in.dropped, cl_match(c)->snapshots,
            (unsigned)pe->repeated[me], (unsigned)pe->late[me], m->lead);
-    /* The keys made attacks (the bot may KO a slow client in 3 s: two
-     * attacks under the sanitizers on a loaded machine). */
+    /* The keys made attacks (the bot may KO a slow client in 3 s: three
+     * to five attacks under the sanitizers with both processors busy). */
     assert_true(attacks >= 1);
     assert_int_equal(pe->result.outcome, PROTO_OUTCOME_FINISHED);
     assert_true(pe->stored);
