@@ -115,8 +115,9 @@ const BotCommand bot_cmd_verify = {
 
 /* ---- matches ---- */
 
-static void bot_print_match(const ProtoMatchInfo *m)
+static void bot_print_match(const ProtoMatchInfo *m, void *ctx)
 {
+    (void)ctx;
     char when[32], result[200];
     cl_match_info_when(m, when, sizeof when);
     cl_match_info_result(m, result, sizeof result);
@@ -146,19 +147,11 @@ static int bot_run_matches(Bot *bot, int argc, char **argv)
     }
     if (bot_login(bot, 0, NULL))
         return 1;
-    static ProtoMatchListOk page;
-    int64_t before = 0;
-    long shown = 0;
-    do {
-        Err e;
-        if (cl_match_list(&bot->net, which, before, PROTO_MATCH_LIST_MAX, &page, &e)) {
-            fprintf(stderr, "fight-bot matches: %s\n", e.msg);
-            return 1;
-        }
-        for (int i = 0; i < page.count && (!limit || shown < limit); i++, shown++)
-            bot_print_match(&page.entry[i]);
-        before = (int64_t)page.next_before;
-    } while (before > 0 && (!limit || shown < limit));
+    Err e;
+    if (cl_match_list_each(&bot->net, which, limit, bot_print_match, NULL, &e) < 0) {
+        fprintf(stderr, "fight-bot matches: %s\n", e.msg);
+        return 1;
+    }
     return 0;
 }
 

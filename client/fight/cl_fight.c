@@ -335,7 +335,7 @@ static int watch_list(FightArgs *a, int which)
 {
     Err e;
     ClNet *c = cl_online_connect(a->server, a->name, &e);
-    int n = c ? cl_online_list(c, which, stdout, &e) : e.code;
+    long n = c ? cl_online_list(c, which, stdout, &e) : e.code;
     cl_online_free(c);
     if (n < 0) {
         fprintf(stderr, "fight: %s\n", e.msg);
@@ -563,8 +563,8 @@ const ClCommand cl_cmd_replay = {
     "Esc the menu. The bar at the bottom scrubs.\n\n"
     "  --server HOST:PORT  MATCH_ID is a match stored there: fetched, then played\n"
     "                      as a file is (--as NAME: the player to log in as)\n"
-    "  --list mine|recent  with --server: print your stored matches, or everyone's\n"
-    "                      newest, a line each (the id first), and quit\n"
+    "  --list mine|recent  with --server: print your stored matches, or everyone's,\n"
+    "                      newest first, a line each (the id first), and quit\n"
     "  --tick N            start paused at tick N (prints that tick's state hash)\n"
     "  --paused            start paused at the first tick\n"
     "  --speed X           0.25, 0.5, 1 (default), 2 or 4\n"

@@ -44,7 +44,7 @@ void cl_online_free(ClNet *c)
     mem_free(c);
 }
 
-static void cl_online_print(const ProtoMatchInfo *m, FILE *out)
+static void cl_online_print(const ProtoMatchInfo *m, void *out)
 {
     char when[32], what[200];
     cl_match_info_when(m, when, sizeof when);
@@ -53,15 +53,9 @@ static void cl_online_print(const ProtoMatchInfo *m, FILE *out)
             m->name[0], m->name[1], what, (double)m->ticks / RULES_TICK_HZ, when);
 }
 
-int cl_online_list(ClNet *c, int which, FILE *out, Err *e)
+long cl_online_list(ClNet *c, int which, FILE *out, Err *e)
 {
-    static ProtoMatchListOk page;
-    int rc = cl_match_list(c, which, 0, PROTO_MATCH_LIST_MAX, &page, e);
-    if (rc)
-        return rc;
-    for (int i = 0; i < page.count; i++)
-        cl_online_print(&page.entry[i], out);
-    return page.count;
+    return cl_match_list_each(c, which, 0, cl_online_print, out, e);
 }
 
 int cl_online_newest_live(ClNet *c, int64_t *id, Err *e)

@@ -24,9 +24,9 @@ const char *cl_online_name(const char *name);
 ClNet *cl_online_connect(const char *server, const char *name, Err *e);
 void cl_online_free(ClNet *c);
 
-/* Prints one page of a match list (PROTO_MATCHES_*) on out: a line a match,
- * newest first. Returns the count listed, or a negative ERR_*. */
-int cl_online_list(ClNet *c, int which, FILE *out, Err *e);
+/* Prints a match list (PROTO_MATCHES_*) on out, every page of it: a line a
+ * match, newest first. Returns the count listed, or a negative ERR_*. */
+long cl_online_list(ClNet *c, int which, FILE *out, Err *e);
 /* The newest live match's id (0: none), for `fight watch` without an id. */
 int cl_online_newest_live(ClNet *c, int64_t *id, Err *e);
 

@@ -473,9 +473,30 @@ void ed_fight_server(Ed *ed)
 int ed_matches_list(Ed *ed, int which, Err *e)
 {
     ed->matches_which = which;
+    ed->matches_page = 0;
+    ed->matches_before[0] = 0;
+    return ed_matches_page(ed, 0, e);
+}
+
+int ed_matches_can_page(const Ed *ed, int step)
+{
+    if (step < 0)
+        return ed->matches_page > 0;
+    return step > 0 && ed->matches.next_before > 0 && ed->matches_page + 1 < ED_MATCH_PAGES;
+}
+
+int ed_matches_page(Ed *ed, int step, Err *e)
+{
+    if (step && !ed_matches_can_page(ed, step))
+        return 0;
+    if (step > 0)
+        ed->matches_before[ed->matches_page + 1] = (int64_t)ed->matches.next_before;
+    ed->matches_page += step;
     ed->matches_pick = -1;
     ed->matches.count = 0;
-    return ed_server_matches(&ed->server, which, &ed->matches, e);
+    ed->matches.next_before = 0;
+    return ed_server_matches(&ed->server, ed->matches_which,
+                             ed->matches_before[ed->matches_page], &ed->matches, e);
 }
 
 void ed_matches_toggle(Ed *ed)

@@ -37,6 +37,8 @@
 #define ED_DEG_PER_PIXEL 0.5f
 #define ED_SLOW_FACTOR 0.25f
 #define ED_LOOP_PAUSE_S 0.4f
+/* How deep the Matches window pages: PROTO_MATCH_LIST_MAX (32) a page. */
+#define ED_MATCH_PAGES 1024
 
 typedef struct EdArgs {
     const char *file;   /* ATTACK.json to open, or NULL for the stock attack */
@@ -112,8 +114,12 @@ typedef struct Ed {
      * the player's and everyone's stored ones to replay. */
     int matches_open;
     int matches_which;        /* PROTO_MATCHES_*: the list shown */
-    ProtoMatchListOk matches; /* as last fetched */
+    ProtoMatchListOk matches; /* the page shown, as last fetched */
     int matches_pick;         /* the selected row, or -1 */
+    /* Paging, newest first: page k lists the ids below matches_before[k]
+     * (0: from the newest); Older and Newer walk it. */
+    int matches_page;
+    int64_t matches_before[ED_MATCH_PAGES];
 
     Cfg cfg;
     int guide_open;
@@ -216,8 +222,14 @@ void ed_fight_server(Ed *ed);
 /* The Matches window: opens it (online only) on the list it showed last,
  * fetched again, or closes it. */
 void ed_matches_toggle(Ed *ed);
-/* Fetches list which (PROTO_MATCHES_*) into the window; the selection goes. */
+/* Fetches list which (PROTO_MATCHES_*) into the window from its newest
+ * page; the selection goes. */
 int ed_matches_list(Ed *ed, int which, Err *e);
+/* The list's next older page (step 1, when there is one), the newer one
+ * before it (-1, when not on the newest), or this page again (0). */
+int ed_matches_page(Ed *ed, int step, Err *e);
+/* Can the window page that way (1 older, -1 newer)? */
+int ed_matches_can_page(const Ed *ed, int step);
 /* Asks the program to open the selected match: watching a live one,
  * replaying a stored one (replay mode, fetched from the server). */
 void ed_matches_open_pick(Ed *ed);

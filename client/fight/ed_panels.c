@@ -433,9 +433,28 @@ static void ed_panel_matches_list(Ed *ed)
             ed_say(ed, 1, "matches: %s", e.msg);
     }
     ui_same_line();
-    if (ui_button("Refresh##matches") && ed_matches_list(ed, ed->matches_which, &e))
+    if (ui_button("Refresh##matches") && ed_matches_page(ed, 0, &e))
         ed_say(ed, 1, "matches: %s", e.msg);
+    ui_tooltip("fetch this page again");
+    /* Paging, newest first: the rows shown, Newer and Older. */
+    int first = ed->matches_page * PROTO_MATCH_LIST_MAX + 1;
+    if (ed->matches.count > 0) {
+        ui_same_line();
+        ui_text("%d-%d%s", first, first + ed->matches.count - 1,
+                ed_matches_can_page(ed, 1) ? " of more" : "");
+    }
+    static const char *const pages[] = {"< Newer##matches", "Older >##matches"};
+    for (int i = 0; i < 2; i++) {
+        int step = i ? 1 : -1;
+        ui_same_line();
+        ui_begin_disabled(!ed_matches_can_page(ed, step));
+        if (ui_button(pages[i]) && ed_matches_page(ed, step, &e))
+            ed_say(ed, 1, "matches: %s", e.msg);
+        ui_end_disabled();
+    }
     ui_separator();
+    /* The rows scroll; the buttons and the note below them stay in view. */
+    ui_begin_child("##matchrows", 0.0f, -5.5f * ui_line_height());
     for (int i = 0; i < ed->matches.count; i++) {
         const ProtoMatchInfo *m = &ed->matches.entry[i];
         char what[200], when[32], row[320];
@@ -452,6 +471,7 @@ static void ed_panel_matches_list(Ed *ed)
                       ed->matches_which == PROTO_MATCHES_LIVE   ? "no live match now"
                       : ed->matches_which == PROTO_MATCHES_MINE ? "no stored match of yours yet"
                                                                 : "no stored match yet");
+    ui_end_child();
     ui_separator();
     int pick = ed->matches_pick >= 0 && ed->matches_pick < ed->matches.count ? ed->matches_pick
                                                                               : -1;

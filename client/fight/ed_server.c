@@ -174,12 +174,12 @@ void ed_server_row_label(const EdServer *s, int i, char *label, size_t size)
                  le->owner, i);
 }
 
-int ed_server_matches(EdServer *s, int which, ProtoMatchListOk *out, Err *e)
+int ed_server_matches(EdServer *s, int which, int64_t before, ProtoMatchListOk *out, Err *e)
 {
     int rc = ed_server_ready(s, e);
     return rc ? rc
-              : ed_server_done(s, cl_match_list(&s->net, which, 0, PROTO_MATCH_LIST_MAX, out, e),
-                               e);
+              : ed_server_done(
+                    s, cl_match_list(&s->net, which, before, PROTO_MATCH_LIST_MAX, out, e), e);
 }
 
 int ed_server_replay(EdServer *s, int64_t match_id, uint8_t *out, size_t *len, Err *e)

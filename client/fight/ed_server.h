@@ -57,9 +57,10 @@ int ed_server_loadout_get(EdServer *s, int64_t ids[PROTO_LOADOUT_MAX], int *n, E
 int ed_server_loadout_set(EdServer *s, const int64_t *ids, int n, Err *e);
 
 /* A page of the server's matches (PROTO_MATCHES_*: live, the player's own
- * stored ones, every stored one), newest first; and a stored match's replay
- * blob into out[0 .. REPLAY_MAX_BYTES) (fight mode's replay mode plays it). */
-int ed_server_matches(EdServer *s, int which, ProtoMatchListOk *out, Err *e);
+ * stored ones, every stored one), newest first, of ids below before (0: from
+ * the newest); and a stored match's replay blob into out[0 ..
+ * REPLAY_MAX_BYTES) (fight mode's replay mode plays it). */
+int ed_server_matches(EdServer *s, int which, int64_t before, ProtoMatchListOk *out, Err *e);
 int ed_server_replay(EdServer *s, int64_t match_id, uint8_t *out, size_t *len, Err *e);
 
 /* The list entry of attack id, or NULL. */

@@ -22,6 +22,7 @@ const int UI_LABEL_MAX = 64;
 struct UiRect {
     char label[UI_LABEL_MAX];
     float x, y, w, h;
+    float vx0, vy0, vx1, vy1; // where it can be seen: its window's clip, on the display
 };
 
 struct UiLine {
@@ -80,6 +81,24 @@ void ui_note(const char *label)
     r->y = a.y;
     r->w = b.x - a.x;
     r->h = b.y - a.y;
+    // The window's clip rectangle (a scrolling region's inside its window's)
+    // cut to the display.
+    ImDrawList *dl = ImGui::GetWindowDrawList();
+    ImVec2 c0 = dl->GetClipRectMin(), c1 = dl->GetClipRectMax();
+    ImVec2 d = ImGui::GetIO().DisplaySize;
+    r->vx0 = c0.x > 0.0f ? c0.x : 0.0f;
+    r->vy0 = c0.y > 0.0f ? c0.y : 0.0f;
+    r->vx1 = c1.x < d.x ? c1.x : d.x;
+    r->vy1 = c1.y < d.y ? c1.y : d.y;
+}
+
+const UiRect *ui_find_rect(const char *label)
+{
+    int t = ui.done;
+    for (int i = 0; i < ui.rect_count[t]; i++)
+        if (std::strcmp(ui.rect[t][i].label, label) == 0)
+            return &ui.rect[t][i];
+    return nullptr;
 }
 
 int ui_flags(bool changed)
@@ -201,18 +220,26 @@ float ui_line_height(void)
 
 int ui_rect(const char *label, float *x, float *y, float *w, float *h)
 {
-    int t = ui.done;
-    for (int i = 0; i < ui.rect_count[t]; i++) {
-        const UiRect *r = &ui.rect[t][i];
-        if (std::strcmp(r->label, label) == 0) {
-            *x = r->x;
-            *y = r->y;
-            *w = r->w;
-            *h = r->h;
-            return ERR_OK;
-        }
-    }
-    return ERR_NOTFOUND;
+    const UiRect *r = ui_find_rect(label);
+    if (!r)
+        return ERR_NOTFOUND;
+    *x = r->x;
+    *y = r->y;
+    *w = r->w;
+    *h = r->h;
+    return ERR_OK;
+}
+
+int ui_rect_view(const char *label, float *x, float *y, float *w, float *h)
+{
+    const UiRect *r = ui_find_rect(label);
+    if (!r)
+        return ERR_NOTFOUND;
+    *x = r->vx0;
+    *y = r->vy0;
+    *w = r->vx1 - r->vx0;
+    *h = r->vy1 - r->vy0;
+    return ERR_OK;
 }
 
 void ui_keep_text(int on)
@@ -258,6 +285,16 @@ void ui_end(void)
 {
     ui.panel[0] = '\0';
     ImGui::End();
+}
+
+void ui_begin_child(const char *id, float w, float h)
+{
+    ImGui::BeginChild(id, ImVec2(w, h), false);
+}
+
+void ui_end_child(void)
+{
+    ImGui::EndChild();
 }
 
 void ui_text(const char *fmt, ...)

@@ -73,6 +73,10 @@ float ui_line_height(void);
 /* The rectangle the widget labelled label had in the last frame that drew
  * it; 0, or ERR_NOTFOUND. */
 int ui_rect(const char *label, float *x, float *y, float *w, float *h);
+/* Where on the display that widget can be seen: its window's rectangle (a
+ * scrolling region's, inside one) cut to the display. A widget outside it is
+ * scrolled out of sight. */
+int ui_rect_view(const char *label, float *x, float *y, float *w, float *h);
 
 /* What the panels said, for tests. With ui_keep_text(1) every piece of text
  * a panel draws (ui_text and its kin, a heading, big text, a bar's text) is
@@ -90,6 +94,11 @@ const char *ui_drawn(const char *panel, int n);
 /* Windows. ui_begin returns 1 when the contents are visible; ui_end always. */
 int ui_begin(const char *title, float x, float y, float w, float h, int flags);
 void ui_end(void);
+/* A region of the window whose contents scroll on their own, w x h (0: the
+ * width left; a negative h leaves that much of the window below it for what
+ * follows). Always paired with ui_end_child. */
+void ui_begin_child(const char *id, float w, float h);
+void ui_end_child(void);
 
 void ui_text(const char *fmt, ...)
 #if defined(__GNUC__)

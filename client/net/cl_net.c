@@ -976,6 +976,23 @@ int cl_match_list(ClNet *c, int which, int64_t before, int limit, ProtoMatchList
     return rc;
 }
 
+long cl_match_list_each(ClNet *c, int which, long limit,
+                        void (*fn)(const ProtoMatchInfo *m, void *ctx), void *ctx, Err *e)
+{
+    static ProtoMatchListOk page;
+    int64_t before = 0;
+    long seen = 0;
+    do {
+        int rc = cl_match_list(c, which, before, PROTO_MATCH_LIST_MAX, &page, e);
+        if (rc)
+            return rc;
+        for (int i = 0; i < page.count && (!limit || seen < limit); i++, seen++)
+            fn(&page.entry[i], ctx);
+        before = (int64_t)page.next_before;
+    } while (before > 0 && (!limit || seen < limit));
+    return seen;
+}
+
 int cl_replay_fetch(ClNet *c, int64_t match_id, uint8_t *out, size_t cap, size_t *len, Err *e)
 {
     *len = 0;

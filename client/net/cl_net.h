@@ -239,6 +239,12 @@ int cl_loadout_get(ClNet *c, int64_t ids[PROTO_LOADOUT_MAX], int *n, Err *e);
 /* One page of matches (PROTO_MATCHES_LIVE, _MINE, _RECENT), ids below before
  * (0: from the newest). */
 int cl_match_list(ClNet *c, int which, int64_t before, int limit, ProtoMatchListOk *out, Err *e);
+/* The whole list, page after page, newest first: fn(entry, ctx) for each of
+ * the first limit (0: every one). Requests keep to the server's pace (see
+ * Pacing), so a long list never trips its rate limit. Returns the count
+ * seen, or a negative ERR_* with e set. */
+long cl_match_list_each(ClNet *c, int which, long limit,
+                        void (*fn)(const ProtoMatchInfo *m, void *ctx), void *ctx, Err *e);
 /* A stored match's whole replay blob into out[0..cap) (REPLAY_MAX_BYTES
  * always suffices), asking for CL_REPLAY_WINDOW chunks at a time; *len its
  * size. ERR_LIMIT when cap is too small. */

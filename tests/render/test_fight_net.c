@@ -723,6 +723,115 @@ static void test_commands_on_a_server(void **state)
     assert_non_null(strstr(err, "no server"));
 }
 
+/* ---- Lists longer than a page ---- */
+
+static long count_lines(const char *s)
+{
+    long n = 0;
+    for (; *s; s++)
+        n += *s == '\n';
+    return n;
+}
+
+/* The ids of the Matches window's page, each below the one before. */
+static void page_ids(uint64_t *ids, int *n)
+{
+    *n = t.ed->matches.count;
+    for (int i = 0; i < *n; i++) {
+        ids[i] = t.ed->matches.entry[i].match_id;
+        assert_false(t.ed->matches.entry[i].live);
+        if (i)
+            assert_true(ids[i] < ids[i - 1]);
+    }
+}
+
+static void test_matches_pages(void **state)
+{
+    (void)state;
+    /* More stored matches than a page holds (32): a swarm of 16 bots
+     * playing 1-second rounds for 5 s. */
+    char cmd[1200];
+    snprintf(cmd, sizeof cmd,
+             "%s/fight-bot --server %s --as pager swarm --bots 16 --script aggressive "
+             "--seconds 5 --round-seconds 1",
+             FIGHT_BIN_DIR, t.h.server);
+    if (test_run(cmd, NULL, out, sizeof out, err, sizeof err) != 0)
+        fail_msg("%s: %s%s", cmd, out, err);
+    /* fight-bot and fight list every page. */
+    snprintf(cmd, sizeof cmd, "%s/fight-bot --server %s --as pager-1 matches --recent",
+             FIGHT_BIN_DIR, t.h.server);
+    if (test_run(cmd, NULL, out, sizeof out, err, sizeof err) != 0)
+        fail_msg("%s: %s", cmd, err);
+    long stored = count_lines(out);
+    char args[600];
+    snprintf(args, sizeof args, "replay --server %s --as alice --list recent", t.h.server);
+    if (fight_cmd(args) != 0)
+        fail_msg("fight %s: %s", args, err);
+    printf("stored matches: %ld listed by fight-bot, %ld by fight\n", stored, count_lines(out));
+    assert_true(stored > PROTO_MATCH_LIST_MAX);
+    assert_int_equal(count_lines(out), stored);
+    assert_true(stored <= 2 * PROTO_MATCH_LIST_MAX); /* the pages below: two */
+
+    /* The Matches window, Recent: the newest 32, then Older the rest, then
+     * Newer the first page again. */
+    open_editor("alice");
+    drive_key(GLFW_KEY_F7, 0);
+    drive_click_widget("Recent##matches");
+    assert_int_equal(t.ed->matches_which, PROTO_MATCHES_RECENT);
+    static uint64_t first[PROTO_MATCH_LIST_MAX], second[PROTO_MATCH_LIST_MAX];
+    int n1, n2;
+    page_ids(first, &n1);
+    assert_int_equal(n1, PROTO_MATCH_LIST_MAX);
+    assert_true(ed_matches_can_page(t.ed, 1));
+    assert_false(ed_matches_can_page(t.ed, -1));
+    drive_click_widget("< Newer##matches"); /* disabled on the newest page */
+    assert_int_equal(t.ed->matches_page, 0);
+    /* A full page: the rows scroll in their region, the buttons below
+     * them stay in sight. */
+    float bx, by, bw, bh, vx, vy, vw, vh;
+    assert_int_equal(ui_rect("Close##matches", &bx, &by, &bw, &bh), 0);
+    assert_int_equal(ui_rect_view("Close##matches", &vx, &vy, &vw, &vh), 0);
+    assert_true(by >= vy && by + bh <= vy + vh);
+    assert_int_equal(ui_rect("###mrow31", &bx, &by, &bw, &bh), 0);
+    assert_int_equal(ui_rect_view("###mrow31", &vx, &vy, &vw, &vh), 0);
+    assert_true(by > vy + vh); /* scrolled out of sight, the wheel brings it */
+    click_row(n1 - 1);
+    drive_click_widget("Older >##matches");
+    assert_int_equal(t.ed->matches_page, 1);
+    assert_int_equal(t.ed->matches_pick, -1);
+    page_ids(second, &n2);
+    assert_int_equal(n1 + n2, stored);
+    assert_true(second[0] < first[n1 - 1]);
+    assert_false(ed_matches_can_page(t.ed, 1));
+    drive_click_widget("Older >##matches"); /* disabled: the last page */
+    assert_int_equal(t.ed->matches_page, 1);
+    /* A row of the older page replays. */
+    click_row(n2 - 1);
+    drive_click_widget("Replay##matches");
+    Fm *fm = t.room.fm;
+    assert_non_null(fm);
+    assert_non_null(fm->replay);
+    assert_int_equal(fm->replay->check, RP_VERIFIED);
+    drive_key(GLFW_KEY_ESCAPE, 0);
+    drive_click_widget("Back to the editor##menu");
+    assert_null(t.room.fm);
+    /* Reopened, the window starts from the newest; Older then Newer comes
+     * back to the same page. */
+    drive_key(GLFW_KEY_F7, 0);
+    assert_true(t.ed->matches_open);
+    assert_int_equal(t.ed->matches_page, 0);
+    drive_click_widget("Older >##matches");
+    drive_click_widget("< Newer##matches");
+    assert_int_equal(t.ed->matches_page, 0);
+    uint64_t again[PROTO_MATCH_LIST_MAX];
+    int n3;
+    page_ids(again, &n3);
+    assert_int_equal(n3, n1);
+    assert_memory_equal(again, first, sizeof first);
+    drive_click_widget("Close##matches");
+    close_editor();
+}
+
 static void test_from_the_editor(void **state)
 {
     (void)state;
@@ -793,6 +902,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_replay_from_server),
         cmocka_unit_test(test_matches_window),
         cmocka_unit_test(test_commands_on_a_server),
+        cmocka_unit_test(test_matches_pages),
         cmocka_unit_test(test_from_the_editor),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -77,26 +77,31 @@ void drive_type_text(const char *s)
     drive_frame();
 }
 
-/* A widget below (or above) the window's edge is in a panel that scrolls:
- * the wheel over that panel (DRIVE_EDGE in from the window's edge, past the
- * panels' margins) brings it in, as a player would scroll. */
+/* A widget whose centre is below (or above) where its panel can be seen (the
+ * display's edge, or a scrolling region's) is in a panel that scrolls: the wheel over that
+ * panel (DRIVE_EDGE in from the edge it is past, beyond the panels'
+ * margins) brings it in, as a player would scroll. */
 #define DRIVE_SCROLLS_MAX 40
 #define DRIVE_EDGE 32.0f
 
 void drive_widget_centre(const char *label, double *x, double *y)
 {
-    float rx, ry, rw, rh;
+    float rx, ry, rw, rh, vx, vy, vw, vh;
     for (int scrolls = 0;; scrolls++) {
-        if (ui_rect(label, &rx, &ry, &rw, &rh))
+        if (ui_rect(label, &rx, &ry, &rw, &rh) || ui_rect_view(label, &vx, &vy, &vw, &vh))
             fail_msg("no widget \"%s\" on screen", label);
-        float bottom = (float)drive_win->height;
-        int below = ry + rh > bottom, above = ry < 0.0f;
+        /* Seen enough to click: its centre inside (a selectable's rectangle
+         * runs a pixel or two past its region's clip). */
+        float cy = ry + rh * 0.5f;
+        int below = cy > vy + vh, above = cy < vy;
         if (!below && !above)
             break;
         if (scrolls == DRIVE_SCROLLS_MAX)
-            fail_msg("widget \"%s\" stays off screen (at y %.0f) after %d turns of the wheel",
-                     label, (double)ry, scrolls);
-        drive_move(rx + rw * 0.5f, below ? bottom - DRIVE_EDGE : DRIVE_EDGE);
+            fail_msg("widget \"%s\" stays out of sight (at y %.0f, its panel seen from %.0f to "
+                     "%.0f) after %d turns of the wheel",
+                     label, (double)ry, (double)vy, (double)(vy + vh), scrolls);
+        float edge = vh > 4.0f * DRIVE_EDGE ? DRIVE_EDGE : vh * 0.25f;
+        drive_move(rx + rw * 0.5f, below ? vy + vh - edge : vy + edge);
         drive_push((WinEvent){.type = WIN_EV_SCROLL, .x = 0.0, .y = below ? -1.0 : 1.0});
         drive_frame();
     }
