@@ -665,7 +665,7 @@ static void test_matches_window(void **state)
 
 /* ---- The commands on a server ---- */
 
-static char out[16384], err[4096];
+static char out[65536], err[4096];
 
 static int fight_cmd(const char *args)
 {
@@ -745,18 +745,47 @@ static void page_ids(uint64_t *ids, int *n)
     }
 }
 
+/* Every page of the window's list from the one shown on, with Older; the
+ * ids of all into ids (falling from page to page), their count returned. */
+static int walk_older(uint64_t *ids, int cap)
+{
+    int n = 0;
+    for (;;) {
+        int page = t.ed->matches_page, k;
+        assert_true(n + t.ed->matches.count <= cap);
+        page_ids(ids + n, &k);
+        assert_true(k >= 1 && k <= PROTO_MATCH_LIST_MAX);
+        if (n)
+            assert_true(ids[n] < ids[n - 1]);
+        n += k;
+        if (!ed_matches_can_page(t.ed, 1)) {
+            /* The last page: Older is greyed and does nothing. */
+            drive_click_widget("Older >##matches");
+            assert_int_equal(t.ed->matches_page, page);
+            return n;
+        }
+        assert_int_equal(k, PROTO_MATCH_LIST_MAX);
+        drive_click_widget("Older >##matches");
+        assert_int_equal(t.ed->matches_page, page + 1);
+        assert_int_equal(t.ed->matches_pick, -1);
+    }
+}
+
 static void test_matches_pages(void **state)
 {
     (void)state;
     /* More stored matches than a page holds (32): a swarm of 16 bots
-     * playing 1-second rounds for 5 s. */
+     * playing 1-second rounds for 8 s. Whether every one of its matches
+     * was played out is the swarm tests' business; here they only fill
+     * the list. */
     char cmd[1200];
     snprintf(cmd, sizeof cmd,
              "%s/fight-bot --server %s --as pager swarm --bots 16 --script aggressive "
-             "--seconds 5 --round-seconds 1",
+             "--seconds 8 --round-seconds 1",
              FIGHT_BIN_DIR, t.h.server);
-    if (test_run(cmd, NULL, out, sizeof out, err, sizeof err) != 0)
-        fail_msg("%s: %s%s", cmd, out, err);
+    int rc = test_run(cmd, NULL, out, sizeof out, err, sizeof err);
+    if ((rc != 0 && rc != 1) || !strstr(out, "matches: "))
+        fail_msg("%s: exit %d: %s%s", cmd, rc, out, err);
     /* fight-bot and fight list every page. */
     snprintf(cmd, sizeof cmd, "%s/fight-bot --server %s --as pager-1 matches --recent",
              FIGHT_BIN_DIR, t.h.server);
@@ -770,43 +799,35 @@ static void test_matches_pages(void **state)
     printf("stored matches: %ld listed by fight-bot, %ld by fight\n", stored, count_lines(out));
     assert_true(stored > PROTO_MATCH_LIST_MAX);
     assert_int_equal(count_lines(out), stored);
-    assert_true(stored <= 2 * PROTO_MATCH_LIST_MAX); /* the pages below: two */
 
-    /* The Matches window, Recent: the newest 32, then Older the rest, then
-     * Newer the first page again. */
+    /* The Matches window, Recent: a full first page. */
     open_editor("alice");
     drive_key(GLFW_KEY_F7, 0);
     drive_click_widget("Recent##matches");
     assert_int_equal(t.ed->matches_which, PROTO_MATCHES_RECENT);
-    static uint64_t first[PROTO_MATCH_LIST_MAX], second[PROTO_MATCH_LIST_MAX];
-    int n1, n2;
-    page_ids(first, &n1);
-    assert_int_equal(n1, PROTO_MATCH_LIST_MAX);
+    assert_int_equal(t.ed->matches.count, PROTO_MATCH_LIST_MAX);
     assert_true(ed_matches_can_page(t.ed, 1));
     assert_false(ed_matches_can_page(t.ed, -1));
-    drive_click_widget("< Newer##matches"); /* disabled on the newest page */
+    drive_click_widget("< Newer##matches"); /* greyed on the newest page */
     assert_int_equal(t.ed->matches_page, 0);
-    /* A full page: the rows scroll in their region, the buttons below
-     * them stay in sight. */
+    /* The rows scroll in their region, the buttons below them stay in
+     * sight. */
     float bx, by, bw, bh, vx, vy, vw, vh;
     assert_int_equal(ui_rect("Close##matches", &bx, &by, &bw, &bh), 0);
     assert_int_equal(ui_rect_view("Close##matches", &vx, &vy, &vw, &vh), 0);
     assert_true(by >= vy && by + bh <= vy + vh);
     assert_int_equal(ui_rect("###mrow31", &bx, &by, &bw, &bh), 0);
     assert_int_equal(ui_rect_view("###mrow31", &vx, &vy, &vw, &vh), 0);
-    assert_true(by > vy + vh); /* scrolled out of sight, the wheel brings it */
-    click_row(n1 - 1);
-    drive_click_widget("Older >##matches");
-    assert_int_equal(t.ed->matches_page, 1);
-    assert_int_equal(t.ed->matches_pick, -1);
-    page_ids(second, &n2);
-    assert_int_equal(n1 + n2, stored);
-    assert_true(second[0] < first[n1 - 1]);
-    assert_false(ed_matches_can_page(t.ed, 1));
-    drive_click_widget("Older >##matches"); /* disabled: the last page */
-    assert_int_equal(t.ed->matches_page, 1);
-    /* A row of the older page replays. */
-    click_row(n2 - 1);
+    assert_true(by > vy + vh); /* out of sight until the wheel brings it */
+    click_row(PROTO_MATCH_LIST_MAX - 1);
+    /* Older to the last page: every stored match once, newest first. */
+    static uint64_t ids[4096];
+    int listed = walk_older(ids, 4096);
+    assert_int_equal(listed, stored);
+    int last_page = t.ed->matches_page;
+    assert_true(last_page >= 1);
+    /* A row of the last page replays. */
+    click_row(t.ed->matches.count - 1);
     drive_click_widget("Replay##matches");
     Fm *fm = t.room.fm;
     assert_non_null(fm);
@@ -815,19 +836,23 @@ static void test_matches_pages(void **state)
     drive_key(GLFW_KEY_ESCAPE, 0);
     drive_click_widget("Back to the editor##menu");
     assert_null(t.room.fm);
-    /* Reopened, the window starts from the newest; Older then Newer comes
-     * back to the same page. */
+    /* Reopened, the window starts from the newest again; Older then Newer
+     * back to each page shows the same ids. */
     drive_key(GLFW_KEY_F7, 0);
     assert_true(t.ed->matches_open);
     assert_int_equal(t.ed->matches_page, 0);
-    drive_click_widget("Older >##matches");
-    drive_click_widget("< Newer##matches");
-    assert_int_equal(t.ed->matches_page, 0);
-    uint64_t again[PROTO_MATCH_LIST_MAX];
-    int n3;
-    page_ids(again, &n3);
-    assert_int_equal(n3, n1);
-    assert_memory_equal(again, first, sizeof first);
+    static uint64_t again[4096];
+    assert_int_equal(walk_older(again, 4096), listed);
+    assert_memory_equal(again, ids, (size_t)listed * sizeof ids[0]);
+    for (int page = last_page - 1; page >= 0; page--) {
+        drive_click_widget("< Newer##matches");
+        assert_int_equal(t.ed->matches_page, page);
+        int k;
+        page_ids(again, &k);
+        assert_int_equal(k, PROTO_MATCH_LIST_MAX);
+        assert_memory_equal(again, ids + page * PROTO_MATCH_LIST_MAX, (size_t)k * sizeof ids[0]);
+    }
+    assert_false(ed_matches_can_page(t.ed, -1));
     drive_click_widget("Close##matches");
     close_editor();
 }
