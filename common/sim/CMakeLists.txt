@@ -24,5 +24,7 @@ add_library(fight_sim STATIC
     skel.c
     swing.c)
 target_include_directories(fight_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fight_sim PUBLIC fight_base)
+# libm for its exact operations only (fmodf, sqrtf): tests/sim_check/symbols.cmake
+# holds the list.
+target_link_libraries(fight_sim PUBLIC fight_base m)
 target_compile_options(fight_sim PUBLIC -ffp-contract=off -fno-fast-math)
