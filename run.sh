@@ -22,6 +22,9 @@ PACKAGES="build-essential cmake pkg-config git clang libclang-rt-14-dev
 libcjson-dev libglfw3-dev libenet-dev libsqlite3-dev libepoxy-dev libstb-dev
 libsodium-dev libcmocka-dev libcglm-dev libassimp-dev assimp-testmodels
 libgl1-mesa-dri xvfb xauth sqlite3 libimgui-dev fonts-dejavu-core"
+# The test command's alone: the golden hashes checked on another CPU
+# (tests/cross/: aarch64 through a cross compiler and qemu-user).
+TEST_PACKAGES="gcc-aarch64-linux-gnu libc6-dev-arm64-cross qemu-user"
 
 say() { printf '%s\n' "run.sh: $*" >&2; }
 
@@ -148,6 +151,7 @@ run_ctest_sanitized() {
 }
 
 cmd_test() {
+    PACKAGES="$PACKAGES $TEST_PACKAGES"
     STEPS=3
     [ "$QUICK" -eq 1 ] || STEPS=6
     [ -n "$(missing_packages)" ] && STEPS=$((STEPS + 1))

@@ -70,6 +70,7 @@ add_library(fight_common STATIC
     bvh.c
     dquat.c
     file.c
+    golden.c
     json.c
     mem.c
     num.c

@@ -44,13 +44,38 @@ add_dependencies(test_anim_cli fight-anim)
 fight_test(test_balance_cli unit/test_balance_cli.c)
 add_dependencies(test_balance_cli fight-anim)
 fight_test(test_golden_cli unit/test_golden_cli.c)
-add_dependencies(test_golden_cli fight-anim)
+add_dependencies(test_golden_cli fight-anim sim-golden)
+target_compile_definitions(test_golden_cli PRIVATE SIM_GOLDEN="$<TARGET_FILE:sim-golden>")
 fight_test(test_readme_combat unit/test_readme_combat.c)
 add_dependencies(test_readme_combat fight-anim)
 # The golden hashes: every match of the checked-in list played again, in this
 # build (gcc, or clang with the sanitizers) and compared to the bit.
 add_test(NAME sim_golden COMMAND fight-anim golden ${CMAKE_CURRENT_SOURCE_DIR}/data/sim_golden.txt
                                  --data ${FIGHT_DATA_DIR})
+# The same hashes from the simulation alone: fight-anim writes the matches'
+# inputs (the fixture), sim-golden (fight_sim and common/golden.c, nothing
+# else) plays them here, and tests/cross/run.sh builds sim-golden for aarch64
+# (Debian's cross gcc, statically) and runs it under qemu-user: another CPU,
+# another compiler back end, the same bits. The aarch64 build is the same in
+# every build of ours, so only the normal build runs it.
+add_executable(sim-golden cross/sim_golden.c ${PROJECT_SOURCE_DIR}/common/golden.c)
+target_link_libraries(sim-golden PRIVATE fight_sim)
+target_include_directories(sim-golden PRIVATE ${PROJECT_SOURCE_DIR}/common)
+set_target_properties(sim-golden PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set(FIGHT_GOLDEN_FIXTURE ${CMAKE_CURRENT_BINARY_DIR}/tmp/golden.fixture)
+add_test(NAME sim_golden_fixture
+         COMMAND fight-anim golden --fixture ${FIGHT_GOLDEN_FIXTURE} --data ${FIGHT_DATA_DIR})
+set_tests_properties(sim_golden_fixture PROPERTIES FIXTURES_SETUP golden_fixture)
+add_test(NAME sim_golden_alone
+         COMMAND sim-golden ${FIGHT_GOLDEN_FIXTURE} ${CMAKE_CURRENT_SOURCE_DIR}/data/sim_golden.txt)
+set_tests_properties(sim_golden_alone PROPERTIES FIXTURES_REQUIRED golden_fixture)
+if(NOT FIGHT_SANITIZE)
+    add_test(NAME sim_golden_aarch64
+             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cross/run.sh aarch64
+                     ${CMAKE_CURRENT_BINARY_DIR}/cross-aarch64 ${FIGHT_GOLDEN_FIXTURE}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/data/sim_golden.txt)
+    set_tests_properties(sim_golden_aarch64 PROPERTIES FIXTURES_REQUIRED golden_fixture)
+endif()
 fight_test(test_proto unit/test_proto.c unit/proto_samples.c)
 fight_test(test_db unit/test_db.c LIBS fight_server)
 fight_test(test_sv_log unit/test_sv_log.c LIBS fight_server)

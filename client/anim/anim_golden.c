@@ -1,32 +1,21 @@
 /* anim_golden: `fight-anim golden`, the golden hashes that pin the
- * simulation's bits.
+ * simulation's bits (the file and its checks: common/golden.h).
  *
- * A golden file lists seeded bot matches (data/bots/ scripts, stock attacks
- * in the loadouts, options) and the hash of each one's last state, with the
- * simulation version, the rig's digest and a digest of the stock data they
- * were made with. `golden FILE` plays every match again and compares; the
- * sim_golden ctest runs it in the gcc build and in the clang sanitizer
- * build, so the same bits come out of both. `golden --write FILE` makes the
- * file, and refuses to replace one written under the same RULES_SIM_VERSION
- * unless told --force: a result must never change under one version.
- *
- *   format fight-golden/1
- *   sim_version 2
- *   rig_digest 0123456789abcdef
- *   data_digest 0123456789abcdef
- *   seed=1 bots=aggressive,counter loadouts=1234,52 rounds=2 round_ticks=600 ticks=1211 hash=...
- *
- * Loadouts are stock attacks by number: 1 overhead_cleave, 2 horizontal_slash,
- * 3 thrust, 4 rising_cut, 5 mocap_jab (data/attacks/), slot 1 first.
+ * `golden FILE` plays every match again and compares; the sim_golden ctest
+ * runs it in the gcc build and in the clang sanitizer build, so the same bits
+ * come out of both. `golden --write FILE` makes the file, and refuses to
+ * replace one written under the same RULES_SIM_VERSION unless told --force: a
+ * result must never change under one version. `golden --fixture OUT` writes
+ * the matches' inputs for sim-golden, which checks the same file in a build
+ * of the simulation alone for another CPU (tests/cross/).
  */
 #include "anim.h"
 
 #include "attack.h"
-#include "botmatch.h"
 #include "file.h"
+#include "golden.h"
 #include "hash.h"
 #include "mem.h"
-#include "script_file.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -35,35 +24,12 @@
 #define FIGHT_DATA_DIR "data"
 #endif
 
-#define GOLDEN_FORMAT "fight-golden/1"
 #define GOLDEN_DEFAULT_MATCHES 125
 #define GOLDEN_MAX_MATCHES 10000
-#define GOLDEN_BOTS 5
-#define GOLDEN_ATTACKS 5
-#define GOLDEN_LINE_MAX 512
 
-static const char *const golden_bot_names[GOLDEN_BOTS] = {"aggressive", "defensive", "chain_heavy",
-                                                          "counter", "random"};
-static const char *const golden_attack_files[GOLDEN_ATTACKS] = {
-    "overhead_cleave", "horizontal_slash", "thrust", "rising_cut", "mocap_jab"};
-
-typedef struct Golden {
-    Rig rig;
-    ScriptProgram bot[GOLDEN_BOTS];
-    Attack attack[GOLDEN_ATTACKS];
-    uint64_t data_digest;
-} Golden;
-
-typedef struct GoldenMatch {
-    uint64_t seed;
-    int bot[2];
-    char loadout[2][MATCH_LOADOUT_MAX + 1]; /* digits 1-5 */
-    int rounds, round_ticks;
-    uint32_t ticks;
-    uint64_t hash;
-} GoldenMatch;
-
-static int golden_load(Golden *g, const char *dir)
+/* The rig, the stock bots and attacks of dir, and their digest; with
+ * fixture, the fixture of them written there too. */
+static int golden_load(Golden *g, const char *dir, const char *fixture)
 {
     Err e;
     if (rig_load_builtin(&g->rig, &e)) {
@@ -72,248 +38,42 @@ static int golden_load(Golden *g, const char *dir)
     }
     uint64_t h = HASH_FNV_OFFSET;
     char path[1024];
-    for (int i = 0; i < GOLDEN_BOTS + GOLDEN_ATTACKS; i++) {
+    char *bot_text[GOLDEN_BOTS] = {NULL};
+    size_t bot_len[GOLDEN_BOTS] = {0};
+    int rc = 0;
+    for (int i = 0; !rc && i < GOLDEN_BOTS + GOLDEN_ATTACKS; i++) {
         int is_bot = i < GOLDEN_BOTS;
         snprintf(path, sizeof path, "%s/%s/%s.%s", dir, is_bot ? "bots" : "attacks",
                  is_bot ? golden_bot_names[i] : golden_attack_files[i - GOLDEN_BOTS],
                  is_bot ? "bot" : "json");
         char *text;
         size_t len;
-        int rc = file_read(path, SCRIPT_MAX_TEXT, &text, &len, &e);
-        if (!rc) {
-            h = hash_bytes(hash_u64(h, len), text, len);
-            rc = is_bot ? script_compile(text, len, path, &g->bot[i], &e)
-                        : attack_parse(&g->rig, text, len, path, &g->attack[i - GOLDEN_BOTS], &e);
+        rc = file_read(path, SCRIPT_MAX_TEXT, &text, &len, &e);
+        if (rc)
+            break;
+        h = hash_bytes(hash_u64(h, len), text, len);
+        if (is_bot) {
+            rc = script_compile(text, len, path, &g->bot[i], &e);
+            bot_text[i] = text;
+            bot_len[i] = len;
+        } else {
+            rc = attack_parse(&g->rig, text, len, path, &g->attack[i - GOLDEN_BOTS], &e);
             mem_free(text);
-        }
-        if (rc) {
-            fprintf(stderr, "fight-anim golden: %s\n", e.msg);
-            return -1;
         }
     }
     g->data_digest = h;
-    return 0;
-}
-
-/* Plays one match (recorded into replay when not NULL); 0, or -1 with a
- * message when its description is bad. */
-static int golden_play(const Golden *g, GoldenMatch *m, const char *where, Replay *replay)
-{
-    Loadout lo[2];
-    memset(lo, 0, sizeof lo);
-    for (int f = 0; f < 2; f++) {
-        for (const char *p = m->loadout[f]; *p; p++)
-            lo[f].attack[lo[f].count++] = g->attack[*p - '1'];
+    if (!rc && fixture) {
+        const char *const texts[GOLDEN_BOTS] = {bot_text[0], bot_text[1], bot_text[2],
+                                                bot_text[3], bot_text[4]};
+        rc = golden_fixture_write(g, texts, bot_len, fixture, &e);
     }
-    MatchOptions o = {m->rounds, m->round_ticks, 0, m->seed};
-    static MatchSetup setup;
-    Err e;
-    if (match_setup(&setup, &g->rig, lo, &o, &e)) {
-        fprintf(stderr, "%s: %s\n", where, e.msg);
-        return -1;
-    }
-    const ScriptProgram *bots[2] = {&g->bot[m->bot[0]], &g->bot[m->bot[1]]};
-    MatchState st;
-    m->ticks = botmatch_play(&setup, bots, &st, replay, NULL);
-    m->hash = match_hash(&st);
-    return 0;
-}
-
-/* The i-th match of a written file (from 1): every pair of bots in turn, the
- * loadouts, rounds and time limits drawn from the seed. */
-static void golden_describe(int i, GoldenMatch *m)
-{
-    memset(m, 0, sizeof *m);
-    m->seed = (uint64_t)i;
-    m->bot[0] = ((i - 1) / GOLDEN_BOTS) % GOLDEN_BOTS;
-    m->bot[1] = (i - 1) % GOLDEN_BOTS;
-    uint64_t r = hash_mix(m->seed * 0x2545F4914F6CDD1Dull);
-    for (int f = 0; f < 2; f++) {
-        int n = 1 + (int)(r % MATCH_LOADOUT_MAX);
-        r /= MATCH_LOADOUT_MAX;
-        for (int k = 0; k < n; k++) {
-            m->loadout[f][k] = (char)('1' + (int)(r % GOLDEN_ATTACKS));
-            r /= GOLDEN_ATTACKS;
-        }
-    }
-    m->rounds = 1 + (int)(r % RULES_ROUNDS_TO_WIN_MAX);
-    r /= RULES_ROUNDS_TO_WIN_MAX;
-    m->round_ticks = (5 + (int)(r % 11)) * RULES_TICK_HZ; /* 5 to 15 s */
-}
-
-static int golden_format_line(const GoldenMatch *m, char *out, size_t size)
-{
-    return snprintf(out, size,
-                    "seed=%llu bots=%s,%s loadouts=%s,%s rounds=%d round_ticks=%d ticks=%u "
-                    "hash=%016llx\n",
-                    (unsigned long long)m->seed, golden_bot_names[m->bot[0]],
-                    golden_bot_names[m->bot[1]], m->loadout[0], m->loadout[1], m->rounds,
-                    m->round_ticks, (unsigned)m->ticks, (unsigned long long)m->hash);
-}
-
-static int golden_bot_index(const char *name, size_t len)
-{
-    for (int b = 0; b < GOLDEN_BOTS; b++)
-        if (strlen(golden_bot_names[b]) == len && strncmp(golden_bot_names[b], name, len) == 0)
-            return b;
-    return -1;
-}
-
-/* bots=A,B and loadouts=DIGITS,DIGITS of a match; -1 with a message. */
-static int golden_parse_bots(const char *bots, GoldenMatch *m, const char *where)
-{
-    const char *comma = strchr(bots, ',');
-    if (!comma || (m->bot[0] = golden_bot_index(bots, (size_t)(comma - bots))) < 0 ||
-        (m->bot[1] = golden_bot_index(comma + 1, strlen(comma + 1))) < 0) {
-        fprintf(stderr,
-                "%s: bots=%s: expected two of aggressive, defensive, chain_heavy, "
-                "counter, random\n",
-                where, bots);
-        return -1;
-    }
-    return 0;
-}
-
-static int golden_parse_loadouts(const char *loads, GoldenMatch *m, const char *where)
-{
-    const char *comma = strchr(loads, ',');
-    size_t l0 = comma ? (size_t)(comma - loads) : 0, l1 = comma ? strlen(comma + 1) : 0;
-    int ok = comma && l0 >= 1 && l0 <= MATCH_LOADOUT_MAX && l1 >= 1 && l1 <= MATCH_LOADOUT_MAX;
-    for (const char *p = loads; ok && *p; p++)
-        ok = *p == ',' || (*p >= '1' && *p <= '0' + GOLDEN_ATTACKS);
-    if (!ok) {
-        fprintf(stderr, "%s: loadouts=%s: expected two lists of 1 to 4 digits from 1 to 5\n", where,
-                loads);
-        return -1;
-    }
-    memset(m->loadout, 0, sizeof m->loadout);
-    memcpy(m->loadout[0], loads, l0);
-    memcpy(m->loadout[1], comma + 1, l1);
-    return 0;
-}
-
-/* One match line; -1 with a message naming the line when it is malformed. */
-static int golden_parse_line(const char *line, GoldenMatch *m, const char *where)
-{
-    memset(m, 0, sizeof *m);
-    char bots[64], loads[32];
-    unsigned long long seed, hash;
-    unsigned ticks;
-    int n = 0;
-    if (sscanf(line,
-               "seed=%llu bots=%63s loadouts=%31s rounds=%d round_ticks=%d ticks=%u hash=%llx%n",
-               &seed, bots, loads, &m->rounds, &m->round_ticks, &ticks, &hash, &n) != 7 ||
-        line[n] != '\0') {
-        fprintf(stderr,
-                "%s: expected seed=N bots=A,B loadouts=DIGITS,DIGITS rounds=N "
-                "round_ticks=N ticks=N hash=HEX\n",
-                where);
-        return -1;
-    }
-    m->seed = seed;
-    m->ticks = ticks;
-    m->hash = hash;
-    return golden_parse_bots(bots, m, where) || golden_parse_loadouts(loads, m, where) ? -1 : 0;
-}
-
-static int golden_check(const Golden *g, const char *path)
-{
-    char *text;
-    size_t len;
-    Err e;
-    if (file_read(path, 16u << 20, &text, &len, &e)) {
+    for (int i = 0; i < GOLDEN_BOTS; i++)
+        mem_free(bot_text[i]);
+    if (rc) {
         fprintf(stderr, "fight-anim golden: %s\n", e.msg);
-        return 1;
+        return -1;
     }
-    int status = 0, lineno = 0, matches = 0, failed = 0;
-    int have_format = 0, have_version = 0;
-    unsigned long long rig = 0, data = 0;
-    for (char *line = text, *next; line && *line; line = next) {
-        next = strchr(line, '\n');
-        if (next)
-            *next++ = '\0';
-        lineno++;
-        char where[1100];
-        snprintf(where, sizeof where, "%s:%d", path, lineno);
-        int version;
-        if (line[0] == '#' || line[0] == '\0')
-            continue;
-        if (strncmp(line, "format ", 7) == 0) {
-            if (strcmp(line + 7, GOLDEN_FORMAT) != 0) {
-                fprintf(stderr, "%s: format %s is not %s\n", where, line + 7, GOLDEN_FORMAT);
-                status = 1;
-                break;
-            }
-            have_format = 1;
-        } else if (sscanf(line, "sim_version %d", &version) == 1) {
-            if (version != RULES_SIM_VERSION) {
-                fprintf(stderr,
-                        "%s: the golden hashes are for simulation version %d, this build is "
-                        "version %d: write them again with fight-anim golden --write %s "
-                        "(README, \"Golden hashes\")\n",
-                        where, version, RULES_SIM_VERSION, path);
-                status = 1;
-                break;
-            }
-            have_version = 1;
-        } else if (sscanf(line, "rig_digest %llx", &rig) == 1) {
-            if (rig != rig_digest(&g->rig)) {
-                fprintf(stderr,
-                        "%s: the golden hashes were made with rig digest %016llx, this build's "
-                        "rig has %016llx: the rig file changed under simulation version %d\n",
-                        where, rig, (unsigned long long)rig_digest(&g->rig), RULES_SIM_VERSION);
-                status = 1;
-                break;
-            }
-        } else if (sscanf(line, "data_digest %llx", &data) == 1) {
-            if (data != g->data_digest) {
-                fprintf(stderr,
-                        "%s: the golden hashes were made with data digest %016llx, the stock "
-                        "bots and attacks here give %016llx: one of them changed\n",
-                        where, data, (unsigned long long)g->data_digest);
-                status = 1;
-                break;
-            }
-        } else {
-            GoldenMatch want, got;
-            if (!have_format || !have_version) {
-                fprintf(stderr, "%s: expected the format and sim_version lines first\n", where);
-                status = 1;
-                break;
-            }
-            if (golden_parse_line(line, &want, where)) {
-                status = 1;
-                break;
-            }
-            got = want;
-            if (golden_play(g, &got, where, NULL)) {
-                status = 1;
-                break;
-            }
-            matches++;
-            if (got.ticks != want.ticks || got.hash != want.hash) {
-                fprintf(stderr,
-                        "%s: seed %llu: recorded %u ticks with hash %016llx, this build plays %u "
-                        "ticks with hash %016llx\n",
-                        where, (unsigned long long)want.seed, (unsigned)want.ticks,
-                        (unsigned long long)want.hash, (unsigned)got.ticks,
-                        (unsigned long long)got.hash);
-                failed++;
-            }
-        }
-    }
-    mem_free(text);
-    if (status)
-        return status;
-    if (failed || matches == 0) {
-        fprintf(stderr, "fight-anim golden: %d of %d matches differ\n", failed, matches);
-        return 1;
-    }
-    printf("fight-anim golden: %d matches agree (simulation version %d, rig digest %016llx, "
-           "data digest %016llx)\n",
-           matches, RULES_SIM_VERSION, (unsigned long long)rig_digest(&g->rig),
-           (unsigned long long)g->data_digest);
-    return fflush(stdout) == 0 ? 0 : 1;
+    return 0;
 }
 
 /* The simulation version a golden file was written for, or -1. */
@@ -380,7 +140,7 @@ static int golden_write(const Golden *g, const char *path, int matches, int forc
 
 static int anim_run_golden(int argc, char **argv)
 {
-    const char *file = NULL, *dir = FIGHT_DATA_DIR;
+    const char *file = NULL, *dir = FIGHT_DATA_DIR, *fixture = NULL;
     int write = 0, force = 0;
     uint64_t matches = GOLDEN_DEFAULT_MATCHES;
     for (int i = 0; i < argc; i++) {
@@ -388,13 +148,16 @@ static int anim_run_golden(int argc, char **argv)
             write = 1;
         } else if (strcmp(argv[i], "--force") == 0) {
             force = 1;
-        } else if (strcmp(argv[i], "--data") == 0 || strcmp(argv[i], "--matches") == 0) {
+        } else if (strcmp(argv[i], "--data") == 0 || strcmp(argv[i], "--matches") == 0 ||
+                   strcmp(argv[i], "--fixture") == 0) {
             if (i + 1 >= argc) {
                 fprintf(stderr, "fight-anim golden: %s needs a value\n", argv[i]);
                 return 2;
             }
             if (argv[i][2] == 'd')
                 dir = argv[++i];
+            else if (argv[i][2] == 'f')
+                fixture = argv[++i];
             else if (anim_parse_uint(argv[i + 1], "--matches", GOLDEN_MAX_MATCHES, &matches) ||
                      matches == 0)
                 return 2;
@@ -410,7 +173,11 @@ static int anim_run_golden(int argc, char **argv)
             return 2;
         }
     }
-    if (!file) {
+    if (fixture && (file || write || force)) {
+        fprintf(stderr, "fight-anim golden: --fixture OUT takes no FILE, --write or --force\n");
+        return 2;
+    }
+    if (!file && !fixture) {
         fprintf(stderr, "fight-anim golden: FILE is missing (see --help)\n");
         return 2;
     }
@@ -419,15 +186,23 @@ static int anim_run_golden(int argc, char **argv)
         return 2;
     }
     static Golden g;
-    if (golden_load(&g, dir))
+    if (golden_load(&g, dir, fixture))
         return 1;
-    return write ? golden_write(&g, file, (int)matches, force) : golden_check(&g, file);
+    if (fixture) {
+        printf("fight-anim golden: wrote the fixture %s (rig, attacks, bots; data digest "
+               "%016llx)\n",
+               fixture, (unsigned long long)g.data_digest);
+        return 0;
+    }
+    return write ? golden_write(&g, file, (int)matches, force)
+                 : golden_check(&g, file, "fight-anim golden");
 }
 
 const AnimCommand anim_cmd_golden = {
     "golden", "check (or write) the simulation's golden hashes",
     "usage: fight-anim golden FILE [--data DIR]\n"
-    "       fight-anim golden --write FILE [--matches N] [--force] [--data DIR]\n\n"
+    "       fight-anim golden --write FILE [--matches N] [--force] [--data DIR]\n"
+    "       fight-anim golden --fixture OUT [--data DIR]\n\n"
     "Plays every seeded bot match FILE lists (the stock bots of DIR/bots and\n"
     "attacks of DIR/attacks, DIR defaulting to the source tree's data/) and\n"
     "compares its length and the hash of its last state with the recorded ones,\n"
@@ -438,6 +213,9 @@ const AnimCommand anim_cmd_golden = {
     "  --force      replace a FILE written under this same simulation version\n"
     "               (without it that is refused: bump RULES_SIM_VERSION instead)\n"
     "  --matches N  how many matches --write plays\n"
+    "  --fixture OUT  write the matches' inputs (the rig and attacks as read\n"
+    "               here, the bots' scripts) for sim-golden, which checks FILE in\n"
+    "               a build of the simulation alone, for another CPU\n"
     "  --data DIR   where the stock bots and attacks are\n",
     anim_run_golden};
 
@@ -512,7 +290,7 @@ static int anim_run_match(int argc, char **argv)
     }
     static Golden g;
     static Replay replay;
-    if (golden_load(&g, dir) || golden_play(&g, &m, "fight-anim match", &replay))
+    if (golden_load(&g, dir, NULL) || golden_play(&g, &m, "fight-anim match", &replay))
         return 1;
     char line[GOLDEN_LINE_MAX];
     golden_format_line(&m, line, sizeof line);
