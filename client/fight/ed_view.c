@@ -167,6 +167,15 @@ static void ed_view_press(Ed *ed, int button, int mods)
     }
     if (what >= ED_PICK_UPPER && what <= ED_PICK_HAND)
         ed_select_bone(ed, (int)what);
+    if (button == GLFW_MOUSE_BUTTON_RIGHT && !ed_axis_turns(ed->rig, ed->bone, 2)) {
+        /* A joint the rig gives no Z (the elbow): say so, rather than a drag
+         * that silently does nothing. */
+        const RigBone *rb = &ed->rig->bone[ed->bone];
+        ed_say(ed, 0, "%s does not turn about Z (the rig allows %g to %g): a left drag turns X "
+                      "and Y",
+               pose_bone_name(ed->bone), (double)rb->min_deg[2], (double)rb->max_deg[2]);
+        return;
+    }
     if (button == GLFW_MOUSE_BUTTON_RIGHT)
         ed->drag = ED_DRAG_Z;
     else if (button == GLFW_MOUSE_BUTTON_LEFT)

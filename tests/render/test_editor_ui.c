@@ -517,6 +517,16 @@ static void test_pick_turn_and_limits(void **state)
     assert_float_near(ed->doc.pose.deg[ARM_LOWER].x, 10.0, 1e-4);
     assert_false(limit_held(ARM_LOWER, 0));
     assert_false(limit_shown("lower_arm.x"));
+    /* The elbow has no Z: a right drag says so and changes nothing, and
+     * leaves nothing to undo. */
+    ArmPose before = ed->doc.pose;
+    char undo_before[ED_UNDO_WHAT_MAX];
+    snprintf(undo_before, sizeof undo_before, "%s", ed_undo_next_undo(&ed->undo));
+    drag_by(GLFW_MOUSE_BUTTON_RIGHT, 60.0, 0.0);
+    assert_int_equal(ed->bone, ARM_LOWER);
+    assert_memory_equal(&ed->doc.pose, &before, sizeof before);
+    assert_string_equal(ed_undo_next_undo(&ed->undo), undo_before);
+    assert_non_null(strstr(ed->message, "lower_arm does not turn about Z (the rig allows 0 to 0)"));
     close_editor();
 }
 
