@@ -979,7 +979,7 @@ int cl_match_list(ClNet *c, int which, int64_t before, int limit, ProtoMatchList
 long cl_match_list_each(ClNet *c, int which, long limit,
                         void (*fn)(const ProtoMatchInfo *m, void *ctx), void *ctx, Err *e)
 {
-    static ProtoMatchListOk page;
+    ProtoMatchListOk page; /* 3.6 KB on the stack: two connections may list at once */
     int64_t before = 0;
     long seen = 0;
     do {
