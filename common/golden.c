@@ -1,46 +1,20 @@
-/* golden: the golden hashes and their fixture (see golden.h). libc and
- * fight_sim only: sim-golden builds it for other CPUs without the rest of
- * common/. */
+/* golden: the golden hashes and their fixture (see golden.h). fight_sim,
+ * file and mem only (libc): sim-golden builds it for other CPUs without the
+ * rest of common/. */
 #include "golden.h"
 
 #include "botmatch.h"
+#include "file.h"
 #include "hash.h"
+#include "mem.h"
 
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 const char *const golden_bot_names[GOLDEN_BOTS] = {"aggressive", "defensive", "chain_heavy",
                                                    "counter", "random"};
 const char *const golden_attack_files[GOLDEN_ATTACKS] = {"overhead_cleave", "horizontal_slash",
                                                          "thrust", "rising_cut", "mocap_jab"};
-
-char *golden_read_file(const char *path, size_t max, size_t *len, Err *e)
-{
-    *len = 0;
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        err_set(e, ERR_IO, "cannot open %s", path);
-        return NULL;
-    }
-    char *text = malloc(max + 1);
-    size_t n = text ? fread(text, 1, max + 1, f) : 0;
-    int bad = ferror(f);
-    fclose(f);
-    if (!text || bad || n > max) {
-        free(text);
-        if (!text)
-            err_set(e, ERR_NOMEM, "%s: out of memory", path);
-        else if (bad)
-            err_set(e, ERR_IO, "cannot read %s", path);
-        else
-            err_set(e, ERR_LIMIT, "%s is over %zu bytes", path, max);
-        return NULL;
-    }
-    text[n] = '\0';
-    *len = n;
-    return text;
-}
 
 /* Plays one match (recorded into replay when not NULL); 0, or -1 with a
  * message when its description is bad. */
@@ -165,10 +139,10 @@ static int golden_parse_line(const char *line, GoldenMatch *m, const char *where
 
 int golden_check(const Golden *g, const char *path, const char *who)
 {
+    char *text;
     size_t len;
     Err e;
-    char *text = golden_read_file(path, GOLDEN_FILE_MAX, &len, &e);
-    if (!text) {
+    if (file_read(path, GOLDEN_FILE_MAX, &text, &len, &e)) {
         fprintf(stderr, "%s: %s\n", who, e.msg);
         return 1;
     }
@@ -249,7 +223,7 @@ int golden_check(const Golden *g, const char *path, const char *who)
             }
         }
     }
-    free(text);
+    mem_free(text);
     if (status)
         return status;
     if (failed || matches == 0) {
@@ -324,17 +298,17 @@ static int golden_take(const char **at, const char *end, void *out, size_t n)
 int golden_fixture_read(Golden *g, const char *path, Err *e)
 {
     memset(g, 0, sizeof *g);
+    char *bytes;
     size_t len;
-    char *bytes = golden_read_file(path, sizeof(GoldenFixtureHead) + sizeof(Rig) +
-                                             sizeof g->attack + sizeof(uint64_t) +
-                                             GOLDEN_BOTS * (sizeof(uint32_t) + SCRIPT_MAX_TEXT),
-                                   &len, e);
-    if (!bytes)
-        return e->code;
+    int rc = file_read(path,
+                       sizeof(GoldenFixtureHead) + sizeof(Rig) + sizeof g->attack +
+                           sizeof(uint64_t) + GOLDEN_BOTS * (sizeof(uint32_t) + SCRIPT_MAX_TEXT),
+                       &bytes, &len, e);
+    if (rc)
+        return rc;
     const char *at = bytes, *end = bytes + len;
     GoldenFixtureHead want, got;
     golden_fixture_head(&want);
-    int rc = ERR_OK;
     if (golden_take(&at, end, &got, sizeof got) || memcmp(got.magic, want.magic, 4) != 0)
         rc = err_set(e, ERR_INVALID, "%s: not a golden fixture (fight-anim golden --fixture)", path);
     else if (got.version != want.version)
@@ -368,6 +342,6 @@ int golden_fixture_read(Golden *g, const char *path, Err *e)
     if (!rc && at != end)
         rc = err_set(e, ERR_INVALID, "%s: %zu bytes past the last bot script", path,
                      (size_t)(end - at));
-    free(bytes);
+    mem_free(bytes);
     return rc;
 }

@@ -23,7 +23,7 @@
  * scripts' text, which the reader compiles itself. With it sim-golden
  * (tests/cross/) checks a golden file in a build of fight_sim alone, for
  * another CPU: every step of every match, from match_setup on, is computed
- * there. Nothing here needs more than libc and fight_sim.
+ * there. Nothing here needs more than fight_sim, file and mem (libc alone).
  */
 #ifndef FIGHT_GOLDEN_H
 #define FIGHT_GOLDEN_H
@@ -79,10 +79,6 @@ int golden_parse_loadouts(const char *loads, GoldenMatch *m, const char *where);
  * the summary line ("fight-anim golden: 125 matches agree ..."). 0 when every
  * match agrees, 1 otherwise, naming each line that does not. */
 int golden_check(const Golden *g, const char *path, const char *who);
-
-/* The whole file at path in a malloc'd, NUL-terminated buffer of at most
- * max bytes; NULL with e set (ERR_IO, ERR_LIMIT). */
-char *golden_read_file(const char *path, size_t max, size_t *len, Err *e);
 
 /* Writes g's fixture to path, text[i] (len[i] bytes) the source of bot i. */
 int golden_fixture_write(const Golden *g, const char *const text[GOLDEN_BOTS],

@@ -10,6 +10,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+void mem_init(void)
+{
+    cJSON_Hooks hooks = {mem_alloc, mem_free};
+    cJSON_InitHooks(&hooks);
+}
+
 static void json_line_col(const char *text, size_t upto, int *line, int *col)
 {
     int l = 1, c = 1;

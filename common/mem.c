@@ -1,9 +1,9 @@
-/* mem: allocation wrappers (see mem.h). The counters are not thread-safe by
+/* mem: allocation wrappers (see mem.h); libc only (mem_init, cJSON's hooks,
+ * is in json.c with the rest of what touches cJSON). The counters are not thread-safe by
  * design: they are test instruments, and every program here allocates from one
  * thread. */
 #include "mem.h"
 
-#include <cjson/cJSON.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -64,12 +64,6 @@ char *mem_strdup(const char *s)
     if (p)
         memcpy(p, s, n);
     return p;
-}
-
-void mem_init(void)
-{
-    cJSON_Hooks hooks = {mem_alloc, mem_free};
-    cJSON_InitHooks(&hooks);
 }
 
 long mem_live(void)

@@ -16,7 +16,8 @@ void *mem_realloc(void *ptr, size_t size);
 void mem_free(void *ptr);
 char *mem_strdup(const char *s);
 
-/* Installs the hooks for cJSON. Idempotent; call once before parsing JSON. */
+/* Installs the hooks for cJSON. Idempotent; call once before parsing JSON.
+ * (Defined in json.c, so that mem.c needs libc alone.) */
 void mem_init(void);
 
 /* Test hooks: live allocation count, and a countdown after which allocations

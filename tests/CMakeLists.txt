@@ -53,12 +53,13 @@ add_dependencies(test_readme_combat fight-anim)
 add_test(NAME sim_golden COMMAND fight-anim golden ${CMAKE_CURRENT_SOURCE_DIR}/data/sim_golden.txt
                                  --data ${FIGHT_DATA_DIR})
 # The same hashes from the simulation alone: fight-anim writes the matches'
-# inputs (the fixture), sim-golden (fight_sim and common/golden.c, nothing
-# else) plays them here, and tests/cross/run.sh builds sim-golden for aarch64
+# inputs (the fixture), sim-golden (fight_sim and common/golden.c with the
+# libc-only file.c and mem.c, nothing else) plays them here, and tests/cross/run.sh builds sim-golden for aarch64
 # (Debian's cross gcc, statically) and runs it under qemu-user: another CPU,
 # another compiler back end, the same bits. The aarch64 build is the same in
 # every build of ours, so only the normal build runs it.
-add_executable(sim-golden cross/sim_golden.c ${PROJECT_SOURCE_DIR}/common/golden.c)
+add_executable(sim-golden cross/sim_golden.c ${PROJECT_SOURCE_DIR}/common/golden.c
+                          ${PROJECT_SOURCE_DIR}/common/file.c ${PROJECT_SOURCE_DIR}/common/mem.c)
 target_link_libraries(sim-golden PRIVATE fight_sim)
 target_include_directories(sim-golden PRIVATE ${PROJECT_SOURCE_DIR}/common)
 set_target_properties(sim-golden PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -81,7 +81,7 @@ static int golden_file_version(const char *path)
 {
     char *text;
     size_t len;
-    if (file_read(path, 16u << 20, &text, &len, NULL))
+    if (file_read(path, GOLDEN_FILE_MAX, &text, &len, NULL))
         return -1;
     const char *at = strstr(text, "\nsim_version ");
     int v = at ? atoi(at + 13) : -1;

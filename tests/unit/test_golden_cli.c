@@ -198,7 +198,7 @@ static void test_fixture(void **state)
     assert_int_equal(sim_golden(bad, golden_path), 1);
     assert_non_null(strstr(err, "2 bytes past the last bot script"));
     assert_int_equal(sim_golden("/nonexistent/fixture", golden_path), 1);
-    assert_non_null(strstr(err, "cannot open /nonexistent/fixture"));
+    assert_non_null(strstr(err, "/nonexistent/fixture: cannot open"));
     /* Usage. */
     char cmd[1024];
     snprintf(cmd, sizeof cmd, "'%s' only-one", SIM_GOLDEN);
