@@ -371,7 +371,10 @@ static void test_whole_match_impaired(void **state)
     }
     printf("prediction: %d of %d ticks as the server had them (the newest snapshot: %d)\n", right,
            frames_seen, naive_right);
-    assert_true(frames_seen > (int)replay.ticks / 2);
+    /* Ticks compared: at least half the frames drawn (two frames may fall
+     * in one tick), and a second's worth. Not half the match's ticks: a
+     * slow machine under the sanitizers once drew 103 frames in 220. */
+    assert_true(frames_seen * 2 >= frames && frames_seen >= RULES_TICK_HZ);
     assert_true(right * 10 >= frames_seen * 7);
     assert_true(right > naive_right);
     assert_true(m->predict.corrections > 0);
