@@ -48,6 +48,15 @@ static void win_pin_driver(void)
 static void win_pin_driver(void) {}
 #endif
 
+/* Every way out of GLFW goes through here, the failed opens included: a
+ * refused 3.3 context has loaded the driver too (the probe's context, GLX's
+ * configs), and its leaks must keep their names as well. */
+static void win_terminate(void)
+{
+    win_pin_driver();
+    glfwTerminate();
+}
+
 /* GLFW reports errors through a callback with no user pointer, so the last
  * message lives here until win_open turns it into an Err. */
 static char win_glfw_error[256];
@@ -178,7 +187,7 @@ int win_open(Win *w, const WinDesc *desc, Err *e)
         } else {
             rc = err_set(e, ERR_IO, "cannot open a window: %s", win_glfw_error);
         }
-        glfwTerminate();
+        win_terminate();
         return rc;
     }
     glfwMakeContextCurrent(w->glfw);
@@ -194,7 +203,7 @@ int win_open(Win *w, const WinDesc *desc, Err *e)
                          "OpenGL 3.3 core is needed, and this display offers OpenGL %s on %s",
                          w->gl_version, w->gl_renderer);
         glfwDestroyWindow(w->glfw);
-        glfwTerminate();
+        win_terminate();
         w->glfw = NULL;
         return rc;
     }
@@ -221,7 +230,7 @@ void win_close(Win *w)
     if (!w->glfw)
         return;
     glfwDestroyWindow(w->glfw);
-    glfwTerminate();
+    win_terminate();
     w->glfw = NULL;
     win_is_open = 0;
 }
