@@ -86,7 +86,6 @@ add_library(fight_common STATIC
     skin.c
     stock.c
     skin_base.c
-    text.c
     ${RIG_C}
     ${FIGHT_STOCK_SOURCES})
 target_include_directories(fight_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
