@@ -15,72 +15,6 @@ void sv_log_init(SvLog *log, FILE *out, int per_address_per_s, int global_per_s)
     log->global_rate = (double)global_per_s;
 }
 
-/* Code points that are printable in UTF-8 but change how a terminal or an
- * editor shows the text around them. */
-static int sv_log_hidden(unsigned cp)
-{
-    return (cp >= 0x80 && cp <= 0x9F) || cp == 0x061C || cp == 0x200E || cp == 0x200F ||
-           (cp >= 0x202A && cp <= 0x202E) || (cp >= 0x2066 && cp <= 0x2069) || cp == 0x2028 ||
-           cp == 0x2029;
-}
-
-/* The byte count of the UTF-8 sequence a lead byte starts (1 for ASCII, 0 for a
- * byte that cannot start one). */
-static size_t sv_log_seq_len(unsigned char c)
-{
-    return c < 0x80                 ? 1
-           : c >= 0xC2 && c <= 0xDF ? 2
-           : c >= 0xE0 && c <= 0xEF ? 3
-           : c >= 0xF0 && c <= 0xF4 ? 4
-                                    : 0;
-}
-
-size_t sv_log_escape(const char *in, size_t len, char *out, size_t cap)
-{
-    static const char hex[] = "0123456789ABCDEF";
-    const unsigned char *s = (const unsigned char *)in;
-    size_t o = 0;
-    if (cap == 0)
-        return 0;
-    for (size_t i = 0; i < len;) {
-        char piece[16];
-        size_t n = 0, used = 1;
-        size_t seq = sv_log_seq_len(s[i]);
-        if (s[i] == '\\') {
-            piece[n++] = '\\';
-            piece[n++] = '\\';
-        } else if (s[i] >= 0x20 && s[i] < 0x7F) {
-            piece[n++] = (char)s[i];
-        } else if (seq > 1 && i + seq <= len && text_is_utf8(in + i, seq, NULL)) {
-            unsigned cp = s[i] & (0x7Fu >> seq);
-            for (size_t k = 1; k < seq; k++)
-                cp = (cp << 6) | (s[i + k] & 0x3Fu);
-            if (sv_log_hidden(cp))
-                n = (size_t)snprintf(piece, sizeof piece, "\\u{%X}", cp);
-            else
-                memcpy(piece, in + i, n = seq);
-            used = seq;
-        } else {
-            piece[n++] = '\\';
-            piece[n++] = 'x';
-            piece[n++] = hex[s[i] >> 4];
-            piece[n++] = hex[s[i] & 0x0F];
-        }
-        if (o + n + 4 > cap) { /* room for "..." and the terminator */
-            if (o + 4 <= cap) {
-                memcpy(out + o, "...", 3);
-                o += 3;
-            }
-            break;
-        }
-        memcpy(out + o, piece, n);
-        o += n;
-        i += used;
-    }
-    out[o] = '\0';
-    return o;
-}
-
 static void sv_log_write(SvLog *log, const char *peer, const char *text)
 {
     struct timespec ts;
@@ -89,7 +23,7 @@ static void sv_log_write(SvLog *log, const char *peer, const char *text)
     gmtime_r(&ts.tv_sec, &tm);
     char when[32];
     strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%S", &tm);
-    sv_log_escape(text, strlen(text), log->escaped, sizeof log->escaped);
+    text_escape(text, strlen(text), log->escaped, sizeof log->escaped);
     int n = snprintf(log->line, sizeof log->line, "%s.%03ldZ %s %s\n", when, ts.tv_nsec / 1000000L,
                      peer ? peer : "-", log->escaped);
     size_t len = n < 0 ? 0 : (size_t)n < sizeof log->line ? (size_t)n : sizeof log->line - 1;

@@ -1,14 +1,10 @@
 /* sv_log: fightd's log. One line per event, "2024-01-31T12:00:00.123Z PEER
  * text", flushed as it is written.
  *
- * Escaping, in one place: a line's text is escaped as a whole before it is
- * written, so no string a peer chose (a hello's software name, a player's or an
- * attack's name, anything an error quotes) can end the line, forge another one,
- * or reach a terminal as a control sequence. A backslash becomes \\; C0
- * controls, DEL and every byte that is not part of valid UTF-8 become \xNN;
- * C1 controls, the bidirectional controls (U+061C, U+200E, U+200F,
- * U+202A..U+202E, U+2066..U+2069) and the line and paragraph separators
- * (U+2028, U+2029) become \u{XXXX}. Everything else is kept as it is.
+ * Escaping, in one place: a line's text is escaped as a whole (text_escape,
+ * text.h) before it is written, so no string a peer chose (a hello's software
+ * name, a player's or an attack's name, anything an error quotes) can end the
+ * line, forge another one, or reach a terminal as a control sequence.
  *
  * Volume: a line is written only if the bucket it is charged to (its peer's
  * address, see sv_admit) and the global bucket both hold a token; otherwise it
@@ -57,11 +53,6 @@ typedef struct SvLog {
 #define SV_LOG_QUEUE_BYTES (1u << 20)
 
 void sv_log_init(SvLog *log, FILE *out, int per_address_per_s, int global_per_s);
-
-/* Escapes in[0..len) into out (cap bytes, always terminated); returns the
- * length written. An escape is never cut in half: what does not fit is left
- * out, whole, and the text ends with "..." when anything was. */
-size_t sv_log_escape(const char *in, size_t len, char *out, size_t cap);
 
 /* Writes one line about peer ("-" when NULL) charged to addr's bucket (NULL:
  * the global one only). 1 if it was written, 0 if it was suppressed. */

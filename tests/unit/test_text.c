@@ -1,5 +1,7 @@
 /* test_text: the name rules and the UTF-8 check, against hand-made cases and
- * an independent decoder run over every 1- to 3-byte sequence. */
+ * an independent decoder run over every 1- to 3-byte sequence; the escaping
+ * (every control, every byte that is not UTF-8, the bidirectional controls;
+ * printable UTF-8 kept; escapes never cut in half). */
 #include "test_util.h"
 
 #include "text.h"
@@ -130,12 +132,89 @@ static void test_utf8_exhaustive(void **state)
     assert_int_equal(bad, 2);
 }
 
+static const char *escaped(const char *in, size_t len)
+{
+    static char out[1024];
+    text_escape(in, len, out, sizeof out);
+    return out;
+}
+
+#define ESC(s) escaped(s, sizeof(s) - 1)
+
+static void test_escape(void **state)
+{
+    (void)state;
+    assert_string_equal(ESC("plain ASCII, \"quotes\" and 'marks'"),
+                        "plain ASCII, \"quotes\" and 'marks'");
+    assert_string_equal(ESC("a\\b"), "a\\\\b");
+    assert_string_equal(ESC("line\nforged 2099-01-01T00:00:00.000Z - x"),
+                        "line\\x0Aforged 2099-01-01T00:00:00.000Z - x");
+    assert_string_equal(ESC("\r\t\x1b[31mred\x7f"), "\\x0D\\x09\\x1B[31mred\\x7F");
+    assert_string_equal(ESC("nul\0byte"), "nul\\x00byte");
+    /* Printable UTF-8 stays readable. */
+    assert_string_equal(ESC("Épée \xe2\x80\x94 \xf0\x9f\x97\xa1"),
+                        "Épée \xe2\x80\x94 \xf0\x9f\x97\xa1");
+    /* Bidi controls, C1 controls, line and paragraph separators. */
+    assert_string_equal(ESC("x\xe2\x80\xaey"), "x\\u{202E}y");
+    assert_string_equal(ESC("\xe2\x81\xa6\xe2\x81\xa9\xe2\x80\x8e\xe2\x80\x8f\xd8\x9c"),
+                        "\\u{2066}\\u{2069}\\u{200E}\\u{200F}\\u{61C}");
+    assert_string_equal(ESC("\xc2\x85\xc2\x9b"), "\\u{85}\\u{9B}");
+    assert_string_equal(ESC("\xe2\x80\xa8\xe2\x80\xa9"), "\\u{2028}\\u{2029}");
+    /* Not UTF-8: stray continuation, overlong, surrogate, truncated, past U+10FFFF. */
+    assert_string_equal(ESC("\x80"), "\\x80");
+    assert_string_equal(ESC("\xc0\xaf"), "\\xC0\\xAF");
+    assert_string_equal(ESC("\xed\xa0\x80"), "\\xED\\xA0\\x80");
+    assert_string_equal(ESC("ab\xe2\x80"), "ab\\xE2\\x80");
+    assert_string_equal(ESC("\xf4\x90\x80\x80"), "\\xF4\\x90\\x80\\x80");
+    assert_string_equal(ESC("\xff\xfe"), "\\xFF\\xFE");
+}
+
+/* Every byte value, alone and after every other: the output is printable
+ * ASCII or valid UTF-8 without a control, and never longer than its cap. */
+static void test_escape_everything(void **state)
+{
+    (void)state;
+    for (int a = 0; a < 256; a++)
+        for (int b = 0; b < 256; b++) {
+            char in[3] = {(char)a, (char)b, 'z'};
+            char out[64];
+            size_t n = text_escape(in, sizeof in, out, sizeof out);
+            assert_int_equal(n, strlen(out));
+            size_t bad = 0;
+            if (!text_is_utf8(out, n, &bad))
+                fail_msg("%02X %02X: escaped to invalid UTF-8 at %zu", a, b, bad);
+            for (size_t i = 0; i < n; i++) {
+                unsigned char c = (unsigned char)out[i];
+                assert_false(c < 0x20 || c == 0x7F);
+                assert_false(c == 0xC2 && i + 1 < n && (unsigned char)out[i + 1] <= 0x9F);
+            }
+        }
+}
+
+static void test_escape_cap(void **state)
+{
+    (void)state;
+    char out[12];
+    /* "\x01" is 4 bytes out: 8 + "..." + NUL fit, a ninth byte of escape does not. */
+    size_t n = text_escape("\x01\x01\x01\x01\x01\x01", 6, out, sizeof out);
+    assert_string_equal(out, "\\x01\\x01...");
+    assert_int_equal(n, 11);
+    n = text_escape("short", 5, out, sizeof out);
+    assert_string_equal(out, "short");
+    n = text_escape("exactly 8!", 10, out, 11);
+    assert_string_equal(out, "exactly...");
+    (void)n;
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_names),
         cmocka_unit_test(test_bidi_controls),
         cmocka_unit_test(test_utf8_exhaustive),
+        cmocka_unit_test(test_escape),
+        cmocka_unit_test(test_escape_everything),
+        cmocka_unit_test(test_escape_cap),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
