@@ -13,6 +13,7 @@
 
 #include "hash.h"
 #include "input.h"
+#include "text.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -79,14 +80,17 @@ static int script_fail(ScriptCompiler *c, int code, const char *fmt, ...)
 #endif
     ;
 
+/* Every compile error quotes the script's own words through here: escaped
+ * (text_escape), since a script's bytes are anyone's, not only UTF-8. */
 static int script_fail(ScriptCompiler *c, int code, const char *fmt, ...)
 {
-    char msg[ERR_MSG_MAX];
+    char msg[ERR_MSG_MAX], shown[ERR_MSG_MAX];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    return err_set(c->e, code, "%s:%d: %s", c->source, c->line, msg);
+    text_escape(msg, strlen(msg), shown, sizeof shown);
+    return err_set(c->e, code, "%s:%d: %s", c->source, c->line, shown);
 }
 
 static int script_count(const ScriptCompiler *c)

@@ -424,6 +424,17 @@ static void test_compile_errors(void **state)
                  "bad.bot:2: the on block opened at line 1 is empty");
     expect_error("wait 1\n\twait\x01 2\n", ERR_INVALID,
                  "bad.bot:2: control character 0x01 is not allowed");
+    /* The words an error quotes are escaped (text_escape): a byte that is not
+     * UTF-8, a bidirectional control or a backslash reaches no terminal raw. */
+    expect_error("wait \xff\xfe\n", ERR_INVALID, "bad.bot:1: wait: \"\\xFF\\xFE\" is not a whole number");
+    expect_error("atack\xe2\x80\xae 1\n", ERR_INVALID,
+                 "bad.bot:1: unknown statement \"atack\\u{202E}\" (expected wait, step, guard, "
+                 "attack, chain, repeat, loop, if, else, either, or, on, end)");
+    expect_error("wait until distance < a\\b\n", ERR_INVALID,
+                 "bad.bot:1: distance: \"a\\\\b\" is not a number of metres");
+    /* Cut at 32 bytes inside a character: the half left is escaped too. */
+    expect_error("wait abcdefghijklmnopqrstuvwxyz01234\xc3\xa9\n", ERR_INVALID,
+                 "bad.bot:1: wait: \"abcdefghijklmnopqrstuvwxyz01234\\xC3\" is not a whole number");
     /* Limits. */
     char text[SCRIPT_MAX_TEXT + 2];
     memset(text, 'x', SCRIPT_MAX_LINE + 1);
