@@ -158,3 +158,9 @@ size_t text_escape(const char *in, size_t len, char *out, size_t cap)
     out[o] = '\0';
     return o;
 }
+
+const char *text_escaped(const char *s, char *out, size_t cap)
+{
+    text_escape(s, strlen(s), out, cap);
+    return out;
+}

@@ -35,5 +35,10 @@ int text_is_utf8(const char *s, size_t len, size_t *bad);
  * out, whole, and the text ends with "..." when anything was. The worst case
  * is 4 bytes out for each byte in (every byte as \xNN). */
 size_t text_escape(const char *in, size_t len, char *out, size_t cap);
+/* The room n bytes need to come out whole, at worst: 4 a byte, and the
+ * 4 that text_escape keeps free for a "..." and the terminator. */
+#define TEXT_ESCAPED_MAX(n) (4 * (n) + 4)
+/* text_escape of a terminated string; returns out, for printf's arguments. */
+const char *text_escaped(const char *s, char *out, size_t cap);
 
 #endif

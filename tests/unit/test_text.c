@@ -204,6 +204,10 @@ static void test_escape_cap(void **state)
     n = text_escape("exactly 8!", 10, out, 11);
     assert_string_equal(out, "exactly...");
     (void)n;
+    /* The worst case fits TEXT_ESCAPED_MAX; text_escaped hands back its buffer. */
+    char all[TEXT_ESCAPED_MAX(4)];
+    assert_ptr_equal(text_escaped("\x01\x02\x03\x04", all, sizeof all), all);
+    assert_string_equal(all, "\\x01\\x02\\x03\\x04");
 }
 
 int main(void)
