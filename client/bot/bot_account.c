@@ -5,6 +5,7 @@
 
 #include "attack.h"
 #include "mem.h"
+#include "text.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -201,26 +202,26 @@ const BotCommand bot_cmd_save = {
 
 /* ---- list ---- */
 
+/* One row of a list: the server's names escaped (text_escape), so no name
+ * makes a row of its own or reaches the terminal as a control. */
+static int bot_list_row(const ProtoListEntry *en, void *ctx)
+{
+    (void)ctx;
+    const AttackStats *s = &en->stats;
+    char name[TEXT_ESCAPED_MAX(PROTO_MAX_ATTACK_NAME)], owner[TEXT_ESCAPED_MAX(PROTO_MAX_NAME)];
+    printf("%llu\t%s\t%s\t%s\t%d\t%d\t%d\t%.3f\t%.1f\t%d\t%s\n", (unsigned long long)en->attack_id,
+           text_escaped(en->name, name, sizeof name), text_escaped(en->owner, owner, sizeof owner),
+           en->shared ? "shared" : "private", s->startup_ticks, s->active_ticks, s->recovery_ticks,
+           (double)s->reach_m, (double)s->peak_tip_speed_mps, s->damage, bot_contact(s));
+    return 0;
+}
+
 /* Prints every page of one list. */
 static int bot_list_all(Bot *bot, int which)
 {
-    static ProtoAttackListOk page;
-    int64_t after = 0;
-    do {
-        Err e;
-        if (cl_attack_list(&bot->net, which, after, PROTO_LIST_MAX, &page, &e))
-            return bot_fail("list", &e);
-        for (int i = 0; i < page.count; i++) {
-            const ProtoListEntry *en = &page.entry[i];
-            const AttackStats *s = &en->stats;
-            printf("%llu\t%s\t%s\t%s\t%d\t%d\t%d\t%.3f\t%.1f\t%d\t%s\n",
-                   (unsigned long long)en->attack_id, en->name, en->owner,
-                   en->shared ? "shared" : "private", s->startup_ticks, s->active_ticks,
-                   s->recovery_ticks, (double)s->reach_m, (double)s->peak_tip_speed_mps, s->damage,
-                   bot_contact(s));
-        }
-        after = (int64_t)page.next_after;
-    } while (after > 0);
+    Err e;
+    if (cl_attack_list_each(&bot->net, which, 0, bot_list_row, NULL, &e) < 0)
+        return bot_fail("list", &e);
     return 0;
 }
 

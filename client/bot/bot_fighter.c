@@ -48,23 +48,26 @@ int bot_rules_option(const char *cmd, int argc, char **argv, int *i, ProtoQueue 
 
 /* ---- the loadout ---- */
 
+typedef struct BotFind {
+    const char *name;
+    int64_t id;
+} BotFind;
+
+static int bot_find_one(const ProtoListEntry *en, void *ctx)
+{
+    BotFind *f = ctx;
+    if (strcmp(en->name, f->name) != 0)
+        return 0;
+    f->id = (int64_t)en->attack_id;
+    return 1;
+}
+
 /* The player's own attack called name, or 0. */
 static int64_t bot_find_attack(ClNet *c, const char *name, Err *e, int *failed)
 {
-    static ProtoAttackListOk page;
-    int64_t after = 0;
-    *failed = 0;
-    do {
-        if (cl_attack_list(c, PROTO_LIST_MINE, after, PROTO_LIST_MAX, &page, e)) {
-            *failed = 1;
-            return 0;
-        }
-        for (int i = 0; i < page.count; i++)
-            if (strcmp(page.entry[i].name, name) == 0)
-                return (int64_t)page.entry[i].attack_id;
-        after = (int64_t)page.next_after;
-    } while (after > 0);
-    return 0;
+    BotFind f = {name, 0};
+    *failed = cl_attack_list_each(c, PROTO_LIST_MINE, 0, bot_find_one, &f, e) < 0;
+    return f.id;
 }
 
 /* A player with no loadout gets the stock one: its attacks saved (or found,
@@ -158,6 +161,8 @@ int bot_fighter_step(BotFighter *f)
         }
         if (m->phase == CL_MATCH_NONE && m->last_error.code)
             return bot_fighter_fail(f, "queue", m->last_error.text);
+        if (m->phase == CL_MATCH_FAILED)
+            return bot_fighter_fail(f, "queue", m->bad_msg);
         if (m->phase == CL_MATCH_LIVE || m->phase == CL_MATCH_OVER) {
             f->start = m->start;
             f->matches++;
@@ -186,6 +191,8 @@ int bot_fighter_step(BotFighter *f)
         f->phase = BOT_IDLE;
         return 1;
     }
+    if (m->phase == CL_MATCH_FAILED)
+        return bot_fighter_fail(f, "match", m->bad_msg);
     return bot_fighter_fail(f, "match", "the session left the match without its end");
 }
 

@@ -8,6 +8,7 @@
 #include "mem.h"
 #include "replay_text.h"
 #include "stock.h"
+#include "text.h"
 
 #include <cjson/cJSON.h>
 #include <errno.h>
@@ -128,9 +129,11 @@ static void bot_player_name(char *out, const char *base, const char *suffix)
 /* Prints one match's end as a line. */
 static void bot_print_end(const ProtoMatchStart *s, const ProtoMatchEnd *end)
 {
+    char a[TEXT_ESCAPED_MAX(PROTO_MAX_FIGHTER)], b[TEXT_ESCAPED_MAX(PROTO_MAX_FIGHTER)];
     printf("match %llu: %s vs %s: %s after %u ticks (%.1f s); final hash %016llx; worst tick "
            "lateness %u us%s\n",
-           (unsigned long long)end->match_id, s->name[0], s->name[1], end->text, end->ticks,
+           (unsigned long long)end->match_id, text_escaped(s->name[0], a, sizeof a),
+           text_escaped(s->name[1], b, sizeof b), end->text, end->ticks,
            (double)end->ticks / RULES_TICK_HZ, (unsigned long long)end->final_hash,
            end->worst_late_us, end->stored ? "" : "; NOT STORED");
     fflush(stdout);

@@ -7,6 +7,7 @@
 #include "file.h"
 #include "mem.h"
 #include "replay_text.h"
+#include "text.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -115,14 +116,18 @@ const BotCommand bot_cmd_verify = {
 
 /* ---- matches ---- */
 
-static void bot_print_match(const ProtoMatchInfo *m, void *ctx)
+static int bot_print_match(const ProtoMatchInfo *m, void *ctx)
 {
     (void)ctx;
-    char when[32], result[200];
+    char when[32], result[200], a[TEXT_ESCAPED_MAX(PROTO_MAX_FIGHTER)],
+        b[TEXT_ESCAPED_MAX(PROTO_MAX_FIGHTER)], shown[TEXT_ESCAPED_MAX(sizeof result)];
     cl_match_info_when(m, when, sizeof when);
     cl_match_info_result(m, result, sizeof result);
-    printf("%llu\t%s\t%s\t%s\t%u\t%s\t%016llx\n", (unsigned long long)m->match_id, m->name[0],
-           m->name[1], result, m->ticks, when, (unsigned long long)m->final_hash);
+    printf("%llu\t%s\t%s\t%s\t%u\t%s\t%016llx\n", (unsigned long long)m->match_id,
+           text_escaped(m->name[0], a, sizeof a), text_escaped(m->name[1], b, sizeof b),
+           text_escaped(result, shown, sizeof shown), m->ticks, when,
+           (unsigned long long)m->final_hash);
+    return 0;
 }
 
 static int bot_run_matches(Bot *bot, int argc, char **argv)
@@ -199,11 +204,17 @@ static int bot_run_watch(Bot *bot, int argc, char **argv)
             return 1;
         }
         if (m->phase == CL_MATCH_LIVE && !told) {
-            printf("watching match %lld: %s vs %s, from tick %u\n", (long long)id, m->start.name[0],
-                   m->start.name[1], m->start.tick);
+            char a[TEXT_ESCAPED_MAX(PROTO_MAX_FIGHTER)], b[TEXT_ESCAPED_MAX(PROTO_MAX_FIGHTER)];
+            printf("watching match %lld: %s vs %s, from tick %u\n", (long long)id,
+                   text_escaped(m->start.name[0], a, sizeof a),
+                   text_escaped(m->start.name[1], b, sizeof b), m->start.tick);
             fflush(stdout);
             told = 1;
         }
+    }
+    if (m->phase == CL_MATCH_FAILED) {
+        fprintf(stderr, "fight-bot watch: %s\n", m->bad_msg);
+        return 1;
     }
     if (m->phase != CL_MATCH_OVER) {
         fprintf(stderr, "fight-bot watch: the match left without its end\n");

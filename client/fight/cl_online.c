@@ -3,6 +3,7 @@
 #include "cl_online.h"
 
 #include "mem.h"
+#include "text.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -44,13 +45,18 @@ void cl_online_free(ClNet *c)
     mem_free(c);
 }
 
-static void cl_online_print(const ProtoMatchInfo *m, void *out)
+/* A row: the server's names escaped (text_escape), so none makes a row of
+ * its own or reaches the terminal as a control. */
+static int cl_online_print(const ProtoMatchInfo *m, void *out)
 {
-    char when[32], what[200];
+    char when[32], what[200], a[TEXT_ESCAPED_MAX(PROTO_MAX_FIGHTER)],
+        b[TEXT_ESCAPED_MAX(PROTO_MAX_FIGHTER)], shown[TEXT_ESCAPED_MAX(sizeof what)];
     cl_match_info_when(m, when, sizeof when);
     cl_match_info_result(m, what, sizeof what);
     fprintf(out, "%8llu  %-20s vs %-20s  %-40s %6.1f s  %s\n", (unsigned long long)m->match_id,
-            m->name[0], m->name[1], what, (double)m->ticks / RULES_TICK_HZ, when);
+            text_escaped(m->name[0], a, sizeof a), text_escaped(m->name[1], b, sizeof b),
+            text_escaped(what, shown, sizeof shown), (double)m->ticks / RULES_TICK_HZ, when);
+    return 0;
 }
 
 long cl_online_list(ClNet *c, int which, FILE *out, Err *e)

@@ -193,6 +193,11 @@ static int fm_net_advance(FmSource *src, double now_s, uint8_t input, Err *e)
         }
     }
     const ClMatch *cm = cl_match(c);
+    if (cm->phase == CL_MATCH_FAILED) {
+        /* The server broke the match's rules (cl_match.h's "Trust"). */
+        fm_net_fail(m, "the match is given up: %s", cm->bad_msg);
+        return 0;
+    }
     if (m->state == FM_NET_WAITING) {
         if (cm->phase == CL_MATCH_NONE && cm->last_error.code && !m->request) {
             fm_net_fail(m, "the server refused: %s", cm->last_error.text);

@@ -55,7 +55,7 @@ typedef enum FmNetState {
     FM_NET_WAITING = 0, /* queued or watching: no match_start yet */
     FM_NET_LIVE = 1,
     FM_NET_OVER = 2,   /* match_end came */
-    FM_NET_FAILED = 3, /* refused, or the connection went */
+    FM_NET_FAILED = 3, /* refused, the connection went, or the server broke the rules */
 } FmNetState;
 
 typedef struct FmNetDesc {

@@ -8,6 +8,7 @@
 #include "rig_file.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
@@ -47,6 +48,11 @@ static uint32_t cl_match_ask(ClNet *c, ProtoMsg *req, Err *e)
     memset(m, 0, sizeof *m);
     m->phase = CL_MATCH_QUEUED;
     m->request_id = id;
+    m->asked_at = cl_now_s();
+    if (req->type == PROTO_QUEUE)
+        m->asked = req->u.queue;
+    else
+        m->watch_id = (int64_t)req->u.watch.id;
     return id;
 }
 
@@ -92,8 +98,11 @@ const ClMatch *cl_match(const ClNet *c)
 
 void cl_match_done(ClNet *c)
 {
-    if (c->match.phase == CL_MATCH_OVER || c->match.phase == CL_MATCH_QUEUED)
-        c->match.phase = CL_MATCH_NONE;
+    ClMatch *m = &c->match;
+    if (m->phase == CL_MATCH_OVER || m->phase == CL_MATCH_QUEUED || m->phase == CL_MATCH_FAILED) {
+        m->phase = CL_MATCH_NONE;
+        m->request_id = 0; /* what comes for it now, nothing asked for */
+    }
 }
 
 const ClSnapshot *cl_match_snapshot(const ClNet *c, int age)
@@ -124,6 +133,12 @@ uint32_t cl_match_next_tick(const ClNet *c)
 {
     const ClMatch *m = &c->match;
     double t = floor(cl_match_server_tick(c)) + m->start.input_delay;
+    /* No input is due past the rules' last tick, whatever the clock says. */
+    double last = m->phase == CL_MATCH_LIVE || m->phase == CL_MATCH_OVER
+                      ? (double)cl_check_max_ticks(&m->start.options)
+                      : 0.0;
+    if (t > last)
+        t = last;
     return t > 0.0 ? (uint32_t)t : 0u;
 }
 
@@ -177,16 +192,40 @@ double cl_match_loss(const ClNet *c)
 
 /* ---- what cl_poll files ---- */
 
+const Rig *cl_match_rig(ClNet *c, Err *e)
+{
+    if (!c->rig_loaded) {
+        if (rig_load_builtin(&c->rig, e))
+            return NULL;
+        c->rig_loaded = 1;
+    }
+    return &c->rig;
+}
+
+/* The session gives up on the match: the server broke its rules. */
+static void cl_match_fail(ClMatch *m, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+static void cl_match_fail(ClMatch *m, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(m->bad_msg, sizeof m->bad_msg, fmt, ap);
+    va_end(ap);
+    m->phase = CL_MATCH_FAILED;
+    m->bad++;
+}
+
 /* Builds the match's setup from match_start, as the server did. */
 static int cl_match_setup(ClNet *c, Err *e)
 {
     ClMatch *m = &c->match;
     const ProtoMatchStart *s = &m->start;
-    if (!c->rig_loaded) {
-        if (rig_load_builtin(&c->rig, e))
-            return ERR_INTERNAL;
-        c->rig_loaded = 1;
-    }
+    if (!cl_match_rig(c, e))
+        return ERR_INTERNAL;
     if (s->sim_version != RULES_SIM_VERSION || s->rig_digest != rig_digest(&c->rig))
         return err_set(e, ERR_VERSION,
                        "the server plays simulation version %u with rig digest %016llx, this "
@@ -214,16 +253,40 @@ static int cl_match_setup(ClNet *c, Err *e)
 static void cl_match_begin(ClNet *c, const ProtoMatchStart *s, double now)
 {
     ClMatch *m = &c->match;
+    /* Only a session that asked: queued, or just out of the queue (a match
+     * made as the leave went is still this session's). */
+    if (m->phase != CL_MATCH_QUEUED && !(m->phase == CL_MATCH_NONE && m->request_id)) {
+        m->bad++;
+        snprintf(m->bad_msg, sizeof m->bad_msg,
+                 "a match_start of match %llu that nothing asked for: dropped",
+                 (unsigned long long)s->match_id);
+        return;
+    }
+    Err e;
+    if (cl_check_start(s, m->watch_id, &m->asked, &e)) {
+        m->start = *s;
+        cl_match_fail(m, "match_start: %s", e.msg);
+        return;
+    }
     uint32_t request = m->request_id;
+    ProtoQueue asked = m->asked;
+    int64_t watch_id = m->watch_id;
+    double asked_at = m->asked_at;
     memset(m, 0, sizeof *m);
     m->request_id = request;
+    m->asked = asked;
+    m->watch_id = watch_id;
+    m->asked_at = asked_at;
     m->phase = CL_MATCH_LIVE;
     m->start = *s;
     m->side = s->side;
     m->started = now;
     m->t0 = now + (double)s->lead_ticks / RULES_TICK_HZ - (double)s->tick / RULES_TICK_HZ;
     m->clock_at = now;
-    Err e;
+    /* Its end is due within its lead-in and every tick it can have (a busy
+     * server runs late: a quarter more), and the margin. */
+    double rest = (double)(s->lead_ticks + cl_check_max_ticks(&s->options) - s->tick);
+    m->give_up_at = now + 1.25 * rest / RULES_TICK_HZ + CL_MATCH_MARGIN_S;
     if (cl_match_setup(c, &e)) {
         m->setup_ok = 0;
         snprintf(m->bad_msg, sizeof m->bad_msg, "%s", e.msg);
@@ -237,6 +300,12 @@ static void cl_match_snapshot_in(ClNet *c, const ProtoSnapshot *s, double now)
     ClMatch *m = &c->match;
     if (m->phase != CL_MATCH_LIVE || s->match_id != m->start.match_id)
         return; /* a match left, or a datagram of the one before */
+    uint32_t most = cl_check_max_ticks(&m->start.options);
+    if (s->tick > most) {
+        cl_match_fail(m, "match %llu: a snapshot of tick %u, past the %u ticks its rules allow",
+                      (unsigned long long)s->match_id, s->tick, most);
+        return;
+    }
     const ClSnapshot *newest = cl_match_snapshot(c, 0);
     if (newest && s->tick <= newest->tick) {
         m->stale++;
@@ -279,6 +348,12 @@ static void cl_match_snapshot_in(ClNet *c, const ProtoSnapshot *s, double now)
     }
     m->snapshots++;
     double t0 = now - (double)s->tick / RULES_TICK_HZ;
+    /* Ahead by a few ticks at most per snapshot: a client that stalled
+     * catches up over a few, and no server can make the clock leap (and the
+     * inputs with it). */
+    double jump = m->t0 - (double)CL_CLOCK_JUMP_TICKS / RULES_TICK_HZ;
+    if (t0 < jump)
+        t0 = jump;
     double drifted = m->t0 + (now - m->clock_at) * CL_CLOCK_DRIFT;
     m->t0 = t0 < drifted ? t0 : drifted;
     m->clock_at = now;
@@ -291,13 +366,21 @@ void cl_match_file(ClNet *c, const ProtoMsg *msg, double now)
     case PROTO_MATCH_START: cl_match_begin(c, &msg->u.start, now); break;
     case PROTO_SNAPSHOT: cl_match_snapshot_in(c, &msg->u.snapshot, now); break;
     case PROTO_MATCH_END:
-        if (m->phase == CL_MATCH_LIVE && msg->u.end.match_id == m->start.match_id) {
-            m->end = msg->u.end;
-            m->phase = CL_MATCH_OVER;
+        if (m->phase != CL_MATCH_LIVE || msg->u.end.match_id != m->start.match_id)
+            break;
+        if (msg->u.end.ticks > cl_check_max_ticks(&m->start.options)) {
+            cl_match_fail(m, "match %llu: a match_end after %u ticks, past the %u its rules allow",
+                          (unsigned long long)m->start.match_id, msg->u.end.ticks,
+                          cl_check_max_ticks(&m->start.options));
+            break;
         }
+        m->end = msg->u.end;
+        cl_check_text(m->end.text, sizeof m->end.text);
+        m->phase = CL_MATCH_OVER;
         break;
     case PROTO_ERROR:
         m->last_error = msg->u.error;
+        cl_check_text(m->last_error.text, sizeof m->last_error.text);
         m->errors++;
         break;
     default: break;
@@ -310,9 +393,32 @@ void cl_match_reply(ClNet *c, const ProtoMsg *msg)
     if (msg->type != PROTO_ERROR)
         return;
     m->last_error = msg->u.error;
+    cl_check_text(m->last_error.text, sizeof m->last_error.text);
     m->errors++;
     if (m->phase == CL_MATCH_QUEUED)
         m->phase = CL_MATCH_NONE;
+}
+
+void cl_match_expire(ClNet *c, double now)
+{
+    ClMatch *m = &c->match;
+    /* A server bot's match and a watch start at once; a player may wait as
+     * long as it takes for another. */
+    int at_once = m->watch_id > 0 || m->asked.mode == PROTO_QUEUE_BOT;
+    if (m->phase == CL_MATCH_QUEUED && at_once && now > m->asked_at + CL_MATCH_START_S) {
+        if (m->watch_id > 0)
+            cl_match_fail(m, "no match_start within %.0f s of the watch of match %lld",
+                          CL_MATCH_START_S, (long long)m->watch_id);
+        else
+            cl_match_fail(m, "no match_start within %.0f s of the queue against bot \"%s\"",
+                          CL_MATCH_START_S, m->asked.bot);
+    } else if (m->phase == CL_MATCH_LIVE && now > m->give_up_at) {
+        cl_match_fail(m,
+                      "match %llu outlived its rules (%u ticks at most): no match_end %.0f s "
+                      "after its match_start; given up",
+                      (unsigned long long)m->start.match_id, cl_check_max_ticks(&m->start.options),
+                      now - m->started);
+    }
 }
 
 void cl_match_info_result(const ProtoMatchInfo *m, char *out, size_t cap)

@@ -7,7 +7,9 @@
  *
  *   phase      NONE --cl_queue / cl_watch--> QUEUED --match_start--> LIVE
  *              --match_end--> OVER --cl_match_done--> NONE. A refused queue
- *              or watch goes back to NONE (last_error says why).
+ *              or watch goes back to NONE (last_error says why). A session
+ *              the server broke faith with goes to FAILED (bad_msg says
+ *              why; cl_match_done goes back to NONE): see "Trust".
  *   start      the match_start: the match id, the side (0 or 1, or
  *              PROTO_SIDE_SPECTATOR), the names, the options, both loadouts;
  *              setup is the MatchSetup built from it (checked against the
@@ -26,7 +28,21 @@
  *              tick, bits) records a tick's bits and sends them with the last
  *              PROTO_INPUT_HISTORY ticks, so a lost datagram costs nothing. A
  *              tick skipped holds the bits before it.
- *   end        the match_end, once OVER.
+ *   end        the match_end, once OVER; its text escaped (text_escape),
+ *              as the last error's is.
+ *
+ * Trust: what the server pushes must fit what was asked for. A match_start
+ * comes only to a session that asked (QUEUED, or just left the queue), and
+ * must fit the request (cl_check_start: a fighter's side at tick 0 with the
+ * rules the queue named, a watch's match on side 2). A snapshot of a tick
+ * past what the rules allow (cl_check_max_ticks) or a match_end of more
+ * ticks fails the session; a snapshot moves the clock at most
+ * CL_CLOCK_JUMP_TICKS ahead, and the tick an input is due for never passes
+ * the rules' last, so no server can make a client send inputs faster than
+ * ticks pass. Deadlines, checked by every cl_poll: a queue against a server
+ * bot, or a watch, without its match_start CL_MATCH_START_S after it was
+ * asked; and a match that outlives its rules (its lead-in and every tick it
+ * may have, plus a quarter, plus CL_MATCH_MARGIN_S) without its match_end.
  *
  * The game client draws between the newest snapshots (their arrival times
  * tell it how far to interpolate) and may predict its own fighter with the
@@ -41,15 +57,19 @@
 
 #include <stdint.h>
 
-#define CL_SNAPSHOTS 16   /* newest snapshots kept */
-#define CL_INPUT_RING 256 /* ticks of this fighter's inputs kept, for the history */
-#define CL_LOSS_WINDOW 60 /* ticks over which cl_match_loss counts missing snapshots */
+#define CL_SNAPSHOTS 16        /* newest snapshots kept */
+#define CL_INPUT_RING 256      /* ticks of this fighter's inputs kept, for the history */
+#define CL_LOSS_WINDOW 60      /* ticks over which cl_match_loss counts missing snapshots */
+#define CL_CLOCK_JUMP_TICKS 15 /* the clock moves ahead at most this much on one snapshot */
+#define CL_MATCH_START_S 15.0  /* a bot queue's or a watch's match_start comes within this */
+#define CL_MATCH_MARGIN_S 10.0 /* a match's end comes within its rules and this */
 
 typedef enum ClMatchPhase {
     CL_MATCH_NONE = 0,   /* no match: queue or watch */
     CL_MATCH_QUEUED = 1, /* asked; waiting for the match to start */
     CL_MATCH_LIVE = 2,   /* match_start came: fighting (side 0, 1) or watching (side 2) */
-    CL_MATCH_OVER = 3    /* match_end came */
+    CL_MATCH_OVER = 3,   /* match_end came */
+    CL_MATCH_FAILED = 4  /* given up: what the server sent broke the rules (bad_msg) */
 } ClMatchPhase;
 
 typedef struct ClSnapshot {
@@ -62,7 +82,11 @@ typedef struct ClSnapshot {
 
 typedef struct ClMatch {
     int phase;
-    uint32_t request_id; /* the queue or watch that asked */
+    uint32_t request_id; /* the queue or watch that asked (0: none since the last done) */
+    ProtoQueue asked;    /* the queue's request, when it was a queue */
+    int64_t watch_id;    /* the match a watch asked for, else 0 */
+    double asked_at;     /* cl_now_s() of the queue or watch */
+    double give_up_at;   /* LIVE: when a match without its end is given up on */
     ProtoMatchStart start;
     int side;
     MatchSetup setup;
@@ -104,7 +128,7 @@ uint32_t cl_leave(struct ClNet *c, Err *e);
 
 /* The session, to read. */
 const ClMatch *cl_match(const struct ClNet *c);
-/* OVER (or a refused QUEUED) back to NONE, to queue again. */
+/* OVER, FAILED (or a refused QUEUED) back to NONE, to queue again. */
 void cl_match_done(struct ClNet *c);
 
 /* The age-th newest snapshot (0 the newest), or NULL. */
@@ -135,9 +159,13 @@ void cl_match_info_result(const ProtoMatchInfo *m, char *out, size_t cap);
 void cl_match_info_when(const ProtoMatchInfo *m, char *out, size_t cap);
 
 /* cl_net.c's hooks: a match message arrived (match_start, snapshot,
- * match_end, or an error about the match), and a reply to the session's own
- * request. Not for callers. */
+ * match_end, or an error about the match), a reply to the session's own
+ * request, and the deadlines checked at the end of each poll. Not for
+ * callers. */
 void cl_match_file(struct ClNet *c, const ProtoMsg *m, double now);
 void cl_match_reply(struct ClNet *c, const ProtoMsg *m);
+void cl_match_expire(struct ClNet *c, double now);
+/* The built-in rig (loaded on first use), or NULL with e set. */
+const Rig *cl_match_rig(struct ClNet *c, Err *e);
 
 #endif

@@ -4,6 +4,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cl_net.h"
 
+#include "text.h"
+
 #include <sodium.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -202,6 +204,7 @@ uint32_t cl_request(ClNet *c, ProtoMsg *req, Err *e)
     }
     q->id = req->request_id;
     q->type = req->type;
+    cl_check_ask(req, &q->ask);
     q->state = CL_REQ_QUEUED;
     q->since = enet_time_get();
     q->packet = pk;
@@ -273,6 +276,7 @@ static void cl_deliver(ClNet *c, ENetPacket *pk, double now)
                 return;
             }
             snprintf(c->notice, sizeof c->notice, "%s", m->u.error.text);
+            cl_check_text(c->notice, sizeof c->notice);
         }
     }
     cl_inbox_put(c, pk);
@@ -390,6 +394,7 @@ int cl_poll(ClNet *c, int timeout_ms, Err *e)
             break;
     }
     cl_expire(c);
+    cl_match_expire(c, cl_now_s());
     if (c->connected)
         enet_host_flush(c->host);
     else
@@ -416,6 +421,7 @@ int cl_reply(ClNet *c, uint32_t id, int expect, ProtoMsg *reply, Err *e)
     if (q->state == CL_REQ_QUEUED || q->state == CL_REQ_SENT)
         return CL_PENDING;
     int type = q->type;
+    ClAsk ask = q->ask;
     c->last_code = 0;
     if (q->state == CL_REQ_FAILED) {
         int lost = q->lost;
@@ -434,13 +440,18 @@ int cl_reply(ClNet *c, uint32_t id, int expect, ProtoMsg *reply, Err *e)
         return rc;
     if (m->type == PROTO_ERROR) {
         c->last_code = m->u.error.code;
+        char text[ERR_MSG_MAX / 2]; /* room for the rest of the line */
         return err_set(e, proto_code_to_err(m->u.error.code), "server: %s: %s",
-                       proto_code_name(m->u.error.code), m->u.error.text);
+                       proto_code_name(m->u.error.code),
+                       text_escaped(m->u.error.text, text, sizeof text));
     }
     if (m->type != expect)
         return err_set(e, ERR_INVALID, "%s answered %s with %s, not %s", c->server,
                        proto_type_name(type), proto_type_name(m->type), proto_type_name(expect));
-    return ERR_OK;
+    const Rig *rig = NULL;
+    if (m->type == PROTO_ATTACK && !(rig = cl_match_rig(c, e)))
+        return ERR_INTERNAL;
+    return cl_check_reply(&ask, m, rig, c->server, e);
 }
 
 double cl_ping_ms(const ClNet *c)
@@ -976,27 +987,97 @@ int cl_match_list(ClNet *c, int which, int64_t before, int limit, ProtoMatchList
     return rc;
 }
 
-long cl_match_list_each(ClNet *c, int which, long limit,
-                        void (*fn)(const ProtoMatchInfo *m, void *ctx), void *ctx, Err *e)
+void cl_listing_init(ClListing *l, int type, int which)
 {
-    ProtoMatchListOk page; /* 3.6 KB on the stack: two connections may list at once */
-    int64_t before = 0;
-    long seen = 0;
+    memset(l, 0, sizeof *l);
+    l->type = (uint8_t)type;
+    l->which = (uint8_t)which;
+}
+
+int cl_listing_ask(ClNet *c, ClListing *l, ProtoMsg *req, Err *e)
+{
+    int attacks = l->type == PROTO_ATTACK_LIST;
+    if (l->pages == CL_LIST_PAGES_MAX)
+        return err_set(e, ERR_LIMIT,
+                       "%s's list of %s did not end after %d pages: given up, as a list that "
+                       "never ends",
+                       c->server, attacks ? "attacks" : "matches", CL_LIST_PAGES_MAX);
+    l->pages++;
+    memset(req, 0, sizeof *req);
+    req->type = l->type;
+    if (attacks) {
+        req->u.list.which = l->which;
+        req->u.list.after_id = l->cursor;
+        req->u.list.limit = PROTO_LIST_MAX;
+    } else {
+        req->u.match_list.which = l->which;
+        req->u.match_list.before_id = l->cursor;
+        req->u.match_list.limit = PROTO_MATCH_LIST_MAX;
+    }
+    return ERR_OK;
+}
+
+int cl_listing_next(ClListing *l, const ProtoMsg *page)
+{
+    l->cursor = page->type == PROTO_ATTACK_LIST_OK ? page->u.list_ok.next_after
+                                                   : page->u.match_list_ok.next_before;
+    return l->cursor != 0;
+}
+
+/* What the listing loops hand each entry to. */
+typedef struct ClEach {
+    long limit, seen;
+    int (*attack)(const ProtoListEntry *en, void *ctx);
+    int (*match)(const ProtoMatchInfo *m, void *ctx);
+    void *ctx;
+} ClEach;
+
+/* Every page of a list through cl_call, each entry to x's callback: the
+ * count seen, or the error. */
+static long cl_list_each(ClNet *c, int type, int which, ClEach *x, Err *e)
+{
+    int attacks = type == PROTO_ATTACK_LIST;
+    ClListing l;
+    cl_listing_init(&l, type, which);
+    ProtoMsg req;
     do {
-        int rc = cl_match_list(c, which, before, PROTO_MATCH_LIST_MAX, &page, e);
+        int rc = cl_listing_ask(c, &l, &req, e);
+        if (!rc)
+            rc = cl_call(c, &req, attacks ? PROTO_ATTACK_LIST_OK : PROTO_MATCH_LIST_OK, &c->msg, e);
         if (rc)
             return rc;
-        for (int i = 0; i < page.count && (!limit || seen < limit); i++, seen++)
-            fn(&page.entry[i], ctx);
-        before = (int64_t)page.next_before;
-    } while (before > 0 && (!limit || seen < limit));
-    return seen;
+        int count = attacks ? c->msg.u.list_ok.count : c->msg.u.match_list_ok.count;
+        for (int i = 0; i < count; i++) {
+            x->seen++;
+            int stop = attacks ? x->attack(&c->msg.u.list_ok.entry[i], x->ctx)
+                               : x->match(&c->msg.u.match_list_ok.entry[i], x->ctx);
+            if (stop || (x->limit && x->seen >= x->limit))
+                return x->seen;
+        }
+    } while (cl_listing_next(&l, &c->msg));
+    return x->seen;
+}
+
+long cl_attack_list_each(ClNet *c, int which, long limit,
+                         int (*fn)(const ProtoListEntry *en, void *ctx), void *ctx, Err *e)
+{
+    ClEach x = {limit, 0, fn, NULL, ctx};
+    return cl_list_each(c, PROTO_ATTACK_LIST, which, &x, e);
+}
+
+long cl_match_list_each(ClNet *c, int which, long limit,
+                        int (*fn)(const ProtoMatchInfo *m, void *ctx), void *ctx, Err *e)
+{
+    ClEach x = {limit, 0, NULL, fn, ctx};
+    return cl_list_each(c, PROTO_MATCH_LIST, which, &x, e);
 }
 
 int cl_replay_fetch(ClNet *c, int64_t match_id, uint8_t *out, size_t cap, size_t *len, Err *e)
 {
     *len = 0;
-    /* The first chunk tells the size; then up to CL_REPLAY_WINDOW at once. */
+    /* The first chunk tells the size; then up to CL_REPLAY_WINDOW at once.
+     * Every chunk is the one asked for and of the size due there (cl_check),
+     * so the offsets asked for are the offsets that come. */
     ProtoMsg req;
     memset(&req, 0, sizeof req);
     req.type = PROTO_REPLAY_GET;
@@ -1011,7 +1092,6 @@ int cl_replay_fetch(ClNet *c, int64_t match_id, uint8_t *out, size_t cap, size_t
     size_t have = c->msg.u.replay.count;
     memcpy(out, c->msg.u.replay.bytes, have);
     uint32_t id[CL_REPLAY_WINDOW];
-    size_t at[CL_REPLAY_WINDOW];
     size_t next = have;
     int n = 0, head = 0;
     while (have < total) {
@@ -1020,27 +1100,24 @@ int cl_replay_fetch(ClNet *c, int64_t match_id, uint8_t *out, size_t cap, size_t
             req.type = PROTO_REPLAY_GET;
             req.u.replay_get.match_id = (uint64_t)match_id;
             req.u.replay_get.offset = (uint32_t)next;
-            int slot = (head + n) % CL_REPLAY_WINDOW;
-            if (!(id[slot] = cl_request(c, &req, e)))
+            if (!(id[(head + n) % CL_REPLAY_WINDOW] = cl_request(c, &req, e)))
                 goto fail;
-            at[slot] = next;
             next += PROTO_REPLAY_CHUNK;
             n++;
         }
-        if ((rc = cl_await(c, id[head], PROTO_REPLAY, &c->msg, e))) {
-            head = (head + 1) % CL_REPLAY_WINDOW;
-            n--;
-            goto fail;
-        }
-        const ProtoReplay *r = &c->msg.u.replay;
-        if (r->total != total || r->offset != at[head] || r->count == 0)
-            return err_set(e, ERR_INVALID,
-                           "%s sent a replay chunk of %u bytes at %u of %u, not at %zu of %zu",
-                           c->server, r->count, r->offset, r->total, at[head], total);
-        memcpy(out + r->offset, r->bytes, r->count);
-        have += r->count;
+        rc = cl_await(c, id[head], PROTO_REPLAY, &c->msg, e);
         head = (head + 1) % CL_REPLAY_WINDOW;
         n--;
+        const ProtoReplay *r = &c->msg.u.replay;
+        if (!rc && r->total != total)
+            rc = err_set(e, ERR_INVALID,
+                         "%s sent the chunk at byte %u of match %lld's replay as one of %u bytes; "
+                         "the first chunk said %zu",
+                         c->server, r->offset, (long long)match_id, r->total, total);
+        if (rc)
+            goto fail;
+        memcpy(out + r->offset, r->bytes, r->count);
+        have += r->count;
     }
     *len = total;
     return ERR_OK;

@@ -55,8 +55,19 @@
  * Test-only: cl_impair adds latency and loss to what the connection sends and
  * receives (cl_impair.h). Never in a real client.
  *
+ * Trust: every reply is checked against its request before cl_reply hands it
+ * over (cl_check.h: ids echoed, counts within what was asked, list cursors
+ * that move on, names that obey the name rules, replay chunks of the size
+ * due); one that fails is ERR_INVALID naming the server and what it sent.
+ * The match session checks the match's pushes the same way (cl_match.h).
+ * The listing loops (cl_attack_list_each, cl_match_list_each) read at most
+ * CL_LIST_PAGES_MAX pages. A server's free text (errors, match_end's) is
+ * escaped as fightd's log escapes it (text_escape) where it comes in, so it
+ * can be printed as it is. cl_recv's messages are as they came: raw, for
+ * tests and tools.
+ *
  * Errors: a server's error reply becomes the err.h code of proto_code_to_err
- * and the message "server: CODE: text"; c->last_code keeps the wire code
+ * and the message "server: CODE: text" (text escaped); c->last_code keeps the wire code
  * (PROTO_E_*, 0 when the last cl_reply did not end in an error reply).
  * Network trouble is ERR_IO naming the server. The ClNet owns nothing the
  * caller passes in; cl_close frees what cl_connect made (and wipes the key it
@@ -65,6 +76,7 @@
 #ifndef FIGHT_CL_NET_H
 #define FIGHT_CL_NET_H
 
+#include "cl_check.h"
 #include "cl_cred.h"
 #include "cl_impair.h"
 #include "cl_match.h"
@@ -86,6 +98,7 @@
 #define CL_PENDING_MAX 256      /* requests awaiting their replies */
 #define CL_PENDING 1            /* cl_reply: not yet */
 #define CL_SOURCE_MAX 47        /* "127.0.0.2": the local address to send from */
+#define CL_LIST_PAGES_MAX 4096  /* pages one listing reads at most (204,800 attacks) */
 
 typedef enum ClRequestState {
     CL_REQ_FREE = 0,
@@ -100,6 +113,7 @@ typedef struct ClPendingReq {
     uint32_t id;
     uint8_t type; /* the request's */
     uint8_t state;
+    ClAsk ask;            /* what its reply is checked against */
     uint8_t lost;         /* FAILED: the connection went (else the deadline passed) */
     enet_uint32 since;    /* ENet time it was queued, then sent */
     enet_uint32 deadline; /* ENet time: sent + timeout_ms */
@@ -230,6 +244,31 @@ int cl_attack_save(ClNet *c, int64_t id, int shared, const Attack *a, int64_t *s
 int cl_attack_put(ClNet *c, int64_t id, int shared, const Attack *a, ProtoAttackSaved *out, Err *e);
 int cl_attack_get(ClNet *c, int64_t id, ProtoAttackInfo *out, Err *e);
 int cl_attack_list(ClNet *c, int which, int64_t after, int limit, ProtoAttackListOk *out, Err *e);
+/* A listing: the pages of one list, asked one after the other, for a loop
+ * that blocks (cl_attack_list_each) or one that does not (the editor's).
+ * cl_listing_ask fills req with the next page's request (ERR_LIMIT past
+ * CL_LIST_PAGES_MAX pages: a list that moves on but never ends); send it
+ * with cl_call, or cl_request and cl_reply (which check that the page moves
+ * on: see Trust); cl_listing_next takes the page's cursor and says whether
+ * another page follows (1) or the list has ended (0). type is
+ * PROTO_ATTACK_LIST or PROTO_MATCH_LIST; which its list. */
+typedef struct ClListing {
+    uint8_t type, which;
+    uint64_t cursor; /* the next page's after_id or before_id */
+    int pages;       /* asked for so far */
+} ClListing;
+void cl_listing_init(ClListing *l, int type, int which);
+int cl_listing_ask(ClNet *c, ClListing *l, ProtoMsg *req, Err *e);
+int cl_listing_next(ClListing *l, const ProtoMsg *page);
+
+/* The whole list (PROTO_LIST_MINE, _SHARED), page after page, in id order:
+ * fn(entry, ctx) for each of the first limit (0: every one) until fn returns
+ * nonzero (fn must not use c: the page is c->msg). Returns the count seen,
+ * or a negative ERR_* with e set: a page
+ * that does not move on (see Trust), or ERR_LIMIT past CL_LIST_PAGES_MAX
+ * pages. */
+long cl_attack_list_each(ClNet *c, int which, long limit,
+                         int (*fn)(const ProtoListEntry *en, void *ctx), void *ctx, Err *e);
 int cl_attack_delete(ClNet *c, int64_t id, Err *e);
 int cl_loadout_set(ClNet *c, const int64_t *ids, int n, Err *e);
 int cl_loadout_get(ClNet *c, int64_t ids[PROTO_LOADOUT_MAX], int *n, Err *e);
@@ -240,14 +279,17 @@ int cl_loadout_get(ClNet *c, int64_t ids[PROTO_LOADOUT_MAX], int *n, Err *e);
  * (0: from the newest). */
 int cl_match_list(ClNet *c, int which, int64_t before, int limit, ProtoMatchListOk *out, Err *e);
 /* The whole list, page after page, newest first: fn(entry, ctx) for each of
- * the first limit (0: every one). Requests keep to the server's pace (see
- * Pacing), so a long list never trips its rate limit. Returns the count
- * seen, or a negative ERR_* with e set. */
+ * the first limit (0: every one) until fn returns nonzero. Requests keep to
+ * the server's pace (see Pacing), so a long list never trips its rate limit.
+ * Returns the count seen, or a negative ERR_* with e set (as
+ * cl_attack_list_each). */
 long cl_match_list_each(ClNet *c, int which, long limit,
-                        void (*fn)(const ProtoMatchInfo *m, void *ctx), void *ctx, Err *e);
+                        int (*fn)(const ProtoMatchInfo *m, void *ctx), void *ctx, Err *e);
 /* A stored match's whole replay blob into out[0..cap) (REPLAY_MAX_BYTES
  * always suffices), asking for CL_REPLAY_WINDOW chunks at a time; *len its
- * size. ERR_LIMIT when cap is too small. */
+ * size. ERR_LIMIT when cap is too small; ERR_INVALID for a chunk that is
+ * not the one asked for, is short, or tells another total than the first
+ * (the message names the match, the byte and the sizes). */
 #define CL_REPLAY_WINDOW 4
 int cl_replay_fetch(ClNet *c, int64_t match_id, uint8_t *out, size_t cap, size_t *len, Err *e);
 
