@@ -365,26 +365,62 @@ int ed_save_file(Ed *ed, const char *path, Err *e)
 
 /* ---- The server ---- */
 
-int ed_server_save_doc(Ed *ed, Err *e)
+int ed_server_save_doc(Ed *ed, int as_new, Err *e)
 {
     int rc = attack_check(ed->rig, &ed->doc.attack, e);
     if (rc)
         return err_prefix(e, "not sent");
-    int64_t id = 0;
-    AttackStats stats;
-    rc = ed_server_save(&ed->server, ed->server_id, ed->shared, &ed->doc.attack, &id, &stats, e);
-    if (rc)
-        return rc;
-    ed->server_id = id;
-    ed->saved = ed->doc.attack;
-    ed_update(ed);
-    int same = stats.startup_ticks == ed->stats.startup_ticks &&
-               stats.active_ticks == ed->stats.active_ticks && stats.damage == ed->stats.damage;
+    return ed_server_save(&ed->server, as_new ? 0 : ed->server_id, ed->shared, &ed->doc.attack, e);
+}
+
+/* A save's result: the document is that attack on the server now (a
+ * refused copy leaves it the attack it was). */
+static void ed_server_saved(Ed *ed, const EdServerDone *d)
+{
+    if (d->rc) {
+        ed_say(ed, 1, "%s", d->msg);
+        return;
+    }
+    ed->server_id = d->id;
+    ed->saved = d->attack;
+    AttackStats mine;
+    attack_stats(ed->rig, &d->attack, NULL, &mine);
+    int same = d->stats.startup_ticks == mine.startup_ticks &&
+               d->stats.active_ticks == mine.active_ticks && d->stats.damage == mine.damage;
     ed_say(ed, 0, "server: saved #%lld \"%s\" (%s): startup %d, active %d, damage %d%s",
-           (long long)id, ed->doc.attack.name, ed->shared ? "shared" : "private",
-           stats.startup_ticks, stats.active_ticks, stats.damage,
+           (long long)d->id, d->attack.name, d->shared ? "shared" : "private",
+           d->stats.startup_ticks, d->stats.active_ticks, d->stats.damage,
            same ? "" : " (the server's rules differ from this editor's)");
-    return ERR_OK;
+}
+
+static void ed_server_deleted(Ed *ed, const EdServerDone *d)
+{
+    if (d->rc) {
+        ed_say(ed, 1, "%s", d->msg);
+        return;
+    }
+    if (ed->server_id == d->id)
+        ed->server_id = 0;
+    for (int i = 0; i < ed->chain.count; i++)
+        if (ed->chain.link[i].server_id == d->id)
+            ed->chain.link[i].server_id = 0;
+    ed_say(ed, 0, "server: deleted #%lld", (long long)d->id);
+}
+
+/* What the server's calls that do not wait have come back with. */
+static void ed_server_results(Ed *ed)
+{
+    if (ed_server_poll(&ed->server))
+        ed_say(ed, 1, "%s", ed->server.status);
+    EdServerDone d;
+    if (!ed_server_take(&ed->server, &d))
+        return;
+    if (d.call == ED_CALL_SAVE)
+        ed_server_saved(ed, &d);
+    else if (d.call == ED_CALL_DELETE)
+        ed_server_deleted(ed, &d);
+    else if (d.rc)
+        ed_say(ed, 1, "server: the list: %s", d.msg);
 }
 
 int ed_server_load(Ed *ed, int64_t id, Err *e)
@@ -407,16 +443,7 @@ int ed_server_load(Ed *ed, int64_t id, Err *e)
 
 int ed_server_remove(Ed *ed, int64_t id, Err *e)
 {
-    int rc = ed_server_delete(&ed->server, id, e);
-    if (rc)
-        return rc;
-    if (ed->server_id == id)
-        ed->server_id = 0;
-    for (int i = 0; i < ed->chain.count; i++)
-        if (ed->chain.link[i].server_id == id)
-            ed->chain.link[i].server_id = 0;
-    ed_say(ed, 0, "server: deleted #%lld", (long long)id);
-    return ERR_OK;
+    return ed_server_delete(&ed->server, id, e);
 }
 
 int ed_chain_save(Ed *ed, Err *e)
@@ -612,8 +639,7 @@ void ed_frame(Ed *ed, Win *win, R *r, float dt)
     const WinEvent *events = win_events(win, &count);
     ed->view_w = (float)win->width;
     ed->view_h = (float)win->height;
-    if (ed_server_poll(&ed->server))
-        ed_say(ed, 1, "%s", ed->server.status);
+    ed_server_results(ed);
     ui_input(events, count);
     ui_frame_begin(win, dt);
     ed_update(ed);

@@ -188,7 +188,11 @@ float ed_move_tip(Ed *ed, Vec3 target);
 int ed_open_file(Ed *ed, const char *path, Err *e);
 int ed_save_file(Ed *ed, const char *path, Err *e);
 void ed_open_stock(Ed *ed, int i);
-int ed_server_save_doc(Ed *ed, Err *e);
+/* Starts saving the document to the server (as_new: a new attack, even when
+ * it is one of the player's there) or deleting attack id: the call does not
+ * wait (ed_server.h); its verdict comes to the message line, and a save
+ * makes the document that attack. Load waits for its answer. */
+int ed_server_save_doc(Ed *ed, int as_new, Err *e);
 int ed_server_load(Ed *ed, int64_t id, Err *e);
 int ed_server_remove(Ed *ed, int64_t id, Err *e);
 int ed_chain_save(Ed *ed, Err *e);

@@ -331,6 +331,11 @@ static void ed_panel_server(Ed *ed)
         }
         return;
     }
+    /* A call in flight is shown, and holds the buttons until it is back. */
+    char doing[160];
+    int busy = ed_server_doing(sv, doing, sizeof doing) != NULL;
+    if (busy)
+        ui_text_color(1.0f, 0.85f, 0.4f, "%s", doing);
     for (int i = 0; i < sv->list_count; i++) {
         if (i == 0 && sv->mine_count)
             ui_text_color(0.8f, 0.8f, 0.8f, "yours:");
@@ -344,14 +349,14 @@ static void ed_panel_server(Ed *ed)
     if (sv->list_count == 0)
         ui_text_color(0.7f, 0.7f, 0.7f, "no attacks on the server yet");
     int pick = ed->list_pick >= 0 && ed->list_pick < sv->list_count ? ed->list_pick : -1;
+    ui_begin_disabled(busy);
     ui_begin_disabled(pick < 0);
     if (ui_button("Load##server") && pick >= 0)
         ed_ask_open(ed, ED_OPEN_SERVER, (int64_t)sv->list[pick].attack_id);
     ui_same_line();
     ui_begin_disabled(pick >= sv->mine_count);
     if (ui_button("Delete##server") && pick >= 0) {
-        int rc = ed_server_remove(ed, (int64_t)sv->list[pick].attack_id, &e);
-        ed_say_err(ed, rc, &e);
+        ed_say_err(ed, ed_server_remove(ed, (int64_t)sv->list[pick].attack_id, &e), &e);
         ed->list_pick = -1;
     }
     ui_end_disabled();
@@ -368,7 +373,7 @@ static void ed_panel_server(Ed *ed)
     if (ui_button("Refresh##server"))
         ed_say_err(ed, ed_server_refresh(sv, &e), &e);
     if (ui_button("Save to server##server"))
-        ed_say_err(ed, ed_server_save_doc(ed, &e), &e);
+        ed_say_err(ed, ed_server_save_doc(ed, 0, &e), &e);
     if (ed->server_id)
         ui_tooltip("replaces your attack on the server; \"as new\" keeps it and adds another");
     ui_same_line();
@@ -378,16 +383,10 @@ static void ed_panel_server(Ed *ed)
         ui_same_line();
         ui_text("#%lld", (long long)ed->server_id);
         ui_same_line();
-        if (ui_small_button("as new##server")) {
-            /* A refused copy leaves the document the server attack it was. */
-            int64_t was = ed->server_id;
-            ed->server_id = 0;
-            int rc = ed_server_save_doc(ed, &e);
-            if (rc)
-                ed->server_id = was;
-            ed_say_err(ed, rc, &e);
-        }
+        if (ui_small_button("as new##server"))
+            ed_say_err(ed, ed_server_save_doc(ed, 1, &e), &e);
     }
+    ui_end_disabled();
 }
 
 /* The way into fight mode: a practice match against a stock bot with the

@@ -18,15 +18,23 @@
  * Beside that script, each on a fresh editor: the keys 1, 2, 3, the right
  * button's Z drag and a drag stopped by the joint limits (with the "limit"
  * tags); the blend slider and Left/Right against common's reference SLERP;
- * Loop on and off; Open in the File panel; and the Server panel's Load,
- * Delete and a refusal by the server shown in the message line.
+ * Loop on and off; Open in the File panel; the Server panel's Load,
+ * Delete and a refusal by the server shown in the message line; and against
+ * a fake server (integration/fake_server.h) that holds its answers, the
+ * frames that keep drawing while a save is in flight, and a list whose
+ * cursor never moves, refused instead of asked again for ever.
+ *
+ * The server's calls do not wait (ed_server.h): after a click the script
+ * draws frames until the call is back (wait_server), as a player would.
  */
+#define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
 #include "cl_app.h"
 #include "ed_edit.h"
 #include "ed_ik.h"
 #include "ed_pick.h"
+#include "fake_server.h"
 #include "harness.h"
 #include "mem.h"
 #include "quat_batch.h"
@@ -39,7 +47,11 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <signal.h>
+#include <stdatomic.h>
 #include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
 
 typedef struct T {
     ClApp app;
@@ -51,11 +63,30 @@ typedef struct T {
 
 static T t;
 
+static long frames_drawn;
+
 static void frame(void)
 {
     win_poll(&t.app.win);
     r_target_bind(&t.target);
     ed_frame(t.ed, &t.app.win, t.app.r, 1.0f / 60.0f);
+    frames_drawn++;
+}
+
+/* Frames until the Server panel's call is back (a loaded machine gets a
+ * minute); fails when it is not. */
+#define WAIT_SERVER_S 60.0
+static void wait_server(void)
+{
+    double until = fake_now() + WAIT_SERVER_S;
+    while (t.ed->server.call) {
+        if (fake_now() > until)
+            fail_msg("the server call %d is still in flight after %.0f s", t.ed->server.call,
+                     WAIT_SERVER_S);
+        struct timespec ts = {0, 2 * 1000 * 1000};
+        nanosleep(&ts, NULL);
+        frame();
+    }
 }
 
 /* Where p is on screen; fails if it is behind the camera or under a panel
@@ -109,6 +140,7 @@ static void open_editor(const char *server)
     if (ed_init(t.ed, &t.app.rig, &args, &e))
         fail_msg("ed_init: %s", e.msg);
     drive_frames(2);
+    wait_server(); /* the list */
 }
 
 static void close_editor(void)
@@ -281,6 +313,7 @@ static void test_author_an_attack(void **state)
 
     /* Save to the server, shared; the verdict names the new id. */
     drive_click_widget("Save to server##server");
+    wait_server();
     if (!(ed->server_id > 0))
         fail_msg("not saved to the server: %s", ed->message);
     assert_non_null(strstr(ed->message, "server: saved #"));
@@ -325,6 +358,7 @@ static void test_author_an_attack(void **state)
     drive_key(GLFW_KEY_S, 0);
     assert_float_near(ed->doc.attack.start.deg[ARM_UPPER].z, 30.0, 0.0);
     drive_click_widget("Save to server##server");
+    wait_server();
     assert_false(ed->server.online);
     assert_true(ed->message_error);
     assert_non_null(strstr(ed->server.status, "offline"));
@@ -341,6 +375,7 @@ static void test_author_an_attack(void **state)
         fail_msg("fightd did not restart");
     drive_click_widget("Connect##server");
     assert_true(ed->server.online);
+    wait_server();
     assert_non_null(ed_server_find(&ed->server, id));
 
     /* Play: the whole move at game speed (here one frame is one tick), then
@@ -758,6 +793,7 @@ static void test_server_load_delete_refuse(void **state)
      * (test_author_an_attack loses the server): a loaded machine gets time. */
     ed->server.net.timeout_ms = 30000;
     drive_click_widget("Refresh##server");
+    wait_server();
     const ProtoListEntry *le = ed_server_find(&ed->server, rid);
     assert_non_null(le);
     assert_true(le - ed->server.list >= ed->server.mine_count);
@@ -775,6 +811,7 @@ static void test_server_load_delete_refuse(void **state)
     assert_non_null(strstr(ed->message, verdict));
 
     drive_click_widget("Save to server##server");
+    wait_server();
     if (!(ed->server_id > 0))
         fail_msg("not saved to the server: %s", ed->message);
     int64_t mine = ed->server_id;
@@ -787,6 +824,7 @@ static void test_server_load_delete_refuse(void **state)
     /* "as new" with the same name: the server refuses, and the editor shows
      * its words; still online, still the attack it was. */
     drive_click_widget("as new##server");
+    wait_server();
     assert_true(ed->message_error);
     char refusal[160];
     snprintf(refusal, sizeof refusal,
@@ -797,6 +835,7 @@ static void test_server_load_delete_refuse(void **state)
     assert_true(ed->server.online);
     assert_int_equal(ed->server_id, mine);
     drive_click_widget("Refresh##server");
+    wait_server();
     assert_int_equal(mine_named("Rival Lunge"), 1);
 
     /* Delete is for one's own attacks: on the rival's row it does nothing. */
@@ -804,12 +843,14 @@ static void test_server_load_delete_refuse(void **state)
     char before[ED_MESSAGE_MAX];
     snprintf(before, sizeof before, "%s", ed->message);
     drive_click_widget("Delete##server");
+    wait_server();
     assert_string_equal(ed->message, before);
     assert_non_null(ed_server_find(&ed->server, rid));
 
     /* Delete one's own: the verdict, and it is gone from the server. */
     click_server_row(mine);
     drive_click_widget("Delete##server");
+    wait_server();
     if (ed->message_error)
         fail_msg("not deleted: %s (online %d, pick %d of %d mine)", ed->message, ed->server.online,
                  ed->list_pick, ed->server.mine_count);
@@ -833,6 +874,133 @@ static void test_server_load_delete_refuse(void **state)
         fail_msg("the rival's attack: %s", e.msg);
     cl_close(&rival);
     close_editor();
+}
+
+/* ---- Against a fake server that holds its answers ---- */
+
+static FakeServer fake;
+static atomic_int fake_hold;    /* 1: a save is held until fake_release */
+static atomic_int fake_release; /* the held save may be answered now */
+static atomic_int fake_stuck;   /* 1: the attack list's cursor never moves */
+static atomic_int fake_saved;   /* the id the held save was answered with, once it was */
+static ProtoMsg fake_held;
+
+static int fake_on_request(FakeServer *fs, const ProtoMsg *req, void *ctx)
+{
+    (void)ctx;
+    ProtoMsg *m = &fs->out;
+    memset(m, 0, sizeof *m);
+    if (req->type == PROTO_LOADOUT_GET) {
+        m->type = PROTO_LOADOUT; /* empty: nothing for the chain to fetch */
+        fake_reply(fs, req, m);
+        return 1;
+    }
+    if (req->type == PROTO_ATTACK_SAVE && atomic_load(&fake_hold)) {
+        fake_held = *req;
+        atomic_store(&fake_hold, 2);
+        return 1;
+    }
+    if (req->type == PROTO_ATTACK_LIST && (atomic_load(&fake_stuck) || atomic_load(&fake_saved))) {
+        m->type = PROTO_ATTACK_LIST_OK;
+        ProtoListEntry *en = &m->u.list_ok.entry[0];
+        m->u.list_ok.count = req->u.list.which == PROTO_LIST_MINE ? 1 : 0;
+        en->attack_id = 77;
+        snprintf(en->name, sizeof en->name, "%s", fake_held.u.save.attack.name);
+        snprintf(en->owner, sizeof en->owner, "tester");
+        en->shared = 1;
+        en->stats.contact_zone = en->stats.contact_tick = -1;
+        if (atomic_load(&fake_stuck))
+            m->u.list_ok.next_after = 77; /* the page after 77 starts after 77 again */
+        fake_reply(fs, req, m);
+        return 1;
+    }
+    return 0;
+}
+
+static void fake_on_tick(FakeServer *fs, double now, void *ctx)
+{
+    (void)now;
+    (void)ctx;
+    if (atomic_load(&fake_hold) != 2 || !atomic_load(&fake_release))
+        return;
+    ProtoMsg *m = &fs->out;
+    memset(m, 0, sizeof *m);
+    m->type = PROTO_ATTACK_SAVED;
+    m->u.saved.attack_id = 77;
+    m->u.saved.shared = 1;
+    attack_stats(&t.app.rig, &fake_held.u.save.attack, NULL, &m->u.saved.stats);
+    fake_reply(fs, &fake_held, m);
+    atomic_store(&fake_saved, 77);
+    atomic_store(&fake_hold, 0);
+}
+
+#define CALLS_DEADLINE_S 240
+
+static void on_alarm(int sig)
+{
+    (void)sig;
+    static const char msg[] = "FAIL: test_server_calls_do_not_wait: no end within the deadline: "
+                              "the editor waits inside a frame\n";
+    if (write(1, msg, sizeof msg - 1) < 0)
+        _exit(2);
+    _exit(1);
+}
+
+/* A save whose answer the server holds: the editor keeps drawing frames,
+ * shows the call in flight and holds its buttons; the verdict comes when
+ * the answer does. Then a list whose cursor never moves: refused, said, and
+ * the editor goes on. */
+static void test_server_calls_do_not_wait(void **state)
+{
+    (void)state;
+    /* An editor that waited inside a frame would never come back to the
+     * checks below: the alarm fails the test instead of hanging the suite. */
+    signal(SIGALRM, on_alarm);
+    alarm(CALLS_DEADLINE_S);
+    fake_start(&fake, fake_on_request, fake_on_tick, NULL);
+    Ed *ed = open_posing(fake.server);
+    assert_true(ed->server.online);
+    ed->server.net.timeout_ms = 30000;
+    atomic_store(&fake_hold, 1);
+    drive_click_widget("Save to server##server");
+    /* The click's frame is back; the save is out and unanswered. */
+    assert_int_equal(ed->server.call, ED_CALL_SAVE);
+    assert_true(ed->server.online);
+    double until = fake_now() + WAIT_SERVER_S;
+    while (atomic_load(&fake_hold) != 2 && fake_now() < until)
+        frame();
+    assert_int_equal(atomic_load(&fake_hold), 2);
+    long before = frames_drawn;
+    drive_frames(30);
+    assert_int_equal(frames_drawn - before, 30);
+    assert_int_equal(ed->server.call, ED_CALL_SAVE); /* still held: still in flight */
+    char doing[160];
+    assert_non_null(ed_server_doing(&ed->server, doing, sizeof doing));
+    assert_non_null(strstr(doing, "saving \""));
+    assert_int_equal(ed->server_id, 0);
+    /* A second call waits for the first. */
+    Err e;
+    assert_int_equal(ed_server_refresh(&ed->server, &e), ERR_STATE);
+
+    atomic_store(&fake_release, 1);
+    wait_server();
+    assert_false(ed->message_error);
+    assert_non_null(strstr(ed->message, "server: saved #77"));
+    assert_int_equal(ed->server_id, 77);
+    assert_non_null(ed_server_find(&ed->server, 77)); /* the list fetched after it */
+
+    /* A list that does not move on. */
+    atomic_store(&fake_stuck, 1);
+    drive_click_widget("Refresh##server");
+    wait_server();
+    assert_true(ed->message_error);
+    if (!strstr(ed->message, "did not move"))
+        fail_msg("the message line: %s", ed->message);
+    assert_true(ed->server.online);
+    assert_true(atomic_load(&fake.requests[PROTO_ATTACK_LIST]) < 10);
+    close_editor();
+    fake_stop(&fake);
+    alarm(0);
 }
 
 /* A server that is down from the start: the editor opens offline, says so,
@@ -876,6 +1044,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_loop),
         cmocka_unit_test(test_open_from_the_file_panel),
         cmocka_unit_test(test_server_load_delete_refuse),
+        cmocka_unit_test(test_server_calls_do_not_wait),
         cmocka_unit_test(test_server_down),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -505,6 +505,18 @@ static void ed_frame_only(void)
     frame();
 }
 
+/* Frames until the editor's server call (the list, a save: they do not
+ * wait, ed_server.h) is back. */
+static void editor_server_idle(void)
+{
+    double end = now_s() + 60.0;
+    while (t.ed->server.call) {
+        if (now_s() > end)
+            fail_msg("the editor's server call %d is still in flight", t.ed->server.call);
+        frame();
+    }
+}
+
 /* The editor, online as name. */
 static void open_editor(const char *name)
 {
@@ -520,6 +532,7 @@ static void open_editor(const char *name)
     cl_room_init(&t.room, &t.app, t.ed);
     drive_init(&t.app.win, ed_frame_only);
     drive_frames(2);
+    editor_server_idle();
 }
 
 static void close_editor(void)
@@ -866,6 +879,7 @@ static void test_from_the_editor(void **state)
     /* The editor's attack saved on the server and put in its chain. */
     open_editor("editor");
     drive_click_widget("Save to server##server");
+    editor_server_idle();
     if (!(t.ed->server_id > 0))
         fail_msg("not saved to the server: %s", t.ed->message);
     drive_click_widget("Add this attack##chain");
