@@ -466,8 +466,12 @@ static void test_list_cursor_stuck(void **state)
     (void)state;
     be(H_LIST_STUCK, 0);
     assert_int_equal(bot("list --mine"), 1);
-    has(err, "fight-bot: list: ");
-    has(err, "did not move");
+    char want[256];
+    snprintf(want, sizeof want,
+             "fight-bot: list: %s's attack list did not move on: the page after attack 10 says the "
+             "next one starts after attack 10",
+             fake.server);
+    has(err, want);
     assert_true(atomic_load(&fake.requests[PROTO_ATTACK_LIST]) <= 2);
 
     /* fight-bot play looks for its stock attacks in the list when it has no loadout. */
@@ -521,8 +525,8 @@ static void test_start_tick_flood(void **state)
     (void)state;
     be(H_TICK_FLOOD, 0);
     assert_int_equal(bot("play --script counter --vs bot:counter"), 1);
-    has(err, "fight-bot play: ");
-    has(err, "tick 4026531840");
+    has(err, "fight-bot play: queue: match_start: match 7 starts at tick 4026531840: a match a "
+             "fighter is put in starts at 0");
     long inputs = atomic_load(&fake.inputs);
     if (inputs > 10)
         fail_msg("fight-bot play sent %ld inputs for a match that cannot be", inputs);
@@ -537,8 +541,8 @@ static void test_snapshots_without_end(void **state)
     double t0 = fake_now();
     assert_int_equal(bot("play --script counter --vs bot:counter --rounds 1 --round-seconds 1"), 1);
     double took = fake_now() - t0;
-    has(err, "fight-bot play: ");
-    has(err, "outlived its rules");
+    has(err, "fight-bot play: match: match 7 outlived its rules (150 ticks at most): no "
+             "match_end ");
     assert_true(atomic_load(&snapshots_sent) > 60);
     printf("fight-bot play gave up a match without an end after %.1f s\n", took);
 
@@ -619,10 +623,12 @@ static void test_short_replay_chunk(void **state)
     test_tmp_path(path, sizeof path, "hostile.replay");
     snprintf(args, sizeof args, "replay 7 --out %s", path);
     assert_int_equal(bot(args), 1);
-    has(err, "match 7");
-    has(err, "100 bytes at byte 7168");
-    has(err, "7168");
-    has(err, "20000");
+    char want[256];
+    snprintf(want, sizeof want,
+             "fight-bot replay: %s sent 100 bytes at byte 7168 of match 7's replay (20000 bytes in "
+             "all), not the 7168 due there",
+             fake.server);
+    has(err, want);
     assert_null(strstr(err, "awaits a reply"));
 }
 
