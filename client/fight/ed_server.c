@@ -71,7 +71,9 @@ static int ed_server_ready(EdServer *s, Err *e)
 /* Sends s->msg as the call's request. */
 static int ed_server_send(EdServer *s, Err *e)
 {
+    s->net.timeout_ms = ED_SERVER_CALL_TIMEOUT_MS; /* taken by the request when it is asked */
     s->request = cl_request(&s->net, &s->msg, e);
+    s->net.timeout_ms = ED_SERVER_TIMEOUT_MS;
     return s->request ? ERR_OK : (e->code ? e->code : ERR_IO);
 }
 

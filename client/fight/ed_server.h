@@ -30,6 +30,10 @@
 #include "cl_net.h"
 
 #define ED_SERVER_TIMEOUT_MS 1500
+/* The calls that do not wait cost the window nothing while they are out, so
+ * they may wait as long as the library's own requests: a busy server (or a
+ * busy machine) answers a save in more than 1.5 s. */
+#define ED_SERVER_CALL_TIMEOUT_MS CL_REQUEST_TIMEOUT_MS
 #define ED_SERVER_LIST_MAX 512
 
 /* The calls that do not wait. */

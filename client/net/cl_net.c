@@ -149,7 +149,7 @@ static void cl_drain_outbox(ClNet *c)
         first->packet = NULL;
         first->state = CL_REQ_SENT;
         first->since = now;
-        first->deadline = now + (enet_uint32)c->timeout_ms;
+        first->deadline = now + (enet_uint32)first->timeout_ms;
         if (cl_transmit(c, pk, PROTO_CHANNEL_RELIABLE, NULL)) {
             first->state = CL_REQ_FAILED;
             first->lost = 1;
@@ -207,6 +207,7 @@ uint32_t cl_request(ClNet *c, ProtoMsg *req, Err *e)
     cl_check_ask(req, &q->ask);
     q->state = CL_REQ_QUEUED;
     q->since = enet_time_get();
+    q->timeout_ms = c->timeout_ms;
     q->packet = pk;
     c->pending_count++;
     cl_drain_outbox(c);

@@ -117,6 +117,7 @@ typedef struct ClPendingReq {
     uint8_t lost;         /* FAILED: the connection went (else the deadline passed) */
     enet_uint32 since;    /* ENet time it was queued, then sent */
     enet_uint32 deadline; /* ENet time: sent + timeout_ms */
+    int timeout_ms;       /* the connection's timeout_ms when it was asked */
     ENetPacket *packet;   /* QUEUED: the request; DONE: the reply */
 } ClPendingReq;
 
