@@ -62,6 +62,17 @@ static void sv_log_addr(Sv *sv, SvAddr *a, const char *peer, const char *fmt, ..
     va_end(ap);
 }
 
+/* A line told at most every SV_REFUSAL_LOG_S per address (*logged: when it
+ * last was, in the address's record); the summary counts every event. */
+static void sv_log_meteredv(Sv *sv, double *logged, const char *peer, const char *fmt, va_list ap)
+{
+    double now = sv_now();
+    if (*logged > 0.0 && now - *logged < SV_REFUSAL_LOG_S)
+        return;
+    *logged = now;
+    sv_logv(sv, NULL, peer, fmt, ap);
+}
+
 /* A connect refused at the door, or a datagram dropped there: counted for the
  * summary, and told in a line at most every SV_REFUSAL_LOG_S per address (an
  * attacker's retransmissions would otherwise fill the log). That line is
@@ -76,13 +87,27 @@ static void sv_log_refusal(Sv *sv, SvAddr *a, const char *peer, const char *fmt,
 static void sv_log_refusal(Sv *sv, SvAddr *a, const char *peer, const char *fmt, ...)
 {
     sv->refused++;
-    double now = sv_now();
-    if (a->refusal_logged > 0.0 && now - a->refusal_logged < SV_REFUSAL_LOG_S)
-        return;
-    a->refusal_logged = now;
     va_list ap;
     va_start(ap, fmt);
-    sv_logv(sv, NULL, peer, fmt, ap);
+    sv_log_meteredv(sv, &a->refusal_logged, peer, fmt, ap);
+    va_end(ap);
+}
+
+/* A connection evicted to let in a newcomer from its own address: counted,
+ * and told as a refusal is (a host that connects again and again evicts its
+ * own connections as fast). */
+static void sv_log_eviction(Sv *sv, SvAddr *a, const char *peer, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+static void sv_log_eviction(Sv *sv, SvAddr *a, const char *peer, const char *fmt, ...)
+{
+    sv->evicted++;
+    va_list ap;
+    va_start(ap, fmt);
+    sv_log_meteredv(sv, &a->eviction_logged, peer, fmt, ap);
     va_end(ap);
 }
 
@@ -377,6 +402,15 @@ static void sv_slot_clear(SvPeer *p)
     p->sv = sv;
 }
 
+/* Drops a connection at once, unannounced and unlogged: out of its match or
+ * queue, its ENet peer reset, the slot free on return. */
+static void sv_drop_now(Sv *sv, SvPeer *p)
+{
+    sv_match_gone(sv, p);
+    enet_peer_disconnect_now(p->peer, 0);
+    sv_slot_clear(p);
+}
+
 /* Drops a connection. With a code the peer is told why (an error with request
  * id 0) and ENet closes it once that has been acknowledged: the slot is free
  * at the disconnect event, and nothing the peer sends meanwhile is read.
@@ -400,12 +434,11 @@ static void sv_drop(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
      * not hide why it was dropped. */
     sv_log_addr(sv, NULL, p->addr, "dropped%s%s%s: %s%s", p->player ? " (\"" : "",
                 p->player ? p->name : "", p->player ? "\")" : "", why, ignored);
-    sv_match_gone(sv, p);
     if (!code) {
-        enet_peer_disconnect_now(p->peer, 0);
-        sv_slot_clear(p);
+        sv_drop_now(sv, p);
         return;
     }
+    sv_match_gone(sv, p);
     ProtoMsg m;
     memset(&m, 0, sizeof m);
     m.type = PROTO_ERROR;
@@ -561,8 +594,36 @@ static int sv_reachable(const ENetAddress *addr)
            (ip >> 28) != 0xF;
 }
 
+/* Makes room at an address that holds per_address connections for a newcomer
+ * from it (a household, a LAN party behind one router): the address's
+ * oldest handshake or connection that has not logged in (and has no login
+ * under way) goes, at once. ep is it. */
+static void sv_evict_own(Sv *sv, SvAddr *a, ENetPeer *ep, double now)
+{
+    SvPeer *p = ep->data;
+    char ip[32] = "?";
+    enet_address_get_host_ip(&ep->address, ip, sizeof ip);
+    if (sv_is_handshake(ep)) {
+        sv_log_eviction(sv, a, ip,
+                        "evicted a handshake from port %u for a newcomer from the same address "
+                        "(it holds per_address %d connections; those not logged in make room)",
+                        ep->address.port, sv->limits.per_address);
+        enet_peer_reset(ep);
+        p->tracked = 0;
+        return;
+    }
+    sv_log_eviction(sv, a, p->addr,
+                    "evicted for a newcomer from the same address: connected %.1f s ago, %s (it "
+                    "holds per_address %d connections; those not logged in make room)",
+                    now - p->connected_at, p->hello ? "not logged in" : "no hello yet",
+                    sv->limits.per_address);
+    sv_drop_now(sv, p);
+}
+
 /* Decides a connect from addr (ENet's connect id cid): 1 lets ENet take it, 0
- * drops it unanswered. Makes room when every slot is taken. */
+ * drops it unanswered. Makes room at an address at its per_address (its
+ * oldest connection that has not logged in goes), and when every slot is
+ * taken. */
 static int sv_door(Sv *sv, const ENetAddress *addr, enet_uint32 cid)
 {
     ENetHost *host = sv->host;
@@ -576,9 +637,9 @@ static int sv_door(Sv *sv, const ENetAddress *addr, enet_uint32 cid)
         return 0;
     }
     int same = 0;
-    ENetPeer *free_slot = NULL, *handshake = NULL;
+    ENetPeer *free_slot = NULL, *handshake = NULL, *own = NULL;
     SvPeer *guest = NULL;
-    double handshake_at = 0.0;
+    double handshake_at = 0.0, own_at = 0.0;
     for (ENetPeer *ep = host->peers; ep < host->peers + host->peerCount; ep++) {
         SvPeer *p = ep->data;
         if (ep->state == ENET_PEER_STATE_DISCONNECTED) {
@@ -586,26 +647,42 @@ static int sv_door(Sv *sv, const ENetAddress *addr, enet_uint32 cid)
                 free_slot = ep;
             continue;
         }
-        if (ep->address.host == addr->host) {
+        int ours = ep->address.host == addr->host;
+        if (ours) {
             if (ep->address.port == addr->port && ep->connectID == cid)
                 return 1; /* a repeat of a connect ENet has; it ignores it */
             same++;
         }
+        /* Not logged in, and no login under way: what may make room. */
+        double at = -1.0;
         if (sv_is_handshake(ep)) {
-            double at = p->tracked && p->connect_id == ep->connectID ? p->seen_at : now;
+            at = p->tracked && p->connect_id == ep->connectID ? p->seen_at : now;
             if (!handshake || at < handshake_at) {
                 handshake = ep;
                 handshake_at = at;
             }
-        } else if (p->peer == ep && ep->state == ENET_PEER_STATE_CONNECTED && !p->player &&
-                   (!guest || p->connected_at < guest->connected_at)) {
-            guest = p;
+        } else if (p->peer == ep && !p->player) {
+            if (ep->state == ENET_PEER_STATE_CONNECTED &&
+                (!guest || p->connected_at < guest->connected_at))
+                guest = p;
+            if (!p->auth_pending)
+                at = p->connected_at;
+        }
+        if (ours && at >= 0.0 && (!own || at < own_at)) {
+            own = ep;
+            own_at = at;
         }
     }
     if (same >= sv->limits.per_address) {
-        sv_log_refusal(sv, a, ip, "refused a connect: %d connections from this address already",
-                       same);
-        return 0;
+        if (!own) {
+            sv_log_refusal(sv, a, ip,
+                           "refused a connect: %d connections from this address already, every "
+                           "one logged in or logging in",
+                           same);
+            return 0;
+        }
+        sv_evict_own(sv, a, own, now);
+        return 1; /* its slot is free now */
     }
     if (free_slot)
         return 1;

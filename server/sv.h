@@ -24,10 +24,13 @@
  * - A network error (a datagram over ENet's 4096-byte MTU, a send that fails)
  *   is logged and the frame goes on; datagrams from port 0 or from addresses
  *   no reply can reach are dropped unread by sv's ENet intercept.
- * - The intercept is also the door: a connect from an address that already
- *   holds per_address connections, or is banned, is dropped before ENet spends
- *   a slot on it; when every slot is taken, the oldest handshake, else the
- *   oldest connection that has not logged in, makes room for the newcomer.
+ * - The intercept is also the door: a connect from a banned address is
+ *   dropped before ENet spends a slot on it. At an address that already
+ *   holds per_address connections (a household behind one router), the
+ *   address's oldest handshake or connection that has not logged in (nor has
+ *   a login under way) makes room for the newcomer; when all of them are
+ *   logged in, the connect is dropped. When every slot is taken, the oldest
+ *   handshake, else the oldest connection that has not logged in, makes room.
  * - Deadlines: the ENet handshake (handshake_ms), hello (hello_ms after the
  *   connect) and register or login (login_ms after the hello).
  * - Every connection has a token bucket (cfg.rate requests per second, bursts

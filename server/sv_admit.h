@@ -68,6 +68,7 @@ typedef struct SvAddr {
     long log_lost; /* lines suppressed since the last summary */
     double banned_until;
     double refusal_logged; /* when a refused connect of its was last logged */
+    double eviction_logged; /* when a connection of its evicted for a newcomer of its was */
 } SvAddr;
 
 #define SV_ADDR_SLOTS 1024 /* a power of two */

@@ -4,7 +4,9 @@
  * Each case starts its own fightd (its own knobs, a fresh database, a fresh
  * log) and registers the good client first. The attacks: datagrams over
  * ENet's MTU, a connect from source port 0 (raw socket), 128 connections that
- * never say hello (from one address, then from eight), 200 connects that
+ * never say hello (from one address, then from eight), a household (16
+ * silent connections and a good client from one address; 16 logged-in ones
+ * and a 17th), 200 connects that
  * vanish (from one address, then from 200), a request flood, a reader that
  * never reads, a registration flood, one connection registering again and
  * again, log injection, and the hello and login deadlines. "One host" is an
@@ -250,7 +252,13 @@ static void test_idle_connections(void **state)
     static const char *const knobs[] = {"--limit", "hello_ms=1500", NULL};
     start(&h, "idle", knobs);
     good_round(&h, "starting");
-    /* One host asks for 128 connections and never says hello. */
+    /* One host asks for 128 connections and never says hello: past its 16th
+     * (per_address), each newcomer evicts the host's own oldest connection
+     * or handshake that has not logged in, so it churns through its own
+     * slots and never holds more than 16. (A handshake evicted after the
+     * server's verify went out is reset without a word, as at a full
+     * server: this host counts it connected until its own timeout.) The
+     * evictions are logged as refusals are, a line per address every 5 s. */
     ENetHost *idle = flood_host("127.0.0.2", 128);
     assert_non_null(idle);
     FloodCount c = {0, 0, 0};
@@ -258,14 +266,15 @@ static void test_idle_connections(void **state)
     for (double t0 = flood_ms(); c.connected < 16 && flood_ms() - t0 < 5000;)
         flood_service(idle, 20, &c);
     flood_service(idle, 300, &c);
-    assert_int_equal(c.connected, 16); /* per_address */
-    good_round(&h, "one host holding 16 idle connections and asking for 112 more");
-    /* The hello deadline frees them (and more of the 112 get in, for a while). */
+    assert_true(c.connected >= 16);
+    good_round(&h, "one host churning through 16 idle connections and asking for 112 more");
+    assert_true(log_within(&h, "for a newcomer from the same address", 3000));
+    /* The hello deadline frees what is left of them. */
     for (double t0 = flood_ms(); c.disconnected < 16 && flood_ms() - t0 < 6000;)
         flood_service(idle, 20, &c);
     assert_true(c.disconnected >= 16);
-    assert_true(harness_log_has(&h, "no hello within 1500 ms of connecting"));
-    assert_true(harness_log_has(&h, "refused a connect: 16 connections from this address"));
+    assert_true(log_within(&h, "no hello within 1500 ms of connecting", 6000));
+    assert_true(test_count_lines(h.log, "for a newcomer from the same address") <= 3);
     enet_host_destroy(idle);
     stop(&h);
 
@@ -291,6 +300,65 @@ static void test_idle_connections(void **state)
     assert_true(harness_log_has(&h, "makes room for a newcomer"));
     for (int i = 0; i < 8; i++)
         enet_host_destroy(hosts[i]);
+    stop(&h);
+}
+
+/* A household behind one address: 16 silent connections from the good
+ * client's own address, then the good client: it gets in, logs in and lists
+ * at once (the hello deadline is a minute away), and the oldest silent one,
+ * which had not logged in, made room for it. */
+static void test_household(void **state)
+{
+    (void)state;
+    Harness h;
+    static const char *const patient[] = {"--limit", "hello_ms=60000", NULL};
+    start(&h, "household", patient);
+    good_round(&h, "starting");
+    ENetHost *silent = flood_host("127.0.0.1", 16);
+    assert_non_null(silent);
+    FloodCount c = {0, 0, 0};
+    assert_int_equal(flood_connect(silent, h.port, 16), 16);
+    for (double t0 = flood_ms(); c.connected < 16 && flood_ms() - t0 < 5000;)
+        flood_service(silent, 20, &c);
+    assert_int_equal(c.connected, 16);
+    good_round(&h, "16 silent connections from its own address");
+    for (double t0 = flood_ms(); c.disconnected < 1 && flood_ms() - t0 < 3000;)
+        flood_service(silent, 20, &c);
+    flood_service(silent, 200, &c);
+    assert_int_equal(c.disconnected, 1); /* one connect, one eviction */
+    assert_true(harness_log_has(&h, "evicted for a newcomer from the same address"));
+    assert_true(harness_log_has(&h, "no hello yet"));
+    enet_host_destroy(silent);
+    stop(&h);
+}
+
+/* The same address holding 16 logged-in connections: a 17th is refused, as
+ * before (a login is never evicted for a newcomer), and none of the 16 goes. */
+static void test_household_logged_in(void **state)
+{
+    (void)state;
+    Harness h;
+    start(&h, "household16", NULL);
+    good_round(&h, "starting");
+    static ClNet in[16];
+    Err e;
+    for (int i = 0; i < 16; i++)
+        if (cl_connect(&in[i], h.server, "test_flood", 0, &e) ||
+            cl_account(&in[i], GOOD_NAME, NULL, &e))
+            fail_msg("connection %d of 16 from one address: %s", i + 1, e.msg);
+    static ClNet extra;
+    assert_int_not_equal(cl_connect(&extra, h.server, "test_flood", 1500, &e), 0);
+    cl_close(&extra);
+    assert_true(harness_log_has(&h, "refused a connect: 16 connections from this address "
+                                    "already, every one logged in or logging in"));
+    ProtoAttackListOk page;
+    for (int i = 0; i < 16; i++)
+        if (cl_attack_list(&in[i], PROTO_LIST_MINE, 0, 10, &page, &e))
+            fail_msg("logged-in connection %d of 16 after the refused 17th: %s", i + 1, e.msg);
+    assert_int_equal(test_count_lines(h.log, "evicted"), 0);
+    assert_int_equal(test_count_lines(h.log, "dropped"), 0);
+    for (int i = 0; i < 16; i++)
+        cl_close(&in[i]);
     stop(&h);
 }
 
@@ -621,6 +689,8 @@ int main(void)
         cmocka_unit_test_teardown(test_oversized_datagrams, teardown),
         cmocka_unit_test_teardown(test_port_zero, teardown),
         cmocka_unit_test_teardown(test_idle_connections, teardown),
+        cmocka_unit_test_teardown(test_household, teardown),
+        cmocka_unit_test_teardown(test_household_logged_in, teardown),
         cmocka_unit_test_teardown(test_vanishing_connects, teardown),
         cmocka_unit_test_teardown(test_request_flood, teardown),
         cmocka_unit_test_teardown(test_slow_reader, teardown),
