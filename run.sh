@@ -20,7 +20,7 @@ LOGS=$ROOT/build/logs
 
 PACKAGES="build-essential cmake pkg-config git clang libclang-rt-14-dev
 libcjson-dev libglfw3-dev libenet-dev libsqlite3-dev libepoxy-dev libstb-dev
-libsodium-dev libcmocka-dev libcglm-dev libassimp-dev assimp-testmodels
+libsodium-dev libicu-dev libcmocka-dev libcglm-dev libassimp-dev assimp-testmodels
 libgl1-mesa-dri xvfb xauth sqlite3 libimgui-dev fonts-dejavu-core"
 # The test command's alone: the golden hashes checked on another CPU
 # (tests/cross/: aarch64 through a cross compiler and qemu-user).
