@@ -5,7 +5,10 @@
 #include "db.h"
 
 #include "mem.h"
+#include "replay.h"
 #include "rig.h"
+#include "stock.h"
+#include "sv_name.h"
 #include "text.h"
 
 #include <errno.h>
@@ -31,6 +34,8 @@ typedef enum DbStmt {
     S_REQ_ROLLBACK_TO,
     S_PLAYER_INSERT,
     S_PLAYER_BY_NAME,
+    S_PLAYER_BY_KEY,
+    S_PLAYER_ALL,
     S_WRITE_FIND,
     S_WRITE_INSERT,
     S_WRITE_PRUNE,
@@ -63,7 +68,8 @@ typedef enum DbStmt {
 /* And every match-reading one (db_row_match). */
 #define DB_MATCH_COLUMNS                                                                           \
     "id, player_a, player_b, name_a, name_b, live, winner, outcome, reason, rounds_a, rounds_b,"   \
-    " started_at, ended_at, ticks, worst_late_us, sim_version, final_hash, length(replay)"
+    " started_at, ended_at, ticks, worst_late_us, sim_version, final_hash, length(replay),"      \
+    " uses_private"
 
 static const char *const db_sql[S_COUNT] = {
     [S_SAVEPOINT] = "SAVEPOINT w",
@@ -75,8 +81,13 @@ static const char *const db_sql[S_COUNT] = {
     [S_REQ_SAVEPOINT] = "SAVEPOINT request",
     [S_REQ_RELEASE] = "RELEASE request",
     [S_REQ_ROLLBACK_TO] = "ROLLBACK TO request",
-    [S_PLAYER_INSERT] = "INSERT INTO players (name, public_key, created_at) VALUES (?1, ?2, ?3)",
+    [S_PLAYER_INSERT] = "INSERT INTO players (name, public_key, created_at, name_key, shape_key)"
+                        " VALUES (?1, ?2, ?3, ?4, ?5)",
     [S_PLAYER_BY_NAME] = "SELECT id, public_key FROM players WHERE name = ?1",
+    /* The player of that very name first, when it is one of them. */
+    [S_PLAYER_BY_KEY] = "SELECT id, public_key, name FROM players WHERE name_key = ?1"
+                        " OR shape_key = ?2 ORDER BY name <> ?3 LIMIT 1",
+    [S_PLAYER_ALL] = "SELECT id, name, name_key, shape_key FROM players ORDER BY id",
     [S_WRITE_FIND] = "SELECT request_hash, reply FROM writes WHERE player = ?1 AND write_id = ?2",
     [S_WRITE_INSERT] =
         "INSERT INTO writes (player, write_id, request_hash, reply) VALUES (?1, ?2, ?3, ?4)",
@@ -111,18 +122,22 @@ static const char *const db_sql[S_COUNT] = {
     [S_MATCH_PUT] =
         "INSERT INTO matches (id, player_a, player_b, name_a, name_b, live, winner, outcome,"
         " reason, rounds_a, rounds_b, started_at, ended_at, ticks, worst_late_us, sim_version,"
-        " final_hash, replay) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14,"
-        " ?15, ?16, ?17, ?18) ON CONFLICT (id) DO UPDATE SET player_a = excluded.player_a,"
+        " final_hash, replay, uses_private) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11,"
+        " ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19) ON CONFLICT (id) DO UPDATE SET"
+        " player_a = excluded.player_a,"
         " player_b = excluded.player_b, name_a = excluded.name_a, name_b = excluded.name_b,"
         " live = excluded.live, winner = excluded.winner, outcome = excluded.outcome,"
         " reason = excluded.reason, rounds_a = excluded.rounds_a, rounds_b = excluded.rounds_b,"
         " started_at = excluded.started_at, ended_at = excluded.ended_at, ticks = excluded.ticks,"
         " worst_late_us = excluded.worst_late_us, sim_version = excluded.sim_version,"
-        " final_hash = excluded.final_hash, replay = excluded.replay",
+        " final_hash = excluded.final_hash, replay = excluded.replay,"
+        " uses_private = excluded.uses_private",
     [S_MATCH_GET] = "SELECT " DB_MATCH_COLUMNS " FROM matches WHERE id = ?1",
-    [S_MATCH_REPLAY] = "SELECT live, length(replay), substr(replay, ?2, ?3) FROM matches"
-                       " WHERE id = ?1",
+    [S_MATCH_REPLAY] = "SELECT live, length(replay), substr(replay, ?2, ?3), uses_private,"
+                       " player_a, player_b FROM matches WHERE id = ?1",
+    /* db_match_visible's rule, in SQL: a private match is its players' alone. */
     [S_MATCH_LIST_ALL] = "SELECT " DB_MATCH_COLUMNS " FROM matches WHERE live = 0 AND id < ?1"
+                         " AND (uses_private = 0 OR player_a = ?2 OR player_b = ?2)"
                          " ORDER BY id DESC",
     [S_MATCH_LIST_MINE] = "SELECT " DB_MATCH_COLUMNS " FROM matches WHERE live = 0 AND id < ?1"
                           " AND (player_a = ?2 OR player_b = ?2) ORDER BY id DESC",
@@ -132,6 +147,8 @@ static const char *const db_sql[S_COUNT] = {
 
 struct Db {
     sqlite3 *sql;
+    SvNames *names;  /* the name rules and keys (ICU) */
+    SvNameKeys keys; /* the keys of the name at hand (large for a stack) */
     sqlite3_stmt *stmt[S_COUNT]; /* NULL when the schema is not current (read-only check) */
     char path[512];
     int version;
@@ -426,55 +443,369 @@ static int db_migrate_to_4(Db *db, Err *e)
     return db_exec(db, db_schema_v4, e, "schema 4");
 }
 
+/* Version 5: a match that uses a private attack (in either fighter's loadout,
+ * as copied into the match) is its players' alone, so each row says whether
+ * it does; fightd sets it when the match begins. What an older row used is
+ * read from its replay, which holds both loadouts as played: the match is
+ * public only when every attack of it is, byte for byte, a shared attack of
+ * that fighter's player now, or, for a fighter with no player (a server bot),
+ * a stock attack. Anything else (an attack private now, edited or deleted
+ * since, a replay that does not decode) stays private: what cannot be shown
+ * to be public is hidden. */
+static const char db_schema_v5[] =
+    "ALTER TABLE matches ADD COLUMN uses_private INTEGER NOT NULL DEFAULT 1"
+    " CHECK (uses_private IN (0, 1));"
+    "CREATE TEMP TABLE public_matches (id INTEGER PRIMARY KEY);";
+
+static const char db_schema_v5_finish[] =
+    "UPDATE matches SET uses_private = 0 WHERE id IN (SELECT id FROM temp.public_matches);"
+    "DROP TABLE temp.public_matches;";
+
+/* The 72 bytes of an attack's poses, as the attacks table keeps them. */
+static void db_poses(const Attack *a, uint8_t poses[PROTO_POSE_BYTES])
+{
+    proto_pose_pack(&a->start, &a->end, poses);
+}
+
+/* Is a, as a replay holds it, one anybody may see: a shared attack of player
+ * (shared: the statement looking for one), or with no player a stock one? */
+static int db_attack_public(sqlite3_stmt *shared, const Loadout *stock, int has_player,
+                            int64_t player, const Attack *a)
+{
+    uint8_t poses[PROTO_POSE_BYTES], other[PROTO_POSE_BYTES];
+    db_poses(a, poses);
+    if (!has_player) {
+        for (int i = 0; i < stock->count; i++) {
+            db_poses(&stock->attack[i], other);
+            if (strcmp(stock->attack[i].name, a->name) == 0 &&
+                stock->attack[i].interp == a->interp && memcmp(poses, other, sizeof poses) == 0)
+                return 1;
+        }
+        return 0;
+    }
+    sqlite3_reset(shared);
+    sqlite3_bind_int64(shared, 1, player);
+    sqlite3_bind_text(shared, 2, a->name, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_int(shared, 3, (int)a->interp);
+    sqlite3_bind_blob(shared, 4, poses, sizeof poses, SQLITE_TRANSIENT);
+    return sqlite3_step(shared) == SQLITE_ROW;
+}
+
+static int db_migrate_to_5(Db *db, Err *e)
+{
+    int rc = db_exec(db, db_schema_v5, e, "schema 5");
+    if (rc)
+        return rc;
+    Replay *r = mem_alloc(sizeof *r);
+    Loadout stock;
+    Err ignored;
+    if (!r)
+        return err_set(e, ERR_NOMEM, "%s: migration to schema 5: out of memory", db->path);
+    if (stock_loadout(&db->rig, &stock, &ignored))
+        stock.count = 0; /* then no bot's match is shown to be public */
+    sqlite3_stmt *rd = NULL, *shared = NULL, *mark = NULL;
+    if (sqlite3_prepare_v2(db->sql, "SELECT id, player_a, player_b, replay FROM matches", -1, &rd,
+                           NULL) != SQLITE_OK ||
+        sqlite3_prepare_v2(db->sql,
+                           "SELECT 1 FROM attacks WHERE owner = ?1 AND shared = 1 AND name = ?2"
+                           " AND interp = ?3 AND poses = ?4 LIMIT 1",
+                           -1, &shared, NULL) != SQLITE_OK ||
+        sqlite3_prepare_v2(db->sql, "INSERT INTO temp.public_matches (id) VALUES (?1)", -1, &mark,
+                           NULL) != SQLITE_OK) {
+        rc = db_fail(db, e, "migration to 5");
+        goto done;
+    }
+    int step;
+    while ((step = sqlite3_step(rd)) == SQLITE_ROW) {
+        const uint8_t *blob = sqlite3_column_blob(rd, 3);
+        size_t len = (size_t)sqlite3_column_bytes(rd, 3);
+        if (!blob || replay_decode(blob, len, r, &ignored))
+            continue; /* private */
+        int open = 1;
+        for (int f = 0; f < MATCH_FIGHTERS && open; f++) {
+            int has_player = sqlite3_column_type(rd, 1 + f) != SQLITE_NULL;
+            int64_t player = sqlite3_column_int64(rd, 1 + f);
+            for (int i = 0; i < r->loadout[f].count && open; i++)
+                open = db_attack_public(shared, &stock, has_player, player,
+                                        &r->loadout[f].attack[i]);
+        }
+        if (!open)
+            continue;
+        sqlite3_reset(mark);
+        sqlite3_bind_int64(mark, 1, sqlite3_column_int64(rd, 0));
+        if (sqlite3_step(mark) != SQLITE_DONE) {
+            rc = db_fail(db, e, "migration to 5: marking a public match");
+            goto done;
+        }
+    }
+    if (step != SQLITE_DONE)
+        rc = db_fail(db, e, "migration to 5: reading matches");
+done:
+    sqlite3_finalize(rd);
+    sqlite3_finalize(shared);
+    sqlite3_finalize(mark);
+    mem_free(r);
+    return rc ? rc : db_exec(db, db_schema_v5_finish, e, "schema 5");
+}
+
+/* ---- name keys ---- */
+
+/* A stored player's name keys. A name that has none (not UTF-8: a row made
+ * by hand) is its own key, after a byte no key starts with: unique as names
+ * are, and like no other. */
+static void db_stored_name_keys(Db *db, const char *name, SvNameKeys *k)
+{
+    if (sv_name_keys(db->names, name, k, NULL)) {
+        snprintf(k->fold, sizeof k->fold, "\x01%s", name);
+        snprintf(k->shape, sizeof k->shape, "\x01%s", name);
+    }
+}
+
+/* Makes every player's name keys into temp.name_keys (id, name, name_key
+ * and shape_key, each unique). Two players whose names share a key: ERR_STATE
+ * naming the first such pair (escaped, with their ids), how many more there
+ * are, and how to rename one. */
+static int db_name_keys(Db *db, Err *e)
+{
+    int rc = db_exec(db,
+                     "DROP TABLE IF EXISTS temp.name_keys;"
+                     "CREATE TEMP TABLE name_keys (id INTEGER PRIMARY KEY, name TEXT NOT NULL,"
+                     " name_key TEXT NOT NULL UNIQUE, shape_key TEXT NOT NULL UNIQUE)",
+                     e, "name keys");
+    if (rc)
+        return rc;
+    sqlite3_stmt *rd = NULL, *wr = NULL, *other = NULL;
+    if (sqlite3_prepare_v2(db->sql, "SELECT id, name FROM players ORDER BY id", -1, &rd, NULL) !=
+            SQLITE_OK ||
+        sqlite3_prepare_v2(db->sql,
+                           "INSERT INTO temp.name_keys (id, name, name_key, shape_key)"
+                           " VALUES (?1, ?2, ?3, ?4)",
+                           -1, &wr, NULL) != SQLITE_OK ||
+        sqlite3_prepare_v2(db->sql,
+                           "SELECT id, name FROM temp.name_keys WHERE name_key = ?1"
+                           " OR shape_key = ?2",
+                           -1, &other, NULL) != SQLITE_OK) {
+        rc = db_fail(db, e, "making name keys");
+        goto done;
+    }
+    int step, pairs = 0;
+    int64_t renamed = 0; /* the second of the first pair */
+    char first[ERR_MSG_MAX] = "";
+    while ((step = sqlite3_step(rd)) == SQLITE_ROW) {
+        int64_t id = sqlite3_column_int64(rd, 0);
+        const char *name = (const char *)sqlite3_column_text(rd, 1);
+        if (!name)
+            name = "";
+        db_stored_name_keys(db, name, &db->keys);
+        sqlite3_reset(wr);
+        sqlite3_bind_int64(wr, 1, id);
+        sqlite3_bind_text(wr, 2, name, -1, SQLITE_TRANSIENT);
+        sqlite3_bind_text(wr, 3, db->keys.fold, -1, SQLITE_STATIC);
+        sqlite3_bind_text(wr, 4, db->keys.shape, -1, SQLITE_STATIC);
+        int put = sqlite3_step(wr);
+        if (put == SQLITE_DONE)
+            continue;
+        if ((put & 0xFF) != SQLITE_CONSTRAINT) {
+            rc = db_fail(db, e, "making name keys");
+            goto done;
+        }
+        if (pairs++)
+            continue;
+        sqlite3_reset(other);
+        sqlite3_bind_text(other, 1, db->keys.fold, -1, SQLITE_STATIC);
+        sqlite3_bind_text(other, 2, db->keys.shape, -1, SQLITE_STATIC);
+        if (sqlite3_step(other) != SQLITE_ROW) {
+            rc = db_fail(db, e, "making name keys");
+            goto done;
+        }
+        char a[SV_NAME_QUOTED_MAX], b[SV_NAME_QUOTED_MAX];
+        const char *was = (const char *)sqlite3_column_text(other, 1);
+        snprintf(first, sizeof first,
+                 "the players %s (id %lld) and %s (id %lld) have names that look alike",
+                 sv_name_quote(was ? was : "", a, sizeof a),
+                 (long long)sqlite3_column_int64(other, 0), sv_name_quote(name, b, sizeof b),
+                 (long long)id);
+        renamed = id;
+    }
+    if (step != SQLITE_DONE) {
+        rc = db_fail(db, e, "making name keys");
+        goto done;
+    }
+    if (pairs) {
+        char more[64] = "";
+        if (pairs > 1)
+            snprintf(more, sizeof more, " (and %d more such pair%s)", pairs - 1,
+                     pairs == 2 ? "" : "s");
+        rc = err_set(e, ERR_STATE,
+                     "%s: %s%s; names must read apart now (%s, Unicode TR39), so fightd does not "
+                     "serve this file until one is renamed; nothing was changed. Rename one, e.g. "
+                     "sqlite3 '%s' \"UPDATE players SET name = 'a new name' WHERE id = %lld\", and "
+                     "start fightd again",
+                     db->path, first, more, sv_names_version(db->names), db->path,
+                     (long long)renamed);
+    }
+done:
+    sqlite3_finalize(rd);
+    sqlite3_finalize(wr);
+    sqlite3_finalize(other);
+    return rc;
+}
+
+/* Records which ICU made the name keys. */
+static int db_name_keys_made(Db *db, Err *e)
+{
+    sqlite3_stmt *st = NULL;
+    int rc = ERR_OK;
+    if (sqlite3_prepare_v2(db->sql,
+                           "INSERT OR REPLACE INTO meta (name, value) VALUES ('name_keys', ?1)",
+                           -1, &st, NULL) != SQLITE_OK)
+        return db_fail(db, e, "recording the name keys' ICU");
+    sqlite3_bind_text(st, 1, sv_names_version(db->names), -1, SQLITE_TRANSIENT);
+    if (sqlite3_step(st) != SQLITE_DONE)
+        rc = db_fail(db, e, "recording the name keys' ICU");
+    sqlite3_finalize(st);
+    return rc;
+}
+
+/* Version 6: each player's name keys (sv_name.h: fold and shape), each
+ * unique, so that names that look alike are one name; the keys of the
+ * players already there are made here, and two that collide stop the
+ * migration (db_name_keys). meta records which ICU made the keys. */
+static const char db_schema_v6[] =
+    "CREATE TABLE players_v6 (id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE,"
+    " created_at INTEGER NOT NULL DEFAULT 0,"
+    " public_key BLOB CHECK (public_key IS NULL OR length(public_key) = 32),"
+    " name_key TEXT NOT NULL UNIQUE, shape_key TEXT NOT NULL UNIQUE);"
+    "CREATE TABLE meta (name TEXT PRIMARY KEY, value TEXT NOT NULL);";
+
+static const char db_schema_v6_finish[] =
+    "INSERT INTO players_v6 (id, name, created_at, public_key, name_key, shape_key)"
+    " SELECT p.id, p.name, p.created_at, p.public_key, k.name_key, k.shape_key FROM players p"
+    " JOIN temp.name_keys k ON k.id = p.id;"
+    "DROP TABLE players;"
+    "ALTER TABLE players_v6 RENAME TO players;"
+    "DROP TABLE temp.name_keys;";
+
+static int db_migrate_to_6(Db *db, Err *e)
+{
+    int rc = db_exec(db, db_schema_v6, e, "schema 6");
+    if (!rc)
+        rc = db_name_keys(db, e);
+    if (!rc)
+        rc = db_exec(db, db_schema_v6_finish, e, "schema 6");
+    if (!rc)
+        rc = db_name_keys_made(db, e);
+    return rc;
+}
+
+/* On a writable open of a current file: when another ICU made the name keys
+ * (or none is recorded), makes them again, in one transaction; a collision
+ * refuses the open as the migration does, and changes nothing. */
+/* Which ICU made the name keys, into was ("" when none is recorded). */
+static int db_name_keys_by(Db *db, char *was, size_t cap, Err *e)
+{
+    sqlite3_stmt *st = NULL;
+    was[0] = '\0';
+    if (sqlite3_prepare_v2(db->sql, "SELECT value FROM meta WHERE name = 'name_keys'", -1, &st,
+                           NULL) != SQLITE_OK)
+        return db_fail(db, e, "reading which ICU made the name keys");
+    if (sqlite3_step(st) == SQLITE_ROW && sqlite3_column_text(st, 0))
+        snprintf(was, cap, "%s", (const char *)sqlite3_column_text(st, 0));
+    sqlite3_finalize(st);
+    return ERR_OK;
+}
+
+static int db_rekey(Db *db, Err *e)
+{
+    char was[64];
+    int rc = db_name_keys_by(db, was, sizeof was, e);
+    if (rc || strcmp(was, sv_names_version(db->names)) == 0)
+        return rc;
+    rc = db_exec(db, "BEGIN IMMEDIATE", e, "begin");
+    if (rc)
+        return rc;
+    rc = db_name_keys(db, e);
+    /* Every key out of the way first (no key starts with byte 2), so that no
+     * row meets another's old key on the way. */
+    if (!rc)
+        rc = db_exec(db,
+                     "UPDATE players SET name_key = char(2) || id, shape_key = char(2) || id;"
+                     "UPDATE players SET"
+                     " name_key = (SELECT name_key FROM temp.name_keys k WHERE k.id = players.id),"
+                     " shape_key = (SELECT shape_key FROM temp.name_keys k"
+                     " WHERE k.id = players.id);"
+                     "DROP TABLE temp.name_keys;",
+                     e, "making the name keys again");
+    if (!rc)
+        rc = db_name_keys_made(db, e);
+    if (!rc)
+        rc = db_exec(db, "COMMIT", e, "commit");
+    if (rc) {
+        db_exec(db, "ROLLBACK", NULL, "rollback");
+        return rc;
+    }
+    size_t used = strlen(db->notice);
+    snprintf(db->notice + used, sizeof db->notice - used,
+             "%splayer name keys made again with %s (they were made with %s)", used ? "; " : "",
+             sv_names_version(db->names), was[0] ? was : "nothing recorded");
+    return ERR_OK;
+}
+
 typedef struct DbMigration {
     int to;
     int (*run)(Db *db, Err *e);
 } DbMigration;
 
-static const DbMigration db_migrations[] = {
-    {1, db_migrate_to_1}, {2, db_migrate_to_2}, {3, db_migrate_to_3}, {4, db_migrate_to_4}};
+static const DbMigration db_migrations[] = {{1, db_migrate_to_1}, {2, db_migrate_to_2},
+                                            {3, db_migrate_to_3}, {4, db_migrate_to_4},
+                                            {5, db_migrate_to_5}, {6, db_migrate_to_6}};
 
-/* Each step runs in its own transaction with foreign keys off (tables are
- * rebuilt), then foreign_key_check proves the result consistent. */
+/* The steps a file needs run in one transaction with foreign keys off
+ * (tables are rebuilt), each followed by foreign_key_check to prove the
+ * result consistent: a step that fails (a look-alike pair of players at
+ * schema 6) leaves the file exactly as it was, at its old version. */
 static int db_migrate(Db *db, Err *e)
 {
-    for (size_t i = 0; i < sizeof db_migrations / sizeof db_migrations[0]; i++) {
+    int to = db->version;
+    for (size_t i = 0; i < sizeof db_migrations / sizeof db_migrations[0]; i++)
+        if (db_migrations[i].to > to)
+            to = db_migrations[i].to;
+    if (to == db->version)
+        return ERR_OK;
+    int rc = db_exec(db, "PRAGMA foreign_keys = OFF; BEGIN IMMEDIATE", e, "migration");
+    if (rc)
+        return rc;
+    for (size_t i = 0; !rc && i < sizeof db_migrations / sizeof db_migrations[0]; i++) {
         const DbMigration *m = &db_migrations[i];
         if (db->version >= m->to)
             continue;
-        int rc = db_exec(db, "PRAGMA foreign_keys = OFF; BEGIN IMMEDIATE", e, "migration");
-        if (rc)
-            return rc;
         rc = m->run(db, e);
-        if (!rc) {
-            int bad = 0;
-            sqlite3_stmt *st = NULL;
-            if (sqlite3_prepare_v2(db->sql, "PRAGMA foreign_key_check", -1, &st, NULL) == SQLITE_OK)
-                bad = sqlite3_step(st) == SQLITE_ROW;
-            else
-                rc = db_fail(db, e, "foreign_key_check");
-            sqlite3_finalize(st);
-            if (!rc && bad)
-                rc = err_set(e, ERR_IO, "%s: migration to schema %d leaves dangling references",
-                             db->path, m->to);
-        }
-        if (!rc) {
-            char sql[64];
-            snprintf(sql, sizeof sql, "PRAGMA user_version = %d", m->to);
-            rc = db_exec(db, sql, e, "user_version");
-        }
-        if (!rc)
-            rc = db_exec(db, "COMMIT", e, "migration commit");
-        if (rc) {
-            db_exec(db, "ROLLBACK", NULL, "rollback");
-            db_exec(db, "PRAGMA foreign_keys = ON", NULL, "foreign_keys");
-            return rc;
-        }
-        db->version = m->to;
-        if ((rc = db_exec(db, "PRAGMA foreign_keys = ON", e, "foreign_keys")))
-            return rc;
+        int bad = 0;
+        sqlite3_stmt *st = NULL;
+        if (!rc && sqlite3_prepare_v2(db->sql, "PRAGMA foreign_key_check", -1, &st, NULL) ==
+                       SQLITE_OK)
+            bad = sqlite3_step(st) == SQLITE_ROW;
+        else if (!rc)
+            rc = db_fail(db, e, "foreign_key_check");
+        sqlite3_finalize(st);
+        if (!rc && bad)
+            rc = err_set(e, ERR_IO, "%s: migration to schema %d leaves dangling references",
+                         db->path, m->to);
     }
-    return ERR_OK;
+    if (!rc) {
+        char sql[64];
+        snprintf(sql, sizeof sql, "PRAGMA user_version = %d", to);
+        rc = db_exec(db, sql, e, "user_version");
+    }
+    if (!rc)
+        rc = db_exec(db, "COMMIT", e, "migration commit");
+    if (rc) {
+        db_exec(db, "ROLLBACK", NULL, "rollback");
+        db_exec(db, "PRAGMA foreign_keys = ON", NULL, "foreign_keys");
+        return rc;
+    }
+    db->version = to;
+    return db_exec(db, "PRAGMA foreign_keys = ON", e, "foreign_keys");
 }
 
 /* ---- open and close ---- */
@@ -607,7 +938,7 @@ int db_open(Db **out, const char *path, const DbOptions *opt, Err *e)
     snprintf(db->path, sizeof db->path, "%s", path);
     db->read_only = opt && opt->read_only;
     int rc = rig_load_builtin(&db->rig, e);
-    if (rc || (rc = db_prepare_file(db, path, e)))
+    if (rc || (rc = sv_names_open(&db->names, e)) || (rc = db_prepare_file(db, path, e)))
         goto fail;
     int flags = db->read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
     if (sqlite3_open_v2(path, &db->sql, flags, NULL) != SQLITE_OK) {
@@ -657,7 +988,7 @@ int db_open(Db **out, const char *path, const DbOptions *opt, Err *e)
         if ((rc = db_exec(db, sql, e, "max_page_count")))
             goto fail;
     }
-    if (!db->read_only && (rc = db_migrate(db, e)))
+    if (!db->read_only && ((rc = db_migrate(db, e)) || (rc = db_rekey(db, e))))
         goto fail;
     if (!db->read_only && db->app_id != DB_APPLICATION_ID) {
         char sql[64];
@@ -734,6 +1065,7 @@ void db_close(Db *db)
     if (db->sql)
         db_checkpoint(db, NULL);
     sqlite3_close(db->sql);
+    sv_names_close(db->names);
     mem_free(db);
 }
 
@@ -791,22 +1123,47 @@ int db_in_transaction(Db *db)
 _Static_assert(PROTO_KEY_BYTES == 32, "schema 3 checks public keys of 32 bytes");
 _Static_assert(DB_REQUEST_HASH_BYTES == 16, "schema 3 checks request hashes of 16 bytes");
 
-/* name's row: 1 with its id and key (has_key 0 for a player from before
- * keys), 0 when there is none, or an error. */
-static int db_player_row(Db *db, const char *name, int64_t *id, uint8_t key[PROTO_KEY_BYTES],
-                         int *has_key, Err *e)
+/* A text column of row id (an attack's, a player's: kind) into out[0..cap]. */
+static int db_text_column(sqlite3_stmt *st, int col, char *out, size_t cap, const char *what,
+                          const char *kind, int64_t id, const char *path, Err *e)
 {
-    sqlite3_stmt *st = db_stmt(db, S_PLAYER_BY_NAME);
-    sqlite3_bind_text(st, 1, name, -1, SQLITE_STATIC);
+    const unsigned char *s = sqlite3_column_text(st, col);
+    size_t n = (size_t)sqlite3_column_bytes(st, col);
+    if (sqlite3_column_type(st, col) != SQLITE_TEXT || !s || n > cap || memchr(s, 0, n))
+        return err_set(e, ERR_INVALID, "%s: %s %lld: the %s is not a text of at most %zu bytes",
+                       path, kind, (long long)id, what, cap);
+    memcpy(out, s, n);
+    out[n] = '\0';
+    return ERR_OK;
+}
+
+/* The row of the player named name (keys NULL), or of one whose name looks
+ * like it (a name key in common; the player named name itself first): 1 with
+ * its id, its key (has_key 0 for a player from before keys) and, when found
+ * is not NULL, its name; 0 when there is none, or an error. */
+static int db_player_row(Db *db, const char *name, const SvNameKeys *keys, int64_t *id,
+                         uint8_t key[PROTO_KEY_BYTES], int *has_key, char *found, Err *e)
+{
+    sqlite3_stmt *st = db_stmt(db, keys ? S_PLAYER_BY_KEY : S_PLAYER_BY_NAME);
+    if (keys) {
+        sqlite3_bind_text(st, 1, keys->fold, -1, SQLITE_STATIC);
+        sqlite3_bind_text(st, 2, keys->shape, -1, SQLITE_STATIC);
+        sqlite3_bind_text(st, 3, name, -1, SQLITE_STATIC);
+    } else {
+        sqlite3_bind_text(st, 1, name, -1, SQLITE_STATIC);
+    }
     int step = sqlite3_step(st), rc = 0;
     if (step == SQLITE_ROW) {
         *id = sqlite3_column_int64(st, 0);
         *has_key = sqlite3_column_type(st, 1) != SQLITE_NULL;
         if (*has_key && sqlite3_column_bytes(st, 1) != PROTO_KEY_BYTES)
-            rc = err_set(e, ERR_INVALID, "%s: player \"%s\" has a corrupt public key", db->path,
-                         name);
+            rc = err_set(e, ERR_INVALID, "%s: player %lld has a corrupt public key", db->path,
+                         (long long)*id);
         else if (*has_key)
             memcpy(key, sqlite3_column_blob(st, 1), PROTO_KEY_BYTES);
+        if (!rc && found)
+            rc = db_text_column(st, 2, found, PROTO_MAX_NAME, "name", "player", *id, db->path,
+                                e);
         if (!rc)
             rc = 1;
     } else if (step != SQLITE_DONE) {
@@ -816,18 +1173,32 @@ static int db_player_row(Db *db, const char *name, int64_t *id, uint8_t key[PROT
     return rc;
 }
 
+int db_player_name_check(Db *db, const char *name, Err *e)
+{
+    int rc = text_check_name(name, PROTO_MAX_NAME, "player name", e);
+    return rc ? rc : sv_name_check(db->names, name, "player name", e);
+}
+
 int db_player_register(Db *db, const char *name, const uint8_t key[PROTO_KEY_BYTES], int64_t *id,
                        int *created, Err *e)
 {
     *created = 0;
-    int rc = text_check_name(name, PROTO_MAX_NAME, "player name", e);
-    if (rc || (rc = db_write_begin(db, e)))
+    SvNameKeys *keys = &db->keys;
+    int rc = db_player_name_check(db, name, e);
+    if (rc || (rc = sv_name_keys(db->names, name, keys, e)) || (rc = db_write_begin(db, e)))
         return rc;
     uint8_t stored[PROTO_KEY_BYTES];
+    char found_name[PROTO_MAX_NAME + 1];
     int has_key = 0;
-    int found = db_player_row(db, name, id, stored, &has_key, e);
+    int found = db_player_row(db, name, keys, id, stored, &has_key, found_name, e);
     if (found < 0) {
         rc = found;
+    } else if (found && strcmp(found_name, name) != 0) {
+        /* Player names are public (lists show them), so naming the other
+         * one leaks nothing; both quoted so that they read apart. */
+        char a[SV_NAME_QUOTED_MAX], b[SV_NAME_QUOTED_MAX];
+        rc = err_set(e, ERR_STATE, "the player name %s looks like %s, a player's name already",
+                     sv_name_quote(name, a, sizeof a), sv_name_quote(found_name, b, sizeof b));
     } else if (found && !has_key) {
         rc = err_set(e, ERR_STATE,
                      "the player name \"%s\" is taken: it belongs to a player from before keys "
@@ -843,6 +1214,8 @@ int db_player_register(Db *db, const char *name, const uint8_t key[PROTO_KEY_BYT
         sqlite3_bind_text(st, 1, name, -1, SQLITE_STATIC);
         sqlite3_bind_blob(st, 2, key, PROTO_KEY_BYTES, SQLITE_STATIC);
         sqlite3_bind_int64(st, 3, (sqlite3_int64)time(NULL));
+        sqlite3_bind_text(st, 4, keys->fold, -1, SQLITE_STATIC);
+        sqlite3_bind_text(st, 5, keys->shape, -1, SQLITE_STATIC);
         if (sqlite3_step(st) == SQLITE_DONE) {
             *id = sqlite3_last_insert_rowid(db->sql);
             *created = 1;
@@ -863,7 +1236,7 @@ int db_player_key(Db *db, const char *name, uint8_t key[PROTO_KEY_BYTES], int64_
     if (rc)
         return rc;
     int has_key = 0;
-    int found = db_player_row(db, name, id, key, &has_key, e);
+    int found = db_player_row(db, name, NULL, id, key, &has_key, NULL, e);
     if (found < 0)
         return found;
     if (!found)
@@ -955,19 +1328,6 @@ int db_request_end(Db *db, int rc, const DbWriteKey *k, const uint8_t *reply, si
 
 /* ---- attacks ---- */
 
-static int db_text_column(sqlite3_stmt *st, int col, char *out, size_t cap, const char *what,
-                          int64_t id, const char *path, Err *e)
-{
-    const unsigned char *s = sqlite3_column_text(st, col);
-    size_t n = (size_t)sqlite3_column_bytes(st, col);
-    if (sqlite3_column_type(st, col) != SQLITE_TEXT || !s || n > cap || memchr(s, 0, n))
-        return err_set(e, ERR_INVALID, "%s: attack %lld: the %s is not a text of at most %zu bytes",
-                       path, (long long)id, what, cap);
-    memcpy(out, s, n);
-    out[n] = '\0';
-    return ERR_OK;
-}
-
 /* Reads DB_ATTACK_COLUMNS into out and checks it by the same rules as a save. */
 static int db_row_attack(Db *db, sqlite3_stmt *st, DbAttack *out, Err *e)
 {
@@ -978,10 +1338,10 @@ static int db_row_attack(Db *db, sqlite3_stmt *st, DbAttack *out, Err *e)
     if (sqlite3_column_type(st, 2) == SQLITE_NULL)
         return err_set(e, ERR_INVALID, "%s: attack %lld: owner %lld does not exist", db->path,
                        (long long)out->id, (long long)out->owner_id);
-    if ((rc = db_text_column(st, 2, out->owner, PROTO_MAX_NAME, "owner's name", out->id, db->path,
-                             e)) ||
-        (rc = db_text_column(st, 4, out->attack.name, ATTACK_NAME_MAX, "name", out->id, db->path,
-                             e)))
+    if ((rc = db_text_column(st, 2, out->owner, PROTO_MAX_NAME, "owner's name", "attack", out->id,
+                             db->path, e)) ||
+        (rc = db_text_column(st, 4, out->attack.name, ATTACK_NAME_MAX, "name", "attack", out->id,
+                             db->path, e)))
         return rc;
     int shared = sqlite3_column_int(st, 3), interp = sqlite3_column_int(st, 5);
     if ((shared != 0 && shared != 1) || (interp != INTERP_SLERP && interp != INTERP_NLERP))
@@ -1283,6 +1643,7 @@ int db_match_put(Db *db, const DbMatch *m, const uint8_t *replay, size_t len, Er
     sqlite3_bind_int(st, 16, m->sim_version);
     sqlite3_bind_int64(st, 17, (sqlite3_int64)m->final_hash); /* the bits, as a signed integer */
     sqlite3_bind_blob(st, 18, replay, (int)len, SQLITE_STATIC);
+    sqlite3_bind_int(st, 19, m->uses_private ? 1 : 0);
     rc = db_run(db, S_MATCH_PUT, e, "storing a match");
     return db_write_end(db, rc, e);
 }
@@ -1310,7 +1671,8 @@ static int db_row_match(Db *db, sqlite3_stmt *st, DbMatch *out, Err *e)
         rb = sqlite3_column_int(st, 10);
     sqlite3_int64 ticks = sqlite3_column_int64(st, 13), late = sqlite3_column_int64(st, 14),
                   bytes = sqlite3_column_int64(st, 17);
-    if ((out->live != 0 && out->live != 1) || winner < -1 || winner > 1 || outcome < 0 ||
+    out->uses_private = sqlite3_column_int(st, 18);
+    if ((out->live != 0 && out->live != 1) || (out->uses_private != 0 && out->uses_private != 1) || winner < -1 || winner > 1 || outcome < 0 ||
         outcome > PROTO_OUTCOME_UNFINISHED || reason < 0 || reason > PROTO_END_NONE || ra < 0 ||
         ra > MATCH_MAX_ROUNDS || rb < 0 || rb > MATCH_MAX_ROUNDS || ticks < 0 ||
         ticks > MATCH_MAX_TICKS || late < 0 || late > UINT32_MAX || bytes < 1 ||
@@ -1353,8 +1715,13 @@ int db_match_get(Db *db, int64_t id, DbMatch *out, Err *e)
     return rc;
 }
 
-int db_match_replay(Db *db, int64_t id, uint32_t offset, uint8_t *out, size_t cap, uint32_t *total,
-                    uint32_t *n, Err *e)
+int db_match_visible(const DbMatch *m, int64_t viewer)
+{
+    return !m->uses_private || (viewer > 0 && (viewer == m->player[0] || viewer == m->player[1]));
+}
+
+int db_match_replay(Db *db, int64_t viewer, int64_t id, uint32_t offset, uint8_t *out, size_t cap,
+                    uint32_t *total, uint32_t *n, Err *e)
 {
     *total = *n = 0;
     int rc = db_ready(db, e);
@@ -1365,7 +1732,15 @@ int db_match_replay(Db *db, int64_t id, uint32_t offset, uint8_t *out, size_t ca
     sqlite3_bind_int64(st, 2, (sqlite3_int64)offset + 1); /* substr counts from 1 */
     sqlite3_bind_int64(st, 3, (sqlite3_int64)cap);
     int step = sqlite3_step(st);
-    if (step == SQLITE_DONE) {
+    DbMatch who; /* what db_match_visible reads */
+    memset(&who, 0, sizeof who);
+    if (step == SQLITE_ROW) {
+        who.uses_private = sqlite3_column_int(st, 3) != 0;
+        who.player[0] = sqlite3_column_int64(st, 4);
+        who.player[1] = sqlite3_column_int64(st, 5);
+    }
+    /* A match viewer may not see gets the words of one that never was. */
+    if (step == SQLITE_DONE || (step == SQLITE_ROW && !db_match_visible(&who, viewer))) {
         rc = err_set(e, ERR_NOTFOUND, "there is no match %lld", (long long)id);
     } else if (step != SQLITE_ROW) {
         rc = db_fail(db, e, "reading a replay");
@@ -1397,7 +1772,8 @@ int db_match_replay(Db *db, int64_t id, uint32_t offset, uint8_t *out, size_t ca
     return rc;
 }
 
-int db_match_list(Db *db, int64_t player, int64_t before, int limit, DbMatchPage *out, Err *e)
+int db_match_list(Db *db, int64_t viewer, int mine, int64_t before, int limit, DbMatchPage *out,
+                  Err *e)
 {
     out->count = 0;
     out->next_before = 0;
@@ -1409,10 +1785,9 @@ int db_match_list(Db *db, int64_t player, int64_t before, int limit, DbMatchPage
     if (limit < 1 || limit > PROTO_MATCH_LIST_MAX)
         return err_set(e, ERR_LIMIT, "a page holds 1 to %d matches, not %d", PROTO_MATCH_LIST_MAX,
                        limit);
-    sqlite3_stmt *st = db_stmt(db, player > 0 ? S_MATCH_LIST_MINE : S_MATCH_LIST_ALL);
+    sqlite3_stmt *st = db_stmt(db, mine ? S_MATCH_LIST_MINE : S_MATCH_LIST_ALL);
     sqlite3_bind_int64(st, 1, before > 0 ? before : INT64_MAX);
-    if (player > 0)
-        sqlite3_bind_int64(st, 2, player);
+    sqlite3_bind_int64(st, 2, viewer);
     int step;
     while ((step = sqlite3_step(st)) == SQLITE_ROW) {
         DbMatch spare, *m = out->count < limit ? &out->match[out->count] : &spare;
@@ -1447,9 +1822,9 @@ int db_match_each(Db *db, int64_t only, DbEachMatch each, void *ctx, Err *e)
         Err row_err;
         found++;
         int bad = db_row_match(db, st, &m, &row_err);
-        const uint8_t *blob = sqlite3_column_blob(st, 18);
-        size_t len = (size_t)sqlite3_column_bytes(st, 18);
-        if (!bad && sqlite3_column_type(st, 18) != SQLITE_BLOB)
+        const uint8_t *blob = sqlite3_column_blob(st, 19);
+        size_t len = (size_t)sqlite3_column_bytes(st, 19);
+        if (!bad && sqlite3_column_type(st, 19) != SQLITE_BLOB)
             bad = err_set(&row_err, ERR_INVALID, "%s: match %lld: the replay is not a blob",
                           db->path, (long long)m.id);
         each(ctx, &m, blob, len, bad ? row_err.msg : NULL);
@@ -1537,6 +1912,44 @@ static void db_check_match(void *ctx, const DbMatch *m, const uint8_t *replay, s
     }
 }
 
+/* Every player's name key made again and compared with the stored one, when
+ * this fightd's ICU made them (else a line says they will be made again). */
+static int db_check_name_keys(Db *db, DbReport report, void *ctx, int *problems, Err *e)
+{
+    char was[64];
+    int rc = db_name_keys_by(db, was, sizeof was, e);
+    if (rc)
+        return rc;
+    if (strcmp(was, sv_names_version(db->names)) != 0) {
+        db_say(report, ctx,
+               "player name keys were made with %s; this fightd (%s) makes them again when it "
+               "serves the file",
+               was[0] ? was : "nothing recorded", sv_names_version(db->names));
+        return ERR_OK;
+    }
+    sqlite3_stmt *st = db_stmt(db, S_PLAYER_ALL);
+    int step;
+    while ((step = sqlite3_step(st)) == SQLITE_ROW) {
+        const char *name = (const char *)sqlite3_column_text(st, 1);
+        const char *fold = (const char *)sqlite3_column_text(st, 2);
+        const char *shape = (const char *)sqlite3_column_text(st, 3);
+        char quoted[SV_NAME_QUOTED_MAX];
+        if (!name)
+            name = "";
+        db_stored_name_keys(db, name, &db->keys);
+        if (fold && shape && strcmp(fold, db->keys.fold) == 0 &&
+            strcmp(shape, db->keys.shape) == 0)
+            continue;
+        (*problems)++;
+        db_say(report, ctx, "player %lld %s: its stored name keys are not the ones %s makes",
+               (long long)sqlite3_column_int64(st, 0), sv_name_quote(name, quoted, sizeof quoted),
+               sv_names_version(db->names));
+    }
+    rc = step == SQLITE_DONE ? ERR_OK : db_fail(db, e, "reading players");
+    sqlite3_reset(st);
+    return rc;
+}
+
 int db_check(Db *db, DbReport report, void *ctx, Err *e)
 {
     int problems = 0;
@@ -1552,7 +1965,8 @@ int db_check(Db *db, DbReport report, void *ctx, Err *e)
     } else {
         DbCheckCtx c = {report, ctx, 0};
         if ((rc = db_attack_each(db, db_check_attack, &c, e)) ||
-            (rc = db_match_each(db, 0, db_check_match, &c, e)))
+            (rc = db_match_each(db, 0, db_check_match, &c, e)) ||
+            (rc = db_check_name_keys(db, report, ctx, &c.problems, e)))
             return rc;
         problems += c.problems;
     }

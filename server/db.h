@@ -1,12 +1,15 @@
 /* db: fightd's store, one SQLite file: players, attacks, loadouts, matches.
  *
  * The schema's version lives in PRAGMA user_version and db_open migrates an
- * older file forward in code, one step per version, each in a transaction
+ * older file forward in code, one step per version, the steps a file needs
+ * in one transaction, so that one that fails leaves the file as it was
  * (version 1 kept an attack as its JSON text; version 2 keeps the two poses as a
  * 72-byte blob, a shared flag, and adds the matches table; version 3 keeps a
  * public key per player instead of a token's hash, and the answers of recent
  * writes; version 4 keeps matches as fightd plays them: the fighters' names,
- * the result, the length, the server's worst tick lateness, the replay). The connection runs in WAL
+ * the result, the length, the server's worst tick lateness, the replay;
+ * version 5 marks the matches that use a private attack; version 6 keeps each
+ * player's name keys, unique, and which ICU made them). The connection runs in WAL
  * mode with synchronous=FULL, foreign keys on and a busy timeout (db_checkpoint, and db_close,
  * return the file to rollback-journal mode, so a copy at rest reads without a -shm file); every
  * statement is prepared once and bound, never formatted. A Fight file carries
@@ -26,6 +29,16 @@
  * a token's salted hash) has no key after the migration: the hash is dropped,
  * the player keeps its name and its attacks, and nobody can log in as it.
  *
+ * Names that look alike are one name: beside each name (kept exactly as its
+ * owner wrote it) the store keeps its two keys (sv_name.h: TR39 skeletons of
+ * its case folding), each unique, so "Bob" or "bоb" cannot join "bob". The migration to
+ * schema 6 makes the keys of the players already there; two players whose
+ * names share a key stop it (ERR_STATE naming both, escaped, with their ids
+ * and how to rename one): nothing is changed and fightd does not serve the
+ * file until an operator renames one of them. The keys depend on ICU's data:
+ * the file records which ICU made them (table meta), and a writable open with
+ * another ICU makes them again, refusing the same way on a collision.
+ *
  * Writes and retries: a request that changes data runs between
  * db_request_begin and db_request_end, which stores its reply under the
  * player's write id in the same transaction (the last DB_WRITES_KEPT per
@@ -33,7 +46,12 @@
  * (db_write_find) instead of writing twice.
  *
  * Privacy: an attack id that is another player's private attack gets exactly
- * the error of an id that does not exist, in every call that takes one.
+ * the error of an id that does not exist, in every call that takes one. A
+ * match that uses a private attack (in either fighter's loadout, as copied
+ * into the match: DbMatch.uses_private, fixed when it is played, whatever its
+ * attacks become later) is its players' alone: for any other viewer it does
+ * not exist, in db_match_replay's error and db_match_list's pages alike
+ * (db_match_visible is the rule).
  *
  * Rows are untrusted on the way out: an attack whose blob, name or angles break
  * the rules gives ERR_INVALID naming the row, never a crash. Errors name the
@@ -48,7 +66,7 @@
 
 #include <stdint.h>
 
-#define DB_SCHEMA_VERSION 4
+#define DB_SCHEMA_VERSION 6
 /* PRAGMA application_id of a Fight database: "FGHT". */
 #define DB_APPLICATION_ID 0x46474854
 #define DB_MAX_ATTACKS_PER_PLAYER 256
@@ -102,11 +120,14 @@ int db_commit(Db *db, Err *e);
 void db_rollback(Db *db);
 int db_in_transaction(Db *db);
 
-/* Registers name (the name rules of text.h, PROTO_MAX_NAME bytes) with an
- * Ed25519 public key. *created is 1 for a new player, 0 when name already has
- * exactly this key: a repeated registration succeeds, so a lost reply locks
- * nobody out. ERR_STATE when the name belongs to another key, or to a player
- * from before keys. */
+/* The rules a new player's name keeps: text_check_name (PROTO_MAX_NAME bytes)
+ * and sv_name_check. 0, or ERR_INVALID / ERR_LIMIT saying what is wrong. */
+int db_player_name_check(Db *db, const char *name, Err *e);
+/* Registers name (db_player_name_check) with an Ed25519 public key. *created
+ * is 1 for a new player, 0 when name already has exactly this key: a repeated
+ * registration succeeds, so a lost reply locks nobody out. ERR_STATE when the
+ * name belongs to another key, or to a player from before keys, or looks like
+ * another player's name (the message quotes both, escaped: sv_name_quote). */
 int db_player_register(Db *db, const char *name, const uint8_t key[PROTO_KEY_BYTES], int64_t *id,
                        int *created, Err *e);
 /* The public key and id of name. ERR_NOTFOUND: no such player; ERR_DENIED: a
@@ -184,8 +205,13 @@ typedef struct DbMatch {
     uint32_t worst_late_us; /* the server's worst tick lateness while it ran */
     int sim_version;
     uint64_t final_hash;
+    int uses_private;      /* a fighter's loadout held a private attack when it was copied in */
     uint32_t replay_bytes; /* read only: the stored blob's size */
 } DbMatch;
+
+/* Whether viewer (a player id; 0: nobody) may see match m: every match but
+ * one that uses a private attack, which only its players see. */
+int db_match_visible(const DbMatch *m, int64_t viewer);
 
 /* The id the next match gets: one past any ever stored. */
 int db_match_next_id(Db *db, int64_t *id, Err *e);
@@ -196,15 +222,17 @@ int db_match_close_live(Db *db, int *closed, Err *e);
 int db_match_put(Db *db, const DbMatch *m, const uint8_t *replay, size_t len, Err *e);
 /* One match without its replay. ERR_NOTFOUND "there is no match N". */
 int db_match_get(Db *db, int64_t id, DbMatch *out, Err *e);
-/* Up to cap bytes of match id's replay from offset into out (*n of them);
- * *total the blob's size. ERR_NOTFOUND for no such match or a live one,
- * ERR_RANGE for an offset past the end. */
-int db_match_replay(Db *db, int64_t id, uint32_t offset, uint8_t *out, size_t cap, uint32_t *total,
-                    uint32_t *n, Err *e);
+/* Up to cap bytes of match id's replay from offset into out (*n of them),
+ * as viewer sees it; *total the blob's size. ERR_NOTFOUND "there is no match
+ * N" for no such match or one viewer may not see (the same words), another
+ * ERR_NOTFOUND for a live one, ERR_RANGE for an offset past the end. */
+int db_match_replay(Db *db, int64_t viewer, int64_t id, uint32_t offset, uint8_t *out, size_t cap,
+                    uint32_t *total, uint32_t *n, Err *e);
 
-/* One page of stored (not live) matches, newest first, ids below before (0:
- * from the newest): player's (player > 0) or everyone's. A row that breaks
- * the rules is left out and counted, like attacks. */
+/* One page of stored (not live) matches that viewer may see, newest first,
+ * ids below before (0: from the newest): viewer's own (mine 1) or everyone's.
+ * A row that breaks the rules is left out and counted, like attacks; one
+ * viewer may not see is left out as if it did not exist. */
 typedef struct DbMatchPage {
     int count;
     int64_t next_before; /* the before of the next page, 0 at the end */
@@ -212,7 +240,8 @@ typedef struct DbMatchPage {
     int skipped;
     char skipped_msg[ERR_MSG_MAX];
 } DbMatchPage;
-int db_match_list(Db *db, int64_t player, int64_t before, int limit, DbMatchPage *out, Err *e);
+int db_match_list(Db *db, int64_t viewer, int mine, int64_t before, int limit, DbMatchPage *out,
+                  Err *e);
 
 /* Calls each(ctx, match, replay, len, bad) for every match (only == 0) or for
  * match only, in id order, live ones included; a row that breaks the rules is
@@ -222,7 +251,8 @@ typedef void (*DbEachMatch)(void *ctx, const DbMatch *m, const uint8_t *replay, 
 int db_match_each(Db *db, int64_t only, DbEachMatch each, void *ctx, Err *e);
 
 /* The operator's check: PRAGMA integrity_check, foreign_key_check, the schema
- * version and every attack and match row validated. Writes one line per finding to report
+ * version, every attack and match row validated and every player's name key
+ * made again and compared (when this fightd's ICU made them). Writes one line per finding to report
  * (a callback, may be NULL) and returns 0 only when all is sound. */
 typedef void (*DbReport)(void *ctx, const char *line);
 int db_check(Db *db, DbReport report, void *ctx, Err *e);

@@ -890,7 +890,7 @@ static void sv_on_result(Sv *sv, const SvResult *r, const uint8_t *body, size_t 
         break;
     case SV_RESULT_PASS:
         if (proto_decode(body, len, &sv->in, NULL) == 0)
-            sv_match_request(sv, p, &sv->in);
+            sv_match_request(sv, p, &sv->in, r->stored_match);
         break;
     default: break;
     }

@@ -176,6 +176,7 @@ static int sv_record(Sv *sv, SvMatch *m, int live)
         snprintf(rec.name[f], sizeof rec.name[f], "%s", m->fighter[f].name);
     }
     rec.live = live;
+    rec.uses_private = m->uses_private;
     rec.started_at = m->started_at;
     rec.sim_version = RULES_SIM_VERSION;
     Replay *r = m->replay;
@@ -343,6 +344,7 @@ void sv_match_queue(Sv *sv, SvPeer *p, int64_t player, const char *name, uint32_
         sv_fighter_init(&m->fighter[1], NULL, 0, "");
         snprintf(m->fighter[1].name, sizeof m->fighter[1].name, SV_BOT_PREFIX "%s", q->bot);
         m->fighter[1].bot = &sv->matches.bot[bot];
+        m->uses_private = t->uses_private;
         lo[0] = t->loadout;
         lo[1] = sv->matches.stock;
         sv_ok(sv, p, request_id);
@@ -363,6 +365,7 @@ void sv_match_queue(Sv *sv, SvPeer *p, int64_t player, const char *name, uint32_
             break;
         sv_fighter_init(&m->fighter[0], other, w->player, w->name);
         sv_fighter_init(&m->fighter[1], p, player, name);
+        m->uses_private = w->uses_private || t->uses_private;
         lo[0] = w->loadout;
         lo[1] = t->loadout;
         other->waiting = 0;
@@ -382,6 +385,7 @@ void sv_match_queue(Sv *sv, SvPeer *p, int64_t player, const char *name, uint32_
     w->rounds_to_win = q->rounds_to_win;
     w->round_seconds = q->round_seconds;
     w->loadout = t->loadout;
+    w->uses_private = t->uses_private;
     p->waiting = 1;
     sv_log(sv, p->addr, "queue #%u: \"%s\" waits for an opponent", request_id, name);
     sv_ok(sv, p, request_id);
@@ -660,7 +664,20 @@ void sv_match_input(Sv *sv, SvPeer *p, const ProtoInput *in)
 
 /* ---- watch, leave, the live list ---- */
 
-static void sv_watch_match(Sv *sv, SvPeer *p, const ProtoMsg *req)
+/* Whether p may see m: every match but one that uses a private attack, which
+ * only its players see (on any connection of theirs); db_match_visible is the
+ * same rule for stored matches. */
+static int sv_match_visible(const SvMatch *m, const SvPeer *p)
+{
+    if (!m->uses_private)
+        return 1;
+    for (int f = 0; f < MATCH_FIGHTERS; f++)
+        if (p->player > 0 && m->fighter[f].player == p->player)
+            return 1;
+    return 0;
+}
+
+static void sv_watch_match(Sv *sv, SvPeer *p, const ProtoMsg *req, int stored_match)
 {
     int64_t id = (int64_t)req->u.watch.id;
     if (p->match || p->waiting) {
@@ -670,7 +687,8 @@ static void sv_watch_match(Sv *sv, SvPeer *p, const ProtoMsg *req)
     }
     for (int i = 0; i < sv->matches.capacity; i++) {
         SvMatch *m = &sv->matches.match[i];
-        if ((m->phase != SV_MATCH_LEAD && m->phase != SV_MATCH_RUNNING) || m->id != id)
+        if ((m->phase != SV_MATCH_LEAD && m->phase != SV_MATCH_RUNNING) || m->id != id ||
+            !sv_match_visible(m, p))
             continue;
         if (m->spectators == SV_SPECTATORS_MAX) {
             sv_refuse(sv, p, PROTO_WATCH, req->request_id, PROTO_E_LIMIT,
@@ -688,9 +706,10 @@ static void sv_watch_match(Sv *sv, SvPeer *p, const ProtoMsg *req)
                m->spectators);
         return;
     }
+    /* A match p may not see gets the words of one that never was. */
     sv_refuse(sv, p, PROTO_WATCH, req->request_id, PROTO_E_NOT_FOUND,
               "there is no live match %lld%s", (long long)id,
-              id > 0 && id < sv->matches.next_id ? " (it is over: get its replay)" : "");
+              stored_match ? " (it is over: get its replay)" : "");
 }
 
 static void sv_unwatch(SvMatch *m, const SvPeer *p)
@@ -741,7 +760,7 @@ static void sv_live_list(Sv *sv, SvPeer *p, const ProtoMsg *req)
         for (int i = 0; i < sv->matches.capacity; i++) {
             const SvMatch *m = &sv->matches.match[i];
             if ((m->phase == SV_MATCH_LEAD || m->phase == SV_MATCH_RUNNING) &&
-                (uint64_t)m->id < before && (!best || m->id > best->id))
+                (uint64_t)m->id < before && (!best || m->id > best->id) && sv_match_visible(m, p))
                 best = m;
         }
         if (!best)
@@ -764,10 +783,10 @@ static void sv_live_list(Sv *sv, SvPeer *p, const ProtoMsg *req)
     sv_send(sv, p, out);
 }
 
-void sv_match_request(Sv *sv, SvPeer *p, const ProtoMsg *req)
+void sv_match_request(Sv *sv, SvPeer *p, const ProtoMsg *req, int stored_match)
 {
     switch (req->type) {
-    case PROTO_WATCH: sv_watch_match(sv, p, req); break;
+    case PROTO_WATCH: sv_watch_match(sv, p, req, stored_match); break;
     case PROTO_LEAVE: sv_leave(sv, p, req); break;
     case PROTO_MATCH_LIST: sv_live_list(sv, p, req); break;
     default: break;

@@ -28,6 +28,12 @@
  * spectators see; ids come from db_match_next_id at start-up and are never
  * used twice.
  *
+ * Privacy: a match that uses a private attack (either loadout, as copied in:
+ * SvTicket.uses_private) is its players' alone. Any other connection gets
+ * the answers of a match that does not exist: its watch the same not_found
+ * words, and the live list leaves it out. Its opponent sees the attacks (in
+ * match_start): it fights them and must simulate them.
+ *
  * Inputs have their own budget (SV_INPUT_PER_TICK a tick, bursts of
  * SV_INPUT_BURST, per fighter), never the request rate; errors about inputs
  * (no match, a spectator's, another match's, a tick too far ahead or behind,
@@ -98,6 +104,7 @@ typedef struct SvMatch {
     MatchState st;
     Replay *replay;
     SvFighter fighter[MATCH_FIGHTERS];
+    int uses_private; /* a loadout held a private attack: the players' alone */
     int spectators;
     int spectator_slot[SV_SPECTATORS_MAX];
     uint32_t spectator_serial[SV_SPECTATORS_MAX];
@@ -114,6 +121,7 @@ typedef struct SvWaiting {
     char name[PROTO_MAX_NAME + 1];
     uint8_t rounds_to_win, round_seconds;
     Loadout loadout;
+    int uses_private;
 } SvWaiting;
 
 typedef struct SvMatches {
@@ -150,8 +158,10 @@ void sv_match_input(struct Sv *sv, struct SvPeer *p, const ProtoInput *in);
  * an error) and pairs, waits, or begins a bot match. */
 void sv_match_queue(struct Sv *sv, struct SvPeer *p, int64_t player, const char *name,
                     uint32_t request_id, const SvTicket *t);
-/* watch, leave and the live list, checked for a login: answers them. */
-void sv_match_request(struct Sv *sv, struct SvPeer *p, const ProtoMsg *req);
+/* watch, leave and the live list, checked for a login: answers them
+ * (stored_match: a watch's id is a stored match p's player may fetch, which
+ * its not_found then says). */
+void sv_match_request(struct Sv *sv, struct SvPeer *p, const ProtoMsg *req, int stored_match);
 /* p's connection is going: out of the queue and the audience; a fighter
  * forfeits. */
 void sv_match_gone(struct Sv *sv, struct SvPeer *p);

@@ -723,6 +723,7 @@ static void st_on_queue(SvStore *st)
             return;
         }
         t.loadout.attack[i] = a.attack;
+        t.uses_private |= !a.shared;
     }
     t.loadout.count = n;
     SvResult r = st_header(st, SV_RESULT_QUEUE);
@@ -738,8 +739,8 @@ static void st_on_replay_get(SvStore *st)
     ProtoReplay *r = &st->out.u.replay;
     uint32_t total = 0, n = 0;
     Err e;
-    if (db_match_replay(st->db, (int64_t)g->match_id, g->offset, r->bytes, PROTO_REPLAY_CHUNK,
-                        &total, &n, &e)) {
+    if (db_match_replay(st->db, st_session(st)->player, (int64_t)g->match_id, g->offset, r->bytes,
+                        PROTO_REPLAY_CHUNK, &total, &n, &e)) {
         st_db_error(st, &e, 1);
         return;
     }
@@ -758,8 +759,8 @@ static void st_on_match_list(SvStore *st)
     const ProtoMatchList *l = &st->in.u.match_list;
     DbMatchPage *page = &st->match_page;
     Err e;
-    int64_t player = l->which == PROTO_MATCHES_MINE ? st_session(st)->player : 0;
-    if (db_match_list(st->db, player, (int64_t)l->before_id, l->limit, page, &e)) {
+    if (db_match_list(st->db, st_session(st)->player, l->which == PROTO_MATCHES_MINE,
+                      (int64_t)l->before_id, l->limit, page, &e)) {
         st_db_error(st, &e, 1);
         return;
     }
@@ -785,12 +786,17 @@ static void st_on_match_list(SvStore *st)
 }
 
 /* Requests the network thread answers (it holds the live matches): passed
- * on once the login is checked, in their turn. */
+ * on once the login is checked, in their turn. A watch of a match that is not
+ * live is refused there, saying that a stored one is fetched as a replay
+ * when the player may fetch it; only the store knows that. */
 static void st_pass(SvStore *st, const uint8_t *bytes, size_t len)
 {
     if (!st_need_login(st))
         return;
     SvResult r = st_header(st, SV_RESULT_PASS);
+    DbMatch m;
+    if (st->in.type == PROTO_WATCH && db_match_get(st->db, (int64_t)st->in.u.watch.id, &m, NULL) == 0)
+        r.stored_match = (uint8_t)(!m.live && db_match_visible(&m, r.player));
     st_hold(st, &r, bytes, len);
 }
 

@@ -12,8 +12,10 @@
  *            that made the connection a player's; a log line; a queue
  *            request checked (login, loadout loaded) for the network thread
  *            to pair; a request only the network thread can answer (watch,
- *            leave, the live match list), checked for a login; a match stored
- *            (or not); the drained mark at the end.
+ *            leave, the live match list), checked for a login (a watch also
+ *            says whether its id is a stored match the player may fetch, for
+ *            the words of its not_found); a match stored (or not); the
+ *            drained mark at the end.
  *
  * Group commit and durability are what they were: the thread takes every job
  * waiting (up to SV_BATCH_MAX) and runs them in one transaction; every result
@@ -89,13 +91,16 @@ typedef struct SvResult {
     int64_t player; /* LOGIN, QUEUE, PASS: the connection's player */
     char name[PROTO_MAX_NAME + 1];
     char addr[SV_ADDR_LEN];
+    uint8_t stored_match; /* PASS of a watch: its id is a stored match the player may fetch */
 } SvResult;
 
 /* A queue request, checked: the player, the rules asked for and the attacks
- * as they are now (the loadout copied into the match). */
+ * as they are now (the loadout copied into the match), and whether one of
+ * them is private now (then so is the match, for good). */
 typedef struct SvTicket {
     ProtoQueue queue;
     Loadout loadout;
+    int uses_private;
 } SvTicket;
 
 /* A match record's fate. */

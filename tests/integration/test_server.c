@@ -282,7 +282,7 @@ static void test_sigint_and_operator_commands(void **state)
     char cmd[1024], out[8192], err[4096];
     snprintf(cmd, sizeof cmd, "%s/fightd --db '%s' check", FIGHT_BIN_DIR, db);
     assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 0);
-    assert_non_null(strstr(out, "schema version 4"));
+    assert_non_null(strstr(out, "schema version 6"));
     assert_non_null(strstr(out, ": ok"));
     snprintf(cmd, sizeof cmd, "%s/fightd --db '%s' attacks", FIGHT_BIN_DIR, db);
     assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 0);

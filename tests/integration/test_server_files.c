@@ -215,7 +215,9 @@ static void write_batch_into_wal(const char *db)
     assert_int_equal(sqlite3_open(db, &s), SQLITE_OK);
     assert_int_equal(sqlite3_db_config(s, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, NULL), SQLITE_OK);
     char *msg = NULL;
-    if (sqlite3_exec(s, "PRAGMA journal_mode = WAL; BEGIN", NULL, NULL, &msg) != SQLITE_OK)
+    /* First without free pages (a new file's migrations leave some, where a
+     * checkpoint could put the batch without growing the file). */
+    if (sqlite3_exec(s, "VACUUM; PRAGMA journal_mode = WAL; BEGIN", NULL, NULL, &msg) != SQLITE_OK)
         fail_msg("%s", msg);
     sqlite3_stmt *st = NULL;
     assert_int_equal(sqlite3_prepare_v2(s,

@@ -8,6 +8,9 @@
 
 #include "db.h"
 #include "mem.h"
+#include "replay.h"
+#include "stock.h"
+#include "sv_name.h"
 
 #include <signal.h>
 #include <sodium.h>
@@ -148,12 +151,30 @@ static void test_players(void **state)
     assert_memory_equal(got, k2, sizeof got);
     assert_int_equal(db_player_key(db, "nobody", got, &id, &e), ERR_NOTFOUND);
     assert_string_equal(e.msg, "there is no player \"nobody\" on this server");
+    /* A name that looks like a player's is that player's, whatever the key
+     * (alice's own too); the message quotes both so that they read apart. */
+    assert_int_equal(db_player_register(db, "Alice", other, &id, &created, &e), ERR_STATE);
+    assert_string_equal(e.msg, "the player name \"Alice\" looks like \"alice\", a player's name "
+                               "already");
+    assert_int_equal(db_player_register(db, "ALICE", k1, &id, &created, &e), ERR_STATE);
+    assert_int_equal(db_player_register(db, "a1ice", other, &id, &created, &e), ERR_STATE);
+    assert_false(created);
+    /* Invisible characters and mixed scripts break the name rules. */
+    assert_int_equal(db_player_register(db,
+                                        "alice\xE2\x80\x8B", other, &id, &created, &e),
+                     ERR_INVALID);
+    assert_non_null(strstr(e.msg, "U+200B ZERO WIDTH SPACE"));
+    assert_int_equal(db_player_register(db, "\xD0\xB0lice", other, &id, &created, &e),
+                     ERR_INVALID);
+    assert_non_null(strstr(e.msg, "mixes scripts"));
+    assert_int_equal(db_player_name_check(db, "alice", &e), 0);
+    assert_int_equal(db_player_key(db, "Alice", got, &id, &e), ERR_NOTFOUND);
     db_close(db);
 
     /* Nothing secret is kept: a name, a public key and a date. */
     char cols[256];
     player_columns(path, cols, sizeof cols);
-    assert_string_equal(cols, "id,name,created_at,public_key");
+    assert_string_equal(cols, "id,name,created_at,public_key,name_key,shape_key");
 }
 
 static void test_attack_crud_and_ownership(void **state)
@@ -598,10 +619,323 @@ static void test_migration_from_v2(void **state)
 
     char cols[256];
     player_columns(path, cols, sizeof cols);
-    assert_string_equal(cols, "id,name,created_at,public_key");
+    assert_string_equal(cols, "id,name,created_at,public_key,name_key,shape_key");
     db = open_or_fail(path, &ro);
     assert_int_equal(db_check(db, NULL, NULL, &e), 0);
     db_close(db);
+}
+
+
+/* ---- schema 4 to 6: match privacy, name keys ---- */
+
+/* Schema 4 exactly as fightd wrote it (`sqlite3 FILE .schema` of a version-4
+ * file, sqlite_sequence aside: AUTOINCREMENT makes it). */
+static const char schema_v4[] =
+    "CREATE TABLE players (id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE, created_at INTEGER "
+    "NOT NULL DEFAULT 0, public_key BLOB CHECK (public_key IS NULL OR length(public_key) = 32));"
+    "CREATE TABLE IF NOT EXISTS \"loadouts\" (player INTEGER NOT NULL REFERENCES players(id) ON "
+    "DELETE CASCADE, slot INTEGER NOT NULL CHECK (slot BETWEEN 0 AND 3), attack INTEGER NOT NULL "
+    "REFERENCES attacks(id) ON DELETE CASCADE, PRIMARY KEY (player, slot));"
+    "CREATE TABLE IF NOT EXISTS \"attacks\" (id INTEGER PRIMARY KEY AUTOINCREMENT, owner INTEGER "
+    "NOT NULL REFERENCES players(id) ON DELETE CASCADE, name TEXT NOT NULL, shared INTEGER NOT "
+    "NULL DEFAULT 1 CHECK (shared IN (0, 1)), interp INTEGER NOT NULL CHECK (interp IN (0, 1)), "
+    "poses BLOB NOT NULL CHECK (length(poses) = 72), updated_at INTEGER NOT NULL DEFAULT 0);"
+    "CREATE INDEX attacks_by_owner ON attacks (owner, id);"
+    "CREATE INDEX attacks_by_shared ON attacks (shared, id);"
+    "CREATE TABLE writes (player INTEGER NOT NULL REFERENCES players(id) ON DELETE CASCADE, "
+    "write_id INTEGER NOT NULL CHECK (write_id > 0), request_hash BLOB NOT NULL CHECK "
+    "(length(request_hash) = 16), reply BLOB NOT NULL, PRIMARY KEY (player, write_id));"
+    "CREATE TABLE IF NOT EXISTS \"matches\" (id INTEGER PRIMARY KEY AUTOINCREMENT, player_a "
+    "INTEGER REFERENCES players(id) ON DELETE SET NULL, player_b INTEGER REFERENCES players(id) "
+    "ON DELETE SET NULL, name_a TEXT NOT NULL, name_b TEXT NOT NULL, live INTEGER NOT NULL "
+    "DEFAULT 0 CHECK (live IN (0, 1)), winner INTEGER NOT NULL DEFAULT -1 CHECK (winner BETWEEN "
+    "-1 AND 1), outcome INTEGER NOT NULL DEFAULT 2 CHECK (outcome BETWEEN 0 AND 2), reason "
+    "INTEGER NOT NULL DEFAULT 3 CHECK (reason BETWEEN 0 AND 3), rounds_a INTEGER NOT NULL "
+    "DEFAULT 0 CHECK (rounds_a BETWEEN 0 AND 5), rounds_b INTEGER NOT NULL DEFAULT 0 CHECK "
+    "(rounds_b BETWEEN 0 AND 5), started_at INTEGER NOT NULL, ended_at INTEGER NOT NULL DEFAULT "
+    "0, ticks INTEGER NOT NULL DEFAULT 0 CHECK (ticks >= 0), worst_late_us INTEGER NOT NULL "
+    "DEFAULT 0 CHECK (worst_late_us >= 0), sim_version INTEGER NOT NULL, final_hash INTEGER NOT "
+    "NULL DEFAULT 0, replay BLOB NOT NULL);"
+    "CREATE INDEX matches_by_player_a ON matches (player_a, id);"
+    "CREATE INDEX matches_by_player_b ON matches (player_b, id);"
+    "PRAGMA application_id = 1179076692;"
+    "PRAGMA user_version = 4;";
+
+static int sql_int(const char *path, const char *sql);
+static void sql_file(const char *path, const char *sql);
+
+/* A replay of no ticks between the two loadouts, as fightd writes a match's
+ * row when it begins: its blob into blob, its size returned. */
+static size_t replay_of(const Loadout lo[2], uint8_t *blob)
+{
+    static MatchSetup setup;
+    static Replay r;
+    MatchOptions o = {1, 0, 0, 3};
+    Err e;
+    if (match_setup(&setup, &rig, lo, &o, &e))
+        fail_msg("%s", e.msg);
+    MatchState st;
+    match_start(&setup, &st);
+    replay_begin(&r, &setup);
+    replay_end(&r, &st, REPLAY_UNFINISHED, -1);
+    size_t len = 0;
+    if (replay_encode(&r, blob, REPLAY_MAX_BYTES, &len, &e))
+        fail_msg("%s", e.msg);
+    return len;
+}
+
+static Loadout one_attack(const Attack *a, const char *name)
+{
+    Loadout lo;
+    memset(&lo, 0, sizeof lo);
+    lo.count = 1;
+    lo.attack[0] = *a;
+    snprintf(lo.attack[0].name, sizeof lo.attack[0].name, "%s", name);
+    return lo;
+}
+
+/* Players a v4 file holds: 1 bob, 2 alice, 3 carol, then extra (NULL-ended)
+ * from 4 on. */
+static void write_v4_players(sqlite3 *s, const char *const *extra)
+{
+    static const char *const base[] = {"bob", "alice", "carol"};
+    sqlite3_stmt *st = NULL;
+    assert_int_equal(sqlite3_prepare_v2(s,
+                                        "INSERT INTO players (id, name, created_at, public_key)"
+                                        " VALUES (?1, ?2, 1767225600, ?3)",
+                                        -1, &st, NULL),
+                     SQLITE_OK);
+    int id = 1;
+    for (int k = 0; k < 3 || (extra && extra[k - 3]); k++, id++) {
+        uint8_t key[PROTO_KEY_BYTES];
+        randombytes_buf(key, sizeof key);
+        sqlite3_reset(st);
+        sqlite3_bind_int(st, 1, id);
+        sqlite3_bind_text(st, 2, k < 3 ? base[k] : extra[k - 3], -1, SQLITE_TRANSIENT);
+        sqlite3_bind_blob(st, 3, key, sizeof key, SQLITE_TRANSIENT);
+        assert_int_equal(sqlite3_step(st), SQLITE_DONE);
+    }
+    sqlite3_finalize(st);
+}
+
+/* A version-4 file as fightd played it: bob's attacks 10 "Cleave" (shared)
+ * and 11 "Secret" (private), alice's 12 "Thrust" (shared, but edited since
+ * match 3, whose replay holds it as it was), and five matches:
+ *   1 bob vs bot:counter   Cleave vs the stock loadout     public
+ *   2 bob vs alice         Secret vs Thrust                private (Secret)
+ *   3 alice vs bob         Thrust as it was vs Cleave      private (not provably public)
+ *   4 alice vs carol       a replay that does not decode   private
+ *   5 alice vs bob         Thrust vs Cleave                public */
+static void write_v4(const char *path, const char *const *extra_players)
+{
+    sqlite3 *s = NULL;
+    assert_int_equal(sqlite3_open(path, &s), SQLITE_OK);
+    raw_exec(s, schema_v4);
+    write_v4_players(s, extra_players);
+    sqlite3_stmt *st = NULL;
+    assert_int_equal(sqlite3_prepare_v2(s,
+                                        "INSERT INTO attacks (id, owner, name, shared, interp,"
+                                        " poses) VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+                                        -1, &st, NULL),
+                     SQLITE_OK);
+    static const int owner[3] = {1, 1, 2}, shared[3] = {1, 0, 1};
+    static const char *const names[3] = {"Cleave", "Secret", "Thrust"};
+    for (int i = 0; i < 3; i++) {
+        uint8_t poses[PROTO_POSE_BYTES];
+        proto_pose_pack(&stock[i].start, &stock[i].end, poses);
+        sqlite3_reset(st);
+        sqlite3_bind_int(st, 1, 10 + i);
+        sqlite3_bind_int(st, 2, owner[i]);
+        sqlite3_bind_text(st, 3, names[i], -1, SQLITE_STATIC);
+        sqlite3_bind_int(st, 4, shared[i]);
+        sqlite3_bind_int(st, 5, (int)stock[i].interp);
+        sqlite3_bind_blob(st, 6, poses, sizeof poses, SQLITE_TRANSIENT);
+        assert_int_equal(sqlite3_step(st), SQLITE_DONE);
+    }
+    sqlite3_finalize(st);
+    Loadout bots;
+    Err e;
+    assert_int_equal(stock_loadout(&rig, &bots, &e), 0);
+    Loadout cleave = one_attack(&stock[0], "Cleave"), secret = one_attack(&stock[1], "Secret"),
+            thrust = one_attack(&stock[2], "Thrust"), thrust_was = one_attack(&stock[3], "Thrust");
+    const Loadout lo[5][2] = {
+        {cleave, bots}, {secret, thrust}, {thrust_was, cleave}, {thrust, thrust}, {thrust, cleave}};
+    static const int a[5] = {1, 1, 2, 2, 2}, b[5] = {0, 2, 1, 3, 1};
+    static const char *const who[4] = {"bot:counter", "bob", "alice", "carol"};
+    assert_int_equal(sqlite3_prepare_v2(s,
+                                        "INSERT INTO matches (id, player_a, player_b, name_a,"
+                                        " name_b, winner, outcome, reason, started_at, ended_at,"
+                                        " sim_version, replay) VALUES (?1, ?2, ?3, ?4, ?5, 0, 0,"
+                                        " 0, 1767225600, 1767225660, ?6, ?7)",
+                                        -1, &st, NULL),
+                     SQLITE_OK);
+    static uint8_t blob[REPLAY_MAX_BYTES];
+    for (int m = 0; m < 5; m++) {
+        size_t len = m == 3 ? 4 : replay_of(lo[m], blob);
+        if (m == 3)
+            memcpy(blob, "FRPL", 4);
+        sqlite3_reset(st);
+        sqlite3_bind_int(st, 1, m + 1);
+        sqlite3_bind_int(st, 2, a[m]);
+        if (b[m])
+            sqlite3_bind_int(st, 3, b[m]);
+        else
+            sqlite3_bind_null(st, 3);
+        sqlite3_bind_text(st, 4, who[a[m]], -1, SQLITE_STATIC);
+        sqlite3_bind_text(st, 5, who[b[m]], -1, SQLITE_STATIC);
+        sqlite3_bind_int(st, 6, RULES_SIM_VERSION);
+        sqlite3_bind_blob(st, 7, blob, (int)len, SQLITE_TRANSIENT);
+        assert_int_equal(sqlite3_step(st), SQLITE_DONE);
+    }
+    sqlite3_finalize(st);
+    sqlite3_close(s);
+}
+
+/* The ids of a page, "5 3 2 1". */
+static void page_ids(const DbMatchPage *page, char *out, size_t cap)
+{
+    out[0] = '\0';
+    for (int i = 0; i < page->count; i++)
+        snprintf(out + strlen(out), cap - strlen(out), "%s%lld", i ? " " : "",
+                 (long long)page->match[i].id);
+}
+
+static void assert_recent(Db *db, int64_t viewer, int mine, const char *want)
+{
+    static DbMatchPage page;
+    Err e;
+    char got[128];
+    assert_int_equal(db_match_list(db, viewer, mine, 0, PROTO_MATCH_LIST_MAX, &page, &e), 0);
+    page_ids(&page, got, sizeof got);
+    if (strcmp(got, want) != 0)
+        fail_msg("player %lld's %s list: \"%s\", not \"%s\"", (long long)viewer,
+                 mine ? "own" : "recent", got, want);
+}
+
+/* Schema 4's matches are judged by their replays (what cannot be shown to be
+ * public is private), its players get their name keys, and the rules hold. */
+static void test_migration_from_v4(void **state)
+{
+    (void)state;
+    char path[512];
+    write_v4(fresh(path, sizeof path, "v4.db"), NULL);
+    Db *db = open_or_fail(path, NULL);
+    assert_int_equal(db_schema_version(db), DB_SCHEMA_VERSION);
+    static const int want_private[5] = {0, 1, 1, 1, 0};
+    Err e;
+    for (int m = 0; m < 5; m++) {
+        DbMatch got;
+        assert_int_equal(db_match_get(db, m + 1, &got, &e), 0);
+        if (got.uses_private != want_private[m])
+            fail_msg("match %d: uses_private %d after the migration", m + 1, got.uses_private);
+    }
+    /* carol (3) sees the public ones and her own; bob (1) his and the public. */
+    assert_recent(db, 3, 0, "5 4 1");
+    assert_recent(db, 1, 0, "5 3 2 1");
+    assert_recent(db, 2, 0, "5 4 3 2 1");
+    assert_recent(db, 99, 0, "5 1");
+    assert_recent(db, 1, 1, "5 3 2 1");
+    assert_recent(db, 3, 1, "4");
+    uint8_t chunk[64];
+    uint32_t total, n;
+    assert_int_equal(db_match_replay(db, 3, 2, 0, chunk, sizeof chunk, &total, &n, &e),
+                     ERR_NOTFOUND);
+    assert_string_equal(e.msg, "there is no match 2");
+    assert_int_equal(db_match_replay(db, 1, 2, 0, chunk, sizeof chunk, &total, &n, &e), 0);
+    /* The name keys: bob's look-alikes are bob. */
+    uint8_t key[PROTO_KEY_BYTES];
+    int64_t id = 0;
+    int created = 0;
+    randombytes_buf(key, sizeof key);
+    assert_int_equal(db_player_register(db, "BOB", key, &id, &created, &e), ERR_STATE);
+    assert_non_null(strstr(e.msg, "looks like \"bob\""));
+    assert_int_equal(db_player_register(db, "dave", key, &id, &created, &e), 0);
+    assert_int_equal(id, 4);
+    db_close(db);
+    char cols[256];
+    player_columns(path, cols, sizeof cols);
+    assert_string_equal(cols, "id,name,created_at,public_key,name_key,shape_key");
+    assert_int_equal(sql_int(path, "SELECT count(*) FROM meta WHERE name = 'name_keys'"
+                                   " AND value LIKE 'ICU %'"),
+                     1);
+    DbOptions ro = {1, 0};
+    db = open_or_fail(path, &ro);
+    assert_int_equal(db_check(db, NULL, NULL, &e), 0);
+    db_close(db);
+}
+
+static void count_line(void *ctx, const char *line)
+{
+    (void)line;
+    (*(int *)ctx)++;
+}
+
+/* Players of schema 4 whose names look alike stop the migration: named,
+ * escaped, with their ids and how to rename one; nothing changes, and once
+ * an operator renames them the migration goes through. */
+static void test_migration_refuses_lookalikes(void **state)
+{
+    (void)state;
+    char path[512];
+    static const char *const extra[] = {"Bob", "b\xD0\xBE"
+                                               "b",
+                                        NULL};
+    write_v4(fresh(path, sizeof path, "v4-lookalikes.db"), extra);
+    Db *db = NULL;
+    Err e;
+    assert_int_equal(db_open(&db, path, NULL, &e), ERR_STATE);
+    assert_null(db);
+    printf("the migration says: %s\n", e.msg);
+    assert_non_null(strstr(e.msg, "the players \"bob\" (id 1) and \"Bob\" (id 4) have names that "
+                                  "look alike"));
+    assert_non_null(strstr(e.msg, "(and 1 more such pair)"));
+    assert_non_null(strstr(e.msg, "UPDATE players SET name = 'a new name' WHERE id = 4"));
+    assert_non_null(strstr(e.msg, "nothing was changed"));
+    assert_int_equal(sql_int(path, "PRAGMA user_version"), 4);
+    char cols[256];
+    player_columns(path, cols, sizeof cols);
+    assert_string_equal(cols, "id,name,created_at,public_key");
+    /* The second pair is named once the first is fixed, escaped. */
+    sql_file(path, "UPDATE players SET name = 'robert' WHERE id = 4");
+    assert_int_equal(db_open(&db, path, NULL, &e), ERR_STATE);
+    assert_non_null(strstr(e.msg, "\"bob\" (id 1) and \"b\\u{043E}b\" (id 5)"));
+    assert_null(strstr(e.msg, "more such pair"));
+    sql_file(path, "UPDATE players SET name = 'bobby' WHERE id = 5");
+    db = open_or_fail(path, NULL);
+    assert_int_equal(db_schema_version(db), DB_SCHEMA_VERSION);
+    db_close(db);
+    /* A file of the current schema whose keys another ICU made: made again
+     * (the notice says so), and stale keys mended. */
+    sql_file(path, "UPDATE meta SET value = 'ICU 0.0, Unicode 0.0';"
+                   "UPDATE players SET name_key = 'stale' WHERE id = 1");
+    DbOptions ro = {1, 0};
+    int lines = 0;
+    db = open_or_fail(path, &ro);
+    assert_int_equal(db_check(db, count_line, &lines, &e), 0); /* told, not a problem */
+    db_close(db);
+    db = open_or_fail(path, NULL);
+    assert_non_null(strstr(db_notice(db), "player name keys made again with ICU"));
+    assert_non_null(strstr(db_notice(db), "(they were made with ICU 0.0, Unicode 0.0)"));
+    uint8_t key[PROTO_KEY_BYTES];
+    int64_t id = 0;
+    int created = 0;
+    randombytes_buf(key, sizeof key);
+    assert_int_equal(db_player_register(db, "Bob", key, &id, &created, &e), ERR_STATE);
+    db_close(db);
+    /* A stale key under this ICU is a problem for the check. */
+    sql_file(path, "UPDATE players SET name_key = 'stale' WHERE id = 1");
+    db = open_or_fail(path, &ro);
+    assert_int_equal(db_check(db, NULL, NULL, &e), ERR_INVALID);
+    db_close(db);
+    /* Made again, two names that now share a key refuse the open, and the
+     * file keeps its keys and its record. */
+    sql_file(path, "UPDATE players SET name_key = 'stale 1', name = 'BOBBY' WHERE id = 1;"
+                   "UPDATE meta SET value = 'ICU 0.0, Unicode 0.0'");
+    assert_int_equal(db_open(&db, path, NULL, &e), ERR_STATE);
+    assert_non_null(strstr(e.msg, "\"BOBBY\" (id 1) and \"bobby\" (id 5)"));
+    assert_int_equal(sql_int(path, "SELECT count(*) FROM meta WHERE value = 'ICU 0.0, Unicode 0.0'"),
+                     1);
+    assert_int_equal(sql_int(path, "SELECT count(*) FROM players WHERE name_key = 'stale 1'"), 1);
 }
 
 /* A match as the server writes it at its start (live, a replay of no ticks
@@ -680,17 +1014,17 @@ static void test_matches(void **state)
 
     /* Everyone's, newest first, without the live one; then alice's. */
     static DbMatchPage page;
-    assert_int_equal(db_match_list(db, 0, 0, 32, &page, &e), 0);
+    assert_int_equal(db_match_list(db, 0, 0, 0, 32, &page, &e), 0);
     assert_int_equal(page.count, 32);
     assert_int_equal(page.match[0].id, 39);
     assert_int_equal(page.match[31].id, 8);
     assert_int_equal(page.next_before, 8);
-    assert_int_equal(db_match_list(db, 0, page.next_before, 32, &page, &e), 0);
+    assert_int_equal(db_match_list(db, 0, 0, page.next_before, 32, &page, &e), 0);
     assert_int_equal(page.count, 7);
     assert_int_equal(page.next_before, 0);
     int mine = 0;
     for (int64_t before = 0;;) {
-        assert_int_equal(db_match_list(db, alice, before, 5, &page, &e), 0);
+        assert_int_equal(db_match_list(db, alice, 1, before, 5, &page, &e), 0);
         for (int i = 0; i < page.count; i++) {
             assert_true(page.match[i].id % 3 != 0);
             mine++;
@@ -699,24 +1033,24 @@ static void test_matches(void **state)
             break;
     }
     assert_int_equal(mine, 26); /* 1 .. 39 but the multiples of 3 */
-    assert_int_equal(db_match_list(db, 0, 0, 0, &page, &e), ERR_LIMIT);
+    assert_int_equal(db_match_list(db, 0, 0, 0, 0, &page, &e), ERR_LIMIT);
 
     /* The replay in chunks, and the errors of reading one. */
     static uint8_t chunk[PROTO_REPLAY_CHUNK];
     uint32_t total = 0, n = 0;
-    assert_int_equal(db_match_replay(db, 7, 0, chunk, 600, &total, &n, &e), 0);
+    assert_int_equal(db_match_replay(db, 0, 7, 0, chunk, 600, &total, &n, &e), 0);
     assert_int_equal(total, 1007);
     assert_int_equal(n, 600);
     assert_int_equal(chunk[1], (uint8_t)(31 + 7));
-    assert_int_equal(db_match_replay(db, 7, 600, chunk, 600, &total, &n, &e), 0);
+    assert_int_equal(db_match_replay(db, 0, 7, 600, chunk, 600, &total, &n, &e), 0);
     assert_int_equal(n, 407);
     assert_int_equal(chunk[0], (uint8_t)(600 * 31 + 7));
-    assert_int_equal(db_match_replay(db, 7, 1007, chunk, 600, &total, &n, &e), 0);
+    assert_int_equal(db_match_replay(db, 0, 7, 1007, chunk, 600, &total, &n, &e), 0);
     assert_int_equal(n, 0);
-    assert_int_equal(db_match_replay(db, 7, 1008, chunk, 600, &total, &n, &e), ERR_RANGE);
-    assert_int_equal(db_match_replay(db, 40, 0, chunk, 600, &total, &n, &e), ERR_NOTFOUND);
+    assert_int_equal(db_match_replay(db, 0, 7, 1008, chunk, 600, &total, &n, &e), ERR_RANGE);
+    assert_int_equal(db_match_replay(db, 0, 40, 0, chunk, 600, &total, &n, &e), ERR_NOTFOUND);
     assert_non_null(strstr(e.msg, "being played"));
-    assert_int_equal(db_match_replay(db, 41, 0, chunk, 600, &total, &n, &e), ERR_NOTFOUND);
+    assert_int_equal(db_match_replay(db, 0, 41, 0, chunk, 600, &total, &n, &e), ERR_NOTFOUND);
 
     /* A server killed with match 40 live: the next one closes it. */
     int closed = 0;
@@ -726,7 +1060,7 @@ static void test_matches(void **state)
     assert_int_equal(got.live, 0);
     assert_int_equal(got.result.outcome, PROTO_OUTCOME_UNFINISHED);
     assert_true(got.ended_at > 0);
-    assert_int_equal(db_match_replay(db, 40, 0, chunk, 600, &total, &n, &e), 0);
+    assert_int_equal(db_match_replay(db, 0, 40, 0, chunk, 600, &total, &n, &e), 0);
     assert_int_equal(total, 60);
     db_close(db);
 
@@ -739,7 +1073,7 @@ static void test_matches(void **state)
              "UPDATE matches SET ticks = 99999999 WHERE id = 38");
     sqlite3_close(s);
     db = open_or_fail(path, NULL);
-    assert_int_equal(db_match_list(db, 0, 0, 5, &page, &e), 0);
+    assert_int_equal(db_match_list(db, 0, 0, 0, 5, &page, &e), 0);
     assert_int_equal(page.count, 5);
     assert_int_equal(page.match[0].id, 40);
     assert_int_equal(page.match[1].id, 37);
@@ -1462,6 +1796,8 @@ int main(void)
         cmocka_unit_test(test_migration_from_v1),
         cmocka_unit_test(test_failed_migration_changes_nothing),
         cmocka_unit_test(test_migration_from_v2),
+        cmocka_unit_test(test_migration_from_v4),
+        cmocka_unit_test(test_migration_refuses_lookalikes),
         cmocka_unit_test(test_privacy_and_names),
         cmocka_unit_test(test_matches),
         cmocka_unit_test(test_remembered_writes),
