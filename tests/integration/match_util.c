@@ -45,6 +45,23 @@ void mu_player(MuFighter *f, const char *server, const char *source, const char 
         mu_fail("loadout_set", &e);
 }
 
+size_t mu_reply_bytes(ClNet *c, ProtoMsg *req, uint8_t out[PROTO_MAX_MESSAGE])
+{
+    Err e;
+    if (cl_send(c, req, &e))
+        mu_fail(proto_type_name(req->type), &e);
+    ProtoMsg r;
+    do {
+        if (cl_recv(c, &r, 5000, &e))
+            mu_fail("a reply", &e);
+    } while (r.request_id != req->request_id);
+    r.request_id = 0;
+    size_t len = 0;
+    if (proto_encode(&r, out, PROTO_MAX_MESSAGE, &len, &e))
+        mu_fail("a reply that does not encode", &e);
+    return len;
+}
+
 static int mu_answer(MuFighter *f, uint32_t id, Err *e)
 {
     if (!id)

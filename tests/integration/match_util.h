@@ -60,6 +60,11 @@ int mu_drive(MuFighter *const *f, int n, int timeout_ms);
  * timeout_ms); 1 when it held. */
 int mu_until(MuFighter *const *f, int n, int (*cond)(void *ctx), void *ctx, int timeout_ms);
 
+/* Sends req on c (cl_send) and returns its reply, whatever it is, as bytes
+ * with the request id zeroed: what two answers are compared by, byte for
+ * byte. */
+size_t mu_reply_bytes(ClNet *c, ProtoMsg *req, uint8_t out[PROTO_MAX_MESSAGE]);
+
 /* The stored replay of match id, fetched on c and decoded into r. */
 void mu_fetch_replay(ClNet *c, int64_t id, Replay *r);
 

@@ -3,7 +3,9 @@
  * nothing on another connection; a lost register_ok locks nobody out; one key
  * serves a name under any address and after a restart on another port; an
  * old client is told what to update; another player's private attack answers
- * every request byte for byte like an id that does not exist; and a save whose
+ * every request byte for byte like an id that does not exist; names that
+ * look alike are one name (Unicode TR39) and invisible characters are
+ * refused; and a save whose
  * reply is lost (a relay drops the server's packets) is retried on a new
  * connection and answered as the first time, not saved twice. */
 #define _POSIX_C_SOURCE 200809L
@@ -11,6 +13,7 @@
 
 #include "cl_net.h"
 #include "harness.h"
+#include "match_util.h"
 #include "mem.h"
 
 #include <arpa/inet.h>
@@ -28,6 +31,8 @@ static Rig rig;
 static Attack stock[4];
 static Harness server;
 static ClNet a_net, b_net, c_net; /* large: keep them off the stack */
+/* Every case registers its own players from this one address. */
+static const char *const knobs[] = {"--limit", "register_burst=100", NULL};
 
 static long now_ms(void)
 {
@@ -67,24 +72,6 @@ static ProtoMsg auth_msg(const ClNet *c, int type, const ClKey *key)
     assert_true(len > 0);
     cl_cred_sign(key, bytes, len, m.u.auth.signature);
     return m;
-}
-
-/* Sends req and returns its reply, as bytes with the request id zeroed. */
-static size_t reply_bytes(ClNet *c, ProtoMsg *req, uint8_t out[PROTO_MAX_MESSAGE])
-{
-    Err e;
-    if (cl_send(c, req, &e))
-        fail_msg("send %s: %s", proto_type_name(req->type), e.msg);
-    ProtoMsg r;
-    do {
-        if (cl_recv(c, &r, 5000, &e))
-            fail_msg("reply to %s: %s", proto_type_name(req->type), e.msg);
-    } while (r.request_id != req->request_id);
-    r.request_id = 0;
-    size_t len = 0;
-    if (proto_encode(&r, out, PROTO_MAX_MESSAGE, &len, &e))
-        fail_msg("%s", e.msg);
-    return len;
 }
 
 /* ---- logins ---- */
@@ -183,7 +170,7 @@ static void test_one_key_any_address(void **state)
     /* The same file served on another port. */
     assert_int_equal(harness_stop(&server), 0);
     Harness other;
-    if (harness_start(&other, server.db, NULL))
+    if (harness_start(&other, server.db, knobs))
         fail_msg("fightd did not start again on %s", server.db);
     assert_true(other.port != server.port);
     connect_or_fail(&a_net, other.server);
@@ -205,7 +192,7 @@ static void test_one_key_any_address(void **state)
     assert_non_null(strstr(e.msg, "no account \"victim ii\" on"));
     cl_close(&a_net);
     assert_int_equal(harness_stop(&other), 0);
-    if (harness_restart(&server, NULL))
+    if (harness_restart(&server, knobs))
         fail_msg("fightd did not restart on port %d", server.port);
 }
 
@@ -314,7 +301,7 @@ static size_t ask(int k, int64_t id, uint8_t out[PROTO_MAX_MESSAGE])
         m.u.list.after_id = (uint64_t)id - 1;
         m.u.list.limit = PROTO_LIST_MAX;
     }
-    return reply_bytes(&b_net, &m, out);
+    return mu_reply_bytes(&b_net, &m, out);
 }
 
 static void test_private_attack_does_not_exist_for_others(void **state)
@@ -354,6 +341,61 @@ static void test_private_attack_does_not_exist_for_others(void **state)
     }
     cl_close(&a_net);
     cl_close(&b_net);
+}
+
+/* ---- names that look alike ---- */
+
+/* cl_account as name on a fresh connection must fail with the wire code
+ * code and a message holding want. */
+static void refused_as(const char *name, uint8_t code, const char *want)
+{
+    Err e;
+    connect_or_fail(&c_net, server.server);
+    if (cl_account(&c_net, name, NULL, &e) == 0)
+        fail_msg("\"%s\" registered beside a name it looks like", name);
+    if (c_net.last_code != code || !strstr(e.msg, want))
+        fail_msg("\"%s\": %s (code %u; wanted %s and \"%s\")", name, e.msg, c_net.last_code,
+                 proto_code_name(code), want);
+    printf("%s\n", e.msg);
+    cl_close(&c_net);
+}
+
+/* A name is unique by its look (Unicode TR39): case variants, a zero for an
+ * o, a capital I for an l, a whole word in look-alike Cyrillic are the name
+ * already taken, and the refusal names it, escaped; invisible characters and
+ * Latin mixed with Cyrillic break the name rules, naming the code point or
+ * the scripts. The first owner logs in as ever. */
+static void test_lookalike_names_are_one_name(void **state)
+{
+    (void)state;
+    int registered = 0;
+    account_or_fail(&a_net, "scope", &registered);
+    assert_true(registered);
+    cl_close(&a_net);
+    account_or_fail(&a_net, "bill", &registered);
+    cl_close(&a_net);
+    refused_as("Scope", PROTO_E_NAME_TAKEN, "the player name \"Scope\" looks like \"scope\"");
+    refused_as("SCOPE", PROTO_E_NAME_TAKEN, "looks like \"scope\"");
+    refused_as("sc0pe", PROTO_E_NAME_TAKEN, "looks like \"scope\"");
+    refused_as("biII", PROTO_E_NAME_TAKEN, "the player name \"biII\" looks like \"bill\"");
+    refused_as("\xD1\x95\xD1\x81\xD0\xBE\xD1\x80\xD0\xB5", PROTO_E_NAME_TAKEN,
+               "the player name \"\\u{0455}\\u{0441}\\u{043E}\\u{0440}\\u{0435}\" looks like "
+               "\"scope\"");
+    refused_as("sc\xD0\xBEpe", PROTO_E_INVALID, "mixes scripts that are not written together "
+                                                "(Latin, Cyrillic)");
+    refused_as("scope\xE2\x80\x8B", PROTO_E_INVALID,
+               "invisible character, U+200B ZERO WIDTH SPACE, at byte 5");
+    refused_as("sco\xC2\xADpe", PROTO_E_INVALID, "U+00AD SOFT HYPHEN");
+    /* The log names the refusals escaped: nothing in it reads as "scope" but
+     * scope. */
+    assert_true(harness_log_has(&server, "register #2: \"scope\" is player"));
+    assert_true(harness_log_has(&server, "name_taken: the player name "
+                                         "\"\\\\u{0455}\\\\u{0441}\\\\u{043E}"));
+    assert_int_equal(test_count_lines(server.log, "\xD1\x95\xD1\x81\xD0\xBE\xD1\x80\xD0\xB5"), 0);
+    /* The first owner is not disturbed. */
+    account_or_fail(&a_net, "scope", &registered);
+    assert_false(registered);
+    cl_close(&a_net);
 }
 
 /* ---- a lost reply and its retry ---- */
@@ -516,7 +558,7 @@ int main(void)
         test_load_stock(&rig, files[i], &stock[i]);
     harness_private_config("accounts");
     char db[512];
-    if (harness_start(&server, harness_db_path(db, sizeof db, "accounts.db"), NULL))
+    if (harness_start(&server, harness_db_path(db, sizeof db, "accounts.db"), knobs))
         return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_captured_login_does_not_replay),
@@ -524,6 +566,7 @@ int main(void)
         cmocka_unit_test(test_one_key_any_address),
         cmocka_unit_test(test_old_client_is_told),
         cmocka_unit_test(test_private_attack_does_not_exist_for_others),
+        cmocka_unit_test(test_lookalike_names_are_one_name),
         cmocka_unit_test(test_lost_reply_is_not_saved_twice),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);

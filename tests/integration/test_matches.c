@@ -5,7 +5,9 @@
  * and the server carrying on; 2% loss on the tick channel changing nothing
  * against the same inputs without loss; a stretch of inputs that never
  * arrives stepped with the last input the server had; a spectator seeing the hashes the
- * fighter sees; a replay bigger than one message fetched in chunks; fightd
+ * fighter sees; a private match its players' alone (a third player hears of
+ * it what it hears of a match that does not exist); a replay bigger than one
+ * message fetched in chunks; fightd
  * replay on what was stored, and on a replay broken on disk. */
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
@@ -34,7 +36,9 @@ static int nstored;
 
 static void start_server(void)
 {
-    static const char *const args[] = {"--limit", "forfeit_ms=1500", NULL};
+    /* Every case registers its own players, all from this one address. */
+    static const char *const args[] = {"--limit", "forfeit_ms=1500", "--limit", "register_burst=100",
+                                       NULL};
     if (harness_start(&server, db_path, args))
         fail_msg("fightd did not start");
 }
@@ -455,6 +459,201 @@ static void test_spectator_sees_the_same_hashes(void **state)
     close_all();
 }
 
+/* ---- private matches ---- */
+
+#define NO_MATCH 999999 /* an id no match of this run has */
+
+/* The answer on c to a watch or a replay_get (type) of match id, or to a
+ * match_list (type PROTO_MATCH_LIST, which in id), as bytes with the request
+ * id zeroed, into out. */
+static size_t answer(ClNet *c, int type, int64_t id, uint8_t *out)
+{
+    ProtoMsg m;
+    memset(&m, 0, sizeof m);
+    m.type = (uint8_t)type;
+    if (type == PROTO_WATCH) {
+        m.u.watch.id = (uint64_t)id;
+    } else if (type == PROTO_REPLAY_GET) {
+        m.u.replay_get.match_id = (uint64_t)id;
+    } else {
+        m.u.match_list.which = (uint8_t)id;
+        m.u.match_list.limit = PROTO_MATCH_LIST_MAX;
+    }
+    return mu_reply_bytes(c, &m, out);
+}
+
+/* An error's bytes about NO_MATCH as they would read about id: what a match
+ * id gets that does not exist. */
+static size_t as_if_about(const uint8_t *bytes, size_t len, int64_t id, uint8_t *out)
+{
+    static ProtoMsg m;
+    Err e;
+    assert_int_equal(proto_decode(bytes, len, &m, &e), 0);
+    assert_int_equal(m.type, PROTO_ERROR);
+    char from[24], to[24], text[PROTO_MAX_TEXT + 1];
+    snprintf(from, sizeof from, "%d", NO_MATCH);
+    snprintf(to, sizeof to, "%lld", (long long)id);
+    char *at = strstr(m.u.error.text, from);
+    assert_non_null(at);
+    snprintf(text, sizeof text, "%.*s%s%s", (int)(at - m.u.error.text), m.u.error.text, to,
+             at + strlen(from));
+    snprintf(m.u.error.text, sizeof m.u.error.text, "%s", text);
+    size_t n = 0;
+    assert_int_equal(proto_encode(&m, out, PROTO_MAX_MESSAGE, &n, &e), 0);
+    return n;
+}
+
+/* Whether got[0..len) is want[0..want_len), byte for byte; when not, a line
+ * saying how is printed. */
+static int same_answer(const uint8_t *got, size_t len, const uint8_t *want, size_t want_len,
+                       const char *what)
+{
+    if (len == want_len && memcmp(got, want, len) == 0)
+        return 1;
+    static ProtoMsg g, w;
+    memset(&g, 0, sizeof g);
+    memset(&w, 0, sizeof w);
+    proto_decode(got, len, &g, NULL);
+    proto_decode(want, want_len, &w, NULL);
+    printf("%s: %s%s%s (%zu bytes), where a match that does not exist gets %s%s%s (%zu bytes)\n",
+           what, proto_type_name(g.type), g.type == PROTO_ERROR ? " " : "",
+           g.type == PROTO_ERROR ? g.u.error.text : "", len, proto_type_name(w.type),
+           w.type == PROTO_ERROR ? " " : "", w.type == PROTO_ERROR ? w.u.error.text : "",
+           want_len);
+    return 0;
+}
+
+/* What a third player hears of match id (a watch, a replay_get, its three
+ * lists) against what it heard of NO_MATCH and before the match (none). */
+typedef struct Nothing {
+    uint8_t watch[PROTO_MAX_MESSAGE], replay[PROTO_MAX_MESSAGE];
+    uint8_t list[3][PROTO_MAX_MESSAGE]; /* by ProtoMatchWhich */
+    size_t watch_len, replay_len, list_len[3];
+} Nothing;
+
+static void nothing_now(ClNet *third, Nothing *n)
+{
+    n->watch_len = answer(third, PROTO_WATCH, NO_MATCH, n->watch);
+    n->replay_len = answer(third, PROTO_REPLAY_GET, NO_MATCH, n->replay);
+    for (int w = 0; w < 3; w++)
+        n->list_len[w] = answer(third, PROTO_MATCH_LIST, w, n->list[w]);
+}
+
+/* How many of the five answers differ; each that does is told. */
+static int nothing_differs(ClNet *third, const Nothing *none, int64_t id, const char *when)
+{
+    static uint8_t got[PROTO_MAX_MESSAGE], want[PROTO_MAX_MESSAGE];
+    static const char *const lists_of[3] = {"live", "mine", "recent"};
+    char what[160];
+    int differ = 0;
+    size_t len = answer(third, PROTO_REPLAY_GET, id, got);
+    size_t want_len = as_if_about(none->replay, none->replay_len, id, want);
+    snprintf(what, sizeof what, "%s, a third player's replay_get of private match %lld", when,
+             (long long)id);
+    differ += !same_answer(got, len, want, want_len, what);
+    for (int w = 0; w < 3; w++) {
+        len = answer(third, PROTO_MATCH_LIST, w, got);
+        snprintf(what, sizeof what, "%s, a third player's %s list", when, lists_of[w]);
+        differ += !same_answer(got, len, none->list[w], none->list_len[w], what);
+    }
+    /* The watch last: where it is let in, the connection watches. */
+    len = answer(third, PROTO_WATCH, id, got);
+    want_len = as_if_about(none->watch, none->watch_len, id, want);
+    snprintf(what, sizeof what, "%s, a third player's watch of private match %lld", when,
+             (long long)id);
+    differ += !same_answer(got, len, want, want_len, what);
+    return differ;
+}
+
+/* Whether c's list which holds match id. */
+static int listed(ClNet *c, int which, int64_t id)
+{
+    static uint8_t bytes[PROTO_MAX_MESSAGE];
+    static ProtoMsg m;
+    size_t len = answer(c, PROTO_MATCH_LIST, which, bytes);
+    assert_int_equal(proto_decode(bytes, len, &m, NULL), 0);
+    assert_int_equal(m.type, PROTO_MATCH_LIST_OK);
+    for (int i = 0; i < m.u.match_list_ok.count; i++)
+        if (m.u.match_list_ok.entry[i].match_id == (uint64_t)id)
+            return 1;
+    return 0;
+}
+
+/* A match that uses a private attack is its two players' alone: the opponent
+ * fights it (it is in match_start), both list it and fetch its replay; a
+ * third player's watch, replay_get and match lists (live, its own, recent)
+ * are, while it is played and once it is stored, byte for byte what a match
+ * that does not exist gets. Sharing the attack later changes nothing: the
+ * match keeps the privacy it was played with. */
+static void test_private_match_is_its_players_alone(void **state)
+{
+    (void)state;
+    mu_player(&a, server.server, NULL, "private a");
+    mu_player(&b, server.server, NULL, "private b");
+    mu_player(&watcher, server.server, NULL, "third party");
+    Err e;
+    Loadout lo;
+    assert_int_equal(stock_loadout(&rig, &lo, &e), 0);
+    Attack secret = lo.attack[2];
+    snprintf(secret.name, sizeof secret.name, "Secret Thrust");
+    int64_t secret_id = 0;
+    assert_int_equal(cl_attack_save(&a.net, 0, 0, &secret, &secret_id, NULL, &e), 0);
+    assert_int_equal(cl_loadout_set(&a.net, &secret_id, 1, &e), 0);
+    static Nothing none;
+    nothing_now(&watcher.net, &none);
+
+    static uint8_t guard = PROTO_IN_GUARD;
+    a.input = b.input = mu_input_const;
+    a.ctx = b.ctx = &guard;
+    a.ahead = b.ahead = RULES_TICK_HZ; /* the checks below pause the inputs */
+    assert_int_equal(mu_queue(&a, PROTO_QUEUE_PLAYER, NULL, 1, ROUND_S, &e), 0);
+    assert_int_equal(mu_queue(&b, PROTO_QUEUE_PLAYER, NULL, 1, ROUND_S, &e), 0);
+    MuFighter *both[2] = {&a, &b};
+    if (!mu_until(both, 2, past_tick_60, &a, 10000))
+        fail_msg("the private match did not reach tick 60");
+    int64_t id = (int64_t)a.start.match_id;
+    assert_true(b.start.match_id == a.start.match_id);
+    /* The opponent sees what it fights. */
+    const ProtoMatchStart *seen = &b.start;
+    assert_int_equal(seen->loadout_count[a.start.side], 1);
+    assert_string_equal(seen->loadout[a.start.side][0].name, "Secret Thrust");
+    /* Counted, not failed at once: every answer that differs is told. */
+    int differ = nothing_differs(&watcher.net, &none, id, "while it is played");
+    mu_until(both, 2, NULL, NULL, 30);
+    assert_true(listed(&b.net, PROTO_MATCHES_LIVE, id));
+    assert_true(listed(&a.net, PROTO_MATCHES_LIVE, id));
+    assert_int_equal(mu_drive(both, 2, 20000), 0);
+    assert_true(a.end.stored);
+
+    differ += nothing_differs(&watcher.net, &none, id, "once it is stored");
+    static Replay r;
+    for (int k = 0; k < 2; k++) {
+        MuFighter *f = both[k];
+        assert_true(listed(&f->net, PROTO_MATCHES_RECENT, id));
+        assert_true(listed(&f->net, PROTO_MATCHES_MINE, id));
+        mu_fetch_replay(&f->net, id, &r);
+        if (replay_verify(&r, &rig, NULL, &e))
+            fail_msg("replay of private match %lld: %s", (long long)id, e.msg);
+        assert_string_equal(r.loadout[a.start.side].attack[0].name, "Secret Thrust");
+    }
+    /* Its players' own watch is told it is over. */
+    static uint8_t got[PROTO_MAX_MESSAGE];
+    static ProtoMsg m;
+    size_t len = answer(&a.net, PROTO_WATCH, id, got);
+    assert_int_equal(proto_decode(got, len, &m, NULL), 0);
+    assert_int_equal(m.type, PROTO_ERROR);
+    assert_non_null(strstr(m.u.error.text, "it is over: get its replay"));
+
+    /* Shared now, played private: still the players' alone. */
+    assert_int_equal(cl_attack_save(&a.net, secret_id, 1, &secret, NULL, NULL, &e), 0);
+    differ += nothing_differs(&watcher.net, &none, id, "after its attack was shared");
+    if (differ)
+        fail_msg("%d of a third player's answers about private match %lld are not those of a "
+                 "match that does not exist (above)",
+                 differ, (long long)id);
+    close_all();
+}
+
 /* ---- a replay in chunks, fightd replay ---- */
 
 /* A replay that needs several replay messages: a 99-second round of a
@@ -580,6 +779,7 @@ int main(void)
         cmocka_unit_test(test_loss_changes_no_outcome),
         cmocka_unit_test(test_missing_inputs_repeat_the_last),
         cmocka_unit_test(test_spectator_sees_the_same_hashes),
+        cmocka_unit_test(test_private_match_is_its_players_alone),
         cmocka_unit_test(test_replay_in_chunks_and_fightd_replay),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

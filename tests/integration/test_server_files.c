@@ -4,7 +4,8 @@
  * last too; the database and its -wal and -shm are 0600 under any umask; a
  * clean stop leaves one checkpointed file; and on a full disk (a file-size
  * limit) the client is told what failed, never where the file is, the failed
- * checkpoint is logged, and no acknowledged save is lost. */
+ * checkpoint is logged, and no acknowledged save is lost; players whose names
+ * look alike keep fightd from starting until one is renamed. */
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
@@ -307,6 +308,43 @@ static void test_full_disk(void **state)
         fail_msg("check after the full disk: %s%s", out, err);
 }
 
+/* Two players whose names look alike in a file (here: made so by hand, and
+ * keys from another ICU to be made again; a schema-4 file is refused the
+ * same way, test_db): fightd does not start, and says which two, escaped,
+ * and how to rename one. Renamed, it starts and makes the keys again. */
+static void test_lookalike_players_stop_the_server(void **state)
+{
+    (void)state;
+    harness_private_config("lookalike");
+    char db[512], sql[1024];
+    Harness *h = &server;
+    assert_int_equal(harness_start(h, harness_db_path(db, sizeof db, "lookalike.db"), NULL), 0);
+    connect_as(h, "bob");
+    cl_close(&net);
+    assert_int_equal(harness_stop(h), 0);
+    snprintf(sql, sizeof sql,
+             "sqlite3 '%s' \"INSERT INTO players (name, created_at, name_key, shape_key)"
+             " VALUES ('B' || char(1054) || 'B', 0, 'x', 'y');"
+             " UPDATE meta SET value = 'ICU 0.0, Unicode 0.0'\"",
+             db);
+    assert_int_equal(test_run(sql, NULL, out, sizeof out, err, sizeof err), 0);
+    assert_int_not_equal(harness_start(h, db, NULL), 0);
+    assert_true(harness_log_has(h, "have names that look alike"));
+    /* Escaped: the Cyrillic capital O (U+041E) reads as what it is. */
+    assert_true(harness_log_has(h, "the players \"bob\" (id 1) and \"B\\u{041E}B\" (id 2)"));
+    assert_true(harness_log_has(h, "UPDATE players SET name = 'a new name' WHERE id = 2"));
+    snprintf(sql, sizeof sql, "sqlite3 '%s' \"UPDATE players SET name = 'robert' WHERE id = 2\"",
+             db);
+    assert_int_equal(test_run(sql, NULL, out, sizeof out, err, sizeof err), 0);
+    assert_int_equal(harness_start(h, db, NULL), 0);
+    assert_true(harness_log_has(h, "player name keys made again with ICU"));
+    assert_int_equal(harness_stop(h), 0);
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "--db '%s' check", db);
+    if (fightd(cmd) != 0)
+        fail_msg("check after the keys were made again: %s%s", out, err);
+}
+
 int main(void)
 {
     mem_init();
@@ -317,6 +355,7 @@ int main(void)
         cmocka_unit_test_teardown(test_wrong_files, teardown),
         cmocka_unit_test_teardown(test_modes_and_checkpoint, teardown),
         cmocka_unit_test_teardown(test_full_disk, teardown),
+        cmocka_unit_test_teardown(test_lookalike_players_stop_the_server, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
