@@ -6,6 +6,7 @@
 
 #include <string.h>
 #include <time.h>
+#include <unicode/uchar.h>
 
 void sv_log_init(SvLog *log, FILE *out, int per_address_per_s, int global_per_s)
 {
@@ -16,12 +17,13 @@ void sv_log_init(SvLog *log, FILE *out, int per_address_per_s, int global_per_s)
 }
 
 /* Code points that are printable in UTF-8 but change how a terminal or an
- * editor shows the text around them. */
+ * editor shows the text around them, or do not show at all (ICU's
+ * default-ignorable ones: "bob" and "bob" + U+200B would print alike). */
 static int sv_log_hidden(unsigned cp)
 {
     return (cp >= 0x80 && cp <= 0x9F) || cp == 0x061C || cp == 0x200E || cp == 0x200F ||
            (cp >= 0x202A && cp <= 0x202E) || (cp >= 0x2066 && cp <= 0x2069) || cp == 0x2028 ||
-           cp == 0x2029;
+           cp == 0x2029 || u_hasBinaryProperty((UChar32)cp, UCHAR_DEFAULT_IGNORABLE_CODE_POINT);
 }
 
 /* The byte count of the UTF-8 sequence a lead byte starts (1 for ASCII, 0 for a

@@ -7,8 +7,10 @@
  * or reach a terminal as a control sequence. A backslash becomes \\; C0
  * controls, DEL and every byte that is not part of valid UTF-8 become \xNN;
  * C1 controls, the bidirectional controls (U+061C, U+200E, U+200F,
- * U+202A..U+202E, U+2066..U+2069) and the line and paragraph separators
- * (U+2028, U+2029) become \u{XXXX}. Everything else is kept as it is.
+ * U+202A..U+202E, U+2066..U+2069), the line and paragraph separators
+ * (U+2028, U+2029) and every default-ignorable code point (ICU's property:
+ * U+200B, U+FEFF, U+00AD, variation selectors, tags, ..., which show as
+ * nothing) become \u{XXXX}. Everything else is kept as it is.
  *
  * Volume: a line is written only if the bucket it is charged to (its peer's
  * address, see sv_admit) and the global bucket both hold a token; otherwise it

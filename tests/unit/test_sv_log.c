@@ -39,6 +39,14 @@ static void test_escape(void **state)
                         "\\u{2066}\\u{2069}\\u{200E}\\u{200F}\\u{61C}");
     assert_string_equal(ESC("\xc2\x85\xc2\x9b"), "\\u{85}\\u{9B}");
     assert_string_equal(ESC("\xe2\x80\xa8\xe2\x80\xa9"), "\\u{2028}\\u{2029}");
+    /* What shows as nothing (default-ignorable): "bob" and "bob" + U+200B
+     * must not print alike. */
+    assert_string_equal(ESC("bob\xe2\x80\x8b"), "bob\\u{200B}");
+    assert_string_equal(ESC("\xef\xbb\xbf"
+                            "b\xc2\xad"
+                            "o\xe2\x81\xa0"
+                            "b\xef\xb8\x8f\xf3\xa0\x81\x81"),
+                        "\\u{FEFF}b\\u{AD}o\\u{2060}b\\u{FE0F}\\u{E0041}");
     /* Not UTF-8: stray continuation, overlong, surrogate, truncated, past U+10FFFF. */
     assert_string_equal(ESC("\x80"), "\\x80");
     assert_string_equal(ESC("\xc0\xaf"), "\\xC0\\xAF");
