@@ -608,7 +608,10 @@ static void sv_evict_own(Sv *sv, SvAddr *a, ENetPeer *ep, double now)
                         "evicted a handshake from port %u for a newcomer from the same address "
                         "(it holds per_address %d connections; those not logged in make room)",
                         ep->address.port, sv->limits.per_address);
-        enet_peer_reset(ep);
+        /* Told, unlike a handshake that makes room at a full server (most of
+         * those vanished): one datagram for the one that came, and a client
+         * that had its verify already learns at once that it is out. */
+        enet_peer_disconnect_now(ep, 0);
         p->tracked = 0;
         return;
     }

@@ -255,9 +255,7 @@ static void test_idle_connections(void **state)
     /* One host asks for 128 connections and never says hello: past its 16th
      * (per_address), each newcomer evicts the host's own oldest connection
      * or handshake that has not logged in, so it churns through its own
-     * slots and never holds more than 16. (A handshake evicted after the
-     * server's verify went out is reset without a word, as at a full
-     * server: this host counts it connected until its own timeout.) The
+     * slots and never holds more than 16, and each one evicted is told. The
      * evictions are logged as refusals are, a line per address every 5 s. */
     ENetHost *idle = flood_host("127.0.0.2", 128);
     assert_non_null(idle);
@@ -267,6 +265,7 @@ static void test_idle_connections(void **state)
         flood_service(idle, 20, &c);
     flood_service(idle, 300, &c);
     assert_true(c.connected >= 16);
+    assert_true(c.connected - c.disconnected <= 16);
     good_round(&h, "one host churning through 16 idle connections and asking for 112 more");
     assert_true(log_within(&h, "for a newcomer from the same address", 3000));
     /* The hello deadline frees what is left of them. */
