@@ -93,13 +93,33 @@ int text_check_name(const char *name, size_t max_bytes, const char *what, Err *e
     return ERR_OK;
 }
 
+/* Unicode's Default_Ignorable_Code_Point (DerivedCoreProperties.txt, Unicode
+ * 15): what a renderer shows as nothing. A table here and not ICU's property,
+ * because common/ is libc only; test_sv_name checks it against ICU's for every
+ * code point, so the two cannot drift apart unseen. */
+static const unsigned text_ignorable[][2] = {
+    {0x00AD, 0x00AD},   {0x034F, 0x034F},   {0x061C, 0x061C},   {0x115F, 0x1160},
+    {0x17B4, 0x17B5},   {0x180B, 0x180F},   {0x200B, 0x200F},   {0x202A, 0x202E},
+    {0x2060, 0x206F},   {0x3164, 0x3164},   {0xFE00, 0xFE0F},   {0xFEFF, 0xFEFF},
+    {0xFFA0, 0xFFA0},   {0xFFF0, 0xFFF8},   {0x1BCA0, 0x1BCA3}, {0x1D173, 0x1D17A},
+    {0xE0000, 0xE0FFF},
+};
+
+int text_default_ignorable(unsigned cp)
+{
+    for (size_t i = 0; i < sizeof text_ignorable / sizeof text_ignorable[0]; i++)
+        if (cp >= text_ignorable[i][0] && cp <= text_ignorable[i][1])
+            return 1;
+    return 0;
+}
+
 /* Code points that are printable in UTF-8 but change how a terminal or an
- * editor shows the text around them. */
+ * editor shows the text around them, or do not show at all (the
+ * default-ignorable ones: "bob" and "bob" + U+200B would print alike). */
 static int text_hidden(unsigned cp)
 {
-    return (cp >= 0x80 && cp <= 0x9F) || cp == 0x061C || cp == 0x200E || cp == 0x200F ||
-           (cp >= 0x202A && cp <= 0x202E) || (cp >= 0x2066 && cp <= 0x2069) || cp == 0x2028 ||
-           cp == 0x2029;
+    return (cp >= 0x80 && cp <= 0x9F) || cp == 0x2028 || cp == 0x2029 ||
+           text_default_ignorable(cp);
 }
 
 /* The byte count of the UTF-8 sequence a lead byte starts (1 for ASCII, 0 for a

@@ -10,8 +10,10 @@
  * Escaping (text_escape), in one place for fightd's log and every message that
  * quotes what someone else wrote (a script's words, a peer's names): a
  * backslash becomes \\; C0 controls, DEL and every byte that is not part of
- * valid UTF-8 become \xNN; C1 controls, the bidirectional controls above and
- * the line and paragraph separators (U+2028, U+2029) become \u{XXXX}.
+ * valid UTF-8 become \xNN; C1 controls, the bidirectional controls above,
+ * the line and paragraph separators (U+2028, U+2029) and every
+ * default-ignorable code point (U+200B, U+FEFF, U+00AD, variation selectors,
+ * tags, ...: they show as nothing) become \u{XXXX}.
  * Everything else is kept as it is, so nothing escaped can end a line, forge
  * another one, or reach a terminal as a control sequence.
  */
@@ -35,6 +37,9 @@ int text_is_utf8(const char *s, size_t len, size_t *bad);
  * out, whole, and the text ends with "..." when anything was. The worst case
  * is 4 bytes out for each byte in (every byte as \xNN). */
 size_t text_escape(const char *in, size_t len, char *out, size_t cap);
+/* Unicode's Default_Ignorable_Code_Point property: 1 for a code point that
+ * shows as nothing. */
+int text_default_ignorable(unsigned cp);
 /* The room n bytes need to come out whole, at worst: 4 a byte, and the
  * 4 that text_escape keeps free for a "..." and the terminator. */
 #define TEXT_ESCAPED_MAX(n) (4 * (n) + 4)
