@@ -31,6 +31,8 @@ static void json_line_col(const char *text, size_t upto, int *line, int *col)
     *col = c;
 }
 
+static int json_refuse_nul(const JsonDoc *doc, const char *nul, Err *e);
+
 int json_doc_parse(JsonDoc *doc, const char *text, size_t len, const char *source, Err *e)
 {
     memset(doc, 0, sizeof *doc);
@@ -40,15 +42,40 @@ int json_doc_parse(JsonDoc *doc, const char *text, size_t len, const char *sourc
     if (len > JSON_MAX_TEXT)
         return err_set(e, ERR_LIMIT, "%s: %zu bytes is over the limit of %u", source, len,
                        JSON_MAX_TEXT);
-    /* JSON allows no raw control characters (cJSON would take them as
-     * whitespace); a zero byte would also cut the text short. */
+    /* Before cJSON, a walk of the raw text: JSON allows no raw control
+     * characters (cJSON would take them as whitespace; a zero byte would also
+     * cut the text short), nesting has our limit (cJSON's is 1000, and past it
+     * it only says "syntax error"), and a \u0000 escape is noted: cJSON
+     * decodes it into a zero that ends the string there, "a\u0000b" read as
+     * "a", so it is refused below by the path of the string that holds it. */
+    int depth = 0, in_string = 0, escaped = 0;
+    const char *nul = NULL;
     for (size_t i = 0; i < len; i++) {
         unsigned char c = (unsigned char)text[i];
+        int line, col;
         if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') {
-            int line, col;
             json_line_col(text, i, &line, &col);
             return err_set(e, ERR_INVALID, "%s:%d:%d: control character 0x%02x is not allowed",
                            source, line, col, c);
+        }
+        if (escaped) {
+            escaped = 0;
+            if (c == 'u' && !nul && len - i > 4 && memcmp(text + i + 1, "0000", 4) == 0)
+                nul = text + i - 1;
+        } else if (in_string) {
+            escaped = c == '\\';
+            in_string = c != '"';
+        } else if (c == '"') {
+            in_string = 1;
+        } else if (c == '[' || c == '{') {
+            if (++depth > JSON_MAX_DEPTH) {
+                json_line_col(text, i, &line, &col);
+                return err_set(e, ERR_LIMIT,
+                               "%s:%d:%d: JSON nests deeper than the limit of %d arrays and objects",
+                               source, line, col, JSON_MAX_DEPTH);
+            }
+        } else if (c == ']' || c == '}') {
+            depth--;
         }
     }
     mem_init();
@@ -90,6 +117,12 @@ int json_doc_parse(JsonDoc *doc, const char *text, size_t len, const char *sourc
         return err_set(e, ERR_INVALID, "%s:%d:%d: unexpected text after the JSON value", source,
                        line, col);
     }
+    if (nul) {
+        int rc = json_refuse_nul(doc, nul, e);
+        cJSON_Delete(doc->root);
+        doc->root = NULL;
+        return rc;
+    }
     return ERR_OK;
 }
 
@@ -101,14 +134,18 @@ void json_doc_free(JsonDoc *doc)
 }
 
 /* A scanner over text that cJSON has already accepted: it only has to follow the
- * structure, track lines, and spot the moment the wanted path begins. */
+ * structure, track lines, and spot the moment the wanted path begins, or the
+ * string (a key or a value) that holds the byte nul. */
 typedef struct JsonScan {
     const char *p, *end;
     int line;
-    const char *want;
-    int skip; /* matches of want to pass over before the one we report */
+    const char *want; /* NULL: looking for nul */
+    int skip;         /* matches of want to pass over before the one we report */
     int found;
-    int depth;
+    int depth; /* arrays and objects open */
+    const char *nul;
+    int nul_in_key;
+    char nul_path[JSON_PATH_MAX]; /* the value's path, or the object's for a key */
 } JsonScan;
 
 static void json_scan_ws(JsonScan *s)
@@ -141,21 +178,32 @@ static void json_scan_string(JsonScan *s, char *out, size_t out_size)
         out[n] = '\0';
 }
 
+/* After a string that began at start: 1 (and found) if it holds nul. */
+static int json_scan_holds_nul(JsonScan *s, const char *start, const char *path, int in_key)
+{
+    if (!s->nul || s->nul < start || s->nul >= s->p)
+        return 0;
+    s->found = s->line; /* a string holds no newline */
+    s->nul_in_key = in_key;
+    snprintf(s->nul_path, sizeof s->nul_path, "%s", path);
+    return 1;
+}
+
 static void json_scan_value(JsonScan *s, const char *path)
 {
     json_scan_ws(s);
     if (s->found || s->p >= s->end)
         return;
-    if (strcmp(path, s->want) == 0 && s->skip-- == 0) {
+    if (s->want && strcmp(path, s->want) == 0 && s->skip-- == 0) {
         s->found = s->line;
-        return;
-    }
-    if (++s->depth > JSON_MAX_DEPTH) {
-        s->p = s->end;
         return;
     }
     char child[JSON_PATH_MAX];
     if (*s->p == '{' || *s->p == '[') {
+        if (++s->depth > JSON_MAX_DEPTH) {
+            s->p = s->end;
+            return;
+        }
         char close = *s->p == '{' ? '}' : ']';
         s->p++;
         for (int i = 0;; i++) {
@@ -166,6 +214,8 @@ static void json_scan_value(JsonScan *s, const char *path)
             if (close == '}') {
                 char key[JSON_PATH_MAX];
                 json_scan_string(s, key, sizeof key);
+                if (json_scan_holds_nul(s, before, path, 1))
+                    return;
                 json_scan_ws(s);
                 if (s->p < s->end && *s->p == ':')
                     s->p++;
@@ -184,18 +234,20 @@ static void json_scan_value(JsonScan *s, const char *path)
         }
         if (s->p < s->end)
             s->p++;
+        s->depth--;
     } else if (*s->p == '"') {
+        const char *start = s->p;
         json_scan_string(s, NULL, 0);
+        json_scan_holds_nul(s, start, path, 0);
     } else {
         while (s->p < s->end && !strchr(",]} \t\r\n", *s->p))
             s->p++;
     }
-    s->depth--;
 }
 
 int json_line_of_nth(const char *text, size_t len, const char *path, int nth)
 {
-    JsonScan s = {text, text + len, 1, path, nth, 0, 0};
+    JsonScan s = {.p = text, .end = text + len, .line = 1, .want = path, .skip = nth};
     json_scan_value(&s, "");
     return s.found;
 }
@@ -203,6 +255,24 @@ int json_line_of_nth(const char *text, size_t len, const char *path, int nth)
 int json_line_of(const char *text, size_t len, const char *path)
 {
     return json_line_of_nth(text, len, path, 0);
+}
+
+/* A document cJSON accepted with a \u0000 escape at nul: refused by the path
+ * of the string that holds it. */
+static int json_refuse_nul(const JsonDoc *doc, const char *nul, Err *e)
+{
+    JsonScan s = {.p = doc->text, .end = doc->text + doc->len, .line = 1, .nul = nul};
+    json_scan_value(&s, "");
+    char what[JSON_PATH_MAX + 16];
+    snprintf(what, sizeof what, "%s: %s", s.nul_path[0] ? s.nul_path : "(top level)",
+             s.nul_in_key ? "a key " : "");
+    char line[16] = "";
+    if (s.found > 0)
+        snprintf(line, sizeof line, ":%d", s.found);
+    return err_set(e, ERR_INVALID,
+                   "%s%s: %scontains U+0000 (a NUL character, \\u0000), which no string here "
+                   "can hold",
+                   doc->source, line, what);
 }
 
 static int json_fail_at(const JsonDoc *doc, const char *path, int nth, Err *e, int code,

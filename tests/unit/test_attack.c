@@ -94,6 +94,16 @@ static void test_parse_errors(void **state)
                  "attack.json:3: name: attack name starts or ends with a space");
     expect_error("\"Test Swing\"", "\"A\\u0001B\"", ERR_INVALID,
                  "attack.json:3: name: attack name has a control character at byte 1");
+    /* cJSON decodes \u0000 into a zero that ended the name: "a" was saved. */
+    expect_error("\"Test Swing\"", "\"a\\u0000b\"", ERR_INVALID,
+                 "attack.json:3: name: contains U+0000 (a NUL character, \\u0000), which no "
+                 "string here can hold");
+    expect_error("\"slerp\"", "\"slerp\\u0000x\"", ERR_INVALID,
+                 "attack.json:4: interp: contains U+0000 (a NUL character, \\u0000), which no "
+                 "string here can hold");
+    expect_error("\"hand\": [-60, 0, 0] }\n}", "\"hand\\u0000\": [-60, 0, 0] }\n}", ERR_INVALID,
+                 "attack.json:6: end: a key contains U+0000 (a NUL character, \\u0000), which "
+                 "no string here can hold");
     expect_error("\"Test Swing\"", "\"123456789012345678901234567890123\"", ERR_LIMIT,
                  "attack.json:3: name: 33 bytes is longer than the limit of 32");
     expect_error("\"Test Swing\"", "42", ERR_INVALID,
@@ -106,6 +116,12 @@ static void test_parse_errors(void **state)
                  "attack.json:6:2: control character 0x01 is not allowed");
     Attack a;
     Err e;
+    /* An escaped backslash before "u0000" is text, not an escape. */
+    char text[2048];
+    const char *name = strstr(GOOD, "Test Swing");
+    snprintf(text, sizeof text, "%.*sa\\\\u0000b%s", (int)(name - GOOD), GOOD, name + 10);
+    assert_int_equal(parse_text(text, &a, &e), 0);
+    assert_string_equal(a.name, "a\\u0000b");
     assert_int_equal(parse_text("", &a, &e), ERR_INVALID);
     assert_string_equal(e.msg, "attack.json:1:1: JSON ends early (missing a value, '}' or ']')");
     assert_int_equal(parse_text("[1, 2]", &a, &e), ERR_INVALID);

@@ -70,6 +70,89 @@ static void test_doc_and_objects(void **state)
     assert_int_equal(mem_live(), 0);
 }
 
+static int parse(const char *text, Err *e)
+{
+    JsonDoc doc;
+    int rc = json_doc_parse(&doc, text, strlen(text), "n.json", e);
+    json_doc_free(&doc);
+    return rc;
+}
+
+/* cJSON decodes \u0000 into a zero that ends its copy of the string there
+ * ("a\u0000b" read as "a"): every string that holds one, key or value, is
+ * refused by its path and line. */
+static void test_nul_escape(void **state)
+{
+    (void)state;
+    Err e;
+    assert_int_equal(parse("{\n  \"a\": 1,\n  \"name\": \"a\\u0000b\"\n}", &e), ERR_INVALID);
+    assert_string_equal(e.msg, "n.json:3: name: contains U+0000 (a NUL character, \\u0000), which "
+                               "no string here can hold");
+    assert_int_equal(parse("{\"b\": {\"c\": [\"x\",\n \"\\u0000\"]}}", &e), ERR_INVALID);
+    assert_string_equal(e.msg, "n.json:2: b.c[1]: contains U+0000 (a NUL character, \\u0000), "
+                               "which no string here can hold");
+    assert_int_equal(parse("{\"k\\u0000\": 1}", &e), ERR_INVALID);
+    assert_string_equal(e.msg, "n.json:1: (top level): a key contains U+0000 (a NUL character, "
+                               "\\u0000), which no string here can hold");
+    assert_int_equal(parse("\"\\u0000\"", &e), ERR_INVALID);
+    assert_string_equal(e.msg, "n.json:1: (top level): contains U+0000 (a NUL character, "
+                               "\\u0000), which no string here can hold");
+    /* Text that only looks like the escape, and other escapes, are fine. */
+    assert_int_equal(parse("{\"a\": \"x\\\\u0000\", \"b\": \"\\u0001 \\u1000 u0000\"}", &e), 0);
+    assert_int_equal(parse("[\"\\\\\", \"\\u00000\"]", &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "n.json:1: [1]: contains U+0000"));
+    assert_int_equal(mem_live(), 0);
+}
+
+/* Nesting has a limit of its own, said as such (cJSON's, 1000, only gave
+ * "syntax error near '[[[['"). */
+static void test_nesting_limit(void **state)
+{
+    (void)state;
+    char text[4 * JSON_MAX_DEPTH + 64];
+    size_t n = 0;
+    for (int i = 0; i < JSON_MAX_DEPTH; i++) {
+        if (i % 2)
+            text[n++] = '[';
+        else
+            n += (size_t)sprintf(text + n, "{\"k\":");
+    }
+    text[n++] = '7';
+    for (int i = JSON_MAX_DEPTH - 1; i >= 0; i--)
+        text[n++] = i % 2 ? ']' : '}';
+    text[n] = '\0';
+    Err e;
+    JsonDoc doc;
+    /* At the limit: it parses, and the innermost value is still located. */
+    assert_int_equal(json_doc_parse(&doc, text, n, "d.json", &e), 0);
+    json_doc_free(&doc);
+    char path[JSON_PATH_MAX] = "";
+    for (int i = 0; i < JSON_MAX_DEPTH; i++)
+        strcat(path, i == 0 ? "k" : i % 2 ? "[0]" : ".k");
+    assert_int_equal(json_line_of(text, n, path), 1);
+    /* One more: refused by name, where it happens. */
+    char deeper[JSON_MAX_DEPTH + 8];
+    memset(deeper, '[', JSON_MAX_DEPTH + 1);
+    strcpy(deeper + JSON_MAX_DEPTH + 1, "1");
+    assert_int_equal(parse(deeper, &e), ERR_LIMIT);
+    assert_string_equal(e.msg, "n.json:1:33: JSON nests deeper than the limit of 32 arrays and "
+                               "objects");
+    /* On a later line: the line and column of the bracket past the limit. */
+    char later[JSON_MAX_DEPTH + 16];
+    strcpy(later, "{\"a\":\n ");
+    memset(later + 7, '[', JSON_MAX_DEPTH);
+    later[7 + JSON_MAX_DEPTH] = '\0';
+    assert_int_equal(parse(later, &e), ERR_LIMIT);
+    assert_non_null(strstr(e.msg, "n.json:2:33: JSON nests deeper"));
+    /* Brackets in strings are not nesting. */
+    char quoted[JSON_MAX_DEPTH + 8];
+    quoted[0] = '"';
+    memset(quoted + 1, '[', JSON_MAX_DEPTH + 1);
+    strcpy(quoted + JSON_MAX_DEPTH + 2, "\"");
+    assert_int_equal(parse(quoted, &e), 0);
+    assert_int_equal(mem_live(), 0);
+}
+
 static void test_format_float(void **state)
 {
     (void)state;
@@ -143,6 +226,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_line_of),
         cmocka_unit_test(test_doc_and_objects),
+        cmocka_unit_test(test_nul_escape),
+        cmocka_unit_test(test_nesting_limit),
         cmocka_unit_test(test_format_float),
         cmocka_unit_test(test_read_file),
     };
