@@ -4,6 +4,7 @@
  * CMU files and on a file whose every joint has six channels), and a small
  * file whose world positions are worked out by hand in the comments below.
  * Every malformed case has its own test asserting the code and the line. */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime, CLOCK_THREAD_CPUTIME_ID */
 #include "test_util.h"
 
 #include "bvh.h"
@@ -574,16 +575,20 @@ static size_t build_input(char *buf, size_t size, const char *head, const char *
     return n + t;
 }
 
+/* The parser's own work, as the CPU time of this thread: a busy machine
+ * pauses a thread at will, and wall-clock time would count the pauses (an
+ * 8 ms parse on a loaded machine took 33 times the 0.25 ms one: a scheduler's
+ * verdict, not the parser's). The best of five runs. */
 static double parse_seconds(const char *text, size_t len)
 {
     double best = 1e30;
-    for (int run = 0; run < 3; run++) {
+    for (int run = 0; run < 5; run++) {
         struct timespec a, b;
         Bvh bvh;
         Err e;
-        timespec_get(&a, TIME_UTC);
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
         bvh_parse(&bvh, text, len, "big", NULL, &e);
-        timespec_get(&b, TIME_UTC);
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
         bvh_free(&bvh);
         double s = (double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec);
         best = s < best ? s : best;
@@ -593,7 +598,7 @@ static double parse_seconds(const char *text, size_t len)
 
 /* Inputs shaped to trip a reader into quadratic work (a frame line of a
  * million values, a million lines after the frames, one huge number, one huge
- * name, a long CHANNELS line) take eight times as long at eight times the
+ * name, a long CHANNELS line) take eight times the work at eight times the
  * size, give or take noise: far from the 64 of a quadratic. */
 static void test_parse_is_linear(void **state)
 {
@@ -623,6 +628,8 @@ static void test_parse_is_linear(void **state)
         if (t_big > 30.0 * t_small + 2e-4)
             fail_msg("shape %zu: %.3g s at %zu bytes, %.3g s at %zu", k, t_small, small, t_big,
                      big);
+        printf("shape %zu: %.3g s of CPU at %zu bytes, %.3g s at %zu (%.1f times)\n", k, t_small,
+               small, t_big, big, t_big / t_small);
     }
     mem_free(buf);
 }
