@@ -33,6 +33,17 @@ static const char *replay_how(int reason)
     }
 }
 
+const char *replay_verdict(int rc)
+{
+    switch (rc) {
+    case ERR_OK: return "verified";
+    case ERR_MISMATCH: return "MISMATCH";
+    case ERR_VERSION: return "not re-simulated";
+    case ERR_INVALID: return "INVALID";
+    default: return "not verified";
+    }
+}
+
 void replay_print(FILE *out, const char *label, const Replay *r, const ReplayCheck *check, int rc,
                   const char *why, const char *const names[MATCH_FIGHTERS])
 {
@@ -40,8 +51,9 @@ void replay_print(FILE *out, const char *label, const Replay *r, const ReplayChe
     const char *n0 = replay_name(names, 0, a, sizeof a), *n1 = replay_name(names, 1, b, sizeof b);
     fprintf(out, "%s: %s vs %s, %u ticks (%.1f s), simulation version %u\n", label, n0, n1,
             r->ticks, (double)r->ticks / RULES_TICK_HZ, r->sim_version);
-    /* The re-simulation's rounds when it ran (a version mismatch runs nothing). */
-    int ran = rc != ERR_VERSION && check;
+    /* The re-simulation's rounds when it ran (other rules or a malformed
+     * replay run nothing). */
+    int ran = (rc == ERR_OK || rc == ERR_MISMATCH) && check;
     int count = ran ? check->round_count : r->round_count;
     const MatchRound *round = ran ? check->round : r->round;
     int won[MATCH_FIGHTERS] = {0, 0};
@@ -62,5 +74,5 @@ void replay_print(FILE *out, const char *label, const Replay *r, const ReplayChe
         fprintf(out, "  final hash %016llx: verified\n", (unsigned long long)r->final_hash);
     else
         fprintf(out, "  final hash %016llx: %s: %s\n", (unsigned long long)r->final_hash,
-                rc == ERR_VERSION ? "not re-simulated" : "MISMATCH", why ? why : "?");
+                replay_verdict(rc), why ? why : "?");
 }

@@ -7,9 +7,10 @@
  *     alice wins 2-1 (finished)
  *     final hash 0123456789abcdef: verified
  *
- * The rounds and the result are the re-simulation's when it ran; the last
- * line says how it compares (verified, or the mismatch, or why it could not
- * run: other rules). Nothing here allocates.
+ * The rounds and the result are the re-simulation's when it ran (the
+ * recorded ones otherwise); the last line says how it compares (verified, or
+ * the mismatch, or why it could not run: other rules, or a malformed replay,
+ * INVALID). Nothing here allocates.
  */
 #ifndef FIGHT_REPLAY_TEXT_H
 #define FIGHT_REPLAY_TEXT_H
@@ -23,6 +24,11 @@
  * (replay_verify's return, with its message in why). */
 void replay_print(FILE *out, const char *label, const Replay *r, const ReplayCheck *check, int rc,
                   const char *why, const char *const names[MATCH_FIGHTERS]);
+
+/* The verdict of replay_verify's return: "verified", "MISMATCH", "not
+ * re-simulated" (other rules), "INVALID" (a malformed replay) or, for any
+ * other failure (one that kept it from being checked), "not verified". */
+const char *replay_verdict(int rc);
 
 /* "alice wins 2-1" / "a draw, 1-1" for a winner and the rounds won. */
 void replay_result_text(int winner, const int rounds_won[MATCH_FIGHTERS],

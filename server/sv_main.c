@@ -179,6 +179,8 @@ static void sv_replay_row(void *ctx, const DbMatch *m, const uint8_t *blob, size
         t->verified++;
     else if (rc == ERR_VERSION)
         t->other_rules++;
+    else if (rc == ERR_INVALID)
+        t->corrupt++; /* it decodes, but is no match this rig can play */
     else
         t->mismatched++;
 }

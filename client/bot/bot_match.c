@@ -354,7 +354,7 @@ static void bot_duel_print(const char *const label[2], const BotDuelMatch *m, in
         snprintf(rounds, sizeof rounds, "%u-%u", r->rounds_won[a], r->rounds_won[1 - a]);
         printf("%-6d %-8llu %-18s %-7s %-7u %016llx  %s\n", i + 1, (unsigned long long)m[i].id,
                winner, rounds, m[i].end.ticks, (unsigned long long)m[i].end.final_hash,
-               m[i].check.rc ? "MISMATCH" : "verified");
+               replay_verdict(m[i].check.rc));
         if (m[i].check.rc)
             printf("       %s\n", m[i].check.why);
     }

@@ -109,8 +109,9 @@ const BotCommand bot_cmd_verify = {
     "Decodes the replay in FILE (from fight-bot replay) and re-simulates it with\n"
     "this build's simulation, no server needed: prints each round's result, the\n"
     "match's and the final hash with its verdict (verified, MISMATCH and the\n"
-    "first checkpoint that differs, or not re-simulated: recorded under other\n"
-    "rules). Exit status 0 only when it verified.\n",
+    "first checkpoint that differs, not re-simulated: recorded under other\n"
+    "rules, or INVALID: an attack in it breaks the rig's limits, named with the\n"
+    "joint, the angle and the limit). Exit status 0 only when it verified.\n",
     bot_run_verify};
 
 /* ---- matches ---- */

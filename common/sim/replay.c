@@ -10,6 +10,7 @@
 
 #include "hash.h"
 #include "input.h"
+#include "text.h"
 
 #include <math.h>
 #include <string.h>
@@ -439,8 +440,17 @@ int replay_setup(const Replay *r, const Rig *rig, MatchSetup *setup, Err *e)
     int rc = replay_versions(r, rig, e);
     if (rc)
         return rc;
-    if ((rc = match_setup(setup, rig, r->loadout, &r->options, e)))
-        return err_prefix(e, "replay");
+    /* The loadouts as recorded cannot be played under this rig: the replay
+     * is malformed (not a divergence). Its names are anyone's bytes, so what
+     * the message quotes of them is escaped. */
+    if ((rc = match_setup(setup, rig, r->loadout, &r->options, e))) {
+        if (e) {
+            char shown[ERR_MSG_MAX];
+            text_escape(e->msg, strlen(e->msg), shown, sizeof shown);
+            err_set(e, ERR_INVALID, "replay is invalid: %s", shown);
+        }
+        return ERR_INVALID;
+    }
     return ERR_OK;
 }
 

@@ -88,7 +88,10 @@ int replay_encode(const Replay *r, uint8_t *out, size_t cap, size_t *len, Err *e
 int replay_decode(const uint8_t *blob, size_t len, Replay *out, Err *e);
 
 /* The setup the replay was played with, built again with rig (which must
- * have the replay's digest; ERR_VERSION otherwise, as for replay_verify). */
+ * have the replay's digest; ERR_VERSION otherwise, as for replay_verify).
+ * ERR_INVALID when its loadouts cannot be played under the rig, an attack
+ * outside the rig's limits: "replay is invalid: fighter 0 slot 3 ("Thrust"):
+ * start.lower_arm.x = -10 is outside [0, 150]". */
 int replay_setup(const Replay *r, const Rig *rig, MatchSetup *setup, Err *e);
 
 typedef struct ReplayCheck {
@@ -105,8 +108,10 @@ typedef struct ReplayCheck {
  * hash, the rounds and the winner. ERR_OK when all agree; ERR_VERSION when it
  * was recorded under another simulation version or rig ("replay was recorded
  * under simulation version 3 with rig digest 0x..., this build has simulation
- * version 2 with rig digest 0x..."); ERR_MISMATCH when it diverges, naming the
- * tick ("checkpoint at tick 1260 differs (recorded 0x..., re-simulated
+ * version 2 with rig digest 0x..."); ERR_INVALID when the replay is malformed
+ * and nothing could be re-simulated (replay_setup's refusal, naming the attack,
+ * the joint, the angle and the limit); ERR_MISMATCH when it diverges, naming
+ * the tick ("checkpoint at tick 1260 differs (recorded 0x..., re-simulated
  * 0x...); the last agreement is at tick 1200"). out (may be NULL) gets what
  * the re-simulation found either way. */
 int replay_verify(const Replay *r, const Rig *rig, ReplayCheck *out, Err *e);

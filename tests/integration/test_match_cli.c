@@ -9,6 +9,7 @@
 
 #include "harness.h"
 #include "mem.h"
+#include "replay.h"
 
 #include <cjson/cJSON.h>
 #include <stdio.h>
@@ -116,9 +117,31 @@ static void test_play_replay_verify(void **state)
     snprintf(verified, sizeof verified, "final hash %s: verified", hash);
     if (!strstr(out, verified))
         fail_msg("verify said:\n%s", out);
-    /* A file broken at its fifth byte: refused with its offset. */
+    /* An attack in it moved past the rig's limits: the replay is invalid (the
+     * attack, the joint, the angle and the limit named), not a mismatch. */
     size_t len = 0;
     char *blob = test_file_text(path, &len);
+    static Replay r;
+    static uint8_t bent[REPLAY_MAX_BYTES];
+    size_t bent_len = 0;
+    Err e;
+    if (replay_decode((const uint8_t *)blob, len, &r, &e))
+        fail_msg("%s", e.msg);
+    r.loadout[0].attack[0].end.deg[ARM_LOWER].x = 170.0f;
+    if (replay_encode(&r, bent, sizeof bent, &bent_len, &e))
+        fail_msg("%s", e.msg);
+    char bent_path[512], bent_args[1024];
+    test_tmp_path(bent_path, sizeof bent_path, "cli-bent.replay");
+    FILE *bf = fopen(bent_path, "wb");
+    assert_non_null(bf);
+    assert_int_equal(fwrite(bent, 1, bent_len, bf), bent_len);
+    fclose(bf);
+    snprintf(bent_args, sizeof bent_args, "verify '%s'", bent_path);
+    assert_int_equal(bot("cli player", bent_args), 1);
+    if (!strstr(out, ": INVALID: replay is invalid: fighter 0 slot 1 (") ||
+        !strstr(out, "): end.lower_arm.x = 170 is outside [0, 150]") || strstr(out, "MISMATCH"))
+        fail_msg("verify of a replay outside the rig's limits said:\n%s", out);
+    /* A file broken at its fifth byte: refused with its offset. */
     blob[4] ^= 0x40;
     FILE *f = fopen(path, "wb");
     assert_non_null(f);

@@ -8,6 +8,7 @@
 #include "input.h"
 #include "mem.h"
 #include "replay.h"
+#include "replay_text.h"
 #include "script_file.h"
 
 typedef struct Fixture {
@@ -152,11 +153,45 @@ static void test_verify(void **state)
     MatchSetup again;
     assert_int_equal(replay_setup(&x->replay, &x->rig, &again, &e), 0);
     assert_true(again.digest == x->setup.digest);
-    /* A loadout that breaks the rig's limits is refused by name. */
+    free(x);
+}
+
+/* A replay whose attack breaks the rig's limits is malformed, not a
+ * divergence: INVALID, naming the attack, the joint, the angle and the limit,
+ * with nothing re-simulated (the recorded rounds are shown). */
+static void test_invalid_loadout(void **state)
+{
+    (void)state;
+    Fixture *x = fixture("aggressive", "counter", 7);
+    Replay *r = &x->back;
+    *r = x->replay;
     r->loadout[0].attack[2].start.deg[ARM_LOWER].x = -10.0f;
-    assert_int_equal(replay_verify(r, &x->rig, NULL, &e), ERR_RANGE);
-    assert_string_equal(e.msg, "replay: fighter 0 slot 3 (\"Thrust\"): start.lower_arm.x "
-                               "= -10 is outside [0, 150]");
+    Err e;
+    ReplayCheck check;
+    assert_int_equal(replay_verify(r, &x->rig, &check, &e), ERR_INVALID);
+    assert_string_equal(e.msg, "replay is invalid: fighter 0 slot 3 (\"Thrust\"): "
+                               "start.lower_arm.x = -10 is outside [0, 150]");
+    assert_int_equal(check.ticks, 0);
+    char path[512];
+    test_tmp_path(path, sizeof path, "invalid.txt");
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    replay_print(f, "m.rpl", r, &check, ERR_INVALID, e.msg, NULL);
+    fclose(f);
+    size_t len = 0;
+    char *text = test_file_text(path, &len);
+    assert_non_null(strstr(text, ": INVALID: replay is invalid: fighter 0 slot 3"));
+    assert_null(strstr(text, "MISMATCH"));
+    assert_non_null(strstr(text, "  round 1: ")); /* the recorded rounds */
+    mem_free(text);
+    remove(path);
+    /* The names in a replay are anyone's bytes: quoted escaped. */
+    snprintf(r->loadout[1].attack[0].name, sizeof r->loadout[1].attack[0].name, "Jab\x1b]0;\xff");
+    r->loadout[0].attack[2] = x->replay.loadout[0].attack[2];
+    r->loadout[1].attack[0].end.deg[ARM_HAND].y = 1000.0f;
+    assert_int_equal(replay_setup(r, &x->rig, &x->setup, &e), ERR_INVALID);
+    assert_string_equal(e.msg, "replay is invalid: fighter 1 slot 1 (\"Jab\\x1B]0;\\xFF\"): "
+                               "end.hand.y = 1000 is outside [-90, 90]");
     free(x);
 }
 
@@ -357,6 +392,11 @@ static void test_doc_examples(void **state)
     assert_int_equal(replay_verify(r, &x->rig, NULL, &e), ERR_MISMATCH);
     if (!strstr(doc, e.msg))
         fail_msg("docs/replay.md does not show: %s", e.msg);
+    *r = x->replay;
+    r->loadout[0].attack[2].start.deg[ARM_LOWER].x = -10.0f;
+    assert_int_equal(replay_verify(r, &x->rig, NULL, &e), ERR_INVALID);
+    if (!strstr(doc, e.msg))
+        fail_msg("docs/replay.md does not show: %s", e.msg);
     /* The broken blobs, one field at a time. */
     static uint8_t b[REPLAY_MAX_BYTES + 1];
     size_t at = 29;
@@ -387,6 +427,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip),
         cmocka_unit_test(test_verify),
+        cmocka_unit_test(test_invalid_loadout),
         cmocka_unit_test(test_forfeit_and_unfinished),
         cmocka_unit_test(test_malformed),
         cmocka_unit_test(test_doc_examples),
