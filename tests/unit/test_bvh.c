@@ -625,9 +625,11 @@ static void test_parse_is_linear(void **state)
         double t_small = parse_seconds(buf, n);
         n = build_input(buf, big, shapes[k].head, shapes[k].body, shapes[k].tail);
         double t_big = parse_seconds(buf, n);
-        if (t_big > 30.0 * t_small + 2e-4)
-            fail_msg("shape %zu: %.3g s at %zu bytes, %.3g s at %zu", k, t_small, small, t_big,
-                     big);
+        if (t_big > 30.0 * t_small + 2e-4) {
+            mem_free(buf);
+            fail_msg("shape %zu: %.3g s of CPU at %zu bytes, %.3g s at %zu", k, t_small, small,
+                     t_big, big);
+        }
         printf("shape %zu: %.3g s of CPU at %zu bytes, %.3g s at %zu (%.1f times)\n", k, t_small,
                small, t_big, big, t_big / t_small);
     }
