@@ -71,6 +71,12 @@ typedef struct BotFighter {
  * it (*gave 1). prog plays every match; q is the queue request to send. */
 int bot_fighter_open(BotFighter *f, const char *server, const char *source, const char *name,
                      const ScriptProgram *prog, const ProtoQueue *q, int *gave, Err *e);
+/* The same, keeping the fighters beside[0..n) (open already) serviced while
+ * f logs in: on a server slow to commit that takes seconds, and ENet gives up
+ * a connection nobody polls (cl_while_waiting). */
+int bot_fighter_open_beside(BotFighter *f, BotFighter *const *beside, int n, const char *server,
+                            const char *source, const char *name, const ScriptProgram *prog,
+                            const ProtoQueue *q, int *gave, Err *e);
 void bot_fighter_close(BotFighter *f);
 /* Sends the queue request (BOT_IDLE to BOT_QUEUED). */
 int bot_fighter_queue(BotFighter *f, Err *e);

@@ -99,18 +99,51 @@ static int bot_ensure_loadout(BotFighter *f, int *gave, Err *e)
 
 /* ---- a fighter ---- */
 
+typedef struct BotBeside {
+    BotFighter *const *f;
+    int n;
+    double next_s; /* when to poll them again */
+} BotBeside;
+
+/* Polls the fighters beside the one logging in, every 0.1 s: well inside
+ * ENet's timeouts (CL_PEER_TIMEOUT_MS here, SV_PEER_TIMEOUT_MS / 2 there). */
+static void bot_poll_beside(void *ctx)
+{
+    BotBeside *b = ctx;
+    double now = cl_now_s();
+    if (now < b->next_s)
+        return;
+    b->next_s = now + 0.1;
+    for (int i = 0; i < b->n; i++)
+        if (b->f[i]->phase != BOT_FAILED && b->f[i]->net.host)
+            cl_poll(&b->f[i]->net, 0, NULL);
+}
+
 int bot_fighter_open(BotFighter *f, const char *server, const char *source, const char *name,
                      const ScriptProgram *prog, const ProtoQueue *q, int *gave, Err *e)
+{
+    return bot_fighter_open_beside(f, NULL, 0, server, source, name, prog, q, gave, e);
+}
+
+int bot_fighter_open_beside(BotFighter *f, BotFighter *const *beside, int n, const char *server,
+                            const char *source, const char *name, const ScriptProgram *prog,
+                            const ProtoQueue *q, int *gave, Err *e)
 {
     memset(f, 0, sizeof *f);
     snprintf(f->name, sizeof f->name, "%s", name);
     f->prog = prog;
     f->queue = *q;
+    BotBeside others = {beside, n, 0.0};
+    bot_poll_beside(&others);
     int rc = cl_connect_from(&f->net, server, source, "fight-bot", 0, e);
+    if (!rc && n > 0)
+        cl_while_waiting(&f->net, bot_poll_beside, &others);
     if (!rc)
         rc = cl_account(&f->net, name, NULL, e);
     if (!rc && q->loadout.count == 0)
         rc = bot_ensure_loadout(f, gave, e);
+    cl_while_waiting(&f->net, NULL, NULL);
+    bot_poll_beside(&others);
     if (rc) {
         cl_close(&f->net);
         f->phase = BOT_FAILED;

@@ -387,8 +387,10 @@ static int bot_run_duel(Bot *bot, int argc, char **argv)
     }
     const char *players[2] = {names[0], names[1]};
     static BotFighter f[2];
+    BotFighter *const first[1] = {&f[0]};
     for (int s = 0; s < 2; s++)
-        if (bot_fighter_open(&f[s], bot->server, NULL, names[s], &prog[s], &q, NULL, &e)) {
+        if (bot_fighter_open_beside(&f[s], first, s, bot->server, NULL, names[s], &prog[s], &q,
+                                    NULL, &e)) {
             fprintf(stderr, "fight-bot duel: %s: %s\n", names[s], e.msg);
             if (s)
                 bot_fighter_close(&f[0]);
@@ -570,8 +572,11 @@ static int bot_run_swarm(Bot *bot, int argc, char **argv)
         snprintf(source, sizeof source, "127.1.%d.%d", i / BOT_SWARM_PER_ADDRESS / 250,
                  1 + i / BOT_SWARM_PER_ADDRESS % 250);
         all[i] = &f[i];
-        if (bot_fighter_open(&f[i], bot->server, loopback ? source : NULL, name, &prog, &q, NULL,
-                             &e)) {
+        /* Logging them all in takes a while on a busy machine (26 s for 128
+         * sanitized bots beside a build, 2 s for one whose saves waited on
+         * the disk): the bots already in are kept serviced meanwhile. */
+        if (bot_fighter_open_beside(&f[i], all, i, bot->server, loopback ? source : NULL, name,
+                                    &prog, &q, NULL, &e)) {
             bot_swarm_advice(name, i, n, e.msg);
             status = 1;
             for (int k = 0; k < i; k++)

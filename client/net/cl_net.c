@@ -624,6 +624,12 @@ void cl_close(ClNet *c)
 
 /* ---- blocking calls ---- */
 
+void cl_while_waiting(ClNet *c, void (*fn)(void *ctx), void *ctx)
+{
+    c->waiting = fn;
+    c->waiting_ctx = ctx;
+}
+
 /* Polls until request id has its answer (or its deadline). */
 static int cl_await(ClNet *c, uint32_t id, int expect, ProtoMsg *reply, Err *e)
 {
@@ -632,6 +638,8 @@ static int cl_await(ClNet *c, uint32_t id, int expect, ProtoMsg *reply, Err *e)
         if (rc != CL_PENDING)
             return rc;
         cl_poll(c, (int)CL_SERVICE_SLICE_MS, NULL);
+        if (c->waiting)
+            c->waiting(c->waiting_ctx);
     }
 }
 

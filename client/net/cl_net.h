@@ -130,6 +130,8 @@ typedef struct ClNet {
     long inbox_dropped;
     char notice[PROTO_MAX_TEXT + 1]; /* the last error with request id 0, or "" */
     int reconnects;
+    void (*waiting)(void *ctx); /* cl_while_waiting */
+    void *waiting_ctx;
     /* The account logged in on this connection (has_key 0: none). */
     int has_key;
     ClKey key;
@@ -182,6 +184,13 @@ void cl_forget(ClNet *c, uint32_t id);
 int cl_in_flight(const ClNet *c);
 
 /* ---- blocking conveniences, on the core ---- */
+
+/* fn(ctx) runs while a blocking call on c waits for its reply, about every
+ * 20 ms: a program that holds many connections services
+ * the others there (fight-bot's bots, while one of them logs in on a server
+ * slow to commit), or ENet gives them up after CL_PEER_TIMEOUT_MS without a
+ * poll. NULL stops it; cl_connect starts without. */
+void cl_while_waiting(ClNet *c, void (*fn)(void *ctx), void *ctx);
 
 /* Sends req and polls until its reply (others are filed, never dropped). An
  * error reply is returned as an error (see above), any other reply type than
