@@ -26,6 +26,9 @@
  * printed, not asserted: one stall is the worst of every match live at that
  * moment, a third of them, so that p99 is the worst again.)
  *
+ * The swarm is the load, not what is judged: it runs at a real-time priority
+ * too where that is allowed, below the probes and fightd's network thread.
+ *
  * fightd runs with --limit peers=256 (the swarm and the savers are 132
  * connections) and registration limits a swarm needs on its first run
  * (fight-bot swarm --help).
@@ -52,6 +55,11 @@
 #define SAVERS 4
 #define SAVER_WINDOW 16  /* requests in flight per saver: the bucket is the limit */
 #define SAVER_ATTACKS 16 /* each saver updates these in turn (a player keeps at most 256) */
+/* How long the swarm may take in all. Its bots log in one after another, six
+ * commits each (registering, the stock attacks, the loadout): on a disk that
+ * builds beside the test kept busy a commit took 250 ms, and logging 128 bots
+ * in 191 s. Then SECONDS of matches, the last ones' rounds and the replays. */
+#define SWARM_DEADLINE_S 420
 
 #ifdef FIGHT_TEST_SANITIZED
 #define STRICT_LATENESS 0
@@ -141,7 +149,7 @@ static int probe_count;
 static void *probe_main(void *arg)
 {
     Probe *p = arg;
-    struct sched_param sp = {.sched_priority = 1};
+    struct sched_param sp = {.sched_priority = 2}; /* above the swarm's */
     p->realtime = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
     if (p->cpu >= 0) {
         cpu_set_t set;
@@ -202,6 +210,15 @@ static void test_load(void **state)
         int fd = open(out_path, O_WRONLY | O_CREAT | O_TRUNC, 0600);
         dup2(fd, 1);
         dup2(fd, 2);
+        /* The swarm is the test's load, not what it judges. At a normal
+         * priority beside a build it got a fifth of a processor, its bots fell
+         * seconds behind their matches and fightd rightly forfeited them for
+         * silence. So it runs at a real-time priority where that is allowed,
+         * below fightd's network thread (10) and the probes (2). */
+        struct sched_param sp = {.sched_priority = 1};
+        printf("load: the swarm runs at %s priority\n",
+               sched_setscheduler(0, SCHED_FIFO, &sp) == 0 ? "real-time" : "normal");
+        fflush(stdout);
         execl(FIGHT_BIN_DIR "/fight-bot", "fight-bot", "--server", server.server, "--as", "load",
               "swarm", "--bots", bots, "--script", "random", "--seconds", seconds,
               "--round-seconds", "10", (char *)NULL);
@@ -229,10 +246,10 @@ static void test_load(void **state)
         pid_t r = waitpid(pid, &status, WNOHANG);
         if (r == pid)
             break;
-        if (cl_now_s() - t0 > SECONDS + 240) {
+        if (cl_now_s() - t0 > SWARM_DEADLINE_S) {
             kill(pid, SIGKILL);
             waitpid(pid, &status, 0);
-            fail_msg("the swarm did not finish within %d s", SECONDS + 240);
+            fail_msg("the swarm did not finish within %d s", SWARM_DEADLINE_S);
         }
         for (int k = 0; k < SAVERS; k++)
             saver_step(&savers[k]);
