@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -65,6 +66,14 @@ const char *harness_private_config(const char *name)
 
 static int harness_spawn(Harness *h, int port, const char *const *extra);
 
+void harness_child_dies_with_parent(void)
+{
+    pid_t parent = getppid();
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) /* it died before the line above */
+        _exit(125);
+}
+
 int harness_start_limited(Harness *h, const char *db_path, const char *const *extra,
                           long file_limit)
 {
@@ -110,6 +119,7 @@ static int harness_spawn(Harness *h, int port, const char *const *extra)
         return -1;
     }
     if (pid == 0) {
+        harness_child_dies_with_parent();
         int log = open(h->log, O_WRONLY | O_CREAT | O_APPEND, 0600);
         dup2(out[1], 1);
         if (log >= 0)

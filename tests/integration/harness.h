@@ -29,6 +29,11 @@ typedef struct Harness {
 
 /* Starts fightd on db_path; extra is a NULL-terminated list of more arguments
  * (may be NULL). Returns 0, or -1 with the reason on standard error. */
+/* Call in a forked child before exec: the child gets SIGTERM when the test
+ * process dies (a ctest timeout kills a test with SIGKILL, and a fightd or a
+ * fight it started must not outlive it). harness_start's fightd does. */
+void harness_child_dies_with_parent(void);
+
 int harness_start(Harness *h, const char *db_path, const char *const *extra);
 /* The same with no file of the server's allowed to grow past file_limit
  * bytes: its writes fail as on a full disk. Restarts keep the limit. */

@@ -485,6 +485,7 @@ static void relay_start(Relay *r, int server_port)
     r->pid = fork();
     assert_true(r->pid >= 0);
     if (r->pid == 0) {
+        harness_child_dies_with_parent();
         close(control[1]);
         close(ack[0]);
         relay_run(listen, server_port, control[0], ack[1]);

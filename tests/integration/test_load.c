@@ -207,6 +207,7 @@ static void test_load(void **state)
     pid_t pid = fork();
     assert_true(pid >= 0);
     if (pid == 0) {
+        harness_child_dies_with_parent();
         int fd = open(out_path, O_WRONLY | O_CREAT | O_TRUNC, 0600);
         dup2(fd, 1);
         dup2(fd, 2);

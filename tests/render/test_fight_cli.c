@@ -12,6 +12,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
+#include "harness.h"
 #include "render_util.h"
 
 #include <signal.h>
@@ -271,6 +272,7 @@ static int signalled_exit(int sig, const char *a1, const char *a2)
     pid_t pid = fork();
     assert_true(pid >= 0);
     if (pid == 0) {
+        harness_child_dies_with_parent();
         setenv("XDG_CONFIG_HOME", cfg, 1);
         freopen("/dev/null", "w", stdout);
         freopen("/dev/null", "w", stderr);

@@ -198,6 +198,7 @@ static pid_t play_in_window(int port, pid_t *fightd, int *err_fd)
     pid_t pid = fork();
     assert_true(pid >= 0);
     if (pid == 0) {
+        harness_child_dies_with_parent();
         dup2(p[1], 2);
         close(p[0]);
         close(p[1]);
