@@ -49,7 +49,7 @@ void cl_check_text(char *text, size_t cap)
         len = sizeof raw - 1;
     memcpy(raw, text, len);
     raw[len] = '\0';
-    text_escape(raw, len, text, cap);
+    text_escape_shown(raw, len, text, cap);
 }
 
 /* A name as the name rules have it; what says whose ("entry 3's owner"). */

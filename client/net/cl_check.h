@@ -71,7 +71,8 @@ int cl_check_start(const ProtoMatchStart *s, int64_t watch_id, const ProtoQueue 
  * may have, each to its time limit, with the breaks between. */
 uint32_t cl_check_max_ticks(const MatchOptions *o);
 
-/* A server's free text (an error's, a match_end's), escaped in place: it
+/* A server's free text (an error's, a match_end's), escaped in place
+ * (text_escape_shown: a backslash the server wrote stays one): it
  * keeps its cap, and a text that no longer fits ends in "...". */
 void cl_check_text(char *text, size_t cap);
 

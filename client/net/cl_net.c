@@ -442,9 +442,9 @@ int cl_reply(ClNet *c, uint32_t id, int expect, ProtoMsg *reply, Err *e)
     if (m->type == PROTO_ERROR) {
         c->last_code = m->u.error.code;
         char text[ERR_MSG_MAX / 2]; /* room for the rest of the line */
+        text_escape_shown(m->u.error.text, strlen(m->u.error.text), text, sizeof text);
         return err_set(e, proto_code_to_err(m->u.error.code), "server: %s: %s",
-                       proto_code_name(m->u.error.code),
-                       text_escaped(m->u.error.text, text, sizeof text));
+                       proto_code_name(m->u.error.code), text);
     }
     if (m->type != expect)
         return err_set(e, ERR_INVALID, "%s answered %s with %s, not %s", c->server,

@@ -62,8 +62,9 @@
  * The match session checks the match's pushes the same way (cl_match.h).
  * The listing loops (cl_attack_list_each, cl_match_list_each) read at most
  * CL_LIST_PAGES_MAX pages. A server's free text (errors, match_end's) is
- * escaped as fightd's log escapes it (text_escape) where it comes in, so it
- * can be printed as it is. cl_recv's messages are as they came: raw, for
+ * escaped where it comes in (text_escape_shown: as fightd's log escapes,
+ * but a backslash the server wrote stays one, so its quoted names read as it
+ * wrote them), so it can be printed as it is. cl_recv's messages are as they came: raw, for
  * tests and tools.
  *
  * Errors: a server's error reply becomes the err.h code of proto_code_to_err

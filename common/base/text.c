@@ -133,7 +133,8 @@ static size_t text_seq_len(unsigned char c)
                                     : 0;
 }
 
-size_t text_escape(const char *in, size_t len, char *out, size_t cap)
+/* text_escape, and with keep_backslash text_escape_shown. */
+static size_t text_escape_as(const char *in, size_t len, char *out, size_t cap, int keep_backslash)
 {
     static const char hex[] = "0123456789ABCDEF";
     const unsigned char *s = (const unsigned char *)in;
@@ -144,7 +145,7 @@ size_t text_escape(const char *in, size_t len, char *out, size_t cap)
         char piece[16];
         size_t n = 0, used = 1;
         size_t seq = text_seq_len(s[i]);
-        if (s[i] == '\\') {
+        if (s[i] == '\\' && !keep_backslash) {
             piece[n++] = '\\';
             piece[n++] = '\\';
         } else if (s[i] >= 0x20 && s[i] < 0x7F) {
@@ -177,6 +178,16 @@ size_t text_escape(const char *in, size_t len, char *out, size_t cap)
     }
     out[o] = '\0';
     return o;
+}
+
+size_t text_escape(const char *in, size_t len, char *out, size_t cap)
+{
+    return text_escape_as(in, len, out, cap, 0);
+}
+
+size_t text_escape_shown(const char *in, size_t len, char *out, size_t cap)
+{
+    return text_escape_as(in, len, out, cap, 1);
 }
 
 const char *text_escaped(const char *s, char *out, size_t cap)

@@ -37,6 +37,12 @@ int text_is_utf8(const char *s, size_t len, size_t *bad);
  * out, whole, and the text ends with "..." when anything was. The worst case
  * is 4 bytes out for each byte in (every byte as \xNN). */
 size_t text_escape(const char *in, size_t len, char *out, size_t cap);
+/* text_escape for a text someone else wrote that is only shown to a person
+ * (a server's error, notice or result): the same, but a backslash stays as
+ * it is. Such a text may quote names already escaped by its writer
+ * (fightd's "b\u{043E}b"), and a backslash can harm no terminal; what
+ * doubles it is a log's need to be read back unambiguously, not a reader's. */
+size_t text_escape_shown(const char *in, size_t len, char *out, size_t cap);
 /* Unicode's Default_Ignorable_Code_Point property: 1 for a code point that
  * shows as nothing. */
 int text_default_ignorable(unsigned cp);

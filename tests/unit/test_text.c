@@ -218,12 +218,27 @@ static void test_escape_cap(void **state)
     assert_string_equal(all, "\\x01\\x02\\x03\\x04");
 }
 
+/* What a server wrote for a person: escaped like the log, but its own
+ * backslashes kept, so the names it quoted read as it quoted them. */
+static void test_escape_shown(void **state)
+{
+    (void)state;
+    char out[128];
+    const char *said = "the player name \"b\\u{043E}b\" looks like \"bob\"\n\x1b[2J";
+    text_escape_shown(said, strlen(said), out, sizeof out);
+    assert_string_equal(out, "the player name \"b\\u{043E}b\" looks like \"bob\"\\x0A\\x1B[2J");
+    text_escape(said, strlen(said), out, sizeof out);
+    assert_string_equal(out,
+                        "the player name \"b\\\\u{043E}b\" looks like \"bob\"\\x0A\\x1B[2J");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_names),
         cmocka_unit_test(test_bidi_controls),
         cmocka_unit_test(test_utf8_exhaustive),
+        cmocka_unit_test(test_escape_shown),
         cmocka_unit_test(test_escape),
         cmocka_unit_test(test_escape_everything),
         cmocka_unit_test(test_escape_cap),
