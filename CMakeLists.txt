@@ -70,6 +70,7 @@ set(FIGHT_CMU_BVH_DIR /usr/share/assimp/models/BVH CACHE PATH "Folder of 01_01.b
 enable_testing()
 
 add_subdirectory(common)
+add_subdirectory(seal)
 add_subdirectory(server)
 add_subdirectory(client)
 if(FIGHT_BUILD_TESTS)
