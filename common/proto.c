@@ -635,6 +635,7 @@ int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *
         proto_w_str(&w, m->u.hello_ok.software_version, PROTO_MAX_SOFTWARE,
                     "hello_ok.software_version");
         proto_w_bytes(&w, m->u.hello_ok.challenge, PROTO_CHALLENGE_BYTES, "hello_ok.challenge");
+        proto_w_bytes(&w, m->u.hello_ok.kx_public, PROTO_KX_BYTES, "hello_ok.kx_public");
         if (!w.rc && (m->u.hello_ok.rate == 0 || m->u.hello_ok.burst < m->u.hello_ok.rate))
             w.rc = err_set(e, ERR_INVALID, "hello_ok: rate %u or burst %u out of range",
                            m->u.hello_ok.rate, m->u.hello_ok.burst);
@@ -651,10 +652,12 @@ int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *
     case PROTO_REGISTER:
         proto_w_str(&w, m->u.auth.name, PROTO_MAX_NAME, "register.name");
         proto_w_bytes(&w, m->u.auth.public_key, PROTO_KEY_BYTES, "register.public_key");
+        proto_w_bytes(&w, m->u.auth.kx_public, PROTO_KX_BYTES, "register.kx_public");
         proto_w_bytes(&w, m->u.auth.signature, PROTO_SIG_BYTES, "register.signature");
         break;
     case PROTO_LOGIN:
         proto_w_str(&w, m->u.auth.name, PROTO_MAX_NAME, "login.name");
+        proto_w_bytes(&w, m->u.auth.kx_public, PROTO_KX_BYTES, "login.kx_public");
         proto_w_bytes(&w, m->u.auth.signature, PROTO_SIG_BYTES, "login.signature");
         break;
     case PROTO_REGISTER_OK:
@@ -794,6 +797,7 @@ int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
         proto_r_str(&r, m->u.hello_ok.software_version, PROTO_MAX_SOFTWARE,
                     "hello_ok.software_version");
         proto_r_bytes(&r, m->u.hello_ok.challenge, PROTO_CHALLENGE_BYTES, "hello_ok.challenge");
+        proto_r_bytes(&r, m->u.hello_ok.kx_public, PROTO_KX_BYTES, "hello_ok.kx_public");
         m->u.hello_ok.rate = proto_r_u32(&r, "hello_ok.rate");
         proto_r_check(&r, m->u.hello_ok.rate >= 1, ERR_INVALID, "hello_ok.rate",
                       "must be at least 1");
@@ -811,10 +815,12 @@ int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
     case PROTO_REGISTER:
         proto_r_str(&r, m->u.auth.name, PROTO_MAX_NAME, "register.name");
         proto_r_bytes(&r, m->u.auth.public_key, PROTO_KEY_BYTES, "register.public_key");
+        proto_r_bytes(&r, m->u.auth.kx_public, PROTO_KX_BYTES, "register.kx_public");
         proto_r_bytes(&r, m->u.auth.signature, PROTO_SIG_BYTES, "register.signature");
         break;
     case PROTO_LOGIN:
         proto_r_str(&r, m->u.auth.name, PROTO_MAX_NAME, "login.name");
+        proto_r_bytes(&r, m->u.auth.kx_public, PROTO_KX_BYTES, "login.kx_public");
         proto_r_bytes(&r, m->u.auth.signature, PROTO_SIG_BYTES, "login.signature");
         break;
     case PROTO_REGISTER_OK:
@@ -955,6 +961,7 @@ const char *proto_type_name(int type)
     case PROTO_MATCH_LIST_OK: return "match_list_ok";
     case PROTO_WATCH: return "watch";
     case PROTO_LEAVE: return "leave";
+    case PROTO_SEALED: return "sealed";
     default: return "unknown";
     }
 }
@@ -1034,12 +1041,16 @@ int proto_is_write(int type)
 }
 
 size_t proto_auth_message(int type, const uint8_t challenge[PROTO_CHALLENGE_BYTES],
-                          const char *name, const uint8_t *public_key, uint8_t *out, size_t cap)
+                          const uint8_t server_kx[PROTO_KX_BYTES],
+                          const uint8_t client_kx[PROTO_KX_BYTES], const char *name,
+                          const uint8_t *public_key, uint8_t *out, size_t cap)
 {
     ProtoWriter w = {out, cap, 0, 0, NULL};
     proto_w_bytes(&w, (const uint8_t *)PROTO_AUTH_DOMAIN, sizeof PROTO_AUTH_DOMAIN - 1, "domain");
     proto_w_u8(&w, (unsigned)type & 0xFFu, "type");
     proto_w_bytes(&w, challenge, PROTO_CHALLENGE_BYTES, "challenge");
+    proto_w_bytes(&w, server_kx, PROTO_KX_BYTES, "server_kx");
+    proto_w_bytes(&w, client_kx, PROTO_KX_BYTES, "client_kx");
     proto_w_str(&w, name, PROTO_MAX_NAME, "name");
     if (public_key)
         proto_w_bytes(&w, public_key, PROTO_KEY_BYTES, "public_key");

@@ -36,8 +36,11 @@
  * can tell a client of any version which version it speaks. 2: key pairs
  * instead of tokens, write ids, privacy "keep", stats in list entries. 3:
  * matches (queue, match start and end, snapshots, spectators, replays, match
- * lists), the match id in an input, the busy code. */
-#define PROTO_VERSION 3
+ * lists), the match id in an input, the busy code. 4: sealed sessions (the
+ * session keys' halves in hello_ok, register and login, signed with the
+ * login; every message after it sealed, docs/protocol.md "Sealed
+ * sessions"). */
+#define PROTO_VERSION 4
 
 /* ENet channels: requests and replies in order and reliably; per-tick traffic
  * unreliable and sequenced (a late input or snapshot is worth nothing). */
@@ -55,6 +58,7 @@
 #define PROTO_CHALLENGE_BYTES 32 /* the server's random challenge, one per connection */
 #define PROTO_KEY_BYTES 32       /* an Ed25519 public key (crypto_sign_PUBLICKEYBYTES) */
 #define PROTO_SIG_BYTES 64       /* an Ed25519 signature (crypto_sign_BYTES) */
+#define PROTO_KX_BYTES 32        /* an X25519 public key for the session keys (crypto_kx) */
 #define PROTO_LIST_MAX 50        /* attacks in one list page */
 #define PROTO_LOADOUT_MAX 4      /* attacks in a loadout's chain */
 #define PROTO_INPUT_HISTORY 8    /* inputs in one input message, newest first */
@@ -65,10 +69,11 @@
 #define PROTO_STATE_BYTES ((size_t)MATCH_STATE_BYTES) /* a snapshot's serialised MatchState */
 
 /* What register and login sign: PROTO_AUTH_DOMAIN, the message type, the
- * connection's challenge, the name (u8 length, bytes) and, for register, the
- * public key. At most PROTO_AUTH_MESSAGE_MAX bytes. */
-#define PROTO_AUTH_DOMAIN "fight-auth/2"
-#define PROTO_AUTH_MESSAGE_MAX 128
+ * connection's challenge, the server's and the client's session key halves
+ * (hello_ok's kx_public, the request's), the name (u8 length, bytes) and,
+ * for register, the public key. At most PROTO_AUTH_MESSAGE_MAX bytes. */
+#define PROTO_AUTH_DOMAIN "fight-auth/4"
+#define PROTO_AUTH_MESSAGE_MAX 192
 
 /* One attack's poses on the wire and in the database: 2 poses x 3 bones x 3
  * f32 (degrees), start pose first, bones in chain order, axes x y z. */
@@ -106,7 +111,10 @@ typedef enum ProtoType {
     PROTO_MATCH_LIST = 39, /* live matches, your matches, recent matches */
     PROTO_MATCH_LIST_OK = 40,
     PROTO_WATCH = 41, /* spectate a live match */
-    PROTO_LEAVE = 42  /* leave the queue, stop watching, or concede the match */
+    PROTO_LEAVE = 42, /* leave the queue, stop watching, or concede the match */
+    /* Protocol 4: the first byte of a sealed message (seal/seal.h), never a
+     * message of the codec: proto_decode refuses it like an unknown type. */
+    PROTO_SEALED = 43
 } ProtoType;
 
 /* Error codes carried by PROTO_ERROR. Numbers are forever. */
@@ -170,6 +178,7 @@ typedef struct ProtoHelloOk {
     char software_version[PROTO_MAX_SOFTWARE + 1];
     uint8_t challenge[PROTO_CHALLENGE_BYTES]; /* random, this connection's: register and login sign
                                                  it */
+    uint8_t kx_public[PROTO_KX_BYTES];        /* the server's half of the session keys */
     uint32_t rate;                            /* requests per second this connection may make */
     uint32_t burst;                           /* requests a full bucket holds (rate x seconds) */
 } ProtoHelloOk;
@@ -183,6 +192,7 @@ typedef struct ProtoError {
 typedef struct ProtoAuth {
     char name[PROTO_MAX_NAME + 1];
     uint8_t public_key[PROTO_KEY_BYTES]; /* PROTO_REGISTER only */
+    uint8_t kx_public[PROTO_KX_BYTES];   /* the client's half of the session keys */
     uint8_t signature[PROTO_SIG_BYTES];  /* of proto_auth_message() */
 } ProtoAuth;                             /* PROTO_REGISTER and PROTO_LOGIN */
 
@@ -435,10 +445,14 @@ int proto_is_request(int type);
 /* Is type a request that changes data, and so carries a write id? */
 int proto_is_write(int type);
 
-/* The bytes register (key set) and login (key NULL) sign, into out[0..cap);
- * returns their count, 0 when cap is too small or the name too long. The
- * server builds the same bytes to verify: see PROTO_AUTH_DOMAIN. */
+/* The bytes register (key set) and login (key NULL) sign, into out[0..cap):
+ * over the connection's challenge and both halves of its session keys
+ * (server_kx from hello_ok, client_kx the request's); returns their count, 0
+ * when cap is too small or the name too long. The server builds the same
+ * bytes to verify: see PROTO_AUTH_DOMAIN. */
 size_t proto_auth_message(int type, const uint8_t challenge[PROTO_CHALLENGE_BYTES],
-                          const char *name, const uint8_t *public_key, uint8_t *out, size_t cap);
+                          const uint8_t server_kx[PROTO_KX_BYTES],
+                          const uint8_t client_kx[PROTO_KX_BYTES], const char *name,
+                          const uint8_t *public_key, uint8_t *out, size_t cap);
 
 #endif

@@ -8,7 +8,7 @@ find_package(Threads REQUIRED)
 add_library(fight_server STATIC db.c sv.c sv_admit.c sv_log.c sv_match.c sv_queue.c sv_stats.c
             sv_store.c)
 target_include_directories(fight_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fight_server PUBLIC fight_common PkgConfig::ENET PkgConfig::SQLITE
+target_link_libraries(fight_server PUBLIC fight_common fight_seal PkgConfig::ENET PkgConfig::SQLITE
                       PkgConfig::SODIUM Threads::Threads)
 target_compile_definitions(fight_server PRIVATE FIGHT_VERSION="${PROJECT_VERSION}")
 

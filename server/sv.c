@@ -119,7 +119,7 @@ static void sv_summary(Sv *sv, double now)
         return;
     sv->summary_at = now;
     long errors = sv->net_errors - sv->net_errors_logged;
-    if (!sv->log.lost && !sv->ignored && !sv->refused && !sv->evicted && !errors)
+    if (!sv->log.lost && !sv->ignored && !sv->refused && !sv->evicted && !errors && !sv->unopened)
         return;
     SvAddr *worst = NULL;
     for (int i = 0; i < SV_ADDR_SLOTS; i++) {
@@ -141,10 +141,11 @@ static void sv_summary(Sv *sv, double now)
              "in the last %.1f s: %ld log lines suppressed%s, %ld requests ignored from muted "
              "connections, %ld connects or datagrams refused at the door, %ld connections evicted "
              "to make "
-             "room, %ld network errors not logged",
-             span, sv->log.lost, most, sv->ignored, sv->refused, sv->evicted, errors);
+             "room, %ld network errors not logged, %ld datagrams dropped unopened",
+             span, sv->log.lost, most, sv->ignored, sv->refused, sv->evicted, errors,
+             sv->unopened);
     sv_log_notice(&sv->log, NULL, line);
-    sv->log.lost = sv->ignored = sv->refused = sv->evicted = 0;
+    sv->log.lost = sv->ignored = sv->refused = sv->evicted = sv->unopened = 0;
     sv->net_errors_logged = sv->net_errors;
 }
 
@@ -167,14 +168,27 @@ static void ENET_CALLBACK sv_packet_gone(ENetPacket *pk)
         p->queued = p->queued > pk->dataLength ? p->queued - pk->dataLength : 0;
 }
 
-static ENetPacket *sv_packet(SvPeer *p, const uint8_t *bytes, size_t len)
+/* The one way out to a peer: bytes as a packet for channel (reliable on the
+ * reliable channel, and counted in p->queued until ENet lets it go), sealed
+ * when p's session is. NULL when out of memory (or, never in practice, when
+ * the session's counters are spent). */
+static ENetPacket *sv_packet(SvPeer *p, int channel, const uint8_t *bytes, size_t len)
 {
-    ENetPacket *pk = enet_packet_create(bytes, len, ENET_PACKET_FLAG_RELIABLE);
+    int reliable = channel == PROTO_CHANNEL_RELIABLE;
+    int sealed = seal_on(&p->seal);
+    ENetPacket *pk = enet_packet_create(sealed ? NULL : bytes, sealed ? len + SEAL_OVERHEAD : len,
+                                        reliable ? ENET_PACKET_FLAG_RELIABLE : 0);
     if (!pk)
         return NULL;
-    pk->userData = p;
-    pk->freeCallback = sv_packet_gone;
-    p->queued += len;
+    if (sealed && !seal_wrap(&p->seal, channel, bytes, len, pk->data, pk->dataLength)) {
+        enet_packet_destroy(pk);
+        return NULL;
+    }
+    if (reliable) {
+        pk->userData = p;
+        pk->freeCallback = sv_packet_gone;
+        p->queued += pk->dataLength;
+    }
     return pk;
 }
 
@@ -190,8 +204,15 @@ static void sv_send_bytes(SvPeer *p, const uint8_t *bytes, size_t len)
                 p->queued + len, p->sv->limits.queue_kb);
         return;
     }
-    ENetPacket *pk = sv_packet(p, bytes, len);
-    if (pk && enet_peer_send(p->peer, PROTO_CHANNEL_RELIABLE, pk) < 0)
+    sv_send_on(p, PROTO_CHANNEL_RELIABLE, bytes, len);
+}
+
+void sv_send_on(SvPeer *p, int channel, const uint8_t *bytes, size_t len)
+{
+    if (!p->peer || p->peer->state != ENET_PEER_STATE_CONNECTED)
+        return;
+    ENetPacket *pk = sv_packet(p, channel, bytes, len);
+    if (pk && enet_peer_send(p->peer, (enet_uint8)channel, pk) < 0)
         enet_packet_destroy(pk);
 }
 
@@ -271,6 +292,7 @@ int sv_job(Sv *sv, const SvPeer *p, int kind, const void *body, size_t len, cons
         job.ip = p->ip;
         memcpy(job.addr, p->addr, sizeof job.addr);
         memcpy(job.challenge, p->challenge, sizeof job.challenge);
+        memcpy(job.kx_public, p->kx.public_key, sizeof job.kx_public);
     }
     if (!more_len)
         return sv_queue_try_put(&sv->jobs, &job, sizeof job, body, len);
@@ -316,6 +338,7 @@ static void sv_on_hello(Sv *sv, SvPeer *p)
     p->hello = 1;
     p->hello_at = sv_now();
     randombytes_buf(p->challenge, sizeof p->challenge);
+    seal_kx_new(&p->kx);
     sv_log(sv, p->addr, "hello: %s %s", h->software, h->software_version);
     memset(&sv->out, 0, sizeof sv->out);
     sv->out.type = PROTO_HELLO_OK;
@@ -324,6 +347,7 @@ static void sv_on_hello(Sv *sv, SvPeer *p)
     snprintf(ok->software, sizeof ok->software, "fightd");
     snprintf(ok->software_version, sizeof ok->software_version, "%s", FIGHT_VERSION);
     memcpy(ok->challenge, p->challenge, sizeof ok->challenge);
+    memcpy(ok->kx_public, p->kx.public_key, sizeof ok->kx_public);
     ok->rate = (uint32_t)sv->cfg.rate;
     ok->burst = (uint32_t)sv->cfg.rate * SV_BURST_SECONDS;
     sv->out.request_id = sv->in.request_id;
@@ -369,12 +393,29 @@ static int sv_admit_request(Sv *sv, SvPeer *p, const ENetPacket *pk)
 
 /* ---- peers and packets ---- */
 
-/* Empties a slot (its server stays). */
+/* Empties a slot (its server stays); the session's keys are wiped. */
 static void sv_slot_clear(SvPeer *p)
 {
     Sv *sv = p->sv;
+    seal_wipe(&p->seal);
+    seal_kx_wipe(&p->kx);
     memset(p, 0, sizeof *p);
     p->sv = sv;
+}
+
+/* What a connection's line at its end adds: " (N requests ignored while
+ * muted, M datagrams dropped unopened)", or "". */
+#define SV_PEER_COUNTS_MAX 96
+static void sv_peer_counts(const SvPeer *p, char *out, size_t size)
+{
+    out[0] = '\0';
+    if (p->ignored && p->unopened)
+        snprintf(out, size, " (%ld requests ignored while muted, %ld datagrams dropped unopened)",
+                 p->ignored, p->unopened);
+    else if (p->ignored)
+        snprintf(out, size, " (%ld requests ignored while muted)", p->ignored);
+    else if (p->unopened)
+        snprintf(out, size, " (%ld datagrams dropped unopened)", p->unopened);
 }
 
 /* Drops a connection. With a code the peer is told why (an error with request
@@ -393,9 +434,8 @@ static void sv_drop(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(why, sizeof why, fmt, ap);
     va_end(ap);
-    char ignored[64] = "";
-    if (p->ignored)
-        snprintf(ignored, sizeof ignored, " (%ld requests ignored while muted)", p->ignored);
+    char ignored[SV_PEER_COUNTS_MAX];
+    sv_peer_counts(p, ignored, sizeof ignored);
     /* Charged to the global budget only: a flood of this peer's own lines must
      * not hide why it was dropped. */
     sv_log_addr(sv, NULL, p->addr, "dropped%s%s%s: %s%s", p->player ? " (\"" : "",
@@ -414,7 +454,7 @@ static void sv_drop(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
     size_t len;
     ENetPacket *pk = NULL;
     if (!proto_encode(&m, sv->buf, sizeof sv->buf, &len, NULL) &&
-        (pk = sv_packet(p, sv->buf, len)) &&
+        (pk = sv_packet(p, PROTO_CHANNEL_RELIABLE, sv->buf, len)) &&
         enet_peer_send(p->peer, PROTO_CHANNEL_RELIABLE, pk) < 0)
         enet_packet_destroy(pk);
     enet_peer_disconnect_later(p->peer, 0);
@@ -445,6 +485,32 @@ static void sv_forward(Sv *sv, SvPeer *p, const ENetPacket *pk)
              "the server's storage is behind (%ld requests wait for it): nothing was done, try "
              "again",
              sv_queue_count(&sv->jobs));
+}
+
+/* Judges a datagram of p's before anything reads it (seal_open): 1 when it
+ * is to be read (an envelope is opened in place: pk holds the message), 0
+ * when it is dropped, unread and unanswered. A drop is counted, and told in
+ * a line at most every SV_REFUSAL_LOG_S per connection, charged to the
+ * global budget (a spoofer must not spend the victim's address's). */
+static int sv_open(Sv *sv, SvPeer *p, ENetPacket *pk, int channel)
+{
+    size_t len = 0;
+    int verdict = seal_open(&p->seal, channel, pk->data, pk->dataLength, &len);
+    if (verdict == SEAL_OK) {
+        pk->dataLength = len;
+        return 1;
+    }
+    p->unopened++;
+    sv->unopened++;
+    sv->unopened_total++;
+    double now = sv_now();
+    if (p->unopened_logged > 0.0 && now - p->unopened_logged < SV_REFUSAL_LOG_S)
+        return 0;
+    p->unopened_logged = now;
+    sv_log_addr(sv, NULL, p->addr,
+                "dropped a datagram on channel %d unread: %s (%ld so far on this connection)",
+                channel, seal_verdict_text(verdict), p->unopened);
+    return 0;
 }
 
 static void sv_on_packet(Sv *sv, SvPeer *p, const ENetPacket *pk, int channel)
@@ -518,9 +584,8 @@ static void sv_on_disconnect(Sv *sv, ENetPeer *peer)
     SvPeer *p = peer->data;
     if (p->peer != peer)
         return; /* dropped already, or never ours */
-    char ignored[64] = "";
-    if (p->ignored)
-        snprintf(ignored, sizeof ignored, " (%ld requests ignored while muted)", p->ignored);
+    char ignored[SV_PEER_COUNTS_MAX];
+    sv_peer_counts(p, ignored, sizeof ignored);
     sv_log(sv, p->addr, "disconnected%s%s%s%s", p->player ? " (\"" : "", p->player ? p->name : "",
            p->player ? "\")" : "", ignored);
     sv_match_gone(sv, p);
@@ -535,7 +600,8 @@ static void sv_event(Sv *sv, ENetEvent *ev)
     case ENET_EVENT_TYPE_DISCONNECT: sv_on_disconnect(sv, ev->peer); break;
     case ENET_EVENT_TYPE_RECEIVE:
         /* A connection being closed is not listened to any more. */
-        if (p && p->peer == ev->peer && ev->peer->state == ENET_PEER_STATE_CONNECTED)
+        if (p && p->peer == ev->peer && ev->peer->state == ENET_PEER_STATE_CONNECTED &&
+            sv_open(sv, p, ev->packet, ev->channelID))
             sv_on_packet(sv, p, ev->packet, ev->channelID);
         enet_packet_destroy(ev->packet);
         break;
@@ -766,6 +832,20 @@ static void sv_net_error(Sv *sv, int err)
 
 /* ---- the storage thread's answers ---- */
 
+/* p has logged in: its session's keys, from our half and the client's (the
+ * login's kx_public, which its signature covered). From here every message
+ * each way is sealed, the login's answer first. Our secret half is wiped:
+ * nothing needs it again. */
+static void sv_seal_start(Sv *sv, SvPeer *p, const uint8_t *client_kx, size_t len)
+{
+    Err e;
+    int rc = len == PROTO_KX_BYTES ? seal_start(&p->seal, SEAL_SERVER, &p->kx, client_kx, &e)
+                                   : err_set(&e, ERR_INTERNAL, "no session key came with it");
+    sodium_memzero(p->kx.secret_key, sizeof p->kx.secret_key);
+    if (rc)
+        sv_drop(sv, p, PROTO_E_INVALID, "the login's session key: %s", e.msg);
+}
+
 /* One result: a reply to send, a login to take note of, a line to log, a
  * request only this thread can answer. */
 static void sv_on_result(Sv *sv, const SvResult *r, const uint8_t *body, size_t len)
@@ -803,6 +883,7 @@ static void sv_on_result(Sv *sv, const SvResult *r, const uint8_t *body, size_t 
     case SV_RESULT_LOGIN:
         p->player = r->player;
         snprintf(p->name, sizeof p->name, "%s", r->name);
+        sv_seal_start(sv, p, body, len);
         break;
     case SV_RESULT_QUEUE:
         if (len == sizeof(SvTicket)) {
@@ -968,6 +1049,8 @@ static void sv_free(Sv *sv)
     sv_queue_free(&sv->jobs);
     sv_queue_free(&sv->results);
     mem_free(sv->result_buf);
+    if (sv->peer)
+        sodium_memzero(sv->peer, (size_t)sv->npeers * sizeof *sv->peer); /* the session keys */
     mem_free(sv->peer);
     sv->result_buf = NULL;
     sv->peer = NULL;
@@ -1157,8 +1240,10 @@ void sv_shutdown(Sv *sv)
                       sv->cfg.db_path);
     sv_log_always(sv,
                   "stopped after %ld requests and %ld commits; %ld matches (%ld forfeits, %ld "
-                  "unfinished); worst tick lateness %.0f us, %ld ticks a tick or more late",
+                  "unfinished); worst tick lateness %.0f us, %ld ticks a tick or more late; %ld "
+                  "datagrams dropped unopened",
                   sv->requests, sv->store.commits, sv->matches.started, sv->matches.forfeits,
-                  sv->matches.unfinished, sv->late_worst_s * 1e6, sv->late_ticks);
+                  sv->matches.unfinished, sv->late_worst_s * 1e6, sv->late_ticks,
+                  sv->unopened_total);
     sv_free(sv);
 }

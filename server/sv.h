@@ -19,6 +19,15 @@
  * captured login is worth nothing on another connection. The storage thread
  * checks the signatures and tells this one who logged in.
  *
+ * Sealed sessions (seal.h): hello_ok also carries this connection's half of
+ * the session keys, the login the client's, under the signature. When the
+ * storage thread says who logged in, this thread derives the keys, and from
+ * the login's answer on every message each way is sealed: sv_packet seals
+ * what goes out, sv_open opens what comes in before anything reads it. What
+ * does not open (a forgery, a replay, a clear message) is dropped unread and
+ * unanswered, counted per connection and in the summary line, and told in
+ * one line per connection at most every SV_REFUSAL_LOG_S.
+ *
  * One host must not stop or starve the server (the limits are SvLimits, see
  * sv_admit.h):
  * - A network error (a datagram over ENet's 4096-byte MTU, a send that fails)
@@ -64,6 +73,8 @@
 #include "sv_match.h"
 #include "sv_queue.h"
 #include "sv_store.h"
+
+#include "seal.h"
 
 #include <enet/enet.h>
 #include <stdarg.h>
@@ -120,6 +131,10 @@ typedef struct SvPeer {
     double connected_at, hello_at;
     int hello;
     uint8_t challenge[PROTO_CHALLENGE_BYTES]; /* sent in hello_ok; register and login sign it */
+    SealKx kx;                                /* its public half sent in hello_ok */
+    Seal seal;                                /* on from the login (wiped with the slot) */
+    long unopened;                            /* datagrams dropped because they did not open */
+    double unopened_logged;                   /* when a line last told of one */
     int64_t player;                           /* 0: not logged in */
     char name[PROTO_MAX_NAME + 1];
     SvBucket requests;
@@ -166,6 +181,8 @@ typedef struct Sv {
     double net_error_at;
     long refused, evicted; /* connects dropped at the door; connections that made room */
     long ignored;          /* requests dropped unread (muted), since the last summary */
+    long unopened;         /* datagrams dropped unopened (seal_open), since the last summary */
+    long unopened_total;   /* the same, since the start */
     long requests, busy;   /* counters for the log */
     int stopping;          /* 1 shutting down, 2 the storage thread has drained */
     int events_left;       /* the last frame left ENet events for the next */
@@ -206,8 +223,11 @@ void sv_log_always(Sv *sv, const char *fmt, ...)
 
 /* For sv_match.c: sends m (its request id as set) reliably to p; sends p an
  * error about a message of type request_type (request_id as given, 0 for
- * none) and logs it. */
+ * none) and logs it. sv_send_on sends encoded bytes on channel (the tick
+ * channel unreliably), sealed when p's session is, without the queue_kb
+ * check of replies (a snapshot). */
 void sv_send(Sv *sv, SvPeer *p, ProtoMsg *m);
+void sv_send_on(SvPeer *p, int channel, const uint8_t *bytes, size_t len);
 void sv_refuse(Sv *sv, SvPeer *p, uint8_t request_type, uint32_t request_id, uint8_t code,
                const char *fmt, ...)
 #if defined(__GNUC__)

@@ -99,7 +99,7 @@ static const char *sv_fighter_name(const SvMatch *m, int f)
 /* ---- sending ---- */
 
 /* The snapshot of m's state after this tick, to both fighters and every
- * spectator: one packet, referenced by each peer's queue. The last one (the
+ * spectator: the same bytes, sealed for each (sv_send_on). The last one (the
  * match over) goes reliably, on the channel match_end takes after it: every
  * client ends on the server's own final state, whatever was lost before. */
 static void sv_snapshot(Sv *sv, SvMatch *m)
@@ -119,23 +119,17 @@ static void sv_snapshot(Sv *sv, SvMatch *m)
     if (proto_encode(msg, sv->matches.snap, PROTO_MAX_MESSAGE, &len, NULL))
         return;
     int last = m->st.phase == MATCH_OVER || m->st.tick >= MATCH_MAX_TICKS;
-    enet_uint8 channel = last ? PROTO_CHANNEL_RELIABLE : PROTO_CHANNEL_TICK;
-    ENetPacket *pk =
-        enet_packet_create(sv->matches.snap, len, last ? ENET_PACKET_FLAG_RELIABLE : 0);
-    if (!pk)
-        return;
+    int channel = last ? PROTO_CHANNEL_RELIABLE : PROTO_CHANNEL_TICK;
     for (int f = 0; f < MATCH_FIGHTERS; f++) {
         SvPeer *p = sv_fighter_peer(sv, &m->fighter[f]);
-        if (p && p->peer->state == ENET_PEER_STATE_CONNECTED)
-            enet_peer_send(p->peer, channel, pk);
+        if (p)
+            sv_send_on(p, channel, sv->matches.snap, len);
     }
     for (int i = 0; i < m->spectators; i++) {
         SvPeer *p = sv_peer_of(sv, m->spectator_slot[i], m->spectator_serial[i]);
-        if (p && p->peer->state == ENET_PEER_STATE_CONNECTED)
-            enet_peer_send(p->peer, channel, pk);
+        if (p)
+            sv_send_on(p, channel, sv->matches.snap, len);
     }
-    if (pk->referenceCount == 0)
-        enet_packet_destroy(pk);
 }
 
 /* match_start for p, as side (a fighter's, or PROTO_SIDE_SPECTATOR). */

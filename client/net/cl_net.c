@@ -78,10 +78,28 @@ int cl_in_flight(const ClNet *c)
 
 /* ---- sending ---- */
 
+/* pk sealed for channel, as a new packet with its flags (pk is freed);
+ * NULL when out of memory. */
+static ENetPacket *cl_seal(ClNet *c, ENetPacket *pk, int channel)
+{
+    ENetPacket *sealed = enet_packet_create(NULL, pk->dataLength + SEAL_OVERHEAD, pk->flags);
+    if (sealed &&
+        !seal_wrap(&c->seal, channel, pk->data, pk->dataLength, sealed->data, sealed->dataLength)) {
+        enet_packet_destroy(sealed);
+        sealed = NULL;
+    }
+    enet_packet_destroy(pk);
+    return sealed;
+}
+
 /* Hands a packet to ENet, or to the delay line while impaired (a
- * tick-channel one may be dropped there). Takes the packet either way. */
+ * tick-channel one may be dropped there), sealed once the session is: every
+ * message goes out through here, in the order its channel's counter counts.
+ * Takes the packet either way. */
 static int cl_transmit(ClNet *c, ENetPacket *pk, int channel, Err *e)
 {
+    if (seal_on(&c->seal) && !(pk = cl_seal(c, pk, channel)))
+        return err_set(e, ERR_NOMEM, "out of memory for a sealed packet to %s", c->server);
     if (cl_impair_active(&c->impair)) {
         double due;
         if (!cl_impair_decide(&c->impair, &c->impair_rng, &c->line_out, channel, cl_now_s(),
@@ -129,7 +147,26 @@ static int cl_take_token(ClNet *c)
     return 1;
 }
 
-/* Sends the outbox's requests, oldest first, while the bucket allows. */
+static int cl_is_auth(int type)
+{
+    return type == PROTO_REGISTER || type == PROTO_LOGIN;
+}
+
+/* Whether a register or login that armed the seal awaits its answer: the
+ * server seals from that answer on, so a clear request sent behind it could
+ * reach the server after the switch, and be dropped there. */
+static int cl_auth_awaited(const ClNet *c)
+{
+    if (c->seal.state != SEAL_ARMED)
+        return 0;
+    for (int i = 0; i < CL_PENDING_MAX; i++)
+        if (cl_is_auth(c->pending[i].type) && c->pending[i].state == CL_REQ_SENT)
+            return 1;
+    return 0;
+}
+
+/* Sends the outbox's requests, oldest first, while the bucket allows; while
+ * a login is answered, only itself. */
 static void cl_drain_outbox(ClNet *c)
 {
     while (c->connected) {
@@ -139,7 +176,7 @@ static void cl_drain_outbox(ClNet *c)
             if (q->state == CL_REQ_QUEUED && (!first || (int32_t)(q->id - first->id) < 0))
                 first = q;
         }
-        if (!first || !cl_take_token(c))
+        if (!first || (!cl_is_auth(first->type) && cl_auth_awaited(c)) || !cl_take_token(c))
             return;
         enet_uint32 now = enet_time_get();
         c->paced_ms += (long)(now - first->since);
@@ -348,6 +385,16 @@ static int cl_event(ClNet *c, const ENetEvent *ev)
     }
     if (ev->type != ENET_EVENT_TYPE_RECEIVE)
         return 0;
+    /* Opened before anything reads it; what does not open is not the
+     * server's (or was taken already), and is dropped unread. */
+    size_t len = 0;
+    if (seal_open(&c->seal, ev->channelID, ev->packet->data, ev->packet->dataLength, &len) !=
+        SEAL_OK) {
+        c->unopened++;
+        enet_packet_destroy(ev->packet);
+        return 0;
+    }
+    ev->packet->dataLength = len;
     cl_arrived(c, ev->packet, ev->channelID);
     return 1;
 }
@@ -474,6 +521,8 @@ static void cl_drop(ClNet *c)
             cl_free_req(c, &c->pending[i]);
     cl_line_clear(&c->line_out);
     cl_line_clear(&c->line_in);
+    seal_wipe(&c->seal);
+    seal_kx_wipe(&c->kx);
     if (!c->host)
         return;
     enet_host_destroy(c->host);
@@ -514,7 +563,7 @@ static int cl_open(ClNet *c, int timeout_ms, Err *e)
                            c->source);
         return err_set(e, ERR_IO, "cannot create a UDP socket");
     }
-    c->host->maximumPacketSize = PROTO_MAX_MESSAGE;
+    c->host->maximumPacketSize = PROTO_MAX_MESSAGE + SEAL_OVERHEAD;
     c->peer = enet_host_connect(c->host, &addr, PROTO_CHANNELS, 0);
     if (!c->peer) {
         cl_drop(c);
@@ -738,6 +787,32 @@ int cl_recv(ClNet *c, ProtoMsg *out, int timeout_ms, Err *e)
 
 /* ---- accounts ---- */
 
+int cl_auth_sign(ClNet *c, ProtoMsg *m, const ClKey *key, Err *e)
+{
+    ProtoAuth *a = &m->u.auth;
+    /* Once sealed the session keeps its keys: a second login (refused) goes
+     * sealed, with the half they were made from. */
+    int sealed = seal_on(&c->seal);
+    if (!sealed)
+        seal_kx_new(&c->kx);
+    memcpy(a->kx_public, c->kx.public_key, PROTO_KX_BYTES);
+    uint8_t msg[PROTO_AUTH_MESSAGE_MAX];
+    size_t len = proto_auth_message(m->type, c->server_hello.challenge, c->server_hello.kx_public,
+                                    a->kx_public, a->name,
+                                    m->type == PROTO_REGISTER ? a->public_key : NULL, msg,
+                                    sizeof msg);
+    if (!len)
+        return err_set(e, ERR_LIMIT, "player name \"%s\" is longer than %d bytes", a->name,
+                       PROTO_MAX_NAME);
+    cl_cred_sign(key, msg, len, a->signature);
+    if (sealed)
+        return ERR_OK;
+    /* The keys are made now, so the secret half is needed no more. */
+    int rc = seal_start(&c->seal, SEAL_CLIENT, &c->kx, c->server_hello.kx_public, e);
+    sodium_memzero(c->kx.secret_key, sizeof c->kx.secret_key);
+    return rc ? err_prefix(e, "%s sent an unusable session key in its hello", c->server) : ERR_OK;
+}
+
 static int cl_auth_call(ClNet *c, int type, const ClKey *key, ProtoMsg *reply, Err *e)
 {
     if (strlen(key->name) > PROTO_MAX_NAME)
@@ -750,12 +825,10 @@ static int cl_auth_call(ClNet *c, int type, const ClKey *key, ProtoMsg *reply, E
     snprintf(a->name, sizeof a->name, "%s", key->name);
     if (type == PROTO_REGISTER)
         memcpy(a->public_key, key->public_key, PROTO_KEY_BYTES);
-    uint8_t msg[PROTO_AUTH_MESSAGE_MAX];
-    size_t len = proto_auth_message(type, c->server_hello.challenge, a->name,
-                                    type == PROTO_REGISTER ? a->public_key : NULL, msg, sizeof msg);
-    cl_cred_sign(key, msg, len, a->signature);
-    int rc =
-        cl_call(c, &req, type == PROTO_REGISTER ? PROTO_REGISTER_OK : PROTO_LOGIN_OK, reply, e);
+    int rc = cl_auth_sign(c, &req, key, e);
+    if (rc)
+        return rc;
+    rc = cl_call(c, &req, type == PROTO_REGISTER ? PROTO_REGISTER_OK : PROTO_LOGIN_OK, reply, e);
     if (!rc && key != &c->key) {
         c->key = *key;
         c->has_key = 1;

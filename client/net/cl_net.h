@@ -43,6 +43,15 @@
  * sign the connection's challenge from hello_ok. cl_account registers when
  * needed (what saving does), cl_login_as never does (what reading does).
  *
+ * Sealed sessions (seal.h): register and login carry this connection's half
+ * of the session keys, under the signature, beside the server's from
+ * hello_ok; from the login's answer on, every message each way is sealed.
+ * cl_transmit seals what goes out (the one way to ENet), cl_event opens what
+ * comes in before anything reads it; what does not open is dropped and
+ * counted (c->unopened), never filed. While a login is answered no other
+ * request leaves the outbox (the server seals from that answer on). cl_drop
+ * wipes the keys.
+ *
  * Retries: every write (attack_save, attack_delete, loadout_set) gets a random
  * write id. When the connection is lost while cl_call waits, it connects again
  * once (within CL_RECONNECT_MS), logs in with the same key and sends the same
@@ -70,6 +79,7 @@
 #include "cl_match.h"
 #include "err.h"
 #include "proto.h"
+#include "seal.h"
 
 #include <enet/enet.h>
 #include <stdint.h>
@@ -134,6 +144,10 @@ typedef struct ClNet {
     int has_key;
     ClKey key;
     int64_t player;
+    /* The sealed session (see "Sealed sessions"). */
+    SealKx kx; /* our half of the session keys (its secret wiped once they are made) */
+    Seal seal;
+    long unopened; /* datagrams dropped because they did not open */
     ClMatch match; /* the match session */
     int rig_loaded;
     Rig rig; /* the built-in rig, for the session's match setups */
@@ -209,6 +223,13 @@ void cl_impair(ClNet *c, const ClImpair *impair);
  * this key already) or log in with it, signing this connection's challenge. */
 int cl_register(ClNet *c, const ClKey *key, int64_t *player, int *created, Err *e);
 int cl_login(ClNet *c, const ClKey *key, int64_t *player, Err *e);
+/* What they send: fills m (PROTO_REGISTER or PROTO_LOGIN, with its name and,
+ * for register, its public key) with this connection's half of the session
+ * keys and key's signature over the challenge, both halves, the name and the
+ * key, and arms the seal with it (a fresh half each time until the session is
+ * sealed): an ok answer comes sealed, and everything after it both ways. For
+ * tests that make their own logins too. */
+int cl_auth_sign(ClNet *c, ProtoMsg *m, const ClKey *key, Err *e);
 
 /* Logs in as name with this machine's key for it, making the key and
  * registering name when needed (no key here, or no such player there):

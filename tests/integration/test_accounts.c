@@ -51,8 +51,10 @@ static void account_or_fail(ClNet *c, const char *name, int *registered)
         fail_msg("%s: %s", name, e.msg);
 }
 
-/* A register or login of key's name, signed over c's challenge. */
-static ProtoMsg auth_msg(const ClNet *c, int type, const ClKey *key)
+/* A register or login of key's name, signed over c's challenge and session
+ * keys (c's seal is armed with it: the last one made on c is the one c can
+ * use). */
+static ProtoMsg auth_msg(ClNet *c, int type, const ClKey *key)
 {
     ProtoMsg m;
     memset(&m, 0, sizeof m);
@@ -60,12 +62,9 @@ static ProtoMsg auth_msg(const ClNet *c, int type, const ClKey *key)
     snprintf(m.u.auth.name, sizeof m.u.auth.name, "%s", key->name);
     if (type == PROTO_REGISTER)
         memcpy(m.u.auth.public_key, key->public_key, PROTO_KEY_BYTES);
-    uint8_t bytes[PROTO_AUTH_MESSAGE_MAX];
-    size_t len = proto_auth_message(type, c->server_hello.challenge, m.u.auth.name,
-                                    type == PROTO_REGISTER ? m.u.auth.public_key : NULL, bytes,
-                                    sizeof bytes);
-    assert_true(len > 0);
-    cl_cred_sign(key, bytes, len, m.u.auth.signature);
+    Err e;
+    if (cl_auth_sign(c, &m, key, &e))
+        fail_msg("%s", e.msg);
     return m;
 }
 
@@ -103,8 +102,8 @@ static void test_captured_login_does_not_replay(void **state)
 
     /* B's login and registration, as an eavesdropper sees them... */
     connect_or_fail(&b_net, server.server);
-    ProtoMsg login = auth_msg(&b_net, PROTO_LOGIN, &key);
     ProtoMsg reg = auth_msg(&b_net, PROTO_REGISTER, &key);
+    ProtoMsg login = auth_msg(&b_net, PROTO_LOGIN, &key);
     /* ...are refused on another connection, whose challenge is another. */
     connect_or_fail(&c_net, server.server);
     assert_memory_not_equal(b_net.server_hello.challenge, c_net.server_hello.challenge,
@@ -265,6 +264,13 @@ static void test_old_client_is_told(void **state)
     old_client_hello(1, "fight-bot", text, sizeof text);
     snprintf(want, sizeof want,
              "this server speaks protocol %d, the client protocol 1: update fight-bot",
+             PROTO_VERSION);
+    assert_string_equal(text, want);
+    /* Protocol 3, the last before sealed sessions: its hello is answered in
+     * clear words, as every older one's. */
+    old_client_hello(3, "fight-bot", text, sizeof text);
+    snprintf(want, sizeof want,
+             "this server speaks protocol %d, the client protocol 3: update fight-bot",
              PROTO_VERSION);
     assert_string_equal(text, want);
     old_client_hello(PROTO_VERSION - 1, "evil\x1b[2J", text, sizeof text);

@@ -123,19 +123,15 @@ static ProtoMsg save_msg(int64_t id, const Attack *a)
     return m;
 }
 
-/* A register or login of name, signed by key over c's challenge. */
-static ProtoMsg auth_msg(const ClNet *c, int type, const ClKey *key, const char *name)
+/* A register or login of name, signed by key over c's challenge and session
+ * keys (c's seal armed with it). */
+static ProtoMsg auth_msg(ClNet *c, int type, const ClKey *key, const char *name)
 {
     ProtoMsg m = msg(type);
     snprintf(m.u.auth.name, sizeof m.u.auth.name, "%s", name);
     if (type == PROTO_REGISTER)
         memcpy(m.u.auth.public_key, key->public_key, PROTO_KEY_BYTES);
-    uint8_t bytes[PROTO_AUTH_MESSAGE_MAX];
-    size_t len = proto_auth_message(type, c->server_hello.challenge, m.u.auth.name,
-                                    type == PROTO_REGISTER ? m.u.auth.public_key : NULL, bytes,
-                                    sizeof bytes);
-    if (len)
-        cl_cred_sign(key, bytes, len, m.u.auth.signature);
+    cl_auth_sign(c, &m, key, NULL);
     return m;
 }
 
@@ -445,7 +441,11 @@ static void test_garbage(void **state)
     m = msg(PROTO_LOADOUT_GET);
     m.request_id = 0x8002;
     len = encode(&m, buf);
-    ENetPacket *loose = enet_packet_create(buf, len, 0);
+    /* Sealed by hand, as cl_transmit would, but sent without the flag. */
+    uint8_t sealed[PROTO_MAX_MESSAGE + SEAL_OVERHEAD];
+    len = seal_wrap(&bad.seal, PROTO_CHANNEL_RELIABLE, buf, len, sealed, sizeof sealed);
+    assert_true(len > 0);
+    ENetPacket *loose = enet_packet_create(sealed, len, 0);
     assert_int_equal(enet_peer_send(bad.peer, PROTO_CHANNEL_RELIABLE, loose), 0);
     enet_host_flush(bad.host);
     for (;;) {

@@ -46,6 +46,8 @@ int proto_samples(ProtoMsg *out, int max)
     memset(m[n].u.hello_ok.software, 'x', PROTO_MAX_SOFTWARE); /* a full-length string */
     for (int i = 0; i < PROTO_CHALLENGE_BYTES; i++)
         m[n].u.hello_ok.challenge[i] = (uint8_t)(0xC0 ^ i);
+    for (int i = 0; i < PROTO_KX_BYTES; i++)
+        m[n].u.hello_ok.kx_public[i] = (uint8_t)(0x5E + i);
     m[n].u.hello_ok.rate = 100;
     m[n].u.hello_ok.burst = 200;
     n++;
@@ -63,6 +65,8 @@ int proto_samples(ProtoMsg *out, int max)
     snprintf(m[n].u.auth.name, sizeof m[n].u.auth.name, "Zoë");
     for (int i = 0; i < PROTO_KEY_BYTES; i++)
         m[n].u.auth.public_key[i] = (uint8_t)(i * 7 + 1);
+    for (int i = 0; i < PROTO_KX_BYTES; i++)
+        m[n].u.auth.kx_public[i] = (uint8_t)(i * 5 + 2);
     for (int i = 0; i < PROTO_SIG_BYTES; i++)
         m[n].u.auth.signature[i] = (uint8_t)(i * 3);
     n++;
@@ -72,6 +76,7 @@ int proto_samples(ProtoMsg *out, int max)
     n++;
     m[n].type = PROTO_LOGIN;
     memset(m[n].u.auth.name, 'a', PROTO_MAX_NAME); /* a full-length name */
+    memset(m[n].u.auth.kx_public, 0xC1, PROTO_KX_BYTES);
     for (int i = 0; i < PROTO_SIG_BYTES; i++)
         m[n].u.auth.signature[i] = (uint8_t)(255 - i);
     n++;

@@ -437,44 +437,70 @@ static void test_hello_layout_is_frozen(void **state)
                         sizeof v1 - PROTO_HEADER_BYTES - 2);
 }
 
-/* What register and login sign: the domain, the type, the challenge, the
- * name, and the key for register; nothing else, byte for byte. */
+/* What register and login sign: the domain, the type, the challenge, both
+ * halves of the session keys, the name, and the key for register; nothing
+ * else, byte for byte. */
 static void test_auth_message(void **state)
 {
     (void)state;
     uint8_t challenge[PROTO_CHALLENGE_BYTES], key[PROTO_KEY_BYTES];
+    uint8_t server_kx[PROTO_KX_BYTES], client_kx[PROTO_KX_BYTES];
     for (int i = 0; i < PROTO_CHALLENGE_BYTES; i++)
         challenge[i] = (uint8_t)(i + 1);
     memset(key, 0xAB, sizeof key);
+    memset(server_kx, 0x5E, sizeof server_kx);
+    memset(client_kx, 0xC1, sizeof client_kx);
     uint8_t login[PROTO_AUTH_MESSAGE_MAX], reg[PROTO_AUTH_MESSAGE_MAX];
-    size_t ln = proto_auth_message(PROTO_LOGIN, challenge, "Zoë", NULL, login, sizeof login);
-    size_t rn = proto_auth_message(PROTO_REGISTER, challenge, "Zoë", key, reg, sizeof reg);
+    size_t ln = proto_auth_message(PROTO_LOGIN, challenge, server_kx, client_kx, "Zoë", NULL,
+                                   login, sizeof login);
+    size_t rn = proto_auth_message(PROTO_REGISTER, challenge, server_kx, client_kx, "Zoë", key,
+                                   reg, sizeof reg);
     size_t d = strlen(PROTO_AUTH_DOMAIN);
-    assert_int_equal(ln, d + 1 + PROTO_CHALLENGE_BYTES + 1 + 4);
+    size_t at = d + 1 + PROTO_CHALLENGE_BYTES; /* the session key halves */
+    size_t name_at = at + 2 * PROTO_KX_BYTES;
+    assert_int_equal(ln, name_at + 1 + 4);
     assert_int_equal(rn, ln + PROTO_KEY_BYTES);
     assert_memory_equal(login, PROTO_AUTH_DOMAIN, d);
+    assert_memory_equal(login, "fight-auth/4", d);
     assert_int_equal(login[d], PROTO_LOGIN);
     assert_int_equal(reg[d], PROTO_REGISTER);
     assert_memory_equal(login + d + 1, challenge, PROTO_CHALLENGE_BYTES);
-    assert_int_equal(login[d + 1 + PROTO_CHALLENGE_BYTES], 4);
-    assert_memory_equal(login + d + 2 + PROTO_CHALLENGE_BYTES, "Zoë", 4);
+    assert_memory_equal(login + at, server_kx, PROTO_KX_BYTES);
+    assert_memory_equal(login + at + PROTO_KX_BYTES, client_kx, PROTO_KX_BYTES);
+    assert_int_equal(login[name_at], 4);
+    assert_memory_equal(login + name_at + 1, "Zoë", 4);
     assert_memory_equal(reg + ln, key, PROTO_KEY_BYTES);
-    /* Another challenge or name gives other bytes. */
+    /* Another challenge, name or either half of the keys gives other bytes. */
     uint8_t other[PROTO_AUTH_MESSAGE_MAX];
     challenge[5] ^= 1;
-    assert_int_equal(proto_auth_message(PROTO_LOGIN, challenge, "Zoë", NULL, other, sizeof other),
+    assert_int_equal(proto_auth_message(PROTO_LOGIN, challenge, server_kx, client_kx, "Zoë", NULL,
+                                        other, sizeof other),
                      ln);
+    assert_memory_not_equal(other, login, ln);
+    challenge[5] ^= 1;
+    server_kx[31] ^= 1;
+    proto_auth_message(PROTO_LOGIN, challenge, server_kx, client_kx, "Zoë", NULL, other,
+                       sizeof other);
+    assert_memory_not_equal(other, login, ln);
+    server_kx[31] ^= 1;
+    client_kx[0] ^= 1;
+    proto_auth_message(PROTO_LOGIN, challenge, server_kx, client_kx, "Zoë", NULL, other,
+                       sizeof other);
     assert_memory_not_equal(other, login, ln);
     /* The longest name fits PROTO_AUTH_MESSAGE_MAX; a longer one or a small
      * buffer gives 0. */
     char name[PROTO_MAX_NAME + 2];
     memset(name, 'n', PROTO_MAX_NAME);
     name[PROTO_MAX_NAME] = '\0';
-    assert_true(proto_auth_message(PROTO_REGISTER, challenge, name, key, reg, sizeof reg) > 0);
+    assert_true(proto_auth_message(PROTO_REGISTER, challenge, server_kx, client_kx, name, key, reg,
+                                   sizeof reg) > 0);
     name[PROTO_MAX_NAME] = 'n';
     name[PROTO_MAX_NAME + 1] = '\0';
-    assert_int_equal(proto_auth_message(PROTO_LOGIN, challenge, name, NULL, reg, sizeof reg), 0);
-    assert_int_equal(proto_auth_message(PROTO_LOGIN, challenge, "Zoë", NULL, reg, 10), 0);
+    assert_int_equal(proto_auth_message(PROTO_LOGIN, challenge, server_kx, client_kx, name, NULL,
+                                        reg, sizeof reg),
+                     0);
+    assert_int_equal(
+        proto_auth_message(PROTO_LOGIN, challenge, server_kx, client_kx, "Zoë", NULL, reg, 10), 0);
 }
 
 static void test_pose_blob(void **state)
