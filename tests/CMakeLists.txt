@@ -97,6 +97,8 @@ fight_integration_test(test_hostile integration/match_util.c)
 fight_integration_test(test_bot_cli)
 fight_integration_test(test_match_cli)
 fight_integration_test(test_accounts)
+fight_integration_test(test_seal_net)
+fight_integration_test(test_spoof integration/match_util.c)
 fight_integration_test(test_bot_batch)
 # The README's ```sh sessions, run and compared (the convention is at the top
 # of test_readme.c and in the README's "Tests").

@@ -186,16 +186,23 @@ void harness_kill(Harness *h)
     h->pid = 0;
 }
 
-static int log_holds(const Harness *h, const char *text)
+/* The server's log as it is now (its first MiB), or NULL. */
+static const char *log_read(const Harness *h)
 {
     FILE *f = fopen(h->log, "rb");
     if (!f)
-        return 0;
+        return NULL;
     static char buf[1 << 20];
     size_t n = fread(buf, 1, sizeof buf - 1, f);
     fclose(f);
     buf[n] = '\0';
-    return strstr(buf, text) != NULL;
+    return buf;
+}
+
+static int log_holds(const Harness *h, const char *text)
+{
+    const char *log = log_read(h);
+    return log && strstr(log, text) != NULL;
 }
 
 int harness_log_has(const Harness *h, const char *text)
@@ -205,6 +212,31 @@ int harness_log_has(const Harness *h, const char *text)
             return 1;
         if (waited >= HARNESS_LOG_WAIT_MS)
             return 0;
+        poll(NULL, 0, 20);
+    }
+}
+
+/* The largest N of "before N after" in the log now, or -1. */
+static long log_number(const Harness *h, const char *before, const char *after)
+{
+    const char *log = log_read(h);
+    long best = -1;
+    size_t nb = strlen(before);
+    for (const char *at = log; at && (at = strstr(at, before)); at += nb) {
+        char *end = NULL;
+        long n = strtol(at + nb, &end, 10);
+        if (end != at + nb && n >= 0 && strncmp(end, after, strlen(after)) == 0 && n > best)
+            best = n;
+    }
+    return best;
+}
+
+long harness_log_number(const Harness *h, const char *before, const char *after)
+{
+    for (int waited = 0;; waited += 20) {
+        long n = log_number(h, before, after);
+        if (n >= 0 || waited >= HARNESS_LOG_WAIT_MS)
+            return n;
         poll(NULL, 0, 20);
     }
 }

@@ -47,6 +47,10 @@ void harness_kill(Harness *h);
  * looks again for up to HARNESS_LOG_WAIT_MS before it says 0. */
 #define HARNESS_LOG_WAIT_MS 2000
 int harness_log_has(const Harness *h, const char *text);
+/* The number N written as "before N after" in the server's log (the largest,
+ * when several lines have it), looking again as harness_log_has does; -1
+ * when no line has it. */
+long harness_log_number(const Harness *h, const char *before, const char *after);
 
 /* Another way to write 127.0.0.1 for a client's --server: "localhost" where
  * the resolver knows it, else "127.1" (a minimal Debian, debootstrap's, has
