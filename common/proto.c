@@ -615,6 +615,19 @@ static void proto_r_match_info(ProtoReader *r, ProtoMatchInfo *i)
 
 /* ---- messages ---- */
 
+/* hello_ok's ciphers: known bits, ChaCha20-Poly1305 (which every end runs)
+ * among them; a login's cipher: one known cipher. */
+static int proto_ciphers_ok(unsigned set)
+{
+    return (set & ~(unsigned)PROTO_CIPHERS_KNOWN) == 0 && (set & PROTO_CIPHER_CHACHA20_POLY1305);
+}
+
+static int proto_cipher_ok(unsigned cipher)
+{
+    return cipher == PROTO_CIPHER_CHACHA20_POLY1305 || cipher == PROTO_CIPHER_AES256_GCM ||
+           cipher == PROTO_CIPHER_NONE;
+}
+
 int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *e)
 {
     ProtoWriter w = {buf, cap, 0, 0, e};
@@ -636,6 +649,10 @@ int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *
                     "hello_ok.software_version");
         proto_w_bytes(&w, m->u.hello_ok.challenge, PROTO_CHALLENGE_BYTES, "hello_ok.challenge");
         proto_w_bytes(&w, m->u.hello_ok.kx_public, PROTO_KX_BYTES, "hello_ok.kx_public");
+        if (!w.rc && !proto_ciphers_ok(m->u.hello_ok.ciphers))
+            w.rc = err_set(e, ERR_INVALID, "hello_ok.ciphers: 0x%02x is not a set with ChaCha20",
+                           m->u.hello_ok.ciphers);
+        proto_w_u8(&w, m->u.hello_ok.ciphers, "hello_ok.ciphers");
         if (!w.rc && (m->u.hello_ok.rate == 0 || m->u.hello_ok.burst < m->u.hello_ok.rate))
             w.rc = err_set(e, ERR_INVALID, "hello_ok: rate %u or burst %u out of range",
                            m->u.hello_ok.rate, m->u.hello_ok.burst);
@@ -653,11 +670,18 @@ int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *
         proto_w_str(&w, m->u.auth.name, PROTO_MAX_NAME, "register.name");
         proto_w_bytes(&w, m->u.auth.public_key, PROTO_KEY_BYTES, "register.public_key");
         proto_w_bytes(&w, m->u.auth.kx_public, PROTO_KX_BYTES, "register.kx_public");
+        if (!w.rc && !proto_cipher_ok(m->u.auth.cipher))
+            w.rc = err_set(e, ERR_INVALID, "register.cipher: 0x%02x is not a cipher",
+                           m->u.auth.cipher);
+        proto_w_u8(&w, m->u.auth.cipher, "register.cipher");
         proto_w_bytes(&w, m->u.auth.signature, PROTO_SIG_BYTES, "register.signature");
         break;
     case PROTO_LOGIN:
         proto_w_str(&w, m->u.auth.name, PROTO_MAX_NAME, "login.name");
         proto_w_bytes(&w, m->u.auth.kx_public, PROTO_KX_BYTES, "login.kx_public");
+        if (!w.rc && !proto_cipher_ok(m->u.auth.cipher))
+            w.rc = err_set(e, ERR_INVALID, "login.cipher: 0x%02x is not a cipher", m->u.auth.cipher);
+        proto_w_u8(&w, m->u.auth.cipher, "login.cipher");
         proto_w_bytes(&w, m->u.auth.signature, PROTO_SIG_BYTES, "login.signature");
         break;
     case PROTO_REGISTER_OK:
@@ -798,6 +822,9 @@ int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
                     "hello_ok.software_version");
         proto_r_bytes(&r, m->u.hello_ok.challenge, PROTO_CHALLENGE_BYTES, "hello_ok.challenge");
         proto_r_bytes(&r, m->u.hello_ok.kx_public, PROTO_KX_BYTES, "hello_ok.kx_public");
+        m->u.hello_ok.ciphers = proto_r_u8(&r, "hello_ok.ciphers");
+        proto_r_check(&r, proto_ciphers_ok(m->u.hello_ok.ciphers), ERR_INVALID,
+                      "hello_ok.ciphers", "must be known ciphers, ChaCha20-Poly1305 among them");
         m->u.hello_ok.rate = proto_r_u32(&r, "hello_ok.rate");
         proto_r_check(&r, m->u.hello_ok.rate >= 1, ERR_INVALID, "hello_ok.rate",
                       "must be at least 1");
@@ -816,11 +843,17 @@ int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
         proto_r_str(&r, m->u.auth.name, PROTO_MAX_NAME, "register.name");
         proto_r_bytes(&r, m->u.auth.public_key, PROTO_KEY_BYTES, "register.public_key");
         proto_r_bytes(&r, m->u.auth.kx_public, PROTO_KX_BYTES, "register.kx_public");
+        m->u.auth.cipher = proto_r_u8(&r, "register.cipher");
+        proto_r_check(&r, proto_cipher_ok(m->u.auth.cipher), ERR_INVALID, "register.cipher",
+                      "not a cipher");
         proto_r_bytes(&r, m->u.auth.signature, PROTO_SIG_BYTES, "register.signature");
         break;
     case PROTO_LOGIN:
         proto_r_str(&r, m->u.auth.name, PROTO_MAX_NAME, "login.name");
         proto_r_bytes(&r, m->u.auth.kx_public, PROTO_KX_BYTES, "login.kx_public");
+        m->u.auth.cipher = proto_r_u8(&r, "login.cipher");
+        proto_r_check(&r, proto_cipher_ok(m->u.auth.cipher), ERR_INVALID, "login.cipher",
+                      "not a cipher");
         proto_r_bytes(&r, m->u.auth.signature, PROTO_SIG_BYTES, "login.signature");
         break;
     case PROTO_REGISTER_OK:
@@ -1040,17 +1073,17 @@ int proto_is_write(int type)
     return type == PROTO_ATTACK_SAVE || type == PROTO_ATTACK_DELETE || type == PROTO_LOADOUT_SET;
 }
 
-size_t proto_auth_message(int type, const uint8_t challenge[PROTO_CHALLENGE_BYTES],
-                          const uint8_t server_kx[PROTO_KX_BYTES],
-                          const uint8_t client_kx[PROTO_KX_BYTES], const char *name,
+size_t proto_auth_message(int type, const ProtoBinding *b, const char *name,
                           const uint8_t *public_key, uint8_t *out, size_t cap)
 {
     ProtoWriter w = {out, cap, 0, 0, NULL};
     proto_w_bytes(&w, (const uint8_t *)PROTO_AUTH_DOMAIN, sizeof PROTO_AUTH_DOMAIN - 1, "domain");
     proto_w_u8(&w, (unsigned)type & 0xFFu, "type");
-    proto_w_bytes(&w, challenge, PROTO_CHALLENGE_BYTES, "challenge");
-    proto_w_bytes(&w, server_kx, PROTO_KX_BYTES, "server_kx");
-    proto_w_bytes(&w, client_kx, PROTO_KX_BYTES, "client_kx");
+    proto_w_bytes(&w, b->challenge, PROTO_CHALLENGE_BYTES, "challenge");
+    proto_w_bytes(&w, b->server_kx, PROTO_KX_BYTES, "server_kx");
+    proto_w_u8(&w, b->ciphers, "ciphers");
+    proto_w_bytes(&w, b->client_kx, PROTO_KX_BYTES, "client_kx");
+    proto_w_u8(&w, b->cipher, "cipher");
     proto_w_str(&w, name, PROTO_MAX_NAME, "name");
     if (public_key)
         proto_w_bytes(&w, public_key, PROTO_KEY_BYTES, "public_key");

@@ -69,11 +69,20 @@
 #define PROTO_STATE_BYTES ((size_t)MATCH_STATE_BYTES) /* a snapshot's serialised MatchState */
 
 /* What register and login sign: PROTO_AUTH_DOMAIN, the message type, the
- * connection's challenge, the server's and the client's session key halves
- * (hello_ok's kx_public, the request's), the name (u8 length, bytes) and,
- * for register, the public key. At most PROTO_AUTH_MESSAGE_MAX bytes. */
+ * connection's challenge, the server's half of the session keys and its
+ * ciphers (hello_ok's), the client's half and its cipher (the request's),
+ * the name (u8 length, bytes) and, for register, the public key. At most
+ * PROTO_AUTH_MESSAGE_MAX bytes. */
 #define PROTO_AUTH_DOMAIN "fight-auth/4"
 #define PROTO_AUTH_MESSAGE_MAX 192
+
+/* The ciphers of a sealed session (seal/seal.h): bits of hello_ok's set, and
+ * one of them as the login's pick. */
+#define PROTO_CIPHER_CHACHA20_POLY1305 0x01 /* every server runs it */
+#define PROTO_CIPHER_AES256_GCM 0x02
+#define PROTO_CIPHER_NONE 0x80 /* fightd-bench only: fight-bench's unsealed peer */
+#define PROTO_CIPHERS_KNOWN \
+    (PROTO_CIPHER_CHACHA20_POLY1305 | PROTO_CIPHER_AES256_GCM | PROTO_CIPHER_NONE)
 
 /* One attack's poses on the wire and in the database: 2 poses x 3 bones x 3
  * f32 (degrees), start pose first, bones in chain order, axes x y z. */
@@ -179,6 +188,7 @@ typedef struct ProtoHelloOk {
     uint8_t challenge[PROTO_CHALLENGE_BYTES]; /* random, this connection's: register and login sign
                                                  it */
     uint8_t kx_public[PROTO_KX_BYTES];        /* the server's half of the session keys */
+    uint8_t ciphers;                          /* PROTO_CIPHER_* it runs: ChaCha20 among them */
     uint32_t rate;                            /* requests per second this connection may make */
     uint32_t burst;                           /* requests a full bucket holds (rate x seconds) */
 } ProtoHelloOk;
@@ -193,6 +203,7 @@ typedef struct ProtoAuth {
     char name[PROTO_MAX_NAME + 1];
     uint8_t public_key[PROTO_KEY_BYTES]; /* PROTO_REGISTER only */
     uint8_t kx_public[PROTO_KX_BYTES];   /* the client's half of the session keys */
+    uint8_t cipher;                      /* one PROTO_CIPHER_* of hello_ok's ciphers */
     uint8_t signature[PROTO_SIG_BYTES];  /* of proto_auth_message() */
 } ProtoAuth;                             /* PROTO_REGISTER and PROTO_LOGIN */
 
@@ -445,14 +456,21 @@ int proto_is_request(int type);
 /* Is type a request that changes data, and so carries a write id? */
 int proto_is_write(int type);
 
-/* The bytes register (key set) and login (key NULL) sign, into out[0..cap):
- * over the connection's challenge and both halves of its session keys
- * (server_kx from hello_ok, client_kx the request's); returns their count, 0
- * when cap is too small or the name too long. The server builds the same
- * bytes to verify: see PROTO_AUTH_DOMAIN. */
-size_t proto_auth_message(int type, const uint8_t challenge[PROTO_CHALLENGE_BYTES],
-                          const uint8_t server_kx[PROTO_KX_BYTES],
-                          const uint8_t client_kx[PROTO_KX_BYTES], const char *name,
+/* What a login binds besides its name and key: the connection's challenge,
+ * the server's half of the session keys and its ciphers (from hello_ok), the
+ * client's half and its pick (from the request). */
+typedef struct ProtoBinding {
+    uint8_t challenge[PROTO_CHALLENGE_BYTES];
+    uint8_t server_kx[PROTO_KX_BYTES];
+    uint8_t ciphers;
+    uint8_t client_kx[PROTO_KX_BYTES];
+    uint8_t cipher;
+} ProtoBinding;
+
+/* The bytes register (key set) and login (key NULL) sign, into out[0..cap);
+ * returns their count, 0 when cap is too small or the name too long. The
+ * server builds the same bytes to verify: see PROTO_AUTH_DOMAIN. */
+size_t proto_auth_message(int type, const ProtoBinding *b, const char *name,
                           const uint8_t *public_key, uint8_t *out, size_t cap);
 
 #endif

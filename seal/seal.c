@@ -8,8 +8,11 @@ _Static_assert(SEAL_KX_BYTES == crypto_kx_PUBLICKEYBYTES, "an X25519 public key"
 _Static_assert(SEAL_KX_BYTES == crypto_kx_SECRETKEYBYTES, "an X25519 secret key");
 _Static_assert(SEAL_KEY_BYTES == crypto_kx_SESSIONKEYBYTES, "a session key");
 _Static_assert(SEAL_KEY_BYTES == crypto_aead_chacha20poly1305_ietf_KEYBYTES, "a cipher key");
+_Static_assert(SEAL_KEY_BYTES == crypto_aead_aes256gcm_KEYBYTES, "a cipher key");
 _Static_assert(SEAL_TAG_BYTES == crypto_aead_chacha20poly1305_ietf_ABYTES, "a Poly1305 tag");
+_Static_assert(SEAL_TAG_BYTES == crypto_aead_aes256gcm_ABYTES, "a GCM tag");
 _Static_assert(crypto_aead_chacha20poly1305_ietf_NPUBBYTES == 12, "a 96-bit nonce");
+_Static_assert(crypto_aead_aes256gcm_NPUBBYTES == 12, "a 96-bit nonce");
 _Static_assert(SEAL_WINDOW == 64, "the window is one uint64_t bitmap");
 
 void seal_kx_new(SealKx *kx)
@@ -27,10 +30,41 @@ void seal_wipe(Seal *s)
     sodium_memzero(s, sizeof *s);
 }
 
-int seal_start(Seal *s, int side, const SealKx *mine, const uint8_t peer_public[SEAL_KX_BYTES],
-               Err *e)
+unsigned seal_ciphers(void)
+{
+    return SEAL_CHACHA20_POLY1305 | (crypto_aead_aes256gcm_is_available() ? SEAL_AES256_GCM : 0u);
+}
+
+int seal_choose(unsigned server_ciphers, int wish)
+{
+    unsigned both = server_ciphers & seal_ciphers();
+    if (wish == SEAL_NONE && (server_ciphers & SEAL_NONE))
+        return SEAL_NONE;
+    if ((wish == SEAL_CHACHA20_POLY1305 || wish == SEAL_AES256_GCM) && (both & (unsigned)wish))
+        return wish;
+    return both & SEAL_AES256_GCM ? SEAL_AES256_GCM : SEAL_CHACHA20_POLY1305;
+}
+
+const char *seal_cipher_name(int cipher)
+{
+    switch (cipher) {
+    case SEAL_CHACHA20_POLY1305: return "ChaCha20-Poly1305";
+    case SEAL_AES256_GCM: return "AES-256-GCM";
+    case SEAL_NONE: return "none";
+    default: return "unknown";
+    }
+}
+
+int seal_start(Seal *s, int side, int cipher, const SealKx *mine,
+               const uint8_t peer_public[SEAL_KX_BYTES], Err *e)
 {
     seal_wipe(s);
+    int runs = cipher == SEAL_NONE ||
+               ((cipher == SEAL_CHACHA20_POLY1305 || cipher == SEAL_AES256_GCM) &&
+                (seal_ciphers() & (unsigned)cipher));
+    if (!runs)
+        return err_set(e, ERR_INVALID, "cipher 0x%02x is not one this machine runs",
+                       (unsigned)cipher);
     int rc = side == SEAL_SERVER
                  ? crypto_kx_server_session_keys(s->rx, s->tx, mine->public_key, mine->secret_key,
                                                  peer_public)
@@ -41,6 +75,11 @@ int seal_start(Seal *s, int side, const SealKx *mine, const uint8_t peer_public[
         return err_set(e, ERR_INVALID,
                        "the peer's session key is not a usable X25519 public key");
     }
+    if (cipher == SEAL_AES256_GCM) {
+        crypto_aead_aes256gcm_beforenm(&s->rx_aes, s->rx);
+        crypto_aead_aes256gcm_beforenm(&s->tx_aes, s->tx);
+    }
+    s->cipher = cipher;
     s->state = side == SEAL_SERVER ? SEAL_ON : SEAL_ARMED;
     return ERR_OK;
 }
@@ -82,10 +121,17 @@ size_t seal_wrap(Seal *s, int channel, const uint8_t *msg, size_t len, uint8_t *
     seal_put_u64(out + 1, counter);
     uint8_t nonce[12];
     seal_nonce(nonce, channel, counter);
-    crypto_aead_chacha20poly1305_ietf_encrypt_detached(out + SEAL_HEADER_BYTES,
-                                                       out + SEAL_HEADER_BYTES + len, NULL, msg,
-                                                       len, out, SEAL_HEADER_BYTES, NULL, nonce,
-                                                       s->tx);
+    uint8_t *body = out + SEAL_HEADER_BYTES, *tag = body + len;
+    if (s->cipher == SEAL_AES256_GCM) {
+        crypto_aead_aes256gcm_encrypt_detached_afternm(body, tag, NULL, msg, len, out,
+                                                       SEAL_HEADER_BYTES, NULL, nonce, &s->tx_aes);
+    } else if (s->cipher == SEAL_CHACHA20_POLY1305) {
+        crypto_aead_chacha20poly1305_ietf_encrypt_detached(body, tag, NULL, msg, len, out,
+                                                           SEAL_HEADER_BYTES, NULL, nonce, s->tx);
+    } else {
+        memcpy(body, msg, len);
+        memset(tag, 0, SEAL_TAG_BYTES);
+    }
     return len + SEAL_OVERHEAD;
 }
 
@@ -142,9 +188,16 @@ int seal_open(Seal *s, int channel, uint8_t *data, size_t len, size_t *msg_len)
     size_t n = len - SEAL_OVERHEAD;
     uint8_t nonce[12];
     seal_nonce(nonce, channel, counter);
-    uint8_t *body = data + SEAL_HEADER_BYTES;
-    if (crypto_aead_chacha20poly1305_ietf_decrypt_detached(body, NULL, body, n, body + n, data,
-                                                           SEAL_HEADER_BYTES, nonce, s->rx) != 0)
+    uint8_t *body = data + SEAL_HEADER_BYTES, *tag = body + n;
+    static const uint8_t zero_tag[SEAL_TAG_BYTES];
+    int rc = s->cipher == SEAL_AES256_GCM
+                 ? crypto_aead_aes256gcm_decrypt_detached_afternm(
+                       body, NULL, body, n, tag, data, SEAL_HEADER_BYTES, nonce, &s->rx_aes)
+             : s->cipher == SEAL_CHACHA20_POLY1305
+                 ? crypto_aead_chacha20poly1305_ietf_decrypt_detached(
+                       body, NULL, body, n, tag, data, SEAL_HEADER_BYTES, nonce, s->rx)
+                 : memcmp(tag, zero_tag, SEAL_TAG_BYTES);
+    if (rc != 0)
         return SEAL_E_FORGED;
     if (channel == 0)
         s->rx_next++;

@@ -16,12 +16,23 @@
  * crypto_kx derives one key per direction from them (seal_start).
  *
  * The envelope: SEAL_TYPE (u8), the counter (u64 little-endian), the message
- * encrypted, a 16-byte Poly1305 tag: SEAL_OVERHEAD bytes more than the
- * message. The cipher is ChaCha20-Poly1305 (IETF). Its 96-bit nonce is the
- * channel (u32 little-endian) then the counter (u64 little-endian), so no
- * nonce comes twice under a key: each direction has its own key, each
- * channel its own counter from 0. The additional data is the envelope's
- * first SEAL_HEADER_BYTES.
+ * encrypted, a 16-byte tag: SEAL_OVERHEAD bytes more than the message. The
+ * cipher is an AEAD of libsodium's: AES-256-GCM when both ends have the
+ * instructions for it (AES-NI and PCLMUL: it costs a third of the other
+ * here, see docs/protocol.md), else ChaCha20-Poly1305 (IETF), which every
+ * end runs. The server says in hello_ok which it runs (seal_ciphers), the
+ * client picks (seal_choose) and says so in the login, and the signature
+ * covers both, so nobody on the way can make them settle for less. The
+ * 96-bit nonce is the channel (u32 little-endian) then the counter (u64
+ * little-endian), so no nonce comes twice under a key: each direction has
+ * its own key, each channel its own counter from 0. The additional data is
+ * the envelope's first SEAL_HEADER_BYTES.
+ *
+ * SEAL_NONE, the same envelope and counters without the cipher (the message
+ * in clear, a zero tag), exists for one thing: fight-bench's measure of what
+ * the ciphers cost, beside it in the same run. Only fightd-bench (a build of
+ * fightd for fight-bench, never installed) offers it, and a client takes it
+ * only when told to, so no real session ever runs it.
  *
  * What is accepted (seal_open): on the reliable channel (0) exactly the next
  * counter, so no message is replayed, reordered or left out unnoticed; on the
@@ -48,6 +59,7 @@
 
 #include "err.h"
 
+#include <sodium.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -62,6 +74,15 @@
 #define SEAL_COUNTER_MAX ((uint64_t)1 << 62) /* no channel of a session seals this many */
 
 typedef enum SealSide { SEAL_CLIENT = 0, SEAL_SERVER = 1 } SealSide;
+
+/* The ciphers, as bits of a set (hello_ok's ciphers) and as one choice (the
+ * login's cipher). */
+typedef enum SealCipher {
+    SEAL_CHACHA20_POLY1305 = 0x01, /* every end runs it */
+    SEAL_AES256_GCM = 0x02,        /* where crypto_aead_aes256gcm_is_available() */
+    SEAL_NONE = 0x80               /* fight-bench's peer only: see above */
+} SealCipher;
+#define SEAL_CIPHERS_KNOWN (SEAL_CHACHA20_POLY1305 | SEAL_AES256_GCM | SEAL_NONE)
 
 typedef enum SealState { SEAL_OFF = 0, SEAL_ARMED = 1, SEAL_ON = 2 } SealState;
 
@@ -86,8 +107,10 @@ typedef struct SealKx {
 
 typedef struct Seal {
     int state;                       /* SealState */
+    int cipher;                      /* SealCipher */
     uint8_t rx[SEAL_KEY_BYTES];      /* opens what the peer seals */
     uint8_t tx[SEAL_KEY_BYTES];      /* seals what this side sends */
+    crypto_aead_aes256gcm_state rx_aes, tx_aes; /* AES-256-GCM: the keys expanded once */
     uint64_t tx_next[SEAL_CHANNELS]; /* the counter of the next message sealed, per channel */
     uint64_t rx_next;                /* reliable channel: the counter expected next */
     uint64_t window_top;             /* tick channel: one past the newest counter taken (0: none) */
@@ -98,12 +121,24 @@ typedef struct Seal {
 void seal_kx_new(SealKx *kx);
 void seal_kx_wipe(SealKx *kx);
 
+/* The ciphers this machine runs: ChaCha20-Poly1305, and AES-256-GCM when
+ * the CPU has its instructions (sodium_init must have run). */
+unsigned seal_ciphers(void);
+/* The client's pick from the server's set (hello_ok's ciphers): wish when it
+ * is one the server offers and this machine runs, else AES-256-GCM when both
+ * run it, else ChaCha20-Poly1305. wish 0: no wish. SEAL_NONE only as a wish. */
+int seal_choose(unsigned server_ciphers, int wish);
+/* "ChaCha20-Poly1305", "AES-256-GCM", "none", or "unknown". */
+const char *seal_cipher_name(int cipher);
+
 /* Derives the session's keys from this side's pair and the peer's public key
- * (side: which end this is) and starts it: SEAL_ON for the server, SEAL_ARMED
- * for the client, every counter at 0. ERR_INVALID when peer_public is not a
- * usable X25519 key (a low-order point: the shared secret would be known). */
-int seal_start(Seal *s, int side, const SealKx *mine, const uint8_t peer_public[SEAL_KX_BYTES],
-               Err *e);
+ * (side: which end this is) for cipher and starts it: SEAL_ON for the
+ * server, SEAL_ARMED for the client, every counter at 0. ERR_INVALID when
+ * peer_public is not a usable X25519 key (a low-order point: the shared
+ * secret would be known), or cipher is not one cipher this machine runs
+ * (SEAL_NONE is taken: whether to offer it is the caller's business). */
+int seal_start(Seal *s, int side, int cipher, const SealKx *mine,
+               const uint8_t peer_public[SEAL_KX_BYTES], Err *e);
 /* Forgets the keys (sodium_memzero) and the counters: SEAL_OFF. */
 void seal_wipe(Seal *s);
 

@@ -32,6 +32,14 @@
 #define FIGHT_VERSION "0"
 #endif
 
+/* The codec's numbers for the seal's (common/ knows no libsodium). */
+_Static_assert(PROTO_SEALED == SEAL_TYPE, "the envelope's type");
+_Static_assert(PROTO_KX_BYTES == SEAL_KX_BYTES, "a session key half");
+_Static_assert(PROTO_CIPHER_CHACHA20_POLY1305 == SEAL_CHACHA20_POLY1305, "a cipher");
+_Static_assert(PROTO_CIPHER_AES256_GCM == SEAL_AES256_GCM, "a cipher");
+_Static_assert(PROTO_CIPHER_NONE == SEAL_NONE, "a cipher");
+_Static_assert(PROTO_CIPHERS_KNOWN == SEAL_CIPHERS_KNOWN, "the ciphers");
+
 double sv_now(void)
 {
     struct timespec ts;
@@ -293,6 +301,7 @@ int sv_job(Sv *sv, const SvPeer *p, int kind, const void *body, size_t len, cons
         memcpy(job.addr, p->addr, sizeof job.addr);
         memcpy(job.challenge, p->challenge, sizeof job.challenge);
         memcpy(job.kx_public, p->kx.public_key, sizeof job.kx_public);
+        job.ciphers = (uint8_t)sv->ciphers;
     }
     if (!more_len)
         return sv_queue_try_put(&sv->jobs, &job, sizeof job, body, len);
@@ -348,6 +357,7 @@ static void sv_on_hello(Sv *sv, SvPeer *p)
     snprintf(ok->software_version, sizeof ok->software_version, "%s", FIGHT_VERSION);
     memcpy(ok->challenge, p->challenge, sizeof ok->challenge);
     memcpy(ok->kx_public, p->kx.public_key, sizeof ok->kx_public);
+    ok->ciphers = (uint8_t)sv->ciphers;
     ok->rate = (uint32_t)sv->cfg.rate;
     ok->burst = (uint32_t)sv->cfg.rate * SV_BURST_SECONDS;
     sv->out.request_id = sv->in.request_id;
@@ -559,6 +569,13 @@ static void sv_on_packet(Sv *sv, SvPeer *p, const ENetPacket *pk, int channel)
     }
     if (!p->hello) {
         sv_error(sv, p, PROTO_E_STATE, "send hello first");
+        return;
+    }
+    if ((sv->in.type == PROTO_REGISTER || sv->in.type == PROTO_LOGIN) &&
+        !(sv->ciphers & sv->in.u.auth.cipher)) {
+        sv_error(sv, p, PROTO_E_INVALID,
+                 "cipher %s is not one this server offers (hello_ok's ciphers 0x%02x)",
+                 seal_cipher_name(sv->in.u.auth.cipher), sv->ciphers);
         return;
     }
     sv_forward(sv, p, pk);
@@ -832,15 +849,16 @@ static void sv_net_error(Sv *sv, int err)
 
 /* ---- the storage thread's answers ---- */
 
-/* p has logged in: its session's keys, from our half and the client's (the
- * login's kx_public, which its signature covered). From here every message
- * each way is sealed, the login's answer first. Our secret half is wiped:
- * nothing needs it again. */
-static void sv_seal_start(Sv *sv, SvPeer *p, const uint8_t *client_kx, size_t len)
+/* p has logged in: its session's keys, from our half and the client's, for
+ * the cipher it picked (the login's kx_public and cipher, which its
+ * signature covered). From here every message each way is sealed, the
+ * login's answer first. Our secret half is wiped: nothing needs it again. */
+static void sv_seal_start(Sv *sv, SvPeer *p, const uint8_t *session, size_t len)
 {
     Err e;
-    int rc = len == PROTO_KX_BYTES ? seal_start(&p->seal, SEAL_SERVER, &p->kx, client_kx, &e)
-                                   : err_set(&e, ERR_INTERNAL, "no session key came with it");
+    int rc = len == PROTO_KX_BYTES + 1
+                 ? seal_start(&p->seal, SEAL_SERVER, session[PROTO_KX_BYTES], &p->kx, session, &e)
+                 : err_set(&e, ERR_INTERNAL, "no session key came with it");
     sodium_memzero(p->kx.secret_key, sizeof p->kx.secret_key);
     if (rc)
         sv_drop(sv, p, PROTO_E_INVALID, "the login's session key: %s", e.msg);
@@ -1120,6 +1138,7 @@ int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
         sv_log_stop_writer(&sv->log);
         return err_set(e, ERR_INTERNAL, "libsodium failed to initialise");
     }
+    sv->ciphers = seal_ciphers() | (cfg->bench_unsealed ? (unsigned)SEAL_NONE : 0u);
     sv->npeers = sv->limits.peers;
     sv->peer = mem_calloc((size_t)sv->npeers, sizeof *sv->peer);
     sv->result_buf = mem_alloc(SV_QUEUE_RECORD_MAX);
@@ -1188,6 +1207,9 @@ int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
     sv->summary_at = sv_now();
     sv_log_always(sv, "fightd %s: database %s (schema %d), listening on %s", FIGHT_VERSION,
                   cfg->db_path, db_schema_version(sv->db), sv->addr);
+    if (sv->ciphers & SEAL_NONE)
+        sv_log_always(sv, "fightd-bench: unsealed sessions are offered to fight-bench's "
+                          "comparison; this is never a real server");
     const char *note = db_notice(sv->db);
     if (note[0])
         sv_log_always(sv, "%s", note);

@@ -113,6 +113,7 @@ typedef struct SvConfig {
     FILE *log;              /* NULL: stderr */
     const SvLimits *limits; /* NULL: sv_limits_default */
     int normal_priority;    /* 1: do not ask for a real-time priority (see sv_init) */
+    int bench_unsealed;     /* fightd-bench only, never fightd: offer SEAL_NONE (seal.h) */
 } SvConfig;
 
 struct Sv;
@@ -168,6 +169,7 @@ typedef struct Sv {
     SvMatches matches;
     ProtoMsg in, out;
     uint8_t buf[PROTO_MAX_MESSAGE];
+    unsigned ciphers; /* what hello_ok offers (seal_ciphers, and SEAL_NONE for fightd-bench) */
     SvAddrTable addrs;
     SvLog log;
     /* The tick. */

@@ -335,9 +335,12 @@ static void st_logged_in(SvStore *st, int64_t id, const char *name, int registra
     if (registration && st->nlogins < SV_BATCH_MAX)
         st->login_slot[st->nlogins++] = st->job->slot;
     SvResult r = st_header(st, SV_RESULT_LOGIN);
-    /* The client's half of the session keys, which the signature covered:
-     * the network thread seals the session with it (sv.h). */
-    st_hold(st, &r, st->in.u.auth.kx_public, PROTO_KX_BYTES);
+    /* The client's half of the session keys and its cipher, which the
+     * signature covered: the network thread seals the session with them. */
+    uint8_t session[PROTO_KX_BYTES + 1];
+    memcpy(session, st->in.u.auth.kx_public, PROTO_KX_BYTES);
+    session[PROTO_KX_BYTES] = st->in.u.auth.cipher;
+    st_hold(st, &r, session, sizeof session);
 }
 
 /* ---- accounts ---- */
@@ -346,14 +349,19 @@ _Static_assert(PROTO_KEY_BYTES == crypto_sign_PUBLICKEYBYTES, "an Ed25519 public
 _Static_assert(PROTO_SIG_BYTES == crypto_sign_BYTES, "an Ed25519 signature");
 
 /* Does the request's signature verify with key over this connection's
- * challenge and both halves of its session keys (and, for register, the key
- * itself)? */
+ * challenge, both halves of its session keys and the ciphers (and, for
+ * register, the key itself)? */
 static int st_signed(const SvStore *st, const uint8_t key[PROTO_KEY_BYTES])
 {
     const ProtoAuth *a = &st->in.u.auth;
+    ProtoBinding b;
+    memcpy(b.challenge, st->job->challenge, sizeof b.challenge);
+    memcpy(b.server_kx, st->job->kx_public, sizeof b.server_kx);
+    b.ciphers = st->job->ciphers;
+    memcpy(b.client_kx, a->kx_public, sizeof b.client_kx);
+    b.cipher = a->cipher;
     uint8_t msg[PROTO_AUTH_MESSAGE_MAX];
-    size_t len = proto_auth_message(st->in.type, st->job->challenge, st->job->kx_public,
-                                    a->kx_public, a->name,
+    size_t len = proto_auth_message(st->in.type, &b, a->name,
                                     st->in.type == PROTO_REGISTER ? a->public_key : NULL, msg,
                                     sizeof msg);
     return len > 0 && crypto_sign_verify_detached(a->signature, msg, len, key) == 0;

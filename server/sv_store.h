@@ -67,11 +67,12 @@ typedef struct SvJob {
     char addr[SV_ADDR_LEN];
     uint8_t challenge[PROTO_CHALLENGE_BYTES];
     uint8_t kx_public[PROTO_KX_BYTES]; /* the server's half of the session keys: signed too */
+    uint8_t ciphers;                   /* what hello_ok offered: signed too */
 } SvJob;
 
 typedef enum SvResultKind {
     SV_RESULT_REPLY = 1,  /* body: the reply's bytes */
-    SV_RESULT_LOGIN = 2,  /* the connection is player/name now; body: the client's kx_public */
+    SV_RESULT_LOGIN = 2,  /* the connection is player/name now; body: its kx_public, cipher */
     SV_RESULT_LOG = 3,    /* body: a log line's text; charged to ip (0: the global budget) */
     SV_RESULT_NOTICE = 4, /* body: a line no limit suppresses */
     SV_RESULT_QUEUE = 5,  /* body: an SvTicket */

@@ -796,9 +796,16 @@ int cl_auth_sign(ClNet *c, ProtoMsg *m, const ClKey *key, Err *e)
     if (!sealed)
         seal_kx_new(&c->kx);
     memcpy(a->kx_public, c->kx.public_key, PROTO_KX_BYTES);
+    a->cipher = (uint8_t)(sealed ? c->seal.cipher
+                                 : seal_choose(c->server_hello.ciphers, c->cipher_wish));
+    ProtoBinding b;
+    memcpy(b.challenge, c->server_hello.challenge, sizeof b.challenge);
+    memcpy(b.server_kx, c->server_hello.kx_public, sizeof b.server_kx);
+    b.ciphers = c->server_hello.ciphers;
+    memcpy(b.client_kx, a->kx_public, sizeof b.client_kx);
+    b.cipher = a->cipher;
     uint8_t msg[PROTO_AUTH_MESSAGE_MAX];
-    size_t len = proto_auth_message(m->type, c->server_hello.challenge, c->server_hello.kx_public,
-                                    a->kx_public, a->name,
+    size_t len = proto_auth_message(m->type, &b, a->name,
                                     m->type == PROTO_REGISTER ? a->public_key : NULL, msg,
                                     sizeof msg);
     if (!len)
@@ -808,7 +815,7 @@ int cl_auth_sign(ClNet *c, ProtoMsg *m, const ClKey *key, Err *e)
     if (sealed)
         return ERR_OK;
     /* The keys are made now, so the secret half is needed no more. */
-    int rc = seal_start(&c->seal, SEAL_CLIENT, &c->kx, c->server_hello.kx_public, e);
+    int rc = seal_start(&c->seal, SEAL_CLIENT, a->cipher, &c->kx, c->server_hello.kx_public, e);
     sodium_memzero(c->kx.secret_key, sizeof c->kx.secret_key);
     return rc ? err_prefix(e, "%s sent an unusable session key in its hello", c->server) : ERR_OK;
 }

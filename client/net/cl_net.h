@@ -68,7 +68,7 @@
  * and the message "server: CODE: text"; c->last_code keeps the wire code
  * (PROTO_E_*, 0 when the last cl_reply did not end in an error reply).
  * Network trouble is ERR_IO naming the server. The ClNet owns nothing the
- * caller passes in; cl_close frees what cl_connect made (and wipes the key it
+ * caller passes in; cl_close frees what cl_connect made (and wipes the keys it
  * holds). One ClNet is for one thread.
  */
 #ifndef FIGHT_CL_NET_H
@@ -147,6 +147,7 @@ typedef struct ClNet {
     /* The sealed session (see "Sealed sessions"). */
     SealKx kx; /* our half of the session keys (its secret wiped once they are made) */
     Seal seal;
+    int cipher_wish; /* 0: the fastest both ends run (seal_choose); tests and fight-bench set one */
     long unopened; /* datagrams dropped because they did not open */
     ClMatch match; /* the match session */
     int rig_loaded;
@@ -225,10 +226,11 @@ int cl_register(ClNet *c, const ClKey *key, int64_t *player, int *created, Err *
 int cl_login(ClNet *c, const ClKey *key, int64_t *player, Err *e);
 /* What they send: fills m (PROTO_REGISTER or PROTO_LOGIN, with its name and,
  * for register, its public key) with this connection's half of the session
- * keys and key's signature over the challenge, both halves, the name and the
- * key, and arms the seal with it (a fresh half each time until the session is
- * sealed): an ok answer comes sealed, and everything after it both ways. For
- * tests that make their own logins too. */
+ * keys and its cipher (seal_choose from hello_ok's ciphers and
+ * c->cipher_wish), and key's signature over the challenge, both halves, the
+ * ciphers, the name and the key; and arms the seal with them (a fresh half
+ * each time until the session is sealed): an ok answer comes sealed, and
+ * everything after it both ways. For tests that make their own logins too. */
 int cl_auth_sign(ClNet *c, ProtoMsg *m, const ClKey *key, Err *e);
 
 /* Logs in as name with this machine's key for it, making the key and

@@ -22,10 +22,17 @@ static void mu_fail(const char *what, const Err *e)
 
 void mu_player(MuFighter *f, const char *server, const char *source, const char *name)
 {
+    mu_player_with(f, server, source, name, 0);
+}
+
+void mu_player_with(MuFighter *f, const char *server, const char *source, const char *name,
+                    int cipher_wish)
+{
     memset(f, 0, sizeof *f);
     Err e;
     if (cl_connect_from(&f->net, server, source, "match_util", 0, &e))
         mu_fail("connect", &e);
+    f->net.cipher_wish = cipher_wish;
     if (cl_account(&f->net, name, NULL, &e))
         mu_fail(name, &e);
     int64_t ids[PROTO_LOADOUT_MAX];

@@ -47,6 +47,9 @@ typedef struct MuFighter {
  * when it has none, gives the player the four stock attacks as its loadout.
  * 0, or fails the test with what went wrong. */
 void mu_player(MuFighter *f, const char *server, const char *source, const char *name);
+/* The same, asking for a cipher of the sealed session (ClNet.cipher_wish). */
+void mu_player_with(MuFighter *f, const char *server, const char *source, const char *name,
+                    int cipher_wish);
 /* Sends a queue request (mode, bot for PROTO_QUEUE_BOT, the rules) and waits
  * for its answer: 0, or the error (e says it). */
 int mu_queue(MuFighter *f, int mode, const char *bot, int rounds, int seconds, Err *e);

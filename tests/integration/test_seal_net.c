@@ -1,9 +1,10 @@
 /* test_seal_net: sealed sessions through the real fightd (docs/protocol.md,
  * "Sealed sessions").
  *
- * The login binds both halves of the session keys: one swapped on the way
- * (the server's in hello_ok, or the client's in the login) and the login is
- * refused. After it every message is sealed: an envelope sent twice (the same
+ * The login binds both halves of the session keys and the ciphers: one
+ * swapped on the way (the server's half or its ciphers in hello_ok, the
+ * client's half in the login) and the login is refused; no cipher at all is
+ * refused too. After it every message is sealed: an envelope sent twice (the same
  * bytes, new ENet sequence numbers: what a replaying attacker sends) is taken
  * once, on either channel; one sealed with another session's key, one with a
  * bit flipped and a clear one are dropped; none is answered, the connection
@@ -176,13 +177,34 @@ static void test_login_binds_the_keys(void **state)
     memcpy(m.u.auth.kx_public, his.public_key, PROTO_KX_BYTES);
     assert_int_equal(cl_call(&net, &m, PROTO_LOGIN_OK, &r, &e), ERR_DENIED);
     assert_int_equal(net.last_code, PROTO_E_BAD_LOGIN);
-    /* Refused logins leave the session clear; a good one seals it, and its
-     * answer is the first sealed message. */
+    /* He struck AES-256-GCM from hello_ok's ciphers, to make the client
+     * settle for another: the set the client signed is not the server's. */
+    uint8_t offered = net.server_hello.ciphers;
+    assert_int_equal(offered, seal_ciphers());
+    net.server_hello.ciphers = SEAL_CHACHA20_POLY1305;
+    assert_int_equal(cl_auth_sign(&net, &m, &key, &e), 0);
+    net.server_hello.ciphers = offered;
+    if (offered & SEAL_AES256_GCM) {
+        assert_int_equal(cl_call(&net, &m, PROTO_LOGIN_OK, &r, &e), ERR_DENIED);
+        assert_int_equal(net.last_code, PROTO_E_BAD_LOGIN);
+    }
+    /* A login that asks for no cipher: fightd never offers it. */
+    assert_int_equal(cl_auth_sign(&net, &m, &key, &e), 0);
+    m.u.auth.cipher = SEAL_NONE;
+    assert_int_equal(cl_call(&net, &m, PROTO_LOGIN_OK, &r, &e), ERR_INVALID);
+    assert_int_equal(net.last_code, PROTO_E_INVALID);
+    assert_non_null(strstr(e.msg, "cipher none is not one this server offers"));
+    /* Refused logins leave the session clear; a good one seals it, with the
+     * fastest cipher both ends run, and its answer is the first sealed
+     * message. */
     assert_false(seal_on(&net.seal));
     assert_int_equal(cl_auth_sign(&net, &m, &key, &e), 0);
     assert_int_equal(net.seal.state, SEAL_ARMED);
+    assert_int_equal(m.u.auth.cipher, offered & SEAL_AES256_GCM ? SEAL_AES256_GCM
+                                                                : SEAL_CHACHA20_POLY1305);
     assert_int_equal(cl_call(&net, &m, PROTO_LOGIN_OK, &r, &e), 0);
     assert_true(seal_on(&net.seal));
+    assert_int_equal(net.seal.cipher, m.u.auth.cipher);
     assert_int_equal(net.seal.rx_next, 1);
     /* A second login goes sealed and is refused as before. */
     assert_int_equal(cl_auth_sign(&net, &m, &key, &e), 0);
@@ -200,7 +222,15 @@ static void test_login_binds_the_keys(void **state)
 static void test_replayed_datagrams_are_dropped(void **state)
 {
     (void)state;
-    connect_as(&net, "replayer");
+    /* ChaCha20-Poly1305 here, which a client without AES-NI takes; the
+     * other tests run the default. */
+    Err e;
+    if (cl_connect(&net, server.server, "test_seal_net", 0, &e))
+        fail_msg("%s", e.msg);
+    net.cipher_wish = SEAL_CHACHA20_POLY1305;
+    if (cl_account(&net, "replayer", NULL, &e))
+        fail_msg("%s", e.msg);
+    assert_int_equal(net.seal.cipher, SEAL_CHACHA20_POLY1305);
     /* The reliable channel: the same envelope twice is answered once. */
     uint8_t env[128];
     size_t n = sealed_request(&net.seal, 0x5001, env, sizeof env);
@@ -236,7 +266,7 @@ static void test_forged_and_clear_messages_are_dropped(void **state)
     seal_kx_new(&b);
     Seal other;
     Err e;
-    assert_int_equal(seal_start(&other, SEAL_SERVER, &a, b.public_key, &e), 0);
+    assert_int_equal(seal_start(&other, SEAL_SERVER, net.seal.cipher, &a, b.public_key, &e), 0);
     other.tx_next[0] = net.seal.tx_next[0];
     other.tx_next[1] = net.seal.tx_next[1];
     uint8_t env[128], bad[128];

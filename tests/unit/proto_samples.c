@@ -48,6 +48,7 @@ int proto_samples(ProtoMsg *out, int max)
         m[n].u.hello_ok.challenge[i] = (uint8_t)(0xC0 ^ i);
     for (int i = 0; i < PROTO_KX_BYTES; i++)
         m[n].u.hello_ok.kx_public[i] = (uint8_t)(0x5E + i);
+    m[n].u.hello_ok.ciphers = PROTO_CIPHER_CHACHA20_POLY1305 | PROTO_CIPHER_AES256_GCM;
     m[n].u.hello_ok.rate = 100;
     m[n].u.hello_ok.burst = 200;
     n++;
@@ -67,6 +68,7 @@ int proto_samples(ProtoMsg *out, int max)
         m[n].u.auth.public_key[i] = (uint8_t)(i * 7 + 1);
     for (int i = 0; i < PROTO_KX_BYTES; i++)
         m[n].u.auth.kx_public[i] = (uint8_t)(i * 5 + 2);
+    m[n].u.auth.cipher = PROTO_CIPHER_AES256_GCM;
     for (int i = 0; i < PROTO_SIG_BYTES; i++)
         m[n].u.auth.signature[i] = (uint8_t)(i * 3);
     n++;
@@ -77,6 +79,7 @@ int proto_samples(ProtoMsg *out, int max)
     m[n].type = PROTO_LOGIN;
     memset(m[n].u.auth.name, 'a', PROTO_MAX_NAME); /* a full-length name */
     memset(m[n].u.auth.kx_public, 0xC1, PROTO_KX_BYTES);
+    m[n].u.auth.cipher = PROTO_CIPHER_CHACHA20_POLY1305;
     for (int i = 0; i < PROTO_SIG_BYTES; i++)
         m[n].u.auth.signature[i] = (uint8_t)(255 - i);
     n++;

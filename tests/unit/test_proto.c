@@ -437,70 +437,122 @@ static void test_hello_layout_is_frozen(void **state)
                         sizeof v1 - PROTO_HEADER_BYTES - 2);
 }
 
-/* What register and login sign: the domain, the type, the challenge, both
- * halves of the session keys, the name, and the key for register; nothing
- * else, byte for byte. */
+/* What register and login sign: the domain, the type, the challenge, the
+ * server's half of the session keys and its ciphers, the client's half and
+ * its cipher, the name, and the key for register; nothing else, byte for
+ * byte. */
 static void test_auth_message(void **state)
 {
     (void)state;
-    uint8_t challenge[PROTO_CHALLENGE_BYTES], key[PROTO_KEY_BYTES];
-    uint8_t server_kx[PROTO_KX_BYTES], client_kx[PROTO_KX_BYTES];
+    ProtoBinding b;
+    uint8_t key[PROTO_KEY_BYTES];
     for (int i = 0; i < PROTO_CHALLENGE_BYTES; i++)
-        challenge[i] = (uint8_t)(i + 1);
+        b.challenge[i] = (uint8_t)(i + 1);
     memset(key, 0xAB, sizeof key);
-    memset(server_kx, 0x5E, sizeof server_kx);
-    memset(client_kx, 0xC1, sizeof client_kx);
+    memset(b.server_kx, 0x5E, sizeof b.server_kx);
+    memset(b.client_kx, 0xC1, sizeof b.client_kx);
+    b.ciphers = PROTO_CIPHER_CHACHA20_POLY1305 | PROTO_CIPHER_AES256_GCM;
+    b.cipher = PROTO_CIPHER_AES256_GCM;
     uint8_t login[PROTO_AUTH_MESSAGE_MAX], reg[PROTO_AUTH_MESSAGE_MAX];
-    size_t ln = proto_auth_message(PROTO_LOGIN, challenge, server_kx, client_kx, "Zoë", NULL,
-                                   login, sizeof login);
-    size_t rn = proto_auth_message(PROTO_REGISTER, challenge, server_kx, client_kx, "Zoë", key,
-                                   reg, sizeof reg);
+    size_t ln = proto_auth_message(PROTO_LOGIN, &b, "Zoë", NULL, login, sizeof login);
+    size_t rn = proto_auth_message(PROTO_REGISTER, &b, "Zoë", key, reg, sizeof reg);
     size_t d = strlen(PROTO_AUTH_DOMAIN);
-    size_t at = d + 1 + PROTO_CHALLENGE_BYTES; /* the session key halves */
-    size_t name_at = at + 2 * PROTO_KX_BYTES;
+    size_t at = d + 1 + PROTO_CHALLENGE_BYTES; /* the server's half */
+    size_t name_at = at + 2 * PROTO_KX_BYTES + 2;
     assert_int_equal(ln, name_at + 1 + 4);
     assert_int_equal(rn, ln + PROTO_KEY_BYTES);
-    assert_memory_equal(login, PROTO_AUTH_DOMAIN, d);
     assert_memory_equal(login, "fight-auth/4", d);
     assert_int_equal(login[d], PROTO_LOGIN);
     assert_int_equal(reg[d], PROTO_REGISTER);
-    assert_memory_equal(login + d + 1, challenge, PROTO_CHALLENGE_BYTES);
-    assert_memory_equal(login + at, server_kx, PROTO_KX_BYTES);
-    assert_memory_equal(login + at + PROTO_KX_BYTES, client_kx, PROTO_KX_BYTES);
+    assert_memory_equal(login + d + 1, b.challenge, PROTO_CHALLENGE_BYTES);
+    assert_memory_equal(login + at, b.server_kx, PROTO_KX_BYTES);
+    assert_int_equal(login[at + PROTO_KX_BYTES], 0x03);
+    assert_memory_equal(login + at + PROTO_KX_BYTES + 1, b.client_kx, PROTO_KX_BYTES);
+    assert_int_equal(login[at + 2 * PROTO_KX_BYTES + 1], PROTO_CIPHER_AES256_GCM);
     assert_int_equal(login[name_at], 4);
     assert_memory_equal(login + name_at + 1, "Zoë", 4);
     assert_memory_equal(reg + ln, key, PROTO_KEY_BYTES);
-    /* Another challenge, name or either half of the keys gives other bytes. */
+    /* Another challenge, either half of the keys, the ciphers offered or the
+     * one picked: other bytes. */
     uint8_t other[PROTO_AUTH_MESSAGE_MAX];
-    challenge[5] ^= 1;
-    assert_int_equal(proto_auth_message(PROTO_LOGIN, challenge, server_kx, client_kx, "Zoë", NULL,
-                                        other, sizeof other),
-                     ln);
-    assert_memory_not_equal(other, login, ln);
-    challenge[5] ^= 1;
-    server_kx[31] ^= 1;
-    proto_auth_message(PROTO_LOGIN, challenge, server_kx, client_kx, "Zoë", NULL, other,
-                       sizeof other);
-    assert_memory_not_equal(other, login, ln);
-    server_kx[31] ^= 1;
-    client_kx[0] ^= 1;
-    proto_auth_message(PROTO_LOGIN, challenge, server_kx, client_kx, "Zoë", NULL, other,
-                       sizeof other);
-    assert_memory_not_equal(other, login, ln);
+    for (int k = 0; k < 5; k++) {
+        ProtoBinding c = b;
+        if (k == 0)
+            c.challenge[5] ^= 1;
+        else if (k == 1)
+            c.server_kx[31] ^= 1;
+        else if (k == 2)
+            c.client_kx[0] ^= 1;
+        else if (k == 3)
+            c.ciphers = PROTO_CIPHER_CHACHA20_POLY1305;
+        else
+            c.cipher = PROTO_CIPHER_CHACHA20_POLY1305;
+        assert_int_equal(proto_auth_message(PROTO_LOGIN, &c, "Zoë", NULL, other, sizeof other),
+                         ln);
+        assert_memory_not_equal(other, login, ln);
+    }
     /* The longest name fits PROTO_AUTH_MESSAGE_MAX; a longer one or a small
      * buffer gives 0. */
     char name[PROTO_MAX_NAME + 2];
     memset(name, 'n', PROTO_MAX_NAME);
     name[PROTO_MAX_NAME] = '\0';
-    assert_true(proto_auth_message(PROTO_REGISTER, challenge, server_kx, client_kx, name, key, reg,
-                                   sizeof reg) > 0);
+    assert_true(proto_auth_message(PROTO_REGISTER, &b, name, key, reg, sizeof reg) > 0);
     name[PROTO_MAX_NAME] = 'n';
     name[PROTO_MAX_NAME + 1] = '\0';
-    assert_int_equal(proto_auth_message(PROTO_LOGIN, challenge, server_kx, client_kx, name, NULL,
-                                        reg, sizeof reg),
-                     0);
-    assert_int_equal(
-        proto_auth_message(PROTO_LOGIN, challenge, server_kx, client_kx, "Zoë", NULL, reg, 10), 0);
+    assert_int_equal(proto_auth_message(PROTO_LOGIN, &b, name, NULL, reg, sizeof reg), 0);
+    assert_int_equal(proto_auth_message(PROTO_LOGIN, &b, "Zoë", NULL, reg, 10), 0);
+}
+
+/* hello_ok's ciphers and a login's cipher: known ones, ChaCha20 always
+ * offered, one picked. */
+static void test_ciphers(void **state)
+{
+    (void)state;
+    ProtoMsg m;
+    memset(&m, 0, sizeof m);
+    m.type = PROTO_HELLO_OK;
+    m.u.hello_ok.rate = m.u.hello_ok.burst = 1;
+    uint8_t buf[PROTO_MAX_MESSAGE];
+    size_t len;
+    Err e;
+    static const uint8_t sets[] = {0x01, 0x03, 0x81, 0x83};
+    for (size_t i = 0; i < sizeof sets; i++) {
+        m.u.hello_ok.ciphers = sets[i];
+        assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), 0);
+    }
+    static const uint8_t bad_sets[] = {0x00, 0x02, 0x80, 0x05, 0x41};
+    for (size_t i = 0; i < sizeof bad_sets; i++) {
+        m.u.hello_ok.ciphers = bad_sets[i];
+        assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
+        assert_non_null(strstr(e.msg, "hello_ok.ciphers"));
+    }
+    /* The decoder refuses a bad set in the bytes too. */
+    m.u.hello_ok.ciphers = 0x01;
+    assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), 0);
+    size_t at = len - 9; /* ciphers, then rate and burst */
+    assert_int_equal(buf[at], 0x01);
+    buf[at] = 0x02;
+    ProtoMsg out;
+    assert_int_equal(proto_decode(buf, len, &out, &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "hello_ok.ciphers"));
+    memset(&m, 0, sizeof m);
+    m.type = PROTO_LOGIN;
+    snprintf(m.u.auth.name, sizeof m.u.auth.name, "x");
+    static const uint8_t picks[] = {0x01, 0x02, 0x80};
+    for (size_t i = 0; i < sizeof picks; i++) {
+        m.u.auth.cipher = picks[i];
+        assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), 0);
+        assert_int_equal(proto_decode(buf, len, &out, &e), 0);
+        assert_int_equal(out.u.auth.cipher, picks[i]);
+    }
+    static const uint8_t bad_picks[] = {0x00, 0x03, 0x04, 0x81};
+    for (size_t i = 0; i < sizeof bad_picks; i++) {
+        m.u.auth.cipher = bad_picks[i];
+        assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
+        m.type = PROTO_REGISTER;
+        assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
+        m.type = PROTO_LOGIN;
+    }
 }
 
 static void test_pose_blob(void **state)
@@ -573,7 +625,7 @@ int main(void)
         cmocka_unit_test(test_specific_rejections),
         cmocka_unit_test(test_encoder_refuses_what_decoder_would),
         cmocka_unit_test(test_hello_layout_is_frozen),
-        cmocka_unit_test(test_auth_message),
+        cmocka_unit_test(test_auth_message), cmocka_unit_test(test_ciphers),
         cmocka_unit_test(test_pose_blob),
         cmocka_unit_test(test_names_and_codes),
     };

@@ -2,12 +2,16 @@
  * session made from two key pairs, round trips on both channels, the
  * envelope's bytes, the reliable channel's exact order, the tick channel's
  * replay window at its edges, forgeries (another key, a flipped bit in every
- * byte), the states a client and a server go through, and the wipe. */
+ * byte), the states a client and a server go through, and the wipe; each for
+ * every cipher this machine runs. Then the choice of a cipher, and
+ * SEAL_NONE, the benchmark's peer, which keeps the counters but no secret. */
 #include "seal.h"
 #include "test_util.h"
 
 #include <sodium.h>
 #include <string.h>
+
+static int cipher; /* the one the tests of the group run with */
 
 /* A client and a server session, keyed from each other's pairs. */
 typedef struct Pair {
@@ -20,8 +24,8 @@ static void pair_start(Pair *p)
     seal_kx_new(&ck);
     seal_kx_new(&sk);
     Err e;
-    assert_int_equal(seal_start(&p->client, SEAL_CLIENT, &ck, sk.public_key, &e), 0);
-    assert_int_equal(seal_start(&p->server, SEAL_SERVER, &sk, ck.public_key, &e), 0);
+    assert_int_equal(seal_start(&p->client, SEAL_CLIENT, cipher, &ck, sk.public_key, &e), 0);
+    assert_int_equal(seal_start(&p->server, SEAL_SERVER, cipher, &sk, ck.public_key, &e), 0);
     seal_kx_wipe(&ck);
     seal_kx_wipe(&sk);
 }
@@ -148,7 +152,7 @@ static void test_states(void **state)
     uint8_t zero[SEAL_KX_BYTES] = {0};
     Seal s;
     Err e;
-    assert_int_equal(seal_start(&s, SEAL_SERVER, &mine, zero, &e), ERR_INVALID);
+    assert_int_equal(seal_start(&s, SEAL_SERVER, cipher, &mine, zero, &e), ERR_INVALID);
     assert_non_null(strstr(e.msg, "X25519"));
     assert_int_equal(s.state, SEAL_OFF);
     seal_kx_wipe(&mine);
@@ -327,14 +331,95 @@ static void test_forgeries(void **state)
     seal_wipe(&other.server);
 }
 
+/* Which cipher a client picks, and what seal_start takes. */
+static void test_choice(void **state)
+{
+    (void)state;
+    unsigned mine = seal_ciphers();
+    assert_true(mine & SEAL_CHACHA20_POLY1305);
+    assert_int_equal(mine & ~(unsigned)(SEAL_CHACHA20_POLY1305 | SEAL_AES256_GCM), 0);
+    int best = mine & SEAL_AES256_GCM ? SEAL_AES256_GCM : SEAL_CHACHA20_POLY1305;
+    unsigned all = SEAL_CHACHA20_POLY1305 | SEAL_AES256_GCM;
+    assert_int_equal(seal_choose(all, 0), best);
+    assert_int_equal(seal_choose(SEAL_CHACHA20_POLY1305, 0), SEAL_CHACHA20_POLY1305);
+    assert_int_equal(seal_choose(all, SEAL_CHACHA20_POLY1305), SEAL_CHACHA20_POLY1305);
+    assert_int_equal(seal_choose(SEAL_CHACHA20_POLY1305, SEAL_AES256_GCM), SEAL_CHACHA20_POLY1305);
+    /* SEAL_NONE only when wished and offered. */
+    assert_int_equal(seal_choose(all | SEAL_NONE, 0), best);
+    assert_int_equal(seal_choose(all, SEAL_NONE), best);
+    assert_int_equal(seal_choose(all | SEAL_NONE, SEAL_NONE), SEAL_NONE);
+    assert_int_equal(seal_choose(all, 0x40), best);
+    SealKx a, b;
+    seal_kx_new(&a);
+    seal_kx_new(&b);
+    Seal s;
+    Err e;
+    static const int bad[] = {0, 0x03, 0x04, 0x40, 0x81, -1};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        assert_int_equal(seal_start(&s, SEAL_SERVER, bad[i], &a, b.public_key, &e), ERR_INVALID);
+        assert_non_null(strstr(e.msg, "not one this machine runs"));
+    }
+    if (!(mine & SEAL_AES256_GCM))
+        assert_int_equal(seal_start(&s, SEAL_SERVER, SEAL_AES256_GCM, &a, b.public_key, &e),
+                         ERR_INVALID);
+    assert_string_equal(seal_cipher_name(SEAL_AES256_GCM), "AES-256-GCM");
+    assert_string_equal(seal_cipher_name(SEAL_CHACHA20_POLY1305), "ChaCha20-Poly1305");
+    assert_string_equal(seal_cipher_name(SEAL_NONE), "none");
+    assert_string_equal(seal_cipher_name(7), "unknown");
+    seal_kx_wipe(&a);
+    seal_kx_wipe(&b);
+}
+
+/* SEAL_NONE: the counters and the window as sealed, the message in clear, a
+ * zero tag; what a real cipher refuses it takes, which is why no real
+ * session runs it. */
+static void test_none(void **state)
+{
+    (void)state;
+    cipher = SEAL_NONE;
+    Pair p;
+    pair_on(&p);
+    uint8_t env[64];
+    char got[64];
+    size_t n = wrap(&p.client, 1, "input", env, sizeof env);
+    assert_memory_equal(env + SEAL_HEADER_BYTES, "input", 5);
+    uint8_t zero[SEAL_TAG_BYTES] = {0};
+    assert_memory_equal(env + n - SEAL_TAG_BYTES, zero, SEAL_TAG_BYTES);
+    assert_int_equal(open_copy(&p.server, 1, env, n, got, sizeof got), SEAL_OK);
+    assert_string_equal(got, "input");
+    assert_int_equal(open_copy(&p.server, 1, env, n, got, sizeof got), SEAL_E_REPLAY);
+    n = wrap(&p.client, 1, "input", env, sizeof env);
+    env[n - 1] = 1;
+    assert_int_equal(open_copy(&p.server, 1, env, n, got, sizeof got), SEAL_E_FORGED);
+    env[n - 1] = 0;
+    env[SEAL_HEADER_BYTES] = 'I';
+    assert_int_equal(open_copy(&p.server, 1, env, n, got, sizeof got), SEAL_OK);
+    assert_string_equal(got, "Input");
+    seal_wipe(&p.client);
+    seal_wipe(&p.server);
+}
+
 int main(void)
 {
     if (sodium_init() < 0)
         return 1;
-    const struct CMUnitTest tests[] = {
+    const struct CMUnitTest per_cipher[] = {
         cmocka_unit_test(test_round_trip),    cmocka_unit_test(test_states),
         cmocka_unit_test(test_reliable_order), cmocka_unit_test(test_replay_window),
         cmocka_unit_test(test_forgeries),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    int failed = 0;
+    static const int ciphers[] = {SEAL_CHACHA20_POLY1305, SEAL_AES256_GCM};
+    for (size_t i = 0; i < sizeof ciphers / sizeof ciphers[0]; i++) {
+        cipher = ciphers[i];
+        if (!(seal_ciphers() & (unsigned)cipher)) {
+            printf("NOT RUN: %s: this CPU lacks its instructions\n", seal_cipher_name(cipher));
+            continue;
+        }
+        printf("cipher %s\n", seal_cipher_name(cipher));
+        failed += _cmocka_run_group_tests(seal_cipher_name(cipher), per_cipher,
+                                          sizeof per_cipher / sizeof per_cipher[0], NULL, NULL);
+    }
+    const struct CMUnitTest once[] = {cmocka_unit_test(test_choice), cmocka_unit_test(test_none)};
+    return failed + cmocka_run_group_tests(once, NULL, NULL);
 }
