@@ -14,3 +14,13 @@ target_compile_definitions(fight_server PRIVATE FIGHT_VERSION="${PROJECT_VERSION
 
 add_executable(fightd sv_main.c)
 target_link_libraries(fightd PRIVATE fight_server)
+
+# fightd-bench: fightd that also offers unsealed sessions (SEAL_NONE in
+# seal/seal.h) for fight-bench's measure of what sealing costs, beside the
+# sealed ones in the same run. Built with the benchmarks only; fightd itself
+# has no way to offer them.
+if(FIGHT_BUILD_BENCH)
+    add_executable(fightd-bench sv_main.c)
+    target_link_libraries(fightd-bench PRIVATE fight_server)
+    target_compile_definitions(fightd-bench PRIVATE FIGHTD_BENCH)
+endif()

@@ -271,6 +271,11 @@ int main(int argc, char **argv)
     SvConfig cfg;
     memset(&cfg, 0, sizeof cfg);
     cfg.port = SV_DEFAULT_PORT;
+#ifdef FIGHTD_BENCH
+    /* fightd-bench (server/CMakeLists.txt): this server, offering fight-bench
+     * unsealed sessions beside the sealed ones, for its comparison only. */
+    cfg.bench_unsealed = 1;
+#endif
     static SvLimits limits;
     sv_limits_default(&limits);
     cfg.limits = &limits;

@@ -16,7 +16,7 @@ file(MAKE_DIRECTORY ${BENCH_TMP})
 target_compile_definitions(fight-bench PRIVATE FIGHT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                            FIGHT_TEST_TMP="${BENCH_TMP}" FIGHT_CMU_BVH_DIR="${FIGHT_CMU_BVH_DIR}"
                            FIGHT_DATA_DIR="${FIGHT_DATA_DIR}")
-add_dependencies(fight-bench fightd)
+add_dependencies(fight-bench fightd fightd-bench)
 # The render group launches the game client (client/fight/cl_bench.c).
 if(TARGET fight)
     add_dependencies(fight-bench fight)

@@ -3,8 +3,9 @@
  * beside one save at a time and beside the disk's own fsync rate), the
  * latency of listing with 10,000 stored attacks (beside a request that touches
  * no table), connection setup, and the CPU a live match costs the server per
- * tick with 64 of them on (beside the bare simulation's tick). The server is the real
- * build/bin/fightd, started by the integration tests' harness on a fresh database. */
+ * tick with 64 of them on (beside the bare simulation's tick), and what sealing one
+ * message costs (beside copying it). The server is the real build/bin/fightd, started
+ * by the integration tests' harness on a fresh database. */
 #define _POSIX_C_SOURCE 200809L
 #include "bench.h"
 
@@ -16,6 +17,7 @@
 #include "stock.h"
 
 #include <dirent.h>
+#include <sodium.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -178,6 +180,68 @@ static int bench_latency(ClNet *c, int n, int list, int64_t max_id, double *p50,
     return 0;
 }
 
+/* The load generator is one host that registers a player per run and
+ * pipelines thousands of requests: not the abuse the limits are for. */
+static const char *const bench_fast[] = {"--rate",  "1000000",
+                                         "--limit", "register_burst=100000",
+                                         "--limit", "register_global_per_min=1000000",
+                                         "--limit", "log_per_s=1000000",
+                                         "--limit", "log_global_per_s=1000000",
+                                         NULL};
+
+/* The round trip sealed and unsealed, on one fightd-bench (fightd, and
+ * unsealed sessions offered): two connections, the same requests, in
+ * alternate runs. */
+static void server_rtt_peer(Bench *b)
+{
+    char db[600];
+    harness_db_path(db, sizeof db, "bench-rtt.db");
+    Harness h;
+    setenv("FIGHT_FIGHTD", FIGHT_BIN_DIR "/fightd-bench", 1);
+    int bad = harness_start(&h, db, bench_fast);
+    unsetenv("FIGHT_FIGHTD");
+    if (bad) {
+        bench_note(b, "fightd-bench did not start: no sealed and unsealed round trips");
+        return;
+    }
+    static ClNet sealed, unsealed;
+    Err e;
+    int ok = cl_connect(&sealed, h.server, "fight-bench", 0, &e) == 0 &&
+             cl_account(&sealed, "rtt sealed", NULL, &e) == 0 &&
+             cl_connect(&unsealed, h.server, "fight-bench", 0, &e) == 0;
+    if (ok) {
+        unsealed.cipher_wish = SEAL_NONE;
+        ok = cl_account(&unsealed, "rtt unsealed", NULL, &e) == 0 &&
+             unsealed.seal.cipher == SEAL_NONE;
+    }
+    int runs = b->runs > 64 ? 64 : b->runs;
+    int n = b->quick ? 100 : 1000;
+    double s50[64], s99[64], u50[64], u99[64];
+    for (int r = 0; r < runs && ok; r++)
+        ok = bench_latency(&sealed, n, 0, 0, &s50[r], &s99[r]) == 0 &&
+             bench_latency(&unsealed, n, 0, 0, &u50[r], &u99[r]) == 0;
+    if (ok) {
+        bench_note(b, "one fightd-bench, two connections, %d loadout_get per run, alternate runs",
+                   n);
+        char label[BENCH_LABEL_MAX];
+        snprintf(label, sizeof label, "loadout_get round trip, sealed with %s, median",
+                 seal_cipher_name(sealed.seal.cipher));
+        bench_add(b, "rtt_sealed_p50_us", bench_median(s50, runs), "us", label);
+        bench_add(b, "rtt_unsealed_p50_us", bench_median(u50, runs), "us",
+                  "the same, unsealed: the peer");
+        double ratio[64];
+        for (int r = 0; r < runs; r++)
+            ratio[r] = s50[r] / u50[r];
+        bench_add(b, "rtt_sealed_over_unsealed", bench_median(ratio, runs), "x",
+                  "sealed p50 / unsealed p50 of each pair of runs, median");
+    } else {
+        bench_fail("sealed and unsealed round trips", &e);
+    }
+    cl_close(&sealed);
+    cl_close(&unsealed);
+    harness_stop(&h);
+}
+
 static void server_run(Bench *b)
 {
     char dir[512], db[600];
@@ -185,15 +249,7 @@ static void server_run(Bench *b)
     harness_db_path(db, sizeof db, "bench-server.db");
     harness_private_config("bench");
     Harness h;
-    /* The load generator is one host that registers a player per run and
-     * pipelines thousands of requests: not the abuse the limits are for. */
-    static const char *const fast[] = {"--rate",  "1000000",
-                                       "--limit", "register_burst=100000",
-                                       "--limit", "register_global_per_min=1000000",
-                                       "--limit", "log_per_s=1000000",
-                                       "--limit", "log_global_per_s=1000000",
-                                       NULL};
-    if (harness_start(&h, db, fast)) {
+    if (harness_start(&h, db, bench_fast)) {
         bench_note(b, "fightd did not start: no figures");
         return;
     }
@@ -364,6 +420,8 @@ static double bench_cpu_s(pid_t pid)
 
 static MuFighter bench_fighter[BENCH_FIGHTERS];
 static MuScript bench_script[BENCH_FIGHTERS];
+static MuFighter *bench_all[BENCH_FIGHTERS];
+static uint32_t bench_newest[BENCH_FIGHTERS]; /* the newest tick each fighter has seen */
 
 static int bench_all_live(void *ctx)
 {
@@ -383,15 +441,102 @@ static int bench_all_live(void *ctx)
  * match). */
 static double bench_ticks_stepped(void)
 {
-    static uint32_t newest[BENCH_FIGHTERS];
     uint64_t sum = 0;
     for (int i = 0; i < BENCH_FIGHTERS; i++) {
         const ClSnapshot *s = cl_match_snapshot(&bench_fighter[i].net, 0);
-        if (s && s->tick > newest[i])
-            newest[i] = s->tick;
-        sum += newest[i];
+        if (s && s->tick > bench_newest[i])
+            bench_newest[i] = s->tick;
+        sum += bench_newest[i];
     }
     return (double)sum / 2.0;
+}
+
+/* Starts fightd (or another build: FIGHT_BIN_DIR "/fightd-bench") for the
+ * matches on a database of its own. */
+static int bench_match_server(Harness *h, const char *fightd, const char *db_name)
+{
+    static const char *const args[] = {"--limit", "peers=256",
+                                       "--limit", "per_address=256",
+                                       "--limit", "register_burst=100000",
+                                       "--limit", "register_global_per_min=1000000",
+                                       "--limit", "log_per_s=1000000",
+                                       "--limit", "log_global_per_s=1000000",
+                                       NULL};
+    char db[600];
+    harness_db_path(db, sizeof db, db_name);
+    if (fightd)
+        setenv("FIGHT_FIGHTD", fightd, 1);
+    int rc = harness_start(h, db, args);
+    unsetenv("FIGHT_FIGHTD");
+    return rc;
+}
+
+/* The 128 fighters connect to server, log in asking for cipher wish (0: the
+ * fastest), and pair up in 64 matches of one 99-second round; 0 once all are
+ * live, or -1 with a note. The stock defensive script on both sides: it
+ * swings only at a swing, so no match ends by KO and all 64 stay live for
+ * every window (with the random script matches ended by KO during the
+ * windows, and the server's fixed costs were shared by fewer). The traffic is
+ * the same: an input each way and a snapshot to both, every tick; what the
+ * simulation costs in a fight with hits is sim_tick_server_us. */
+static int bench_matches_begin(Bench *b, const char *server, int wish)
+{
+    static ScriptProgram live_bot;
+    Err e;
+    if (stock_bot_compile("defensive", &live_bot, &e))
+        return -1;
+    for (int i = 0; i < BENCH_FIGHTERS; i++) {
+        char name[32];
+        snprintf(name, sizeof name, "bench fighter %d", i);
+        bench_all[i] = &bench_fighter[i];
+        bench_newest[i] = 0;
+        mu_player_with(&bench_fighter[i], server, NULL, name, wish);
+        if (wish && bench_fighter[i].net.seal.cipher != wish) {
+            bench_note(b, "%s sealed with %s, not %s: no match figures", server,
+                       seal_cipher_name(bench_fighter[i].net.seal.cipher), seal_cipher_name(wish));
+            return -1;
+        }
+        bench_script[i] = (MuScript){&live_bot, {0}, &bench_fighter[i].net, 0};
+        bench_fighter[i].input = mu_input_script;
+        bench_fighter[i].ctx = &bench_script[i];
+    }
+    for (int i = 0; i < BENCH_FIGHTERS; i++)
+        if (mu_queue(&bench_fighter[i], PROTO_QUEUE_PLAYER, NULL, 1, 99, &e)) {
+            bench_note(b, "a queue failed: %s", e.msg);
+            return -1;
+        }
+    if (!mu_until(bench_all, BENCH_FIGHTERS, bench_all_live, NULL, 15000)) {
+        bench_note(b, "the %d matches did not all begin: no match figures", BENCH_MATCHES);
+        return -1;
+    }
+    return 0;
+}
+
+/* fightd's CPU (every thread) per match tick stepped over one window of
+ * window_ms, microseconds; -1 with a note when none was stepped. */
+static double bench_match_window(Bench *b, pid_t pid, int window_ms)
+{
+    double t0 = bench_ticks_stepped(), c0 = bench_cpu_s(pid);
+    mu_until(bench_all, BENCH_FIGHTERS, NULL, NULL, window_ms);
+    double c1 = bench_cpu_s(pid), t1 = bench_ticks_stepped();
+    if (t1 <= t0 || c0 < 0.0) {
+        bench_note(b, "no match stepped in a window, or fightd's CPU unreadable: no match "
+                      "figures");
+        return -1.0;
+    }
+    return (c1 - c0) * 1e6 / (t1 - t0);
+}
+
+/* Every fighter concedes; once each has its match_end (the matches stored,
+ * so the storage thread is done with them) they close. */
+static void bench_matches_end(void)
+{
+    Err e;
+    for (int i = 0; i < BENCH_FIGHTERS; i++)
+        cl_leave(&bench_fighter[i].net, &e);
+    mu_drive(bench_all, BENCH_FIGHTERS, 15000);
+    for (int i = 0; i < BENCH_FIGHTERS; i++)
+        cl_close(&bench_fighter[i].net);
 }
 
 /* The bare simulation's cost of one tick, and what the server adds to it
@@ -446,71 +591,21 @@ static void bench_sim_tick(Bench *b, double *bare_us, double *server_us)
 
 static void server_matches(Bench *b)
 {
-    char db[600];
-    harness_db_path(db, sizeof db, "bench-matches.db");
+    int runs = b->quick ? 1 : (b->runs > 9 ? 9 : b->runs);
+    int window_ms = b->quick ? 300 : 2000;
     Harness h;
-    static const char *const args[] = {"--limit", "peers=256",
-                                       "--limit", "per_address=256",
-                                       "--limit", "register_burst=100000",
-                                       "--limit", "register_global_per_min=1000000",
-                                       "--limit", "log_per_s=1000000",
-                                       "--limit", "log_global_per_s=1000000",
-                                       NULL};
-    if (harness_start(&h, db, args)) {
+    if (bench_match_server(&h, NULL, "bench-matches.db")) {
         bench_note(b, "fightd did not start: no match figures");
         return;
     }
-    /* The stock defensive script on both sides: it swings only at a swing,
-     * so no match ends by KO and all 64 stay live for every window (with the
-     * random script matches ended by KO during the windows, and the server's
-     * fixed costs were shared by fewer). The traffic is the same: an input
-     * each way and a snapshot to both, every tick; what the simulation costs
-     * in a fight with hits is sim_tick_server_us. */
-    static ScriptProgram live_bot;
-    Err e;
-    if (stock_bot_compile("defensive", &live_bot, &e)) {
-        harness_kill(&h);
-        return;
-    }
-    MuFighter *all[BENCH_FIGHTERS];
-    for (int i = 0; i < BENCH_FIGHTERS; i++) {
-        char name[32];
-        snprintf(name, sizeof name, "bench fighter %d", i);
-        all[i] = &bench_fighter[i];
-        mu_player(&bench_fighter[i], h.server, NULL, name);
-        bench_script[i] = (MuScript){&live_bot, {0}, &bench_fighter[i].net, 0};
-        bench_fighter[i].input = mu_input_script;
-        bench_fighter[i].ctx = &bench_script[i];
-    }
-    /* Pairs in order: 64 matches of one 99-second round, on at once. */
-    for (int i = 0; i < BENCH_FIGHTERS; i++)
-        if (mu_queue(&bench_fighter[i], PROTO_QUEUE_PLAYER, NULL, 1, 99, &e)) {
-            bench_fail("queue", &e);
-            harness_kill(&h);
-            return;
-        }
-    if (!mu_until(all, BENCH_FIGHTERS, bench_all_live, NULL, 10000)) {
-        bench_note(b, "the 64 matches did not all begin: no match figures");
-        harness_kill(&h);
-        return;
-    }
-    int runs = b->quick ? 1 : (b->runs > 9 ? 9 : b->runs);
-    int window_ms = b->quick ? 300 : 2000;
     double per[16];
-    for (int r = 0; r < runs; r++) {
-        double t0 = bench_ticks_stepped();
-        double c0 = bench_cpu_s(h.pid);
-        mu_until(all, BENCH_FIGHTERS, NULL, NULL, window_ms);
-        double c1 = bench_cpu_s(h.pid);
-        double t1 = bench_ticks_stepped();
-        if (t1 <= t0 || c0 < 0.0) {
-            bench_note(b, "no match stepped in a window, or fightd's CPU unreadable: no match "
-                          "figures");
-            harness_kill(&h);
-            return;
-        }
-        per[r] = (c1 - c0) * 1e6 / (t1 - t0);
-    }
+    int ok = bench_matches_begin(b, h.server, 0) == 0;
+    for (int r = 0; r < runs && ok; r++)
+        ok = (per[r] = bench_match_window(b, h.pid, window_ms)) >= 0.0;
+    bench_matches_end();
+    harness_stop(&h);
+    if (!ok)
+        return;
     double bare_us, server_us;
     bench_sim_tick(b, &bare_us, &server_us);
     bench_note(b,
@@ -525,15 +620,166 @@ static void server_matches(Bench *b)
     bench_add(b, "sim_tick_server_us", server_us, "us",
               "match_step + replay_record + match_hash + match_serialize: the tick without "
               "the network");
-    for (int i = 0; i < BENCH_FIGHTERS; i++)
-        cl_close(&bench_fighter[i].net);
+}
+
+/* What sealing costs a match: one fightd-bench (fightd, and unsealed
+ * sessions offered), the same 64 matches in phases that take turns by the
+ * fighters' cipher: AES-256-GCM (what a client with AES-NI takes),
+ * ChaCha20-Poly1305, none (the peer). Each phase's fighters log in asking
+ * for it, play, are measured over one window as match_tick_us is, concede
+ * and close; the turns rotate so that no cipher always comes first. */
+static void server_seal_matches(Bench *b)
+{
+    int runs = b->quick ? 1 : (b->runs > 9 ? 9 : b->runs);
+    int window_ms = b->quick ? 300 : 2000;
+    Harness h;
+    if (bench_match_server(&h, FIGHT_BIN_DIR "/fightd-bench", "bench-seal-matches.db")) {
+        bench_note(b, "fightd-bench did not start: no sealed and unsealed match figures");
+        return;
+    }
+    static const int turn[3] = {SEAL_AES256_GCM, SEAL_CHACHA20_POLY1305, SEAL_NONE};
+    int has_aes = (seal_ciphers() & SEAL_AES256_GCM) != 0;
+    double per[3][16];
+    int ok = 1;
+    for (int r = 0; r < runs && ok; r++)
+        for (int k = 0; k < 3 && ok; k++) {
+            int c = (k + r) % 3;
+            if (turn[c] == SEAL_AES256_GCM && !has_aes) {
+                per[c][r] = 0.0;
+                continue;
+            }
+            ok = bench_matches_begin(b, h.server, turn[c]) == 0 &&
+                 (per[c][r] = bench_match_window(b, h.pid, window_ms)) >= 0.0;
+            bench_matches_end();
+        }
     harness_stop(&h);
+    if (!ok)
+        return;
+    bench_note(b,
+               "one fightd-bench, %d matches at a time, %d phases of each cipher in turn, a "
+               "window of %d ms each%s",
+               BENCH_MATCHES, runs, window_ms, has_aes ? "" : "; no AES-NI here: no AES figure");
+    /* Each turn's three phases are minutes apart at most: their ratios
+     * leave out what the machine's load did between turns. */
+    double aes_ratio[16], chacha_ratio[16];
+    for (int r = 0; r < runs; r++) {
+        aes_ratio[r] = per[0][r] / per[2][r];
+        chacha_ratio[r] = per[1][r] / per[2][r];
+    }
+    if (has_aes)
+        bench_add(b, "match_tick_aes_us", bench_median(per[0], runs), "us",
+                  "fightd's CPU per live match per tick, sealed with AES-256-GCM (what fight picks)");
+    bench_add(b, "match_tick_chacha_us", bench_median(per[1], runs), "us",
+              "the same, sealed with ChaCha20-Poly1305 (a CPU without AES-NI)");
+    bench_add(b, "match_tick_unsealed_us", bench_median(per[2], runs), "us",
+              "the same, unsealed: the peer");
+    if (has_aes)
+        bench_add(b, "match_tick_aes_over_unsealed", bench_median(aes_ratio, runs), "x",
+                  "AES-256-GCM / unsealed of each turn, median");
+    bench_add(b, "match_tick_chacha_over_unsealed", bench_median(chacha_ratio, runs), "x",
+              "ChaCha20-Poly1305 / unsealed of each turn, median");
+}
+
+/* ---- what sealing costs one message ---- */
+
+/* Nanoseconds per seal_wrap + seal_open of msg on the tick channel (peer 0:
+ * the same bytes copied there and back instead, what any packet costs). */
+static double bench_seal_ns(Bench *b, Seal *from, Seal *to, const uint8_t *msg, size_t len,
+                            int peer)
+{
+    static uint8_t env[PROTO_MAX_MESSAGE + SEAL_OVERHEAD], back[PROTO_MAX_MESSAGE];
+    int n = b->quick ? 2000 : 200000;
+    int runs = b->quick ? 1 : (b->runs > 64 ? 64 : b->runs);
+    double per[64];
+    for (int r = 0; r < runs; r++) {
+        double t0 = bench_now_ns();
+        for (int i = 0; i < n; i++) {
+            if (peer) {
+                memcpy(env, msg, len);
+                memcpy(back, env, len);
+                bench_consume(back, 1);
+                continue;
+            }
+            size_t sealed = seal_wrap(from, PROTO_CHANNEL_TICK, msg, len, env, sizeof env);
+            size_t opened = 0;
+            if (seal_open(to, PROTO_CHANNEL_TICK, env, sealed, &opened) != SEAL_OK)
+                return -1.0;
+            bench_consume(env, 1);
+        }
+        per[r] = (bench_now_ns() - t0) / n;
+    }
+    return bench_median(per, runs);
+}
+
+static void server_seal(Bench *b)
+{
+    if (sodium_init() < 0) /* it picks the CPU's fastest code for each cipher */
+        return;
+    static ProtoMsg m;
+    static uint8_t snap[PROTO_MAX_MESSAGE], input[64];
+    size_t snap_len = 0, input_len = 0;
+    Err e;
+    memset(&m, 0, sizeof m);
+    m.type = PROTO_SNAPSHOT;
+    m.u.snapshot.match_id = 1;
+    for (size_t i = 0; i < PROTO_STATE_BYTES; i++)
+        m.u.snapshot.state[i] = (uint8_t)(i * 31);
+    if (proto_encode(&m, snap, sizeof snap, &snap_len, &e))
+        return;
+    memset(&m, 0, sizeof m);
+    m.type = PROTO_INPUT;
+    m.u.input.match_id = 1;
+    m.u.input.count = PROTO_INPUT_HISTORY;
+    if (proto_encode(&m, input, sizeof input, &input_len, &e))
+        return;
+    bench_note(b, "one message sealed and opened in-process, a snapshot of %zu bytes and an input "
+                  "of %zu",
+               snap_len, input_len);
+    static const struct {
+        int cipher;
+        const char *snap_key, *input_key;
+    } row[] = {{SEAL_AES256_GCM, "seal_snapshot_aes_ns", "seal_input_aes_ns"},
+               {SEAL_CHACHA20_POLY1305, "seal_snapshot_chacha_ns", "seal_input_chacha_ns"}};
+    for (size_t k = 0; k < sizeof row / sizeof row[0]; k++) {
+        if (!(seal_ciphers() & (unsigned)row[k].cipher))
+            continue;
+        SealKx ck, sk;
+        Seal client, server;
+        seal_kx_new(&ck);
+        seal_kx_new(&sk);
+        int bad = seal_start(&client, SEAL_CLIENT, row[k].cipher, &ck, sk.public_key, &e) ||
+                  seal_start(&server, SEAL_SERVER, row[k].cipher, &sk, ck.public_key, &e);
+        seal_kx_wipe(&ck);
+        seal_kx_wipe(&sk);
+        if (bad)
+            return;
+        client.state = SEAL_ON; /* as after the login's answer */
+        char label[BENCH_LABEL_MAX];
+        snprintf(label, sizeof label,
+                 "seal_wrap + seal_open of a snapshot, %s (fightd seals one per receiver a tick)",
+                 seal_cipher_name(row[k].cipher));
+        bench_add(b, row[k].snap_key, bench_seal_ns(b, &server, &client, snap, snap_len, 0), "ns",
+                  label);
+        snprintf(label, sizeof label,
+                 "seal_wrap + seal_open of an input, %s (one per fighter a tick)",
+                 seal_cipher_name(row[k].cipher));
+        bench_add(b, row[k].input_key, bench_seal_ns(b, &client, &server, input, input_len, 0),
+                  "ns", label);
+        if (k + 1 == sizeof row / sizeof row[0])
+            bench_add(b, "copy_snapshot_ns", bench_seal_ns(b, &server, &client, snap, snap_len, 1),
+                      "ns", "the snapshot's bytes copied there and back instead: the peer");
+        seal_wipe(&client);
+        seal_wipe(&server);
+    }
 }
 
 static void server_group(Bench *b)
 {
+    server_seal(b);
     server_run(b);
+    server_rtt_peer(b);
     server_matches(b);
+    server_seal_matches(b);
 }
 
 const BenchGroup bench_group_server = {
