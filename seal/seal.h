@@ -68,7 +68,7 @@
 #define SEAL_TAG_BYTES 16
 #define SEAL_OVERHEAD (SEAL_HEADER_BYTES + SEAL_TAG_BYTES)
 #define SEAL_KX_BYTES 32    /* an X25519 public (or secret) key: crypto_kx */
-#define SEAL_KEY_BYTES 32   /* a direction's ChaCha20-Poly1305 key */
+#define SEAL_KEY_BYTES 32   /* a direction's key (either cipher takes 32 bytes) */
 #define SEAL_CHANNELS 2     /* 0 reliable, 1 tick: PROTO_CHANNEL_RELIABLE, PROTO_CHANNEL_TICK */
 #define SEAL_WINDOW 64      /* tick-channel counters judged, the newest included */
 #define SEAL_COUNTER_MAX ((uint64_t)1 << 62) /* no channel of a session seals this many */
