@@ -120,6 +120,7 @@ target_link_libraries(test_matches PRIVATE fight_server)
 fight_integration_test(test_load)
 find_package(Threads REQUIRED)
 target_link_libraries(test_load PRIVATE Threads::Threads)
+target_link_libraries(test_seal_net PRIVATE Threads::Threads) # its stand-in server
 set_tests_properties(test_load PROPERTIES RUN_SERIAL TRUE TIMEOUT 400)
 if(FIGHT_SANITIZE)
     target_compile_definitions(test_load PRIVATE FIGHT_TEST_SANITIZED=1)

@@ -836,6 +836,15 @@ static int cl_auth_call(ClNet *c, int type, const ClKey *key, ProtoMsg *reply, E
     if (rc)
         return rc;
     rc = cl_call(c, &req, type == PROTO_REGISTER ? PROTO_REGISTER_OK : PROTO_LOGIN_OK, reply, e);
+    if (!rc && !seal_on(&c->seal)) {
+        /* A fightd seals its answer to a login that succeeded: a clear one
+         * comes from something else, which is not talked to in clear. */
+        cl_drop(c);
+        return err_set(e, ERR_INVALID,
+                       "%s answered %s without sealing it: not a fightd of protocol %d (or "
+                       "something between answers for it); disconnected",
+                       c->server, proto_type_name(type), PROTO_VERSION);
+    }
     if (!rc && key != &c->key) {
         c->key = *key;
         c->has_key = 1;

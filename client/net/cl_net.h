@@ -49,8 +49,9 @@
  * cl_transmit seals what goes out (the one way to ENet), cl_event opens what
  * comes in before anything reads it; what does not open is dropped and
  * counted (c->unopened), never filed. While a login is answered no other
- * request leaves the outbox (the server seals from that answer on). cl_drop
- * wipes the keys.
+ * request leaves the outbox (the server seals from that answer on); an ok
+ * answer that comes clear is refused and the connection dropped (a fightd
+ * seals it, so something else answered). cl_drop wipes the keys.
  *
  * Retries: every write (attack_save, attack_delete, loadout_set) gets a random
  * write id. When the connection is lost while cl_call waits, it connects again

@@ -9,16 +9,22 @@
  * once, on either channel; one sealed with another session's key, one with a
  * bit flipped and a clear one are dropped; none is answered, the connection
  * goes on, and fightd counts them, per connection (the line when it ends)
- * and in its summary line. The client wipes its keys when it closes. */
+ * and in its summary line. The client wipes its keys when it closes, and
+ * refuses a login's ok that comes clear (a stand-in server on a thread). */
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
 #include "cl_net.h"
 #include "harness.h"
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <pthread.h>
+#include <stdatomic.h>
 #include <sodium.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/socket.h>
 
 static Harness server;
 static char db_path[512];
@@ -325,6 +331,91 @@ static void test_forged_and_clear_messages_are_dropped(void **state)
     assert_true(summed > 0);
 }
 
+/* ---- a server that answers the login in clear ---- */
+
+static atomic_int clear_server_stop;
+
+/* A stand-in for fightd on host: hello_ok, then an ok to the login, both
+ * clear, until told to stop or 10 s pass. */
+static void *clear_server(void *arg)
+{
+    ENetHost *host = arg;
+    SealKx kx;
+    seal_kx_new(&kx);
+    for (int i = 0; i < 500 && !atomic_load(&clear_server_stop); i++) {
+        ENetEvent ev;
+        if (enet_host_service(host, &ev, 20) <= 0)
+            continue;
+        if (ev.type == ENET_EVENT_TYPE_DISCONNECT)
+            break;
+        if (ev.type != ENET_EVENT_TYPE_RECEIVE)
+            continue;
+        ProtoMsg in, out;
+        int rc = proto_decode(ev.packet->data, ev.packet->dataLength, &in, NULL);
+        enet_packet_destroy(ev.packet);
+        if (rc)
+            continue;
+        memset(&out, 0, sizeof out);
+        out.request_id = in.request_id;
+        if (in.type == PROTO_HELLO) {
+            out.type = PROTO_HELLO_OK;
+            out.u.hello_ok.version = PROTO_VERSION;
+            snprintf(out.u.hello_ok.software, sizeof out.u.hello_ok.software, "not fightd");
+            randombytes_buf(out.u.hello_ok.challenge, sizeof out.u.hello_ok.challenge);
+            memcpy(out.u.hello_ok.kx_public, kx.public_key, PROTO_KX_BYTES);
+            out.u.hello_ok.ciphers = (uint8_t)seal_ciphers();
+            out.u.hello_ok.rate = 100;
+            out.u.hello_ok.burst = 200;
+        } else if (in.type == PROTO_LOGIN || in.type == PROTO_REGISTER) {
+            out.type = in.type == PROTO_LOGIN ? PROTO_LOGIN_OK : PROTO_REGISTER_OK;
+            out.u.player.player_id = 1;
+        } else {
+            continue;
+        }
+        uint8_t buf[PROTO_MAX_MESSAGE];
+        size_t len = 0;
+        if (proto_encode(&out, buf, sizeof buf, &len, NULL) == 0)
+            enet_peer_send(ev.peer, PROTO_CHANNEL_RELIABLE,
+                           enet_packet_create(buf, len, ENET_PACKET_FLAG_RELIABLE));
+        enet_host_flush(host);
+    }
+    seal_kx_wipe(&kx);
+    return NULL;
+}
+
+static void test_clear_login_answer_is_refused(void **state)
+{
+    (void)state;
+    assert_int_equal(enet_initialize(), 0);
+    ENetAddress addr;
+    memset(&addr, 0, sizeof addr);
+    enet_address_set_host_ip(&addr, "127.0.0.1");
+    ENetHost *host = enet_host_create(&addr, 4, PROTO_CHANNELS, 0, 0);
+    assert_non_null(host);
+    struct sockaddr_in sin;
+    socklen_t sl = sizeof sin;
+    assert_int_equal(getsockname((int)host->socket, (struct sockaddr *)&sin, &sl), 0);
+    char at[64];
+    snprintf(at, sizeof at, "127.0.0.1:%u", ntohs(sin.sin_port));
+    pthread_t thread;
+    assert_int_equal(pthread_create(&thread, NULL, clear_server, host), 0);
+    ClKey key;
+    assert_int_equal(cl_cred_new("clear answer", &key), 0);
+    Err e;
+    int64_t player = 0;
+    if (cl_connect(&net, at, "test_seal_net", 0, &e))
+        fail_msg("%s", e.msg);
+    assert_int_equal(cl_login(&net, &key, &player, &e), ERR_INVALID);
+    assert_non_null(strstr(e.msg, "answered login without sealing it"));
+    assert_false(net.connected);
+    cl_cred_wipe(&key);
+    cl_close(&net);
+    atomic_store(&clear_server_stop, 1);
+    pthread_join(thread, NULL);
+    enet_host_destroy(host);
+    enet_deinitialize();
+}
+
 int main(void)
 {
     if (sodium_init() < 0)
@@ -333,6 +424,7 @@ int main(void)
         cmocka_unit_test(test_login_binds_the_keys),
         cmocka_unit_test(test_replayed_datagrams_are_dropped),
         cmocka_unit_test(test_forged_and_clear_messages_are_dropped),
+        cmocka_unit_test(test_clear_login_answer_is_refused),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
