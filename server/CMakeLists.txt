@@ -10,9 +10,19 @@ find_package(Threads REQUIRED)
 add_library(fight_server STATIC db.c sv.c sv_admit.c sv_log.c sv_match.c sv_name.c sv_queue.c
             sv_stats.c sv_store.c)
 target_include_directories(fight_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fight_server PUBLIC fight_common PkgConfig::ENET PkgConfig::SQLITE
+target_link_libraries(fight_server PUBLIC fight_common fight_seal PkgConfig::ENET PkgConfig::SQLITE
                       PkgConfig::SODIUM PkgConfig::ICU Threads::Threads)
 target_compile_definitions(fight_server PRIVATE FIGHT_VERSION="${PROJECT_VERSION}")
 
 add_executable(fightd sv_main.c)
 target_link_libraries(fightd PRIVATE fight_server)
+
+# fightd-bench: fightd that also offers unsealed sessions (SEAL_NONE in
+# seal/seal.h) for fight-bench's measure of what sealing costs, beside the
+# sealed ones in the same run. Built with the benchmarks only; fightd itself
+# has no way to offer them.
+if(FIGHT_BUILD_BENCH)
+    add_executable(fightd-bench sv_main.c)
+    target_link_libraries(fightd-bench PRIVATE fight_server)
+    target_compile_definitions(fightd-bench PRIVATE FIGHTD_BENCH)
+endif()

@@ -43,6 +43,16 @@
  * sign the connection's challenge from hello_ok. cl_account registers when
  * needed (what saving does), cl_login_as never does (what reading does).
  *
+ * Sealed sessions (seal.h): register and login carry this connection's half
+ * of the session keys, under the signature, beside the server's from
+ * hello_ok; from the login's answer on, every message each way is sealed.
+ * cl_transmit seals what goes out (the one way to ENet), cl_event opens what
+ * comes in before anything reads it; what does not open is dropped and
+ * counted (c->unopened), never filed. While a login is answered no other
+ * request leaves the outbox (the server seals from that answer on); an ok
+ * answer that comes clear is refused and the connection dropped (a fightd
+ * seals it, so something else answered). cl_drop wipes the keys.
+ *
  * Retries: every write (attack_save, attack_delete, loadout_set) gets a random
  * write id. When the connection is lost while cl_call waits, it connects again
  * once (within CL_RECONNECT_MS), logs in with the same key and sends the same
@@ -71,7 +81,7 @@
  * and the message "server: CODE: text" (text escaped); c->last_code keeps the wire code
  * (PROTO_E_*, 0 when the last cl_reply did not end in an error reply).
  * Network trouble is ERR_IO naming the server. The ClNet owns nothing the
- * caller passes in; cl_close frees what cl_connect made (and wipes the key it
+ * caller passes in; cl_close frees what cl_connect made (and wipes the keys it
  * holds). One ClNet is for one thread.
  */
 #ifndef FIGHT_CL_NET_H
@@ -83,6 +93,7 @@
 #include "cl_match.h"
 #include "err.h"
 #include "proto.h"
+#include "seal.h"
 
 #include <enet/enet.h>
 #include <stdint.h>
@@ -152,6 +163,11 @@ typedef struct ClNet {
     int has_key;
     ClKey key;
     int64_t player;
+    /* The sealed session (see "Sealed sessions"). */
+    SealKx kx; /* our half of the session keys (its secret wiped once they are made) */
+    Seal seal;
+    int cipher_wish; /* 0: the fastest both ends run (seal_choose); tests and fight-bench set one */
+    long unopened; /* datagrams dropped because they did not open */
     ClMatch match; /* the match session */
     int rig_loaded;
     Rig rig; /* the built-in rig, for the session's match setups */
@@ -234,6 +250,14 @@ void cl_impair(ClNet *c, const ClImpair *impair);
  * this key already) or log in with it, signing this connection's challenge. */
 int cl_register(ClNet *c, const ClKey *key, int64_t *player, int *created, Err *e);
 int cl_login(ClNet *c, const ClKey *key, int64_t *player, Err *e);
+/* What they send: fills m (PROTO_REGISTER or PROTO_LOGIN, with its name and,
+ * for register, its public key) with this connection's half of the session
+ * keys and its cipher (seal_choose from hello_ok's ciphers and
+ * c->cipher_wish), and key's signature over the challenge, both halves, the
+ * ciphers, the name and the key; and arms the seal with them (a fresh half
+ * each time until the session is sealed): an ok answer comes sealed, and
+ * everything after it both ways. For tests that make their own logins too. */
+int cl_auth_sign(ClNet *c, ProtoMsg *m, const ClKey *key, Err *e);
 
 /* Logs in as name with this machine's key for it, making the key and
  * registering name when needed (no key here, or no such player there):

@@ -17,6 +17,12 @@ double fake_now(void)
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
+static struct FakeSession *fake_session(FakeServer *fs, const ENetPeer *peer)
+{
+    size_t i = (size_t)(peer - fs->host->peers);
+    return i < FAKE_PEERS ? &fs->session[i] : NULL;
+}
+
 void fake_send(FakeServer *fs, ENetPeer *peer, const ProtoMsg *m)
 {
     size_t len = 0;
@@ -30,8 +36,15 @@ void fake_send(FakeServer *fs, ENetPeer *peer, const ProtoMsg *m)
         return;
     }
     int tick = m->type == PROTO_SNAPSHOT;
-    ENetPacket *pk = enet_packet_create(fs->buf, len, tick ? 0 : ENET_PACKET_FLAG_RELIABLE);
-    if (pk && enet_peer_send(peer, tick ? PROTO_CHANNEL_TICK : PROTO_CHANNEL_RELIABLE, pk) < 0)
+    int channel = tick ? PROTO_CHANNEL_TICK : PROTO_CHANNEL_RELIABLE;
+    const uint8_t *bytes = fs->buf;
+    struct FakeSession *ss = fake_session(fs, peer);
+    if (ss && seal_on(&ss->seal)) {
+        len = seal_wrap(&ss->seal, channel, fs->buf, len, fs->sealed, sizeof fs->sealed);
+        bytes = fs->sealed;
+    }
+    ENetPacket *pk = enet_packet_create(bytes, len, tick ? 0 : ENET_PACKET_FLAG_RELIABLE);
+    if (pk && enet_peer_send(peer, (enet_uint8)channel, pk) < 0)
         enet_packet_destroy(pk);
     enet_host_flush(fs->host);
 }
@@ -75,6 +88,9 @@ static void fake_plain(FakeServer *fs, const ProtoMsg *req)
         snprintf(m->u.hello_ok.software_version, sizeof m->u.hello_ok.software_version, "0");
         m->u.hello_ok.rate = FAKE_RATE;
         m->u.hello_ok.burst = 2 * FAKE_RATE;
+        m->u.hello_ok.ciphers = (uint8_t)seal_ciphers();
+        memcpy(m->u.hello_ok.kx_public, fake_session(fs, fs->from)->kx.public_key,
+               PROTO_KX_BYTES);
         break;
     case PROTO_REGISTER:
         m->type = PROTO_REGISTER_OK;
@@ -99,16 +115,29 @@ static void fake_plain(FakeServer *fs, const ProtoMsg *req)
     fake_reply(fs, req, m);
 }
 
-static void fake_receive(FakeServer *fs, ENetPacket *pk)
+static void fake_receive(FakeServer *fs, ENetPacket *pk, int channel)
 {
     Err e;
     ProtoMsg *in = &fs->in;
-    int rc = proto_decode(pk->data, pk->dataLength, in, &e);
+    struct FakeSession *ss = fake_session(fs, fs->from);
+    size_t len = pk->dataLength;
+    int verdict = ss ? seal_open(&ss->seal, channel, pk->data, len, &len) : SEAL_OK;
+    int rc = verdict ? ERR_INVALID : proto_decode(pk->data, len, in, &e);
     enet_packet_destroy(pk);
+    if (verdict) {
+        fprintf(stderr, "fake_server: a datagram that does not open: %s\n",
+                seal_verdict_text(verdict));
+        return;
+    }
     if (rc) {
         fprintf(stderr, "fake_server: a malformed message from the client: %s\n", e.msg);
         return;
     }
+    /* The login's answer is the session's first sealed message, as fightd's;
+     * the signature is not checked: this server is not the one on trial. */
+    if ((in->type == PROTO_REGISTER || in->type == PROTO_LOGIN) && ss &&
+        seal_start(&ss->seal, SEAL_SERVER, in->u.auth.cipher, &ss->kx, in->u.auth.kx_public, &e))
+        fprintf(stderr, "fake_server: no session keys: %s\n", e.msg);
     if (in->type == PROTO_INPUT) {
         atomic_fetch_add(&fs->inputs, 1);
     } else if (in->type < 64) {
@@ -129,10 +158,15 @@ static void *fake_main(void *arg)
         while (r > 0) {
             if (ev.type == ENET_EVENT_TYPE_CONNECT) {
                 fs->from = ev.peer;
+                struct FakeSession *ss = fake_session(fs, ev.peer);
+                if (ss) {
+                    seal_wipe(&ss->seal);
+                    seal_kx_new(&ss->kx);
+                }
                 atomic_fetch_add(&fs->connects, 1);
             } else if (ev.type == ENET_EVENT_TYPE_RECEIVE) {
                 fs->from = ev.peer;
-                fake_receive(fs, ev.packet);
+                fake_receive(fs, ev.packet, ev.channelID);
             } else if (ev.type == ENET_EVENT_TYPE_DISCONNECT && fs->from == ev.peer) {
                 fs->from = NULL;
             }
@@ -157,7 +191,9 @@ void fake_start(FakeServer *fs, FakeHandler on_request, FakeTick on_tick, void *
     memset(&addr, 0, sizeof addr);
     enet_address_set_host_ip(&addr, "127.0.0.1");
     addr.port = 0;
-    fs->host = enet_host_create(&addr, 8, PROTO_CHANNELS, 0, 0);
+    if (sodium_init() < 0)
+        fail_msg("fake_server: libsodium failed to initialise");
+    fs->host = enet_host_create(&addr, FAKE_PEERS, PROTO_CHANNELS, 0, 0);
     if (!fs->host)
         fail_msg("fake_server: cannot create the ENet host");
     ENetAddress bound;

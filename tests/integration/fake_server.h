@@ -26,6 +26,7 @@
 
 #include "match.h"
 #include "proto.h"
+#include "seal.h"
 
 #include <enet/enet.h>
 #include <pthread.h>
@@ -33,6 +34,8 @@
 #include <stdint.h>
 
 #define FAKE_RATE 100000 /* hello_ok's rate: the client never waits for its pacing */
+
+#define FAKE_PEERS 8
 
 typedef struct FakeServer FakeServer;
 
@@ -57,6 +60,14 @@ struct FakeServer {
     atomic_long connects;
     ProtoMsg in, out; /* the server thread's scratch */
     uint8_t buf[PROTO_MAX_MESSAGE];
+    uint8_t sealed[PROTO_MAX_MESSAGE + SEAL_OVERHEAD];
+    /* Each connection's session, by its peer's slot: a key pair from its
+     * connect (in hello_ok), sealed from the login on, as fightd does (the
+     * clients refuse a session that goes on in clear). */
+    struct FakeSession {
+        SealKx kx;
+        Seal seal;
+    } session[FAKE_PEERS];
 };
 
 /* Starts the server on a free loopback port; 0, or fails the test. */

@@ -268,6 +268,7 @@ static int on_request(FakeServer *fs, const ProtoMsg *req, void *ctx)
             m->u.hello_ok.version = PROTO_VERSION + 1;
             m->u.hello_ok.rate = FAKE_RATE;
             m->u.hello_ok.burst = 2 * FAKE_RATE;
+            m->u.hello_ok.ciphers = (uint8_t)seal_ciphers(); /* a hello_ok the codec takes */
             fake_reply(fs, req, m);
             return 1;
         }
