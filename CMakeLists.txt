@@ -36,7 +36,7 @@ if(FIGHT_FUZZ)
     add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
-# The project's one C++ file, client/fight/ui.cpp (the thin C wrapper over
+# The project's one C++ file, client/ui/ui.cpp (the thin C wrapper over
 # Dear ImGui), needs a C++ compiler. It is enabled here, at the top, because
 # the targets linking it (fight, the render tests) live in several folders,
 # and only when the client is built. With clang as the C compiler (the
@@ -73,6 +73,16 @@ add_subdirectory(common)
 add_subdirectory(seal)
 add_subdirectory(server)
 add_subdirectory(client)
+# The batched slerp (tests/bench/quat_batch.c): fight-bench's fast path and
+# the reference slerp the tests hold it to; no program uses it. The loops are
+# written to vectorise: -O3 lets GCC do it whatever the build type (the same
+# bits: no contraction, no reassociation).
+if(FIGHT_BUILD_TESTS OR FIGHT_BUILD_BENCH)
+    add_library(fight_quat_batch STATIC tests/bench/quat_batch.c)
+    target_include_directories(fight_quat_batch PUBLIC ${CMAKE_SOURCE_DIR}/tests/bench)
+    target_link_libraries(fight_quat_batch PUBLIC fight_sim)
+    set_source_files_properties(tests/bench/quat_batch.c PROPERTIES COMPILE_OPTIONS "-O3")
+endif()
 if(FIGHT_BUILD_TESTS)
     add_subdirectory(tests)
 endif()

@@ -1,5 +1,5 @@
 /* seal: the envelope, the counters and the replay window (see seal.h). */
-#include "seal.h"
+#include "seal/seal.h"
 
 #include <sodium.h>
 #include <string.h>

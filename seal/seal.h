@@ -57,7 +57,7 @@
 #ifndef FIGHT_SEAL_H
 #define FIGHT_SEAL_H
 
-#include "err.h"
+#include "base/err.h"
 
 #include <sodium.h>
 #include <stddef.h>

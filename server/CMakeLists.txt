@@ -1,17 +1,17 @@
-# server/: fightd. The loop and the store are a library so the tests can drive
-# the store directly; fightd is sv_main.c on top.
+# server/: fightd. Its network and storage threads are a library
+# (fight_server: sv*.c) so the tests can drive them; fightd is sv_main.c on
+# top. The store is behind server/db/ (fight_db), the one place that knows
+# SQLite. Included from the project root ("server/sv.h", "server/db/db.h").
+add_subdirectory(db)
 pkg_check_modules(ENET REQUIRED IMPORTED_TARGET libenet)
-pkg_check_modules(SQLITE REQUIRED IMPORTED_TARGET sqlite3)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
-# ICU: the confusable skeletons of player names (sv_name.c), the server's alone.
-pkg_check_modules(ICU REQUIRED IMPORTED_TARGET icu-uc icu-i18n)
 
 find_package(Threads REQUIRED)
-add_library(fight_server STATIC db.c sv.c sv_admit.c sv_log.c sv_match.c sv_name.c sv_queue.c
-            sv_stats.c sv_store.c)
-target_include_directories(fight_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fight_server PUBLIC fight_common fight_seal PkgConfig::ENET PkgConfig::SQLITE
-                      PkgConfig::SODIUM PkgConfig::ICU Threads::Threads)
+add_library(fight_server STATIC sv.c sv_admit.c sv_log.c sv_match.c sv_queue.c sv_stats.c
+            sv_store.c)
+target_include_directories(fight_server PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(fight_server PUBLIC fight_db fight_net fight_io fight_sim fight_seal
+                      PkgConfig::ENET PkgConfig::SODIUM Threads::Threads)
 target_compile_definitions(fight_server PRIVATE FIGHT_VERSION="${PROJECT_VERSION}")
 
 add_executable(fightd sv_main.c)

@@ -5,10 +5,10 @@
  * Sending may drop the peer (its queue over queue_kb): after a send, code that
  * uses p->peer checks it. */
 #define _GNU_SOURCE
-#include "sv.h"
+#include "server/sv.h"
 
-#include "mem.h"
-#include "text.h"
+#include "base/mem.h"
+#include "base/text.h"
 
 #include <arpa/inet.h>
 #include <errno.h>

@@ -67,17 +67,17 @@
 #ifndef FIGHT_SV_H
 #define FIGHT_SV_H
 
-#include "db.h"
-#include "err.h"
-#include "proto.h"
-#include "rig.h"
-#include "sv_admit.h"
-#include "sv_log.h"
-#include "sv_match.h"
-#include "sv_queue.h"
-#include "sv_store.h"
+#include "server/db/db.h"
+#include "base/err.h"
+#include "net/proto.h"
+#include "sim/rig.h"
+#include "server/sv_admit.h"
+#include "server/sv_log.h"
+#include "server/sv_match.h"
+#include "server/sv_queue.h"
+#include "server/sv_store.h"
 
-#include "seal.h"
+#include "seal/seal.h"
 
 #include <enet/enet.h>
 #include <stdarg.h>

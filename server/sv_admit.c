@@ -1,5 +1,5 @@
 /* sv_admit: limits, buckets and the address table (see sv_admit.h). */
-#include "sv_admit.h"
+#include "server/sv_admit.h"
 
 #include <errno.h>
 #include <stdlib.h>

@@ -13,7 +13,7 @@
 #ifndef FIGHT_SV_ADMIT_H
 #define FIGHT_SV_ADMIT_H
 
-#include "err.h"
+#include "base/err.h"
 
 #include <stddef.h>
 #include <stdint.h>

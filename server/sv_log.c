@@ -1,8 +1,8 @@
 /* sv_log: escaping and metering of fightd's log lines (see sv_log.h). */
 #define _POSIX_C_SOURCE 200809L
-#include "sv_log.h"
+#include "server/sv_log.h"
 
-#include "text.h"
+#include "base/text.h"
 
 #include <string.h>
 #include <time.h>

@@ -23,9 +23,9 @@
 #ifndef FIGHT_SV_LOG_H
 #define FIGHT_SV_LOG_H
 
-#include "err.h"
-#include "sv_admit.h"
-#include "sv_queue.h"
+#include "base/err.h"
+#include "server/sv_admit.h"
+#include "server/sv_queue.h"
 
 #include <pthread.h>
 

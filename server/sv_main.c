@@ -3,12 +3,12 @@
  * `attacks` on a database file. The stop flag is the one global, as signals
  * need. */
 #define _POSIX_C_SOURCE 200809L
-#include "sv.h"
+#include "server/sv.h"
 
-#include "mem.h"
-#include "path.h"
-#include "replay_text.h"
-#include "rig_file.h"
+#include "base/mem.h"
+#include "base/path.h"
+#include "io/replay_text.h"
+#include "io/rig_file.h"
 
 #include <arpa/inet.h>
 #include <errno.h>

@@ -1,13 +1,13 @@
 /* sv_match: the queue, the live matches, their ticks, inputs, snapshots,
  * spectators, forfeits and records (see sv_match.h). */
 #define _POSIX_C_SOURCE 200809L
-#include "sv_match.h"
+#include "server/sv_match.h"
 
-#include "botmatch.h"
-#include "mem.h"
-#include "rig_file.h"
-#include "stock.h"
-#include "sv.h"
+#include "sim/botmatch.h"
+#include "base/mem.h"
+#include "io/rig_file.h"
+#include "io/stock.h"
+#include "server/sv.h"
 
 #include <sodium.h>
 #include <stdarg.h>

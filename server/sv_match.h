@@ -47,13 +47,13 @@
 #ifndef FIGHT_SV_MATCH_H
 #define FIGHT_SV_MATCH_H
 
-#include "err.h"
-#include "match.h"
-#include "proto.h"
-#include "replay.h"
-#include "script.h"
-#include "sv_admit.h"
-#include "sv_store.h"
+#include "base/err.h"
+#include "sim/match.h"
+#include "net/proto.h"
+#include "sim/replay.h"
+#include "sim/script.h"
+#include "server/sv_admit.h"
+#include "server/sv_store.h"
 
 #include <stdint.h>
 

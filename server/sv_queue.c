@@ -1,8 +1,8 @@
 /* sv_queue: the ring, its lock and its wake-ups (see sv_queue.h). */
 #define _GNU_SOURCE
-#include "sv_queue.h"
+#include "server/sv_queue.h"
 
-#include "mem.h"
+#include "base/mem.h"
 
 #include <errno.h>
 #include <string.h>

@@ -17,7 +17,7 @@
 #ifndef FIGHT_SV_QUEUE_H
 #define FIGHT_SV_QUEUE_H
 
-#include "err.h"
+#include "base/err.h"
 
 #include <pthread.h>
 #include <stddef.h>

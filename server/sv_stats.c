@@ -1,7 +1,7 @@
 /* sv_stats: the stats memo (see sv_stats.h). */
-#include "sv_stats.h"
+#include "server/sv_stats.h"
 
-#include "mem.h"
+#include "base/mem.h"
 
 #include <string.h>
 

@@ -12,9 +12,9 @@
 #ifndef FIGHT_SV_STATS_H
 #define FIGHT_SV_STATS_H
 
-#include "attack.h"
-#include "err.h"
-#include "proto.h"
+#include "io/attack.h"
+#include "base/err.h"
+#include "net/proto.h"
 
 #include <stdint.h>
 

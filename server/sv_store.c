@@ -5,11 +5,11 @@
  * an error); st_reply encodes it into the batch, to go out after the commit.
  * Handlers never put results on their own but through st_result. */
 #define _POSIX_C_SOURCE 200809L
-#include "sv_store.h"
+#include "server/sv_store.h"
 
-#include "mem.h"
-#include "rig_file.h"
-#include "text.h"
+#include "base/mem.h"
+#include "io/rig_file.h"
+#include "base/text.h"
 
 #include <sodium.h>
 #include <stdarg.h>

@@ -39,13 +39,13 @@
 #ifndef FIGHT_SV_STORE_H
 #define FIGHT_SV_STORE_H
 
-#include "db.h"
-#include "err.h"
-#include "proto.h"
-#include "rig.h"
-#include "sv_admit.h"
-#include "sv_queue.h"
-#include "sv_stats.h"
+#include "server/db/db.h"
+#include "base/err.h"
+#include "net/proto.h"
+#include "sim/rig.h"
+#include "server/sv_admit.h"
+#include "server/sv_queue.h"
+#include "server/sv_stats.h"
 
 #include <pthread.h>
 #include <stdint.h>

@@ -20,7 +20,7 @@ endfunction()
 
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 
-fight_test(test_quat unit/test_quat.c LIBS PkgConfig::CGLM)
+fight_test(test_quat unit/test_quat.c LIBS fight_quat_batch PkgConfig::CGLM)
 fight_test(test_mat4 unit/test_mat4.c LIBS PkgConfig::CGLM)
 fight_test(test_skel unit/test_skel.c)
 fight_test(test_rig unit/test_rig.c)
@@ -53,15 +53,13 @@ add_dependencies(test_readme_combat fight-anim)
 add_test(NAME sim_golden COMMAND fight-anim golden ${CMAKE_CURRENT_SOURCE_DIR}/data/sim_golden.txt
                                  --data ${FIGHT_DATA_DIR})
 # The same hashes from the simulation alone: fight-anim writes the matches'
-# inputs (the fixture), sim-golden (fight_sim and common/golden.c with the
-# libc-only file.c and mem.c, nothing else) plays them here, and tests/cross/run.sh builds sim-golden for aarch64
+# inputs (the fixture), sim-golden (fight_sim and common/io/golden.c with the
+# libc-only fight_base, nothing else) plays them here, and tests/cross/run.sh builds sim-golden for aarch64
 # (Debian's cross gcc, statically) and runs it under qemu-user: another CPU,
 # another compiler back end, the same bits. The aarch64 build is the same in
 # every build of ours, so only the normal build runs it.
-add_executable(sim-golden cross/sim_golden.c ${PROJECT_SOURCE_DIR}/common/golden.c
-                          ${PROJECT_SOURCE_DIR}/common/file.c ${PROJECT_SOURCE_DIR}/common/mem.c)
-target_link_libraries(sim-golden PRIVATE fight_sim)
-target_include_directories(sim-golden PRIVATE ${PROJECT_SOURCE_DIR}/common)
+add_executable(sim-golden cross/sim_golden.c ${PROJECT_SOURCE_DIR}/common/io/golden.c)
+target_link_libraries(sim-golden PRIVATE fight_sim fight_sys)
 set_target_properties(sim-golden PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set(FIGHT_GOLDEN_FIXTURE ${CMAKE_CURRENT_BINARY_DIR}/tmp/golden.fixture)
 add_test(NAME sim_golden_fixture
@@ -81,7 +79,7 @@ fight_test(test_proto unit/test_proto.c unit/proto_samples.c)
 fight_test(test_seal unit/test_seal.c LIBS fight_seal)
 fight_test(test_db unit/test_db.c LIBS fight_server)
 fight_test(test_sv_log unit/test_sv_log.c LIBS fight_server)
-fight_test(test_sv_name unit/test_sv_name.c LIBS fight_server)
+fight_test(test_db_name unit/test_db_name.c LIBS fight_db)
 fight_test(test_sv_admit unit/test_sv_admit.c LIBS fight_server)
 fight_test(test_sv_queue unit/test_sv_queue.c LIBS fight_server)
 fight_test(test_impair unit/test_impair.c LIBS fight_client)
@@ -141,7 +139,7 @@ endif()
 # into the tests only.
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 fight_test(test_num unit/test_num.c)
-fight_test(test_bvh unit/test_bvh.c LIBS PkgConfig::ASSIMP)
+fight_test(test_bvh unit/test_bvh.c LIBS fight_quat_batch PkgConfig::ASSIMP)
 fight_test(test_retarget unit/test_retarget.c)
 fight_test(test_bvh_cli unit/test_bvh_cli.c)
 add_dependencies(test_bvh_cli fight-anim)
@@ -160,30 +158,31 @@ add_test(NAME sim_float_rules
             -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_check/run.cmake)
 # What the simulation library calls: its own code and libc's exact operations
 # only; no libm transcendental, clock, randomness, allocation or ifunc. The
-# self-test runs the same check on fight_common, which must fail it.
+# self-test runs the same check on fight_io (cJSON, malloc), which must fail it.
 add_test(NAME sim_symbols
     COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
             "-DLIBS=$<TARGET_FILE:fight_sim>$<SEMICOLON>$<TARGET_FILE:fight_base>"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_check/symbols.cmake)
 add_test(NAME sim_symbols_selftest
-    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBS=$<TARGET_FILE:fight_common>
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBS=$<TARGET_FILE:fight_io>
             -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_check/symbols.cmake)
 set_tests_properties(sim_symbols_selftest PROPERTIES WILL_FAIL TRUE)
 
-# The game client's logic without GL (client/fight/'s fight_edcore): the
-# cameras, picking, IK, undo, the editor's swing sampling and chains.
-if(TARGET fight_edcore)
+# The game client's logic without GL (client/editor/'s fight_editor_core,
+# with client/render/'s fight_camera): the cameras, picking, IK, undo, the
+# editor's swing sampling and chains.
+if(TARGET fight_editor_core)
     foreach(t test_cam test_pick test_ik test_undo test_edswing)
-        fight_test(${t} unit/${t}.c LIBS fight_edcore)
+        fight_test(${t} unit/${t}.c LIBS fight_editor_core)
     endforeach()
 endif()
 
-# Fight and replay mode without GL (client/fight/'s fight_fmcore): the key
-# bindings, the rules the HUD reads, the practice and replay sources, and the
-# prediction against a simulated server.
-if(TARGET fight_fmcore)
+# Fight and replay mode without GL (client/fight/'s fight_fight_core and
+# client/replay/): the key bindings, the rules the HUD reads, the practice and
+# replay sources, and the prediction against a simulated server.
+if(TARGET fight_replay)
     foreach(t test_fm_keys test_fm_rules test_fm_local test_fm_predict test_rp_replay)
-        fight_test(${t} unit/${t}.c LIBS fight_fmcore)
+        fight_test(${t} unit/${t}.c LIBS fight_replay)
     endforeach()
 endif()
 
@@ -216,7 +215,7 @@ if(TARGET fight)
     endforeach()
     fight_render_test(test_editor_ui integration/harness.c integration/fake_server.c)
     target_include_directories(test_editor_ui PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
-    target_link_libraries(test_editor_ui PRIVATE Threads::Threads)
+    target_link_libraries(test_editor_ui PRIVATE fight_quat_batch Threads::Threads)
     add_dependencies(test_editor_ui fightd)
     fight_render_test(test_fight_net integration/harness.c render/hud_check.c)
     target_include_directories(test_fight_net PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)

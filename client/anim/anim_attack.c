@@ -1,10 +1,10 @@
 /* anim_attack: `fight-anim attack`, an attack file's validation and stats. */
-#include "anim.h"
+#include "anim/anim.h"
 
-#include "attack.h"
-#include "file.h"
-#include "json.h"
-#include "mem.h"
+#include "io/attack.h"
+#include "base/file.h"
+#include "io/json.h"
+#include "base/mem.h"
 
 #include <string.h>
 

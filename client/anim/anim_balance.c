@@ -11,12 +11,12 @@
  * and the rules promise that no quick attack deals more than half the best
  * damage of any (tests/unit/test_balance_cli.c holds that on this output).
  */
-#include "anim.h"
+#include "anim/anim.h"
 
-#include "attack.h"
-#include "hash.h"
-#include "rules.h"
-#include "swing.h"
+#include "io/attack.h"
+#include "sim/hash.h"
+#include "sim/rules.h"
+#include "sim/swing.h"
 
 #include <math.h>
 #include <stdint.h>

@@ -1,13 +1,13 @@
 /* anim_bvh: the motion capture commands of fight-anim: `bvh` (a take's world
  * positions or its summary) and `import-bvh` (a mocap arm's move as an attack). */
-#include "anim.h"
+#include "anim/anim.h"
 
-#include "attack.h"
-#include "bvh.h"
-#include "json.h"
-#include "mem.h"
-#include "retarget.h"
-#include "text.h"
+#include "io/attack.h"
+#include "mocap/bvh.h"
+#include "io/json.h"
+#include "base/mem.h"
+#include "mocap/retarget.h"
+#include "base/text.h"
 
 #include <math.h>
 #include <stdlib.h>

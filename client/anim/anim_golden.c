@@ -1,5 +1,5 @@
 /* anim_golden: `fight-anim golden`, the golden hashes that pin the
- * simulation's bits (the file and its checks: common/golden.h).
+ * simulation's bits (the file and its checks: common/io/golden.h).
  *
  * `golden FILE` plays every match again and compares; the sim_golden ctest
  * runs it in the gcc build and in the clang sanitizer build, so the same bits
@@ -9,13 +9,13 @@
  * the matches' inputs for sim-golden, which checks the same file in a build
  * of the simulation alone for another CPU (tests/cross/).
  */
-#include "anim.h"
+#include "anim/anim.h"
 
-#include "attack.h"
-#include "file.h"
-#include "golden.h"
-#include "hash.h"
-#include "mem.h"
+#include "io/attack.h"
+#include "base/file.h"
+#include "io/golden.h"
+#include "sim/hash.h"
+#include "base/mem.h"
 
 #include <stdlib.h>
 #include <string.h>

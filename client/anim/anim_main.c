@@ -1,6 +1,6 @@
 /* fight-anim: the command-line animation tool. Dispatches to the commands
  * declared in anim.h; every command has its own --help. */
-#include "anim.h"
+#include "anim/anim.h"
 
 #include <errno.h>
 #include <math.h>

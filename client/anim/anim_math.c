@@ -2,9 +2,9 @@
  * arguments, or with none reads one set per line from standard input (blank
  * lines and lines starting with '#' are skipped, and a '#' after the numbers
  * starts a comment) and prints one result per line. */
-#include "anim.h"
+#include "anim/anim.h"
 
-#include "quat_conv.h"
+#include "io/quat_conv.h"
 
 #include <ctype.h>
 #include <math.h>

@@ -1,5 +1,5 @@
 /* anim_sim: helpers the simulation's commands share (balance, golden). */
-#include "anim.h"
+#include "anim/anim.h"
 
 #include <errno.h>
 #include <stdlib.h>

@@ -13,9 +13,9 @@
 #ifndef FIGHT_BOT_H
 #define FIGHT_BOT_H
 
-#include "cl_net.h"
-#include "rig.h"
-#include "script.h"
+#include "net/cl_net.h"
+#include "sim/rig.h"
+#include "sim/script.h"
 
 #include <stdint.h>
 

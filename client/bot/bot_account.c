@@ -1,11 +1,11 @@
 /* bot_account: fight-bot's account, attack and loadout commands (see bot.h).
  * Each one checks all of its arguments (and save its files) before the first
  * request, logs in, makes its requests and reports each result. */
-#include "bot.h"
+#include "bot/bot.h"
 
-#include "attack.h"
-#include "mem.h"
-#include "text.h"
+#include "io/attack.h"
+#include "base/mem.h"
+#include "base/text.h"
 
 #include <stdio.h>
 #include <string.h>

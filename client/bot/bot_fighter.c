@@ -2,11 +2,11 @@
  * client library's match session, and the check of a stored match's replay
  * (see bot.h). */
 #define _POSIX_C_SOURCE 200809L
-#include "bot.h"
+#include "bot/bot.h"
 
-#include "botmatch.h"
-#include "script_file.h"
-#include "stock.h"
+#include "sim/botmatch.h"
+#include "io/script_file.h"
+#include "io/stock.h"
 
 #include <errno.h>
 #include <poll.h>

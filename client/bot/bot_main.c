@@ -1,7 +1,7 @@
 /* fight-bot: global options, the command table and the connection every
  * command shares (see bot.h). */
 #define _POSIX_C_SOURCE 200809L
-#include "bot.h"
+#include "bot/bot.h"
 
 #include <errno.h>
 #include <stdio.h>

@@ -3,12 +3,12 @@
  * swarm (many, the load test). Each checks all of its arguments first (see
  * bot.h). */
 #define _POSIX_C_SOURCE 200809L
-#include "bot.h"
+#include "bot/bot.h"
 
-#include "mem.h"
-#include "replay_text.h"
-#include "stock.h"
-#include "text.h"
+#include "base/mem.h"
+#include "io/replay_text.h"
+#include "io/stock.h"
+#include "base/text.h"
 
 #include <cjson/cJSON.h>
 #include <errno.h>

@@ -2,12 +2,12 @@
  * (fetch a replay into a file), verify (re-simulate a file offline), matches
  * (the lists) and watch (spectate). */
 #define _POSIX_C_SOURCE 200809L
-#include "bot.h"
+#include "bot/bot.h"
 
-#include "file.h"
-#include "mem.h"
-#include "replay_text.h"
-#include "text.h"
+#include "base/file.h"
+#include "base/mem.h"
+#include "io/replay_text.h"
+#include "base/text.h"
 
 #include <errno.h>
 #include <stdio.h>

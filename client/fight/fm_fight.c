@@ -1,11 +1,11 @@
 /* fm_fight: the fight room's frame, cameras, scene, log and menus (see
  * fm_fight.h). */
 #define _POSIX_C_SOURCE 200809L
-#include "fm_fight.h"
+#include "fight/fm_fight.h"
 
-#include "cl_file.h"
-#include "mem.h"
-#include "ui.h"
+#include "base/file.h"
+#include "base/mem.h"
+#include "ui/ui.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -140,7 +140,7 @@ int fm_save_replay(Fm *fm, const char *path, Err *e)
     size_t len = 0;
     int rc = fm_local_replay_blob(fm->local, blob, REPLAY_MAX_BYTES, &len, e);
     if (!rc)
-        rc = cl_write_atomic(path, blob, len, e);
+        rc = file_write_atomic(path, blob, len, e);
     mem_free(blob);
     if (!rc)
         fm_say(fm, 0, "saved the replay to %s (%zu bytes): fight replay %s", path, len, path);

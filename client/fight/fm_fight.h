@@ -26,14 +26,14 @@
 #ifndef FIGHT_FM_FIGHT_H
 #define FIGHT_FM_FIGHT_H
 
-#include "cam.h"
-#include "cl_win.h"
-#include "fm_keys.h"
-#include "fm_local.h"
-#include "fm_net.h"
-#include "fm_rules.h"
-#include "r_scene.h"
-#include "rp_replay.h"
+#include "render/cam.h"
+#include "render/win.h"
+#include "fight/fm_keys.h"
+#include "fight/fm_local.h"
+#include "fight/fm_net.h"
+#include "fight/fm_rules.h"
+#include "render/r_scene.h"
+#include "replay/rp_replay.h"
 
 #define FM_LOG_MAX 10
 #define FM_LOG_TEXT 112

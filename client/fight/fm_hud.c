@@ -2,9 +2,9 @@
  * reads the state the room shows this frame (fm->show) and acts through the
  * fm_* and rp_* calls, so the buttons, the keys and the tests act alike.
  * Widget labels are what the UI tests click (ui_rect). */
-#include "fm_fight.h"
+#include "fight/fm_fight.h"
 
-#include "ui.h"
+#include "ui/ui.h"
 
 #include <stdio.h>
 #include <string.h>

@@ -1,11 +1,11 @@
 /* fm_keys: key names, the defaults, keys.conf and the input byte (see
  * fm_keys.h). */
 #define _POSIX_C_SOURCE 200809L
-#include "fm_keys.h"
+#include "fight/fm_keys.h"
 
-#include "file.h"
-#include "input.h"
-#include "mem.h"
+#include "base/file.h"
+#include "sim/input.h"
+#include "base/mem.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>

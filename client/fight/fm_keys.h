@@ -23,8 +23,8 @@
 #ifndef FIGHT_FM_KEYS_H
 #define FIGHT_FM_KEYS_H
 
-#include "err.h"
-#include "path.h"
+#include "base/err.h"
+#include "base/path.h"
 
 #include <stddef.h>
 #include <stdint.h>

@@ -1,9 +1,9 @@
 /* fm_local: the practice match, stepped here (see fm_local.h). */
-#include "fm_local.h"
+#include "fight/fm_local.h"
 
-#include "botmatch.h"
-#include "input.h"
-#include "mem.h"
+#include "sim/botmatch.h"
+#include "sim/input.h"
+#include "base/mem.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -20,9 +20,9 @@
 #ifndef FIGHT_FM_LOCAL_H
 #define FIGHT_FM_LOCAL_H
 
-#include "fm_source.h"
-#include "replay.h"
-#include "script.h"
+#include "fight/fm_source.h"
+#include "sim/replay.h"
+#include "sim/script.h"
 
 #define FM_LOCAL_MAX_CATCHUP 8 /* ticks one advance may step after a stall */
 

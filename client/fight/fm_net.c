@@ -1,9 +1,9 @@
 /* fm_net: a match on a fightd, fought or watched (see fm_net.h). */
-#include "fm_net.h"
+#include "fight/fm_net.h"
 
-#include "input.h"
-#include "mem.h"
-#include "stock.h"
+#include "sim/input.h"
+#include "base/mem.h"
+#include "io/stock.h"
 
 #include <math.h>
 #include <stdarg.h>

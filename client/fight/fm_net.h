@@ -44,8 +44,8 @@
 #ifndef FIGHT_FM_NET_H
 #define FIGHT_FM_NET_H
 
-#include "cl_net.h"
-#include "fm_predict.h"
+#include "net/cl_net.h"
+#include "fight/fm_predict.h"
 
 #define FM_NET_INTERP_S 0.07 /* the opponent drawn this far behind the newest snapshot */
 #define FM_NET_LEAD_MAX 12   /* ticks of extra input lead, at most */

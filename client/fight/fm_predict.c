@@ -1,6 +1,6 @@
 /* fm_predict: prediction, reconciliation and the smoothing of corrections
  * (see fm_predict.h). */
-#include "fm_predict.h"
+#include "fight/fm_predict.h"
 
 #include <math.h>
 #include <string.h>

@@ -35,7 +35,7 @@
 #ifndef FIGHT_FM_PREDICT_H
 #define FIGHT_FM_PREDICT_H
 
-#include "fm_source.h"
+#include "fight/fm_source.h"
 
 #define FM_PREDICT_WINDOW 128     /* ticks of own input kept (about 2 s) */
 #define FM_PREDICT_SMOOTH_S 0.08f /* the correction's time constant, seconds */

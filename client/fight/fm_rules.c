@@ -1,6 +1,6 @@
 /* fm_rules: the chain indicator and the frame data, read from a state by the
  * rules (see fm_rules.h; match.c's match_decide is what they mirror). */
-#include "fm_rules.h"
+#include "fight/fm_rules.h"
 
 #include <string.h>
 

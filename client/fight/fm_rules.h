@@ -9,7 +9,7 @@
 #ifndef FIGHT_FM_RULES_H
 #define FIGHT_FM_RULES_H
 
-#include "match.h"
+#include "sim/match.h"
 
 typedef enum FmChainKind {
     FM_CHAIN_EMPTY = 0, /* the loadout has no attack in this slot */

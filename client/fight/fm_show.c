@@ -1,8 +1,8 @@
 /* fm_show: the parts of fm_source.h every source shares: the timeline of
  * ticks, a fighter drawn between two of them, and the event queue. */
-#include "fm_source.h"
+#include "fight/fm_source.h"
 
-#include "swing.h"
+#include "sim/swing.h"
 
 #include <string.h>
 

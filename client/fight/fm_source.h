@@ -28,8 +28,8 @@
 #ifndef FIGHT_FM_SOURCE_H
 #define FIGHT_FM_SOURCE_H
 
-#include "err.h"
-#include "match.h"
+#include "base/err.h"
+#include "sim/match.h"
 
 #include <stdint.h>
 

@@ -1,9 +1,9 @@
 /* cl_check: replies checked against their requests, match_starts against
  * their queue or watch (see cl_check.h). */
-#include "cl_check.h"
+#include "net/cl_check.h"
 
-#include "attack.h"
-#include "text.h"
+#include "io/attack.h"
+#include "base/text.h"
 
 #include <stdio.h>
 #include <string.h>

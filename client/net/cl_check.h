@@ -32,9 +32,9 @@
 #ifndef FIGHT_CL_CHECK_H
 #define FIGHT_CL_CHECK_H
 
-#include "err.h"
-#include "proto.h"
-#include "rig.h"
+#include "base/err.h"
+#include "net/proto.h"
+#include "sim/rig.h"
 
 #include <stdint.h>
 

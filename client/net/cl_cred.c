@@ -1,8 +1,8 @@
 /* cl_cred: key files (see cl_cred.h). */
 #define _POSIX_C_SOURCE 200809L
-#include "cl_cred.h"
+#include "net/cl_cred.h"
 
-#include "path.h"
+#include "base/path.h"
 
 #include <errno.h>
 #include <fcntl.h>

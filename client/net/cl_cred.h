@@ -25,8 +25,8 @@
 #ifndef FIGHT_CL_CRED_H
 #define FIGHT_CL_CRED_H
 
-#include "err.h"
-#include "proto.h"
+#include "base/err.h"
+#include "net/proto.h"
 
 #include <stddef.h>
 #include <stdint.h>

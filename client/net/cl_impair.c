@@ -1,7 +1,7 @@
 /* cl_impair: the test-only delay line and its dice (see cl_impair.h). */
-#include "cl_impair.h"
+#include "net/cl_impair.h"
 
-#include "proto.h"
+#include "net/proto.h"
 
 #include <string.h>
 

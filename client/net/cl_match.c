@@ -1,11 +1,11 @@
 /* cl_match: the match session of a connection (see cl_match.h): what
  * cl_poll files into it, the clock, and the inputs. */
 #define _POSIX_C_SOURCE 200809L
-#include "cl_match.h"
+#include "net/cl_match.h"
 
-#include "cl_net.h"
-#include "replay_text.h"
-#include "rig_file.h"
+#include "net/cl_net.h"
+#include "io/replay_text.h"
+#include "io/rig_file.h"
 
 #include <math.h>
 #include <stdarg.h>

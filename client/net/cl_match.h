@@ -51,9 +51,9 @@
 #ifndef FIGHT_CL_MATCH_H
 #define FIGHT_CL_MATCH_H
 
-#include "err.h"
-#include "match.h"
-#include "proto.h"
+#include "base/err.h"
+#include "sim/match.h"
+#include "net/proto.h"
 
 #include <stdint.h>
 

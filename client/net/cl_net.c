@@ -2,9 +2,9 @@
  * handles, the pacing outbox, the inbox) and the blocking calls built on it
  * (see cl_net.h). */
 #define _POSIX_C_SOURCE 200809L
-#include "cl_net.h"
+#include "net/cl_net.h"
 
-#include "text.h"
+#include "base/text.h"
 
 #include <sodium.h>
 #include <stdio.h>

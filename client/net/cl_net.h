@@ -87,13 +87,13 @@
 #ifndef FIGHT_CL_NET_H
 #define FIGHT_CL_NET_H
 
-#include "cl_check.h"
-#include "cl_cred.h"
-#include "cl_impair.h"
-#include "cl_match.h"
-#include "err.h"
-#include "proto.h"
-#include "seal.h"
+#include "net/cl_check.h"
+#include "net/cl_cred.h"
+#include "net/cl_impair.h"
+#include "net/cl_match.h"
+#include "base/err.h"
+#include "net/proto.h"
+#include "seal/seal.h"
 
 #include <enet/enet.h>
 #include <stdint.h>

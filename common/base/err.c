@@ -1,5 +1,5 @@
 /* err: formatting of error messages (see err.h). */
-#include "err.h"
+#include "base/err.h"
 
 #include <stdarg.h>
 #include <stdio.h>

@@ -1,5 +1,5 @@
 /* text: name validation and escaping (see text.h). */
-#include "text.h"
+#include "base/text.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -95,7 +95,7 @@ int text_check_name(const char *name, size_t max_bytes, const char *what, Err *e
 
 /* Unicode's Default_Ignorable_Code_Point (DerivedCoreProperties.txt, Unicode
  * 15): what a renderer shows as nothing. A table here and not ICU's property,
- * because common/ is libc only; test_sv_name checks it against ICU's for every
+ * because common/ is libc only; test_db_name checks it against ICU's for every
  * code point, so the two cannot drift apart unseen. */
 static const unsigned text_ignorable[][2] = {
     {0x00AD, 0x00AD},   {0x034F, 0x034F},   {0x061C, 0x061C},   {0x115F, 0x1160},

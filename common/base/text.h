@@ -20,7 +20,7 @@
 #ifndef FIGHT_TEXT_H
 #define FIGHT_TEXT_H
 
-#include "err.h"
+#include "base/err.h"
 
 #include <stddef.h>
 

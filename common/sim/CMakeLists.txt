@@ -23,7 +23,7 @@ add_library(fight_sim STATIC
     script.c
     skel.c
     swing.c)
-target_include_directories(fight_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(fight_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # libm for its exact operations only (fmodf, sqrtf): tests/sim_check/symbols.cmake
 # holds the list.
 target_link_libraries(fight_sim PUBLIC fight_base m)

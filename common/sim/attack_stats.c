@@ -8,12 +8,12 @@
  * and peak tip speed come from the same swing's samples (swing_sample), the
  * sub-steps the match sweeps.
  */
-#include "attack_stats.h"
+#include "sim/attack_stats.h"
 
-#include "input.h"
-#include "match.h"
-#include "rules.h"
-#include "swing.h"
+#include "sim/input.h"
+#include "sim/match.h"
+#include "sim/rules.h"
+#include "sim/swing.h"
 
 #include <string.h>
 

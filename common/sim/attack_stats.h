@@ -8,9 +8,9 @@
 #ifndef FIGHT_ATTACK_STATS_H
 #define FIGHT_ATTACK_STATS_H
 
-#include "pose.h"
-#include "rig.h"
-#include "sim_fp.h"
+#include "sim/pose.h"
+#include "sim/rig.h"
+#include "sim/sim_fp.h"
 
 #define ATTACK_NAME_MAX 32 /* bytes of UTF-8, not counting the zero */
 

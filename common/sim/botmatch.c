@@ -1,7 +1,7 @@
 /* botmatch: two scripts fight a match offline (see botmatch.h). */
-#include "botmatch.h"
+#include "sim/botmatch.h"
 
-#include "hash.h"
+#include "sim/hash.h"
 
 uint64_t botmatch_seed(uint64_t match_seed, int fighter)
 {

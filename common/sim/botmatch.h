@@ -9,10 +9,10 @@
 #ifndef FIGHT_BOTMATCH_H
 #define FIGHT_BOTMATCH_H
 
-#include "match.h"
-#include "replay.h"
-#include "script.h"
-#include "sim_fp.h"
+#include "sim/match.h"
+#include "sim/replay.h"
+#include "sim/script.h"
+#include "sim/sim_fp.h"
 
 #include <stdint.h>
 

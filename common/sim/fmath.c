@@ -1,6 +1,6 @@
 /* fmath: polynomial sin, cos and atan2 (see fmath.h). Coefficients are
  * Lawson-weighted least-squares fits (near-minimax) on the reduced ranges. */
-#include "fmath.h"
+#include "sim/fmath.h"
 
 #include <math.h>
 

@@ -11,7 +11,7 @@
 #ifndef FIGHT_FMATH_H
 #define FIGHT_FMATH_H
 
-#include "sim_fp.h"
+#include "sim/sim_fp.h"
 
 #include <math.h>
 #include <stdint.h>

@@ -1,5 +1,5 @@
 /* hash: FNV-1a 64 over bytes and over 32-bit words (see hash.h). */
-#include "hash.h"
+#include "sim/hash.h"
 
 #include <string.h>
 

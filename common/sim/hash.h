@@ -15,7 +15,7 @@
 #ifndef FIGHT_HASH_H
 #define FIGHT_HASH_H
 
-#include "sim_fp.h"
+#include "sim/sim_fp.h"
 
 #include <stddef.h>
 #include <stdint.h>

@@ -1,6 +1,6 @@
 /* hit: closest points of segments and triangles, and the blade's sweep (see
  * hit.h). */
-#include "hit.h"
+#include "sim/hit.h"
 
 static float hit_clamp01(float v)
 {

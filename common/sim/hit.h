@@ -11,8 +11,8 @@
 #ifndef FIGHT_HIT_H
 #define FIGHT_HIT_H
 
-#include "sim_fp.h"
-#include "vec3.h"
+#include "sim/sim_fp.h"
+#include "sim/vec3.h"
 
 typedef struct Capsule {
     Vec3 a, b;

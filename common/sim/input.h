@@ -15,7 +15,7 @@
 #ifndef FIGHT_INPUT_H
 #define FIGHT_INPUT_H
 
-#include "sim_fp.h"
+#include "sim/sim_fp.h"
 
 enum {
     INPUT_SLOT1 = 1 << 0,

@@ -1,9 +1,9 @@
 /* mat4: matrix arithmetic (see mat4.h for the layout). The rotations and the
  * projection take their sines and cosines from fmath, not libm. */
-#include "mat4.h"
+#include "sim/mat4.h"
 
-#include "err.h"
-#include "fmath.h"
+#include "base/err.h"
+#include "sim/fmath.h"
 
 #include <math.h>
 #include <string.h>

@@ -5,10 +5,10 @@
 #ifndef FIGHT_MAT4_H
 #define FIGHT_MAT4_H
 
-#include "quat.h"
-#include "sim_fp.h"
-#include "types.h"
-#include "vec3.h"
+#include "sim/quat.h"
+#include "sim/sim_fp.h"
+#include "base/types.h"
+#include "sim/vec3.h"
 
 Mat4 mat4_identity(void);
 Mat4 mat4_mul(const Mat4 *a, const Mat4 *b);

@@ -8,11 +8,11 @@
  * the same poses before either result is applied, so neither fighter is
  * favoured by its index.
  */
-#include "match.h"
+#include "sim/match.h"
 
-#include "hash.h"
-#include "hit.h"
-#include "input.h"
+#include "sim/hash.h"
+#include "sim/hit.h"
+#include "sim/input.h"
 
 #include <math.h>
 #include <string.h>

@@ -56,13 +56,13 @@
 #ifndef FIGHT_MATCH_H
 #define FIGHT_MATCH_H
 
-#include "attack_stats.h"
-#include "err.h"
-#include "pose.h"
-#include "rig.h"
-#include "rules.h"
-#include "sim_fp.h"
-#include "swing.h"
+#include "sim/attack_stats.h"
+#include "base/err.h"
+#include "sim/pose.h"
+#include "sim/rig.h"
+#include "sim/rules.h"
+#include "sim/sim_fp.h"
+#include "sim/swing.h"
 
 #include <stddef.h>
 #include <stdint.h>

@@ -1,7 +1,7 @@
 /* pose: joint limits, conversions and blending of arm poses (see pose.h). */
-#include "pose.h"
+#include "sim/pose.h"
 
-#include "rig.h"
+#include "sim/rig.h"
 
 #include <math.h>
 #include <string.h>

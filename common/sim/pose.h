@@ -9,9 +9,9 @@
 #ifndef FIGHT_POSE_H
 #define FIGHT_POSE_H
 
-#include "err.h"
-#include "quat.h"
-#include "sim_fp.h"
+#include "base/err.h"
+#include "sim/quat.h"
+#include "sim/sim_fp.h"
 
 /* The posable bones, in chain order. One index everywhere: a bone is this
  * number in a pose's angles, in the rig's skeleton nodes (so in skinning

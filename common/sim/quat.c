@@ -1,7 +1,7 @@
 /* quat: rotations, Euler angles to rotations, and interpolation (see quat.h). */
-#include "quat.h"
+#include "sim/quat.h"
 
-#include "fmath.h"
+#include "sim/fmath.h"
 
 #include <math.h>
 

@@ -31,9 +31,9 @@
 #ifndef FIGHT_QUAT_H
 #define FIGHT_QUAT_H
 
-#include "sim_fp.h"
-#include "types.h"
-#include "vec3.h"
+#include "sim/sim_fp.h"
+#include "base/types.h"
+#include "sim/vec3.h"
 
 /* Above this dot product slerp falls back to nlerp (angle between the two
  * rotations below about 1.6 degrees). */

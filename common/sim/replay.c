@@ -6,11 +6,11 @@
  * straight list of fields with its checks in line, and every failure names
  * the byte offset where the field starts.
  */
-#include "replay.h"
+#include "sim/replay.h"
 
-#include "hash.h"
-#include "input.h"
-#include "text.h"
+#include "sim/hash.h"
+#include "sim/input.h"
+#include "base/text.h"
 
 #include <math.h>
 #include <string.h>

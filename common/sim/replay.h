@@ -23,10 +23,10 @@
 #ifndef FIGHT_REPLAY_H
 #define FIGHT_REPLAY_H
 
-#include "err.h"
-#include "match.h"
-#include "rig.h"
-#include "sim_fp.h"
+#include "base/err.h"
+#include "sim/match.h"
+#include "sim/rig.h"
+#include "sim/sim_fp.h"
 
 #include <stddef.h>
 #include <stdint.h>

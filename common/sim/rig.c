@@ -1,7 +1,7 @@
 /* rig: the arm's forward kinematics and hurt capsules (see rig.h). */
-#include "rig.h"
+#include "sim/rig.h"
 
-#include "hash.h"
+#include "sim/hash.h"
 
 #include <string.h>
 

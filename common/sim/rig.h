@@ -17,12 +17,12 @@
 #ifndef FIGHT_RIG_H
 #define FIGHT_RIG_H
 
-#include "err.h"
-#include "hit.h"
-#include "mat4.h"
-#include "pose.h"
-#include "sim_fp.h"
-#include "skel.h"
+#include "base/err.h"
+#include "sim/hit.h"
+#include "sim/mat4.h"
+#include "sim/pose.h"
+#include "sim/sim_fp.h"
+#include "sim/skel.h"
 
 #include <stdint.h>
 

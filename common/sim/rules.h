@@ -13,7 +13,7 @@
 #ifndef FIGHT_RULES_H
 #define FIGHT_RULES_H
 
-#include "sim_fp.h"
+#include "sim/sim_fp.h"
 
 /* Version of the simulation rules, recorded in every replay. 1: stats only
  * (linear swings); 2: the fight (accelerating joints, energy damage, swept

@@ -9,11 +9,11 @@
  * choices) until one gives the tick's input; a frame keeps where the main
  * script is while a reaction runs.
  */
-#include "script.h"
+#include "sim/script.h"
 
-#include "hash.h"
-#include "input.h"
-#include "text.h"
+#include "sim/hash.h"
+#include "sim/input.h"
+#include "base/text.h"
 
 #include <stdarg.h>
 #include <stdio.h>

@@ -47,9 +47,9 @@
 #ifndef FIGHT_SCRIPT_H
 #define FIGHT_SCRIPT_H
 
-#include "err.h"
-#include "match.h"
-#include "sim_fp.h"
+#include "base/err.h"
+#include "sim/match.h"
+#include "sim/sim_fp.h"
 
 #include <stddef.h>
 #include <stdint.h>

@@ -1,5 +1,5 @@
 /* skel: bone hierarchy and forward kinematics (see skel.h). */
-#include "skel.h"
+#include "sim/skel.h"
 
 #include <string.h>
 

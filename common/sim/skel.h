@@ -11,10 +11,10 @@
 #ifndef FIGHT_SKEL_H
 #define FIGHT_SKEL_H
 
-#include "err.h"
-#include "mat4.h"
-#include "quat.h"
-#include "sim_fp.h"
+#include "base/err.h"
+#include "sim/mat4.h"
+#include "sim/quat.h"
+#include "sim/sim_fp.h"
 
 #define SKEL_MAX_BONES 64
 #define SKEL_NAME_MAX 32 /* bytes, including the terminating zero */

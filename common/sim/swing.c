@@ -1,8 +1,8 @@
 /* swing: motion profiles, poses along them, and where the blade goes (see
  * swing.h). */
-#include "swing.h"
+#include "sim/swing.h"
 
-#include "rules.h"
+#include "sim/rules.h"
 
 #include <math.h>
 

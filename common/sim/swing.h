@@ -25,9 +25,9 @@
 #ifndef FIGHT_SWING_H
 #define FIGHT_SWING_H
 
-#include "rig.h"
-#include "rules.h"
-#include "sim_fp.h"
+#include "sim/rig.h"
+#include "sim/rules.h"
+#include "sim/sim_fp.h"
 
 #include <stdint.h>
 

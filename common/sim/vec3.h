@@ -6,8 +6,8 @@
 #ifndef FIGHT_VEC3_H
 #define FIGHT_VEC3_H
 
-#include "sim_fp.h"
-#include "types.h"
+#include "sim/sim_fp.h"
+#include "base/types.h"
 
 #include <math.h>
 

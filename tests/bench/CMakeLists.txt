@@ -6,7 +6,7 @@ add_executable(fight-bench bench_main.c bench.c bench_slerp.c bench_skin.c bench
                ${CMAKE_SOURCE_DIR}/tests/integration/harness.c
                ${CMAKE_SOURCE_DIR}/tests/integration/flood.c
                ${CMAKE_SOURCE_DIR}/tests/integration/match_util.c)
-target_link_libraries(fight-bench PRIVATE fight_common fight_client PkgConfig::BENCH_CGLM
+target_link_libraries(fight-bench PRIVATE fight_common fight_client fight_quat_batch PkgConfig::BENCH_CGLM
                       PkgConfig::BENCH_ASSIMP m)
 # The server and flood groups start the real fightd with the integration tests'
 # harness; flood attacks it with their hostile hosts (flood.c).
@@ -17,7 +17,7 @@ target_compile_definitions(fight-bench PRIVATE FIGHT_BIN_DIR="${CMAKE_RUNTIME_OU
                            FIGHT_TEST_TMP="${BENCH_TMP}" FIGHT_CMU_BVH_DIR="${FIGHT_CMU_BVH_DIR}"
                            FIGHT_DATA_DIR="${FIGHT_DATA_DIR}")
 add_dependencies(fight-bench fightd fightd-bench)
-# The render group launches the game client (client/fight/cl_bench.c).
+# The render group launches the game client (client/app/cl_bench.c).
 if(TARGET fight)
     add_dependencies(fight-bench fight)
 endif()

@@ -5,8 +5,8 @@
  * only reads the bytes (what no reader can beat). */
 #include "bench.h"
 
-#include "bvh.h"
-#include "mem.h"
+#include "mocap/bvh.h"
+#include "base/mem.h"
 
 #include <assimp/cimport.h>
 #include <assimp/config.h>

@@ -6,11 +6,11 @@
  * the state's bytes. */
 #include "bench.h"
 
-#include "attack.h"
-#include "botmatch.h"
-#include "mem.h"
-#include "replay.h"
-#include "script_file.h"
+#include "io/attack.h"
+#include "sim/botmatch.h"
+#include "base/mem.h"
+#include "sim/replay.h"
+#include "io/script_file.h"
 
 #include <stdio.h>
 #include <stdlib.h>

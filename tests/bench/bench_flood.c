@@ -14,7 +14,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "bench.h"
 
-#include "cl_net.h"
+#include "net/cl_net.h"
 #include "flood.h"
 #include "harness.h"
 

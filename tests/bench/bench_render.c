@@ -1,5 +1,5 @@
 /* bench_render: the game client's rendering, measured through the real fight
- * program: `fight bench` (client/fight/cl_bench.c) prints samples and this
+ * program: `fight bench` (client/app/cl_bench.c) prints samples and this
  * group takes their medians.
  *
  *   render_first_frame_ms   from launching `fight` (fork + exec) to its first
@@ -25,7 +25,7 @@
  *                           it predicted (after the input delay)
  *   render_gpu_lbs_100k_ms  one GPU skinning pass of 100,000 vertices through
  *   render_gpu_dqs_100k_ms  transform feedback, beside
- *   render_cpu_lbs_100k_ms  common/skin.h's best CPU path on the same skin and
+ *   render_cpu_lbs_100k_ms  common/skin/skin.h's best CPU path on the same skin and
  *   render_cpu_dqs_100k_ms  palette (positions and normals)
  *
  * It needs a display: run it under xvfb-run when there is none (it says so

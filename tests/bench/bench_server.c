@@ -9,12 +9,12 @@
 #define _POSIX_C_SOURCE 200809L
 #include "bench.h"
 
-#include "botmatch.h"
-#include "cl_net.h"
+#include "sim/botmatch.h"
+#include "net/cl_net.h"
 #include "harness.h"
 #include "match_util.h"
-#include "rig_file.h"
-#include "stock.h"
+#include "io/rig_file.h"
+#include "io/stock.h"
 
 #include <dirent.h>
 #include <sodium.h>

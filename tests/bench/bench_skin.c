@@ -6,10 +6,10 @@
  * run. */
 #include "bench.h"
 
-#include "err.h"
-#include "mat4.h"
-#include "skin.h"
-#include "vec3.h"
+#include "base/err.h"
+#include "sim/mat4.h"
+#include "skin/skin.h"
+#include "sim/vec3.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -4,13 +4,13 @@
  *
  * FIXTURE comes from `fight-anim golden --fixture` (the rig and the stock
  * attacks as the JSON reader left them, the bots' scripts); this program
- * links fight_sim and common/golden.c (with file.c and mem.c), nothing else, so it builds for a CPU
+ * links fight_sim and common/io/golden.c (with file.c and mem.c), nothing else, so it builds for a CPU
  * the rest of the project has no libraries for. It compiles the bots, sets
  * every match up and plays it here, and compares each match's length and last
  * hash with GOLDEN_FILE's, as fight-anim golden does. Exit status 0 when every
  * match agrees, 1 otherwise, 2 for bad usage.
  */
-#include "golden.h"
+#include "io/golden.h"
 
 #include <stdio.h>
 

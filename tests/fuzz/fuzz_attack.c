@@ -2,9 +2,9 @@
  *
  * Any input must be rejected cleanly or accepted; an accepted attack must
  * validate, serialise, and read back to the same attack, bit for bit. */
-#include "attack.h"
-#include "mem.h"
-#include "rig.h"
+#include "io/attack.h"
+#include "base/mem.h"
+#include "sim/rig.h"
 
 #include <stdint.h>
 #include <stdlib.h>

@@ -5,9 +5,9 @@
  * channel columns that tile the frame, finite values, and poses that can be
  * sampled anywhere. The same bytes also go to num_parse_float, whose every
  * accepted number must be strtof's, bit for bit. */
-#include "bvh.h"
-#include "mem.h"
-#include "num.h"
+#include "mocap/bvh.h"
+#include "base/mem.h"
+#include "base/num.h"
 
 #include <stdint.h>
 #include <stdlib.h>

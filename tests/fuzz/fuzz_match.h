@@ -3,8 +3,8 @@
 #ifndef FIGHT_FUZZ_MATCH_H
 #define FIGHT_FUZZ_MATCH_H
 
-#include "attack.h"
-#include "match.h"
+#include "io/attack.h"
+#include "sim/match.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -2,7 +2,7 @@
  * cleanly or fail with a message; whatever decodes must re-encode to exactly
  * the input (the decoder accepts canonical encodings only) and decode again to
  * the same message. */
-#include "proto.h"
+#include "net/proto.h"
 
 #include <stdint.h>
 #include <stdlib.h>

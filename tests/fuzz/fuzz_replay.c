@@ -2,8 +2,8 @@
  * decode or fail with a message naming where; whatever decodes must encode
  * back to exactly the input (one spelling per replay) and verify without
  * crashing (agreeing or not). */
-#include "replay.h"
-#include "rig_file.h"
+#include "sim/replay.h"
+#include "io/rig_file.h"
 
 #include <stdint.h>
 #include <stdlib.h>

@@ -1,11 +1,11 @@
 /* fuzz_replay_seeds: writes replays of a few stock bot matches into the
  * folder given, the seed corpus of fuzz_replay: one finished match, a
  * forfeit cut short, and an empty one. */
-#include "attack.h"
-#include "botmatch.h"
-#include "mem.h"
-#include "rig_file.h"
-#include "script_file.h"
+#include "io/attack.h"
+#include "sim/botmatch.h"
+#include "base/mem.h"
+#include "io/rig_file.h"
+#include "io/script_file.h"
 
 #include <stdio.h>
 #include <string.h>

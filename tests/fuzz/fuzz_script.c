@@ -3,10 +3,10 @@
  * (as fighter 0 against the aggressive stock script's moves: a fixed input
  * pattern) for a few hundred ticks of a real match without tripping the
  * sanitizers, giving only defined input bits. */
-#include "input.h"
-#include "match.h"
-#include "rig_file.h"
-#include "script.h"
+#include "sim/input.h"
+#include "sim/match.h"
+#include "io/rig_file.h"
+#include "sim/script.h"
 
 #include <stdint.h>
 #include <stdio.h>

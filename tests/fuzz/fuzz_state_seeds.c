@@ -2,8 +2,8 @@
  * played by fixed inputs, every 20th tick, into the folder given: the seed
  * corpus of fuzz_state. */
 #include "fuzz_match.h"
-#include "input.h"
-#include "mem.h"
+#include "sim/input.h"
+#include "base/mem.h"
 
 #include <stdio.h>
 #include <string.h>

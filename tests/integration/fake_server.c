@@ -4,8 +4,8 @@
 
 #include "test_util.h"
 
-#include "rig_file.h"
-#include "stock.h"
+#include "io/rig_file.h"
+#include "io/stock.h"
 
 #include <string.h>
 #include <time.h>

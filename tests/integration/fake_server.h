@@ -24,9 +24,9 @@
 #ifndef FIGHT_FAKE_SERVER_H
 #define FIGHT_FAKE_SERVER_H
 
-#include "match.h"
-#include "proto.h"
-#include "seal.h"
+#include "sim/match.h"
+#include "net/proto.h"
+#include "seal/seal.h"
 
 #include <enet/enet.h>
 #include <pthread.h>

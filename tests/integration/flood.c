@@ -2,7 +2,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "flood.h"
 
-#include "proto.h"
+#include "net/proto.h"
 
 #include <arpa/inet.h>
 #include <errno.h>

@@ -2,9 +2,9 @@
 #define _POSIX_C_SOURCE 200809L
 #include "match_util.h"
 
-#include "botmatch.h"
-#include "rig_file.h"
-#include "stock.h"
+#include "sim/botmatch.h"
+#include "io/rig_file.h"
+#include "io/stock.h"
 
 #include <poll.h>
 #include <stdio.h>

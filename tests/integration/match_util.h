@@ -14,8 +14,8 @@
 #ifndef FIGHT_MATCH_UTIL_H
 #define FIGHT_MATCH_UTIL_H
 
-#include "cl_net.h"
-#include "script.h"
+#include "net/cl_net.h"
+#include "sim/script.h"
 
 #include <stdint.h>
 

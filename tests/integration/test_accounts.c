@@ -11,10 +11,10 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
-#include "cl_net.h"
+#include "net/cl_net.h"
 #include "harness.h"
 #include "match_util.h"
-#include "mem.h"
+#include "base/mem.h"
 
 #include <arpa/inet.h>
 #include <netinet/in.h>

@@ -6,9 +6,9 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
-#include "attack.h"
+#include "io/attack.h"
 #include "harness.h"
-#include "mem.h"
+#include "base/mem.h"
 
 #include <signal.h>
 #include <stdio.h>

@@ -15,10 +15,10 @@
 #define _GNU_SOURCE /* unshare, CLONE_NEW* */
 #include "test_util.h"
 
-#include "cl_net.h"
+#include "net/cl_net.h"
 #include "flood.h"
 #include "harness.h"
-#include "mem.h"
+#include "base/mem.h"
 
 #include <errno.h>
 #include <fcntl.h>

@@ -14,11 +14,11 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
-#include "cl_net.h"
+#include "net/cl_net.h"
 #include "fake_server.h"
 #include "harness.h"
-#include "rig_file.h"
-#include "stock.h"
+#include "io/rig_file.h"
+#include "io/stock.h"
 
 #include <pthread.h>
 #include <stdatomic.h>

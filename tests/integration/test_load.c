@@ -36,9 +36,9 @@
 #define _GNU_SOURCE
 #include "test_util.h"
 
-#include "cl_net.h"
+#include "net/cl_net.h"
 #include "harness.h"
-#include "mem.h"
+#include "base/mem.h"
 
 #include <fcntl.h>
 #include <pthread.h>

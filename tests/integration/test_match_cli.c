@@ -8,8 +8,8 @@
 #include "test_util.h"
 
 #include "harness.h"
-#include "mem.h"
-#include "replay.h"
+#include "base/mem.h"
+#include "sim/replay.h"
 
 #include <cjson/cJSON.h>
 #include <stdio.h>

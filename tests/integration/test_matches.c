@@ -12,13 +12,13 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
-#include "botmatch.h"
-#include "db.h"
+#include "sim/botmatch.h"
+#include "server/db/db.h"
 #include "harness.h"
 #include "match_util.h"
-#include "mem.h"
-#include "script_file.h"
-#include "stock.h"
+#include "base/mem.h"
+#include "io/script_file.h"
+#include "io/stock.h"
 
 #include <sqlite3.h>
 #include <stdio.h>

@@ -27,7 +27,7 @@
 #include "test_util.h"
 
 #include "harness.h"
-#include "mem.h"
+#include "base/mem.h"
 
 #include <stdio.h>
 #include <stdlib.h>

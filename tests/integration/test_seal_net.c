@@ -14,7 +14,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
-#include "cl_net.h"
+#include "net/cl_net.h"
 #include "harness.h"
 
 #include <arpa/inet.h>

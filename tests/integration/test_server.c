@@ -4,9 +4,9 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
-#include "cl_net.h"
+#include "net/cl_net.h"
 #include "harness.h"
-#include "mem.h"
+#include "base/mem.h"
 
 #include <signal.h>
 #include <stdlib.h>

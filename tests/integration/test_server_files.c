@@ -9,9 +9,9 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
-#include "cl_net.h"
+#include "net/cl_net.h"
 #include "harness.h"
-#include "mem.h"
+#include "base/mem.h"
 
 #include <sqlite3.h>
 #include <stdio.h>

@@ -5,7 +5,7 @@
 #include "hud_check.h"
 
 #include "test_util.h"
-#include "ui.h"
+#include "ui/ui.h"
 
 void hud_keep(void)
 {

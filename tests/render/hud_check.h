@@ -11,7 +11,7 @@
 #ifndef FIGHT_HUD_CHECK_H
 #define FIGHT_HUD_CHECK_H
 
-#include "fm_fight.h"
+#include "fight/fm_fight.h"
 
 typedef struct HudSeen {
     int clock;                      /* the seconds shown, or -1 for "--" */

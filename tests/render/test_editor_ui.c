@@ -30,19 +30,19 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
-#include "cl_app.h"
-#include "ed_edit.h"
-#include "ed_ik.h"
-#include "ed_pick.h"
+#include "app/cl_app.h"
+#include "editor/ed_edit.h"
+#include "editor/ed_ik.h"
+#include "editor/ed_pick.h"
 #include "fake_server.h"
 #include "harness.h"
-#include "mem.h"
+#include "base/mem.h"
 #include "quat_batch.h"
-#include "r_target.h"
+#include "render/r_target.h"
 #include "render_util.h"
-#include "ui.h"
+#include "ui/ui.h"
 #include "ui_drive.h"
-#include "swing.h"
+#include "sim/swing.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>

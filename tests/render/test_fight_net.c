@@ -40,17 +40,17 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
-#include "cl_app.h"
-#include "cl_online.h"
-#include "cl_room.h"
-#include "fm_rules.h"
+#include "app/cl_app.h"
+#include "app/cl_online.h"
+#include "app/cl_room.h"
+#include "fight/fm_rules.h"
 #include "harness.h"
 #include "hud_check.h"
-#include "input.h"
-#include "mem.h"
-#include "r_target.h"
+#include "sim/input.h"
+#include "base/mem.h"
+#include "render/r_target.h"
 #include "render_util.h"
-#include "ui.h"
+#include "ui/ui.h"
 #include "ui_drive.h"
 
 #define GLFW_INCLUDE_NONE

@@ -25,7 +25,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
-#include "mem.h"
+#include "base/mem.h"
 #include "render_util.h"
 
 #include <sys/stat.h>

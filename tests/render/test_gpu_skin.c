@@ -1,5 +1,5 @@
 /* test_gpu_skin: the GPU's skinning against the CPU's. The arm meshes and a
- * random 64-joint skin go up as the four streams common/skin.h defines; the
+ * random 64-joint skin go up as the four streams common/skin/skin.h defines; the
  * vertex shader skins them (rigid, linear blend, dual quaternion) with the
  * palettes of skin_palette and skin_palette_dq, transform feedback reads the
  * results back, and each must match the plain CPU reference (skin_*_ref)
@@ -9,10 +9,10 @@
  */
 #include "test_util.h"
 
-#include "armmesh.h"
-#include "cl_win.h"
-#include "mem.h"
-#include "r_skin.h"
+#include "skin/armmesh.h"
+#include "render/win.h"
+#include "base/mem.h"
+#include "render/r_skin.h"
 #include "render_util.h"
 
 #define POS_TOL 5e-6f  /* metres; llvmpipe comes within 1e-6 */

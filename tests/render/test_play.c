@@ -19,9 +19,9 @@
 #define _GNU_SOURCE
 #include "test_util.h"
 
-#include "cl_net.h"
+#include "net/cl_net.h"
 #include "harness.h"
-#include "mem.h"
+#include "base/mem.h"
 #include "render_util.h"
 
 #include <arpa/inet.h>

@@ -2,7 +2,7 @@
 #include "ui_drive.h"
 
 #include "test_util.h"
-#include "ui.h"
+#include "ui/ui.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>

@@ -7,7 +7,7 @@
 #ifndef FIGHT_UI_DRIVE_H
 #define FIGHT_UI_DRIVE_H
 
-#include "cl_win.h"
+#include "render/win.h"
 
 void drive_init(Win *win, void (*frame)(void));
 void drive_frames(int n);

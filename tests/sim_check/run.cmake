@@ -82,7 +82,7 @@ endif()
 
 # 2. The #error in the headers.
 set(src ${ROOT}/tests/sim_check/include_sim.c)
-set(incs -I${ROOT}/common/sim -I${ROOT}/common/base)
+set(incs -I${ROOT}/common)
 if(CC_ID STREQUAL "Clang")
     set(flag_sets "-ffast-math" "-Ofast" "-ffinite-math-only")
 else()

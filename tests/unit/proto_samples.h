@@ -4,7 +4,7 @@
 #ifndef FIGHT_PROTO_SAMPLES_H
 #define FIGHT_PROTO_SAMPLES_H
 
-#include "proto.h"
+#include "net/proto.h"
 
 #define PROTO_SAMPLES_MAX 48
 

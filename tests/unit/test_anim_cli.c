@@ -3,8 +3,8 @@
  * and every kind of bad input giving a message on stderr and a non-zero exit. */
 #include "test_util.h"
 
-#include "file.h"
-#include "mem.h"
+#include "base/file.h"
+#include "base/mem.h"
 
 #define ANIM FIGHT_BIN_DIR "/fight-anim"
 

@@ -13,8 +13,8 @@
  */
 #include "test_util.h"
 
-#include "armmesh.h"
-#include "mem.h"
+#include "skin/armmesh.h"
+#include "base/mem.h"
 
 #include <math.h>
 #include <string.h>

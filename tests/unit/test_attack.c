@@ -4,10 +4,10 @@
  * and checked against the design's claims about swings. */
 #include "test_util.h"
 
-#include "attack.h"
-#include "mem.h"
-#include "rules.h"
-#include "swing.h"
+#include "io/attack.h"
+#include "base/mem.h"
+#include "sim/rules.h"
+#include "sim/swing.h"
 
 #include <cglm/cglm.h>
 

@@ -7,8 +7,8 @@
 #define _POSIX_C_SOURCE 200809L /* clock_gettime, CLOCK_THREAD_CPUTIME_ID */
 #include "test_util.h"
 
-#include "bvh.h"
-#include "mem.h"
+#include "mocap/bvh.h"
+#include "base/mem.h"
 #include "quat_batch.h"
 
 #include <assimp/cimport.h>

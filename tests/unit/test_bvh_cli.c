@@ -3,9 +3,9 @@
  * attack regenerated from the real boxing take. */
 #include "test_util.h"
 
-#include "attack.h"
-#include "bvh.h"
-#include "mem.h"
+#include "io/attack.h"
+#include "mocap/bvh.h"
+#include "base/mem.h"
 
 #include <math.h>
 #include <stdio.h>

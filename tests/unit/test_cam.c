@@ -3,7 +3,7 @@
  * point lands back on that point, and the limits of turning and zooming. */
 #include "test_util.h"
 
-#include "cam.h"
+#include "render/cam.h"
 
 /* The screen point of p through the matrices (what the GPU does). */
 static void project_by_matrix(const Cam *c, Vec3 p, float w, float h, float *x, float *y)

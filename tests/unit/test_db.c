@@ -6,11 +6,11 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
-#include "db.h"
-#include "mem.h"
-#include "replay.h"
-#include "stock.h"
-#include "sv_name.h"
+#include "server/db/db.h"
+#include "base/mem.h"
+#include "sim/replay.h"
+#include "io/stock.h"
+#include "server/db/db_name.h"
 
 #include <signal.h>
 #include <sodium.h>

@@ -11,11 +11,11 @@
  * pin the bits across builds; this pins them within one. */
 #include "test_util.h"
 
-#include "botmatch.h"
-#include "hash.h"
-#include "mem.h"
-#include "replay.h"
-#include "script_file.h"
+#include "sim/botmatch.h"
+#include "sim/hash.h"
+#include "base/mem.h"
+#include "sim/replay.h"
+#include "io/script_file.h"
 
 #define MATCHES 1000
 #define BOTS 5

@@ -7,9 +7,9 @@
  * previous end pose. */
 #include "test_util.h"
 
-#include "ed_chain.h"
-#include "ed_swing.h"
-#include "swing.h"
+#include "editor/ed_chain.h"
+#include "editor/ed_swing.h"
+#include "sim/swing.h"
 
 static const char *const stock[] = {"overhead_cleave.json", "horizontal_slash.json",
                                     "rising_cut.json", "thrust.json", "mocap_jab.json"};

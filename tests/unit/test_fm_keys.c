@@ -5,8 +5,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
-#include "fm_keys.h"
-#include "input.h"
+#include "fight/fm_keys.h"
+#include "sim/input.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>

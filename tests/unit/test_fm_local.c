@@ -7,10 +7,10 @@
  * starts over with another seed. */
 #include "test_util.h"
 
-#include "botmatch.h"
-#include "fm_local.h"
-#include "input.h"
-#include "mem.h"
+#include "sim/botmatch.h"
+#include "fight/fm_local.h"
+#include "sim/input.h"
+#include "base/mem.h"
 
 typedef struct Fixture {
     Rig rig;

@@ -25,9 +25,9 @@
  */
 #include "test_util.h"
 
-#include "fm_predict.h"
-#include "input.h"
-#include "replay.h"
+#include "fight/fm_predict.h"
+#include "sim/input.h"
+#include "sim/replay.h"
 
 #define HISTORY 8 /* inputs per packet, as PROTO_INPUT_HISTORY */
 #define QUEUE 64

@@ -6,9 +6,9 @@
  * change nothing. The frame numbers and the damage scaling too. */
 #include "test_util.h"
 
-#include "botmatch.h"
-#include "fm_rules.h"
-#include "input.h"
+#include "sim/botmatch.h"
+#include "fight/fm_rules.h"
+#include "sim/input.h"
 
 typedef struct Counts {
     int by_kind[FM_CHAIN_NO + 1];

@@ -2,7 +2,7 @@
  * and exact reduction of degrees. */
 #include "test_util.h"
 
-#include "fmath.h"
+#include "sim/fmath.h"
 
 static void test_sincos(void **state)
 {

@@ -7,7 +7,7 @@
  * golden file itself is the sim_golden test.) */
 #include "test_util.h"
 
-#include "mem.h"
+#include "base/mem.h"
 
 #define ANIM FIGHT_BIN_DIR "/fight-anim"
 

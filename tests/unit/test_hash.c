@@ -3,8 +3,8 @@
  * value the simulation reads. */
 #include "test_util.h"
 
-#include "hash.h"
-#include "rig_file.h"
+#include "sim/hash.h"
+#include "io/rig_file.h"
 
 static void test_fnv_vectors(void **state)
 {

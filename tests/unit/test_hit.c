@@ -4,7 +4,7 @@
  * there. */
 #include "test_util.h"
 
-#include "hit.h"
+#include "sim/hit.h"
 
 static Vec3 rnd(TestRng *r)
 {

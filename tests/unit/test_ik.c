@@ -5,8 +5,8 @@
  * goes; a target at the tip already changes nothing. */
 #include "test_util.h"
 
-#include "ed_ik.h"
-#include "swing.h"
+#include "editor/ed_ik.h"
+#include "sim/swing.h"
 
 static void assert_within_limits(const Rig *rig, const ArmPose *p)
 {

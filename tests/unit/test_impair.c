@@ -5,8 +5,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
-#include "cl_impair.h"
-#include "proto.h"
+#include "net/cl_impair.h"
+#include "net/proto.h"
 
 static void test_loss_rate_and_channels(void **state)
 {

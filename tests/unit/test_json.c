@@ -2,8 +2,8 @@
  * checks, numbers, and the shortest exact float form. */
 #include "test_util.h"
 
-#include "file.h"
-#include "mem.h"
+#include "base/file.h"
+#include "base/mem.h"
 
 static const char *const DOC = "{\n"
                                "  \"a\": 1,\n"

@@ -7,9 +7,9 @@
  * and the setup's checks. */
 #include "test_util.h"
 
-#include "input.h"
-#include "match.h"
-#include "rules.h"
+#include "sim/input.h"
+#include "sim/match.h"
+#include "sim/rules.h"
 
 #define MAX_TICKS 900
 #define MAX_LOG 256

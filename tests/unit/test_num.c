@@ -2,9 +2,9 @@
  * rounded), bit for bit, on tricky and on many seeded random inputs. */
 #include "test_util.h"
 
-#include "err.h"
-#include "mem.h"
-#include "num.h"
+#include "base/err.h"
+#include "base/mem.h"
+#include "base/num.h"
 
 #include <float.h>
 #include <math.h>

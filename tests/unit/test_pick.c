@@ -3,7 +3,7 @@
  * a posed arm. */
 #include "test_util.h"
 
-#include "ed_pick.h"
+#include "editor/ed_pick.h"
 
 static CamRay ray(Vec3 o, Vec3 d)
 {

@@ -1,7 +1,7 @@
 /* test_pose: joint limits, clamping, conversions and blending of arm poses. */
 #include "test_util.h"
 
-#include "pose_file.h"
+#include "io/pose_file.h"
 
 static void test_names(void **state)
 {

@@ -5,8 +5,8 @@
  * copy of exactly the packet's size, so ASan catches any read past it. */
 #include "test_util.h"
 
-#include "mem.h"
-#include "proto.h"
+#include "base/mem.h"
+#include "net/proto.h"
 #include "proto_samples.h"
 
 #include <math.h>

@@ -4,7 +4,7 @@
 #include "test_util.h"
 
 #include "quat_batch.h"
-#include "quat_conv.h"
+#include "io/quat_conv.h"
 
 #include <cglm/cglm.h>
 #include <math.h>

@@ -5,10 +5,10 @@
  * every stock script as it is. */
 #include "test_util.h"
 
-#include "mem.h"
+#include "base/mem.h"
 
-#include "rules.h"
-#include "swing.h"
+#include "sim/rules.h"
+#include "sim/swing.h"
 
 #define ANIM FIGHT_BIN_DIR "/fight-anim"
 #define ROOT FIGHT_DATA_DIR "/.."

@@ -4,12 +4,12 @@
  * forfeits and unfinished matches. */
 #include "test_util.h"
 
-#include "botmatch.h"
-#include "input.h"
-#include "mem.h"
-#include "replay.h"
-#include "replay_text.h"
-#include "script_file.h"
+#include "sim/botmatch.h"
+#include "sim/input.h"
+#include "base/mem.h"
+#include "sim/replay.h"
+#include "io/replay_text.h"
+#include "io/script_file.h"
 
 typedef struct Fixture {
     Rig rig;

@@ -9,9 +9,9 @@
  * thumb's side of a T-pose hand). */
 #include "test_util.h"
 
-#include "bvh.h"
-#include "mem.h"
-#include "retarget.h"
+#include "mocap/bvh.h"
+#include "base/mem.h"
+#include "mocap/retarget.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -2,7 +2,7 @@
  * kinematics against positions worked out by hand. */
 #include "test_util.h"
 
-#include "swing.h"
+#include "sim/swing.h"
 
 static const char *rig_text(void)
 {

@@ -8,9 +8,9 @@
  * with its offset. */
 #include "test_util.h"
 
-#include "botmatch.h"
-#include "mem.h"
-#include "rp_replay.h"
+#include "sim/botmatch.h"
+#include "base/mem.h"
+#include "replay/rp_replay.h"
 
 typedef struct Fixture {
     Rig rig;

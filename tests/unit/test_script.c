@@ -5,11 +5,11 @@
  * compile error with its line. */
 #include "test_util.h"
 
-#include "botmatch.h"
-#include "input.h"
-#include "mem.h"
-#include "script.h"
-#include "script_file.h"
+#include "sim/botmatch.h"
+#include "sim/input.h"
+#include "base/mem.h"
+#include "sim/script.h"
+#include "io/script_file.h"
 
 typedef struct Bench {
     MatchSetup setup;

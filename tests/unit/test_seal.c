@@ -5,7 +5,7 @@
  * byte), the states a client and a server go through, and the wipe; each for
  * every cipher this machine runs. Then the choice of a cipher, and
  * SEAL_NONE, the benchmark's peer, which keeps the counters but no secret. */
-#include "seal.h"
+#include "seal/seal.h"
 #include "test_util.h"
 
 #include <sodium.h>

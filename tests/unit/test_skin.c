@@ -14,9 +14,9 @@
  */
 #include "test_util.h"
 
-#include "dquat.h"
-#include "mem.h"
-#include "skin.h"
+#include "skin/dquat.h"
+#include "base/mem.h"
+#include "skin/skin.h"
 
 #include <cglm/cglm.h>
 #include <math.h>

@@ -3,8 +3,8 @@
  * server and fight-bot look them up. */
 #include "test_util.h"
 
-#include "mem.h"
-#include "stock.h"
+#include "base/mem.h"
+#include "io/stock.h"
 
 #include <dirent.h>
 

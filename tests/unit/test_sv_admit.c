@@ -5,7 +5,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
-#include "sv_admit.h"
+#include "server/sv_admit.h"
 
 #include <stdio.h>
 #include <string.h>

@@ -4,7 +4,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
-#include "sv_log.h"
+#include "server/sv_log.h"
 
 #include <stdio.h>
 #include <string.h>

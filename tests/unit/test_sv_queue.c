@@ -6,7 +6,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
-#include "sv_queue.h"
+#include "server/sv_queue.h"
 
 #include <poll.h>
 #include <pthread.h>

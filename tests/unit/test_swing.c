@@ -4,8 +4,8 @@
  * sampler the editor plots. */
 #include "test_util.h"
 
-#include "rules.h"
-#include "swing.h"
+#include "sim/rules.h"
+#include "sim/swing.h"
 
 #define DT (1.0 / (RULES_TICK_HZ * RULES_SWING_SUBSTEPS))
 #define DEG (180.0 / 3.14159265358979)

@@ -4,7 +4,7 @@
  * printable UTF-8 kept; escapes never cut in half). */
 #include "test_util.h"
 
-#include "text.h"
+#include "base/text.h"
 
 static void test_names(void **state)
 {

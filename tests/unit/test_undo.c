@@ -3,7 +3,7 @@
  * falling off a full history, the names of the steps. */
 #include "test_util.h"
 
-#include "ed_undo.h"
+#include "editor/ed_undo.h"
 
 static EdDoc doc_with(float upper_x)
 {

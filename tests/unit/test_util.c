@@ -1,9 +1,9 @@
 /* test_util: see test_util.h. */
 #include "test_util.h"
 
-#include "mem.h"
-#include "replay.h"
-#include "script_file.h"
+#include "base/mem.h"
+#include "sim/replay.h"
+#include "io/script_file.h"
 
 #include <math.h>
 #include <stdio.h>

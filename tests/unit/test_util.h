@@ -14,13 +14,13 @@
 
 #include <cmocka.h>
 
-#include "attack.h"
-#include "quat.h"
-#include "json.h"
-#include "match.h"
-#include "rig.h"
-#include "script.h"
-#include "skin.h"
+#include "io/attack.h"
+#include "sim/quat.h"
+#include "io/json.h"
+#include "sim/match.h"
+#include "sim/rig.h"
+#include "sim/script.h"
+#include "skin/skin.h"
 
 /* xorshift64*: deterministic, so a failing property case can be replayed. */
 typedef struct TestRng {

@@ -1,0 +1,685 @@
+/* ed_panels: the editor's ImGui panels: the pose and the swing on the left,
+ * the stats, the server and the chain on the right, the file at the bottom
+ * left, the message bar, the guide and the questions (see ed_edit.h). Every
+ * change goes through an ed_* action, so the panels, the keys and the tests
+ * act alike. Widget labels are what the UI test clicks (ui_rect). */
+#include "editor/ed_edit.h"
+
+#include "assets/assets.h"
+#include "fight/fm_practice.h"
+#include "mocap/retarget.h"
+#include "base/text.h"
+#include "ui/ui.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#define ED_PANEL_W 318.0f
+#define ED_MARGIN 8.0f
+#define ED_DEG "\xc2\xb0" /* the degree sign, UTF-8 */
+
+static const char *const ed_mode_items[R_MODES] = {"rigid segments (fig. 2)", "rigid skin (fig. 3)",
+                                                   "weighted skin (fig. 4)", "dual quaternion skin",
+                                                   "weight heat map"};
+
+static void ed_say_err(Ed *ed, int rc, const Err *e)
+{
+    if (rc)
+        ed_say(ed, 1, "%s", e->msg);
+}
+
+/* ---- Pose and swing (left) ---- */
+
+static void ed_panel_bones(Ed *ed)
+{
+    ui_heading("Bone (1, 2, 3 or click it)");
+    static const char *const radio[ARM_BONES] = {"1 upper arm##bone", "2 lower arm##bone",
+                                                 "3 hand##bone"};
+    for (int b = 0; b < ARM_BONES; b++) {
+        if (b)
+            ui_same_line();
+        if (ui_radio(radio[b], ed->bone == b))
+            ed_select_bone(ed, b);
+    }
+    /* In the preview the sliders show the arm as shown; touching one grabs it. */
+    ArmPose shown = ed->doc.pose;
+    if (ed->show == ED_SHOW_PREVIEW) {
+        retarget_pose_from_rot(ed->rig, &ed->shown, &shown);
+        pose_clamp(ed->rig, &shown, NULL);
+    }
+    for (int b = 0; b < ARM_BONES; b++) {
+        const RigBone *rb = &ed->rig->bone[b];
+        if (b == ed->bone)
+            ui_text_color(1.0f, 0.85f, 0.35f, "%s", pose_bone_name(b));
+        else
+            ui_text_color(0.7f, 0.7f, 0.7f, "%s", pose_bone_name(b));
+        for (int a = 0; a < 3; a++) {
+            char label[64];
+            static const char axis[3] = {'X', 'Y', 'Z'};
+            int held = ed_at_limit(ed->rig, &shown, b, a);
+            snprintf(label, sizeof label, "%c [%g, %g]##%s.%c", axis[a], (double)rb->min_deg[a],
+                     (double)rb->max_deg[a], pose_bone_name(b), "xyz"[a]);
+            float v = ed_pose_angle(&shown, b, a);
+            ui_next_width(150.0f);
+            if (!ed_axis_turns(ed->rig, b, a)) {
+                ui_begin_disabled(1);
+                ui_slider(label, &v, rb->min_deg[a], rb->min_deg[a] + 1.0f, "%.1f" ED_DEG);
+                ui_end_disabled();
+            } else {
+                int f = ui_slider(label, &v, rb->min_deg[a], rb->max_deg[a], "%.1f" ED_DEG);
+                if (f & UI_CHANGED)
+                    ed_set_angle(ed, b, a, v, 0);
+                if (f & UI_DONE)
+                    ed_set_angle(ed, b, a, ed_pose_angle(&ed->doc.pose, b, a), 1);
+            }
+            if (held) {
+                char tag[64];
+                snprintf(tag, sizeof tag, "limit##%s.%c", pose_bone_name(b), "xyz"[a]);
+                ui_same_line();
+                ui_tag(tag, 1.0f, 0.5f, 0.3f);
+            }
+        }
+    }
+    ui_text_color(0.6f, 0.6f, 0.6f, "Ctrl+click a slider to type an angle");
+}
+
+static void ed_panel_keys(Ed *ed)
+{
+    ui_separator();
+    ui_heading("Keys");
+    if (ui_button("Set start (S)"))
+        ed_set_key(ed, ED_KEY_START);
+    ui_same_line();
+    if (ui_button("Set end (E)"))
+        ed_set_key(ed, ED_KEY_END);
+    if (ui_small_button("Pose from start"))
+        ed_take_key(ed, ED_KEY_START);
+    ui_tooltip("Shift+S: the start key back onto the arm");
+    ui_same_line();
+    if (ui_small_button("Pose from end"))
+        ed_take_key(ed, ED_KEY_END);
+    ui_tooltip("Shift+E: the end key back onto the arm");
+    const ArmPose *key = ed->doc.key == ED_KEY_START ? &ed->doc.attack.start : &ed->doc.attack.end;
+    int same = memcmp(key, &ed->doc.pose, sizeof *key) == 0;
+    ui_text("The arm: %s%s", ed->doc.key == ED_KEY_START ? "the start key" : "the end key",
+            same ? "" : ", changed (not set yet)");
+    ui_text("Interpolation (N):");
+    ui_same_line();
+    if (ui_radio("SLERP##interp", ed->doc.attack.interp == INTERP_SLERP))
+        ed_set_interp(ed, INTERP_SLERP);
+    ui_same_line();
+    if (ui_radio("NLERP##interp", ed->doc.attack.interp == INTERP_NLERP))
+        ed_set_interp(ed, INTERP_NLERP);
+}
+
+static void ed_panel_swing(Ed *ed)
+{
+    float s = ed->blend;
+    ui_next_width(170.0f);
+    if (ui_slider("Blend##blend", &s, 0.0f, 1.0f, "%.2f") & UI_CHANGED)
+        ed_set_blend(ed, s);
+    ui_tooltip("0 the start key, 1 the end key; Left and Right step it");
+    ui_same_line();
+    if (ui_button(ed->playing ? "Pause (Space)##play" : "Play (Space)##play")) {
+        if (ed->playing)
+            ed->playing = 0;
+        else
+            ed_play(ed, 1);
+    }
+    ui_same_line();
+    ui_checkbox("Loop (L)##loop", &ed->loop);
+    ui_same_line();
+    ui_checkbox("Slow##slow", &ed->slow);
+    ui_tooltip("a quarter of game speed");
+    ui_same_line();
+    if (ed->show == ED_SHOW_PREVIEW && (ed->playing || ed->play_s > 0.0f)) {
+        static const char *const phase[] = {"startup", "active", "recovery", "done"};
+        ui_text("%s %d/%d%s", phase[ed->phase], ed->phase_tick, ed->phase_ticks,
+                ed->slow ? " (x1/4)" : "");
+    } else {
+        ui_text("%s", ed->show == ED_SHOW_POSE ? "the pose (P)" : "the swing (P)");
+    }
+}
+
+static void ed_panel_view(Ed *ed)
+{
+    int mode = (int)ed->mode;
+    ui_next_width(190.0f);
+    if (ui_combo("(M)##mode", &mode, ed_mode_items, R_MODES))
+        ed->mode = (RMode)mode;
+    ui_same_line();
+    if (ui_radio("Orbit##cam", ed->cam_kind == CAM_ORBIT))
+        ed->cam_kind = CAM_ORBIT;
+    ui_same_line();
+    if (ui_radio("First person (C)##cam", ed->cam_kind == CAM_FIRST_PERSON))
+        ed->cam_kind = CAM_FIRST_PERSON;
+    ui_checkbox("Ghosts (G)##ghosts", &ed->ghosts);
+    ui_same_line();
+    ui_checkbox("Trail (T)##trail", &ed->trail);
+    ui_same_line();
+    ui_checkbox("Dummy (O)##dummy", &ed->opponent);
+    ui_same_line();
+    ui_checkbox("SLERP/NLERP (V)##compare", &ed->compare);
+    ui_tooltip("marks where the tip is at each in-between under SLERP (yellow) and NLERP (cyan)");
+    ui_same_line();
+    ui_begin_disabled(!ed_undo_can_undo(&ed->undo));
+    if (ui_button("Undo##undo"))
+        ed_undo(ed);
+    ui_end_disabled();
+    ui_tooltip(ed_undo_can_undo(&ed->undo) ? ed_undo_next_undo(&ed->undo) : "nothing to undo");
+    ui_same_line();
+    ui_begin_disabled(!ed_undo_can_redo(&ed->undo));
+    if (ui_button("Redo##redo"))
+        ed_redo(ed);
+    ui_end_disabled();
+    ui_tooltip(ed_undo_can_redo(&ed->undo) ? ed_undo_next_redo(&ed->undo) : "nothing to redo");
+    ui_tooltip("Ctrl+Z undoes, Ctrl+Shift+Z redoes");
+}
+
+/* ---- The file (bottom left) ---- */
+
+static void ed_open_pending(Ed *ed)
+{
+    Err e;
+    int rc = ERR_OK;
+    if (ed->pending == ED_OPEN_FILE)
+        rc = ed_open_file(ed, ed->path_field, &e);
+    else if (ed->pending == ED_OPEN_STOCK)
+        ed_open_stock(ed, ed->stock);
+    else if (ed->pending == ED_OPEN_SERVER)
+        rc = ed_server_load(ed, ed->pending_id, &e);
+    ed_say_err(ed, rc, &e);
+    ed->pending = ED_OPEN_NONE;
+}
+
+/* Opens now, or asks first when that would drop unsaved changes. */
+static void ed_ask_open(Ed *ed, EdOpen what, int64_t id)
+{
+    ed->pending = what;
+    ed->pending_id = id;
+    if (!ed_dirty(ed))
+        ed_open_pending(ed);
+}
+
+static void ed_panel_file(Ed *ed)
+{
+    ui_heading(ed_dirty(ed) ? "Attack (unsaved changes)" : "Attack");
+    ui_next_width(-60.0f);
+    int f = ui_input_text("Name##name", ed->name_field, sizeof ed->name_field);
+    if (f & UI_DONE) {
+        Err e;
+        if (text_check_name(ed->name_field, ATTACK_NAME_MAX, "attack name", &e)) {
+            ed_say(ed, 1, "%s", e.msg);
+            snprintf(ed->name_field, sizeof ed->name_field, "%s", ed->doc.attack.name);
+        } else if (strcmp(ed->name_field, ed->doc.attack.name) != 0) {
+            snprintf(ed->doc.attack.name, sizeof ed->doc.attack.name, "%s", ed->name_field);
+            ed_commit(ed, "rename");
+        }
+    }
+    ui_next_width(-60.0f);
+    ui_input_text("File##path", ed->path_field, sizeof ed->path_field);
+    if (ui_button("Open##file"))
+        ed_ask_open(ed, ED_OPEN_FILE, 0);
+    ui_tooltip("import: read the fight-attack/1 JSON file named above");
+    ui_same_line();
+    if (ui_button("Save##file")) {
+        Err e;
+        ed_say_err(ed, ed_save_file(ed, ed->path_field, &e), &e);
+    }
+    ui_tooltip("export: write the attack to the file named above (Ctrl+S)");
+    ui_same_line();
+    ui_text("%s", ed->path[0] ? ed->path : "(no file yet)");
+    int stock = ed->stock, n = asset_stock_count();
+    const char *items[16];
+    char names[16][48];
+    for (int i = 0; i < n && i < 16; i++) {
+        const char *full = asset_stock_name(i);
+        snprintf(names[i], sizeof names[i], "%s", full + strlen("attacks/"));
+        items[i] = names[i];
+    }
+    ui_next_width(170.0f);
+    if (ui_combo("##stock", &stock, items, n < 16 ? n : 16))
+        ed->stock = stock;
+    ui_same_line();
+    if (ui_button("Load stock##stock"))
+        ed_ask_open(ed, ED_OPEN_STOCK, 0);
+}
+
+/* ---- Stats (right) ---- */
+
+static void ed_stat_delta(const char *what, int now, int then)
+{
+    if (now == then)
+        ui_text("  %s %d", what, now);
+    else
+        ui_text_color(now < then ? 0.5f : 1.0f, now < then ? 1.0f : 0.6f, 0.5f, "  %s %d (%+d)",
+                      what, now, now - then);
+}
+
+static void ed_panel_stats(Ed *ed)
+{
+    const AttackStats *st = &ed->stats;
+    ui_heading(ed->doc.attack.name);
+    ui_same_line();
+    ui_text("(%s)", ed->doc.attack.interp == INTERP_SLERP ? "SLERP" : "NLERP");
+    double ms = 1000.0 / RULES_TICK_HZ;
+    ui_text("startup   %2d ticks  %4.0f ms", st->startup_ticks, st->startup_ticks * ms);
+    ui_text("active    %2d ticks  %4.0f ms", st->active_ticks, st->active_ticks * ms);
+    ui_text("recovery  %2d ticks  %4.0f ms", st->recovery_ticks, st->recovery_ticks * ms);
+    ui_text("reach     %.2f m", (double)st->reach_m);
+    ui_text("peak tip  %.1f m/s", (double)st->peak_tip_speed_mps);
+    if (st->contact_zone >= 0) {
+        ui_text("damage    %d", st->damage);
+        ui_text_color(1.0f, 0.55f, 0.45f, "lands on the %s, tick %d of %d, at %.1f m/s",
+                      rig_hurt_name(st->contact_zone), st->contact_tick + 1, st->active_ticks,
+                      (double)st->contact_speed_mps);
+    } else {
+        ui_text("damage    0");
+        ui_text_color(0.7f, 0.7f, 0.7f, "misses the dummy at %.1f m",
+                      (double)RULES_STANDARD_DISTANCE_M);
+    }
+    /* Speeds from the second sample on: the first has none (nothing before it). */
+    float speed[ED_SWING_MAX_SAMPLES];
+    int n = ed->swing.count - 1;
+    for (int k = 0; k < n; k++)
+        speed[k] = ed->swing.sample[k + 1].speed_mps;
+    float vmax = ed->swing.peak_speed_mps > ed->other.peak_speed_mps ? ed->swing.peak_speed_mps
+                                                                     : ed->other.peak_speed_mps;
+    char overlay[64];
+    snprintf(overlay, sizeof overlay, "tip speed, peak %.1f m/s", (double)ed->swing.peak_speed_mps);
+    float contact = ed->swing.contact_index >= 1 && n > 1
+                        ? (float)(ed->swing.contact_index - 1) / (float)(n - 1)
+                        : -1.0f;
+    ui_plot("##tipspeed", speed, n, vmax * 1.1f + 0.01f, 0.0f, 70.0f,
+            ed->show == ED_SHOW_PREVIEW ? ed->blend : -1.0f, contact, overlay);
+    ui_text_color(0.65f, 0.65f, 0.65f, "with %s the peak would be %.1f m/s",
+                  ed->doc.attack.interp == INTERP_SLERP ? "NLERP" : "SLERP",
+                  (double)ed->other.peak_speed_mps);
+    ui_separator();
+    ui_text("With the arm's pose as the start key:");
+    ed_stat_delta("startup", ed->as_start.startup_ticks, st->startup_ticks);
+    ui_same_line();
+    ed_stat_delta("active", ed->as_start.active_ticks, st->active_ticks);
+    ui_same_line();
+    ed_stat_delta("damage", ed->as_start.damage, st->damage);
+    ui_text("With it as the end key:");
+    ed_stat_delta("startup", ed->as_end.startup_ticks, st->startup_ticks);
+    ui_same_line();
+    ed_stat_delta("active", ed->as_end.active_ticks, st->active_ticks);
+    ui_same_line();
+    ed_stat_delta("damage", ed->as_end.damage, st->damage);
+}
+
+/* ---- The server and the chain (right) ---- */
+
+static void ed_panel_server(Ed *ed)
+{
+    EdServer *sv = &ed->server;
+    Err e;
+    if (sv->online)
+        ui_text_color(0.5f, 1.0f, 0.5f, "%s", sv->status);
+    else
+        ui_text_wrapped("%s", sv->status);
+    if (!sv->online) {
+        if (sv->address[0] && ui_button("Connect##server")) {
+            if (ed_server_connect(sv, &e))
+                ed_say(ed, 1, "%s", sv->status);
+            else if (ed_chain_load(ed, &e))
+                ed_say(ed, 1, "loadout: %s", e.msg);
+            else
+                ed_say(ed, 0, "%s", sv->status);
+        }
+        return;
+    }
+    /* A call in flight is shown, and holds the buttons until it is back. */
+    char doing[160];
+    int busy = ed_server_doing(sv, doing, sizeof doing) != NULL;
+    if (busy)
+        ui_text_color(1.0f, 0.85f, 0.4f, "%s", doing);
+    for (int i = 0; i < sv->list_count; i++) {
+        if (i == 0 && sv->mine_count)
+            ui_text_color(0.8f, 0.8f, 0.8f, "yours:");
+        if (i == sv->mine_count)
+            ui_text_color(0.8f, 0.8f, 0.8f, "shared by others:");
+        char row[128];
+        ed_server_row_label(sv, i, row, sizeof row);
+        if (ui_selectable(row, ed->list_pick == i))
+            ed->list_pick = i;
+    }
+    if (sv->list_count == 0)
+        ui_text_color(0.7f, 0.7f, 0.7f, "no attacks on the server yet");
+    int pick = ed->list_pick >= 0 && ed->list_pick < sv->list_count ? ed->list_pick : -1;
+    ui_begin_disabled(busy);
+    ui_begin_disabled(pick < 0);
+    if (ui_button("Load##server") && pick >= 0)
+        ed_ask_open(ed, ED_OPEN_SERVER, (int64_t)sv->list[pick].attack_id);
+    ui_same_line();
+    ui_begin_disabled(pick >= sv->mine_count);
+    if (ui_button("Delete##server") && pick >= 0) {
+        ed_say_err(ed, ed_server_remove(ed, (int64_t)sv->list[pick].attack_id, &e), &e);
+        ed->list_pick = -1;
+    }
+    ui_end_disabled();
+    ui_same_line();
+    if (ui_button("Add to chain##server") && pick >= 0) {
+        ProtoAttackInfo info;
+        int rc = ed_server_get(sv, (int64_t)sv->list[pick].attack_id, &info, &e);
+        if (!rc)
+            rc = ed_chain_add(ed->rig, &ed->chain, &info.attack, (int64_t)info.attack_id, &e);
+        ed_say_err(ed, rc, &e);
+    }
+    ui_end_disabled();
+    ui_same_line();
+    if (ui_button("Refresh##server"))
+        ed_say_err(ed, ed_server_refresh(sv, &e), &e);
+    if (ui_button("Save to server##server"))
+        ed_say_err(ed, ed_server_save_doc(ed, 0, &e), &e);
+    if (ed->server_id)
+        ui_tooltip("replaces your attack on the server; \"as new\" keeps it and adds another");
+    ui_same_line();
+    ui_checkbox("Shared##server", &ed->shared);
+    ui_tooltip("shared: every player can see it and use it; private: only you");
+    if (ed->server_id) {
+        ui_same_line();
+        ui_text("#%lld", (long long)ed->server_id);
+        ui_same_line();
+        if (ui_small_button("as new##server"))
+            ed_say_err(ed, ed_server_save_doc(ed, 1, &e), &e);
+    }
+    ui_end_disabled();
+}
+
+/* The way into fight mode: a practice match against a stock bot with the
+ * loadout above (or the attack being edited). */
+static void ed_panel_fight(Ed *ed)
+{
+    int n = fm_bot_count();
+    char names[16][FM_BOT_NAME_MAX];
+    const char *items[16];
+    for (int i = 0; i < n && i < 16; i++)
+        items[i] = fm_bot_name(i, names[i]);
+    ui_separator();
+    if (ui_button("Fight a bot (F5)##fight"))
+        ed_fight(ed);
+    ui_tooltip(ed->chain.count ? "a practice match with this loadout"
+                               : "a practice match with the attack being edited (the loadout "
+                                 "is empty)");
+    ui_same_line();
+    ui_next_width(-1.0f);
+    ui_combo("##fight_bot", &ed->fight_bot, items, n < 16 ? n : 16);
+    if (ed->server.online) {
+        if (ui_button("Fight a server bot (F6)##fight"))
+            ed_fight_server(ed);
+        ui_tooltip("a real match on the server against this bot: refereed and stored there");
+        ui_same_line();
+        if (ui_button("Matches (F7)##fight"))
+            ed_matches_toggle(ed);
+        ui_tooltip("watch a live match on the server, or replay a stored one");
+    }
+}
+
+/* The Matches window's contents: a list, its rows, what the selected one
+ * opens. */
+static void ed_panel_matches_list(Ed *ed)
+{
+    static const char *const lists[] = {"Live (watch)##matches", "Mine##matches",
+                                        "Recent##matches"};
+    Err e;
+    for (int i = 0; i < 3; i++) {
+        if (i)
+            ui_same_line();
+        if (ui_radio(lists[i], ed->matches_which == i) && ed_matches_list(ed, i, &e))
+            ed_say(ed, 1, "matches: %s", e.msg);
+    }
+    ui_same_line();
+    if (ui_button("Refresh##matches") && ed_matches_page(ed, 0, &e))
+        ed_say(ed, 1, "matches: %s", e.msg);
+    ui_tooltip("fetch this page again");
+    /* Paging, newest first: the rows shown, Newer and Older. */
+    int first = ed->matches_page * PROTO_MATCH_LIST_MAX + 1;
+    if (ed->matches.count > 0) {
+        ui_same_line();
+        ui_text("%d-%d%s", first, first + ed->matches.count - 1,
+                ed_matches_can_page(ed, 1) ? " of more" : "");
+    }
+    static const char *const pages[] = {"< Newer##matches", "Older >##matches"};
+    for (int i = 0; i < 2; i++) {
+        int step = i ? 1 : -1;
+        ui_same_line();
+        ui_begin_disabled(!ed_matches_can_page(ed, step));
+        if (ui_button(pages[i]) && ed_matches_page(ed, step, &e))
+            ed_say(ed, 1, "matches: %s", e.msg);
+        ui_end_disabled();
+    }
+    ui_separator();
+    /* The rows scroll; the buttons and the note below them stay in view. */
+    ui_begin_child("##matchrows", 0.0f, -5.5f * ui_line_height());
+    for (int i = 0; i < ed->matches.count; i++) {
+        const ProtoMatchInfo *m = &ed->matches.entry[i];
+        char what[200], when[32], row[320];
+        cl_match_info_result(m, what, sizeof what);
+        cl_match_info_when(m, when, sizeof when);
+        snprintf(row, sizeof row, "#%llu  %s vs %s  %s  %.1f s  %s###mrow%d",
+                 (unsigned long long)m->match_id, m->name[0], m->name[1], what,
+                 (double)m->ticks / RULES_TICK_HZ, when, i);
+        if (ui_selectable(row, ed->matches_pick == i))
+            ed->matches_pick = i;
+    }
+    if (ed->matches.count == 0)
+        ui_text_color(0.7f, 0.7f, 0.7f, "%s",
+                      ed->matches_which == PROTO_MATCHES_LIVE   ? "no live match now"
+                      : ed->matches_which == PROTO_MATCHES_MINE ? "no stored match of yours yet"
+                                                                : "no stored match yet");
+    ui_end_child();
+    ui_separator();
+    int pick = ed->matches_pick >= 0 && ed->matches_pick < ed->matches.count ? ed->matches_pick
+                                                                              : -1;
+    int live = pick >= 0 && ed->matches.entry[pick].live;
+    ui_begin_disabled(pick < 0 || !live);
+    if (ui_button("Watch##matches"))
+        ed_matches_open_pick(ed);
+    ui_end_disabled();
+    ui_same_line();
+    ui_begin_disabled(pick < 0 || live);
+    if (ui_button("Replay##matches"))
+        ed_matches_open_pick(ed);
+    ui_end_disabled();
+    ui_same_line();
+    if (ui_button("Close##matches"))
+        ed->matches_open = 0;
+    ui_text_wrapped("Watching shows both fighters from the server's snapshots to the match's end; "
+                    "a replay is fetched and re-simulated here (its hash checked), with pause, "
+                    "scrub, step and speed.");
+}
+
+static void ed_panel_matches(Ed *ed, float w, float h)
+{
+    float mw = 700.0f, mh = 400.0f;
+    if (mw > w - 40.0f)
+        mw = w - 40.0f;
+    if (ui_begin("Matches on the server##matches", (w - mw) * 0.5f, (h - mh) * 0.5f, mw, mh,
+                 UI_WIN_FIXED))
+        ed_panel_matches_list(ed);
+    ui_end();
+}
+
+static void ed_panel_chain(Ed *ed)
+{
+    EdChain *c = &ed->chain;
+    Err e;
+    ui_text_color(0.7f, 0.7f, 0.7f, "each link from the end pose of the one before");
+    for (int i = 0; i < c->count; i++) {
+        const EdChainLink *l = &c->link[i];
+        int gain = ed_chain_gain_ticks(c, i);
+        ui_push_id(i);
+        ui_text("%d. %s", i + 1, l->attack.name);
+        if (i == 0)
+            ui_text("   out in %d ticks, from rest", l->stats.startup_ticks);
+        else if (gain > 0)
+            ui_text_color(0.5f, 1.0f, 0.5f, "   out in %d ticks, %d sooner than fresh",
+                          l->stats.startup_ticks, gain);
+        else if (gain < 0)
+            ui_text_color(1.0f, 0.6f, 0.5f, "   out in %d ticks, %d later than fresh",
+                          l->stats.startup_ticks, -gain);
+        else
+            ui_text("   out in %d ticks, as fresh", l->stats.startup_ticks);
+        if (ui_small_button("up"))
+            ed_chain_move(ed->rig, c, i, -1);
+        ui_same_line();
+        if (ui_small_button("down"))
+            ed_chain_move(ed->rig, c, i, 1);
+        ui_same_line();
+        if (ui_small_button("remove"))
+            ed_chain_remove(ed->rig, c, i);
+        ui_pop_id();
+    }
+    if (c->count)
+        ui_text("whole chain: %d ticks (%.2f s)", c->total_ticks,
+                (double)c->total_ticks / RULES_TICK_HZ);
+    if (ui_button("Add this attack##chain")) {
+        int64_t id = ed_dirty(ed) ? 0 : ed->server_id;
+        ed_say_err(ed, ed_chain_add(ed->rig, c, &ed->doc.attack, id, &e), &e);
+    }
+    if (ed->server.online) {
+        ui_same_line();
+        if (ui_button("Save loadout##chain"))
+            ed_say_err(ed, ed_chain_save(ed, &e), &e);
+        ui_same_line();
+        if (ui_button("Load loadout##chain"))
+            ed_say_err(ed, ed_chain_load(ed, &e), &e);
+    }
+}
+
+/* ---- Overlays ---- */
+
+static void ed_panel_message(Ed *ed, float w, float h)
+{
+    if (!ed->message[0] || ed->message_age_s > (ed->message_error ? 15.0f : 6.0f))
+        return;
+    float mw = w - 2.0f * (ED_PANEL_W + 2.0f * ED_MARGIN);
+    if (mw < 240.0f)
+        mw = 240.0f;
+    if (ui_begin("##message", (w - mw) * 0.5f, h - 2.2f * ui_line_height(), mw,
+                 2.0f * ui_line_height(), UI_WIN_FIXED | UI_WIN_NO_TITLE | UI_WIN_TRANSPARENT)) {
+        if (ed->message_error)
+            ui_text_color(1.0f, 0.45f, 0.4f, "%s", ed->message);
+        else
+            ui_text_wrapped("%s", ed->message);
+    }
+    ui_end();
+}
+
+static void ed_panel_guide(Ed *ed, float w, float h)
+{
+    float gw = 560.0f, gh = 462.0f;
+    if (ui_begin("Welcome to the attack editor##guide", (w - gw) * 0.5f, (h - gh) * 0.5f, gw, gh,
+                 UI_WIN_FIXED)) {
+        ui_text_wrapped("Pose the arm in two keys, the start and the end of a swing; the game "
+                        "swings between them. How you pose decides how fast the move comes out, "
+                        "how far it reaches and how hard it hits.");
+        ui_spacing();
+        ui_heading("Mouse, in the 3D view");
+        ui_text("click a bone           select it (or keys 1, 2, 3)");
+        ui_text("left drag              turn it: up/down X, left/right Y");
+        ui_text("right drag             turn it about Z");
+        ui_text("drag the yellow tip    move the blade; IK places the arm");
+        ui_text("middle drag, Alt+drag  orbit the camera; wheel: zoom");
+        ui_spacing();
+        ui_heading("Keys");
+        ui_text("S / E        set the pose as the start / end key");
+        ui_text("Shift+S / E  bring a key back onto the arm");
+        ui_text("Space        play the move; L loop; Left/Right scrub");
+        ui_text("N            SLERP or NLERP between the keys");
+        ui_text("Ctrl+Z, Ctrl+Shift+Z   undo, redo;  Ctrl+S save");
+        ui_text("M render mode, G ghosts, T trail, O dummy, C camera");
+        ui_text("F5           fight a bot with the loadout (the chain)");
+        ui_text("F6           the same against the server's bot (online)");
+        ui_text("F7           the server's matches: watch one live, replay one");
+        ui_spacing();
+        ui_text_wrapped("The stats on the right follow every change. Save to a file below, or to "
+                        "a server with --server HOST:PORT. F1 shows this again.");
+        if (ui_button("Got it##guide"))
+            ed_guide_dismiss(ed);
+    }
+    ui_end();
+}
+
+static void ed_panel_question(Ed *ed, float w, float h)
+{
+    float qw = 420.0f, qh = 130.0f;
+    Err e;
+    if (ed->quit_dialog) {
+        if (ui_begin("Unsaved changes##quit", (w - qw) * 0.5f, (h - qh) * 0.5f, qw, qh,
+                     UI_WIN_FIXED)) {
+            ui_text_wrapped("\"%s\" has changes that are not saved.", ed->doc.attack.name);
+            if (ui_button("Save and quit##quit")) {
+                if (ed_save_file(ed, ed->path[0] ? ed->path : ed->path_field, &e))
+                    ed_say(ed, 1, "%s", e.msg);
+                else
+                    ed->quit = 1;
+            }
+            ui_same_line();
+            if (ui_button("Quit without saving##quit"))
+                ed->quit = 1;
+            ui_same_line();
+            if (ui_button("Cancel##quit"))
+                ed->quit_dialog = 0;
+        }
+        ui_end();
+    } else if (ed->pending != ED_OPEN_NONE) {
+        if (ui_begin("Unsaved changes##open", (w - qw) * 0.5f, (h - qh) * 0.5f, qw, qh,
+                     UI_WIN_FIXED)) {
+            ui_text_wrapped("Opening another attack drops the unsaved changes to \"%s\".",
+                            ed->doc.attack.name);
+            if (ui_button("Drop them and open##open"))
+                ed_open_pending(ed);
+            ui_same_line();
+            if (ui_button("Cancel##open"))
+                ed->pending = ED_OPEN_NONE;
+        }
+        ui_end();
+    }
+}
+
+void ed_panels(Ed *ed, Win *win)
+{
+    float w = (float)win->width, h = (float)win->height;
+    float pw = ED_PANEL_W, m = ED_MARGIN, lh = ui_line_height();
+    float file_h = 6.3f * lh, bar_h = 3.5f * lh;
+    if (ui_begin("Pose##panel", m, m, pw, h - file_h - 3.0f * m, UI_WIN_FIXED)) {
+        ed_panel_bones(ed);
+        ed_panel_keys(ed);
+    }
+    ui_end();
+    if (ui_begin("File##panel", m, h - file_h - m, pw, file_h, UI_WIN_FIXED))
+        ed_panel_file(ed);
+    ui_end();
+    float right_h = h * 0.52f;
+    if (ui_begin("Stats##panel", w - pw - m, m, pw, right_h - m, UI_WIN_FIXED))
+        ed_panel_stats(ed);
+    ui_end();
+    if (ui_begin(ed->server.online ? "Server##panel" : "Server (offline)##panel", w - pw - m,
+                 right_h + m, pw, h - right_h - 2.0f * m, UI_WIN_FIXED)) {
+        if (ui_collapsing("Attacks##server", 1))
+            ed_panel_server(ed);
+        if (ui_collapsing("Loadout (chain)##chain", 1))
+            ed_panel_chain(ed);
+        ed_panel_fight(ed);
+    }
+    ui_end();
+    float bx = pw + 2.0f * m, bw = w - 2.0f * bx;
+    if (bw < 300.0f)
+        bw = 300.0f;
+    if (ui_begin("Swing##panel", bx, h - bar_h - m, bw, bar_h,
+                 UI_WIN_FIXED | UI_WIN_NO_TITLE | UI_WIN_TRANSPARENT)) {
+        ed_panel_swing(ed);
+        ed_panel_view(ed);
+    }
+    ui_end();
+    ed_panel_message(ed, w, h - bar_h - m);
+    ed_panel_question(ed, w, h);
+    if (ed->matches_open)
+        ed_panel_matches(ed, w, h);
+    if (ed->guide_open)
+        ed_panel_guide(ed, w, h);
+}
