@@ -1,9 +1,15 @@
 /* proto: the codec of the wire protocol (see proto.h and docs/protocol.md).
  *
+ * Each message is one table of fields (proto_messages, below: its number,
+ * name, whether it is a request or a write, and its fields with their wire
+ * type, place and rules); one writer and one reader walk the tables, and
+ * proto_type_name, proto_is_request and proto_is_write read the same rows.
+ * Adding a field is one line in its message's table.
+ *
  * A ProtoWriter and a ProtoReader walk a byte buffer; each records the first
- * failure and turns every later call into a no-op, so an encoder or decoder is a
- * straight list of fields with one check at the end. The reader checks that
- * every length it is about to read lies inside the buffer before touching it.
+ * failure and turns every later call into a no-op, so a walk needs one check
+ * at the end. The reader checks that every length it is about to read lies
+ * inside the buffer before touching it.
  */
 #include "net/proto.h"
 
@@ -26,7 +32,7 @@ typedef struct ProtoReader {
 
 /* ---- writing ---- */
 
-static uint8_t *proto_w_room(ProtoWriter *w, size_t n, const char *field)
+static inline uint8_t *proto_w_room(ProtoWriter *w, size_t n, const char *field)
 {
     if (w->rc)
         return NULL;
@@ -39,7 +45,7 @@ static uint8_t *proto_w_room(ProtoWriter *w, size_t n, const char *field)
     return p;
 }
 
-static void proto_w_uint(ProtoWriter *w, uint64_t v, size_t bytes, const char *field)
+static inline void proto_w_uint(ProtoWriter *w, uint64_t v, size_t bytes, const char *field)
 {
     uint8_t *p = proto_w_room(w, bytes, field);
     for (size_t i = 0; p && i < bytes; i++)
@@ -50,10 +56,6 @@ static void proto_w_u8(ProtoWriter *w, unsigned v, const char *f)
 {
     proto_w_uint(w, v, 1, f);
 }
-static void proto_w_u16(ProtoWriter *w, unsigned v, const char *f)
-{
-    proto_w_uint(w, v, 2, f);
-}
 static void proto_w_u32(ProtoWriter *w, uint32_t v, const char *f)
 {
     proto_w_uint(w, v, 4, f);
@@ -62,11 +64,6 @@ static void proto_w_u64(ProtoWriter *w, uint64_t v, const char *f)
 {
     proto_w_uint(w, v, 8, f);
 }
-static void proto_w_i32(ProtoWriter *w, int v, const char *f)
-{
-    proto_w_uint(w, (uint32_t)v, 4, f);
-}
-
 static void proto_w_f32(ProtoWriter *w, float v, const char *field)
 {
     if (!w->rc && !isfinite(v)) {
@@ -102,7 +99,7 @@ static void proto_w_bytes(ProtoWriter *w, const uint8_t *b, size_t n, const char
 
 /* ---- reading ---- */
 
-static const uint8_t *proto_r_take(ProtoReader *r, size_t n, const char *field)
+static inline const uint8_t *proto_r_take(ProtoReader *r, size_t n, const char *field)
 {
     if (r->rc)
         return NULL;
@@ -116,7 +113,7 @@ static const uint8_t *proto_r_take(ProtoReader *r, size_t n, const char *field)
     return p;
 }
 
-static uint64_t proto_r_uint(ProtoReader *r, size_t bytes, const char *field)
+static inline uint64_t proto_r_uint(ProtoReader *r, size_t bytes, const char *field)
 {
     const uint8_t *p = proto_r_take(r, bytes, field);
     uint64_t v = 0;
@@ -129,21 +126,10 @@ static uint8_t proto_r_u8(ProtoReader *r, const char *f)
 {
     return (uint8_t)proto_r_uint(r, 1, f);
 }
-static uint16_t proto_r_u16(ProtoReader *r, const char *f)
-{
-    return (uint16_t)proto_r_uint(r, 2, f);
-}
 static uint32_t proto_r_u32(ProtoReader *r, const char *f)
 {
     return (uint32_t)proto_r_uint(r, 4, f);
 }
-static int proto_r_i32(ProtoReader *r, const char *f)
-{
-    uint32_t u = proto_r_u32(r, f);
-    /* Two's complement without implementation-defined conversion. */
-    return u <= INT32_MAX ? (int)u : -(int)(UINT32_MAX - u) - 1;
-}
-
 /* Fails unless cond holds; the message names the field at the current offset. */
 static int proto_r_check(ProtoReader *r, int cond, int code, const char *field, const char *what)
 {
@@ -151,21 +137,6 @@ static int proto_r_check(ProtoReader *r, int cond, int code, const char *field, 
         return !r->rc;
     r->rc = err_set(r->e, code, "%s before byte %zu: %s", field, r->pos, what);
     return 0;
-}
-
-/* Ids are SQLite rowids on the server: positive and below 2^63. */
-static uint64_t proto_r_id(ProtoReader *r, const char *field)
-{
-    uint64_t v = proto_r_uint(r, 8, field);
-    proto_r_check(r, v <= INT64_MAX, ERR_INVALID, field, "id above 2^63 - 1");
-    return v;
-}
-
-static uint8_t proto_r_flag(ProtoReader *r, const char *field)
-{
-    uint8_t v = proto_r_u8(r, field);
-    proto_r_check(r, v <= 1, ERR_INVALID, field, "must be 0 or 1");
-    return v;
 }
 
 static float proto_f32_bits(uint32_t bits)
@@ -244,62 +215,6 @@ int proto_pose_unpack(const uint8_t in[PROTO_POSE_BYTES], ArmPose *start, ArmPos
     proto_r_poses(&r, start, end);
     return r.rc;
 }
-
-static void proto_w_attack(ProtoWriter *w, const Attack *a)
-{
-    proto_w_str(w, a->name, PROTO_MAX_ATTACK_NAME, "attack.name");
-    if (!w->rc && a->interp != INTERP_SLERP && a->interp != INTERP_NLERP)
-        w->rc =
-            err_set(w->e, ERR_INVALID, "attack.interp: %d is not slerp or nlerp", (int)a->interp);
-    proto_w_u8(w, (unsigned)a->interp, "attack.interp");
-    const ArmPose *pose[2] = {&a->start, &a->end};
-    for (int k = 0; k < 2; k++)
-        for (int b = 0; b < ARM_BONES; b++) {
-            proto_w_f32(w, pose[k]->deg[b].x, "attack pose");
-            proto_w_f32(w, pose[k]->deg[b].y, "attack pose");
-            proto_w_f32(w, pose[k]->deg[b].z, "attack pose");
-        }
-}
-
-static void proto_r_attack(ProtoReader *r, Attack *a)
-{
-    proto_r_str(r, a->name, PROTO_MAX_ATTACK_NAME, "attack.name");
-    uint8_t interp = proto_r_u8(r, "attack.interp");
-    proto_r_check(r, interp <= INTERP_NLERP, ERR_INVALID, "attack.interp",
-                  "must be 0 (slerp) or 1 (nlerp)");
-    a->interp = interp == INTERP_NLERP ? INTERP_NLERP : INTERP_SLERP;
-    proto_r_poses(r, &a->start, &a->end);
-}
-
-/* Stats travel as the server computed them; contact_zone is -1 or a HURT_*. */
-static void proto_w_stats(ProtoWriter *w, const AttackStats *s)
-{
-    proto_w_i32(w, s->startup_ticks, "stats.startup_ticks");
-    proto_w_i32(w, s->active_ticks, "stats.active_ticks");
-    proto_w_i32(w, s->recovery_ticks, "stats.recovery_ticks");
-    proto_w_f32(w, s->reach_m, "stats.reach_m");
-    proto_w_f32(w, s->peak_tip_speed_mps, "stats.peak_tip_speed_mps");
-    proto_w_i32(w, s->damage, "stats.damage");
-    proto_w_i32(w, s->contact_zone, "stats.contact_zone");
-    proto_w_i32(w, s->contact_tick, "stats.contact_tick");
-    proto_w_f32(w, s->contact_speed_mps, "stats.contact_speed_mps");
-}
-
-static void proto_r_stats(ProtoReader *r, AttackStats *s)
-{
-    s->startup_ticks = proto_r_i32(r, "stats.startup_ticks");
-    s->active_ticks = proto_r_i32(r, "stats.active_ticks");
-    s->recovery_ticks = proto_r_i32(r, "stats.recovery_ticks");
-    s->reach_m = proto_r_f32(r, "stats.reach_m");
-    s->peak_tip_speed_mps = proto_r_f32(r, "stats.peak_tip_speed_mps");
-    s->damage = proto_r_i32(r, "stats.damage");
-    s->contact_zone = proto_r_i32(r, "stats.contact_zone");
-    proto_r_check(r, s->contact_zone >= -1 && s->contact_zone < HURT_COUNT, ERR_INVALID,
-                  "stats.contact_zone", "not -1 or a hurt zone");
-    s->contact_tick = proto_r_i32(r, "stats.contact_tick");
-    s->contact_speed_mps = proto_r_f32(r, "stats.contact_speed_mps");
-}
-
 /* A write's id: nonzero, below 2^63 (a SQLite integer on the server). */
 static void proto_w_write_id(ProtoWriter *w, uint64_t v)
 {
@@ -309,6 +224,14 @@ static void proto_w_write_id(ProtoWriter *w, uint64_t v)
     proto_w_u64(w, v, "write_id");
 }
 
+/* Ids are SQLite rowids on the server: positive and below 2^63. */
+static uint64_t proto_r_id(ProtoReader *r, const char *field)
+{
+    uint64_t v = proto_r_uint(r, 8, field);
+    proto_r_check(r, v <= INT64_MAX, ERR_INVALID, field, "id above 2^63 - 1");
+    return v;
+}
+
 static uint64_t proto_r_write_id(ProtoReader *r)
 {
     uint64_t v = proto_r_id(r, "write_id");
@@ -316,472 +239,733 @@ static uint64_t proto_r_write_id(ProtoReader *r)
     return v;
 }
 
-static void proto_w_loadout(ProtoWriter *w, const ProtoLoadout *l)
+/* ---- the field tables ----
+ *
+ * Every message is a list of fields, as Quake III's netField_t lists a
+ * snapshot's: each field names itself as the errors name it, says how it is
+ * written (ProtoKind) and where it lives (an offset into ProtoMsg, or into the
+ * struct a PK_STRUCT field or a list's element is), and what it may hold. One
+ * writer and one reader walk the lists, so a field is one line here and the
+ * encoder and the decoder cannot disagree. The rules of a field: a range
+ * lo .. hi (when hi > lo), and a predicate ok against the fields before it
+ * (burst at least the rate); the decoder refuses what breaks them, naming the
+ * field and the byte, and the encoder refuses to write it (ERR_INVALID),
+ * except where a field is marked loose (the encoder has always written those
+ * as they are: ids and stats the server takes from its own rows). */
+
+typedef enum ProtoKind {
+    PK_U8 = 1,  /* uint8_t */
+    PK_U16,     /* uint16_t */
+    PK_U32,     /* uint32_t */
+    PK_U64,     /* uint64_t, any value */
+    PK_ID,      /* uint64_t below 2^63 */
+    PK_I32,     /* int, two's complement */
+    PK_F32,     /* float, finite */
+    PK_FLAG,    /* uint8_t 0 or 1; the encoder writes any nonzero value as 1 */
+    PK_WINNER,  /* int8_t -1, 0 or 1; -1 is written 0xFF */
+    PK_INT_U8,  /* an int (or an enum) that must fit a u8 */
+    PK_INT_U16, /* an int that must fit a u16 */
+    PK_STR,     /* char[n + 1]: a u8 length, then the bytes (no zero), at most n */
+    PK_BYTES,   /* uint8_t[n], as they are */
+    PK_STRUCT,  /* the fields of sub, at at */
+    PK_LIST,    /* a uint8_t count at at, written as a u8; then that many elements
+                   of n bytes each from at2: sub's fields, or raw bytes (item)
+                   when sub is NULL */
+    PK_LIST16,  /* the same with a uint16_t count written as a u16 */
+    PK_CODEC    /* a part a flat list cannot say: enc and dec */
+} ProtoKind;
+
+typedef struct ProtoField ProtoField;
+struct ProtoField {
+    const char *name;           /* "hello_ok.rate"; NULL ends a list */
+    uint8_t kind;               /* ProtoKind */
+    uint8_t loose;              /* the encoder writes it without checking its rules */
+    uint16_t rep;               /* that many in a row (the fighters' names); 0 is 1 */
+    uint32_t at;                /* offset of the value (of a list's count) */
+    uint32_t at2;               /* a list's first element */
+    size_t n;                   /* a string's cap, a byte run's length, a list element's size */
+    int64_t lo, hi;             /* allowed values, when hi > lo */
+    int code;                   /* past hi: ERR_INVALID (0) or ERR_LIMIT */
+    const char *rule, *lo_rule; /* what the decoder says past hi, and under lo (rule if NULL) */
+    int (*ok)(const void *base, int64_t v);
+    const char *ok_rule;
+    const ProtoField *sub;
+    const char *item; /* a raw list's bytes */
+    void (*enc)(ProtoWriter *w, const void *p);
+    void (*dec)(ProtoReader *r, void *p);
+};
+
+/* Where a field lives: in ProtoMsg (F) or in another struct (FT). */
+#define FT(T, nm, k, member) .name = nm, .kind = k, .at = (uint32_t)offsetof(T, member)
+#define F(nm, k, member) FT(ProtoMsg, nm, k, u.member)
+/* clang-format off */
+#define PROTO_END {.name = NULL}
+/* clang-format on */
+
+_Static_assert(sizeof(Interp) == sizeof(int), "an attack's interp is read as an int");
+_Static_assert(MATCH_FIGHTERS == 2, "match_start lists the fighters' loadouts one by one");
+
+static size_t proto_width(int kind)
 {
-    if (!w->rc && l->count > PROTO_LOADOUT_MAX)
-        w->rc =
-            err_set(w->e, ERR_INVALID, "loadout.count: %u is over %d", l->count, PROTO_LOADOUT_MAX);
-    proto_w_u8(w, l->count, "loadout.count");
-    for (unsigned i = 0; !w->rc && i < l->count; i++)
-        proto_w_u64(w, l->attack_id[i], "loadout.attack_id");
-}
-
-static void proto_r_loadout(ProtoReader *r, ProtoLoadout *l)
-{
-    l->count = proto_r_u8(r, "loadout.count");
-    if (!proto_r_check(r, l->count <= PROTO_LOADOUT_MAX, ERR_LIMIT, "loadout.count",
-                       "more attacks than a loadout holds"))
-        return;
-    for (unsigned i = 0; i < l->count; i++)
-        l->attack_id[i] = proto_r_id(r, "loadout.attack_id");
-}
-
-/* An id the wire carries: below 2^63 (a SQLite row id on the server). */
-static void proto_w_id(ProtoWriter *w, uint64_t v, const char *field)
-{
-    if (!w->rc && v > INT64_MAX)
-        w->rc =
-            err_set(w->e, ERR_INVALID, "%s: %llu is over 2^63 - 1", field, (unsigned long long)v);
-    proto_w_u64(w, v, field);
-}
-
-static uint64_t proto_r_u64(ProtoReader *r, const char *f)
-{
-    return proto_r_uint(r, 8, f);
-}
-
-/* A signed byte: -1 .. 1 (a winner). */
-static void proto_w_winner(ProtoWriter *w, int v, const char *field)
-{
-    if (!w->rc && (v < -1 || v > 1))
-        w->rc = err_set(w->e, ERR_INVALID, "%s: %d is not -1, 0 or 1", field, v);
-    proto_w_u8(w, (unsigned)(uint8_t)(int8_t)v, field);
-}
-
-static int8_t proto_r_winner(ProtoReader *r, const char *field)
-{
-    uint8_t u = proto_r_u8(r, field);
-    proto_r_check(r, u <= 1 || u == 0xFF, ERR_INVALID, field, "must be -1, 0 or 1");
-    return u == 0xFF ? (int8_t)-1 : (int8_t)u;
-}
-
-/* A u8 that must be at most max (an enum). */
-static void proto_w_enum(ProtoWriter *w, unsigned v, unsigned max, const char *field)
-{
-    if (!w->rc && v > max)
-        w->rc = err_set(w->e, ERR_INVALID, "%s: %u is over %u", field, v, max);
-    proto_w_u8(w, v, field);
-}
-
-static uint8_t proto_r_enum(ProtoReader *r, unsigned max, const char *field, const char *what)
-{
-    uint8_t v = proto_r_u8(r, field);
-    proto_r_check(r, v <= max, ERR_INVALID, field, what);
-    return v;
-}
-
-/* A request for one page of a list: which list (an enum up to which_max), an
- * id to start from, and how many (1 .. limit_max). */
-typedef struct ProtoPage {
-    unsigned which_max, limit_max;
-    const char *which, *from, *limit; /* the fields' names */
-    const char *which_rule;
-} ProtoPage;
-
-static const ProtoPage proto_attack_page = {PROTO_LIST_SHARED, PROTO_LIST_MAX,
-                                            "list.which",      "list.after_id",
-                                            "list.limit",      "must be 0 (mine) or 1 (shared)"};
-static const ProtoPage proto_match_page = {
-    PROTO_MATCHES_RECENT,   PROTO_MATCH_LIST_MAX, "match_list.which",
-    "match_list.before_id", "match_list.limit",   "must be 0 (live), 1 (mine) or 2 (recent)"};
-
-static void proto_w_page(ProtoWriter *w, const ProtoPage *pg, unsigned which, uint64_t from,
-                         unsigned limit)
-{
-    if (!w->rc && (which > pg->which_max || limit == 0 || limit > pg->limit_max))
-        w->rc = err_set(w->e, ERR_INVALID, "%s %u or %s %u out of range", pg->which, which,
-                        pg->limit, limit);
-    proto_w_u8(w, which, pg->which);
-    proto_w_id(w, from, pg->from);
-    proto_w_u8(w, limit, pg->limit);
-}
-
-static void proto_r_page(ProtoReader *r, const ProtoPage *pg, uint8_t *which, uint64_t *from,
-                         uint8_t *limit)
-{
-    *which = proto_r_enum(r, pg->which_max, pg->which, pg->which_rule);
-    *from = proto_r_id(r, pg->from);
-    *limit = proto_r_u8(r, pg->limit);
-    proto_r_check(r, *limit >= 1, ERR_INVALID, pg->limit, "must be at least 1");
-    proto_r_check(r, *limit <= pg->limit_max, ERR_LIMIT, pg->limit, "over the page size cap");
-}
-
-static void proto_w_queue(ProtoWriter *w, const ProtoQueue *q)
-{
-    proto_w_enum(w, q->mode, PROTO_QUEUE_BOT, "queue.mode");
-    if (!w->rc && (q->mode == PROTO_QUEUE_BOT) != (q->bot[0] != '\0'))
-        w->rc = err_set(w->e, ERR_INVALID, "queue.bot: a bot name goes with mode 1 only");
-    proto_w_str(w, q->bot, PROTO_MAX_BOT, "queue.bot");
-    proto_w_u8(w, q->rounds_to_win, "queue.rounds_to_win");
-    proto_w_u8(w, q->round_seconds, "queue.round_seconds");
-    proto_w_loadout(w, &q->loadout);
-}
-
-static void proto_r_queue(ProtoReader *r, ProtoQueue *q)
-{
-    q->mode = proto_r_enum(r, PROTO_QUEUE_BOT, "queue.mode", "must be 0 (player) or 1 (bot)");
-    proto_r_str(r, q->bot, PROTO_MAX_BOT, "queue.bot");
-    proto_r_check(r, (q->mode == PROTO_QUEUE_BOT) == (q->bot[0] != '\0'), ERR_INVALID, "queue.bot",
-                  "a bot name goes with mode 1, and only with it");
-    q->rounds_to_win = proto_r_u8(r, "queue.rounds_to_win");
-    q->round_seconds = proto_r_u8(r, "queue.round_seconds");
-    proto_r_loadout(r, &q->loadout);
-}
-
-static void proto_w_names(ProtoWriter *w, const char name[MATCH_FIGHTERS][PROTO_MAX_FIGHTER + 1],
-                          const char *field)
-{
-    for (int f = 0; f < MATCH_FIGHTERS; f++)
-        proto_w_str(w, name[f], PROTO_MAX_FIGHTER, field);
-}
-
-static void proto_r_names(ProtoReader *r, char name[MATCH_FIGHTERS][PROTO_MAX_FIGHTER + 1],
-                          const char *field)
-{
-    for (int f = 0; f < MATCH_FIGHTERS; f++)
-        proto_r_str(r, name[f], PROTO_MAX_FIGHTER, field);
-}
-
-static void proto_w_start(ProtoWriter *w, const ProtoMatchStart *s)
-{
-    proto_w_id(w, s->match_id, "match_start.match_id");
-    proto_w_enum(w, s->side, PROTO_SIDE_SPECTATOR, "match_start.side");
-    proto_w_names(w, s->name, "match_start.name");
-    proto_w_u16(w, s->sim_version, "match_start.sim_version");
-    proto_w_u64(w, s->rig_digest, "match_start.rig_digest");
-    proto_w_u64(w, s->setup_digest, "match_start.setup_digest");
-    const MatchOptions *o = &s->options;
-    if (!w->rc && (o->rounds_to_win < 0 || o->rounds_to_win > 0xFF || o->round_ticks < 0 ||
-                   o->round_ticks > 0xFFFF || o->health < 0 || o->health > 0xFFFF))
-        w->rc = err_set(w->e, ERR_INVALID, "match_start.options: %d, %d, %d do not fit",
-                        o->rounds_to_win, o->round_ticks, o->health);
-    proto_w_u8(w, (unsigned)o->rounds_to_win & 0xFFu, "match_start.rounds_to_win");
-    proto_w_u16(w, (unsigned)o->round_ticks & 0xFFFFu, "match_start.round_ticks");
-    proto_w_u16(w, (unsigned)o->health & 0xFFFFu, "match_start.health");
-    proto_w_u64(w, o->seed, "match_start.seed");
-    proto_w_u8(w, s->input_delay, "match_start.input_delay");
-    proto_w_u16(w, s->lead_ticks, "match_start.lead_ticks");
-    proto_w_u32(w, s->tick, "match_start.tick");
-    for (int f = 0; f < MATCH_FIGHTERS; f++) {
-        if (!w->rc && s->loadout_count[f] > PROTO_LOADOUT_MAX)
-            w->rc = err_set(w->e, ERR_INVALID, "match_start.loadout_count: %u is over %d",
-                            s->loadout_count[f], PROTO_LOADOUT_MAX);
-        proto_w_u8(w, s->loadout_count[f], "match_start.loadout_count");
-        for (unsigned i = 0; !w->rc && i < s->loadout_count[f]; i++)
-            proto_w_attack(w, &s->loadout[f][i]);
+    switch (kind) {
+    case PK_U16:
+    case PK_INT_U16:
+    case PK_LIST16: return 2;
+    case PK_U32:
+    case PK_I32:
+    case PK_F32: return 4;
+    case PK_U64:
+    case PK_ID: return 8;
+    default: return 1;
     }
 }
 
-static void proto_r_start(ProtoReader *r, ProtoMatchStart *s)
+/* The bytes a field's value takes in memory (the stride of a repeat). */
+static size_t proto_mem_size(const ProtoField *f)
 {
-    s->match_id = proto_r_id(r, "match_start.match_id");
-    s->side = proto_r_enum(r, PROTO_SIDE_SPECTATOR, "match_start.side",
-                           "must be 0, 1 (a fighter) or 2 (a spectator)");
-    proto_r_names(r, s->name, "match_start.name");
-    s->sim_version = proto_r_u16(r, "match_start.sim_version");
-    s->rig_digest = proto_r_u64(r, "match_start.rig_digest");
-    s->setup_digest = proto_r_u64(r, "match_start.setup_digest");
-    s->options.rounds_to_win = proto_r_u8(r, "match_start.rounds_to_win");
-    s->options.round_ticks = proto_r_u16(r, "match_start.round_ticks");
-    s->options.health = proto_r_u16(r, "match_start.health");
-    s->options.seed = proto_r_u64(r, "match_start.seed");
-    s->input_delay = proto_r_u8(r, "match_start.input_delay");
-    s->lead_ticks = proto_r_u16(r, "match_start.lead_ticks");
-    s->tick = proto_r_u32(r, "match_start.tick");
-    for (int f = 0; f < MATCH_FIGHTERS; f++) {
-        s->loadout_count[f] = proto_r_u8(r, "match_start.loadout_count");
-        if (!proto_r_check(r, s->loadout_count[f] <= PROTO_LOADOUT_MAX, ERR_LIMIT,
-                           "match_start.loadout_count", "more attacks than a loadout holds"))
-            return;
-        for (unsigned i = 0; i < s->loadout_count[f]; i++)
-            proto_r_attack(r, &s->loadout[f][i]);
+    switch (f->kind) {
+    case PK_I32:
+    case PK_INT_U8:
+    case PK_INT_U16: return sizeof(int);
+    case PK_STR: return f->n + 1;
+    case PK_BYTES: return f->n;
+    default: return proto_width(f->kind);
     }
 }
 
-static void proto_w_result(ProtoWriter *w, const ProtoResult *res)
+static int64_t proto_load(const uint8_t *p, int kind)
 {
-    proto_w_winner(w, res->winner, "result.winner");
-    proto_w_enum(w, res->outcome, PROTO_OUTCOME_UNFINISHED, "result.outcome");
-    proto_w_enum(w, res->reason, PROTO_END_NONE, "result.reason");
-    for (int f = 0; f < MATCH_FIGHTERS; f++)
-        proto_w_u8(w, res->rounds_won[f], "result.rounds_won");
+    switch (kind) {
+    case PK_U16:
+    case PK_LIST16: {
+        uint16_t v;
+        memcpy(&v, p, sizeof v);
+        return v;
+    }
+    case PK_U32: {
+        uint32_t v;
+        memcpy(&v, p, sizeof v);
+        return v;
+    }
+    case PK_I32:
+    case PK_INT_U8:
+    case PK_INT_U16: {
+        int v;
+        memcpy(&v, p, sizeof v);
+        return v;
+    }
+    case PK_WINNER: {
+        int8_t v;
+        memcpy(&v, p, sizeof v);
+        return v;
+    }
+    default: return *p;
+    }
 }
 
-static void proto_r_result(ProtoReader *r, ProtoResult *res)
+static void proto_store(uint8_t *p, int kind, int64_t v)
 {
-    res->winner = proto_r_winner(r, "result.winner");
-    res->outcome = proto_r_enum(r, PROTO_OUTCOME_UNFINISHED, "result.outcome",
-                                "must be 0 (finished), 1 (forfeit) or 2 (unfinished)");
-    res->reason = proto_r_enum(r, PROTO_END_NONE, "result.reason",
-                               "must be 0 (ko), 1 (time), 2 (forfeit) or 3 (none)");
-    for (int f = 0; f < MATCH_FIGHTERS; f++)
-        res->rounds_won[f] = proto_r_u8(r, "result.rounds_won");
+    switch (kind) {
+    case PK_U16:
+    case PK_LIST16: {
+        uint16_t u = (uint16_t)v;
+        memcpy(p, &u, sizeof u);
+        break;
+    }
+    case PK_U32: {
+        uint32_t u = (uint32_t)v;
+        memcpy(p, &u, sizeof u);
+        break;
+    }
+    case PK_I32:
+    case PK_INT_U8:
+    case PK_INT_U16: {
+        int i = (int)v;
+        memcpy(p, &i, sizeof i);
+        break;
+    }
+    case PK_WINNER: {
+        int8_t i = (int8_t)v;
+        memcpy(p, &i, sizeof i);
+        break;
+    }
+    default: *p = (uint8_t)v;
+    }
 }
 
-static void proto_w_end(ProtoWriter *w, const ProtoMatchEnd *m)
-{
-    proto_w_id(w, m->match_id, "match_end.match_id");
-    proto_w_result(w, &m->result);
-    proto_w_u32(w, m->ticks, "match_end.ticks");
-    proto_w_u64(w, m->final_hash, "match_end.final_hash");
-    proto_w_u32(w, m->worst_late_us, "match_end.worst_late_us");
-    for (int f = 0; f < MATCH_FIGHTERS; f++)
-        proto_w_u32(w, m->repeated[f], "match_end.repeated");
-    for (int f = 0; f < MATCH_FIGHTERS; f++)
-        proto_w_u32(w, m->late[f], "match_end.late");
-    proto_w_enum(w, m->stored, 1, "match_end.stored");
-    proto_w_str(w, m->text, PROTO_MAX_TEXT, "match_end.text");
-}
-
-static void proto_r_end(ProtoReader *r, ProtoMatchEnd *m)
-{
-    m->match_id = proto_r_id(r, "match_end.match_id");
-    proto_r_result(r, &m->result);
-    m->ticks = proto_r_u32(r, "match_end.ticks");
-    m->final_hash = proto_r_u64(r, "match_end.final_hash");
-    m->worst_late_us = proto_r_u32(r, "match_end.worst_late_us");
-    for (int f = 0; f < MATCH_FIGHTERS; f++)
-        m->repeated[f] = proto_r_u32(r, "match_end.repeated");
-    for (int f = 0; f < MATCH_FIGHTERS; f++)
-        m->late[f] = proto_r_u32(r, "match_end.late");
-    m->stored = proto_r_flag(r, "match_end.stored");
-    proto_r_str(r, m->text, PROTO_MAX_TEXT, "match_end.text");
-}
-
-static void proto_w_replay(ProtoWriter *w, const ProtoReplay *p)
-{
-    if (!w->rc && (p->total > REPLAY_MAX_BYTES || p->count > PROTO_REPLAY_CHUNK ||
-                   p->offset > p->total || p->count > p->total - p->offset))
-        w->rc =
-            err_set(w->e, ERR_INVALID, "replay: %u bytes at offset %u of %u break the chunk rules",
-                    p->count, p->offset, p->total);
-    proto_w_id(w, p->match_id, "replay.match_id");
-    proto_w_u32(w, p->total, "replay.total");
-    proto_w_u32(w, p->offset, "replay.offset");
-    proto_w_u16(w, p->count, "replay.count");
-    proto_w_bytes(w, p->bytes, w->rc ? 0 : p->count, "replay.bytes");
-}
-
-static void proto_r_replay(ProtoReader *r, ProtoReplay *p)
-{
-    p->match_id = proto_r_id(r, "replay.match_id");
-    p->total = proto_r_u32(r, "replay.total");
-    proto_r_check(r, p->total <= REPLAY_MAX_BYTES, ERR_LIMIT, "replay.total",
-                  "over the largest replay (REPLAY_MAX_BYTES)");
-    p->offset = proto_r_u32(r, "replay.offset");
-    proto_r_check(r, p->offset <= p->total, ERR_INVALID, "replay.offset", "past the blob's end");
-    p->count = proto_r_u16(r, "replay.count");
-    if (!proto_r_check(r, p->count <= PROTO_REPLAY_CHUNK, ERR_LIMIT, "replay.count",
-                       "over the chunk size cap") ||
-        !proto_r_check(r, p->count <= p->total - p->offset, ERR_INVALID, "replay.count",
-                       "runs past the blob's end"))
-        return;
-    proto_r_bytes(r, p->bytes, p->count, "replay.bytes");
-}
-
-static void proto_w_match_info(ProtoWriter *w, const ProtoMatchInfo *i)
-{
-    proto_w_id(w, i->match_id, "match.match_id");
-    proto_w_enum(w, i->live, 1, "match.live");
-    proto_w_names(w, i->name, "match.name");
-    proto_w_result(w, &i->result);
-    proto_w_u64(w, i->started_at, "match.started_at");
-    proto_w_u32(w, i->ticks, "match.ticks");
-    proto_w_u64(w, i->final_hash, "match.final_hash");
-    proto_w_u16(w, i->spectators, "match.spectators");
-}
-
-static void proto_r_match_info(ProtoReader *r, ProtoMatchInfo *i)
-{
-    i->match_id = proto_r_id(r, "match.match_id");
-    i->live = proto_r_flag(r, "match.live");
-    proto_r_names(r, i->name, "match.name");
-    proto_r_result(r, &i->result);
-    i->started_at = proto_r_u64(r, "match.started_at");
-    i->ticks = proto_r_u32(r, "match.ticks");
-    i->final_hash = proto_r_u64(r, "match.final_hash");
-    i->spectators = proto_r_u16(r, "match.spectators");
-}
-
-/* ---- messages ---- */
+/* ---- the rules that need a look at other fields ---- */
 
 /* hello_ok's ciphers: known bits, ChaCha20-Poly1305 (which every end runs)
  * among them; a login's cipher: one known cipher. */
-static int proto_ciphers_ok(unsigned set)
+static int proto_ciphers_ok(const void *base, int64_t set)
 {
-    return (set & ~(unsigned)PROTO_CIPHERS_KNOWN) == 0 && (set & PROTO_CIPHER_CHACHA20_POLY1305);
+    (void)base;
+    return (set & ~(int64_t)PROTO_CIPHERS_KNOWN) == 0 && (set & PROTO_CIPHER_CHACHA20_POLY1305);
 }
 
-static int proto_cipher_ok(unsigned cipher)
+static int proto_cipher_ok(const void *base, int64_t cipher)
 {
+    (void)base;
     return cipher == PROTO_CIPHER_CHACHA20_POLY1305 || cipher == PROTO_CIPHER_AES256_GCM ||
            cipher == PROTO_CIPHER_NONE;
 }
 
+static int proto_burst_ok(const void *base, int64_t burst)
+{
+    return burst >= ((const ProtoMsg *)base)->u.hello_ok.rate;
+}
+
+static int proto_queue_bot_ok(const void *base, int64_t unused)
+{
+    (void)unused;
+    const ProtoQueue *q = &((const ProtoMsg *)base)->u.queue;
+    return (q->mode == PROTO_QUEUE_BOT) == (q->bot[0] != '\0');
+}
+
+static int proto_replay_offset_ok(const void *base, int64_t offset)
+{
+    return offset <= ((const ProtoMsg *)base)->u.replay.total;
+}
+
+static int proto_replay_count_ok(const void *base, int64_t count)
+{
+    const ProtoReplay *p = &((const ProtoMsg *)base)->u.replay;
+    return count <= (int64_t)p->total - (int64_t)p->offset;
+}
+
+/* ---- the tables ---- */
+
+/* An attack's poses: their own codec, shared with the database's pose blob
+ * (proto_pose_unpack), which names each bone in its errors. */
+static void proto_w_poses(ProtoWriter *w, const void *p)
+{
+    const Attack *a = p;
+    const ArmPose *pose[2] = {&a->start, &a->end};
+    for (int k = 0; k < 2; k++)
+        for (int b = 0; b < ARM_BONES; b++) {
+            proto_w_f32(w, pose[k]->deg[b].x, "attack pose");
+            proto_w_f32(w, pose[k]->deg[b].y, "attack pose");
+            proto_w_f32(w, pose[k]->deg[b].z, "attack pose");
+        }
+}
+
+static void proto_r_poses_of(ProtoReader *r, void *p)
+{
+    Attack *a = p;
+    proto_r_poses(r, &a->start, &a->end);
+}
+
+/* The tables read best one field a line: clang-format keeps off them. */
+/* clang-format off */
+static const ProtoField proto_attack_fields[] = {
+    {FT(Attack, "attack.name", PK_STR, name), .n = PROTO_MAX_ATTACK_NAME},
+    {FT(Attack, "attack.interp", PK_INT_U8, interp), .hi = INTERP_NLERP,
+     .rule = "must be 0 (slerp) or 1 (nlerp)"},
+    {.name = "attack pose", .kind = PK_CODEC, .enc = proto_w_poses, .dec = proto_r_poses_of},
+    PROTO_END};
+
+/* Stats travel as the server computed them; contact_zone is -1 or a HURT_*. */
+static const ProtoField proto_stats_fields[] = {
+    {FT(AttackStats, "stats.startup_ticks", PK_I32, startup_ticks)},
+    {FT(AttackStats, "stats.active_ticks", PK_I32, active_ticks)},
+    {FT(AttackStats, "stats.recovery_ticks", PK_I32, recovery_ticks)},
+    {FT(AttackStats, "stats.reach_m", PK_F32, reach_m)},
+    {FT(AttackStats, "stats.peak_tip_speed_mps", PK_F32, peak_tip_speed_mps)},
+    {FT(AttackStats, "stats.damage", PK_I32, damage)},
+    {FT(AttackStats, "stats.contact_zone", PK_I32, contact_zone), .loose = 1, .lo = -1,
+     .hi = HURT_COUNT - 1, .rule = "not -1 or a hurt zone"},
+    {FT(AttackStats, "stats.contact_tick", PK_I32, contact_tick)},
+    {FT(AttackStats, "stats.contact_speed_mps", PK_F32, contact_speed_mps)},
+    PROTO_END};
+
+static const ProtoField proto_loadout_ids[] = {
+    {.name = "loadout.attack_id", .kind = PK_ID, .loose = 1}, PROTO_END};
+
+static const ProtoField proto_loadout_fields[] = {
+    {FT(ProtoLoadout, "loadout.count", PK_LIST, count), .at2 = offsetof(ProtoLoadout, attack_id),
+     .n = sizeof(uint64_t), .sub = proto_loadout_ids, .hi = PROTO_LOADOUT_MAX, .code = ERR_LIMIT,
+     .rule = "more attacks than a loadout holds"},
+    PROTO_END};
+
+static const ProtoField proto_entry_fields[] = {
+    {FT(ProtoListEntry, "entry.attack_id", PK_ID, attack_id), .loose = 1},
+    {FT(ProtoListEntry, "entry.name", PK_STR, name), .n = PROTO_MAX_ATTACK_NAME},
+    {FT(ProtoListEntry, "entry.owner", PK_STR, owner), .n = PROTO_MAX_NAME},
+    {FT(ProtoListEntry, "entry.shared", PK_FLAG, shared)},
+    {FT(ProtoListEntry, "stats", PK_STRUCT, stats), .sub = proto_stats_fields},
+    PROTO_END};
+
+static const ProtoField proto_result_fields[] = {
+    {FT(ProtoResult, "result.winner", PK_WINNER, winner), .lo = -1, .hi = 1,
+     .rule = "must be -1, 0 or 1"},
+    {FT(ProtoResult, "result.outcome", PK_U8, outcome), .hi = PROTO_OUTCOME_UNFINISHED,
+     .rule = "must be 0 (finished), 1 (forfeit) or 2 (unfinished)"},
+    {FT(ProtoResult, "result.reason", PK_U8, reason), .hi = PROTO_END_NONE,
+     .rule = "must be 0 (ko), 1 (time), 2 (forfeit) or 3 (none)"},
+    {FT(ProtoResult, "result.rounds_won", PK_U8, rounds_won), .rep = MATCH_FIGHTERS},
+    PROTO_END};
+
+static const ProtoField proto_match_info_fields[] = {
+    {FT(ProtoMatchInfo, "match.match_id", PK_ID, match_id)},
+    {FT(ProtoMatchInfo, "match.live", PK_U8, live), .hi = 1, .rule = "must be 0 or 1"},
+    {FT(ProtoMatchInfo, "match.name", PK_STR, name), .n = PROTO_MAX_FIGHTER,
+     .rep = MATCH_FIGHTERS},
+    {FT(ProtoMatchInfo, "result", PK_STRUCT, result), .sub = proto_result_fields},
+    {FT(ProtoMatchInfo, "match.started_at", PK_U64, started_at)},
+    {FT(ProtoMatchInfo, "match.ticks", PK_U32, ticks)},
+    {FT(ProtoMatchInfo, "match.final_hash", PK_U64, final_hash)},
+    {FT(ProtoMatchInfo, "match.spectators", PK_U16, spectators)},
+    PROTO_END};
+
+static const ProtoField proto_input_bits[] = {
+    {.name = "input.input", .kind = PK_U8, .hi = PROTO_IN_ALL, .rule = "reserved bit 7 set"},
+    PROTO_END};
+
+static const ProtoField proto_none[] = {PROTO_END};
+
+static const ProtoField proto_hello[] = {
+    {F("hello.version", PK_U16, hello.version)},
+    {F("hello.software", PK_STR, hello.software), .n = PROTO_MAX_SOFTWARE},
+    {F("hello.software_version", PK_STR, hello.software_version), .n = PROTO_MAX_SOFTWARE},
+    PROTO_END};
+
+static const ProtoField proto_hello_ok[] = {
+    {F("hello_ok.version", PK_U16, hello_ok.version)},
+    {F("hello_ok.software", PK_STR, hello_ok.software), .n = PROTO_MAX_SOFTWARE},
+    {F("hello_ok.software_version", PK_STR, hello_ok.software_version), .n = PROTO_MAX_SOFTWARE},
+    {F("hello_ok.challenge", PK_BYTES, hello_ok.challenge), .n = PROTO_CHALLENGE_BYTES},
+    {F("hello_ok.kx_public", PK_BYTES, hello_ok.kx_public), .n = PROTO_KX_BYTES},
+    {F("hello_ok.ciphers", PK_U8, hello_ok.ciphers), .ok = proto_ciphers_ok,
+     .ok_rule = "must be known ciphers, ChaCha20-Poly1305 among them"},
+    {F("hello_ok.rate", PK_U32, hello_ok.rate), .lo = 1, .hi = UINT32_MAX,
+     .rule = "must be at least 1"},
+    {F("hello_ok.burst", PK_U32, hello_ok.burst), .ok = proto_burst_ok,
+     .ok_rule = "must be at least the rate"},
+    PROTO_END};
+
+static const ProtoField proto_error[] = {
+    {F("error.code", PK_U8, error.code), .lo = 1, .hi = PROTO_CODE_COUNT - 1,
+     .rule = "not a known code"},
+    {F("error.request_type", PK_U8, error.request_type)},
+    {F("error.text", PK_STR, error.text), .n = PROTO_MAX_TEXT},
+    PROTO_END};
+
+static const ProtoField proto_register[] = {
+    {F("register.name", PK_STR, auth.name), .n = PROTO_MAX_NAME},
+    {F("register.public_key", PK_BYTES, auth.public_key), .n = PROTO_KEY_BYTES},
+    {F("register.kx_public", PK_BYTES, auth.kx_public), .n = PROTO_KX_BYTES},
+    {F("register.cipher", PK_U8, auth.cipher), .ok = proto_cipher_ok, .ok_rule = "not a cipher"},
+    {F("register.signature", PK_BYTES, auth.signature), .n = PROTO_SIG_BYTES},
+    PROTO_END};
+
+static const ProtoField proto_login[] = {
+    {F("login.name", PK_STR, auth.name), .n = PROTO_MAX_NAME},
+    {F("login.kx_public", PK_BYTES, auth.kx_public), .n = PROTO_KX_BYTES},
+    {F("login.cipher", PK_U8, auth.cipher), .ok = proto_cipher_ok, .ok_rule = "not a cipher"},
+    {F("login.signature", PK_BYTES, auth.signature), .n = PROTO_SIG_BYTES},
+    PROTO_END};
+
+static const ProtoField proto_register_ok[] = {
+    {F("player_id", PK_ID, player.player_id), .loose = 1},
+    {F("register_ok.created", PK_FLAG, player.created)},
+    PROTO_END};
+
+static const ProtoField proto_login_ok[] = {{F("player_id", PK_ID, player.player_id), .loose = 1},
+                                            PROTO_END};
+
+static const ProtoField proto_attack_save[] = {
+    {F("save.attack_id", PK_ID, save.attack_id), .loose = 1},
+    {F("save.privacy", PK_U8, save.privacy), .hi = PROTO_PRIVACY_PRIVATE,
+     .rule = "must be 0 (keep), 1 (shared) or 2 (private)"},
+    {F("attack", PK_STRUCT, save.attack), .sub = proto_attack_fields},
+    PROTO_END};
+
+static const ProtoField proto_attack_saved[] = {
+    {F("saved.attack_id", PK_ID, saved.attack_id), .loose = 1},
+    {F("saved.shared", PK_FLAG, saved.shared)},
+    {F("stats", PK_STRUCT, saved.stats), .sub = proto_stats_fields},
+    PROTO_END};
+
+static const ProtoField proto_attack_id[] = {{F("attack_id", PK_ID, id.id), .loose = 1},
+                                             PROTO_END};
+
+static const ProtoField proto_attack[] = {
+    {F("attack.attack_id", PK_ID, attack.attack_id), .loose = 1},
+    {F("attack.owner", PK_STR, attack.owner), .n = PROTO_MAX_NAME},
+    {F("attack.shared", PK_FLAG, attack.shared)},
+    {F("attack", PK_STRUCT, attack.attack), .sub = proto_attack_fields},
+    {F("stats", PK_STRUCT, attack.stats), .sub = proto_stats_fields},
+    PROTO_END};
+
+static const ProtoField proto_attack_list[] = {
+    {F("list.which", PK_U8, list.which), .hi = PROTO_LIST_SHARED,
+     .rule = "must be 0 (mine) or 1 (shared)"},
+    {F("list.after_id", PK_ID, list.after_id)},
+    {F("list.limit", PK_U8, list.limit), .lo = 1, .hi = PROTO_LIST_MAX, .code = ERR_LIMIT,
+     .lo_rule = "must be at least 1", .rule = "over the page size cap"},
+    PROTO_END};
+
+static const ProtoField proto_attack_list_ok[] = {
+    {F("list_ok.next_after", PK_ID, list_ok.next_after), .loose = 1},
+    {F("list_ok.count", PK_LIST, list_ok.count), .at2 = offsetof(ProtoMsg, u.list_ok.entry),
+     .n = sizeof(ProtoListEntry), .sub = proto_entry_fields, .hi = PROTO_LIST_MAX,
+     .code = ERR_LIMIT, .rule = "over the page size cap"},
+    PROTO_END};
+
+static const ProtoField proto_loadout[] = {
+    {F("loadout", PK_STRUCT, loadout), .sub = proto_loadout_fields}, PROTO_END};
+
+static const ProtoField proto_queue[] = {
+    {F("queue.mode", PK_U8, queue.mode), .hi = PROTO_QUEUE_BOT,
+     .rule = "must be 0 (player) or 1 (bot)"},
+    {F("queue.bot", PK_STR, queue.bot), .n = PROTO_MAX_BOT, .ok = proto_queue_bot_ok,
+     .ok_rule = "a bot name goes with mode 1, and only with it"},
+    {F("queue.rounds_to_win", PK_U8, queue.rounds_to_win)},
+    {F("queue.round_seconds", PK_U8, queue.round_seconds)},
+    {F("loadout", PK_STRUCT, queue.loadout), .sub = proto_loadout_fields},
+    PROTO_END};
+
+#define PROTO_START_LOADOUT(f)                                                                     \
+    {F("match_start.loadout_count", PK_LIST, start.loadout_count[f]),                              \
+     .at2 = offsetof(ProtoMsg, u.start.loadout[f]), .n = sizeof(Attack),                           \
+     .sub = proto_attack_fields, .hi = PROTO_LOADOUT_MAX, .code = ERR_LIMIT,                       \
+     .rule = "more attacks than a loadout holds"}
+
+static const ProtoField proto_match_start[] = {
+    {F("match_start.match_id", PK_ID, start.match_id)},
+    {F("match_start.side", PK_U8, start.side), .hi = PROTO_SIDE_SPECTATOR,
+     .rule = "must be 0, 1 (a fighter) or 2 (a spectator)"},
+    {F("match_start.name", PK_STR, start.name), .n = PROTO_MAX_FIGHTER, .rep = MATCH_FIGHTERS},
+    {F("match_start.sim_version", PK_U16, start.sim_version)},
+    {F("match_start.rig_digest", PK_U64, start.rig_digest)},
+    {F("match_start.setup_digest", PK_U64, start.setup_digest)},
+    {F("match_start.rounds_to_win", PK_INT_U8, start.options.rounds_to_win)},
+    {F("match_start.round_ticks", PK_INT_U16, start.options.round_ticks)},
+    {F("match_start.health", PK_INT_U16, start.options.health)},
+    {F("match_start.seed", PK_U64, start.options.seed)},
+    {F("match_start.input_delay", PK_U8, start.input_delay)},
+    {F("match_start.lead_ticks", PK_U16, start.lead_ticks)},
+    {F("match_start.tick", PK_U32, start.tick)},
+    PROTO_START_LOADOUT(0),
+    PROTO_START_LOADOUT(1),
+    PROTO_END};
+
+static const ProtoField proto_input[] = {
+    {F("input.match_id", PK_ID, input.match_id)},
+    {F("input.tick", PK_U32, input.tick)},
+    {F("input.count", PK_LIST, input.count), .at2 = offsetof(ProtoMsg, u.input.input), .n = 1,
+     .sub = proto_input_bits, .lo = 1, .hi = PROTO_INPUT_HISTORY, .code = ERR_LIMIT,
+     .lo_rule = "must be at least 1", .rule = "over the history cap"},
+    PROTO_END};
+
+static const ProtoField proto_snapshot[] = {
+    {F("snapshot.match_id", PK_ID, snapshot.match_id)},
+    {F("snapshot.tick", PK_U32, snapshot.tick)},
+    {F("snapshot.hash", PK_U64, snapshot.hash)},
+    {F("snapshot.input_next", PK_U32, snapshot.input_next), .rep = MATCH_FIGHTERS},
+    {F("snapshot.state", PK_BYTES, snapshot.state), .n = PROTO_STATE_BYTES},
+    PROTO_END};
+
+static const ProtoField proto_match_end[] = {
+    {F("match_end.match_id", PK_ID, end.match_id)},
+    {F("result", PK_STRUCT, end.result), .sub = proto_result_fields},
+    {F("match_end.ticks", PK_U32, end.ticks)},
+    {F("match_end.final_hash", PK_U64, end.final_hash)},
+    {F("match_end.worst_late_us", PK_U32, end.worst_late_us)},
+    {F("match_end.repeated", PK_U32, end.repeated), .rep = MATCH_FIGHTERS},
+    {F("match_end.late", PK_U32, end.late), .rep = MATCH_FIGHTERS},
+    {F("match_end.stored", PK_U8, end.stored), .hi = 1, .rule = "must be 0 or 1"},
+    {F("match_end.text", PK_STR, end.text), .n = PROTO_MAX_TEXT},
+    PROTO_END};
+
+static const ProtoField proto_replay_get[] = {
+    {F("replay_get.match_id", PK_ID, replay_get.match_id)},
+    {F("replay_get.offset", PK_U32, replay_get.offset)},
+    PROTO_END};
+
+static const ProtoField proto_replay[] = {
+    {F("replay.match_id", PK_ID, replay.match_id)},
+    {F("replay.total", PK_U32, replay.total), .hi = REPLAY_MAX_BYTES, .code = ERR_LIMIT,
+     .rule = "over the largest replay (REPLAY_MAX_BYTES)"},
+    {F("replay.offset", PK_U32, replay.offset), .ok = proto_replay_offset_ok,
+     .ok_rule = "past the blob's end"},
+    {F("replay.count", PK_LIST16, replay.count), .at2 = offsetof(ProtoMsg, u.replay.bytes), .n = 1,
+     .item = "replay.bytes", .hi = PROTO_REPLAY_CHUNK, .code = ERR_LIMIT,
+     .rule = "over the chunk size cap", .ok = proto_replay_count_ok,
+     .ok_rule = "runs past the blob's end"},
+    PROTO_END};
+
+static const ProtoField proto_match_list[] = {
+    {F("match_list.which", PK_U8, match_list.which), .hi = PROTO_MATCHES_RECENT,
+     .rule = "must be 0 (live), 1 (mine) or 2 (recent)"},
+    {F("match_list.before_id", PK_ID, match_list.before_id)},
+    {F("match_list.limit", PK_U8, match_list.limit), .lo = 1, .hi = PROTO_MATCH_LIST_MAX,
+     .code = ERR_LIMIT, .lo_rule = "must be at least 1", .rule = "over the page size cap"},
+    PROTO_END};
+
+static const ProtoField proto_match_list_ok[] = {
+    {F("match_list_ok.next_before", PK_ID, match_list_ok.next_before)},
+    {F("match_list_ok.count", PK_LIST, match_list_ok.count),
+     .at2 = offsetof(ProtoMsg, u.match_list_ok.entry), .n = sizeof(ProtoMatchInfo),
+     .sub = proto_match_info_fields, .hi = PROTO_MATCH_LIST_MAX, .code = ERR_LIMIT,
+     .rule = "over the page size cap"},
+    PROTO_END};
+
+static const ProtoField proto_watch[] = {{F("watch.match_id", PK_ID, watch.id)}, PROTO_END};
+
+/* One row per message: its number, name, whether it is a request (and a
+ * write, which carries a write id), and its fields. Indexed by type: a
+ * number without a row is not assigned. */
+typedef struct ProtoMessage {
+    ProtoMessageInfo info;
+    const ProtoField *fields; /* NULL: a number the codec does not serve */
+} ProtoMessage;
+
+#define PROTO_MESSAGE(type, name, request, write, fields)                                          \
+    [type] = {{type, name, request, write, 1}, fields}
+
+static const ProtoMessage proto_messages[] = {
+    PROTO_MESSAGE(PROTO_HELLO, "hello", 1, 0, proto_hello),
+    PROTO_MESSAGE(PROTO_HELLO_OK, "hello_ok", 0, 0, proto_hello_ok),
+    PROTO_MESSAGE(PROTO_ERROR, "error", 0, 0, proto_error),
+    PROTO_MESSAGE(PROTO_REGISTER, "register", 1, 0, proto_register),
+    PROTO_MESSAGE(PROTO_REGISTER_OK, "register_ok", 0, 0, proto_register_ok),
+    PROTO_MESSAGE(PROTO_LOGIN, "login", 1, 0, proto_login),
+    PROTO_MESSAGE(PROTO_LOGIN_OK, "login_ok", 0, 0, proto_login_ok),
+    PROTO_MESSAGE(PROTO_ATTACK_SAVE, "attack_save", 1, 1, proto_attack_save),
+    PROTO_MESSAGE(PROTO_ATTACK_SAVED, "attack_saved", 0, 0, proto_attack_saved),
+    PROTO_MESSAGE(PROTO_ATTACK_GET, "attack_get", 1, 0, proto_attack_id),
+    PROTO_MESSAGE(PROTO_ATTACK, "attack", 0, 0, proto_attack),
+    PROTO_MESSAGE(PROTO_ATTACK_LIST, "attack_list", 1, 0, proto_attack_list),
+    PROTO_MESSAGE(PROTO_ATTACK_LIST_OK, "attack_list_ok", 0, 0, proto_attack_list_ok),
+    PROTO_MESSAGE(PROTO_ATTACK_DELETE, "attack_delete", 1, 1, proto_attack_id),
+    PROTO_MESSAGE(PROTO_OK, "ok", 0, 0, proto_none),
+    PROTO_MESSAGE(PROTO_LOADOUT_SET, "loadout_set", 1, 1, proto_loadout),
+    PROTO_MESSAGE(PROTO_LOADOUT_GET, "loadout_get", 1, 0, proto_none),
+    PROTO_MESSAGE(PROTO_LOADOUT, "loadout", 0, 0, proto_loadout),
+    PROTO_MESSAGE(PROTO_QUEUE, "queue", 1, 0, proto_queue),
+    PROTO_MESSAGE(PROTO_MATCH_START, "match_start", 0, 0, proto_match_start),
+    PROTO_MESSAGE(PROTO_INPUT, "input", 0, 0, proto_input),
+    PROTO_MESSAGE(PROTO_SNAPSHOT, "snapshot", 0, 0, proto_snapshot),
+    PROTO_MESSAGE(PROTO_MATCH_END, "match_end", 0, 0, proto_match_end),
+    PROTO_MESSAGE(PROTO_REPLAY_GET, "replay_get", 1, 0, proto_replay_get),
+    PROTO_MESSAGE(PROTO_REPLAY, "replay", 0, 0, proto_replay),
+    PROTO_MESSAGE(PROTO_MATCH_LIST, "match_list", 1, 0, proto_match_list),
+    PROTO_MESSAGE(PROTO_MATCH_LIST_OK, "match_list_ok", 0, 0, proto_match_list_ok),
+    PROTO_MESSAGE(PROTO_WATCH, "watch", 1, 0, proto_watch),
+    PROTO_MESSAGE(PROTO_LEAVE, "leave", 1, 0, proto_none),
+    /* The first byte of a sealed message (seal/seal.h): a number taken, never
+     * a message of the codec, so proto_decode refuses it as it refuses a hole. */
+    [PROTO_SEALED] = {{PROTO_SEALED, "sealed", 0, 0, 0}, NULL},
+};
+
+/* clang-format on */
+
+#define PROTO_TYPE_SLOTS ((int)(sizeof proto_messages / sizeof proto_messages[0]))
+
+static const ProtoMessage *proto_message(int type)
+{
+    if (type < 0 || type >= PROTO_TYPE_SLOTS || !proto_messages[type].info.name)
+        return NULL;
+    return &proto_messages[type];
+}
+
+const ProtoMessageInfo *proto_message_info(int type)
+{
+    const ProtoMessage *msg = proto_message(type);
+    return msg ? &msg->info : NULL;
+}
+
+int proto_message_count(void)
+{
+    int n = 0;
+    for (int t = 0; t < PROTO_TYPE_SLOTS; t++)
+        n += proto_messages[t].info.name != NULL;
+    return n;
+}
+
+const ProtoMessageInfo *proto_message_at(int i)
+{
+    for (int t = 0; t < PROTO_TYPE_SLOTS; t++)
+        if (proto_messages[t].info.name && i-- == 0)
+            return &proto_messages[t].info;
+    return NULL;
+}
+
+/* ---- the writer's walk ---- */
+
+static void proto_w_fields(ProtoWriter *w, const ProtoField *f, const uint8_t *base);
+
+/* Has the field a rule at all? (Most have none: the walk skips the call.) */
+static int proto_has_rules(const ProtoField *f)
+{
+    return f->hi > f->lo || f->ok != NULL;
+}
+
+/* The encoder's side of a field's rules: it never writes what the decoder
+ * would refuse. */
+static void proto_w_rules(ProtoWriter *w, const ProtoField *f, const uint8_t *base, int64_t v)
+{
+    const char *broken = NULL;
+    if (w->rc || f->loose)
+        return;
+    if (f->hi > f->lo && v < f->lo)
+        broken = f->lo_rule ? f->lo_rule : f->rule;
+    else if (f->hi > f->lo && v > f->hi)
+        broken = f->rule;
+    else if (f->ok && !f->ok(base, v))
+        broken = f->ok_rule;
+    if (broken)
+        w->rc = err_set(w->e, ERR_INVALID, "%s = %lld: %s", f->name, (long long)v, broken);
+}
+
+static void proto_w_field(ProtoWriter *w, const ProtoField *f, const uint8_t *base,
+                          const uint8_t *p)
+{
+    switch (f->kind) {
+    case PK_U64: {
+        uint64_t v;
+        memcpy(&v, p, sizeof v);
+        proto_w_u64(w, v, f->name);
+        break;
+    }
+    case PK_ID: {
+        uint64_t v;
+        memcpy(&v, p, sizeof v);
+        if (!w->rc && !f->loose && v > INT64_MAX)
+            w->rc = err_set(w->e, ERR_INVALID, "%s: %llu is over 2^63 - 1", f->name,
+                            (unsigned long long)v);
+        proto_w_u64(w, v, f->name);
+        break;
+    }
+    case PK_F32: {
+        float v;
+        memcpy(&v, p, sizeof v);
+        proto_w_f32(w, v, f->name);
+        break;
+    }
+    case PK_STR:
+        if (proto_has_rules(f))
+            proto_w_rules(w, f, base, 0);
+        proto_w_str(w, (const char *)p, f->n, f->name);
+        break;
+    case PK_BYTES: proto_w_bytes(w, p, f->n, f->name); break;
+    case PK_STRUCT: proto_w_fields(w, f->sub, p); break;
+    case PK_CODEC: f->enc(w, p); break;
+    default: {
+        int64_t v = proto_load(p, f->kind);
+        int64_t top = f->kind == PK_INT_U16 ? 0xFFFF : 0xFF;
+        if (!w->rc && (f->kind == PK_INT_U8 || f->kind == PK_INT_U16) && (v < 0 || v > top))
+            w->rc = err_set(w->e, ERR_INVALID, "%s: %lld does not fit in %zu bytes", f->name,
+                            (long long)v, proto_width(f->kind));
+        if (proto_has_rules(f))
+            proto_w_rules(w, f, base, v);
+        if (f->kind == PK_FLAG)
+            v = v != 0;
+        proto_w_uint(w, (uint64_t)v, proto_width(f->kind), f->name);
+        if (f->kind != PK_LIST && f->kind != PK_LIST16)
+            break;
+        const uint8_t *item = base + f->at2;
+        if (!f->sub)
+            proto_w_bytes(w, item, w->rc ? 0 : (size_t)v * f->n, f->item);
+        for (int64_t i = 0; f->sub && !w->rc && i < v; i++)
+            proto_w_fields(w, f->sub, item + (size_t)i * f->n);
+    }
+    }
+}
+
+static void proto_w_fields(ProtoWriter *w, const ProtoField *f, const uint8_t *base)
+{
+    for (; f->name && !w->rc; f++) {
+        proto_w_field(w, f, base, base + f->at);
+        for (unsigned k = 1; k < f->rep; k++)
+            proto_w_field(w, f, base, base + f->at + k * proto_mem_size(f));
+    }
+}
+
+/* ---- the reader's walk ---- */
+
+static void proto_r_fields(ProtoReader *r, const ProtoField *f, uint8_t *base);
+
+static void proto_r_rules(ProtoReader *r, const ProtoField *f, const uint8_t *base, int64_t v)
+{
+    if (f->hi > f->lo && v < f->lo)
+        proto_r_check(r, 0, ERR_INVALID, f->name, f->lo_rule ? f->lo_rule : f->rule);
+    else if (f->hi > f->lo && v > f->hi)
+        proto_r_check(r, 0, f->code ? f->code : ERR_INVALID, f->name, f->rule);
+    if (f->ok)
+        proto_r_check(r, f->ok(base, v), ERR_INVALID, f->name, f->ok_rule);
+}
+
+static void proto_r_field(ProtoReader *r, const ProtoField *f, uint8_t *base, uint8_t *p)
+{
+    switch (f->kind) {
+    case PK_U64:
+    case PK_ID: {
+        uint64_t v = f->kind == PK_ID ? proto_r_id(r, f->name) : proto_r_uint(r, 8, f->name);
+        memcpy(p, &v, sizeof v);
+        break;
+    }
+    case PK_F32: {
+        float v = proto_r_f32(r, f->name);
+        memcpy(p, &v, sizeof v);
+        break;
+    }
+    case PK_STR:
+        proto_r_str(r, (char *)p, f->n, f->name);
+        if (proto_has_rules(f))
+            proto_r_rules(r, f, base, 0);
+        break;
+    case PK_BYTES: proto_r_bytes(r, p, f->n, f->name); break;
+    case PK_STRUCT: proto_r_fields(r, f->sub, p); break;
+    case PK_CODEC: f->dec(r, p); break;
+    default: {
+        int64_t v = (int64_t)proto_r_uint(r, proto_width(f->kind), f->name);
+        /* Two's complement without implementation-defined conversion. */
+        if (f->kind == PK_I32 && v > INT32_MAX)
+            v -= INT64_C(1) << 32;
+        else if (f->kind == PK_WINNER && v > INT8_MAX)
+            v -= 256;
+        proto_store(p, f->kind, v);
+        if (f->kind == PK_FLAG)
+            proto_r_check(r, v <= 1, ERR_INVALID, f->name, "must be 0 or 1");
+        if (proto_has_rules(f))
+            proto_r_rules(r, f, base, v);
+        if ((f->kind != PK_LIST && f->kind != PK_LIST16) || r->rc)
+            break;
+        uint8_t *item = base + f->at2;
+        if (!f->sub)
+            proto_r_bytes(r, item, (size_t)v * f->n, f->item);
+        for (int64_t i = 0; f->sub && !r->rc && i < v; i++)
+            proto_r_fields(r, f->sub, item + (size_t)i * f->n);
+    }
+    }
+}
+
+static void proto_r_fields(ProtoReader *r, const ProtoField *f, uint8_t *base)
+{
+    for (; f->name && !r->rc; f++) {
+        proto_r_field(r, f, base, base + f->at);
+        for (unsigned k = 1; k < f->rep; k++)
+            proto_r_field(r, f, base, base + f->at + k * proto_mem_size(f));
+    }
+}
+
+/* ---- messages ---- */
+
 int proto_encode(const ProtoMsg *m, uint8_t *buf, size_t cap, size_t *len, Err *e)
 {
     ProtoWriter w = {buf, cap, 0, 0, e};
+    const ProtoMessage *msg = proto_message(m->type);
     *len = 0;
     proto_w_u8(&w, m->type, "type");
     proto_w_u32(&w, m->request_id, "request_id");
-    if (proto_is_write(m->type))
+    if (msg && msg->info.write)
         proto_w_write_id(&w, m->write_id);
-    switch (m->type) {
-    case PROTO_HELLO:
-        proto_w_u16(&w, m->u.hello.version, "hello.version");
-        proto_w_str(&w, m->u.hello.software, PROTO_MAX_SOFTWARE, "hello.software");
-        proto_w_str(&w, m->u.hello.software_version, PROTO_MAX_SOFTWARE, "hello.software_version");
-        break;
-    case PROTO_HELLO_OK:
-        proto_w_u16(&w, m->u.hello_ok.version, "hello_ok.version");
-        proto_w_str(&w, m->u.hello_ok.software, PROTO_MAX_SOFTWARE, "hello_ok.software");
-        proto_w_str(&w, m->u.hello_ok.software_version, PROTO_MAX_SOFTWARE,
-                    "hello_ok.software_version");
-        proto_w_bytes(&w, m->u.hello_ok.challenge, PROTO_CHALLENGE_BYTES, "hello_ok.challenge");
-        proto_w_bytes(&w, m->u.hello_ok.kx_public, PROTO_KX_BYTES, "hello_ok.kx_public");
-        if (!w.rc && !proto_ciphers_ok(m->u.hello_ok.ciphers))
-            w.rc = err_set(e, ERR_INVALID, "hello_ok.ciphers: 0x%02x is not a set with ChaCha20",
-                           m->u.hello_ok.ciphers);
-        proto_w_u8(&w, m->u.hello_ok.ciphers, "hello_ok.ciphers");
-        if (!w.rc && (m->u.hello_ok.rate == 0 || m->u.hello_ok.burst < m->u.hello_ok.rate))
-            w.rc = err_set(e, ERR_INVALID, "hello_ok: rate %u or burst %u out of range",
-                           m->u.hello_ok.rate, m->u.hello_ok.burst);
-        proto_w_u32(&w, m->u.hello_ok.rate, "hello_ok.rate");
-        proto_w_u32(&w, m->u.hello_ok.burst, "hello_ok.burst");
-        break;
-    case PROTO_ERROR:
-        if (!w.rc && (m->u.error.code == 0 || m->u.error.code >= PROTO_CODE_COUNT))
-            w.rc = err_set(e, ERR_INVALID, "error.code: %u is not a code", m->u.error.code);
-        proto_w_u8(&w, m->u.error.code, "error.code");
-        proto_w_u8(&w, m->u.error.request_type, "error.request_type");
-        proto_w_str(&w, m->u.error.text, PROTO_MAX_TEXT, "error.text");
-        break;
-    case PROTO_REGISTER:
-        proto_w_str(&w, m->u.auth.name, PROTO_MAX_NAME, "register.name");
-        proto_w_bytes(&w, m->u.auth.public_key, PROTO_KEY_BYTES, "register.public_key");
-        proto_w_bytes(&w, m->u.auth.kx_public, PROTO_KX_BYTES, "register.kx_public");
-        if (!w.rc && !proto_cipher_ok(m->u.auth.cipher))
-            w.rc = err_set(e, ERR_INVALID, "register.cipher: 0x%02x is not a cipher",
-                           m->u.auth.cipher);
-        proto_w_u8(&w, m->u.auth.cipher, "register.cipher");
-        proto_w_bytes(&w, m->u.auth.signature, PROTO_SIG_BYTES, "register.signature");
-        break;
-    case PROTO_LOGIN:
-        proto_w_str(&w, m->u.auth.name, PROTO_MAX_NAME, "login.name");
-        proto_w_bytes(&w, m->u.auth.kx_public, PROTO_KX_BYTES, "login.kx_public");
-        if (!w.rc && !proto_cipher_ok(m->u.auth.cipher))
-            w.rc = err_set(e, ERR_INVALID, "login.cipher: 0x%02x is not a cipher", m->u.auth.cipher);
-        proto_w_u8(&w, m->u.auth.cipher, "login.cipher");
-        proto_w_bytes(&w, m->u.auth.signature, PROTO_SIG_BYTES, "login.signature");
-        break;
-    case PROTO_REGISTER_OK:
-    case PROTO_LOGIN_OK:
-        proto_w_u64(&w, m->u.player.player_id, "player_id");
-        if (m->type == PROTO_REGISTER_OK)
-            proto_w_u8(&w, m->u.player.created ? 1u : 0u, "register_ok.created");
-        break;
-    case PROTO_ATTACK_SAVE:
-        if (!w.rc && m->u.save.privacy > PROTO_PRIVACY_PRIVATE)
-            w.rc = err_set(e, ERR_INVALID, "save.privacy: %u is not keep, shared or private",
-                           m->u.save.privacy);
-        proto_w_u64(&w, m->u.save.attack_id, "save.attack_id");
-        proto_w_u8(&w, m->u.save.privacy, "save.privacy");
-        proto_w_attack(&w, &m->u.save.attack);
-        break;
-    case PROTO_ATTACK_SAVED:
-        proto_w_u64(&w, m->u.saved.attack_id, "saved.attack_id");
-        proto_w_u8(&w, m->u.saved.shared ? 1u : 0u, "saved.shared");
-        proto_w_stats(&w, &m->u.saved.stats);
-        break;
-    case PROTO_ATTACK_GET:
-    case PROTO_ATTACK_DELETE: proto_w_u64(&w, m->u.id.id, "attack_id"); break;
-    case PROTO_ATTACK:
-        proto_w_u64(&w, m->u.attack.attack_id, "attack.attack_id");
-        proto_w_str(&w, m->u.attack.owner, PROTO_MAX_NAME, "attack.owner");
-        proto_w_u8(&w, m->u.attack.shared ? 1u : 0u, "attack.shared");
-        proto_w_attack(&w, &m->u.attack.attack);
-        proto_w_stats(&w, &m->u.attack.stats);
-        break;
-    case PROTO_ATTACK_LIST:
-        proto_w_page(&w, &proto_attack_page, m->u.list.which, m->u.list.after_id, m->u.list.limit);
-        break;
-    case PROTO_ATTACK_LIST_OK:
-        if (!w.rc && m->u.list_ok.count > PROTO_LIST_MAX)
-            w.rc = err_set(e, ERR_INVALID, "list_ok.count: %u is over %d", m->u.list_ok.count,
-                           PROTO_LIST_MAX);
-        proto_w_u64(&w, m->u.list_ok.next_after, "list_ok.next_after");
-        proto_w_u8(&w, m->u.list_ok.count, "list_ok.count");
-        for (unsigned i = 0; !w.rc && i < m->u.list_ok.count; i++) {
-            const ProtoListEntry *en = &m->u.list_ok.entry[i];
-            proto_w_u64(&w, en->attack_id, "entry.attack_id");
-            proto_w_str(&w, en->name, PROTO_MAX_ATTACK_NAME, "entry.name");
-            proto_w_str(&w, en->owner, PROTO_MAX_NAME, "entry.owner");
-            proto_w_u8(&w, en->shared ? 1u : 0u, "entry.shared");
-            proto_w_stats(&w, &en->stats);
-        }
-        break;
-    case PROTO_OK:
-    case PROTO_LOADOUT_GET: break;
-    case PROTO_LOADOUT_SET:
-    case PROTO_LOADOUT: proto_w_loadout(&w, &m->u.loadout); break;
-    case PROTO_INPUT:
-        if (!w.rc && (m->u.input.count == 0 || m->u.input.count > PROTO_INPUT_HISTORY))
-            w.rc = err_set(e, ERR_INVALID, "input.count: %u is not 1 .. %d", m->u.input.count,
-                           PROTO_INPUT_HISTORY);
-        proto_w_id(&w, m->u.input.match_id, "input.match_id");
-        proto_w_u32(&w, m->u.input.tick, "input.tick");
-        proto_w_u8(&w, m->u.input.count, "input.count");
-        for (unsigned i = 0; !w.rc && i < m->u.input.count; i++) {
-            if (m->u.input.input[i] & ~PROTO_IN_ALL)
-                w.rc = err_set(e, ERR_INVALID, "input.input[%u]: reserved bit set", i);
-            proto_w_u8(&w, m->u.input.input[i], "input.input");
-        }
-        break;
-    case PROTO_QUEUE: proto_w_queue(&w, &m->u.queue); break;
-    case PROTO_MATCH_START: proto_w_start(&w, &m->u.start); break;
-    case PROTO_SNAPSHOT:
-        proto_w_id(&w, m->u.snapshot.match_id, "snapshot.match_id");
-        proto_w_u32(&w, m->u.snapshot.tick, "snapshot.tick");
-        proto_w_u64(&w, m->u.snapshot.hash, "snapshot.hash");
-        for (int f = 0; f < MATCH_FIGHTERS; f++)
-            proto_w_u32(&w, m->u.snapshot.input_next[f], "snapshot.input_next");
-        proto_w_bytes(&w, m->u.snapshot.state, PROTO_STATE_BYTES, "snapshot.state");
-        break;
-    case PROTO_MATCH_END: proto_w_end(&w, &m->u.end); break;
-    case PROTO_REPLAY_GET:
-        proto_w_id(&w, m->u.replay_get.match_id, "replay_get.match_id");
-        proto_w_u32(&w, m->u.replay_get.offset, "replay_get.offset");
-        break;
-    case PROTO_REPLAY: proto_w_replay(&w, &m->u.replay); break;
-    case PROTO_MATCH_LIST:
-        proto_w_page(&w, &proto_match_page, m->u.match_list.which, m->u.match_list.before_id,
-                     m->u.match_list.limit);
-        break;
-    case PROTO_MATCH_LIST_OK:
-        if (!w.rc && m->u.match_list_ok.count > PROTO_MATCH_LIST_MAX)
-            w.rc = err_set(e, ERR_INVALID, "match_list_ok.count: %u is over %d",
-                           m->u.match_list_ok.count, PROTO_MATCH_LIST_MAX);
-        proto_w_id(&w, m->u.match_list_ok.next_before, "match_list_ok.next_before");
-        proto_w_u8(&w, m->u.match_list_ok.count, "match_list_ok.count");
-        for (unsigned i = 0; !w.rc && i < m->u.match_list_ok.count; i++)
-            proto_w_match_info(&w, &m->u.match_list_ok.entry[i]);
-        break;
-    case PROTO_WATCH: proto_w_id(&w, m->u.watch.id, "watch.match_id"); break;
-    case PROTO_LEAVE: break;
-    default:
-        if (!w.rc)
-            w.rc = err_set(e, ERR_INVALID, "type %u has no encoding", m->type);
-    }
+    if (msg && msg->fields)
+        proto_w_fields(&w, msg->fields, (const uint8_t *)m);
+    else if (!w.rc)
+        w.rc = err_set(e, ERR_INVALID, "type %u has no encoding", m->type);
     if (!w.rc)
         *len = w.len;
     return w.rc;
@@ -807,156 +991,15 @@ int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
     if (len > PROTO_MAX_MESSAGE)
         return err_set(e, ERR_LIMIT, "message of %zu bytes is over the limit of %d", len,
                        PROTO_MAX_MESSAGE);
-    if (proto_is_write(m->type))
+    const ProtoMessage *msg = proto_message(m->type);
+    if (msg && msg->info.write)
         m->write_id = proto_r_write_id(&r);
-    switch (m->type) {
-    case PROTO_HELLO:
-        m->u.hello.version = proto_r_u16(&r, "hello.version");
-        proto_r_str(&r, m->u.hello.software, PROTO_MAX_SOFTWARE, "hello.software");
-        proto_r_str(&r, m->u.hello.software_version, PROTO_MAX_SOFTWARE, "hello.software_version");
-        break;
-    case PROTO_HELLO_OK:
-        m->u.hello_ok.version = proto_r_u16(&r, "hello_ok.version");
-        proto_r_str(&r, m->u.hello_ok.software, PROTO_MAX_SOFTWARE, "hello_ok.software");
-        proto_r_str(&r, m->u.hello_ok.software_version, PROTO_MAX_SOFTWARE,
-                    "hello_ok.software_version");
-        proto_r_bytes(&r, m->u.hello_ok.challenge, PROTO_CHALLENGE_BYTES, "hello_ok.challenge");
-        proto_r_bytes(&r, m->u.hello_ok.kx_public, PROTO_KX_BYTES, "hello_ok.kx_public");
-        m->u.hello_ok.ciphers = proto_r_u8(&r, "hello_ok.ciphers");
-        proto_r_check(&r, proto_ciphers_ok(m->u.hello_ok.ciphers), ERR_INVALID,
-                      "hello_ok.ciphers", "must be known ciphers, ChaCha20-Poly1305 among them");
-        m->u.hello_ok.rate = proto_r_u32(&r, "hello_ok.rate");
-        proto_r_check(&r, m->u.hello_ok.rate >= 1, ERR_INVALID, "hello_ok.rate",
-                      "must be at least 1");
-        m->u.hello_ok.burst = proto_r_u32(&r, "hello_ok.burst");
-        proto_r_check(&r, m->u.hello_ok.burst >= m->u.hello_ok.rate, ERR_INVALID, "hello_ok.burst",
-                      "must be at least the rate");
-        break;
-    case PROTO_ERROR:
-        m->u.error.code = proto_r_u8(&r, "error.code");
-        proto_r_check(&r, m->u.error.code > 0 && m->u.error.code < PROTO_CODE_COUNT, ERR_INVALID,
-                      "error.code", "not a known code");
-        m->u.error.request_type = proto_r_u8(&r, "error.request_type");
-        proto_r_str(&r, m->u.error.text, PROTO_MAX_TEXT, "error.text");
-        break;
-    case PROTO_REGISTER:
-        proto_r_str(&r, m->u.auth.name, PROTO_MAX_NAME, "register.name");
-        proto_r_bytes(&r, m->u.auth.public_key, PROTO_KEY_BYTES, "register.public_key");
-        proto_r_bytes(&r, m->u.auth.kx_public, PROTO_KX_BYTES, "register.kx_public");
-        m->u.auth.cipher = proto_r_u8(&r, "register.cipher");
-        proto_r_check(&r, proto_cipher_ok(m->u.auth.cipher), ERR_INVALID, "register.cipher",
-                      "not a cipher");
-        proto_r_bytes(&r, m->u.auth.signature, PROTO_SIG_BYTES, "register.signature");
-        break;
-    case PROTO_LOGIN:
-        proto_r_str(&r, m->u.auth.name, PROTO_MAX_NAME, "login.name");
-        proto_r_bytes(&r, m->u.auth.kx_public, PROTO_KX_BYTES, "login.kx_public");
-        m->u.auth.cipher = proto_r_u8(&r, "login.cipher");
-        proto_r_check(&r, proto_cipher_ok(m->u.auth.cipher), ERR_INVALID, "login.cipher",
-                      "not a cipher");
-        proto_r_bytes(&r, m->u.auth.signature, PROTO_SIG_BYTES, "login.signature");
-        break;
-    case PROTO_REGISTER_OK:
-    case PROTO_LOGIN_OK:
-        m->u.player.player_id = proto_r_id(&r, "player_id");
-        if (m->type == PROTO_REGISTER_OK)
-            m->u.player.created = proto_r_flag(&r, "register_ok.created");
-        break;
-    case PROTO_ATTACK_SAVE:
-        m->u.save.attack_id = proto_r_id(&r, "save.attack_id");
-        m->u.save.privacy = proto_r_u8(&r, "save.privacy");
-        proto_r_check(&r, m->u.save.privacy <= PROTO_PRIVACY_PRIVATE, ERR_INVALID, "save.privacy",
-                      "must be 0 (keep), 1 (shared) or 2 (private)");
-        proto_r_attack(&r, &m->u.save.attack);
-        break;
-    case PROTO_ATTACK_SAVED:
-        m->u.saved.attack_id = proto_r_id(&r, "saved.attack_id");
-        m->u.saved.shared = proto_r_flag(&r, "saved.shared");
-        proto_r_stats(&r, &m->u.saved.stats);
-        break;
-    case PROTO_ATTACK_GET:
-    case PROTO_ATTACK_DELETE: m->u.id.id = proto_r_id(&r, "attack_id"); break;
-    case PROTO_ATTACK:
-        m->u.attack.attack_id = proto_r_id(&r, "attack.attack_id");
-        proto_r_str(&r, m->u.attack.owner, PROTO_MAX_NAME, "attack.owner");
-        m->u.attack.shared = proto_r_flag(&r, "attack.shared");
-        proto_r_attack(&r, &m->u.attack.attack);
-        proto_r_stats(&r, &m->u.attack.stats);
-        break;
-    case PROTO_ATTACK_LIST:
-        proto_r_page(&r, &proto_attack_page, &m->u.list.which, &m->u.list.after_id,
-                     &m->u.list.limit);
-        break;
-    case PROTO_ATTACK_LIST_OK:
-        m->u.list_ok.next_after = proto_r_id(&r, "list_ok.next_after");
-        m->u.list_ok.count = proto_r_u8(&r, "list_ok.count");
-        if (!proto_r_check(&r, m->u.list_ok.count <= PROTO_LIST_MAX, ERR_LIMIT, "list_ok.count",
-                           "over the page size cap"))
-            break;
-        for (unsigned i = 0; i < m->u.list_ok.count; i++) {
-            ProtoListEntry *en = &m->u.list_ok.entry[i];
-            en->attack_id = proto_r_id(&r, "entry.attack_id");
-            proto_r_str(&r, en->name, PROTO_MAX_ATTACK_NAME, "entry.name");
-            proto_r_str(&r, en->owner, PROTO_MAX_NAME, "entry.owner");
-            en->shared = proto_r_flag(&r, "entry.shared");
-            proto_r_stats(&r, &en->stats);
-        }
-        break;
-    case PROTO_OK:
-    case PROTO_LOADOUT_GET: break;
-    case PROTO_LOADOUT_SET:
-    case PROTO_LOADOUT: proto_r_loadout(&r, &m->u.loadout); break;
-    case PROTO_INPUT:
-        m->u.input.match_id = proto_r_id(&r, "input.match_id");
-        m->u.input.tick = proto_r_u32(&r, "input.tick");
-        m->u.input.count = proto_r_u8(&r, "input.count");
-        proto_r_check(&r, m->u.input.count >= 1, ERR_INVALID, "input.count", "must be at least 1");
-        if (!proto_r_check(&r, m->u.input.count <= PROTO_INPUT_HISTORY, ERR_LIMIT, "input.count",
-                           "over the history cap"))
-            break;
-        for (unsigned i = 0; i < m->u.input.count; i++) {
-            m->u.input.input[i] = proto_r_u8(&r, "input.input");
-            proto_r_check(&r, (m->u.input.input[i] & ~PROTO_IN_ALL) == 0, ERR_INVALID,
-                          "input.input", "reserved bit 7 set");
-        }
-        break;
-    case PROTO_QUEUE: proto_r_queue(&r, &m->u.queue); break;
-    case PROTO_MATCH_START: proto_r_start(&r, &m->u.start); break;
-    case PROTO_SNAPSHOT:
-        m->u.snapshot.match_id = proto_r_id(&r, "snapshot.match_id");
-        m->u.snapshot.tick = proto_r_u32(&r, "snapshot.tick");
-        m->u.snapshot.hash = proto_r_u64(&r, "snapshot.hash");
-        for (int f = 0; f < MATCH_FIGHTERS; f++)
-            m->u.snapshot.input_next[f] = proto_r_u32(&r, "snapshot.input_next");
-        proto_r_bytes(&r, m->u.snapshot.state, PROTO_STATE_BYTES, "snapshot.state");
-        break;
-    case PROTO_MATCH_END: proto_r_end(&r, &m->u.end); break;
-    case PROTO_REPLAY_GET:
-        m->u.replay_get.match_id = proto_r_id(&r, "replay_get.match_id");
-        m->u.replay_get.offset = proto_r_u32(&r, "replay_get.offset");
-        break;
-    case PROTO_REPLAY: proto_r_replay(&r, &m->u.replay); break;
-    case PROTO_MATCH_LIST:
-        proto_r_page(&r, &proto_match_page, &m->u.match_list.which, &m->u.match_list.before_id,
-                     &m->u.match_list.limit);
-        break;
-    case PROTO_MATCH_LIST_OK:
-        m->u.match_list_ok.next_before = proto_r_id(&r, "match_list_ok.next_before");
-        m->u.match_list_ok.count = proto_r_u8(&r, "match_list_ok.count");
-        if (!proto_r_check(&r, m->u.match_list_ok.count <= PROTO_MATCH_LIST_MAX, ERR_LIMIT,
-                           "match_list_ok.count", "over the page size cap"))
-            break;
-        for (unsigned i = 0; i < m->u.match_list_ok.count; i++)
-            proto_r_match_info(&r, &m->u.match_list_ok.entry[i]);
-        break;
-    case PROTO_WATCH: m->u.watch.id = proto_r_id(&r, "watch.match_id"); break;
-    case PROTO_LEAVE: break;
-    default:
+    if (!msg || !msg->fields)
         return err_set(e, ERR_NOTFOUND, "type %u is not a message this protocol defines", m->type);
-    }
+    proto_r_fields(&r, msg->fields, (uint8_t *)m);
     if (!r.rc && r.pos != len)
-        r.rc = err_set(e, ERR_INVALID, "%s: %zu trailing bytes after byte %zu",
-                       proto_type_name(m->type), len - r.pos, r.pos);
+        r.rc = err_set(e, ERR_INVALID, "%s: %zu trailing bytes after byte %zu", msg->info.name,
+                       len - r.pos, r.pos);
     return r.rc;
 }
 
@@ -964,39 +1007,8 @@ int proto_decode(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e)
 
 const char *proto_type_name(int type)
 {
-    switch (type) {
-    case PROTO_HELLO: return "hello";
-    case PROTO_HELLO_OK: return "hello_ok";
-    case PROTO_ERROR: return "error";
-    case PROTO_REGISTER: return "register";
-    case PROTO_REGISTER_OK: return "register_ok";
-    case PROTO_LOGIN: return "login";
-    case PROTO_LOGIN_OK: return "login_ok";
-    case PROTO_ATTACK_SAVE: return "attack_save";
-    case PROTO_ATTACK_SAVED: return "attack_saved";
-    case PROTO_ATTACK_GET: return "attack_get";
-    case PROTO_ATTACK: return "attack";
-    case PROTO_ATTACK_LIST: return "attack_list";
-    case PROTO_ATTACK_LIST_OK: return "attack_list_ok";
-    case PROTO_ATTACK_DELETE: return "attack_delete";
-    case PROTO_OK: return "ok";
-    case PROTO_LOADOUT_SET: return "loadout_set";
-    case PROTO_LOADOUT_GET: return "loadout_get";
-    case PROTO_LOADOUT: return "loadout";
-    case PROTO_QUEUE: return "queue";
-    case PROTO_MATCH_START: return "match_start";
-    case PROTO_INPUT: return "input";
-    case PROTO_SNAPSHOT: return "snapshot";
-    case PROTO_MATCH_END: return "match_end";
-    case PROTO_REPLAY_GET: return "replay_get";
-    case PROTO_REPLAY: return "replay";
-    case PROTO_MATCH_LIST: return "match_list";
-    case PROTO_MATCH_LIST_OK: return "match_list_ok";
-    case PROTO_WATCH: return "watch";
-    case PROTO_LEAVE: return "leave";
-    case PROTO_SEALED: return "sealed";
-    default: return "unknown";
-    }
+    const ProtoMessage *msg = proto_message(type);
+    return msg ? msg->info.name : "unknown";
 }
 
 const char *proto_code_name(int code)
@@ -1049,28 +1061,14 @@ int proto_code_to_err(int code)
 
 int proto_is_request(int type)
 {
-    switch (type) {
-    case PROTO_HELLO:
-    case PROTO_REGISTER:
-    case PROTO_LOGIN:
-    case PROTO_ATTACK_SAVE:
-    case PROTO_ATTACK_GET:
-    case PROTO_ATTACK_LIST:
-    case PROTO_ATTACK_DELETE:
-    case PROTO_LOADOUT_SET:
-    case PROTO_LOADOUT_GET:
-    case PROTO_QUEUE:
-    case PROTO_REPLAY_GET:
-    case PROTO_MATCH_LIST:
-    case PROTO_WATCH:
-    case PROTO_LEAVE: return 1;
-    default: return 0;
-    }
+    const ProtoMessage *msg = proto_message(type);
+    return msg && msg->info.request;
 }
 
 int proto_is_write(int type)
 {
-    return type == PROTO_ATTACK_SAVE || type == PROTO_ATTACK_DELETE || type == PROTO_LOADOUT_SET;
+    const ProtoMessage *msg = proto_message(type);
+    return msg && msg->info.write;
 }
 
 size_t proto_auth_message(int type, const ProtoBinding *b, const char *name,

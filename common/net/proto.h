@@ -441,6 +441,24 @@ int proto_decode_header(const uint8_t *buf, size_t len, ProtoMsg *m, Err *e);
 void proto_pose_pack(const ArmPose *start, const ArmPose *end, uint8_t out[PROTO_POSE_BYTES]);
 int proto_pose_unpack(const uint8_t in[PROTO_POSE_BYTES], ArmPose *start, ArmPose *end, Err *e);
 
+/* The table of messages (proto.c): one row per type number the protocol
+ * assigns, in number order. A number without a row is a hole (never
+ * assigned, or freed): proto_decode refuses it with ERR_NOTFOUND. */
+typedef struct ProtoMessageInfo {
+    uint8_t type;     /* ProtoType */
+    const char *name; /* proto_type_name */
+    uint8_t request;  /* proto_is_request */
+    uint8_t write;    /* proto_is_write */
+    uint8_t coded;    /* 1: proto_encode and proto_decode serve it; 0: a number
+                         taken by what is not a message (PROTO_SEALED) */
+} ProtoMessageInfo;
+
+int proto_message_count(void);
+/* The i-th row (0 .. proto_message_count() - 1), NULL past the last. */
+const ProtoMessageInfo *proto_message_at(int i);
+/* The row of type, NULL for a number the protocol does not assign. */
+const ProtoMessageInfo *proto_message_info(int type);
+
 /* Stable names for messages and codes ("attack_save", "denied"); "unknown" for
  * anything else. */
 const char *proto_type_name(int type);

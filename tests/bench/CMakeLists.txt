@@ -2,7 +2,8 @@
 pkg_check_modules(BENCH_CGLM REQUIRED IMPORTED_TARGET cglm)
 pkg_check_modules(BENCH_ASSIMP REQUIRED IMPORTED_TARGET assimp)
 add_executable(fight-bench bench_main.c bench.c bench_slerp.c bench_skin.c bench_bvh.c bench_server.c
-               bench_render.c bench_combat.c bench_flood.c
+               bench_render.c bench_combat.c bench_flood.c bench_codec.c
+               ${CMAKE_SOURCE_DIR}/tests/unit/proto_samples.c
                ${CMAKE_SOURCE_DIR}/tests/integration/harness.c
                ${CMAKE_SOURCE_DIR}/tests/integration/flood.c
                ${CMAKE_SOURCE_DIR}/tests/integration/match_util.c)
@@ -10,7 +11,8 @@ target_link_libraries(fight-bench PRIVATE fight_common fight_client fight_quat_b
                       PkgConfig::BENCH_ASSIMP m)
 # The server and flood groups start the real fightd with the integration tests'
 # harness; flood attacks it with their hostile hosts (flood.c).
-target_include_directories(fight-bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/integration)
+target_include_directories(fight-bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/integration
+                           ${CMAKE_SOURCE_DIR}/tests/unit)
 set(BENCH_TMP ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 file(MAKE_DIRECTORY ${BENCH_TMP})
 target_compile_definitions(fight-bench PRIVATE FIGHT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"

@@ -7,11 +7,11 @@
 #include <string.h>
 
 extern const BenchGroup bench_group_slerp, bench_group_skin, bench_group_bvh, bench_group_server,
-    bench_group_render, bench_group_combat, bench_group_flood;
+    bench_group_render, bench_group_combat, bench_group_flood, bench_group_codec;
 
 static const BenchGroup *const bench_groups[] = {
     &bench_group_slerp,  &bench_group_skin,   &bench_group_bvh,   &bench_group_server,
-    &bench_group_render, &bench_group_combat, &bench_group_flood,
+    &bench_group_render, &bench_group_combat, &bench_group_flood,  &bench_group_codec,
 };
 #define BENCH_GROUP_COUNT (sizeof bench_groups / sizeof bench_groups[0])
 

@@ -388,7 +388,11 @@ static void test_garbage(void **state)
     expect_bytes(&bad, "trailing bytes", buf, len + 1, 0x8001, PROTO_E_MALFORMED);
     buf[0] = 200;
     expect_bytes(&bad, "unknown message type", buf, len, 0x8001, PROTO_E_UNKNOWN_TYPE);
-    buf[0] = 25; /* a number between the attack and the match messages, never assigned */
+    for (int t = 1; t < 256; t++) /* the first number never assigned (the codec's table) */
+        if (!proto_message_info(t)) {
+            buf[0] = (uint8_t)t;
+            break;
+        }
     expect_bytes(&bad, "unassigned message type", buf, PROTO_HEADER_BYTES, 0x8001,
                  PROTO_E_UNKNOWN_TYPE);
     m = msg(PROTO_SNAPSHOT);

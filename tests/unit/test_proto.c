@@ -37,26 +37,32 @@ static int decode_exact(const uint8_t *bytes, size_t len, ProtoMsg *m, Err *e)
     return rc;
 }
 
+/* The first number between two messages that the protocol never assigned. */
+static int first_hole(void)
+{
+    for (int t = 1; t < 256; t++)
+        if (!proto_message_info(t))
+            return t;
+    fail_msg("no type number is free");
+    return 0;
+}
+
 static void test_every_type_has_a_sample(void **state)
 {
     (void)state;
-    static const int types[] = {PROTO_HELLO,          PROTO_HELLO_OK,      PROTO_ERROR,
-                                PROTO_REGISTER,       PROTO_REGISTER_OK,   PROTO_LOGIN,
-                                PROTO_LOGIN_OK,       PROTO_ATTACK_SAVE,   PROTO_ATTACK_SAVED,
-                                PROTO_ATTACK_GET,     PROTO_ATTACK,        PROTO_ATTACK_LIST,
-                                PROTO_ATTACK_LIST_OK, PROTO_ATTACK_DELETE, PROTO_OK,
-                                PROTO_LOADOUT_SET,    PROTO_LOADOUT_GET,   PROTO_LOADOUT,
-                                PROTO_INPUT,          PROTO_QUEUE,         PROTO_MATCH_START,
-                                PROTO_SNAPSHOT,       PROTO_MATCH_END,     PROTO_REPLAY_GET,
-                                PROTO_REPLAY,         PROTO_MATCH_LIST,    PROTO_MATCH_LIST_OK,
-                                PROTO_WATCH,          PROTO_LEAVE};
-    for (size_t t = 0; t < sizeof types / sizeof types[0]; t++) {
+    int coded = 0;
+    for (int k = 0; k < proto_message_count(); k++) {
+        const ProtoMessageInfo *row = proto_message_at(k);
+        if (!row->coded)
+            continue;
+        coded++;
         int found = 0;
         for (int i = 0; i < nsamples; i++)
-            found |= samples[i].type == types[t];
+            found |= samples[i].type == row->type;
         if (!found)
-            fail_msg("no sample of %s", proto_type_name(types[t]));
+            fail_msg("no sample of %s", proto_type_name(row->type));
     }
+    assert_true(coded >= 29); /* the messages of protocol 4 */
 }
 
 static void test_round_trip(void **state)
@@ -245,8 +251,16 @@ static void test_specific_rejections(void **state)
     /* Unknown and reserved types. */
     uint8_t unknown[PROTO_HEADER_BYTES] = {200, 1, 0, 0, 0};
     assert_int_equal(decode_exact(unknown, sizeof unknown, &out, &e), ERR_NOTFOUND);
-    uint8_t unassigned[PROTO_HEADER_BYTES] = {25, 1, 0, 0, 0}; /* a hole in the numbering */
+    uint8_t unassigned[PROTO_HEADER_BYTES] = {(uint8_t)first_hole(), 1, 0, 0, 0}; /* a hole */
     assert_int_equal(decode_exact(unassigned, sizeof unassigned, &out, &e), ERR_NOTFOUND);
+    /* Every number without a row of the codec, a hole or not a message (sealed). */
+    for (int t = 0; t < 256; t++) {
+        const ProtoMessageInfo *row = proto_message_info(t);
+        if (row && row->coded)
+            continue;
+        unassigned[0] = (uint8_t)t;
+        assert_int_equal(decode_exact(unassigned, sizeof unassigned, &out, &e), ERR_NOTFOUND);
+    }
     uint8_t zero[PROTO_HEADER_BYTES] = {0, 1, 0, 0, 0};
     assert_int_equal(decode_exact(zero, sizeof zero, &out, &e), ERR_NOTFOUND);
 
@@ -407,7 +421,7 @@ static void test_encoder_refuses_what_decoder_would(void **state)
     assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), 0);
     m.u.save.privacy = 3;
     assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
-    m.type = 25; /* no message of this number */
+    m.type = (uint8_t)first_hole(); /* no message of this number */
     assert_int_equal(proto_encode(&m, buf, sizeof buf, &len, &e), ERR_INVALID);
     /* A buffer too small. */
     memset(&m, 0, sizeof m);
@@ -608,6 +622,26 @@ static void test_names_and_codes(void **state)
     assert_true(proto_is_write(PROTO_LOADOUT_SET));
     assert_false(proto_is_write(PROTO_ATTACK_GET));
     assert_false(proto_is_write(PROTO_REGISTER));
+    /* The table's rows: in number order, named once, and what the lookups say. */
+    int rows = proto_message_count();
+    assert_true(rows > 0);
+    assert_null(proto_message_at(rows));
+    assert_null(proto_message_info(0));
+    for (int k = 0; k < rows; k++) {
+        const ProtoMessageInfo *row = proto_message_at(k);
+        assert_non_null(row);
+        assert_ptr_equal(proto_message_info(row->type), row);
+        if (k > 0)
+            assert_true(proto_message_at(k - 1)->type < row->type);
+        for (int j = 0; j < k; j++)
+            assert_string_not_equal(proto_message_at(j)->name, row->name);
+        assert_string_equal(proto_type_name(row->type), row->name);
+        assert_int_equal(proto_is_request(row->type), row->request);
+        assert_int_equal(proto_is_write(row->type), row->write);
+        assert_true(!row->write || row->request);
+    }
+    assert_false(proto_message_info(PROTO_SEALED)->coded);
+    assert_string_equal(proto_type_name(first_hole()), "unknown");
     assert_string_equal(proto_code_name(PROTO_E_NO_PLAYER), "no_player");
     assert_int_equal(proto_code_to_err(PROTO_E_NO_PLAYER), ERR_NOTFOUND);
 }

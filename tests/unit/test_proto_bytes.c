@@ -105,9 +105,10 @@ static int write_file(const char *path)
         fprintf(stderr, "cannot write %s\n", path);
         return 1;
     }
-    fprintf(f, "# The wire's bytes: every sample message of tests/unit/proto_samples.c as\n"
-               "# encoded (hex, %d bytes a line), and the hash of its decode errors.\n"
-               "# Written by test_proto_bytes --write; checked by test_proto_bytes.\n",
+    fprintf(f,
+            "# The wire's bytes: every sample message of tests/unit/proto_samples.c as\n"
+            "# encoded (hex, %d bytes a line), and the hash of its decode errors.\n"
+            "# Written by test_proto_bytes --write; checked by test_proto_bytes.\n",
             HEX_PER_LINE);
     static uint8_t buf[PROTO_MAX_MESSAGE];
     for (int i = 0; i < nsamples; i++) {
@@ -116,8 +117,8 @@ static int write_file(const char *path)
             fclose(f);
             return 1;
         }
-        fprintf(f, "sample %d %s %zu errors %016" PRIx64 "\n", i,
-                proto_type_name(samples[i].type), len, error_hash(buf, len, NULL));
+        fprintf(f, "sample %d %s %zu errors %016" PRIx64 "\n", i, proto_type_name(samples[i].type),
+                len, error_hash(buf, len, NULL));
         for (size_t j = 0; j < len; j++)
             fprintf(f, "%02x%s", buf[j], (j + 1) % HEX_PER_LINE == 0 || j + 1 == len ? "\n" : "");
     }
