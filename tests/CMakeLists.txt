@@ -184,7 +184,8 @@ endif()
 # client/replay/): the key bindings, the rules the HUD reads, the practice and
 # replay sources, and the prediction against a simulated server.
 if(TARGET fight_replay)
-    foreach(t test_fm_keys test_fm_rules test_fm_local test_fm_predict test_rp_replay)
+    foreach(t test_fm_keys test_fm_rules test_fm_local test_fm_practice test_fm_predict
+              test_rp_replay)
         fight_test(${t} unit/${t}.c LIBS fight_replay)
     endforeach()
 endif()

@@ -4,6 +4,7 @@
 
 #include "fight/fm_practice.h"
 #include "base/mem.h"
+#include "io/stock.h"
 #include "render/r_target.h"
 
 #include <stdio.h>
@@ -77,11 +78,11 @@ int cl_room_practice(ClRoom *room, const ClPractice *p, Err *e)
     if (!rc && p->autopilot)
         rc = fm_bot_load(p->autopilot, room->autopilot, pilot_name, e);
     if (!rc && p->loadout.count == 0)
-        rc = fm_stock_loadout(d.rig, &d.loadout[0], e);
+        rc = stock_loadout(d.rig, &d.loadout[0], e);
     else
         d.loadout[0] = p->loadout;
     if (!rc)
-        rc = fm_stock_loadout(d.rig, &d.loadout[1], e);
+        rc = stock_loadout(d.rig, &d.loadout[1], e);
     d.options = p->options;
     d.me = 0;
     d.bot = room->bot;

@@ -1,8 +1,7 @@
-/* fm_practice: what a practice match is made of: the bot scripts it can be
- * fought against (the stock ones compiled in from data/bots/, or any script
- * file), and the stock loadout (the four hand-made stock attacks: the Overhead
- * Cleave in slot 1, then the Horizontal Slash, the Thrust and the Rising Cut),
- * which the bots' scripts are written for.
+/* fm_practice: the bots a practice match can be fought against: the stock
+ * ones (common/io/stock: the scripts of data/bots/, compiled in), or any
+ * script file. The stock loadout they are written for is stock_loadout's
+ * (io/stock.h).
  */
 #ifndef FIGHT_FM_PRACTICE_H
 #define FIGHT_FM_PRACTICE_H
@@ -23,8 +22,5 @@ const char *fm_bot_name(int i, char out[FM_BOT_NAME_MAX]);
  * calls it. ERR_NOTFOUND naming the stock bots; the script's own errors with
  * their file and line. */
 int fm_bot_load(const char *name, ScriptProgram *out, char shown[FM_BOT_NAME_MAX], Err *e);
-
-/* The stock loadout. */
-int fm_stock_loadout(const Rig *rig, Loadout *out, Err *e);
 
 #endif
