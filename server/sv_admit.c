@@ -30,8 +30,10 @@ static const SvLimitInfo sv_limit_info[] = {
     SV_LIMIT(register_burst, 10, 1, 100000, "registrations one address may make in a row"),
     SV_LIMIT(register_every_s, 60, 1, 86400, "then one more every this many seconds"),
     SV_LIMIT(register_global_per_min, 60, 1, 1000000, "registrations per minute, all addresses"),
-    SV_LIMIT(log_per_s, 20, 1, 1000000, "log lines per second per address (bursts of 10 s)"),
-    SV_LIMIT(log_global_per_s, 200, 1, 1000000, "log lines per second in all (bursts of 5 s)"),
+    SV_LIMIT(log_per_s, 20, 0, 1000000,
+             "log lines per second per address (bursts of 10 s); 0: every line"),
+    SV_LIMIT(log_global_per_s, 200, 0, 1000000,
+             "log lines per second in all (bursts of 5 s); 0: every line"),
     SV_LIMIT(peers, 128, 2, 1024, "connections and handshakes at once, from all addresses"),
     SV_LIMIT(forfeit_ms, 3000, 200, 60000, "a fighter whose inputs stop this long forfeits"),
 };

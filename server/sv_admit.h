@@ -31,8 +31,9 @@ typedef struct SvLimits {
     int register_burst;          /* registrations one address may make in a row */
     int register_every_s;        /* then one more every this many seconds */
     int register_global_per_min; /* registrations per minute from all addresses together */
-    int log_per_s;               /* log lines per second per address (bursts of 10 s worth) */
-    int log_global_per_s;        /* log lines per second in all (bursts of 5 s worth) */
+    int log_per_s;               /* log lines per second per address (bursts of 10 s worth);
+                                    0: unmetered (the tests' harness, to see every line) */
+    int log_global_per_s;        /* log lines per second in all (bursts of 5 s worth); 0: unmetered */
     int peers;                   /* ENet peers: connections and handshakes together */
     int forfeit_ms;              /* a fighter with no input for this long forfeits */
 } SvLimits;

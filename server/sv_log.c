@@ -79,22 +79,25 @@ void sv_log_stop_writer(SvLog *log)
 
 int sv_log_line(SvLog *log, SvAddr *addr, const char *peer, const char *text, double now)
 {
-    /* The address's token is only spent when the global bucket lets the line out. */
+    /* A rate of 0 meters nothing. The address's token is only spent when the
+     * global bucket lets the line out. */
+    SvAddr *metered = log->rate > 0.0 ? addr : NULL;
     double addr_cap = log->rate * SV_LOG_ADDR_BURST_S;
-    if (addr && sv_bucket_wait(&addr->log, log->rate, addr_cap, now) > 0.0) {
-        addr->log_lost++;
+    if (metered && sv_bucket_wait(&metered->log, log->rate, addr_cap, now) > 0.0) {
+        metered->log_lost++;
         log->lost++;
         return 0;
     }
-    if (!sv_bucket_take(&log->global, log->global_rate, log->global_rate * SV_LOG_GLOBAL_BURST_S,
+    if (log->global_rate > 0.0 &&
+        !sv_bucket_take(&log->global, log->global_rate, log->global_rate * SV_LOG_GLOBAL_BURST_S,
                         now)) {
         if (addr)
             addr->log_lost++;
         log->lost++;
         return 0;
     }
-    if (addr)
-        sv_bucket_take(&addr->log, log->rate, addr_cap, now);
+    if (metered)
+        sv_bucket_take(&metered->log, log->rate, addr_cap, now);
     sv_log_write(log, peer, text);
     return 1;
 }

@@ -8,7 +8,8 @@
  *
  * Volume: a line is written only if the bucket it is charged to (its peer's
  * address, see sv_admit) and the global bucket both hold a token; otherwise it
- * is counted as suppressed. Notices (start, stop, signals) are never
+ * is counted as suppressed; a rate of 0 (fightd --limit log_per_s=0,
+ * log_global_per_s=0) meters nothing. Notices (start, stop, signals) are never
  * suppressed. The caller writes the summary of what was suppressed
  * (sv_log_notice) from the counts kept here.
  *

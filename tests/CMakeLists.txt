@@ -118,6 +118,7 @@ add_dependencies(test_readme fight-anim)
 target_compile_definitions(test_readme PRIVATE FIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 fight_integration_test(test_flood integration/flood.c)
 fight_integration_test(test_server_files)
+fight_integration_test(test_log_meter)
 target_link_libraries(test_server_files PRIVATE fight_server) # SQLite, to make foreign files
 # Matches: whole matches, forfeits, loss, spectators, replays (match_util.c
 # drives the clients); the store directly, to plant a large replay.

@@ -3,6 +3,9 @@
 #define _POSIX_C_SOURCE 200809L
 #include "harness.h"
 
+#include "base/file.h"
+#include "base/mem.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <netdb.h>
@@ -66,6 +69,9 @@ const char *harness_private_config(const char *name)
 
 static int harness_spawn(Harness *h, int port, const char *const *extra);
 
+static const char *const harness_unmetered[4] = {"--limit", "log_per_s=0", "--limit",
+                                                 "log_global_per_s=0"};
+
 void harness_child_dies_with_parent(void)
 {
     pid_t parent = getppid();
@@ -101,9 +107,14 @@ static int harness_spawn(Harness *h, int port, const char *const *extra)
     char port_arg[16];
     snprintf(port_arg, sizeof port_arg, "%d", port);
     const char *bin = getenv("FIGHT_FIGHTD");
-    const char *argv[HARNESS_MAX_ARGS] = {bin && bin[0] ? bin : FIGHT_BIN_DIR "/fightd", "--port",
-                                          port_arg, "--db", h->db};
+    int own = !bin || !bin[0];
+    const char *argv[HARNESS_MAX_ARGS] = {own ? FIGHT_BIN_DIR "/fightd" : bin, "--port", port_arg,
+                                          "--db", h->db};
     int argc = 5;
+    /* Every log line a test may look for: this tree's fightd meters nothing
+     * unless the test's own --limit (later, so it wins) asks it to. */
+    for (int i = 0; own && i < 4; i++)
+        argv[argc++] = harness_unmetered[i];
     for (int i = 0; extra && extra[i] && argc < HARNESS_MAX_ARGS - 1; i++)
         argv[argc++] = extra[i];
     argv[argc] = NULL;
@@ -196,23 +207,22 @@ void harness_kill(Harness *h)
     h->pid = 0;
 }
 
-/* The server's log as it is now (its first MiB), or NULL. */
-static const char *log_read(const Harness *h)
+/* The server's log as it is now, whole (mem_free it; an unmetered log can
+ * pass a MiB), or NULL. */
+#define HARNESS_LOG_MAX (1u << 30)
+static char *log_read(const Harness *h)
 {
-    FILE *f = fopen(h->log, "rb");
-    if (!f)
-        return NULL;
-    static char buf[1 << 20];
-    size_t n = fread(buf, 1, sizeof buf - 1, f);
-    fclose(f);
-    buf[n] = '\0';
-    return buf;
+    char *text = NULL;
+    size_t len = 0;
+    return file_read(h->log, HARNESS_LOG_MAX, &text, &len, NULL) == 0 ? text : NULL;
 }
 
 static int log_holds(const Harness *h, const char *text)
 {
-    const char *log = log_read(h);
-    return log && strstr(log, text) != NULL;
+    char *log = log_read(h);
+    int found = log && strstr(log, text) != NULL;
+    mem_free(log);
+    return found;
 }
 
 int harness_log_has(const Harness *h, const char *text)
@@ -229,7 +239,7 @@ int harness_log_has(const Harness *h, const char *text)
 /* The largest N of "before N after" in the log now, or -1. */
 static long log_number(const Harness *h, const char *before, const char *after)
 {
-    const char *log = log_read(h);
+    char *log = log_read(h);
     long best = -1;
     size_t nb = strlen(before);
     for (const char *at = log; at && (at = strstr(at, before)); at += nb) {
@@ -238,6 +248,7 @@ static long log_number(const Harness *h, const char *before, const char *after)
         if (end != at + nb && n >= 0 && strncmp(end, after, strlen(after)) == 0 && n > best)
             best = n;
     }
+    mem_free(log);
     return best;
 }
 

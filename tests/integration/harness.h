@@ -1,9 +1,10 @@
 /* harness: the real fightd in a child process, for integration tests.
  *
- * harness_start runs build/bin/fightd --port 0 --db PATH (plus extra
- * arguments; $FIGHT_FIGHTD, when set, names another fightd to run, e.g. an
- * older build to measure beside this one) with its log (standard error) in a
- * file, waits for the
+ * harness_start runs build/bin/fightd --port 0 --db PATH --limit log_per_s=0
+ * --limit log_global_per_s=0 (plus extra arguments; $FIGHT_FIGHTD, when set,
+ * names another fightd to run, e.g. an older build to measure beside this
+ * one, and then the two limits are left out) with its log (standard error) in
+ * a file, waits for the
  * "listening on ADDR:PORT" line on its standard output and fills h->server
  * with "127.0.0.1:PORT" for cl_connect. harness_stop sends SIGTERM and waits;
  * harness_kill sends SIGKILL (a crash). Each test also gets a private
@@ -49,7 +50,13 @@ int harness_stop(Harness *h);
 void harness_kill(Harness *h);
 /* 1 if the server's log contains text. fightd writes its log from a thread
  * of its own, so a line of an event just seen may still be on its way: this
- * looks again for up to HARNESS_LOG_WAIT_MS before it says 0. */
+ * looks again for up to HARNESS_LOG_WAIT_MS before it says 0.
+ *
+ * Every event's line is there to find: fightd meters its log per address
+ * (20 lines a second from 127.0.0.1 by default) and in all, dropping the rest,
+ * and the two limits above turn both meters off. A test about the meter
+ * itself passes its own --limit log_per_s=N (extra comes later and wins);
+ * test_log_meter checks both ways. The whole log is read, however long. */
 #define HARNESS_LOG_WAIT_MS 2000
 int harness_log_has(const Harness *h, const char *text);
 /* The number N written as "before N after" in the server's log (the largest,

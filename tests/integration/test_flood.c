@@ -387,7 +387,11 @@ static void test_request_flood(void **state)
 {
     (void)state;
     Harness h;
-    start(&h, "requests", NULL);
+    /* The log's meter at fightd's defaults (the harness turns it off): the
+     * flood must not flood the log. */
+    static const char *const metered[] = {"--limit", "log_per_s=20", "--limit",
+                                          "log_global_per_s=200", NULL};
+    start(&h, "requests", metered);
     good_round(&h, "starting");
     /* Keep a logged-in good client open to time its lists during the flood. */
     static ClNet watcher;
