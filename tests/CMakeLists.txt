@@ -76,6 +76,9 @@ if(NOT FIGHT_SANITIZE)
     set_tests_properties(sim_golden_aarch64 PROPERTIES FIXTURES_REQUIRED golden_fixture)
 endif()
 fight_test(test_proto unit/test_proto.c unit/proto_samples.c)
+fight_test(test_proto_bytes unit/test_proto_bytes.c unit/proto_samples.c)
+target_compile_definitions(test_proto_bytes PRIVATE
+                           FIGHT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 fight_test(test_seal unit/test_seal.c LIBS fight_seal)
 fight_test(test_db unit/test_db.c LIBS fight_server)
 fight_test(test_sv_log unit/test_sv_log.c LIBS fight_server)
@@ -115,6 +118,7 @@ add_dependencies(test_readme fight-anim)
 target_compile_definitions(test_readme PRIVATE FIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 fight_integration_test(test_flood integration/flood.c)
 fight_integration_test(test_server_files)
+fight_integration_test(test_log_meter)
 target_link_libraries(test_server_files PRIVATE fight_server) # SQLite, to make foreign files
 # Matches: whole matches, forfeits, loss, spectators, replays (match_util.c
 # drives the clients); the store directly, to plant a large replay.
@@ -181,7 +185,8 @@ endif()
 # client/replay/): the key bindings, the rules the HUD reads, the practice and
 # replay sources, and the prediction against a simulated server.
 if(TARGET fight_replay)
-    foreach(t test_fm_keys test_fm_rules test_fm_local test_fm_predict test_rp_replay)
+    foreach(t test_fm_keys test_fm_rules test_fm_local test_fm_practice test_fm_predict
+              test_rp_replay)
         fight_test(${t} unit/${t}.c LIBS fight_replay)
     endforeach()
 endif()
