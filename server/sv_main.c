@@ -5,15 +5,16 @@
 #define _POSIX_C_SOURCE 200809L
 #include "server/sv.h"
 
+#include "base/cli.h"
 #include "base/mem.h"
 #include "base/path.h"
 #include "io/replay_text.h"
 #include "io/rig_file.h"
 
 #include <arpa/inet.h>
-#include <errno.h>
 #include <netdb.h>
 #include <signal.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/socket.h>
@@ -25,26 +26,50 @@ static void sv_on_signal(int sig)
     sv_stop_signal = sig;
 }
 
-static const char sv_usage[] =
-    "usage: fightd [--port N] [--bind ADDR] [--db PATH] [--rate N] [--limit NAME=N]...\n"
-    "              [--normal-priority]\n"
-    "       fightd [--db PATH] check\n"
-    "       fightd [--db PATH] attacks\n"
-    "       fightd [--db PATH] replay MATCH_ID | --all\n\n"
+static int sv_apply_limit(void *ctx, const char *value, Err *e)
+{
+    return sv_limits_set(ctx, value, e);
+}
+
+/* fightd's options; the operator commands are its positional words. */
+static const CliOption sv_options[] = {
+    {"--port", CLI_INT, "N",
+     "UDP port; 0 takes a free port. The first line on\n"
+     "standard output is always \"listening on ADDR:PORT\"",
+     CLI_TEXT(SV_DEFAULT_PORT), 0, 65535, NULL, 0, 0, NULL},
+    {"--bind", CLI_STRING, "ADDR",
+     "IPv4 address or host name to listen on (0.0.0.0:\n"
+     "every interface, to host on a LAN)",
+     "127.0.0.1", 0, 0, NULL, 0, CLI_NONEMPTY, NULL},
+    {"--db", CLI_PATH, "PATH",
+     "the SQLite file, default $XDG_DATA_HOME/fight/fight.db or\n"
+     "~/.local/share/fight/fight.db (the folder is created)",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--rate", CLI_INT, "N", "requests per second allowed per connection",
+     CLI_TEXT(SV_DEFAULT_RATE), 1, 1000000, NULL, 0, 0, NULL},
+    {"--limit", CLI_STRING, "NAME=N", "sets one of the limits below (repeat for more)", NULL, 0,
+     0, NULL, CLI_MANY, 0, sv_apply_limit},
+    {"--normal-priority", CLI_FLAG, NULL,
+     "do not ask for a real-time priority for the network\n"
+     "thread (by default it does, so that a busy machine\n"
+     "cannot delay a tick; it falls back to nice -10, then\n"
+     "to normal, and logs which)",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--all", CLI_FLAG, NULL, "with replay: every stored match", NULL, 0, 0, NULL, 0, 0, NULL},
+    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+};
+
+static const CliCommand sv_program = {
+    NULL, "the server",
+    "[--port N] [--bind ADDR] [--db PATH] [--rate N] [--limit NAME=N]...\n"
+    " [--normal-priority]\n"
+    "[--db PATH] check\n"
+    "[--db PATH] attacks\n"
+    "[--db PATH] replay MATCH_ID | --all",
     "Serves Fight's players, attacks, loadouts and matches over ENet (UDP): it\n"
     "referees matches at 60 ticks a second on one thread and keeps the SQLite\n"
-    "file on another, so that no tick waits for the disk.\n\n"
-    "  --port N     UDP port, default 7777; 0 takes a free port. The first line on\n"
-    "               standard output is always \"listening on ADDR:PORT\".\n"
-    "  --bind ADDR  IPv4 address to listen on, default 127.0.0.1 (0.0.0.0: every\n"
-    "               interface, to host on a LAN)\n"
-    "  --db PATH    the SQLite file, default $XDG_DATA_HOME/fight/fight.db or\n"
-    "               ~/.local/share/fight/fight.db (the folder is created)\n"
-    "  --rate N     requests per second allowed per connection, default 100\n"
-    "  --limit NAME=N  sets one of the limits below (repeat for more)\n"
-    "  --normal-priority  do not ask for a real-time priority for the network\n"
-    "               thread (by default it does, so that a busy machine cannot delay a\n"
-    "               tick; it falls back to nice -10, then to normal, and logs which)\n\n"
+    "file on another, so that no tick waits for the disk.\n",
+    sv_options,
     "Operator commands (they only read the file):\n"
     "  check        integrity check, schema version, every attack and match\n"
     "               validated, every player's name keys compared; exit status\n"
@@ -58,21 +83,8 @@ static const char sv_usage[] =
     "SIGINT or SIGTERM ends the current frame's transaction, checkpoints and\n"
     "closes the database and exits 0. Exit status 2: a bad command line; 1: the\n"
     "server could not start, or a command found a problem.\n\n"
-    "Limits (NAME, default and range, meaning):\n";
-
-static int sv_parse_int(const char *opt, const char *arg, long lo, long hi, int *out)
-{
-    char *end = NULL;
-    errno = 0;
-    long v = arg ? strtol(arg, &end, 10) : 0;
-    if (!arg || end == arg || *end != '\0' || errno || v < lo || v > hi) {
-        fprintf(stderr, "fightd: %s needs a whole number in %ld .. %ld, not \"%s\"\n", opt, lo, hi,
-                arg ? arg : "");
-        return -1;
-    }
-    *out = (int)v;
-    return 0;
-}
+    "Limits (NAME, default and range, meaning):\n",
+    NULL};
 
 static void sv_print_line(void *ctx, const char *line)
 {
@@ -273,7 +285,6 @@ int main(int argc, char **argv)
 {
     SvConfig cfg;
     memset(&cfg, 0, sizeof cfg);
-    cfg.port = SV_DEFAULT_PORT;
 #ifdef FIGHTD_BENCH
     /* fightd-bench (server/CMakeLists.txt): this server, offering fight-bench
      * unsealed sessions beside the sealed ones, for its comparison only. */
@@ -282,84 +293,48 @@ int main(int argc, char **argv)
     static SvLimits limits;
     sv_limits_default(&limits);
     cfg.limits = &limits;
-    const char *command = NULL;
-    int64_t replay_id = -1; /* 0: --all */
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *next = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
-            fputs(sv_usage, stdout);
-            sv_limits_usage(stdout);
-            return 0;
-        } else if (strcmp(a, "--limit") == 0) {
-            Err e;
-            if (!next) {
-                fprintf(stderr, "fightd: --limit needs NAME=N (see fightd --help)\n");
-                return 2;
-            }
-            if (sv_limits_set(&limits, next, &e)) {
-                fprintf(stderr, "fightd: %s\n", e.msg);
-                return 2;
-            }
-            i++;
-        } else if (strcmp(a, "--normal-priority") == 0) {
-            cfg.normal_priority = 1;
-        } else if (strcmp(a, "--port") == 0) {
-            if (sv_parse_int(a, next, 0, 65535, &cfg.port))
-                return 2;
-            i++;
-        } else if (strcmp(a, "--rate") == 0) {
-            if (sv_parse_int(a, next, 1, 1000000, &cfg.rate))
-                return 2;
-            i++;
-        } else if (strcmp(a, "--bind") == 0 || strcmp(a, "--db") == 0) {
-            if (!next || !next[0]) {
-                fprintf(stderr, "fightd: %s needs a value\n", a);
-                return 2;
-            }
-            if (a[2] == 'b')
-                cfg.bind = next;
-            else
-                cfg.db_path = next;
-            i++;
-        } else if (strcmp(a, "replay") == 0) {
-            if (command) {
-                fprintf(stderr, "fightd: one command at a time, not \"%s\" and \"%s\"\n", command,
-                        a);
-                return 2;
-            }
-            command = a;
-            char *end = NULL;
-            errno = 0;
-            long long v = next ? strtoll(next, &end, 10) : 0;
-            if (next && strcmp(next, "--all") == 0) {
-                replay_id = 0;
-            } else if (!next || end == next || *end != '\0' || errno || v < 1) {
-                fprintf(stderr,
-                        "fightd: replay needs a match id (a whole number from 1) or "
-                        "--all, not \"%s\"\n",
-                        next ? next : "");
-                return 2;
-            } else {
-                replay_id = (int64_t)v;
-            }
-            i++;
-        } else if (strcmp(a, "check") == 0 || strcmp(a, "attacks") == 0) {
-            if (command) {
-                fprintf(stderr, "fightd: one command at a time, not \"%s\" and \"%s\"\n", command,
-                        a);
-                return 2;
-            }
-            command = a;
-        } else {
-            fprintf(stderr, "fightd: unknown argument \"%s\" (see fightd --help)\n", a);
-            return 2;
-        }
+    Cli cli;
+    Err e;
+    if (cli_parse(&cli, "fightd", sv_options, argc - 1, argv + 1, 0, &limits, &e))
+        return cli_usage_error(&cli, &e);
+    if (cli.help) {
+        cli_print_help(stdout, "fightd", &sv_program);
+        sv_limits_usage(stdout);
+        return 0;
     }
+    cfg.port = (int)cli_int(&cli, "--port");
+    cfg.rate = (int)cli_int(&cli, "--rate");
+    cfg.normal_priority = cli_flag(&cli, "--normal-priority");
+    cfg.db_path = cli_string(&cli, "--db");
+    if (cli_given(&cli, "--bind"))
+        cfg.bind = cli_string(&cli, "--bind");
+    const char *command = cli.npos ? cli.pos[0] : NULL;
+    int64_t replay_id = -1; /* 0: --all */
+    int words = 1;          /* the command's words: replay takes its match id */
+    if (command && strcmp(command, "replay") == 0) {
+        long long id = 0;
+        if (cli_flag(&cli, "--all")) {
+            replay_id = 0;
+        } else if (cli.npos < 2 || cli_parse_int(cli.pos[1], "replay", 1, INT64_MAX, &id, &e)) {
+            return cli_fail(&cli,
+                            "replay needs a match id (a whole number from 1) or --all, not \"%s\"",
+                            cli.npos < 2 ? "" : cli.pos[1]);
+        } else {
+            replay_id = id;
+            words = 2;
+        }
+    } else if (command && strcmp(command, "check") != 0 && strcmp(command, "attacks") != 0) {
+        return cli_fail(&cli, "unknown command \"%s\"", command);
+    }
+    if (cli.npos > words)
+        return cli_fail(&cli, "one command at a time, not \"%s\" and \"%s\"", command,
+                        cli.pos[words]);
+    if (cli_flag(&cli, "--all") && replay_id != 0)
+        return cli_fail(&cli, "--all goes with replay");
     if (cfg.bind && sv_check_bind(cfg.bind))
         return 2;
     char path[PATH_MAX_LEN];
     if (!cfg.db_path) {
-        Err e;
         /* The server creates its folder; an operator command only looks. */
         if (path_user_dir(PATH_DATA, "fight", command == NULL, path, sizeof path - 16, &e)) {
             fprintf(stderr, "fightd: no --db and no default: %s\n", e.msg);

@@ -139,6 +139,7 @@ endif()
 # into the tests only.
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 fight_test(test_num unit/test_num.c)
+fight_test(test_cli unit/test_cli.c)
 fight_test(test_bvh unit/test_bvh.c LIBS fight_quat_batch PkgConfig::ASSIMP)
 fight_test(test_retarget unit/test_retarget.c)
 fight_test(test_bvh_cli unit/test_bvh_cli.c)

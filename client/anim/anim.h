@@ -29,8 +29,10 @@ extern const AnimCommand anim_cmd_bvh, anim_cmd_import_bvh;
 extern const AnimCommand anim_cmd_balance, anim_cmd_golden, anim_cmd_match;
 #define ANIM_SIM_COMMANDS &anim_cmd_balance, &anim_cmd_golden, &anim_cmd_match
 
+/* ---- the argument readers the commands share (anim_util.c) ---- */
+
 /* Parses a whole argument as a whole number in [0, max]; 0 or -1 with a
- * message on stderr naming the argument (anim_sim.c). */
+ * message on stderr naming the argument. */
 int anim_parse_uint(const char *arg, const char *what, uint64_t max, uint64_t *out);
 
 /* Parses a whole argument as a finite number; 0 or -1 with a message on stderr

@@ -2,9 +2,6 @@
  * declared in anim.h; every command has its own --help. */
 #include "anim/anim.h"
 
-#include <errno.h>
-#include <math.h>
-#include <stdlib.h>
 #include <string.h>
 
 static const AnimCommand *const anim_commands[] = {
@@ -12,31 +9,6 @@ static const AnimCommand *const anim_commands[] = {
     &anim_cmd_attack,     &anim_cmd_bvh,   &anim_cmd_import_bvh, ANIM_SIM_COMMANDS,
 };
 #define ANIM_COMMAND_COUNT (sizeof anim_commands / sizeof anim_commands[0])
-
-int anim_parse_number(const char *arg, const char *what, double *out)
-{
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(arg, &end);
-    if (end == arg || *end != '\0') {
-        fprintf(stderr, "fight-anim: %s: \"%s\" is not a number\n", what, arg);
-        return -1;
-    }
-    if (!isfinite(v) || errno == ERANGE) {
-        fprintf(stderr, "fight-anim: %s: \"%s\" is not a finite number\n", what, arg);
-        return -1;
-    }
-    *out = v;
-    return 0;
-}
-
-int anim_wants_help(int argc, char **argv)
-{
-    for (int i = 0; i < argc; i++)
-        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0)
-            return 1;
-    return 0;
-}
 
 static void anim_usage(FILE *out)
 {

@@ -1,20 +1,23 @@
 /* bot: fight-bot, the testers' headless client, and its command table.
  *
  * fight-bot [--server HOST:PORT] [--as NAME] COMMAND [ARGS...]. Each command is
- * a BotCommand; bot_main.c parses the global options and runs the command,
+ * a CliCommand; bot_main.c parses the global options and the command's own
+ * (its table) and runs the command,
  * which checks all of its arguments first (a usage error changes nothing) and
  * then calls bot_login: connect and log in with this machine's key for NAME,
  * registering NAME only for the commands that create (register, save). A
  * command returns the exit status: 0 only when every request succeeded, 1 when
  * one failed, 2 for bad usage. Results go to standard output, one line each;
- * problems to standard error, prefixed "fight-bot: ". New commands (matches,
- * scripts) are added as another table entry.
+ * problems to standard error, prefixed "fight-bot: ". A new command is one
+ * more name in BOT_COMMANDS and its definition.
  */
 #ifndef FIGHT_BOT_H
 #define FIGHT_BOT_H
 
+#include "base/cli.h"
 #include "net/cl_net.h"
 #include "sim/rig.h"
+#include "sim/rules.h"
 #include "sim/script.h"
 
 #include <stdint.h>
@@ -26,21 +29,17 @@ typedef struct Bot {
     Rig rig;
 } Bot;
 
-typedef struct BotCommand {
-    const char *name;
-    const char *summary;
-    const char *usage; /* the full --help text */
-    int (*run)(Bot *bot, int argc, char **argv);
-} BotCommand;
-
-/* The account commands: register, save, list, get, delete, loadout
- * (bot_account.c). */
-extern const BotCommand bot_cmd_register, bot_cmd_save, bot_cmd_list, bot_cmd_get, bot_cmd_delete,
-    bot_cmd_loadout;
-/* The match commands: play, duel, swarm (bot_match.c); replay, verify,
- * matches, watch (bot_replay.c). */
-extern const BotCommand bot_cmd_play, bot_cmd_duel, bot_cmd_swarm, bot_cmd_replay, bot_cmd_verify,
-    bot_cmd_matches, bot_cmd_watch;
+/* The commands, in the order fight-bot --help lists them: each is named once
+ * here and defined once, as `const CliCommand bot_cmd_NAME` (its options,
+ * help and run function, which gets the Bot as ctx), in its file: register,
+ * save, list, get, delete, loadout in bot_account.c; play, duel, swarm in
+ * bot_match.c; replay, verify, matches, watch in bot_replay.c. The table in
+ * bot_main.c and the tests' lists (from fight-bot --help) come from this. */
+#define BOT_COMMANDS(X)                                                                           \
+    X(register) X(save) X(list) X(get) X(delete) X(loadout) X(play) X(duel) X(swarm) X(replay)    \
+    X(verify) X(matches) X(watch)
+#define BOT_DECLARE_COMMAND(name) extern const CliCommand bot_cmd_##name;
+BOT_COMMANDS(BOT_DECLARE_COMMAND)
 
 /* ---- a scripted fighter on its own connection (bot_fighter.c) ---- */
 
@@ -109,16 +108,22 @@ int bot_check_match(ClNet *c, const Rig *rig, int64_t match_id, uint64_t want_ha
  * when no such file exists); messages name FILE and line. */
 int bot_load_script(const char *arg, ScriptProgram *out, Err *e);
 
-/* Options every match command takes: --rounds N and --round-seconds S into
- * q; 1 when argv[*i] was one of them (and its value taken), 0 when not, -1
- * for a bad value (told). */
-int bot_rules_option(const char *cmd, int argc, char **argv, int *i, ProtoQueue *q);
+/* The options every match command takes, --rounds N and --round-seconds S
+ * (in a command's table through BOT_RULES_OPTIONS), read into q. */
+#define BOT_RULES_OPTIONS                                                                         \
+    {"--rounds", CLI_INT, "N", "rounds a fighter needs to win the match (the server's\n"       \
+     "default: 2)", NULL, 1, RULES_ROUNDS_TO_WIN_MAX, NULL, 0, 0, NULL},                           \
+    {"--round-seconds", CLI_INT, "S", "a round's time limit (the server's default: 60)", NULL,   \
+     1, RULES_ROUND_MAX_TICKS / RULES_TICK_HZ, NULL, 0, 0, NULL}
+void bot_rules_read(const Cli *cli, ProtoQueue *q);
 
 /* Connects to bot->server and logs in as bot->name, registering it first when
  * create is set (*registered, may be NULL, says whether the server made a new
  * player); 0, or 1 with the reason on standard error. Without create, a name
  * this machine or the server does not know is told how to register. */
 int bot_login(Bot *bot, int create, int *registered);
+
+/* ---- what the commands share (bot_util.c) ---- */
 
 /* A positive attack id from arg, or -1 with a message naming what. */
 int64_t bot_parse_id(const char *arg, const char *what);

@@ -24,12 +24,11 @@ static const char *bot_contact(const AttackStats *s)
 
 /* ---- register ---- */
 
-static int bot_run_register(Bot *bot, int argc, char **argv)
+static int bot_run_register(void *ctx, Cli *cli)
 {
-    if (argc > 0) {
-        fprintf(stderr, "fight-bot register: no arguments, please (\"%s\" is extra)\n", argv[0]);
-        return 2;
-    }
+    Bot *bot = ctx;
+    if (cli->npos > 0)
+        return cli_fail(cli, "no arguments, please (\"%s\" is extra)", cli->pos[0]);
     int created = 0;
     if (bot_login(bot, 1, &created))
         return 1;
@@ -45,9 +44,8 @@ static int bot_run_register(Bot *bot, int argc, char **argv)
     return 0;
 }
 
-const BotCommand bot_cmd_register = {
-    "register", "register NAME on the server (making this machine's key for it)",
-    "usage: fight-bot register\n\n"
+const CliCommand bot_cmd_register = {
+    "register", "register NAME on the server (making this machine's key for it)", "",
     "Registers NAME (--as) on the server with this machine's key for it, making the\n"
     "key first when there is none (~/.config/fight/keys/NAME.key, mode 0600). One\n"
     "key serves the name on every server. Registering again with the same key\n"
@@ -56,7 +54,7 @@ const BotCommand bot_cmd_register = {
     "  \"NAME\" was already registered on SERVER with this machine's key, PATH\n"
     "A name that another key holds is refused (name_taken), saying whether this\n"
     "machine holds a key for it.\n",
-    bot_run_register};
+    NULL, NULL, bot_run_register};
 
 /* ---- save ---- */
 
@@ -66,48 +64,20 @@ typedef struct BotFile {
     Attack attack;
 } BotFile;
 
-static int bot_run_save(Bot *bot, int argc, char **argv)
+static int bot_run_save(void *ctx, Cli *cli)
 {
-    int privacy = CL_KEEP_PRIVACY, nfiles = 0;
-    int64_t update = 0;
-    const char *privacy_flag = NULL;
-    for (int i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--private") == 0 || strcmp(argv[i], "--shared") == 0) {
-            int want = argv[i][2] == 's';
-            if (privacy_flag && want != privacy) {
-                fprintf(stderr, "fight-bot save: %s and %s exclude each other\n", privacy_flag,
-                        argv[i]);
-                return 2;
-            }
-            privacy = want;
-            privacy_flag = argv[i];
-        } else if (strcmp(argv[i], "--update") == 0) {
-            if (update) {
-                fprintf(stderr, "fight-bot save: --update is given twice\n");
-                return 2;
-            }
-            if (i + 1 >= argc) {
-                fprintf(stderr, "fight-bot save: --update needs an attack ID\n");
-                return 2;
-            }
-            if ((update = bot_parse_id(argv[++i], "--update")) < 0)
-                return 2;
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            fprintf(stderr, "fight-bot save: unknown option \"%s\"\n", argv[i]);
-            return 2;
-        } else {
-            nfiles++;
-        }
-    }
-    if (nfiles == 0) {
-        fprintf(stderr, "fight-bot save: FILE is missing (see fight-bot save --help)\n");
-        return 2;
-    }
-    if (update && nfiles != 1) {
-        fprintf(stderr, "fight-bot save: --update %lld takes exactly one FILE, not %d\n",
-                (long long)update, nfiles);
-        return 2;
-    }
+    Bot *bot = ctx;
+    int privacy = CL_KEEP_PRIVACY, nfiles = cli->npos;
+    int64_t update = cli_given(cli, "--update") ? (int64_t)cli_int(cli, "--update") : 0;
+    if (cli_flag(cli, "--private") && cli_flag(cli, "--shared"))
+        return cli_fail(cli, "--private and --shared exclude each other");
+    if (cli_flag(cli, "--private") || cli_flag(cli, "--shared"))
+        privacy = cli_flag(cli, "--shared");
+    if (nfiles == 0)
+        return cli_fail(cli, "FILE is missing");
+    if (update && nfiles != 1)
+        return cli_fail(cli, "--update %lld takes exactly one FILE, not %d", (long long)update,
+                        nfiles);
     /* A new attack without a flag is shared; an update keeps its privacy. */
     if (!update && privacy == CL_KEEP_PRIVACY)
         privacy = 1;
@@ -119,16 +89,10 @@ static int bot_run_save(Bot *bot, int argc, char **argv)
     /* Every file is read and checked before the first request; a bad one is
      * reported (its message names the file and line) and the rest still go. */
     int status = 0, good = 0;
-    for (int i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--update") == 0) {
-            i++;
-            continue;
-        }
-        if (argv[i][0] == '-' && argv[i][1])
-            continue;
+    for (int i = 0; i < nfiles; i++) {
         Err e;
-        files[good].path = argv[i];
-        if (attack_load_file(&bot->rig, argv[i], &files[good].attack, &e))
+        files[good].path = cli->pos[i];
+        if (attack_load_file(&bot->rig, cli->pos[i], &files[good].attack, &e))
             status = bot_fail(NULL, &e);
         else
             good++;
@@ -178,9 +142,21 @@ static int bot_run_save(Bot *bot, int argc, char **argv)
     return status;
 }
 
-const BotCommand bot_cmd_save = {
+static const CliOption bot_save_options[] = {
+    {"--private", CLI_FLAG, NULL, "others cannot see the attack: to them it does not exist", NULL,
+     0, 0, NULL, 0, 0, NULL},
+    {"--shared", CLI_FLAG, NULL, "every player may read it (the default for a new attack)", NULL,
+     0, 0, NULL, 0, 0, NULL},
+    {"--update", CLI_INT, "ID",
+     "replace your attack ID with the one FILE; without\n"
+     "--private or --shared it keeps the privacy it had",
+     NULL, 1, CLI_UNBOUNDED, NULL, 0, 0, NULL},
+    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+};
+
+const CliCommand bot_cmd_save = {
     "save", "upload attack files (registering NAME on first use)",
-    "usage: fight-bot save [--private | --shared] [--update ID] FILE...\n\n"
+    "[--private | --shared] [--update ID] FILE...",
     "Uploads each FILE (fight-attack/1 JSON). Every argument and every file is\n"
     "checked first: a usage error exits 2 before anything is sent, and a file that\n"
     "does not read is reported (file:line: what) while the others still go. The\n"
@@ -193,12 +169,8 @@ const BotCommand bot_cmd_save = {
     "name you already use is refused (name_taken) with the id of the first.\n"
     "fight-bot keeps under the server's request rate, so a batch of any size goes\n"
     "through; if the server goes away, one report says how many files were saved\n"
-    "and lists the others.\n\n"
-    "  --private    others cannot see the attack: to them it does not exist\n"
-    "  --shared     every player may read it (the default for a new attack)\n"
-    "  --update ID  replace your attack ID with the one FILE; without --private or\n"
-    "               --shared it keeps the privacy it had\n",
-    bot_run_save};
+    "and lists the others.\n",
+    bot_save_options, NULL, bot_run_save};
 
 /* ---- list ---- */
 
@@ -225,23 +197,14 @@ static int bot_list_all(Bot *bot, int which)
     return 0;
 }
 
-static int bot_run_list(Bot *bot, int argc, char **argv)
+static int bot_run_list(void *ctx, Cli *cli)
 {
-    int mine = 1, shared = 1;
-    for (int i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--mine") == 0) {
-            shared = 0;
-        } else if (strcmp(argv[i], "--shared") == 0) {
-            mine = 0;
-        } else {
-            fprintf(stderr, "fight-bot list: unknown argument \"%s\"\n", argv[i]);
-            return 2;
-        }
-    }
-    if (!mine && !shared) {
-        fprintf(stderr, "fight-bot list: --mine and --shared exclude each other\n");
-        return 2;
-    }
+    Bot *bot = ctx;
+    int mine = !cli_flag(cli, "--shared"), shared = !cli_flag(cli, "--mine");
+    if (cli->npos > 0)
+        return cli_fail(cli, "unknown argument \"%s\"", cli->pos[0]);
+    if (!mine && !shared)
+        return cli_fail(cli, "--mine and --shared exclude each other");
     if (bot_login(bot, 0, NULL))
         return 1;
     if (mine && bot_list_all(bot, PROTO_LIST_MINE))
@@ -251,35 +214,41 @@ static int bot_run_list(Bot *bot, int argc, char **argv)
     return 0;
 }
 
-const BotCommand bot_cmd_list = {
+static const CliOption bot_list_options[] = {
+    {"--mine", CLI_FLAG, NULL, "only your own attacks (shared or private)", NULL, 0, 0, NULL, 0, 0,
+     NULL},
+    {"--shared", CLI_FLAG, NULL, "only the attacks other players share", NULL, 0, 0, NULL, 0, 0,
+     NULL},
+    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+};
+
+const CliCommand bot_cmd_list = {
     "list", "list your attacks and the ones others share, with their stats",
-    "usage: fight-bot list [--mine | --shared]\n\n"
+    "[--mine | --shared]",
     "One line per attack, tab-separated, your own first and then the attacks other\n"
     "players share, each group in id order, with the stats the server computed:\n"
     "  ID NAME OWNER PRIVACY STARTUP ACTIVE RECOVERY REACH_M PEAK_TIP_MPS DAMAGE CONTACT\n"
     "PRIVACY is shared or private; STARTUP, ACTIVE and RECOVERY are 60 Hz ticks;\n"
     "CONTACT is where the swing lands on a standing opponent (torso, head, arm)\n"
-    "or none.\n\n"
-    "  --mine    only your own attacks (shared or private)\n"
-    "  --shared  only the attacks other players share\n",
-    bot_run_list};
+    "or none.\n",
+    bot_list_options, NULL, bot_run_list};
 
 /* ---- get, delete ---- */
 
 /* One positive id argument and nothing else. */
-static int64_t bot_one_id(const char *cmd, int argc, char **argv)
+static int64_t bot_one_id(const Cli *cli)
 {
-    if (argc != 1) {
-        fprintf(stderr, "fight-bot %s: exactly one ID, please (see fight-bot %s --help)\n", cmd,
-                cmd);
+    if (cli->npos != 1) {
+        cli_fail(cli, "exactly one ID, please");
         return -1;
     }
-    return bot_parse_id(argv[0], "ID");
+    return bot_parse_id(cli->pos[0], "ID");
 }
 
-static int bot_run_get(Bot *bot, int argc, char **argv)
+static int bot_run_get(void *ctx, Cli *cli)
 {
-    int64_t id = bot_one_id("get", argc, argv);
+    Bot *bot = ctx;
+    int64_t id = bot_one_id(cli);
     if (id < 0)
         return 2;
     if (bot_login(bot, 0, NULL))
@@ -298,16 +267,16 @@ static int bot_run_get(Bot *bot, int argc, char **argv)
     return 0;
 }
 
-const BotCommand bot_cmd_get = {
-    "get", "print an attack as JSON",
-    "usage: fight-bot get ID\n\n"
+const CliCommand bot_cmd_get = {
+    "get", "print an attack as JSON", "ID",
     "Prints attack ID (yours, or one another player shares) in the fight-attack/1\n"
     "file form, ready for fight-anim or another save.\n",
-    bot_run_get};
+    NULL, NULL, bot_run_get};
 
-static int bot_run_delete(Bot *bot, int argc, char **argv)
+static int bot_run_delete(void *ctx, Cli *cli)
 {
-    int64_t id = bot_one_id("delete", argc, argv);
+    Bot *bot = ctx;
+    int64_t id = bot_one_id(cli);
     if (id < 0)
         return 2;
     if (bot_login(bot, 0, NULL))
@@ -319,33 +288,31 @@ static int bot_run_delete(Bot *bot, int argc, char **argv)
     return 0;
 }
 
-const BotCommand bot_cmd_delete = {
-    "delete", "delete one of your attacks",
-    "usage: fight-bot delete ID\n\n"
+const CliCommand bot_cmd_delete = {
+    "delete", "delete one of your attacks", "ID",
     "Deletes your attack ID (and takes it out of your loadout). Prints\n"
     "\"deleted ID\". Only an attack's owner may delete it.\n",
-    bot_run_delete};
+    NULL, NULL, bot_run_delete};
 
 /* ---- loadout ---- */
 
-static int bot_run_loadout(Bot *bot, int argc, char **argv)
+static int bot_run_loadout(void *ctx, Cli *cli)
 {
-    int clear = argc == 1 && strcmp(argv[0], "--clear") == 0;
-    if (clear)
-        argc = 0;
-    if (argc > PROTO_LOADOUT_MAX) {
-        fprintf(stderr, "fight-bot loadout: at most %d attacks, not %d\n", PROTO_LOADOUT_MAX, argc);
-        return 2;
-    }
+    Bot *bot = ctx;
+    int clear = cli_flag(cli, "--clear"), nids = cli->npos;
+    if (clear && nids > 0)
+        return cli_fail(cli, "--clear or IDs, not both");
+    if (nids > PROTO_LOADOUT_MAX)
+        return cli_fail(cli, "at most %d attacks, not %d", PROTO_LOADOUT_MAX, nids);
     int64_t ids[PROTO_LOADOUT_MAX];
-    for (int i = 0; i < argc; i++)
-        if ((ids[i] = bot_parse_id(argv[i], "ID")) < 0)
+    for (int i = 0; i < nids; i++)
+        if ((ids[i] = bot_parse_id(cli->pos[i], "ID")) < 0)
             return 2;
     if (bot_login(bot, 0, NULL))
         return 1;
     Err e;
-    int n = argc;
-    if ((argc > 0 || clear) && cl_loadout_set(&bot->net, ids, n, &e))
+    int n = nids;
+    if ((nids > 0 || clear) && cl_loadout_set(&bot->net, ids, n, &e))
         return bot_fail("loadout", &e);
     if (cl_loadout_get(&bot->net, ids, &n, &e))
         return bot_fail("loadout", &e);
@@ -356,11 +323,15 @@ static int bot_run_loadout(Bot *bot, int argc, char **argv)
     return 0;
 }
 
-const BotCommand bot_cmd_loadout = {
-    "loadout", "set or show your chain of attacks",
-    "usage: fight-bot loadout [ID... | --clear]\n\n"
+static const CliOption bot_loadout_options[] = {
+    {"--clear", CLI_FLAG, NULL, "empty the loadout", NULL, 0, 0, NULL, 0, 0, NULL},
+    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+};
+
+const CliCommand bot_cmd_loadout = {
+    "loadout", "set or show your chain of attacks", "[ID... | --clear]",
     "With IDs (1 to 4 of your own attacks, in chain order, repeats allowed) sets\n"
     "your loadout; --clear empties it; with neither shows it. Prints the loadout\n"
     "as the server keeps it:\n"
     "  loadout ID ID...\n",
-    bot_run_loadout};
+    bot_loadout_options, NULL, bot_run_loadout};

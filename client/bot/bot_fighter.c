@@ -23,27 +23,12 @@ int bot_load_script(const char *arg, ScriptProgram *out, Err *e)
     return stock_bot_compile(arg, out, e);
 }
 
-int bot_rules_option(const char *cmd, int argc, char **argv, int *i, ProtoQueue *q)
+void bot_rules_read(const Cli *cli, ProtoQueue *q)
 {
-    const char *a = argv[*i];
-    int rounds = strcmp(a, "--rounds") == 0;
-    if (!rounds && strcmp(a, "--round-seconds") != 0)
-        return 0;
-    int hi = rounds ? RULES_ROUNDS_TO_WIN_MAX : RULES_ROUND_MAX_TICKS / RULES_TICK_HZ;
-    char *end = NULL;
-    errno = 0;
-    long v = *i + 1 < argc ? strtol(argv[*i + 1], &end, 10) : 0;
-    if (*i + 1 >= argc || end == argv[*i + 1] || *end != '\0' || errno || v < 1 || v > hi) {
-        fprintf(stderr, "fight-bot %s: %s needs a whole number in 1 .. %d, not \"%s\"\n", cmd, a,
-                hi, *i + 1 < argc ? argv[*i + 1] : "");
-        return -1;
-    }
-    if (rounds)
-        q->rounds_to_win = (uint8_t)v;
-    else
-        q->round_seconds = (uint8_t)v;
-    (*i)++;
-    return 1;
+    if (cli_given(cli, "--rounds"))
+        q->rounds_to_win = (uint8_t)cli_int(cli, "--rounds");
+    if (cli_given(cli, "--round-seconds"))
+        q->round_seconds = (uint8_t)cli_int(cli, "--round-seconds");
 }
 
 /* ---- the loadout ---- */

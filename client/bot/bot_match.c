@@ -18,95 +18,19 @@
 
 #define BOT_SLICE_MS 16 /* a fighter is looked at least this often: about a tick */
 
-static int bot_count_arg(const char *cmd, const char *opt, const char *arg, long lo, long hi,
-                         long *out)
+/* The --script values of a command that takes n (each given once), compiled
+ * into prog[0 .. n); 0, or 2 after saying what is wrong. */
+static int bot_scripts(const Cli *cli, int n, ScriptProgram *prog, const char *script[2])
 {
-    char *end = NULL;
-    errno = 0;
-    long v = arg ? strtol(arg, &end, 10) : 0;
-    if (!arg || end == arg || *end != '\0' || errno || v < lo || v > hi) {
-        fprintf(stderr, "fight-bot %s: %s needs a whole number in %ld .. %ld, not \"%s\"\n", cmd,
-                opt, lo, hi, arg ? arg : "");
-        return -1;
-    }
-    *out = v;
-    return 0;
-}
-
-/* The options of the match commands; which of them a command takes. */
-enum {
-    BOT_ARG_VS = 1 << 0,
-    BOT_ARG_MATCHES = 1 << 1,
-    BOT_ARG_REPORT = 1 << 2,
-    BOT_ARG_BOTS = 1 << 3,
-    BOT_ARG_SECONDS = 1 << 4
-};
-
-typedef struct BotArgs {
-    const char *script[2];
-    int nscripts;
-    const char *vs, *report;
-    long matches, bots, seconds;
-    ProtoQueue q; /* --rounds, --round-seconds */
-} BotArgs;
-
-/* Parses argv into a (defaults as they are) and compiles the scripts into
- * prog[0 .. scripts), the number of --script it takes. 0, or -1 after
- * telling what is wrong. */
-static int bot_parse_args(const char *cmd, int argc, char **argv, int takes, int scripts,
-                          BotArgs *a, ScriptProgram *prog)
-{
-    for (int i = 0; i < argc; i++) {
-        int r = bot_rules_option(cmd, argc, argv, &i, &a->q);
-        if (r < 0)
-            return -1;
-        if (r)
-            continue;
-        const char *opt = argv[i], *next = i + 1 < argc ? argv[i + 1] : NULL;
-        long *count = NULL, lo = 1, hi = 0;
-        if (strcmp(opt, "--script") == 0 && next) {
-            if (a->nscripts == scripts) {
-                fprintf(stderr, "fight-bot %s: --script is given more than %d time%s\n", cmd,
-                        scripts, scripts == 1 ? "" : "s");
-                return -1;
-            }
-            a->script[a->nscripts++] = argv[++i];
-            continue;
-        } else if ((takes & BOT_ARG_VS) && strcmp(opt, "--vs") == 0 && next) {
-            a->vs = argv[++i];
-            continue;
-        } else if ((takes & BOT_ARG_REPORT) && strcmp(opt, "--report") == 0 && next) {
-            a->report = argv[++i];
-            continue;
-        } else if ((takes & BOT_ARG_MATCHES) && strcmp(opt, "--matches") == 0) {
-            count = &a->matches;
-            hi = 100000;
-        } else if ((takes & BOT_ARG_BOTS) && strcmp(opt, "--bots") == 0) {
-            count = &a->bots;
-            lo = 2;
-            hi = 1000;
-        } else if ((takes & BOT_ARG_SECONDS) && strcmp(opt, "--seconds") == 0) {
-            count = &a->seconds;
-            hi = 86400;
-        } else {
-            fprintf(stderr, "fight-bot %s: unexpected \"%s\"%s (see fight-bot %s --help)\n", cmd,
-                    opt, next || opt[0] != '-' ? "" : " without its value", cmd);
-            return -1;
-        }
-        if (bot_count_arg(cmd, opt, next, lo, hi, count))
-            return -1;
-        i++;
-    }
-    if (a->nscripts != scripts) {
-        fprintf(stderr, "fight-bot %s: %s, please (see fight-bot %s --help)\n", cmd,
-                scripts == 1 ? "--script FILE" : "--script A --script B", cmd);
-        return -1;
-    }
-    for (int k = 0; k < scripts; k++) {
+    const CliValue *v = cli_value(cli, "--script");
+    if (v->count != n)
+        return cli_fail(cli, "%s, please", n == 1 ? "--script FILE" : "--script A --script B");
+    for (int k = 0; k < n; k++) {
         Err e;
-        if (bot_load_script(a->script[k], &prog[k], &e)) {
+        script[k] = v->text[k];
+        if (bot_load_script(script[k], &prog[k], &e)) {
             fprintf(stderr, "fight-bot: %s\n", e.msg);
-            return -1;
+            return 2;
         }
     }
     return 0;
@@ -141,18 +65,20 @@ static void bot_print_end(const ProtoMatchStart *s, const ProtoMatchEnd *end)
 
 /* ---- play ---- */
 
-static int bot_run_play(Bot *bot, int argc, char **argv)
+static int bot_run_play(void *ctx, Cli *cli)
 {
-    BotArgs a;
-    memset(&a, 0, sizeof a);
-    a.vs = "bot:counter";
-    a.matches = 1;
+    Bot *bot = ctx;
     static ScriptProgram prog;
-    if (bot_parse_args("play", argc, argv, BOT_ARG_VS | BOT_ARG_MATCHES, 1, &a, &prog))
+    const char *script[2] = {NULL, NULL};
+    if (cli->npos > 0)
+        return cli_fail(cli, "unexpected \"%s\"", cli->pos[0]);
+    if (bot_scripts(cli, 1, &prog, script))
         return 2;
-    const char *vs = a.vs;
-    long matches = a.matches;
-    ProtoQueue q = a.q;
+    const char *vs = cli_string(cli, "--vs");
+    long matches = (long)cli_int(cli, "--matches");
+    ProtoQueue q;
+    memset(&q, 0, sizeof q);
+    bot_rules_read(cli, &q);
     if (strcmp(vs, "player") == 0) {
         q.mode = PROTO_QUEUE_PLAYER;
     } else if (strncmp(vs, "bot:", 4) == 0 && stock_bot_source(vs + 4, NULL)) {
@@ -162,16 +88,10 @@ static int bot_run_play(Bot *bot, int argc, char **argv)
     } else if (strncmp(vs, "bot:", 4) == 0) {
         char names[256];
         stock_bot_names(names, sizeof names);
-        fprintf(stderr,
-                "fight-bot play: --vs %s: there is no stock bot \"%s\" (the stock bots: %s)\n", vs,
-                vs + 4, names);
-        return 2;
+        return cli_fail(cli, "--vs %s: there is no stock bot \"%s\" (the stock bots: %s)", vs,
+                        vs + 4, names);
     } else {
-        fprintf(stderr,
-                "fight-bot play: --vs takes bot:NAME (a stock script) or player, not "
-                "\"%s\"\n",
-                vs);
-        return 2;
+        return cli_fail(cli, "--vs takes bot:NAME (a stock script) or player, not \"%s\"", vs);
     }
     Err e;
     static BotFighter f;
@@ -207,24 +127,31 @@ static int bot_run_play(Bot *bot, int argc, char **argv)
     return status;
 }
 
-const BotCommand bot_cmd_play = {
+static const CliOption bot_play_options[] = {
+    {"--script", CLI_PATH, "FILE", "the bot script (a file, or a stock script's name)", NULL, 0, 0,
+     NULL, 0, 0, NULL},
+    {"--vs", CLI_STRING, "bot:NAME|player",
+     "bot:NAME: against a server bot running the stock\n"
+     "script NAME; player: against the next player who\n"
+     "queues with the same rules",
+     "bot:counter", 0, 0, NULL, 0, 0, NULL},
+    {"--matches", CLI_INT, "N", "one after the other", "1", 1, 100000, NULL, 0, 0, NULL},
+    BOT_RULES_OPTIONS,
+    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+};
+
+const CliCommand bot_cmd_play = {
     "play", "fight matches with a bot script, as a real client",
-    "usage: fight-bot play --script FILE [--vs bot:NAME | --vs player] [--matches N]\n"
-    "                      [--rounds N] [--round-seconds S]\n\n"
+    "--script FILE [--vs bot:NAME | --vs player] [--matches N]\n"
+    " [--rounds N] [--round-seconds S]",
     "Fights N matches (default 1) as NAME (--as; registered on first use), the\n"
     "script (docs/bots.md) deciding every tick's input from the snapshots the\n"
     "server sends, through the same client library the game uses. FILE may also\n"
     "be a stock script's name (aggressive, chain_heavy, counter, defensive,\n"
     "random). A player without a loadout gets the stock attacks saved and put in\n"
-    "it first.\n\n"
-    "  --vs bot:NAME   against a server bot running the stock script NAME\n"
-    "                  (the default: bot:counter)\n"
-    "  --vs player     against the next player who queues with the same rules\n"
-    "  --matches N     one after the other\n"
-    "  --rounds N      rounds a fighter needs to win the match (1 .. 3; default 2)\n"
-    "  --round-seconds S  a round's time limit (1 .. 99; default 60)\n\n"
-    "One line per match:\n"
-    "  match ID: A vs B: RESULT after T ticks (S s); final hash H; worst tick lateness L us\n"
+    "it first. One line per match:\n"
+    "  match ID: A vs B: RESULT after T ticks (S s); final hash H; worst tick lateness L us\n",
+    bot_play_options,
     "Exit status 0 when every match was played to its end and stored, 1 when one\n"
     "was forfeited, unfinished or lost, 2 for bad usage.\n",
     bot_run_play};
@@ -364,17 +291,20 @@ static void bot_duel_print(const char *const label[2], const BotDuelMatch *m, in
     printf("replays: %d verified, %d mismatched\n", t->verified, t->mismatched);
 }
 
-static int bot_run_duel(Bot *bot, int argc, char **argv)
+static int bot_run_duel(void *ctx, Cli *cli)
 {
-    BotArgs a;
-    memset(&a, 0, sizeof a);
-    a.matches = 1;
+    Bot *bot = ctx;
     static ScriptProgram prog[2];
-    if (bot_parse_args("duel", argc, argv, BOT_ARG_MATCHES | BOT_ARG_REPORT, 2, &a, prog))
+    const char *script[2] = {NULL, NULL};
+    if (cli->npos > 0)
+        return cli_fail(cli, "unexpected \"%s\"", cli->pos[0]);
+    if (bot_scripts(cli, 2, prog, script))
         return 2;
-    const char *const *script = a.script, *report = a.report;
-    long matches = a.matches;
-    ProtoQueue q = a.q;
+    const char *report = cli_string(cli, "--report");
+    long matches = (long)cli_int(cli, "--matches");
+    ProtoQueue q;
+    memset(&q, 0, sizeof q);
+    bot_rules_read(cli, &q);
     q.mode = PROTO_QUEUE_PLAYER;
     Err e;
     char names[2][PROTO_MAX_NAME + 1];
@@ -461,10 +391,21 @@ static int bot_run_duel(Bot *bot, int argc, char **argv)
     return status;
 }
 
-const BotCommand bot_cmd_duel = {
+static const CliOption bot_duel_options[] = {
+    {"--script", CLI_PATH, "FILE", "twice: script A, then script B", NULL, 0, 0, NULL, 2, 0, NULL},
+    {"--matches", CLI_INT, "N", "one after the other", "1", 1, 100000, NULL, 0, 0, NULL},
+    {"--report", CLI_PATH, "FILE.json",
+     "the same summary as JSON (scripts, players, totals\n"
+     "per script a and b, and every match)",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    BOT_RULES_OPTIONS,
+    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+};
+
+const CliCommand bot_cmd_duel = {
     "duel", "two scripts fight N matches through the server; every replay verified",
-    "usage: fight-bot duel --script A --script B [--matches N] [--report FILE.json]\n"
-    "                      [--rounds N] [--round-seconds S]\n\n"
+    "--script A --script B [--matches N] [--report FILE.json]\n"
+    " [--rounds N] [--round-seconds S]",
     "Two real clients, NAME-a running script A and NAME-b running script B\n"
     "(NAME from --as; each registered on first use and given the stock attacks\n"
     "if it has no loadout), queue against each other and fight N matches (default\n"
@@ -472,11 +413,8 @@ const BotCommand bot_cmd_duel = {
     "match's stored replay is fetched, re-simulated and compared with the final\n"
     "hash its end announced, and a summary is printed: wins per script, rounds,\n"
     "hits, parries, clashes, average damage per hit, draws, the average match\n"
-    "length, and each match's id, winner, rounds, length and final hash.\n\n"
-    "  --matches N         one after the other\n"
-    "  --report FILE.json  the same summary as JSON (scripts, players, totals\n"
-    "                      per script a and b, and every match)\n"
-    "  --rounds N, --round-seconds S  the rules (see fight-bot play --help)\n\n"
+    "length, and each match's id, winner, rounds, length and final hash.\n",
+    bot_duel_options,
     "Exit status 0 when every match was played to its end and every replay\n"
     "verified; 1 otherwise (a mismatch, a forfeit, a lost connection); 2 for bad\n"
     "usage.\n",
@@ -525,28 +463,26 @@ static void bot_swarm_advice(const char *name, int index, int total, const char 
                 "and --limit peers=N for a swarm this large\n");
 }
 
-static int bot_run_swarm(Bot *bot, int argc, char **argv)
+static int bot_run_swarm(void *ctx, Cli *cli)
 {
-    BotArgs a;
-    memset(&a, 0, sizeof a);
-    a.seconds = 30;
-    a.q.rounds_to_win = 1;
-    a.q.round_seconds = 10;
+    Bot *bot = ctx;
     static ScriptProgram prog;
-    if (bot_parse_args("swarm", argc, argv, BOT_ARG_BOTS | BOT_ARG_SECONDS, 1, &a, &prog))
+    const char *script[2] = {NULL, NULL};
+    if (cli->npos > 0)
+        return cli_fail(cli, "unexpected \"%s\"", cli->pos[0]);
+    if (bot_scripts(cli, 1, &prog, script))
         return 2;
-    if (a.bots == 0) {
-        fprintf(stderr, "fight-bot swarm: --bots N, please (see fight-bot swarm --help)\n");
-        return 2;
-    }
-    const char *script = a.script[0];
-    long nbots = a.bots, seconds = a.seconds;
-    ProtoQueue q = a.q;
+    if (!cli_given(cli, "--bots"))
+        return cli_fail(cli, "--bots N, please");
+    long nbots = (long)cli_int(cli, "--bots"), seconds = (long)cli_int(cli, "--seconds");
+    ProtoQueue q;
+    memset(&q, 0, sizeof q);
+    q.rounds_to_win = 1; /* short matches, unless asked */
+    q.round_seconds = 10;
+    bot_rules_read(cli, &q);
     q.mode = PROTO_QUEUE_PLAYER;
-    if (nbots % 2) {
-        fprintf(stderr, "fight-bot swarm: --bots %ld: an even number, two to a match\n", nbots);
-        return 2;
-    }
+    if (nbots % 2)
+        return cli_fail(cli, "--bots %ld: an even number, two to a match", nbots);
     Err e;
     int n = (int)nbots;
     BotFighter *f = mem_calloc((size_t)n, sizeof *f);
@@ -683,7 +619,7 @@ static int bot_run_swarm(Bot *bot, int argc, char **argv)
     uint32_t worst = ends ? late[ends - 1] : 0;
     uint32_t p99 = ends ? late[(size_t)((double)(ends - 1) * 0.99 + 0.5)] : 0;
     printf("swarm: %d bots, %ld s, %s (logging them in took %.1f s)\n", n, seconds,
-           bot_script_label(script), login_s);
+           bot_script_label(script[0]), login_s);
     printf("matches: %ld started, %ld finished, %ld dropped\n", started, finished, dropped);
     printf("replays: %ld verified, %ld mismatched\n", verified, mismatched);
     printf("tick lateness the match ends reported: worst %u us, p99 %u us\n", worst, p99);
@@ -699,10 +635,18 @@ done:
     return status;
 }
 
-const BotCommand bot_cmd_swarm = {
+static const CliOption bot_swarm_options[] = {
+    {"--bots", CLI_INT, "N", "how many (an even number)", NULL, 2, 1000, NULL, 0, 0, NULL},
+    {"--script", CLI_PATH, "FILE", "the bot script every bot runs", NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--seconds", CLI_INT, "S", "how long bots queue again", "30", 1, 86400, NULL, 0, 0, NULL},
+    BOT_RULES_OPTIONS,
+    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+};
+
+const CliCommand bot_cmd_swarm = {
     "swarm", "many bots fighting each other at once: the server's load test",
-    "usage: fight-bot swarm --bots N --script FILE [--seconds S] [--rounds N]\n"
-    "                       [--round-seconds S]\n\n"
+    "--bots N --script FILE [--seconds S] [--rounds N]\n"
+    " [--round-seconds S]",
     "N bots (an even number), players NAME-1 .. NAME-N (NAME from --as), all\n"
     "running FILE (or a stock script's name), connect from this one process and\n"
     "queue against each other, N/2 matches at a time; each bot queues again when\n"
@@ -723,7 +667,8 @@ const BotCommand bot_cmd_swarm = {
     "are: the first run of a swarm of more than 60 needs fightd started with\n"
     "--limit register_global_per_min=1000 (later runs only log in), and more than\n"
     "128 bots need --limit peers=N. A bot that cannot start says which limit\n"
-    "stopped it.\n\n"
+    "stopped it.\n",
+    bot_swarm_options,
     "Exit status 0 when no match was dropped and every replay verified; 1\n"
     "otherwise; 2 for bad usage.\n",
     bot_run_swarm};

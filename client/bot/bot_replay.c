@@ -16,25 +16,15 @@
 
 /* ---- replay ---- */
 
-static int bot_run_replay(Bot *bot, int argc, char **argv)
+static int bot_run_replay(void *ctx, Cli *cli)
 {
-    const char *out = NULL, *id_arg = NULL;
-    for (int i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--out") == 0 && i + 1 < argc && !out) {
-            out = argv[++i];
-        } else if (argv[i][0] != '-' && !id_arg) {
-            id_arg = argv[i];
-        } else {
-            fprintf(stderr, "fight-bot replay: unexpected \"%s\" (see fight-bot replay --help)\n",
-                    argv[i]);
-            return 2;
-        }
-    }
-    if (!id_arg || !out) {
-        fprintf(stderr, "fight-bot replay: MATCH_ID and --out FILE, please\n");
-        return 2;
-    }
-    int64_t id = bot_parse_number(id_arg, "MATCH_ID", "a match id");
+    Bot *bot = ctx;
+    const char *out = cli_string(cli, "--out");
+    if (cli->npos > 1)
+        return cli_fail(cli, "unexpected \"%s\"", cli->pos[1]);
+    if (cli->npos != 1 || !out)
+        return cli_fail(cli, "MATCH_ID and --out FILE, please");
+    int64_t id = bot_parse_number(cli->pos[0], "MATCH_ID", "a match id");
     if (id < 0)
         return 2;
     if (bot_login(bot, 0, NULL))
@@ -66,24 +56,27 @@ static int bot_run_replay(Bot *bot, int argc, char **argv)
     return 0;
 }
 
-const BotCommand bot_cmd_replay = {
-    "replay", "fetch a stored match's replay into a file",
-    "usage: fight-bot replay MATCH_ID --out FILE\n\n"
+static const CliOption bot_replay_options[] = {
+    {"--out", CLI_PATH, "FILE", "where the replay goes", NULL, 0, 0, NULL, 0, 0, NULL},
+    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+};
+
+const CliCommand bot_cmd_replay = {
+    "replay", "fetch a stored match's replay into a file", "MATCH_ID --out FILE",
     "Fetches match MATCH_ID's replay (the blob of docs/replay.md, a chunk at a\n"
     "time), checks that it decodes and writes it to FILE:\n"
     "  match ID: BYTES bytes written to FILE (T ticks, final hash H)\n"
     "fight-bot verify FILE re-simulates it offline. Logs in as NAME (--as).\n",
-    bot_run_replay};
+    bot_replay_options, NULL, bot_run_replay};
 
 /* ---- verify ---- */
 
-static int bot_run_verify(Bot *bot, int argc, char **argv)
+static int bot_run_verify(void *ctx, Cli *cli)
 {
-    if (argc != 1 || argv[0][0] == '-') {
-        fprintf(stderr,
-                "fight-bot verify: exactly one FILE, please (see fight-bot verify --help)\n");
-        return 2;
-    }
+    Bot *bot = ctx;
+    if (cli->npos != 1 || cli->pos[0][0] == '-')
+        return cli_fail(cli, "exactly one FILE, please");
+    char **argv = cli->pos;
     size_t len = 0;
     Err e;
     char *blob = NULL;
@@ -104,16 +97,15 @@ static int bot_run_verify(Bot *bot, int argc, char **argv)
     return rc ? 1 : 0;
 }
 
-const BotCommand bot_cmd_verify = {
-    "verify", "re-simulate a replay file offline",
-    "usage: fight-bot verify FILE\n\n"
+const CliCommand bot_cmd_verify = {
+    "verify", "re-simulate a replay file offline", "FILE",
     "Decodes the replay in FILE (from fight-bot replay) and re-simulates it with\n"
     "this build's simulation, no server needed: prints each round's result, the\n"
     "match's and the final hash with its verdict (verified, MISMATCH and the\n"
     "first checkpoint that differs, not re-simulated: recorded under other\n"
     "rules, or INVALID: an attack in it breaks the rig's limits, named with the\n"
     "joint, the angle and the limit). Exit status 0 only when it verified.\n",
-    bot_run_verify};
+    NULL, NULL, bot_run_verify};
 
 /* ---- matches ---- */
 
@@ -131,26 +123,17 @@ static int bot_print_match(const ProtoMatchInfo *m, void *ctx)
     return 0;
 }
 
-static int bot_run_matches(Bot *bot, int argc, char **argv)
+static int bot_run_matches(void *ctx, Cli *cli)
 {
-    int which = PROTO_MATCHES_RECENT;
-    long limit = 0;
-    for (int i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--live") == 0)
-            which = PROTO_MATCHES_LIVE;
-        else if (strcmp(argv[i], "--mine") == 0)
-            which = PROTO_MATCHES_MINE;
-        else if (strcmp(argv[i], "--recent") == 0)
-            which = PROTO_MATCHES_RECENT;
-        else if (strcmp(argv[i], "--limit") == 0 && i + 1 < argc &&
-                 (limit = bot_parse_number(argv[i + 1], "--limit", "a count")) > 0)
-            i++;
-        else {
-            fprintf(stderr, "fight-bot matches: unexpected \"%s\" (see fight-bot matches --help)\n",
-                    argv[i]);
-            return 2;
-        }
-    }
+    Bot *bot = ctx;
+    if (cli->npos > 0)
+        return cli_fail(cli, "unexpected \"%s\"", cli->pos[0]);
+    if (cli_flag(cli, "--recent") + cli_flag(cli, "--mine") + cli_flag(cli, "--live") > 1)
+        return cli_fail(cli, "--recent, --mine and --live exclude each other");
+    int which = cli_flag(cli, "--live")   ? PROTO_MATCHES_LIVE
+                : cli_flag(cli, "--mine") ? PROTO_MATCHES_MINE
+                                          : PROTO_MATCHES_RECENT;
+    long limit = (long)cli_int(cli, "--limit"); /* 0: no limit */
     if (bot_login(bot, 0, NULL))
         return 1;
     Err e;
@@ -161,28 +144,35 @@ static int bot_run_matches(Bot *bot, int argc, char **argv)
     return 0;
 }
 
-const BotCommand bot_cmd_matches = {
+static const CliOption bot_matches_options[] = {
+    {"--recent", CLI_FLAG, NULL, "every stored match (the default)", NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--mine", CLI_FLAG, NULL, "the stored matches NAME (--as) fought in", NULL, 0, 0, NULL, 0, 0,
+     NULL},
+    {"--live", CLI_FLAG, NULL,
+     "the matches being played now (fight-bot watch ID\n"
+     "follows one)",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--limit", CLI_INT, "N", "the newest N only", NULL, 1, 1000000000, NULL, 0, 0, NULL},
+    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+};
+
+const CliCommand bot_cmd_matches = {
     "matches", "list live matches, your matches or recent ones",
-    "usage: fight-bot matches [--recent | --mine | --live] [--limit N]\n\n"
+    "[--recent | --mine | --live] [--limit N]",
     "One tab-separated line per match, newest first:\n"
     "  ID FIGHTER_A FIGHTER_B RESULT TICKS STARTED FINAL_HASH\n"
     "RESULT is \"alice wins 2-1 (finished)\", \"a draw, 1-1 (finished)\", \"... (forfeit)\"\n"
-    "or, for a match being played, \"live (N watching)\"; STARTED is UTC.\n\n"
-    "  --recent   every stored match (the default)\n"
-    "  --mine     the stored matches NAME (--as) fought in\n"
-    "  --live     the matches being played now (fight-bot watch ID follows one)\n"
-    "  --limit N  the newest N only\n",
-    bot_run_matches};
+    "or, for a match being played, \"live (N watching)\"; STARTED is UTC.\n",
+    bot_matches_options, NULL, bot_run_matches};
 
 /* ---- watch ---- */
 
-static int bot_run_watch(Bot *bot, int argc, char **argv)
+static int bot_run_watch(void *ctx, Cli *cli)
 {
-    if (argc != 1) {
-        fprintf(stderr, "fight-bot watch: exactly one MATCH_ID, please\n");
-        return 2;
-    }
-    int64_t id = bot_parse_number(argv[0], "MATCH_ID", "a match id");
+    Bot *bot = ctx;
+    if (cli->npos != 1)
+        return cli_fail(cli, "exactly one MATCH_ID, please");
+    int64_t id = bot_parse_number(cli->pos[0], "MATCH_ID", "a match id");
     if (id < 0)
         return 2;
     if (bot_login(bot, 0, NULL))
@@ -233,9 +223,8 @@ static int bot_run_watch(Bot *bot, int argc, char **argv)
     return m->bad ? 1 : 0;
 }
 
-const BotCommand bot_cmd_watch = {
-    "watch", "spectate a live match to its end",
-    "usage: fight-bot watch MATCH_ID\n\n"
+const CliCommand bot_cmd_watch = {
+    "watch", "spectate a live match to its end", "MATCH_ID",
     "Watches live match MATCH_ID (fight-bot matches --live lists them) through\n"
     "the snapshots the fighters get, checking each one against the match's\n"
     "setup and its hash, and prints the end:\n"
@@ -243,4 +232,4 @@ const BotCommand bot_cmd_watch = {
     "  match ID: RESULT after T ticks; final hash H\n"
     "  saw N snapshots (every one checked), ...\n"
     "Exit status 1 when a snapshot failed its check or the match was lost.\n",
-    bot_run_watch};
+    NULL, NULL, bot_run_watch};

@@ -5,10 +5,11 @@
 #               simulation links it, and tests/sim_check/symbols.cmake checks
 #               the two together.
 #   fight_sys   the one allocator (mem), whole-file reads and atomic writes
-#               (file), the user's folders (path), decimal numbers (num).
+#               (file), the user's folders (path), decimal numbers (num),
+#               the option tables of the programs (cli).
 # Both libc only, so tests/cross can build them for any target.
 add_library(fight_base STATIC err.c text.c)
 target_include_directories(fight_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
-add_library(fight_sys STATIC file.c mem.c num.c path.c)
+add_library(fight_sys STATIC cli.c file.c mem.c num.c path.c)
 target_link_libraries(fight_sys PUBLIC fight_base)

@@ -341,15 +341,18 @@ static void test_usage_and_unreachable_server(void **state)
 {
     (void)state;
     char cmd[1024];
-    static const char *const commands[] = {"register", "save", "list", "get", "delete", "loadout"};
-    for (int i = 0; i < 6; i++) {
-        snprintf(cmd, sizeof cmd, "%s/fight-bot %s --help", FIGHT_BIN_DIR, commands[i]);
-        assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 0);
-        assert_non_null(strstr(out, "usage: fight-bot"));
-    }
+    /* Every command fight-bot --help lists (its table, client/bot/bot.h). */
+    static char commands[32][TEST_COMMAND_NAME];
     snprintf(cmd, sizeof cmd, "%s/fight-bot --help", FIGHT_BIN_DIR);
     assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 0);
     assert_non_null(strstr(out, "register"));
+    int n = test_help_commands(out, commands, 32);
+    assert_true(n >= 6);
+    for (int i = 0; i < n; i++) {
+        snprintf(cmd, sizeof cmd, "%s/fight-bot %.31s --help", FIGHT_BIN_DIR, commands[i]);
+        assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 0);
+        assert_non_null(strstr(out, "usage: fight-bot"));
+    }
     snprintf(cmd, sizeof cmd, "%s/fight-bot dance", FIGHT_BIN_DIR);
     assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 2);
     assert_int_equal(bot("x", "get 0"), 2);

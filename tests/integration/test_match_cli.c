@@ -36,13 +36,16 @@ static long connections(void)
 static void test_help_and_usage(void **state)
 {
     (void)state;
-    static const char *const cmds[] = {"play",   "duel",    "swarm", "replay",
-                                       "verify", "matches", "watch"};
-    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
+    /* Every command fight-bot --help lists (its table, client/bot/bot.h). */
+    static char cmds[32][TEST_COMMAND_NAME];
+    assert_int_equal(bot("nobody", "--help"), 0);
+    int n = test_help_commands(out, cmds, 32);
+    assert_true(n >= 7);
+    for (int i = 0; i < n; i++) {
         char args[64], want[64];
-        snprintf(args, sizeof args, "%s --help", cmds[i]);
+        snprintf(args, sizeof args, "%.31s --help", cmds[i]);
         assert_int_equal(bot("nobody", args), 0);
-        snprintf(want, sizeof want, "usage: fight-bot %s", cmds[i]);
+        snprintf(want, sizeof want, "usage: fight-bot %.31s", cmds[i]);
         if (!strstr(out, want))
             fail_msg("%s --help printed:\n%s", cmds[i], out);
     }
@@ -60,7 +63,7 @@ static void test_help_and_usage(void **state)
         {"play --script counter --round-seconds 100", "--round-seconds needs"},
         {"play --script /nonexistent/x.bot", "/nonexistent/x.bot"},
         {"play --script counter --script random", "--script is given more than 1 time"},
-        {"play --script counter --report r.json", "unexpected \"--report\""},
+        {"play --script counter --report r.json", "unknown option \"--report\""},
         {"duel --script counter", "--script A --script B"},
         {"duel --script a --script b --script c", "more than 2 times"},
         {"swarm --script counter", "--bots N"},
@@ -70,7 +73,7 @@ static void test_help_and_usage(void **state)
         {"replay abc --out x.bin", "\"abc\" is not a match id"},
         {"verify", "exactly one FILE"},
         {"verify a b", "exactly one FILE"},
-        {"matches --bogus", "unexpected \"--bogus\""},
+        {"matches --bogus", "unknown option \"--bogus\""},
         {"watch", "exactly one MATCH_ID"},
         {"watch 0", "\"0\" is not a match id"},
     };

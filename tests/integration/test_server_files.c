@@ -65,7 +65,7 @@ static void test_command_line(void **state)
     expect_exit("--limit nope=1", 2, "no such limit");
     expect_exit("--limit login_ms=5", 2, "100 .. 600000");
     expect_exit("--limit login_ms", 2, "login_ms=N");
-    expect_exit("--whatever", 2, "unknown argument \"--whatever\"");
+    expect_exit("--whatever", 2, "unknown option \"--whatever\"");
     expect_exit("check check", 2, "one command at a time");
     expect_exit("check attacks", 2, "one command at a time");
     expect_exit("replay", 2, "replay needs a match id");

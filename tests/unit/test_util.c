@@ -287,3 +287,26 @@ int test_skin_paths(const char *test, SkinPath *paths)
     print_message("%s: paths tested:%s; skipped:%s\n", test, ran, skipped[0] ? skipped : " none");
     return count;
 }
+
+int test_help_commands(const char *help, char names[][TEST_COMMAND_NAME], int max)
+{
+    const char *p = strstr(help, "\ncommands:\n");
+    if (!p)
+        return 0;
+    p += strlen("\ncommands:\n");
+    int n = 0;
+    /* "  NAME  SUMMARY" lines, until the first that is not one. */
+    while (n < max && p[0] == ' ' && p[1] == ' ' && p[2] != ' ') {
+        size_t len = strcspn(p + 2, " \n");
+        if (len == 0 || len >= TEST_COMMAND_NAME)
+            break;
+        memcpy(names[n], p + 2, len);
+        names[n][len] = '\0';
+        n++;
+        const char *nl = strchr(p, '\n');
+        if (!nl)
+            break;
+        p = nl + 1;
+    }
+    return n;
+}

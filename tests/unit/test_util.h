@@ -79,6 +79,12 @@ long test_count_lines(const char *path, const char *needle);
 int test_run(const char *cmd, const char *stdin_text, char *out, size_t out_size, char *err,
              size_t err_size);
 
+/* The command names a program's --help lists under "commands:" (one
+ * "  NAME  SUMMARY" line each, common/base/cli's cli_print_commands), into
+ * names[0 .. max); their count. Tests take their lists of commands from it. */
+#define TEST_COMMAND_NAME 32
+int test_help_commands(const char *help, char names[][TEST_COMMAND_NAME], int max);
+
 /* The fast skinning paths to test here (every SkinPath but AUTO and REF that
  * this build and CPU run) into paths[SKIN_PATH_COUNT], and their count. Says
  * on stdout which run and which are skipped because the CPU (or the OS) lacks
