@@ -2,8 +2,9 @@
  *   fight-bench [--json] [--quick] [--runs N] [GROUP...] */
 #include "bench.h"
 
+#include "base/cli.h"
+
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 extern const BenchGroup bench_group_slerp, bench_group_skin, bench_group_bvh, bench_group_server,
@@ -17,15 +18,26 @@ static const BenchGroup *const bench_groups[] = {
 
 static Bench bench_state;
 
+static const CliOption bench_options[] = {
+    {"--json", CLI_FLAG, NULL, "print one JSON object of key: value instead of the table", NULL, 0,
+     0, NULL, 0, 0, NULL},
+    {"--quick", CLI_FLAG, NULL, "small problem sizes, 1 run (a smoke test, not a measurement)",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--runs", CLI_INT, "N", "runs per figure", "7", 1, 1000, NULL, 0, 0, NULL},
+    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+};
+
+static const CliCommand bench_program = {
+    NULL, "benchmarks", "[--json] [--quick] [--runs N] [GROUP...]",
+    "Runs every benchmark group, or only the named ones, one thread each.\n"
+    "Each figure is a median over N runs and is printed beside its peer\n"
+    "measured in the same run.\n",
+    bench_options, NULL, NULL};
+
 static void bench_usage(FILE *out)
 {
-    fprintf(out, "usage: fight-bench [--json] [--quick] [--runs N] [GROUP...]\n\n"
-                 "Runs every benchmark group, or only the named ones, one thread each.\n"
-                 "Each figure is a median over N runs (default 7) and is printed beside\n"
-                 "its peer measured in the same run.\n\n"
-                 "  --json     print one JSON object of key: value instead of the table\n"
-                 "  --quick    small problem sizes, 1 run (a smoke test, not a measurement)\n"
-                 "  --runs N   runs per figure\n\ngroups:\n");
+    cli_print_help(out, "fight-bench", &bench_program);
+    fprintf(out, "\ngroups:\n");
     for (size_t i = 0; i < BENCH_GROUP_COUNT; i++)
         fprintf(out, "  %-8s %s\n", bench_groups[i]->name, bench_groups[i]->summary);
 }
@@ -63,42 +75,25 @@ static void bench_print_json(const Bench *b)
 int main(int argc, char **argv)
 {
     Bench *b = &bench_state;
-    int json = 0;
-    const char *wanted[BENCH_GROUP_COUNT + 8];
-    int n_wanted = 0;
-    b->runs = 7;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--json") == 0) {
-            json = 1;
-        } else if (strcmp(argv[i], "--quick") == 0) {
-            b->quick = 1;
-        } else if (strcmp(argv[i], "--runs") == 0 && i + 1 < argc) {
-            char *end;
-            long n = strtol(argv[++i], &end, 10);
-            if (*end || n < 1 || n > 1000) {
-                fprintf(stderr, "fight-bench: --runs takes 1 to 1000, not \"%s\"\n", argv[i]);
-                return 2;
-            }
-            b->runs = (int)n;
-        } else if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
-            bench_usage(stdout);
-            return 0;
-        } else if (argv[i][0] == '-') {
-            fprintf(stderr, "fight-bench: unknown option \"%s\"\n", argv[i]);
-            bench_usage(stderr);
-            return 2;
-        } else {
-            size_t g = 0;
-            while (g < BENCH_GROUP_COUNT && strcmp(bench_groups[g]->name, argv[i]) != 0)
-                g++;
-            if (g == BENCH_GROUP_COUNT) {
-                fprintf(stderr, "fight-bench: unknown group \"%s\"\n", argv[i]);
-                bench_usage(stderr);
-                return 2;
-            }
-            if (n_wanted < (int)(sizeof wanted / sizeof wanted[0]))
-                wanted[n_wanted++] = argv[i];
-        }
+    Cli cli;
+    Err e;
+    if (cli_parse(&cli, "fight-bench", bench_options, argc - 1, argv + 1, 0, NULL, &e))
+        return cli_usage_error(&cli, &e);
+    if (cli.help) {
+        bench_usage(stdout);
+        return 0;
+    }
+    int json = cli_flag(&cli, "--json");
+    b->quick = cli_flag(&cli, "--quick");
+    b->runs = (int)cli_int(&cli, "--runs");
+    char **wanted = cli.pos;
+    int n_wanted = cli.npos;
+    for (int k = 0; k < n_wanted; k++) {
+        size_t g = 0;
+        while (g < BENCH_GROUP_COUNT && strcmp(bench_groups[g]->name, wanted[k]) != 0)
+            g++;
+        if (g == BENCH_GROUP_COUNT)
+            return cli_fail(&cli, "unknown group \"%s\"", wanted[k]);
     }
     if (b->quick)
         b->runs = 1;
