@@ -10,8 +10,9 @@
  *   fight render --attack FILE --blend T ... --out FILE.png         headless picture
  *   fight bench [...]                                               fight-bench's probe
  *
- * Each command parses its own arguments and returns the exit status: 0 done,
- * 1 failed (the reason on standard error), 2 bad usage. cl_main.c owns the
+ * Each command declares its options in a table (base/cli.h), which parses
+ * them, and returns the exit status: 0 done, 1 failed (the reason on
+ * standard error), 2 bad usage. cl_main.c owns the
  * process (signals, the command table); a ClRun carries what it gives every
  * command: the flag its SIGINT/SIGTERM handler raises.
  */
@@ -19,6 +20,7 @@
 #define FIGHT_CL_H
 
 #include "app/cl_app.h"
+#include "base/cli.h"
 #include "editor/ed_edit.h"
 
 #include <signal.h>
@@ -29,28 +31,18 @@ typedef struct ClRun {
     double launch_s;             /* the process's start on win_time's clock's base (monotonic) */
 } ClRun;
 
-typedef struct ClCommand {
-    const char *name;
-    const char *summary;
-    const char *usage;
-    int (*run)(const ClRun *run, int argc, char **argv);
-} ClCommand;
+/* The commands, each a CliCommand (base/cli.h) whose run gets the ClRun as
+ * its ctx; cl_main.c's table lists them. */
+extern const CliCommand cl_cmd_edit;
+extern const CliCommand cl_cmd_fight;
+extern const CliCommand cl_cmd_replay;
+extern const CliCommand cl_cmd_watch;
+extern const CliCommand cl_cmd_play;
+extern const CliCommand cl_cmd_render;
+extern const CliCommand cl_cmd_bench;
 
-extern const ClCommand cl_cmd_edit;
-extern const ClCommand cl_cmd_fight;
-extern const ClCommand cl_cmd_replay;
-extern const ClCommand cl_cmd_watch;
-extern const ClCommand cl_cmd_play;
-extern const ClCommand cl_cmd_render;
-extern const ClCommand cl_cmd_bench;
-
-/* Whole-argument parsers; 0, or -1 with "fight: WHAT: ..." on stderr. */
-int cl_parse_float(const char *arg, const char *what, float lo, float hi, float *out);
-int cl_parse_int(const char *arg, const char *what, int lo, int hi, int *out);
-/* "WxH", each within [lo, hi]. */
+/* "WxH", each within [lo, hi]; 0, or -1 with "fight: WHAT: ..." on stderr. */
 int cl_parse_size(const char *arg, const char *what, int lo, int hi, int *w, int *h);
-/* argv[*i + 1] for option argv[*i] (and *i advanced), or NULL with a message. */
-const char *cl_option_value(int argc, char **argv, int *i);
 
 /* The editor in app's window until the player quits (or, with shot, its
  * screenshot after frames frames): fight edit's and fight play's. The

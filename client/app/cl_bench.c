@@ -37,6 +37,7 @@
 #include "app/cl_online.h"
 #include "app/cl_room.h"
 #include "editor/ed_edit.h"
+#include "base/cli.h"
 #include "base/mem.h"
 
 #define GLFW_INCLUDE_NONE
@@ -290,42 +291,38 @@ static int bench_net(ClApp *app, const ClRun *run, const BenchArgs *a, Err *e)
     return rc;
 }
 
-static int bench_parse(int argc, char **argv, BenchArgs *a)
+static const CliOption bench_options[] = {
+    {"--first-frame", CLI_FLAG, NULL, "stop after the first frame", NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--runs", CLI_INT, "N", "runs of each measure", "7", 1, 1000, NULL, 0, 0, NULL},
+    {"--frames", CLI_INT, "N", "the editor's frames per run", "240", 1, 100000, NULL, 0, 0, NULL},
+    {"--vertices", CLI_INT, "N", "the skinning measures' vertices", "100000", 1, SKIN_MAX_VERTICES,
+     NULL, 0, 0, NULL},
+    {"--size", CLI_STRING, "WxH", "the window", "1280x720", 0, 0, NULL, 0, 0, NULL},
+    {"--server", CLI_STRING, "HOST:PORT", "also the presses against that server's bot", NULL, 0, 0,
+     NULL, 0, 0, NULL},
+    {"--presses", CLI_INT, "N", "presses (default 4 a run)", NULL, 1, 1000, NULL, 0, 0, NULL},
+    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+};
+
+static int bench_parse(const Cli *cli, BenchArgs *a)
 {
-    *a = (BenchArgs){7, 240, 100000, 1280, 720, 0, NULL, 0};
-    for (int i = 0; i < argc; i++) {
-        const char *o = argv[i], *v;
-        if (strcmp(o, "--first-frame") == 0) {
-            a->first_frame = 1;
-            continue;
-        }
-        if (!(v = cl_option_value(argc, argv, &i)))
-            return -1;
-        int bad;
-        if (strcmp(o, "--server") == 0)
-            a->server = v, bad = 0;
-        else if (strcmp(o, "--presses") == 0)
-            bad = cl_parse_int(v, o, 1, 1000, &a->presses);
-        else if (strcmp(o, "--runs") == 0)
-            bad = cl_parse_int(v, o, 1, 1000, &a->runs);
-        else if (strcmp(o, "--frames") == 0)
-            bad = cl_parse_int(v, o, 1, 100000, &a->frames);
-        else if (strcmp(o, "--vertices") == 0)
-            bad = cl_parse_int(v, o, 1, SKIN_MAX_VERTICES, &a->vertices);
-        else if (strcmp(o, "--size") == 0)
-            bad = cl_parse_size(v, o, 64, 4096, &a->width, &a->height);
-        else
-            bad = fprintf(stderr, "fight bench: unknown option \"%s\"\n", o) != 0;
-        if (bad)
-            return -1;
-    }
-    return 0;
+    *a = (BenchArgs){.runs = (int)cli_int(cli, "--runs"),
+                     .frames = (int)cli_int(cli, "--frames"),
+                     .vertices = (int)cli_int(cli, "--vertices"),
+                     .first_frame = cli_flag(cli, "--first-frame"),
+                     .server = cli_string(cli, "--server"),
+                     .presses = (int)cli_int(cli, "--presses")};
+    if (cli->npos > 0)
+        return cli_fail(cli, "unexpected argument \"%s\"", cli->pos[0]);
+    return cl_parse_size(cli_string(cli, "--size"), "--size", 64, 4096, &a->width, &a->height) ? 2
+                                                                                                : 0;
 }
 
-static int bench_run(const ClRun *run, int argc, char **argv)
+static int bench_run(void *ctx, Cli *cli)
 {
+    const ClRun *run = ctx;
     BenchArgs a;
-    if (bench_parse(argc, argv, &a))
+    if (bench_parse(cli, &a))
         return 2;
     if (!a.presses)
         a.presses = 4 * a.runs;
@@ -389,18 +386,17 @@ static int bench_run(const ClRun *run, int argc, char **argv)
     return rc ? 1 : 0;
 }
 
-const ClCommand cl_cmd_bench = {
+const CliCommand cl_cmd_bench = {
     "bench", NULL,
-    "usage: fight bench [--first-frame] [--runs N] [--frames N] [--vertices N] [--size WxH]\n"
-    "                   [--server HOST:PORT [--presses N]]\n\n"
+    "[--first-frame] [--runs N] [--frames N] [--vertices N] [--size WxH]\n"
+    " [--server HOST:PORT [--presses N]]",
     "The probe behind fight-bench's render group (run that instead: it launches\n"
     "this and reports medians). Prints one \"key run value\" line per sample:\n"
-    "first_frame_at_s, fps (the editor at WxH, default 1280x720, vsync off,\n"
-    "--frames per run, default 240), fight_fps (a practice match of two bots in\n"
-    "first person, HUD and hitbox overlay), press_ms (slot 1's key, J, to the frame\n"
-    "that shows the attack), with --server net_press_ms and net_predicted_ms (the\n"
-    "same against that server's bot: to the frame after the server's answer, and\n"
-    "to the predicted frame), gpu_lbs_ms, gpu_dqs_ms, cpu_lbs_ms,\n"
-    "cpu_dqs_ms (skinning --vertices vertices, default 100000). --first-frame\n"
-    "stops after the first frame.\n",
-    bench_run};
+    "first_frame_at_s, fps (the editor at WxH, vsync off, --frames per run),\n"
+    "fight_fps (a practice match of two bots in first person, HUD and hitbox\n"
+    "overlay), press_ms (slot 1's key, J, to the frame that shows the attack),\n"
+    "with --server net_press_ms and net_predicted_ms (the same against that\n"
+    "server's bot: to the frame after the server's answer, and to the predicted\n"
+    "frame), gpu_lbs_ms, gpu_dqs_ms, cpu_lbs_ms, cpu_dqs_ms (skinning --vertices\n"
+    "vertices).\n",
+    bench_options, NULL, bench_run};

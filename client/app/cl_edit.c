@@ -6,47 +6,31 @@
 #include "app/cl_app.h"
 #include "app/cl_room.h"
 #include "editor/ed_edit.h"
+#include "base/cli.h"
 #include "base/mem.h"
 #include "io/rig_file.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-static int edit_run(const ClRun *run, int argc, char **argv)
+static int edit_run(void *ctx, Cli *cli)
 {
+    const ClRun *run = ctx;
     EdArgs args = {NULL, getenv("FIGHT_SERVER"), getenv("FIGHT_NAME")};
-    const char *shot = NULL;
-    int frames = 3, width = 1280, height = 720;
     if (args.server && !args.server[0])
         args.server = NULL;
-    for (int i = 0; i < argc; i++) {
-        const char *o = argv[i];
-        if (strcmp(o, "--server") == 0 || strcmp(o, "--as") == 0 ||
-            strcmp(o, "--screenshot") == 0 || strcmp(o, "--frames") == 0 ||
-            strcmp(o, "--size") == 0) {
-            const char *v = cl_option_value(argc, argv, &i);
-            if (!v)
-                return 2;
-            if (strcmp(o, "--server") == 0)
-                args.server = v;
-            else if (strcmp(o, "--as") == 0)
-                args.name = v;
-            else if (strcmp(o, "--screenshot") == 0)
-                shot = v;
-            else if (strcmp(o, "--frames") == 0 ? cl_parse_int(v, o, 1, 10000, &frames)
-                                                : cl_parse_size(v, o, 320, 4096, &width, &height))
-                return 2;
-        } else if (o[0] == '-' && o[1]) {
-            fprintf(stderr, "fight edit: unknown option \"%s\" (see fight edit --help)\n", o);
-            return 2;
-        } else if (args.file) {
-            fprintf(stderr, "fight edit: one ATTACK.json at a time (\"%s\" and \"%s\")\n",
-                    args.file, o);
-            return 2;
-        } else {
-            args.file = o;
-        }
-    }
+    if (cli->npos > 1)
+        return cli_fail(cli, "one ATTACK.json at a time (\"%s\" and \"%s\")", cli->pos[0],
+                        cli->pos[1]);
+    args.file = cli->npos ? cli->pos[0] : NULL;
+    if (cli_given(cli, "--server"))
+        args.server = cli_string(cli, "--server");
+    if (cli_given(cli, "--as"))
+        args.name = cli_string(cli, "--as");
+    const char *shot = cli_string(cli, "--screenshot");
+    int frames = (int)cli_int(cli, "--frames"), width = 0, height = 0;
+    if (cl_parse_size(cli_string(cli, "--size"), "--size", 320, 4096, &width, &height))
+        return 2;
     if (!args.name || !args.name[0])
         args.name = getenv("USER");
     if (!args.name || !args.name[0])
@@ -108,20 +92,34 @@ int cl_edit_session(const ClRun *run, ClApp *app, const EdArgs *args, const char
     return rc ? 1 : 0;
 }
 
-const ClCommand cl_cmd_edit = {
+static const CliOption edit_options[] = {
+    {"--server", CLI_STRING, "HOST:PORT",
+     "a fightd to save to (default $FIGHT_SERVER; none: files\n"
+     "only)",
+     NULL, 0, 0, NULL, 0, CLI_NONEMPTY, NULL},
+    {"--as", CLI_STRING, "NAME",
+     "the player there (default $FIGHT_NAME, else $USER); the\n"
+     "first connection registers NAME, as fight-bot does",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--size", CLI_STRING, "WxH", "the window", "1280x720", 0, 0, NULL, 0, 0, NULL},
+    {"--screenshot", CLI_PATH, "FILE.png",
+     "draw --frames N frames in a hidden window and write the\n"
+     "last as a PNG, then quit",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--frames", CLI_INT, "N", "with --screenshot", "3", 1, 10000, NULL, 0, 0, NULL},
+    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+};
+
+const CliCommand cl_cmd_edit = {
     "edit", "the attack editor (the default command)",
-    "usage: fight [edit] [ATTACK.json] [--server HOST:PORT] [--as NAME]\n\n"
+    "[ATTACK.json] [--server HOST:PORT] [--as NAME]",
     "Opens the attack editor on ATTACK.json (fight-attack/1), or on the stock\n"
-    "Overhead Cleave. Pose the arm, set the start and end keys, watch the swing and\n"
-    "its stats, save to a file; with a server, save, load and delete attacks there\n"
-    "and edit your loadout. F1 in the editor shows the keys and the mouse; \"Fight\n"
-    "a bot\" (F5) opens a practice match with your loadout, and brings you back.\n\n"
-    "  --server HOST:PORT  a fightd to save to (default $FIGHT_SERVER; none: files only)\n"
-    "  --as NAME           the player there (default $FIGHT_NAME, else $USER); the\n"
-    "                      first connection registers NAME, as fight-bot does\n"
-    "  --size WxH          the window, default 1280x720\n"
-    "  --screenshot FILE.png  draw --frames N frames (default 3) in a hidden window\n"
-    "                      and write the last as a PNG, then quit\n\n"
+    "Overhead Cleave; \"edit\" may be left out. Pose the arm, set the start and end\n"
+    "keys, watch the swing and its stats, save to a file; with a server, save, load\n"
+    "and delete attacks there and edit your loadout. F1 in the editor shows the keys\n"
+    "and the mouse; \"Fight a bot\" (F5) opens a practice match with your loadout,\n"
+    "and brings you back.\n",
+    edit_options,
     "Exit status: 0 closed, 1 no display, no OpenGL 3.3, no font or a bad file,\n"
     "2 bad usage. SIGINT and SIGTERM close it at the end of the frame.\n",
     edit_run};

@@ -16,15 +16,14 @@ static void cl_on_signal(int sig)
     cl_stop = 1;
 }
 
-static const ClCommand *const cl_commands[] = {&cl_cmd_edit,  &cl_cmd_play,   &cl_cmd_fight,
-                                               &cl_cmd_replay, &cl_cmd_watch, &cl_cmd_render,
-                                               &cl_cmd_bench};
-#define CL_COMMAND_COUNT (sizeof cl_commands / sizeof cl_commands[0])
+static const CliCommand *const cl_commands[] = {&cl_cmd_edit,  &cl_cmd_play,   &cl_cmd_fight,
+                                                &cl_cmd_replay, &cl_cmd_watch, &cl_cmd_render,
+                                                &cl_cmd_bench};
+#define CL_COMMAND_COUNT ((int)(sizeof cl_commands / sizeof cl_commands[0]))
 
 static void cl_usage(FILE *out)
 {
-    fprintf(out,
-            "usage: fight [edit] [ATTACK.json] [--server HOST:PORT] [--as NAME]\n"
+    fputs("usage: fight [edit] [ATTACK.json] [--server HOST:PORT] [--as NAME]\n"
             "       fight play [--port N] [--db PATH] [--as NAME]\n"
             "       fight fight [--bot NAME] [--attack FILE]... [options]\n"
             "       fight fight --server HOST:PORT [--bot NAME | --queue]\n"
@@ -35,20 +34,10 @@ static void cl_usage(FILE *out)
             "       fight COMMAND --help\n\n"
             "Fight's game client. With no command it opens the attack editor (on ATTACK.json,\n"
             "or on a stock attack): pose the arm, set the start and end keys, watch the swing\n"
-            "and its stats, save it to a file or to a server, and fight a bot with it.\n\n"
-            "commands:\n");
-    for (size_t i = 0; i < CL_COMMAND_COUNT; i++)
-        if (cl_commands[i]->summary)
-            fprintf(out, "  %-8s %s\n", cl_commands[i]->name, cl_commands[i]->summary);
+            "and its stats, save it to a file or to a server, and fight a bot with it.\n\n",
+          out);
+    cli_print_commands(out, cl_commands, CL_COMMAND_COUNT);
     fprintf(out, "\nExit status: 0 done, 1 failed (no display, a bad file), 2 bad usage.\n");
-}
-
-static int cl_wants_help(int argc, char **argv)
-{
-    for (int i = 0; i < argc; i++)
-        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0)
-            return 1;
-    return 0;
 }
 
 int main(int argc, char **argv)
@@ -61,7 +50,7 @@ int main(int argc, char **argv)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
 
-    const ClCommand *cmd = &cl_cmd_edit;
+    const CliCommand *cmd = &cl_cmd_edit;
     int first = 1;
     if (argc >= 2) {
         if (strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0 ||
@@ -69,16 +58,21 @@ int main(int argc, char **argv)
             cl_usage(stdout);
             return 0;
         }
-        for (size_t i = 0; i < CL_COMMAND_COUNT; i++) {
-            if (strcmp(argv[1], cl_commands[i]->name) == 0) {
-                cmd = cl_commands[i];
-                first = 2;
-            }
+        const CliCommand *named = cli_find(cl_commands, CL_COMMAND_COUNT, argv[1]);
+        if (named) {
+            cmd = named;
+            first = 2;
         }
     }
-    if (cl_wants_help(argc - first, argv + first)) {
-        fputs(cmd->usage, stdout);
+    if (cli_wants_help(argc - first, argv + first)) {
+        cli_print_help(stdout, "fight", cmd);
         return 0;
     }
-    return cmd->run(&run, argc - first, argv + first);
+    char prog[32];
+    snprintf(prog, sizeof prog, "fight %s", cmd->name);
+    Cli cli;
+    Err e;
+    if (cli_parse(&cli, prog, cmd->options, argc - first, argv + first, 0, NULL, &e))
+        return cli_usage_error(&cli, &e);
+    return cmd->run(&run, &cli);
 }

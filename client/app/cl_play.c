@@ -7,50 +7,25 @@
 #include "app/cl.h"
 
 #include "app/cl_fightd.h"
+#include "base/cli.h"
 #include "app/cl_online.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-static int play_run(const ClRun *run, int argc, char **argv)
+static int play_run(void *ctx, Cli *cli)
 {
-    ClFightdDesc sd = {.port = CL_FIGHTD_PORT};
-    EdArgs args = {NULL, NULL, NULL};
-    const char *shot = NULL;
-    int frames = 3, width = 1280, height = 720;
-    for (int i = 0; i < argc; i++) {
-        const char *o = argv[i];
-        static const char *const takes_value[] = {"--port",       "--db",     "--as",  "--fightd",
-                                                  "--screenshot", "--frames", "--size"};
-        int known = 0;
-        for (size_t k = 0; k < sizeof takes_value / sizeof takes_value[0]; k++)
-            known |= strcmp(o, takes_value[k]) == 0;
-        if (!known) {
-            fprintf(stderr, "fight play: unknown %s \"%s\" (see fight play --help)\n",
-                    o[0] == '-' ? "option" : "argument", o);
-            return 2;
-        }
-        const char *v = cl_option_value(argc, argv, &i);
-        if (!v)
-            return 2;
-        int bad = 0;
-        if (strcmp(o, "--port") == 0)
-            bad = cl_parse_int(v, o, 0, 65535, &sd.port);
-        else if (strcmp(o, "--db") == 0)
-            sd.db = v;
-        else if (strcmp(o, "--as") == 0)
-            args.name = v;
-        else if (strcmp(o, "--fightd") == 0)
-            sd.fightd = v;
-        else if (strcmp(o, "--screenshot") == 0)
-            shot = v;
-        else if (strcmp(o, "--frames") == 0)
-            bad = cl_parse_int(v, o, 1, 10000, &frames);
-        else
-            bad = cl_parse_size(v, o, 320, 4096, &width, &height);
-        if (bad)
-            return 2;
-    }
+    const ClRun *run = ctx;
+    if (cli->npos > 0)
+        return cli_fail(cli, "unknown argument \"%s\"", cli->pos[0]);
+    ClFightdDesc sd = {.port = (int)cli_int(cli, "--port")};
+    sd.db = cli_string(cli, "--db");
+    sd.fightd = cli_string(cli, "--fightd");
+    EdArgs args = {NULL, NULL, cli_string(cli, "--as")};
+    const char *shot = cli_string(cli, "--screenshot");
+    int frames = (int)cli_int(cli, "--frames"), width = 0, height = 0;
+    if (cl_parse_size(cli_string(cli, "--size"), "--size", 320, 4096, &width, &height))
+        return 2;
     args.name = cl_online_name(args.name);
 
     ClApp app;
@@ -89,25 +64,38 @@ static int play_run(const ClRun *run, int argc, char **argv)
     return rc;
 }
 
-const ClCommand cl_cmd_play = {
+static const CliOption play_options[] = {
+    {"--port", CLI_INT, "N",
+     "the server's UDP port; 0: always start a new fightd on a\n"
+     "free port",
+     CLI_TEXT(CL_FIGHTD_PORT), 0, 65535, NULL, 0, 0, NULL},
+    {"--db", CLI_PATH, "PATH", "the database of a fightd it starts (default fightd's own)", NULL,
+     0, 0, NULL, 0, 0, NULL},
+    {"--as", CLI_STRING, "NAME", "the player (default $FIGHT_NAME, else $USER, else player)",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--fightd", CLI_PATH, "PATH", "the fightd to start (default the one beside this program)",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--size", CLI_STRING, "WxH", "the window", "1280x720", 0, 0, NULL, 0, 0, NULL},
+    {"--screenshot", CLI_PATH, "FILE.png",
+     "draw --frames N frames in a hidden window, write the\n"
+     "last as a PNG, then quit as the player would",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--frames", CLI_INT, "N", "with --screenshot", "3", 1, 10000, NULL, 0, 0, NULL},
+    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+};
+
+const CliCommand cl_cmd_play = {
     "play", "the game on a local server: fightd started for you, the editor logged in",
-    "usage: fight play [--port N] [--db PATH] [--as NAME] [--fightd PATH] [--size WxH]\n"
-    "                  [--screenshot FILE.png [--frames N]]\n\n"
+    "[--port N] [--db PATH] [--as NAME] [--fightd PATH] [--size WxH]\n"
+    " [--screenshot FILE.png [--frames N]]",
     "What ./run.sh play runs. Uses the fightd already answering on 127.0.0.1:PORT,\n"
     "or starts one there (the fightd beside this program, on its default database\n"
     "under $XDG_DATA_HOME/fight/ or ~/.local/share/fight/), then opens the attack\n"
     "editor logged in to it: the first run registers NAME with a key kept in the\n"
     "config folder, later runs log in with it. \"Fight a server bot\" (F6) plays the\n"
     "server's bot with your loadout; F5 a practice match on this machine. Quitting\n"
-    "the editor stops the fightd it started (one that was already running goes on).\n\n"
-    "  --port N            the server's UDP port, default 7777; 0: always start a new\n"
-    "                      fightd on a free port\n"
-    "  --db PATH           the database of a fightd it starts (default fightd's own)\n"
-    "  --as NAME           the player (default $FIGHT_NAME, else $USER, else player)\n"
-    "  --fightd PATH       the fightd to start (default the one beside this program)\n"
-    "  --size WxH          the window, default 1280x720\n"
-    "  --screenshot FILE.png  draw --frames N frames (default 3) in a hidden window,\n"
-    "                      write the last as a PNG, then quit as the player would\n\n"
+    "the editor stops the fightd it started (one that was already running goes on).\n",
+    play_options,
     "A fightd it starts logs to <data folder>/fight/fightd.log, runs in a process\n"
     "group of its own and is stopped (SIGTERM) when this program ends, even by a\n"
     "crash. Exit status: 0 closed, 1 no display, no OpenGL 3.3, or no server, 2 bad\n"

@@ -6,14 +6,13 @@
 
 #include "editor/ed_scene.h"
 #include "render/win.h"
+#include "base/cli.h"
 #include "base/mem.h"
 #include "render/r_target.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-#define RENDER_DEFAULT_W 640
-#define RENDER_DEFAULT_H 360
 
 typedef struct RenderArgs {
     const char *attack, *out;
@@ -29,121 +28,115 @@ typedef struct RenderArgs {
     Vec3 target;
 } RenderArgs;
 
-static int render_parse(int argc, char **argv, RenderArgs *a)
+static const char *const render_modes[] = {"segments", "rigid", "weighted", "dqs", "weights",
+                                           NULL}; /* RMode */
+static const char *const render_cameras[] = {"orbit", "first-person", NULL}; /* CamKind */
+static const char *const render_bones[] = {"upper_arm", "lower_arm", "hand", NULL};
+static const char *const render_interps[] = {"slerp", "nlerp", NULL}; /* Interp */
+
+static const CliOption render_options[] = {
+    {"--attack", CLI_PATH, "FILE", "the attack (fight-attack/1 JSON)", NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--blend", CLI_NUMBER, "T", "where in the swing: 0 the start key, 1 the end key", NULL, 0, 1,
+     NULL, 0, 0, NULL},
+    {"--out", CLI_PATH, "FILE.png", "the picture", NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--mode", CLI_CHOICE, "MODE", "how the arm is drawn", "weighted", 0, 0, render_modes, 0, 0,
+     NULL},
+    {"--size", CLI_STRING, "WxH", "the image (16 .. 4096 each)", "640x360", 0, 0, NULL, 0, 0, NULL},
+    {"--camera", CLI_CHOICE, "CAM", "the view", "orbit", 0, 0, render_cameras, 0, 0, NULL},
+    {"--yaw", CLI_NUMBER, "DEG", "the orbit camera (default 72; 0 looks from behind, 90\nfrom the right)",
+     NULL, -360, 360, NULL, 0, 0, NULL},
+    {"--pitch", CLI_NUMBER, "DEG", "the orbit camera (default 10)", NULL, -CAM_MAX_PITCH_DEG,
+     CAM_MAX_PITCH_DEG, NULL, 0, 0, NULL},
+    {"--distance", CLI_NUMBER, "M", "the orbit camera (default 3.3)", NULL, CAM_MIN_DISTANCE_M,
+     CAM_MAX_DISTANCE_M, NULL, 0, 0, NULL},
+    {"--target", CLI_STRING, "X,Y,Z",
+     "what the orbit camera looks at, in metres (default\n"
+     "0.15,1.45,-0.585: the editor's first view)",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--ghosts", CLI_FLAG, NULL,
+     "the start key (blue), the end key (orange) and 5\n"
+     "in-betweens evenly spaced in the blend (grey)",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--inbetweens", CLI_INT, "N", "how many in-betweens", NULL, 0, ED_SWING_MAX_GHOSTS, NULL, 0, 0,
+     NULL},
+    {"--compare", CLI_FLAG, NULL,
+     "the tip at each in-between under the attack's\n"
+     "interpolation (yellow) and under the other one (cyan),\n"
+     "joined by a line",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--trail", CLI_FLAG, NULL,
+     "the blade tip's trail (bright up to T) and the blade at\n"
+     "each tick",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--opponent", CLI_FLAG, NULL, "the dummy at the standard distance; the zone hit turns red",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--interp", CLI_CHOICE, "I", "instead of the attack's own", NULL, 0, 0, render_interps, 0, 0,
+     NULL},
+    {"--bone", CLI_CHOICE, "BONE", "the weights mode's bone", "lower_arm", 0, 0, render_bones, 0, 0,
+     NULL},
+    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+};
+
+/* "X,Y,Z" in metres, each within 10 m, into out; 0, or 2 after saying why. */
+static int render_target(const Cli *cli, const char *v, Vec3 *out)
+{
+    float *axis[3] = {&out->x, &out->y, &out->z};
+    static const char *const names[3] = {"--target x", "--target y", "--target z"};
+    const char *p = v;
+    for (int k = 0; k < 3; k++) {
+        size_t n = strcspn(p, ",");
+        char part[32];
+        if ((k < 2 && p[n] != ',') || (k == 2 && p[n] != '\0') || n >= sizeof part)
+            return cli_fail(cli, "--target \"%s\" is not X,Y,Z in metres", v);
+        memcpy(part, p, n);
+        part[n] = '\0';
+        double d = 0;
+        Err e;
+        if (cli_parse_number(part, names[k], -10.0, 10.0, &d, &e))
+            return cli_usage_error(cli, &e);
+        *axis[k] = (float)d;
+        p += n + 1;
+    }
+    return 0;
+}
+
+static int render_parse(const Cli *cli, RenderArgs *a)
 {
     memset(a, 0, sizeof *a);
-    a->mode = R_MODE_WEIGHTED;
-    a->camera = CAM_ORBIT;
-    a->width = RENDER_DEFAULT_W;
-    a->height = RENDER_DEFAULT_H;
-    a->interp = -1;
-    a->view.heat_bone = ARM_LOWER;
+    if (cli->npos > 0)
+        return cli_fail(cli, "unexpected argument \"%s\"", cli->pos[0]);
+    a->attack = cli_string(cli, "--attack");
+    a->out = cli_string(cli, "--out");
+    a->have_blend = cli_given(cli, "--blend");
+    if (!a->attack || !a->out || !a->have_blend)
+        return cli_fail(cli, "%s is missing",
+                        !a->attack ? "--attack FILE" : (!a->out ? "--out FILE.png" : "--blend T"));
+    a->blend = (float)cli_number(cli, "--blend");
+    a->mode = (RMode)cli_choice(cli, "--mode");
+    a->camera = (CamKind)cli_choice(cli, "--camera");
+    a->interp = cli_choice(cli, "--interp"); /* -1: the attack's own */
+    a->view.heat_bone = cli_choice(cli, "--bone");
     a->view.tint_bone = -1;
-    for (int i = 0; i < argc; i++) {
-        const char *o = argv[i], *v = NULL;
-        if (strcmp(o, "--ghosts") == 0 || strcmp(o, "--trail") == 0 ||
-            strcmp(o, "--opponent") == 0 || strcmp(o, "--compare") == 0) {
-            if (o[2] == 'g') {
-                a->view.ghosts = 1;
-                a->view.inbetweens = ED_SCENE_INBETWEENS;
-            } else if (o[2] == 't') {
-                a->view.trail = 1;
-            } else if (o[2] == 'o') {
-                a->view.opponent = 1;
-            } else {
-                a->view.compare = 1;
-                if (!a->view.inbetweens)
-                    a->view.inbetweens = ED_SCENE_INBETWEENS;
-            }
-            continue;
-        }
-        if (o[0] != '-' || !o[1]) {
-            fprintf(stderr, "fight render: unexpected argument \"%s\" (see fight render --help)\n",
-                    o);
-            return -1;
-        }
-        if (!(v = cl_option_value(argc, argv, &i)))
-            return -1;
-        if (strcmp(o, "--attack") == 0) {
-            a->attack = v;
-        } else if (strcmp(o, "--out") == 0) {
-            a->out = v;
-        } else if (strcmp(o, "--blend") == 0) {
-            if (cl_parse_float(v, "--blend", 0.0f, 1.0f, &a->blend))
-                return -1;
-            a->have_blend = 1;
-        } else if (strcmp(o, "--mode") == 0) {
-            if ((a->mode = r_mode_find(v)) == R_MODES) {
-                fprintf(stderr,
-                        "fight render: --mode \"%s\" is not segments, rigid, weighted, dqs or "
-                        "weights\n",
-                        v);
-                return -1;
-            }
-        } else if (strcmp(o, "--camera") == 0) {
-            if ((a->camera = cam_kind_find(v)) == CAM_KINDS) {
-                fprintf(stderr, "fight render: --camera \"%s\" is not orbit or first-person\n", v);
-                return -1;
-            }
-        } else if (strcmp(o, "--size") == 0) {
-            if (cl_parse_size(v, "--size", 16, R_TARGET_MAX_SIZE, &a->width, &a->height))
-                return -1;
-        } else if (strcmp(o, "--inbetweens") == 0) {
-            if (cl_parse_int(v, "--inbetweens", 0, ED_SWING_MAX_GHOSTS, &a->view.inbetweens))
-                return -1;
-        } else if (strcmp(o, "--interp") == 0) {
-            Interp m;
-            if (pose_interp_find(v, &m)) {
-                fprintf(stderr, "fight render: --interp \"%s\" is not slerp or nlerp\n", v);
-                return -1;
-            }
-            a->interp = (int)m;
-        } else if (strcmp(o, "--bone") == 0) {
-            if ((a->view.heat_bone = pose_bone_find(v)) < 0) {
-                fprintf(stderr, "fight render: --bone \"%s\" is not upper_arm, lower_arm or hand\n",
-                        v);
-                return -1;
-            }
-        } else if (strcmp(o, "--yaw") == 0) {
-            if (cl_parse_float(v, "--yaw", -360.0f, 360.0f, &a->yaw))
-                return -1;
-            a->have_yaw = 1;
-        } else if (strcmp(o, "--pitch") == 0) {
-            if (cl_parse_float(v, "--pitch", -CAM_MAX_PITCH_DEG, CAM_MAX_PITCH_DEG, &a->pitch))
-                return -1;
-            a->have_pitch = 1;
-        } else if (strcmp(o, "--target") == 0) {
-            char *comma1 = strchr(v, ','), *comma2 = comma1 ? strchr(comma1 + 1, ',') : NULL;
-            char part[3][32] = {"", "", ""};
-            if (comma1 && comma2 && comma1 - v < 32 && comma2 - comma1 < 33 &&
-                strlen(comma2 + 1) < 32) {
-                memcpy(part[0], v, (size_t)(comma1 - v));
-                memcpy(part[1], comma1 + 1, (size_t)(comma2 - comma1 - 1));
-                strcpy(part[2], comma2 + 1);
-            }
-            if (!comma2 || cl_parse_float(part[0], "--target x", -10.0f, 10.0f, &a->target.x) ||
-                cl_parse_float(part[1], "--target y", -10.0f, 10.0f, &a->target.y) ||
-                cl_parse_float(part[2], "--target z", -10.0f, 10.0f, &a->target.z)) {
-                if (!comma2)
-                    fprintf(stderr, "fight render: --target \"%s\" is not X,Y,Z in metres\n", v);
-                return -1;
-            }
-            a->have_target = 1;
-        } else if (strcmp(o, "--distance") == 0) {
-            if (cl_parse_float(v, "--distance", CAM_MIN_DISTANCE_M, CAM_MAX_DISTANCE_M,
-                               &a->distance))
-                return -1;
-            a->have_distance = 1;
-        } else {
-            fprintf(stderr, "fight render: unknown option \"%s\" (see fight render --help)\n", o);
-            return -1;
-        }
-    }
-    if (!a->attack || !a->out || !a->have_blend) {
-        fprintf(stderr, "fight render: %s is missing (see fight render --help)\n",
-                !a->attack ? "--attack FILE" : (!a->out ? "--out FILE.png" : "--blend T"));
-        return -1;
-    }
+    if (cl_parse_size(cli_string(cli, "--size"), "--size", 16, R_TARGET_MAX_SIZE, &a->width,
+                      &a->height))
+        return 2;
+    a->have_yaw = cli_given(cli, "--yaw");
+    a->yaw = (float)cli_number(cli, "--yaw");
+    a->have_pitch = cli_given(cli, "--pitch");
+    a->pitch = (float)cli_number(cli, "--pitch");
+    a->have_distance = cli_given(cli, "--distance");
+    a->distance = (float)cli_number(cli, "--distance");
+    a->have_target = cli_given(cli, "--target");
+    if (a->have_target && render_target(cli, cli_string(cli, "--target"), &a->target))
+        return 2;
+    if (cli_flag(cli, "--ghosts") || cli_flag(cli, "--compare"))
+        a->view.inbetweens = ED_SCENE_INBETWEENS;
+    if (cli_given(cli, "--inbetweens"))
+        a->view.inbetweens = (int)cli_int(cli, "--inbetweens");
+    a->view.ghosts = cli_flag(cli, "--ghosts");
+    a->view.compare = cli_flag(cli, "--compare");
+    a->view.trail = cli_flag(cli, "--trail");
+    a->view.opponent = cli_flag(cli, "--opponent");
     a->view.mode = a->mode;
     a->view.body = a->camera == CAM_FIRST_PERSON ? 0 : 2;
     a->view.blend = a->blend;
@@ -196,11 +189,11 @@ static int render_draw(const Rig *rig, const Attack *attack, const RenderArgs *a
     return rc;
 }
 
-static int render_run(const ClRun *run, int argc, char **argv)
+static int render_run(void *ctx, Cli *cli)
 {
-    (void)run;
+    (void)ctx;
     RenderArgs a;
-    if (render_parse(argc, argv, &a))
+    if (render_parse(cli, &a))
         return 2;
     Rig rig;
     Attack attack;
@@ -232,27 +225,12 @@ static int render_run(const ClRun *run, int argc, char **argv)
     return 0;
 }
 
-const ClCommand cl_cmd_render = {
+const CliCommand cl_cmd_render = {
     "render", "draw an attack into a PNG, headless",
-    "usage: fight render --attack FILE --blend T --out FILE.png [options]\n\n"
+    "--attack FILE --blend T --out FILE.png [options]",
     "Draws the attack FILE (fight-attack/1 JSON) with the arm at the blend T of its\n"
     "swing (0 the start key, 1 the end key) into an offscreen framebuffer and\n"
     "writes it as a PNG. A hidden window gives the OpenGL 3.3 context, so a display\n"
-    "is needed (headless: xvfb-run -a fight render ...).\n\n"
-    "  --mode MODE        segments | rigid | weighted (default) | dqs | weights\n"
-    "  --size WxH         the image, default 640x360 (16 .. 4096 each)\n"
-    "  --camera CAM       orbit (default) | first-person\n"
-    "  --yaw DEG, --pitch DEG, --distance M, --target X,Y,Z   move the orbit camera\n"
-    "                     (defaults 72, 10, 3.3 and 0.15,1.45,-0.585: the editor's\n"
-    "                     first view; yaw 0 looks from behind, 90 from the right)\n"
-    "  --ghosts           the start key (blue), the end key (orange) and 5\n"
-    "                     in-betweens evenly spaced in the blend (grey)\n"
-    "  --inbetweens N     how many in-betweens (0 .. 15)\n"
-    "  --compare          the tip at each in-between under the attack's interpolation\n"
-    "                     (yellow) and under the other one (cyan), joined by a line\n"
-    "  --trail            the blade tip's trail (bright up to T) and the blade at each tick\n"
-    "  --opponent         the dummy at the standard distance; the zone hit turns red\n"
-    "  --interp I         slerp | nlerp instead of the attack's own\n"
-    "  --bone BONE        the weights mode's bone: upper_arm | lower_arm (default) | hand\n\n"
-    "Exit status: 0 written, 1 a bad file or no display, 2 bad usage.\n",
+    "is needed (headless: xvfb-run -a fight render ...).\n",
+    render_options, "Exit status: 0 written, 1 a bad file or no display, 2 bad usage.\n",
     render_run};

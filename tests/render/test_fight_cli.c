@@ -69,16 +69,17 @@ static void test_usage_errors(void **state)
     expect(FIGHT " render", 2, "--attack FILE is missing");
     expect(FIGHT " render --attack " THRUST " --out x.png", 2, "--blend T is missing");
     expect(FIGHT " render --attack " THRUST " --blend 1.5 --out x.png", 2,
-           "--blend: 1.5 is outside [0, 1]");
-    expect(FIGHT " render --attack " THRUST " --blend x --out x.png", 2, "\"x\" is not a number");
+           "--blend needs a number in 0 .. 1, not \"1.5\"");
+    expect(FIGHT " render --attack " THRUST " --blend x --out x.png", 2,
+           "--blend needs a number in 0 .. 1, not \"x\"");
     expect(FIGHT " render --attack " THRUST " --blend 0 --mode toon --out x.png", 2,
-           "--mode \"toon\"");
+           "--mode needs one of segments, rigid, weighted, dqs, weights, not \"toon\"");
     expect(FIGHT " render --attack " THRUST " --blend 0 --size 10x10 --out x.png", 2,
            "10x10 is outside");
     expect(FIGHT " render --attack " THRUST " --blend 0 --size big --out x.png", 2,
            "is not WIDTHxHEIGHT");
     expect(FIGHT " render --attack " THRUST " --blend 0 --camera top --out x.png", 2,
-           "--camera \"top\"");
+           "--camera needs one of orbit, first-person, not \"top\"");
     expect(FIGHT " render --attack " THRUST " --blend 0 --target 1,2 --out x.png", 2,
            "is not X,Y,Z");
     expect(FIGHT " render --attack " THRUST " --blend 0 --out", 2, "--out needs a value");
@@ -87,11 +88,11 @@ static void test_usage_errors(void **state)
     expect(FIGHT " edit a.json b.json", 2, "one ATTACK.json at a time");
     expect(FIGHT " edit --wat", 2, "unknown option \"--wat\"");
     expect(FIGHT " edit --server", 2, "--server needs a value");
-    expect(FIGHT " fight --rounds 4", 2, "--rounds: 4 is outside [1, 3]");
-    expect(FIGHT " fight --round-time 0", 2, "--round-time: 0 is outside [1, 99]");
-    expect(FIGHT " fight --health x", 2, "--health: \"x\" is not a whole number");
-    expect(FIGHT " fight --camera top", 2, "--camera \"top\" is not eyes, other or side");
-    expect(FIGHT " fight --mode weights", 2, "--mode \"weights\"");
+    expect(FIGHT " fight --rounds 4", 2, "--rounds needs a whole number in 1 .. 3, not \"4\"");
+    expect(FIGHT " fight --round-time 0", 2, "--round-time needs a whole number in 1 .. 99, not \"0\"");
+    expect(FIGHT " fight --health x", 2, "--health needs a whole number in 1 .. 10000, not \"x\"");
+    expect(FIGHT " fight --camera top", 2, "--camera needs one of eyes, other, side, not \"top\"");
+    expect(FIGHT " fight --mode weights", 2, "--mode needs one of segments, rigid, weighted, dqs, not \"weights\"");
     expect(FIGHT " fight --bot", 2, "--bot needs a value");
     expect(FIGHT " fight --wat", 2, "unknown option \"--wat\"");
     expect(FIGHT " fight extra", 2, "unexpected argument \"extra\"");
@@ -100,7 +101,7 @@ static void test_usage_errors(void **state)
     expect(FIGHT " replay", 2, "FILE is missing");
     expect(FIGHT " replay a.replay b.replay", 2, "one FILE at a time");
     expect(FIGHT " replay " REPLAY " --speed 3", 2, "--speed 3 is not 0.25, 0.5, 1, 2 or 4");
-    expect(FIGHT " replay " REPLAY " --tick -1", 2, "--tick: -1 is outside");
+    expect(FIGHT " replay " REPLAY " --tick -1", 2, "--tick needs a whole number in 0 .. ");
     expect(FIGHT " replay " REPLAY " --wat", 2, "unknown option \"--wat\"");
 }
 
