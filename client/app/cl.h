@@ -41,6 +41,16 @@ extern const CliCommand cl_cmd_play;
 extern const CliCommand cl_cmd_render;
 extern const CliCommand cl_cmd_bench;
 
+/* The editor's window options, which edit and play take (cl_edit_session's
+ * shot and frames, the window's --size, read with cl_parse_size). */
+#define CL_EDITOR_WINDOW_OPTIONS                                                                  \
+    {"--size", CLI_STRING, "WxH", "the window", "1280x720", 0, 0, NULL, 0, 0, NULL},              \
+    {"--screenshot", CLI_PATH, "FILE.png",                                                        \
+     "draw --frames N frames in a hidden window and write the\n"                                  \
+     "last as a PNG, then quit",                                                                  \
+     NULL, 0, 0, NULL, 0, 0, NULL},                                                               \
+    {"--frames", CLI_INT, "N", "with --screenshot", "3", 1, 10000, NULL, 0, 0, NULL}
+
 /* "WxH", each within [lo, hi]; 0, or -1 with "fight: WHAT: ..." on stderr. */
 int cl_parse_size(const char *arg, const char *what, int lo, int hi, int *w, int *h);
 

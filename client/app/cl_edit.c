@@ -101,12 +101,7 @@ static const CliOption edit_options[] = {
      "the player there (default $FIGHT_NAME, else $USER); the\n"
      "first connection registers NAME, as fight-bot does",
      NULL, 0, 0, NULL, 0, 0, NULL},
-    {"--size", CLI_STRING, "WxH", "the window", "1280x720", 0, 0, NULL, 0, 0, NULL},
-    {"--screenshot", CLI_PATH, "FILE.png",
-     "draw --frames N frames in a hidden window and write the\n"
-     "last as a PNG, then quit",
-     NULL, 0, 0, NULL, 0, 0, NULL},
-    {"--frames", CLI_INT, "N", "with --screenshot", "3", 1, 10000, NULL, 0, 0, NULL},
+    CL_EDITOR_WINDOW_OPTIONS,
     {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
 };
 

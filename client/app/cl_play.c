@@ -75,12 +75,7 @@ static const CliOption play_options[] = {
      NULL, 0, 0, NULL, 0, 0, NULL},
     {"--fightd", CLI_PATH, "PATH", "the fightd to start (default the one beside this program)",
      NULL, 0, 0, NULL, 0, 0, NULL},
-    {"--size", CLI_STRING, "WxH", "the window", "1280x720", 0, 0, NULL, 0, 0, NULL},
-    {"--screenshot", CLI_PATH, "FILE.png",
-     "draw --frames N frames in a hidden window, write the\n"
-     "last as a PNG, then quit as the player would",
-     NULL, 0, 0, NULL, 0, 0, NULL},
-    {"--frames", CLI_INT, "N", "with --screenshot", "3", 1, 10000, NULL, 0, 0, NULL},
+    CL_EDITOR_WINDOW_OPTIONS,
     {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
 };
 
