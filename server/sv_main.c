@@ -56,7 +56,7 @@ static const CliOption sv_options[] = {
      "to normal, and logs which)",
      NULL, 0, 0, NULL, 0, 0, NULL},
     {"--all", CLI_FLAG, NULL, "with replay: every stored match", NULL, 0, 0, NULL, 0, 0, NULL},
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 static const CliCommand sv_program = {

@@ -7,27 +7,22 @@
 #ifndef FIGHT_ANIM_H
 #define FIGHT_ANIM_H
 
+#include "base/cli.h"
+
 #include <stdint.h>
 #include <stdio.h>
 
-typedef struct AnimCommand {
-    const char *name;
-    const char *summary;
-    const char *usage; /* the full --help text */
-    int (*run)(int argc, char **argv);
-} AnimCommand;
-
-/* The math commands: euler2quat, slerp, nlerp, axis-angle (anim_math.c). */
-extern const AnimCommand anim_cmd_euler2quat, anim_cmd_slerp, anim_cmd_nlerp, anim_cmd_axis_angle;
-/* The attack command (anim_attack.c). */
-extern const AnimCommand anim_cmd_attack;
-/* The motion capture commands: bvh, import-bvh (anim_bvh.c). */
-extern const AnimCommand anim_cmd_bvh, anim_cmd_import_bvh;
-
-/* The simulation's commands: balance (anim_balance.c), golden and match
- * (anim_golden.c); ANIM_SIM_COMMANDS is their entries in anim_main.c's table. */
-extern const AnimCommand anim_cmd_balance, anim_cmd_golden, anim_cmd_match;
-#define ANIM_SIM_COMMANDS &anim_cmd_balance, &anim_cmd_golden, &anim_cmd_match
+/* The commands, in the order fight-anim --help lists them: each named once
+ * here and defined once, as `const CliCommand anim_cmd_NAME` (base/cli.h:
+ * its options, help and run function), in its file: euler2quat, slerp,
+ * nlerp, axis-angle in anim_math.c; attack in anim_attack.c; bvh and
+ * import-bvh in anim_bvh.c; balance in anim_balance.c; golden and match in
+ * anim_golden.c. */
+#define ANIM_COMMANDS(X)                                                                          \
+    X(euler2quat) X(slerp) X(nlerp) X(axis_angle) X(attack) X(bvh) X(import_bvh) X(balance)      \
+    X(golden) X(match)
+#define ANIM_DECLARE_COMMAND(name) extern const CliCommand anim_cmd_##name;
+ANIM_COMMANDS(ANIM_DECLARE_COMMAND)
 
 /* ---- the argument readers the commands share (anim_util.c) ---- */
 
@@ -38,8 +33,5 @@ int anim_parse_uint(const char *arg, const char *what, uint64_t max, uint64_t *o
 /* Parses a whole argument as a finite number; 0 or -1 with a message on stderr
  * naming the argument. */
 int anim_parse_number(const char *arg, const char *what, double *out);
-
-/* 1 if argv holds -h or --help. */
-int anim_wants_help(int argc, char **argv);
 
 #endif

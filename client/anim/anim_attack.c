@@ -33,38 +33,18 @@ static int anim_load_attack(const Rig *rig, const char *path, Attack *out, Err *
     return rc;
 }
 
-static int anim_run_attack(int argc, char **argv)
+static int anim_run_attack(void *ctx, Cli *cli)
 {
-    const char *file = NULL, *after = NULL, *rig_path = NULL;
-    int print_attack = 0;
-    for (int i = 0; i < argc; i++) {
-        int is_after = strcmp(argv[i], "--after") == 0, is_rig = strcmp(argv[i], "--rig") == 0;
-        if (is_after || is_rig) {
-            if (i + 1 >= argc) {
-                fprintf(stderr, "fight-anim attack: %s needs a file\n", argv[i]);
-                return 2;
-            }
-            *(is_after ? &after : &rig_path) = argv[++i];
-        } else if (strcmp(argv[i], "--normalized") == 0) {
-            print_attack = 1;
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            fprintf(stderr, "fight-anim attack: unknown option \"%s\"\n", argv[i]);
-            return 2;
-        } else if (!file) {
-            file = argv[i];
-        } else {
-            fprintf(stderr, "fight-anim attack: one FILE only (\"%s\" is extra)\n", argv[i]);
-            return 2;
-        }
-    }
-    if (!file) {
-        fprintf(stderr, "fight-anim attack: FILE is missing (see --help)\n");
-        return 2;
-    }
-    if (after && strcmp(file, "-") == 0 && strcmp(after, "-") == 0) {
-        fprintf(stderr, "fight-anim attack: FILE and --after cannot both be standard input\n");
-        return 2;
-    }
+    (void)ctx;
+    const char *after = cli_string(cli, "--after"), *rig_path = cli_string(cli, "--rig");
+    int print_attack = cli_flag(cli, "--normalized");
+    if (cli->npos > 1)
+        return cli_fail(cli, "one FILE only (\"%s\" is extra)", cli->pos[1]);
+    if (cli->npos == 0)
+        return cli_fail(cli, "FILE is missing");
+    const char *file = cli->pos[0];
+    if (after && strcmp(file, "-") == 0 && strcmp(after, "-") == 0)
+        return cli_fail(cli, "FILE and --after cannot both be standard input");
     Rig rig;
     if (anim_load_rig(rig_path, &rig))
         return 1;
@@ -93,9 +73,19 @@ static int anim_run_attack(int argc, char **argv)
     return fflush(stdout) == 0 ? 0 : 1;
 }
 
-const AnimCommand anim_cmd_attack = {
+static const CliOption anim_attack_options[] = {
+    {"--after", CLI_PATH, "PREV", "startup measured from PREV's end pose (a chain), not from rest",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--rig", CLI_PATH, "RIG", "use another rig file instead of the built-in data/rig/arm.json",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--normalized", CLI_FLAG, NULL, "print the attack itself, re-serialised, instead of its stats",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
+};
+
+const CliCommand anim_cmd_attack = {
     "attack", "validate an attack file and print its derived stats",
-    "usage: fight-anim attack FILE [--after PREV] [--rig RIG] [--normalized]\n\n"
+    "FILE [--after PREV] [--rig RIG] [--normalized]",
     "Validates FILE (fight-attack/1 JSON; - reads standard input) against the rig's\n"
     "joint limits and the format's rules, and prints its stats as one JSON object:\n"
     "  startup_ticks, active_ticks, recovery_ticks (60 Hz ticks),\n"
@@ -104,8 +94,5 @@ const AnimCommand anim_cmd_attack = {
     "  contact (\"upper_arm\", \"lower_arm\", \"hand\", \"torso\", \"head\" or null),\n"
     "  contact_tick, contact_speed_mps. They come from the combat code: the attack\n"
     "  played in a match against a dummy standing idle at rest.\n"
-    "An invalid file prints the problem with file:line and key path, exit status 1.\n\n"
-    "  --after PREV   startup measured from PREV's end pose (a chain), not from rest\n"
-    "  --rig RIG      use another rig file instead of the built-in data/rig/arm.json\n"
-    "  --normalized   print the attack itself, re-serialised, instead of its stats\n",
-    anim_run_attack};
+    "An invalid file prints the problem with file:line and key path, exit status 1.\n",
+    anim_attack_options, NULL, anim_run_attack};

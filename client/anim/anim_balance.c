@@ -200,32 +200,21 @@ static int balance_load_stock(const Rig *rig, int argc, char **argv, BalanceStoc
     return n;
 }
 
-static int anim_run_balance(int argc, char **argv)
+static int anim_run_balance(void *ctx, Cli *cli)
 {
+    (void)ctx;
     uint64_t samples = 20000, seed = 1;
-    char *files[BALANCE_STOCK_MAX];
-    int nfiles = 0;
-    for (int i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--samples") == 0 || strcmp(argv[i], "--seed") == 0) {
-            int is_samples = argv[i][2] == 's' && argv[i][3] == 'a';
-            if (i + 1 >= argc) {
-                fprintf(stderr, "fight-anim balance: %s needs a number\n", argv[i]);
-                return 2;
-            }
-            if (anim_parse_uint(argv[i + 1], argv[i], is_samples ? 10000000u : UINT64_MAX,
-                                is_samples ? &samples : &seed))
-                return 2;
-            i++;
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            fprintf(stderr, "fight-anim balance: unknown option \"%s\"\n", argv[i]);
-            return 2;
-        } else if (nfiles < BALANCE_STOCK_MAX) {
-            files[nfiles++] = argv[i];
-        } else {
-            fprintf(stderr, "fight-anim balance: at most %d attack files\n", BALANCE_STOCK_MAX);
-            return 2;
-        }
-    }
+    /* Whole numbers up to UINT64_MAX, wider than a CLI_INT: read here. */
+    if (cli_given(cli, "--samples") &&
+        anim_parse_uint(cli_string(cli, "--samples"), "--samples", 10000000u, &samples))
+        return 2;
+    if (cli_given(cli, "--seed") &&
+        anim_parse_uint(cli_string(cli, "--seed"), "--seed", UINT64_MAX, &seed))
+        return 2;
+    char **files = cli->pos;
+    int nfiles = cli->npos;
+    if (nfiles > BALANCE_STOCK_MAX)
+        return cli_fail(cli, "at most %d attack files", BALANCE_STOCK_MAX);
     Rig rig;
     Err e;
     if (rig_load_builtin(&rig, &e)) {
@@ -296,9 +285,17 @@ static int anim_run_balance(int argc, char **argv)
     return fflush(stdout) == 0 ? 0 : 1;
 }
 
-const AnimCommand anim_cmd_balance = {
+static const CliOption anim_balance_options[] = {
+    {"--samples", CLI_STRING, "N", "legal attacks to play (0 .. 10000000)", "20000", 0, 0, NULL,
+     0, 0, NULL},
+    {"--seed", CLI_STRING, "S", "the seed of the samples (a whole number)", "1", 0, 0, NULL, 0, 0,
+     NULL},
+    CLI_END,
+};
+
+const CliCommand anim_cmd_balance = {
     "balance", "the speed-versus-damage frontier of legal attacks, and the stock ones on it",
-    "usage: fight-anim balance [--samples N] [--seed S] [ATTACK.json...]\n\n"
+    "[--samples N] [--seed S] [ATTACK.json...]",
     "Plays N legal attacks (default 20000; seeded by S, default 1) against a dummy\n"
     "standing at the standard distance, with the combat code, and prints the\n"
     "frontier: for each number of ticks from the button to the hit, the most\n"
@@ -310,4 +307,4 @@ const AnimCommand anim_cmd_balance = {
     "travels), total ticks (startup + active + recovery), and what it is the\n"
     "best of the given attacks at: damage, quickest to hit, longest range,\n"
     "widest, shortest commitment.\n",
-    anim_run_balance};
+    anim_balance_options, NULL, anim_run_balance};

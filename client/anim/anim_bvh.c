@@ -56,44 +56,6 @@ static int anim_bvh_frame_in(const char *cmd, const char *opt, int frame, const 
     return -1;
 }
 
-/* An option of a command: one that takes a value (value set) or a flag. */
-typedef struct AnimBvhOption {
-    const char *name;
-    const char **value;
-    int *flag;
-} AnimBvhOption;
-
-/* Reads argv into the options (a table ending with a NULL name) and the one
- * FILE; 0, or 2 (bad usage) with a message. */
-static int anim_bvh_options(const char *cmd, int argc, char **argv, const AnimBvhOption *opts,
-                            const char **file)
-{
-    *file = NULL;
-    for (int i = 0; i < argc; i++) {
-        const AnimBvhOption *o = opts;
-        while (o->name && strcmp(o->name, argv[i]) != 0)
-            o++;
-        if (o->name && o->flag) {
-            *o->flag = 1;
-        } else if (o->name) {
-            if (i + 1 >= argc) {
-                fprintf(stderr, "%s: %s needs a value (see --help)\n", cmd, argv[i]);
-                return 2;
-            }
-            *o->value = argv[++i];
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            fprintf(stderr, "%s: unknown option \"%s\" (see --help)\n", cmd, argv[i]);
-            return 2;
-        } else if (!*file) {
-            *file = argv[i];
-        } else {
-            fprintf(stderr, "%s: one FILE only (\"%s\" is extra)\n", cmd, argv[i]);
-            return 2;
-        }
-    }
-    return 0;
-}
-
 static void anim_bvh_info(const char *file, const Bvh *bvh)
 {
     printf("file: %s\n", file);
@@ -119,22 +81,17 @@ static void anim_bvh_info(const char *file, const Bvh *bvh)
     }
 }
 
-static int anim_run_bvh(int argc, char **argv)
+static int anim_run_bvh(void *ctx, Cli *cli)
 {
-    const char *cmd = "fight-anim bvh";
-    const char *file, *frame_arg = NULL, *time_arg = NULL;
-    int end_sites = 0, info = 0;
-    const AnimBvhOption opts[] = {{"--frame", &frame_arg, NULL},
-                                  {"--time", &time_arg, NULL},
-                                  {"--end-sites", NULL, &end_sites},
-                                  {"--info", NULL, &info},
-                                  {NULL, NULL, NULL}};
-    if (anim_bvh_options(cmd, argc, argv, opts, &file))
-        return 2;
-    if (!file) {
-        fprintf(stderr, "%s: FILE is missing (see --help)\n", cmd);
-        return 2;
-    }
+    (void)ctx;
+    const char *cmd = cli->prog;
+    const char *frame_arg = cli_string(cli, "--frame"), *time_arg = cli_string(cli, "--time");
+    int end_sites = cli_flag(cli, "--end-sites"), info = cli_flag(cli, "--info");
+    if (cli->npos > 1)
+        return cli_fail(cli, "one FILE only (\"%s\" is extra)", cli->pos[1]);
+    const char *file = cli->npos ? cli->pos[0] : NULL;
+    if (!file)
+        return cli_fail(cli, "FILE is missing");
     if (frame_arg && time_arg) {
         fprintf(stderr, "%s: --frame and --time exclude each other\n", cmd);
         return 2;
@@ -185,26 +142,38 @@ static int anim_run_bvh(int argc, char **argv)
     return status;
 }
 
-const AnimCommand anim_cmd_bvh = {
+static const CliOption anim_bvh_options[] = {
+    {"--frame", CLI_STRING, "N", "frame N, counted from 0 (default 0)", NULL, 0, 0, NULL, 0, 0,
+     NULL},
+    {"--time", CLI_STRING, "T",
+     "T seconds into the take (frame i is at i * frame time):\n"
+     "rotations SLERP and positions lerp between frames; T is\n"
+     "clamped to the take",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--end-sites", CLI_FLAG, NULL,
+     "also print the End Sites, each where it stands in the file,\n"
+     "named after its parent: PARENT_End (\"Head_End\")",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--info", CLI_FLAG, NULL,
+     "print the take's summary instead, one \"key: value\" a line:\n"
+     "file, joints (ROOT and JOINTs), end_sites, channels (values\n"
+     "per frame), frames, frame_time_s, frame_rate_hz, duration_s\n"
+     "((frames - 1) * frame time), then a line per node in file\n"
+     "order: \"joint: NAME PARENT COUNT CHANNEL...\" (PARENT \"-\"\n"
+     "for the ROOT) or \"end_site: NAME PARENT\"",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
+};
+
+const CliCommand anim_cmd_bvh = {
     "bvh", "world positions of a BVH take's joints, or its summary",
-    "usage: fight-anim bvh FILE [--frame N | --time T] [--end-sites]\n"
-    "       fight-anim bvh FILE --info\n\n"
+    "FILE [--frame N | --time T] [--end-sites]\n"
+    "FILE --info",
     "Reads a BVH motion capture file (the whole file is checked) and prints one\n"
     "line per joint, ROOT and JOINTs in file order:\n"
     "  NAME X Y Z\n"
-    "the joint's world position in the file's units, 9 significant digits.\n\n"
-    "  --frame N     frame N, counted from 0 (default 0)\n"
-    "  --time T      T seconds into the take (frame i is at i * frame time):\n"
-    "                rotations SLERP and positions lerp between frames; T is\n"
-    "                clamped to the take\n"
-    "  --end-sites   also print the End Sites, each where it stands in the file,\n"
-    "                named after its parent: PARENT_End (\"Head_End\")\n"
-    "  --info        print the take's summary instead, one \"key: value\" a line:\n"
-    "                file, joints (ROOT and JOINTs), end_sites, channels (values\n"
-    "                per frame), frames, frame_time_s, frame_rate_hz, duration_s\n"
-    "                ((frames - 1) * frame time), then a line per node in file\n"
-    "                order: \"joint: NAME PARENT COUNT CHANNEL...\" (PARENT \"-\"\n"
-    "                for the ROOT) or \"end_site: NAME PARENT\"\n\n"
+    "the joint's world position in the file's units, 9 significant digits.\n",
+    anim_bvh_options,
     "A position channel replaces that component of the joint's OFFSET; rotation\n"
     "channels apply in the order listed (Zrotation Xrotation Yrotation is\n"
     "R = Rz * Rx * Ry). Warnings (lines after the declared frames) and errors\n"
@@ -276,20 +245,18 @@ static void anim_bvh_key(const Bvh *bvh, const RetargetArm *arm, const Rig *rig,
         }
 }
 
-static int anim_run_import_bvh(int argc, char **argv)
+static int anim_run_import_bvh(void *ctx, Cli *cli)
 {
-    const char *cmd = "fight-anim import-bvh";
-    const char *file, *joints = NULL, *from_arg = NULL, *to_arg = NULL, *name = NULL,
-                      *turn_arg = NULL;
-    const AnimBvhOption opts[] = {{"--joints", &joints, NULL}, {"--from", &from_arg, NULL},
-                                  {"--to", &to_arg, NULL},     {"--name", &name, NULL},
-                                  {"--turn", &turn_arg, NULL}, {NULL, NULL, NULL}};
-    if (anim_bvh_options(cmd, argc, argv, opts, &file))
-        return 2;
-    if (!file || !joints || !from_arg || !to_arg) {
-        fprintf(stderr, "%s: FILE, --joints, --from and --to are all needed (see --help)\n", cmd);
-        return 2;
-    }
+    (void)ctx;
+    const char *cmd = cli->prog;
+    const char *joints = cli_string(cli, "--joints"), *from_arg = cli_string(cli, "--from"),
+               *to_arg = cli_string(cli, "--to"), *name = cli_string(cli, "--name"),
+               *turn_arg = cli_string(cli, "--turn");
+    if (cli->npos > 1)
+        return cli_fail(cli, "one FILE only (\"%s\" is extra)", cli->pos[1]);
+    const char *file = cli->npos ? cli->pos[0] : NULL;
+    if (!file || !joints || !from_arg || !to_arg)
+        return cli_fail(cli, "FILE, --joints, --from and --to are all needed");
     double turn = 0.0;
     int from = 0, to = 0;
     if ((turn_arg && anim_parse_number(turn_arg, "--turn", &turn)) ||
@@ -363,22 +330,32 @@ static int anim_run_import_bvh(int argc, char **argv)
     return status;
 }
 
-const AnimCommand anim_cmd_import_bvh = {
+static const CliOption anim_import_bvh_options[] = {
+    {"--joints", CLI_STRING, "S,E,W",
+     "the shoulder, elbow and wrist joints (the wrist's first\n"
+     "child, a joint or its End Site, points the hand)",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--from", CLI_STRING, "F1", "the start frame", NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--to", CLI_STRING, "F2", "the end frame", NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--name", CLI_STRING, "NAME", "the attack's name (default: FILE's base name)", NULL, 0, 0,
+     NULL, 0, 0, NULL},
+    {"--turn", CLI_STRING, "DEG",
+     "the fighter faces DEG degrees to the right of the mocap\n"
+     "root's heading (negative: to the left), for takes whose\n"
+     "hips do not face the target, as in a side-on stance\n"
+     "(default 0)",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
+};
+
+const CliCommand anim_cmd_import_bvh = {
     "import-bvh", "a motion-captured arm's move as an attack",
-    "usage: fight-anim import-bvh FILE --joints SHOULDER,ELBOW,WRIST --from F1 --to F2\n"
-    "                             [--name NAME] [--turn DEG]\n\n"
+    "FILE --joints SHOULDER,ELBOW,WRIST --from F1 --to F2\n"
+    " [--name NAME] [--turn DEG]",
     "Retargets the arm of a BVH take onto the fighter's arm and prints the attack\n"
     "(fight-attack/1 JSON) whose start pose is frame F1 and end pose frame F2\n"
-    "(frames counted from 0), interpolated with slerp.\n\n"
-    "  --joints S,E,W  the shoulder, elbow and wrist joints (the wrist's first\n"
-    "                  child, a joint or its End Site, points the hand)\n"
-    "  --from F1       the start frame\n"
-    "  --to F2         the end frame\n"
-    "  --name NAME     the attack's name (default: FILE's base name)\n"
-    "  --turn DEG      the fighter faces DEG degrees to the right of the mocap\n"
-    "                  root's heading (negative: to the left), for takes whose\n"
-    "                  hips do not face the target, as in a side-on stance\n"
-    "                  (default 0)\n\n"
+    "(frames counted from 0), interpolated with slerp.\n",
+    anim_import_bvh_options,
     "Each bone of ours points where the mocap bone points and keeps the mocap\n"
     "joint's twist, in the fighter's frame: the mocap body's heading at F1 faces\n"
     "-Z, and a left arm is mirrored onto the right. Angles outside the rig's\n"

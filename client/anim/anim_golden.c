@@ -138,53 +138,22 @@ static int golden_write(const Golden *g, const char *path, int matches, int forc
     return 0;
 }
 
-static int anim_run_golden(int argc, char **argv)
+static int anim_run_golden(void *ctx, Cli *cli)
 {
-    const char *file = NULL, *dir = FIGHT_DATA_DIR, *fixture = NULL;
-    int write = 0, force = 0;
-    uint64_t matches = GOLDEN_DEFAULT_MATCHES;
-    for (int i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--write") == 0) {
-            write = 1;
-        } else if (strcmp(argv[i], "--force") == 0) {
-            force = 1;
-        } else if (strcmp(argv[i], "--data") == 0 || strcmp(argv[i], "--matches") == 0 ||
-                   strcmp(argv[i], "--fixture") == 0) {
-            if (i + 1 >= argc) {
-                fprintf(stderr, "fight-anim golden: %s needs a value\n", argv[i]);
-                return 2;
-            }
-            if (argv[i][2] == 'd')
-                dir = argv[++i];
-            else if (argv[i][2] == 'f')
-                fixture = argv[++i];
-            else if (anim_parse_uint(argv[i + 1], "--matches", GOLDEN_MAX_MATCHES, &matches) ||
-                     matches == 0)
-                return 2;
-            else
-                i++;
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            fprintf(stderr, "fight-anim golden: unknown option \"%s\"\n", argv[i]);
-            return 2;
-        } else if (!file) {
-            file = argv[i];
-        } else {
-            fprintf(stderr, "fight-anim golden: one FILE only (\"%s\" is extra)\n", argv[i]);
-            return 2;
-        }
-    }
-    if (fixture && (file || write || force)) {
-        fprintf(stderr, "fight-anim golden: --fixture OUT takes no FILE, --write or --force\n");
-        return 2;
-    }
-    if (!file && !fixture) {
-        fprintf(stderr, "fight-anim golden: FILE is missing (see --help)\n");
-        return 2;
-    }
-    if (force && !write) {
-        fprintf(stderr, "fight-anim golden: --force goes with --write\n");
-        return 2;
-    }
+    (void)ctx;
+    const char *dir = cli_given(cli, "--data") ? cli_string(cli, "--data") : FIGHT_DATA_DIR;
+    const char *fixture = cli_string(cli, "--fixture");
+    int write = cli_flag(cli, "--write"), force = cli_flag(cli, "--force");
+    int matches = (int)cli_int(cli, "--matches");
+    if (cli->npos > 1)
+        return cli_fail(cli, "one FILE only (\"%s\" is extra)", cli->pos[1]);
+    const char *file = cli->npos ? cli->pos[0] : NULL;
+    if (fixture && (file || write || force))
+        return cli_fail(cli, "--fixture OUT takes no FILE, --write or --force");
+    if (!file && !fixture)
+        return cli_fail(cli, "FILE is missing");
+    if (force && !write)
+        return cli_fail(cli, "--force goes with --write");
     static Golden g;
     if (golden_load(&g, dir, fixture))
         return 1;
@@ -194,30 +163,42 @@ static int anim_run_golden(int argc, char **argv)
                fixture, (unsigned long long)g.data_digest);
         return 0;
     }
-    return write ? golden_write(&g, file, (int)matches, force)
+    return write ? golden_write(&g, file, matches, force)
                  : golden_check(&g, file, "fight-anim golden");
 }
 
-const AnimCommand anim_cmd_golden = {
+static const CliOption anim_golden_options[] = {
+    {"--write", CLI_FLAG, NULL,
+     "make FILE: N matches over every pair of stock bots, with\n"
+     "loadouts, rounds and time limits drawn from each seed",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--force", CLI_FLAG, NULL,
+     "replace a FILE written under this same simulation version\n"
+     "(without it that is refused: bump RULES_SIM_VERSION instead)",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--matches", CLI_INT, "N", "how many matches --write plays", CLI_TEXT(GOLDEN_DEFAULT_MATCHES),
+     1, GOLDEN_MAX_MATCHES, NULL, 0, 0, NULL},
+    {"--fixture", CLI_PATH, "OUT",
+     "write the matches' inputs (the rig and attacks as read\n"
+     "here, the bots' scripts) for sim-golden, which checks FILE in\n"
+     "a build of the simulation alone, for another CPU",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--data", CLI_PATH, "DIR", "where the stock bots and attacks are (default the source\n"
+     "tree's data/)", NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
+};
+
+const CliCommand anim_cmd_golden = {
     "golden", "check (or write) the simulation's golden hashes",
-    "usage: fight-anim golden FILE [--data DIR]\n"
-    "       fight-anim golden --write FILE [--matches N] [--force] [--data DIR]\n"
-    "       fight-anim golden --fixture OUT [--data DIR]\n\n"
+    "FILE [--data DIR]\n"
+    "--write FILE [--matches N] [--force] [--data DIR]\n"
+    "--fixture OUT [--data DIR]",
     "Plays every seeded bot match FILE lists (the stock bots of DIR/bots and\n"
     "attacks of DIR/attacks, DIR defaulting to the source tree's data/) and\n"
     "compares its length and the hash of its last state with the recorded ones,\n"
     "after the simulation version, the rig's digest and the stock data's digest.\n"
-    "Exit status 0 when every match agrees, 1 otherwise, naming each line.\n\n"
-    "  --write      make FILE: N matches (default 125) over every pair of stock\n"
-    "               bots, with loadouts, rounds and time limits drawn from each seed\n"
-    "  --force      replace a FILE written under this same simulation version\n"
-    "               (without it that is refused: bump RULES_SIM_VERSION instead)\n"
-    "  --matches N  how many matches --write plays\n"
-    "  --fixture OUT  write the matches' inputs (the rig and attacks as read\n"
-    "               here, the bots' scripts) for sim-golden, which checks FILE in\n"
-    "               a build of the simulation alone, for another CPU\n"
-    "  --data DIR   where the stock bots and attacks are\n",
-    anim_run_golden};
+    "Exit status 0 when every match agrees, 1 otherwise, naming each line.\n",
+    anim_golden_options, NULL, anim_run_golden};
 
 /* ---- fight-anim match: one bot match played offline, its replay written ---- */
 
@@ -236,58 +217,31 @@ static int golden_write_blob(const char *path, const uint8_t *blob, size_t len)
     return 0;
 }
 
-static int anim_run_match(int argc, char **argv)
+static int anim_run_match(void *ctx, Cli *cli)
 {
+    (void)ctx;
     GoldenMatch m;
     memset(&m, 0, sizeof m);
-    m.rounds = RULES_ROUNDS_TO_WIN;
-    m.round_ticks = RULES_ROUND_TICKS;
+    m.rounds = (int)cli_int(cli, "--rounds");
+    m.round_ticks = (int)cli_int(cli, "--round-ticks");
     memcpy(m.loadout[0], "1234", 4);
     memcpy(m.loadout[1], "1234", 4);
-    const char *dir = FIGHT_DATA_DIR, *out = NULL, *bots = NULL;
-    for (int i = 0; i < argc; i++) {
-        const char *o = argv[i];
-        if (o[0] != '-' || i + 1 >= argc) {
-            fprintf(stderr, "fight-anim match: %s \"%s\" (see --help)\n",
-                    o[0] == '-' ? "a value is missing after" : "unexpected argument", o);
-            return 2;
-        }
-        const char *v = argv[++i];
-        uint64_t n = 0;
-        if (strcmp(o, "--bots") == 0) {
-            bots = v;
-            if (golden_parse_bots(v, &m, "fight-anim match: --bots"))
-                return 2;
-        } else if (strcmp(o, "--loadouts") == 0) {
-            if (golden_parse_loadouts(v, &m, "fight-anim match: --loadouts"))
-                return 2;
-        } else if (strcmp(o, "--seed") == 0) {
-            if (anim_parse_uint(v, o, UINT64_MAX, &m.seed))
-                return 2;
-        } else if (strcmp(o, "--rounds") == 0) {
-            if (anim_parse_uint(v, o, RULES_ROUNDS_TO_WIN_MAX, &n) || n == 0)
-                return 2;
-            m.rounds = (int)n;
-        } else if (strcmp(o, "--round-ticks") == 0) {
-            if (anim_parse_uint(v, o, RULES_ROUND_MAX_TICKS, &n) || n < RULES_ROUND_MIN_TICKS) {
-                fprintf(stderr, "fight-anim match: --round-ticks takes %d to %d\n",
-                        RULES_ROUND_MIN_TICKS, RULES_ROUND_MAX_TICKS);
-                return 2;
-            }
-            m.round_ticks = (int)n;
-        } else if (strcmp(o, "--out") == 0) {
-            out = v;
-        } else if (strcmp(o, "--data") == 0) {
-            dir = v;
-        } else {
-            fprintf(stderr, "fight-anim match: unknown option \"%s\"\n", o);
-            return 2;
-        }
-    }
-    if (!bots) {
-        fprintf(stderr, "fight-anim match: --bots A,B is missing (see --help)\n");
+    const char *dir = cli_given(cli, "--data") ? cli_string(cli, "--data") : FIGHT_DATA_DIR;
+    const char *out = cli_string(cli, "--out");
+    const char *bots = cli_string(cli, "--bots");
+    if (cli->npos > 0)
+        return cli_fail(cli, "unexpected argument \"%s\"", cli->pos[0]);
+    if (!bots)
+        return cli_fail(cli, "--bots A,B is missing");
+    if (golden_parse_bots(bots, &m, "fight-anim match: --bots"))
         return 2;
-    }
+    if (cli_given(cli, "--loadouts") &&
+        golden_parse_loadouts(cli_string(cli, "--loadouts"), &m, "fight-anim match: --loadouts"))
+        return 2;
+    /* A whole number up to UINT64_MAX, wider than a CLI_INT: read here. */
+    if (cli_given(cli, "--seed") &&
+        anim_parse_uint(cli_string(cli, "--seed"), "--seed", UINT64_MAX, &m.seed))
+        return 2;
     static Golden g;
     static Replay replay;
     if (golden_load(&g, dir, NULL) || golden_play(&g, &m, "fight-anim match", &replay))
@@ -318,23 +272,33 @@ static int anim_run_match(int argc, char **argv)
     return fflush(stdout) == 0 ? 0 : 1;
 }
 
-const AnimCommand anim_cmd_match = {
+static const CliOption anim_match_options[] = {
+    {"--bots", CLI_STRING, "A,B", "the stock scripts of fighter 0 and fighter 1", NULL, 0, 0, NULL,
+     0, 0, NULL},
+    {"--seed", CLI_STRING, "S", "the bots' random choices (a whole number)", "0", 0, 0, NULL, 0, 0,
+     NULL},
+    {"--loadouts", CLI_STRING, "L,L",
+     "stock attacks by number, slot 1 first: 1 overhead_cleave,\n"
+     "2 horizontal_slash, 3 thrust, 4 rising_cut, 5 mocap_jab",
+     "1234,1234", 0, 0, NULL, 0, 0, NULL},
+    {"--rounds", CLI_INT, "N", "rounds to win", CLI_TEXT(RULES_ROUNDS_TO_WIN), 1,
+     RULES_ROUNDS_TO_WIN_MAX, NULL, 0, 0, NULL},
+    {"--round-ticks", CLI_INT, "T", "a round's time limit in ticks", "3600", RULES_ROUND_MIN_TICKS,
+     RULES_ROUND_MAX_TICKS, NULL, 0, 0, NULL},
+    {"--out", CLI_PATH, "FILE", "write the replay there", NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--data", CLI_PATH, "DIR", "where the stock bots and attacks are (default the source\n"
+     "tree's data/)", NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
+};
+
+const CliCommand anim_cmd_match = {
     "match", "play two stock bots against each other and write the replay",
-    "usage: fight-anim match --bots A,B [--seed S] [--loadouts DIGITS,DIGITS]\n"
-    "                        [--rounds N] [--round-ticks T] [--out FILE] [--data DIR]\n\n"
+    "--bots A,B [--seed S] [--loadouts DIGITS,DIGITS]\n"
+    " [--rounds N] [--round-ticks T] [--out FILE] [--data DIR]",
     "Plays one bot match offline, as the golden hashes do (botmatch_play): fighter\n"
     "0 runs the stock script A, fighter 1 the stock script B (aggressive, defensive,\n"
     "chain_heavy, counter, random, from DIR/bots). Prints the match as a golden-hash\n"
     "line (seed, bots, loadouts, rounds, round_ticks, ticks, the last state's\n"
     "hash), each round's result and the winner; --out writes its replay (the blob\n"
-    "of docs/replay.md, which `fight replay FILE` plays).\n\n"
-    "  --seed S         the bots' random choices (default 0)\n"
-    "  --loadouts L,L   stock attacks by number, slot 1 first: 1 overhead_cleave,\n"
-    "                   2 horizontal_slash, 3 thrust, 4 rising_cut, 5 mocap_jab\n"
-    "                   (default 1234,1234)\n"
-    "  --rounds N       rounds to win, 1 to 3 (default 2)\n"
-    "  --round-ticks T  a round's time limit in ticks, 60 to 5940 (default 3600)\n"
-    "  --out FILE       write the replay there\n"
-    "  --data DIR       where the stock bots and attacks are (default the source\n"
-    "                   tree's data/)\n",
-    anim_run_match};
+    "of docs/replay.md, which `fight replay FILE` plays).\n",
+    anim_match_options, NULL, anim_run_match};

@@ -1,23 +1,21 @@
 /* fight-anim: the command-line animation tool. Dispatches to the commands
- * declared in anim.h; every command has its own --help. */
+ * declared in anim.h (ANIM_COMMANDS); each command's options are parsed from
+ * its table before it runs, and every command has its own --help. */
 #include "anim/anim.h"
 
 #include <string.h>
 
-static const AnimCommand *const anim_commands[] = {
-    &anim_cmd_euler2quat, &anim_cmd_slerp, &anim_cmd_nlerp,      &anim_cmd_axis_angle,
-    &anim_cmd_attack,     &anim_cmd_bvh,   &anim_cmd_import_bvh, ANIM_SIM_COMMANDS,
-};
-#define ANIM_COMMAND_COUNT (sizeof anim_commands / sizeof anim_commands[0])
+#define ANIM_COMMAND_ENTRY(name) &anim_cmd_##name,
+static const CliCommand *const anim_commands[] = {ANIM_COMMANDS(ANIM_COMMAND_ENTRY)};
+#define ANIM_COMMAND_COUNT ((int)(sizeof anim_commands / sizeof anim_commands[0]))
 
 static void anim_usage(FILE *out)
 {
     fprintf(out, "usage: fight-anim COMMAND [ARGS...]\n"
                  "       fight-anim COMMAND --help\n\n"
                  "Animation tools for Fight: quaternion math, attack stats, motion capture.\n"
-                 "Angles are degrees; quaternions are x y z w.\n\ncommands:\n");
-    for (size_t i = 0; i < ANIM_COMMAND_COUNT; i++)
-        fprintf(out, "  %-12s %s\n", anim_commands[i]->name, anim_commands[i]->summary);
+                 "Angles are degrees; quaternions are x y z w.\n\n");
+    cli_print_commands(out, anim_commands, ANIM_COMMAND_COUNT);
 }
 
 int main(int argc, char **argv)
@@ -31,16 +29,10 @@ int main(int argc, char **argv)
         anim_usage(stdout);
         return 0;
     }
-    for (size_t i = 0; i < ANIM_COMMAND_COUNT; i++) {
-        const AnimCommand *c = anim_commands[i];
-        if (strcmp(argv[1], c->name) == 0) {
-            if (anim_wants_help(argc - 2, argv + 2)) {
-                fputs(c->usage, stdout);
-                return 0;
-            }
-            return c->run(argc - 2, argv + 2);
-        }
+    const CliCommand *c = cli_find(anim_commands, ANIM_COMMAND_COUNT, argv[1]);
+    if (!c) {
+        fprintf(stderr, "fight-anim: unknown command \"%s\" (try fight-anim --help)\n", argv[1]);
+        return 2;
     }
-    fprintf(stderr, "fight-anim: unknown command \"%s\" (try fight-anim --help)\n", argv[1]);
-    return 2;
+    return cli_run_command("fight-anim", c, argc - 2, argv + 2, NULL);
 }

@@ -157,21 +157,25 @@ static int anim_axis_angle(const double *v, const char *where)
     return 0;
 }
 
-static int anim_run_euler2quat(int argc, char **argv)
+static int anim_run_euler2quat(void *ctx, Cli *cli)
 {
-    return anim_run(argc, argv, 3, "X Y Z", anim_euler2quat);
+    (void)ctx;
+    return anim_run(cli->npos, cli->pos, 3, "X Y Z", anim_euler2quat);
 }
-static int anim_run_slerp(int argc, char **argv)
+static int anim_run_slerp(void *ctx, Cli *cli)
 {
-    return anim_run(argc, argv, 9, "x1 y1 z1 w1 x2 y2 z2 w2 t", anim_slerp);
+    (void)ctx;
+    return anim_run(cli->npos, cli->pos, 9, "x1 y1 z1 w1 x2 y2 z2 w2 t", anim_slerp);
 }
-static int anim_run_nlerp(int argc, char **argv)
+static int anim_run_nlerp(void *ctx, Cli *cli)
 {
-    return anim_run(argc, argv, 9, "x1 y1 z1 w1 x2 y2 z2 w2 t", anim_nlerp);
+    (void)ctx;
+    return anim_run(cli->npos, cli->pos, 9, "x1 y1 z1 w1 x2 y2 z2 w2 t", anim_nlerp);
 }
-static int anim_run_axis_angle(int argc, char **argv)
+static int anim_run_axis_angle(void *ctx, Cli *cli)
 {
-    return anim_run(argc, argv, 4, "x y z w", anim_axis_angle);
+    (void)ctx;
+    return anim_run(cli->npos, cli->pos, 4, "x y z w", anim_axis_angle);
 }
 
 #define ANIM_BATCH_NOTE                                                                            \
@@ -180,33 +184,33 @@ static int anim_run_axis_angle(int argc, char **argv)
     "after the numbers starts a comment. The first bad line stops the run with a\n"                \
     "message naming it and exit status 1.\n"
 
-const AnimCommand anim_cmd_euler2quat = {
+const CliCommand anim_cmd_euler2quat = {
     "euler2quat", "Euler angles (degrees) to a quaternion",
-    "usage: fight-anim euler2quat [X Y Z]\n\n"
+    "[X Y Z]",
     "Prints the unit quaternion `x y z w` of the rotation R = Rz * Ry * Rx\n"
     "(X applied first, then Y, then Z, about fixed axes), angles in degrees.\n"
     "Negative angles are numbers, not options: fight-anim euler2quat -332 0 0\n\n" ANIM_BATCH_NOTE,
-    anim_run_euler2quat};
+    NULL, NULL, anim_run_euler2quat};
 
-const AnimCommand anim_cmd_slerp = {
+const CliCommand anim_cmd_slerp = {
     "slerp", "spherical linear interpolation of two quaternions",
-    "usage: fight-anim slerp [x1 y1 z1 w1 x2 y2 z2 w2 t]\n\n"
+    "[x1 y1 z1 w1 x2 y2 z2 w2 t]",
     "Prints `x y z w`, the rotation a fraction t of the way from the first to the\n"
     "second along the shortest arc. Inputs are normalised (zero is an error); t is\n"
     "clamped to [0, 1]. Above a dot product of 0.9995 it falls back to nlerp.\n\n" ANIM_BATCH_NOTE,
-    anim_run_slerp};
+    NULL, NULL, anim_run_slerp};
 
-const AnimCommand anim_cmd_nlerp = {
+const CliCommand anim_cmd_nlerp = {
     "nlerp", "normalised linear interpolation (the LERP mode)",
-    "usage: fight-anim nlerp [x1 y1 z1 w1 x2 y2 z2 w2 t]\n\n"
+    "[x1 y1 z1 w1 x2 y2 z2 w2 t]",
     "Prints `x y z w`: the normalised lerp along the shortest path. Moves faster in\n"
     "the middle of the arc than slerp. Inputs are normalised; t is clamped to [0, "
     "1].\n\n" ANIM_BATCH_NOTE,
-    anim_run_nlerp};
+    NULL, NULL, anim_run_nlerp};
 
-const AnimCommand anim_cmd_axis_angle = {
+const CliCommand anim_cmd_axis_angle = {
     "axis-angle", "a quaternion as a unit axis and an angle in degrees",
-    "usage: fight-anim axis-angle [x y z w]\n\n"
+    "[x y z w]",
     "Prints `ax ay az degrees`: the unit axis and the angle in [0, 180] of the\n"
     "rotation (q and -q are the same rotation). The identity prints 1 0 0 0.\n\n" ANIM_BATCH_NOTE,
-    anim_run_axis_angle};
+    NULL, NULL, anim_run_axis_angle};

@@ -3,12 +3,9 @@
  * command file and the main file depend on each other. */
 #include "anim/anim.h"
 
-#include "base/cli.h"
-
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
-#include <string.h>
 
 int anim_parse_uint(const char *arg, const char *what, uint64_t max, uint64_t *out)
 {
@@ -47,9 +44,4 @@ int anim_parse_number(const char *arg, const char *what, double *out)
     }
     *out = v;
     return 0;
-}
-
-int anim_wants_help(int argc, char **argv)
-{
-    return cli_wants_help(argc, argv);
 }

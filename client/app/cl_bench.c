@@ -301,7 +301,7 @@ static const CliOption bench_options[] = {
     {"--server", CLI_STRING, "HOST:PORT", "also the presses against that server's bot", NULL, 0, 0,
      NULL, 0, 0, NULL},
     {"--presses", CLI_INT, "N", "presses (default 4 a run)", NULL, 1, 1000, NULL, 0, 0, NULL},
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 static int bench_parse(const Cli *cli, BenchArgs *a)

@@ -102,7 +102,7 @@ static const CliOption edit_options[] = {
      "first connection registers NAME, as fight-bot does",
      NULL, 0, 0, NULL, 0, 0, NULL},
     CL_EDITOR_WINDOW_OPTIONS,
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 const CliCommand cl_cmd_edit = {

@@ -260,7 +260,7 @@ static const CliOption fight_options[] = {
     {"--autopilot", CLI_STRING, "BOT", "a bot script plays your fighter (a demonstration)", NULL, 0,
      0, NULL, 0, 0, NULL},
     FIGHT_ROOM_OPTIONS,
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 const CliCommand cl_cmd_fight = {
@@ -337,7 +337,7 @@ static int watch_run(void *ctx, Cli *cli)
 static const CliOption watch_options[] = {
     {"--list", CLI_FLAG, NULL, "print the live matches and quit", NULL, 0, 0, NULL, 0, 0, NULL},
     FIGHT_ROOM_OPTIONS,
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 const CliCommand cl_cmd_watch = {
@@ -461,7 +461,7 @@ static const CliOption replay_options[] = {
     {"--paused", CLI_FLAG, NULL, "start paused at the first tick", NULL, 0, 0, NULL, 0, 0, NULL},
     {"--speed", CLI_NUMBER, "X", "0.25, 0.5, 1, 2 or 4", "1", 0.25, 4, NULL, 0, 0, NULL},
     FIGHT_ROOM_OPTIONS,
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 const CliCommand cl_cmd_replay = {

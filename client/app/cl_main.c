@@ -64,15 +64,5 @@ int main(int argc, char **argv)
             first = 2;
         }
     }
-    if (cli_wants_help(argc - first, argv + first)) {
-        cli_print_help(stdout, "fight", cmd);
-        return 0;
-    }
-    char prog[32];
-    snprintf(prog, sizeof prog, "fight %s", cmd->name);
-    Cli cli;
-    Err e;
-    if (cli_parse(&cli, prog, cmd->options, argc - first, argv + first, 0, NULL, &e))
-        return cli_usage_error(&cli, &e);
-    return cmd->run(&run, &cli);
+    return cli_run_command("fight", cmd, argc - first, argv + first, &run);
 }

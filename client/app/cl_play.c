@@ -76,7 +76,7 @@ static const CliOption play_options[] = {
     {"--fightd", CLI_PATH, "PATH", "the fightd to start (default the one beside this program)",
      NULL, 0, 0, NULL, 0, 0, NULL},
     CL_EDITOR_WINDOW_OPTIONS,
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 const CliCommand cl_cmd_play = {

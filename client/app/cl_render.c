@@ -74,7 +74,7 @@ static const CliOption render_options[] = {
      NULL},
     {"--bone", CLI_CHOICE, "BONE", "the weights mode's bone", "lower_arm", 0, 0, render_bones, 0, 0,
      NULL},
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 /* "X,Y,Z" in metres, each within 10 m, into out; 0, or 2 after saying why. */

@@ -151,7 +151,7 @@ static const CliOption bot_save_options[] = {
      "replace your attack ID with the one FILE; without\n"
      "--private or --shared it keeps the privacy it had",
      NULL, 1, CLI_UNBOUNDED, NULL, 0, 0, NULL},
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 const CliCommand bot_cmd_save = {
@@ -219,7 +219,7 @@ static const CliOption bot_list_options[] = {
      NULL},
     {"--shared", CLI_FLAG, NULL, "only the attacks other players share", NULL, 0, 0, NULL, 0, 0,
      NULL},
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 const CliCommand bot_cmd_list = {
@@ -325,7 +325,7 @@ static int bot_run_loadout(void *ctx, Cli *cli)
 
 static const CliOption bot_loadout_options[] = {
     {"--clear", CLI_FLAG, NULL, "empty the loadout", NULL, 0, 0, NULL, 0, 0, NULL},
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 const CliCommand bot_cmd_loadout = {

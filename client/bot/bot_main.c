@@ -17,7 +17,7 @@ static const CliOption bot_options[] = {
      0, NULL, 0, CLI_NONEMPTY, NULL},
     {"--as", CLI_STRING, "NAME", "the player, default $FIGHT_NAME, else $USER, else \"bot\"",
      NULL, 0, 0, NULL, 0, CLI_NONEMPTY, NULL},
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 static const CliCommand bot_program = {
@@ -68,22 +68,11 @@ int main(int argc, char **argv)
     const CliCommand *cmd = cli_find(bot_commands, BOT_COMMAND_COUNT, cli.pos[0]);
     if (!cmd)
         return cli_fail(&cli, "unknown command \"%s\"", cli.pos[0]);
-    char prog[64];
-    snprintf(prog, sizeof prog, "fight-bot %s", cmd->name);
-    int cargc = cli.npos - 1;
-    char **cargv = cli.pos + 1;
-    if (cli_wants_help(cargc, cargv)) {
-        cli_print_help(stdout, "fight-bot", cmd);
-        return 0;
-    }
-    Cli args;
-    if (cli_parse(&args, prog, cmd->options, cargc, cargv, 0, NULL, &e))
-        return cli_usage_error(&args, &e);
     if (rig_load_builtin(&bot.rig, &e)) {
         fprintf(stderr, "fight-bot: %s\n", e.msg);
         return 1;
     }
-    int status = cmd->run(&bot, &args);
+    int status = cli_run_command("fight-bot", cmd, cli.npos - 1, cli.pos + 1, &bot);
     cl_close(&bot.net);
     if (fflush(stdout) != 0)
         status = 1;

@@ -137,7 +137,7 @@ static const CliOption bot_play_options[] = {
      "bot:counter", 0, 0, NULL, 0, 0, NULL},
     {"--matches", CLI_INT, "N", "one after the other", "1", 1, 100000, NULL, 0, 0, NULL},
     BOT_RULES_OPTIONS,
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 const CliCommand bot_cmd_play = {
@@ -399,7 +399,7 @@ static const CliOption bot_duel_options[] = {
      "per script a and b, and every match)",
      NULL, 0, 0, NULL, 0, 0, NULL},
     BOT_RULES_OPTIONS,
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 const CliCommand bot_cmd_duel = {
@@ -640,7 +640,7 @@ static const CliOption bot_swarm_options[] = {
     {"--script", CLI_PATH, "FILE", "the bot script every bot runs", NULL, 0, 0, NULL, 0, 0, NULL},
     {"--seconds", CLI_INT, "S", "how long bots queue again", "30", 1, 86400, NULL, 0, 0, NULL},
     BOT_RULES_OPTIONS,
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 const CliCommand bot_cmd_swarm = {

@@ -58,7 +58,7 @@ static int bot_run_replay(void *ctx, Cli *cli)
 
 static const CliOption bot_replay_options[] = {
     {"--out", CLI_PATH, "FILE", "where the replay goes", NULL, 0, 0, NULL, 0, 0, NULL},
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 const CliCommand bot_cmd_replay = {
@@ -153,7 +153,7 @@ static const CliOption bot_matches_options[] = {
      "follows one)",
      NULL, 0, 0, NULL, 0, 0, NULL},
     {"--limit", CLI_INT, "N", "the newest N only", NULL, 1, 1000000000, NULL, 0, 0, NULL},
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 const CliCommand bot_cmd_matches = {

@@ -291,6 +291,21 @@ int cli_wants_help(int argc, char **argv)
     return 0;
 }
 
+int cli_run_command(const char *prog, const CliCommand *cmd, int argc, char **argv, void *ctx)
+{
+    if (cli_wants_help(argc, argv)) {
+        cli_print_help(stdout, prog, cmd);
+        return 0;
+    }
+    char name[96];
+    snprintf(name, sizeof name, "%s %s", prog, cmd->name);
+    Cli cli;
+    Err e;
+    if (cli_parse(&cli, name, cmd->options, argc, argv, 0, ctx, &e))
+        return cli_usage_error(&cli, &e);
+    return cmd->run(ctx, &cli);
+}
+
 const CliCommand *cli_find(const CliCommand *const *cmds, int n, const char *name)
 {
     for (int i = 0; i < n; i++)

@@ -59,6 +59,9 @@ typedef struct CliOption {
     int (*apply)(void *ctx, const char *value, Err *e);
 } CliOption;
 
+/* The zero entry that ends a table. */
+#define CLI_END {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL}
+
 typedef struct CliValue {
     int count;                       /* times given */
     const char *text[CLI_MAX_TIMES]; /* each value as given, in order */
@@ -126,6 +129,12 @@ const CliValue *cli_value(const Cli *cli, const char *name);
 /* 1 when argv[0 .. argc) holds -h or --help anywhere (every program reads
  * help this way: even after an option that wants a value). */
 int cli_wants_help(int argc, char **argv);
+
+/* Runs command cmd of program prog on its arguments argv[0 .. argc): its
+ * help when they ask for it (exit status 0), else its options parsed from
+ * its table ("PROG NAME" in messages; a bad one: exit status 2) and its run
+ * given ctx. Returns the exit status. */
+int cli_run_command(const char *prog, const CliCommand *cmd, int argc, char **argv, void *ctx);
 
 /* A command of cmds[0 .. n) by name, or NULL. */
 const CliCommand *cli_find(const CliCommand *const *cmds, int n, const char *name);

@@ -24,7 +24,7 @@ static const CliOption bench_options[] = {
     {"--quick", CLI_FLAG, NULL, "small problem sizes, 1 run (a smoke test, not a measurement)",
      NULL, 0, 0, NULL, 0, 0, NULL},
     {"--runs", CLI_INT, "N", "runs per figure", "7", 1, 1000, NULL, 0, 0, NULL},
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 static const CliCommand bench_program = {

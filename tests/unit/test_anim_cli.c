@@ -151,10 +151,13 @@ static void test_usage_errors(void **state)
     assert_int_equal(anim("--help", NULL), 0);
     assert_non_null(strstr(out, "euler2quat"));
     assert_non_null(strstr(out, "attack"));
-    const char *commands[] = {"euler2quat", "slerp", "nlerp", "axis-angle", "attack"};
-    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
+    /* Every command fight-anim --help lists (its table, client/anim/anim.h). */
+    static char commands[32][TEST_COMMAND_NAME];
+    int n = test_help_commands(out, commands, 32);
+    assert_true(n >= 5);
+    for (int i = 0; i < n; i++) {
         char args[64];
-        snprintf(args, sizeof args, "%s --help", commands[i]);
+        snprintf(args, sizeof args, "%.31s --help", commands[i]);
         assert_int_equal(anim(args, NULL), 0);
         assert_non_null(strstr(out, "usage: fight-anim"));
         assert_non_null(strstr(out, commands[i]));

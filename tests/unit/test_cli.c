@@ -32,7 +32,7 @@ static const CliOption opts[] = {
      apply_limit},
     {"--id", CLI_INT, "ID", "no upper end", NULL, 1, CLI_UNBOUNDED, NULL, 0, 0, NULL},
     {"--secret", CLI_FLAG, NULL, "not shown", NULL, 0, 0, NULL, 0, CLI_HIDDEN, NULL},
-    {NULL, CLI_FLAG, NULL, NULL, NULL, 0, 0, NULL, 0, 0, NULL},
+    CLI_END,
 };
 
 static Cli cli;
