@@ -140,6 +140,11 @@ endif()
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 fight_test(test_num unit/test_num.c)
 fight_test(test_cli unit/test_cli.c)
+# docs/programs.md against every built program's --help (tests/programs_doc.sh
+# writes it).
+fight_test(test_programs_doc unit/test_programs_doc.c)
+add_dependencies(test_programs_doc fightd fight-bot fight-anim)
+target_compile_definitions(test_programs_doc PRIVATE FIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 fight_test(test_bvh unit/test_bvh.c LIBS fight_quat_batch PkgConfig::ASSIMP)
 fight_test(test_retarget unit/test_retarget.c)
 fight_test(test_bvh_cli unit/test_bvh_cli.c)
@@ -224,6 +229,10 @@ if(TARGET fight)
     fight_render_test(test_play integration/harness.c)
     target_include_directories(test_play PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
     add_dependencies(test_play fightd)
+endif()
+
+if(TARGET fight)
+    add_dependencies(test_programs_doc fight) # fight-bench: tests/bench/CMakeLists.txt
 endif()
 
 if(FIGHT_FUZZ)

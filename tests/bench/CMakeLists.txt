@@ -25,3 +25,7 @@ endif()
 add_test(NAME bench_smoke COMMAND fight-bench --quick)
 # The render group's llvmpipe on one thread, as the render tests (tests/).
 set_tests_properties(bench_smoke PROPERTIES ENVIRONMENT "LP_NUM_THREADS=1")
+# docs/programs.md holds fight-bench's --help too (tests/unit/test_programs_doc.c).
+if(TARGET test_programs_doc)
+    add_dependencies(test_programs_doc fight-bench)
+endif()
