@@ -463,6 +463,195 @@ static void bot_swarm_advice(const char *name, int index, int total, const char 
                 "and --limit peers=N for a swarm this large\n");
 }
 
+/* One swarm: its bots and what their match ends reported (fighter 0's). */
+typedef struct BotSwarm {
+    int n;
+    BotFighter *f;
+    BotFighter **all; /* &f[i], for the waits */
+    int *ready;
+    long cap_ends, ends, started, finished, dropped;
+    uint32_t *late;
+    int64_t *ids;
+    uint64_t *hashes;
+    int active; /* bots not done yet */
+    int status;
+} BotSwarm;
+
+static void bot_swarm_free(BotSwarm *s)
+{
+    mem_free(s->f);
+    mem_free(s->all);
+    mem_free(s->ready);
+    mem_free(s->late);
+    mem_free(s->ids);
+    mem_free(s->hashes);
+}
+
+/* n bots playing for seconds: room for every match end they may report. */
+static int bot_swarm_alloc(BotSwarm *s, int n, long seconds)
+{
+    memset(s, 0, sizeof *s);
+    s->n = n;
+    s->f = mem_calloc((size_t)n, sizeof *s->f);
+    s->all = mem_calloc((size_t)n, sizeof *s->all);
+    s->ready = mem_calloc((size_t)n, sizeof *s->ready);
+    s->cap_ends = (long)n * (seconds + 60) + 64;
+    s->late = mem_calloc((size_t)s->cap_ends, sizeof *s->late);
+    s->ids = mem_calloc((size_t)s->cap_ends, sizeof *s->ids);
+    s->hashes = mem_calloc((size_t)s->cap_ends, sizeof *s->hashes);
+    if (s->f && s->all && s->ready && s->late && s->ids && s->hashes)
+        return 0;
+    fprintf(stderr, "fight-bot swarm: out of memory for %d bots\n", n);
+    bot_swarm_free(s);
+    return 1;
+}
+
+/* Connects and logs in every bot, NAME-1 .. NAME-n; 0, or 1 with every bot
+ * closed again after saying which could not start. */
+static int bot_swarm_open(BotSwarm *s, const Bot *bot, const ScriptProgram *prog,
+                          const ProtoQueue *q)
+{
+    int loopback = bot_loopback(bot->server);
+    if (!loopback && s->n > 16)
+        fprintf(stderr,
+                "fight-bot swarm: %s is not on this machine's loopback, so all %d bots come from "
+                "one address: fightd must allow them (--limit per_address=%d)\n",
+                bot->server, s->n, s->n);
+    for (int i = 0; i < s->n; i++) {
+        char name[PROTO_MAX_NAME + 1], index[16], source[32];
+        snprintf(index, sizeof index, "%d", i + 1);
+        bot_player_name(name, bot->name, index);
+        snprintf(source, sizeof source, "127.1.%d.%d", i / BOT_SWARM_PER_ADDRESS / 250,
+                 1 + i / BOT_SWARM_PER_ADDRESS % 250);
+        s->all[i] = &s->f[i];
+        /* Logging them all in takes a while on a busy machine (26 s for 128
+         * sanitized bots beside a build, 2 s for one whose saves waited on
+         * the disk): the bots already in are kept serviced meanwhile. */
+        Err e;
+        if (bot_fighter_open_beside(&s->f[i], s->all, i, bot->server, loopback ? source : NULL,
+                                    name, prog, q, NULL, &e)) {
+            bot_swarm_advice(name, i, s->n, e.msg);
+            for (int k = 0; k < i; k++)
+                bot_fighter_close(&s->f[k]);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* Bot i's turn at now: it plays, records its match's end, queues again
+ * until stop_at, leaves the queue when nobody is left to pair with. */
+static void bot_swarm_turn(BotSwarm *s, int i, double now, double stop_at)
+{
+    BotFighter *f = &s->f[i];
+    if (f->phase == BOT_IDLE && now >= stop_at) {
+        /* Done, but kept alive (ENet's pings) until every bot is. */
+        cl_poll(&f->net, 0, NULL);
+        return;
+    }
+    /* Past the time, a bot still waiting a second later has nobody left to
+     * pair with (pairing is at once): it leaves the queue. */
+    if (now >= stop_at + 1.0 && f->phase == BOT_QUEUED && !f->request &&
+        cl_match(&f->net)->phase == CL_MATCH_QUEUED) {
+        cl_forget(&f->net, cl_leave(&f->net, NULL));
+        f->phase = BOT_IDLE;
+        s->active--;
+        return;
+    }
+    long before = f->matches;
+    int r = bot_fighter_step(f);
+    if (f->matches > before && f->start.side == 0)
+        s->started++; /* each match counted once, by its fighter 0 */
+    if (r < 0) {
+        fprintf(stderr, "fight-bot swarm: %s: %s\n", f->name, f->error);
+        s->dropped += f->start.side == 0 && f->matches > 0;
+        s->active--;
+        s->status = 1;
+        return;
+    }
+    if (r != 1)
+        return;
+    if (f->start.side == 0 && s->ends < s->cap_ends) {
+        s->late[s->ends] = f->end.worst_late_us;
+        s->ids[s->ends] = (int64_t)f->end.match_id;
+        s->hashes[s->ends] = f->end.final_hash;
+        s->ends++;
+        if (f->end.result.outcome == PROTO_OUTCOME_FINISHED && f->end.stored)
+            s->finished++;
+        else
+            s->dropped++;
+    }
+    Err e;
+    if (now >= stop_at) {
+        s->active--;
+    } else if (bot_fighter_queue(f, &e)) {
+        fprintf(stderr, "fight-bot swarm: %s: %s\n", f->name, e.msg);
+        f->phase = BOT_FAILED;
+        s->active--;
+        s->status = 1;
+    }
+}
+
+/* Every bot queues, and plays until stop_at; the matches still on then are
+ * played out, until give_up at the latest. */
+static void bot_swarm_play(BotSwarm *s, double stop_at, double give_up)
+{
+    Err e;
+    for (int i = 0; i < s->n; i++)
+        if (bot_fighter_queue(&s->f[i], &e)) {
+            fprintf(stderr, "fight-bot swarm: %s: %s\n", s->f[i].name, e.msg);
+            s->status = 1;
+        }
+    s->active = s->n;
+    double next_all = cl_now_s();
+    while (s->active > 0 && cl_now_s() < give_up) {
+        double now = cl_now_s();
+        int wait = next_all > now ? (int)((next_all - now) * 1000.0) + 1 : 0;
+        bot_fighters_wait(s->all, s->n, wait, s->ready);
+        now = cl_now_s();
+        int every = now >= next_all;
+        if (every)
+            next_all = now + 1.0 / RULES_TICK_HZ;
+        for (int i = 0; i < s->n; i++)
+            if (s->f[i].phase != BOT_FAILED && (s->ready[i] || every))
+                bot_swarm_turn(s, i, now, stop_at);
+    }
+    /* Bots still fighting when the time ran out, or still waiting. */
+    long unended = s->started - s->ends;
+    if (unended > 0) {
+        s->dropped += unended;
+        s->status = 1;
+    }
+}
+
+/* Every finished match's replay fetched and re-simulated, and the summary. */
+static void bot_swarm_report(BotSwarm *s, const Bot *bot, const char *script, long seconds,
+                             double login_s)
+{
+    long verified = 0, mismatched = 0;
+    for (long k = 0; k < s->ends; k++) {
+        static BotChecked c;
+        if (bot_check_match(&s->f[0].net, &bot->rig, s->ids[k], s->hashes[k], &c) == 0) {
+            verified++;
+        } else {
+            mismatched++;
+            fprintf(stderr, "fight-bot swarm: match %lld: %s\n", (long long)s->ids[k], c.why);
+        }
+    }
+    if (mismatched || s->dropped)
+        s->status = 1;
+    long ends = s->ends;
+    qsort(s->late, (size_t)ends, sizeof *s->late, bot_cmp_u32);
+    uint32_t worst = ends ? s->late[ends - 1] : 0;
+    uint32_t p99 = ends ? s->late[(size_t)((double)(ends - 1) * 0.99 + 0.5)] : 0;
+    printf("swarm: %d bots, %ld s, %s (logging them in took %.1f s)\n", s->n, seconds,
+           bot_script_label(script), login_s);
+    printf("matches: %ld started, %ld finished, %ld dropped\n", s->started, s->finished,
+           s->dropped);
+    printf("replays: %ld verified, %ld mismatched\n", verified, mismatched);
+    printf("tick lateness the match ends reported: worst %u us, p99 %u us\n", worst, p99);
+}
+
 static int bot_run_swarm(void *ctx, Cli *cli)
 {
     Bot *bot = ctx;
@@ -483,156 +672,24 @@ static int bot_run_swarm(void *ctx, Cli *cli)
     q.mode = PROTO_QUEUE_PLAYER;
     if (nbots % 2)
         return cli_fail(cli, "--bots %ld: an even number, two to a match", nbots);
-    Err e;
-    int n = (int)nbots;
-    BotFighter *f = mem_calloc((size_t)n, sizeof *f);
-    BotFighter **all = mem_calloc((size_t)n, sizeof *all);
-    int *ready = mem_calloc((size_t)n, sizeof *ready);
-    long cap_ends = (long)n * (seconds + 60) + 64;
-    uint32_t *late = mem_calloc((size_t)cap_ends, sizeof *late);
-    int64_t *ids = mem_calloc((size_t)cap_ends, sizeof *ids);
-    uint64_t *hashes = mem_calloc((size_t)cap_ends, sizeof *hashes);
-    if (!f || !all || !ready || !late || !ids || !hashes) {
-        fprintf(stderr, "fight-bot swarm: out of memory for %d bots\n", n);
+    BotSwarm s;
+    if (bot_swarm_alloc(&s, (int)nbots, seconds))
+        return 1;
+    double ready_t0 = cl_now_s();
+    if (bot_swarm_open(&s, bot, &prog, &q)) {
+        bot_swarm_free(&s);
         return 1;
     }
-    int loopback = bot_loopback(bot->server);
-    if (!loopback && n > 16)
-        fprintf(stderr,
-                "fight-bot swarm: %s is not on this machine's loopback, so all %d bots come from "
-                "one address: fightd must allow them (--limit per_address=%d)\n",
-                bot->server, n, n);
-    int status = 0;
-    double ready_t0 = cl_now_s();
-    for (int i = 0; i < n; i++) {
-        char name[PROTO_MAX_NAME + 1], index[16], source[32];
-        snprintf(index, sizeof index, "%d", i + 1);
-        bot_player_name(name, bot->name, index);
-        snprintf(source, sizeof source, "127.1.%d.%d", i / BOT_SWARM_PER_ADDRESS / 250,
-                 1 + i / BOT_SWARM_PER_ADDRESS % 250);
-        all[i] = &f[i];
-        /* Logging them all in takes a while on a busy machine (26 s for 128
-         * sanitized bots beside a build, 2 s for one whose saves waited on
-         * the disk): the bots already in are kept serviced meanwhile. */
-        if (bot_fighter_open_beside(&f[i], all, i, bot->server, loopback ? source : NULL, name,
-                                    &prog, &q, NULL, &e)) {
-            bot_swarm_advice(name, i, n, e.msg);
-            status = 1;
-            for (int k = 0; k < i; k++)
-                bot_fighter_close(&f[k]);
-            goto done;
-        }
-    }
-    double t0 = cl_now_s(), stop_at = t0 + (double)seconds, login_s = t0 - ready_t0;
+    double t0 = cl_now_s(), stop_at = t0 + (double)seconds;
     /* A match lasts at most its rounds: give the last ones that long. */
     int rounds = q.rounds_to_win ? q.rounds_to_win : RULES_ROUNDS_TO_WIN;
     int round_s = q.round_seconds ? q.round_seconds : RULES_ROUND_TICKS / RULES_TICK_HZ;
-    double give_up = stop_at + (2 * rounds - 1) * (round_s + 2.0) + 10.0;
-    for (int i = 0; i < n; i++)
-        if (bot_fighter_queue(&f[i], &e)) {
-            fprintf(stderr, "fight-bot swarm: %s: %s\n", f[i].name, e.msg);
-            status = 1;
-        }
-    long started = 0, finished = 0, dropped = 0, ends = 0;
-    int active = n;
-    double next_all = cl_now_s();
-    while (active > 0 && cl_now_s() < give_up) {
-        double now = cl_now_s();
-        int wait = next_all > now ? (int)((next_all - now) * 1000.0) + 1 : 0;
-        bot_fighters_wait(all, n, wait, ready);
-        now = cl_now_s();
-        int every = now >= next_all;
-        if (every)
-            next_all = now + 1.0 / RULES_TICK_HZ;
-        for (int i = 0; i < n; i++) {
-            if (f[i].phase == BOT_FAILED || (!ready[i] && !every))
-                continue;
-            if (f[i].phase == BOT_IDLE && now >= stop_at) {
-                /* Done, but kept alive (ENet's pings) until every bot is. */
-                cl_poll(&f[i].net, 0, NULL);
-                continue;
-            }
-            /* Past the time, a bot still waiting a second later has nobody
-             * left to pair with (pairing is at once): it leaves the queue. */
-            if (now >= stop_at + 1.0 && f[i].phase == BOT_QUEUED && !f[i].request &&
-                cl_match(&f[i].net)->phase == CL_MATCH_QUEUED) {
-                cl_forget(&f[i].net, cl_leave(&f[i].net, NULL));
-                f[i].phase = BOT_IDLE;
-                active--;
-                continue;
-            }
-            long before = f[i].matches;
-            int r = bot_fighter_step(&f[i]);
-            if (f[i].matches > before && f[i].start.side == 0)
-                started++; /* each match counted once, by its fighter 0 */
-            if (r < 0) {
-                fprintf(stderr, "fight-bot swarm: %s: %s\n", f[i].name, f[i].error);
-                dropped += f[i].start.side == 0 && f[i].matches > 0;
-                active--;
-                status = 1;
-                continue;
-            }
-            if (r != 1)
-                continue;
-            if (f[i].start.side == 0 && ends < cap_ends) {
-                late[ends] = f[i].end.worst_late_us;
-                ids[ends] = (int64_t)f[i].end.match_id;
-                hashes[ends] = f[i].end.final_hash;
-                ends++;
-                if (f[i].end.result.outcome == PROTO_OUTCOME_FINISHED && f[i].end.stored)
-                    finished++;
-                else
-                    dropped++;
-            }
-            if (now < stop_at) {
-                if (bot_fighter_queue(&f[i], &e)) {
-                    fprintf(stderr, "fight-bot swarm: %s: %s\n", f[i].name, e.msg);
-                    f[i].phase = BOT_FAILED;
-                    active--;
-                    status = 1;
-                }
-            } else {
-                active--;
-            }
-        }
-    }
-    /* Bots still fighting when the time ran out, or still waiting. */
-    long unended = started - (long)ends;
-    if (unended > 0) {
-        dropped += unended;
-        status = 1;
-    }
-    /* Every finished match's replay, fetched and re-simulated. */
-    long verified = 0, mismatched = 0;
-    for (long k = 0; k < ends; k++) {
-        static BotChecked c;
-        if (bot_check_match(&f[0].net, &bot->rig, ids[k], hashes[k], &c) == 0) {
-            verified++;
-        } else {
-            mismatched++;
-            fprintf(stderr, "fight-bot swarm: match %lld: %s\n", (long long)ids[k], c.why);
-        }
-    }
-    if (mismatched || dropped)
-        status = 1;
-    qsort(late, (size_t)ends, sizeof *late, bot_cmp_u32);
-    uint32_t worst = ends ? late[ends - 1] : 0;
-    uint32_t p99 = ends ? late[(size_t)((double)(ends - 1) * 0.99 + 0.5)] : 0;
-    printf("swarm: %d bots, %ld s, %s (logging them in took %.1f s)\n", n, seconds,
-           bot_script_label(script[0]), login_s);
-    printf("matches: %ld started, %ld finished, %ld dropped\n", started, finished, dropped);
-    printf("replays: %ld verified, %ld mismatched\n", verified, mismatched);
-    printf("tick lateness the match ends reported: worst %u us, p99 %u us\n", worst, p99);
-    for (int i = 0; i < n; i++)
-        bot_fighter_close(&f[i]);
-done:
-    mem_free(f);
-    mem_free(all);
-    mem_free(ready);
-    mem_free(late);
-    mem_free(ids);
-    mem_free(hashes);
-    return status;
+    bot_swarm_play(&s, stop_at, stop_at + (2 * rounds - 1) * (round_s + 2.0) + 10.0);
+    bot_swarm_report(&s, bot, script[0], seconds, t0 - ready_t0);
+    for (int i = 0; i < s.n; i++)
+        bot_fighter_close(&s.f[i]);
+    bot_swarm_free(&s);
+    return s.status;
 }
 
 static const CliOption bot_swarm_options[] = {
