@@ -18,10 +18,19 @@
 
 #define BOT_SLICE_MS 16 /* a fighter is looked at least this often: about a tick */
 
-/* The --script values of a command that takes n (each given once), compiled
- * into prog[0 .. n); 0, or 2 after saying what is wrong. */
-static int bot_scripts(const Cli *cli, int n, ScriptProgram *prog, const char *script[2])
+/* What every match command reads first: no positional arguments, the n
+ * --script values compiled into prog[0 .. n) (script[] their names), and
+ * the queue request's rules in q (rounds and round_seconds as given, else
+ * these defaults: 0, the server's). 0, or 2 after saying what is wrong. */
+static int bot_match_args(const Cli *cli, int n, ScriptProgram *prog, const char *script[2],
+                          int rounds, int round_seconds, ProtoQueue *q)
 {
+    memset(q, 0, sizeof *q);
+    q->rounds_to_win = (uint8_t)rounds;
+    q->round_seconds = (uint8_t)round_seconds;
+    bot_rules_read(cli, q);
+    if (cli->npos > 0)
+        return cli_fail(cli, "unexpected \"%s\"", cli->pos[0]);
     const CliValue *v = cli_value(cli, "--script");
     if (v->count != n)
         return cli_fail(cli, "%s, please", n == 1 ? "--script FILE" : "--script A --script B");
@@ -70,15 +79,11 @@ static int bot_run_play(void *ctx, Cli *cli)
     Bot *bot = ctx;
     static ScriptProgram prog;
     const char *script[2] = {NULL, NULL};
-    if (cli->npos > 0)
-        return cli_fail(cli, "unexpected \"%s\"", cli->pos[0]);
-    if (bot_scripts(cli, 1, &prog, script))
+    ProtoQueue q;
+    if (bot_match_args(cli, 1, &prog, script, 0, 0, &q))
         return 2;
     const char *vs = cli_string(cli, "--vs");
     long matches = (long)cli_int(cli, "--matches");
-    ProtoQueue q;
-    memset(&q, 0, sizeof q);
-    bot_rules_read(cli, &q);
     if (strcmp(vs, "player") == 0) {
         q.mode = PROTO_QUEUE_PLAYER;
     } else if (strncmp(vs, "bot:", 4) == 0 && stock_bot_source(vs + 4, NULL)) {
@@ -296,15 +301,11 @@ static int bot_run_duel(void *ctx, Cli *cli)
     Bot *bot = ctx;
     static ScriptProgram prog[2];
     const char *script[2] = {NULL, NULL};
-    if (cli->npos > 0)
-        return cli_fail(cli, "unexpected \"%s\"", cli->pos[0]);
-    if (bot_scripts(cli, 2, prog, script))
+    ProtoQueue q;
+    if (bot_match_args(cli, 2, prog, script, 0, 0, &q))
         return 2;
     const char *report = cli_string(cli, "--report");
     long matches = (long)cli_int(cli, "--matches");
-    ProtoQueue q;
-    memset(&q, 0, sizeof q);
-    bot_rules_read(cli, &q);
     q.mode = PROTO_QUEUE_PLAYER;
     Err e;
     char names[2][PROTO_MAX_NAME + 1];
@@ -657,18 +658,12 @@ static int bot_run_swarm(void *ctx, Cli *cli)
     Bot *bot = ctx;
     static ScriptProgram prog;
     const char *script[2] = {NULL, NULL};
-    if (cli->npos > 0)
-        return cli_fail(cli, "unexpected \"%s\"", cli->pos[0]);
-    if (bot_scripts(cli, 1, &prog, script))
+    ProtoQueue q;
+    if (bot_match_args(cli, 1, &prog, script, 1, 10, &q)) /* short matches, unless asked */
         return 2;
     if (!cli_given(cli, "--bots"))
         return cli_fail(cli, "--bots N, please");
     long nbots = (long)cli_int(cli, "--bots"), seconds = (long)cli_int(cli, "--seconds");
-    ProtoQueue q;
-    memset(&q, 0, sizeof q);
-    q.rounds_to_win = 1; /* short matches, unless asked */
-    q.round_seconds = 10;
-    bot_rules_read(cli, &q);
     q.mode = PROTO_QUEUE_PLAYER;
     if (nbots % 2)
         return cli_fail(cli, "--bots %ld: an even number, two to a match", nbots);
