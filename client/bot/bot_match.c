@@ -18,95 +18,28 @@
 
 #define BOT_SLICE_MS 16 /* a fighter is looked at least this often: about a tick */
 
-static int bot_count_arg(const char *cmd, const char *opt, const char *arg, long lo, long hi,
-                         long *out)
+/* What every match command reads first: no positional arguments, the n
+ * --script values compiled into prog[0 .. n) (script[] their names), and
+ * the queue request's rules in q (rounds and round_seconds as given, else
+ * these defaults: 0, the server's). 0, or 2 after saying what is wrong. */
+static int bot_match_args(const Cli *cli, int n, ScriptProgram *prog, const char *script[2],
+                          int rounds, int round_seconds, ProtoQueue *q)
 {
-    char *end = NULL;
-    errno = 0;
-    long v = arg ? strtol(arg, &end, 10) : 0;
-    if (!arg || end == arg || *end != '\0' || errno || v < lo || v > hi) {
-        fprintf(stderr, "fight-bot %s: %s needs a whole number in %ld .. %ld, not \"%s\"\n", cmd,
-                opt, lo, hi, arg ? arg : "");
-        return -1;
-    }
-    *out = v;
-    return 0;
-}
-
-/* The options of the match commands; which of them a command takes. */
-enum {
-    BOT_ARG_VS = 1 << 0,
-    BOT_ARG_MATCHES = 1 << 1,
-    BOT_ARG_REPORT = 1 << 2,
-    BOT_ARG_BOTS = 1 << 3,
-    BOT_ARG_SECONDS = 1 << 4
-};
-
-typedef struct BotArgs {
-    const char *script[2];
-    int nscripts;
-    const char *vs, *report;
-    long matches, bots, seconds;
-    ProtoQueue q; /* --rounds, --round-seconds */
-} BotArgs;
-
-/* Parses argv into a (defaults as they are) and compiles the scripts into
- * prog[0 .. scripts), the number of --script it takes. 0, or -1 after
- * telling what is wrong. */
-static int bot_parse_args(const char *cmd, int argc, char **argv, int takes, int scripts,
-                          BotArgs *a, ScriptProgram *prog)
-{
-    for (int i = 0; i < argc; i++) {
-        int r = bot_rules_option(cmd, argc, argv, &i, &a->q);
-        if (r < 0)
-            return -1;
-        if (r)
-            continue;
-        const char *opt = argv[i], *next = i + 1 < argc ? argv[i + 1] : NULL;
-        long *count = NULL, lo = 1, hi = 0;
-        if (strcmp(opt, "--script") == 0 && next) {
-            if (a->nscripts == scripts) {
-                fprintf(stderr, "fight-bot %s: --script is given more than %d time%s\n", cmd,
-                        scripts, scripts == 1 ? "" : "s");
-                return -1;
-            }
-            a->script[a->nscripts++] = argv[++i];
-            continue;
-        } else if ((takes & BOT_ARG_VS) && strcmp(opt, "--vs") == 0 && next) {
-            a->vs = argv[++i];
-            continue;
-        } else if ((takes & BOT_ARG_REPORT) && strcmp(opt, "--report") == 0 && next) {
-            a->report = argv[++i];
-            continue;
-        } else if ((takes & BOT_ARG_MATCHES) && strcmp(opt, "--matches") == 0) {
-            count = &a->matches;
-            hi = 100000;
-        } else if ((takes & BOT_ARG_BOTS) && strcmp(opt, "--bots") == 0) {
-            count = &a->bots;
-            lo = 2;
-            hi = 1000;
-        } else if ((takes & BOT_ARG_SECONDS) && strcmp(opt, "--seconds") == 0) {
-            count = &a->seconds;
-            hi = 86400;
-        } else {
-            fprintf(stderr, "fight-bot %s: unexpected \"%s\"%s (see fight-bot %s --help)\n", cmd,
-                    opt, next || opt[0] != '-' ? "" : " without its value", cmd);
-            return -1;
-        }
-        if (bot_count_arg(cmd, opt, next, lo, hi, count))
-            return -1;
-        i++;
-    }
-    if (a->nscripts != scripts) {
-        fprintf(stderr, "fight-bot %s: %s, please (see fight-bot %s --help)\n", cmd,
-                scripts == 1 ? "--script FILE" : "--script A --script B", cmd);
-        return -1;
-    }
-    for (int k = 0; k < scripts; k++) {
+    memset(q, 0, sizeof *q);
+    q->rounds_to_win = (uint8_t)rounds;
+    q->round_seconds = (uint8_t)round_seconds;
+    bot_rules_read(cli, q);
+    if (cli->npos > 0)
+        return cli_fail(cli, "unexpected \"%s\"", cli->pos[0]);
+    const CliValue *v = cli_value(cli, "--script");
+    if (v->count != n)
+        return cli_fail(cli, "%s, please", n == 1 ? "--script FILE" : "--script A --script B");
+    for (int k = 0; k < n; k++) {
         Err e;
-        if (bot_load_script(a->script[k], &prog[k], &e)) {
+        script[k] = v->text[k];
+        if (bot_load_script(script[k], &prog[k], &e)) {
             fprintf(stderr, "fight-bot: %s\n", e.msg);
-            return -1;
+            return 2;
         }
     }
     return 0;
@@ -141,18 +74,16 @@ static void bot_print_end(const ProtoMatchStart *s, const ProtoMatchEnd *end)
 
 /* ---- play ---- */
 
-static int bot_run_play(Bot *bot, int argc, char **argv)
+static int bot_run_play(void *ctx, Cli *cli)
 {
-    BotArgs a;
-    memset(&a, 0, sizeof a);
-    a.vs = "bot:counter";
-    a.matches = 1;
+    Bot *bot = ctx;
     static ScriptProgram prog;
-    if (bot_parse_args("play", argc, argv, BOT_ARG_VS | BOT_ARG_MATCHES, 1, &a, &prog))
+    const char *script[2] = {NULL, NULL};
+    ProtoQueue q;
+    if (bot_match_args(cli, 1, &prog, script, 0, 0, &q))
         return 2;
-    const char *vs = a.vs;
-    long matches = a.matches;
-    ProtoQueue q = a.q;
+    const char *vs = cli_string(cli, "--vs");
+    long matches = (long)cli_int(cli, "--matches");
     if (strcmp(vs, "player") == 0) {
         q.mode = PROTO_QUEUE_PLAYER;
     } else if (strncmp(vs, "bot:", 4) == 0 && stock_bot_source(vs + 4, NULL)) {
@@ -162,16 +93,10 @@ static int bot_run_play(Bot *bot, int argc, char **argv)
     } else if (strncmp(vs, "bot:", 4) == 0) {
         char names[256];
         stock_bot_names(names, sizeof names);
-        fprintf(stderr,
-                "fight-bot play: --vs %s: there is no stock bot \"%s\" (the stock bots: %s)\n", vs,
-                vs + 4, names);
-        return 2;
+        return cli_fail(cli, "--vs %s: there is no stock bot \"%s\" (the stock bots: %s)", vs,
+                        vs + 4, names);
     } else {
-        fprintf(stderr,
-                "fight-bot play: --vs takes bot:NAME (a stock script) or player, not "
-                "\"%s\"\n",
-                vs);
-        return 2;
+        return cli_fail(cli, "--vs takes bot:NAME (a stock script) or player, not \"%s\"", vs);
     }
     Err e;
     static BotFighter f;
@@ -207,24 +132,31 @@ static int bot_run_play(Bot *bot, int argc, char **argv)
     return status;
 }
 
-const BotCommand bot_cmd_play = {
+static const CliOption bot_play_options[] = {
+    {"--script", CLI_PATH, "FILE", "the bot script (a file, or a stock script's name)", NULL, 0, 0,
+     NULL, 0, 0, NULL},
+    {"--vs", CLI_STRING, "bot:NAME|player",
+     "bot:NAME: against a server bot running the stock\n"
+     "script NAME; player: against the next player who\n"
+     "queues with the same rules",
+     "bot:counter", 0, 0, NULL, 0, 0, NULL},
+    {"--matches", CLI_INT, "N", "one after the other", "1", 1, 100000, NULL, 0, 0, NULL},
+    BOT_RULES_OPTIONS,
+    CLI_END,
+};
+
+const CliCommand bot_cmd_play = {
     "play", "fight matches with a bot script, as a real client",
-    "usage: fight-bot play --script FILE [--vs bot:NAME | --vs player] [--matches N]\n"
-    "                      [--rounds N] [--round-seconds S]\n\n"
+    "--script FILE [--vs bot:NAME | --vs player] [--matches N]\n"
+    " [--rounds N] [--round-seconds S]",
     "Fights N matches (default 1) as NAME (--as; registered on first use), the\n"
     "script (docs/bots.md) deciding every tick's input from the snapshots the\n"
     "server sends, through the same client library the game uses. FILE may also\n"
     "be a stock script's name (aggressive, chain_heavy, counter, defensive,\n"
     "random). A player without a loadout gets the stock attacks saved and put in\n"
-    "it first.\n\n"
-    "  --vs bot:NAME   against a server bot running the stock script NAME\n"
-    "                  (the default: bot:counter)\n"
-    "  --vs player     against the next player who queues with the same rules\n"
-    "  --matches N     one after the other\n"
-    "  --rounds N      rounds a fighter needs to win the match (1 .. 3; default 2)\n"
-    "  --round-seconds S  a round's time limit (1 .. 99; default 60)\n\n"
-    "One line per match:\n"
-    "  match ID: A vs B: RESULT after T ticks (S s); final hash H; worst tick lateness L us\n"
+    "it first. One line per match:\n"
+    "  match ID: A vs B: RESULT after T ticks (S s); final hash H; worst tick lateness L us\n",
+    bot_play_options,
     "Exit status 0 when every match was played to its end and stored, 1 when one\n"
     "was forfeited, unfinished or lost, 2 for bad usage.\n",
     bot_run_play};
@@ -364,17 +296,16 @@ static void bot_duel_print(const char *const label[2], const BotDuelMatch *m, in
     printf("replays: %d verified, %d mismatched\n", t->verified, t->mismatched);
 }
 
-static int bot_run_duel(Bot *bot, int argc, char **argv)
+static int bot_run_duel(void *ctx, Cli *cli)
 {
-    BotArgs a;
-    memset(&a, 0, sizeof a);
-    a.matches = 1;
+    Bot *bot = ctx;
     static ScriptProgram prog[2];
-    if (bot_parse_args("duel", argc, argv, BOT_ARG_MATCHES | BOT_ARG_REPORT, 2, &a, prog))
+    const char *script[2] = {NULL, NULL};
+    ProtoQueue q;
+    if (bot_match_args(cli, 2, prog, script, 0, 0, &q))
         return 2;
-    const char *const *script = a.script, *report = a.report;
-    long matches = a.matches;
-    ProtoQueue q = a.q;
+    const char *report = cli_string(cli, "--report");
+    long matches = (long)cli_int(cli, "--matches");
     q.mode = PROTO_QUEUE_PLAYER;
     Err e;
     char names[2][PROTO_MAX_NAME + 1];
@@ -461,10 +392,21 @@ static int bot_run_duel(Bot *bot, int argc, char **argv)
     return status;
 }
 
-const BotCommand bot_cmd_duel = {
+static const CliOption bot_duel_options[] = {
+    {"--script", CLI_PATH, "FILE", "twice: script A, then script B", NULL, 0, 0, NULL, 2, 0, NULL},
+    {"--matches", CLI_INT, "N", "one after the other", "1", 1, 100000, NULL, 0, 0, NULL},
+    {"--report", CLI_PATH, "FILE.json",
+     "the same summary as JSON (scripts, players, totals\n"
+     "per script a and b, and every match)",
+     NULL, 0, 0, NULL, 0, 0, NULL},
+    BOT_RULES_OPTIONS,
+    CLI_END,
+};
+
+const CliCommand bot_cmd_duel = {
     "duel", "two scripts fight N matches through the server; every replay verified",
-    "usage: fight-bot duel --script A --script B [--matches N] [--report FILE.json]\n"
-    "                      [--rounds N] [--round-seconds S]\n\n"
+    "--script A --script B [--matches N] [--report FILE.json]\n"
+    " [--rounds N] [--round-seconds S]",
     "Two real clients, NAME-a running script A and NAME-b running script B\n"
     "(NAME from --as; each registered on first use and given the stock attacks\n"
     "if it has no loadout), queue against each other and fight N matches (default\n"
@@ -472,11 +414,8 @@ const BotCommand bot_cmd_duel = {
     "match's stored replay is fetched, re-simulated and compared with the final\n"
     "hash its end announced, and a summary is printed: wins per script, rounds,\n"
     "hits, parries, clashes, average damage per hit, draws, the average match\n"
-    "length, and each match's id, winner, rounds, length and final hash.\n\n"
-    "  --matches N         one after the other\n"
-    "  --report FILE.json  the same summary as JSON (scripts, players, totals\n"
-    "                      per script a and b, and every match)\n"
-    "  --rounds N, --round-seconds S  the rules (see fight-bot play --help)\n\n"
+    "length, and each match's id, winner, rounds, length and final hash.\n",
+    bot_duel_options,
     "Exit status 0 when every match was played to its end and every replay\n"
     "verified; 1 otherwise (a mismatch, a forfeit, a lost connection); 2 for bad\n"
     "usage.\n",
@@ -525,184 +464,241 @@ static void bot_swarm_advice(const char *name, int index, int total, const char 
                 "and --limit peers=N for a swarm this large\n");
 }
 
-static int bot_run_swarm(Bot *bot, int argc, char **argv)
+/* One swarm: its bots and what their match ends reported (fighter 0's). */
+typedef struct BotSwarm {
+    int n;
+    BotFighter *f;
+    BotFighter **all; /* &f[i], for the waits */
+    int *ready;
+    long cap_ends, ends, started, finished, dropped;
+    uint32_t *late;
+    int64_t *ids;
+    uint64_t *hashes;
+    int active; /* bots not done yet */
+    int status;
+} BotSwarm;
+
+static void bot_swarm_free(BotSwarm *s)
 {
-    BotArgs a;
-    memset(&a, 0, sizeof a);
-    a.seconds = 30;
-    a.q.rounds_to_win = 1;
-    a.q.round_seconds = 10;
-    static ScriptProgram prog;
-    if (bot_parse_args("swarm", argc, argv, BOT_ARG_BOTS | BOT_ARG_SECONDS, 1, &a, &prog))
-        return 2;
-    if (a.bots == 0) {
-        fprintf(stderr, "fight-bot swarm: --bots N, please (see fight-bot swarm --help)\n");
-        return 2;
-    }
-    const char *script = a.script[0];
-    long nbots = a.bots, seconds = a.seconds;
-    ProtoQueue q = a.q;
-    q.mode = PROTO_QUEUE_PLAYER;
-    if (nbots % 2) {
-        fprintf(stderr, "fight-bot swarm: --bots %ld: an even number, two to a match\n", nbots);
-        return 2;
-    }
-    Err e;
-    int n = (int)nbots;
-    BotFighter *f = mem_calloc((size_t)n, sizeof *f);
-    BotFighter **all = mem_calloc((size_t)n, sizeof *all);
-    int *ready = mem_calloc((size_t)n, sizeof *ready);
-    long cap_ends = (long)n * (seconds + 60) + 64;
-    uint32_t *late = mem_calloc((size_t)cap_ends, sizeof *late);
-    int64_t *ids = mem_calloc((size_t)cap_ends, sizeof *ids);
-    uint64_t *hashes = mem_calloc((size_t)cap_ends, sizeof *hashes);
-    if (!f || !all || !ready || !late || !ids || !hashes) {
-        fprintf(stderr, "fight-bot swarm: out of memory for %d bots\n", n);
-        return 1;
-    }
+    mem_free(s->f);
+    mem_free(s->all);
+    mem_free(s->ready);
+    mem_free(s->late);
+    mem_free(s->ids);
+    mem_free(s->hashes);
+}
+
+/* n bots playing for seconds: room for every match end they may report. */
+static int bot_swarm_alloc(BotSwarm *s, int n, long seconds)
+{
+    memset(s, 0, sizeof *s);
+    s->n = n;
+    s->f = mem_calloc((size_t)n, sizeof *s->f);
+    s->all = mem_calloc((size_t)n, sizeof *s->all);
+    s->ready = mem_calloc((size_t)n, sizeof *s->ready);
+    s->cap_ends = (long)n * (seconds + 60) + 64;
+    s->late = mem_calloc((size_t)s->cap_ends, sizeof *s->late);
+    s->ids = mem_calloc((size_t)s->cap_ends, sizeof *s->ids);
+    s->hashes = mem_calloc((size_t)s->cap_ends, sizeof *s->hashes);
+    if (s->f && s->all && s->ready && s->late && s->ids && s->hashes)
+        return 0;
+    fprintf(stderr, "fight-bot swarm: out of memory for %d bots\n", n);
+    bot_swarm_free(s);
+    return 1;
+}
+
+/* Connects and logs in every bot, NAME-1 .. NAME-n; 0, or 1 with every bot
+ * closed again after saying which could not start. */
+static int bot_swarm_open(BotSwarm *s, const Bot *bot, const ScriptProgram *prog,
+                          const ProtoQueue *q)
+{
     int loopback = bot_loopback(bot->server);
-    if (!loopback && n > 16)
+    if (!loopback && s->n > 16)
         fprintf(stderr,
                 "fight-bot swarm: %s is not on this machine's loopback, so all %d bots come from "
                 "one address: fightd must allow them (--limit per_address=%d)\n",
-                bot->server, n, n);
-    int status = 0;
-    double ready_t0 = cl_now_s();
-    for (int i = 0; i < n; i++) {
+                bot->server, s->n, s->n);
+    for (int i = 0; i < s->n; i++) {
         char name[PROTO_MAX_NAME + 1], index[16], source[32];
         snprintf(index, sizeof index, "%d", i + 1);
         bot_player_name(name, bot->name, index);
         snprintf(source, sizeof source, "127.1.%d.%d", i / BOT_SWARM_PER_ADDRESS / 250,
                  1 + i / BOT_SWARM_PER_ADDRESS % 250);
-        all[i] = &f[i];
+        s->all[i] = &s->f[i];
         /* Logging them all in takes a while on a busy machine (26 s for 128
          * sanitized bots beside a build, 2 s for one whose saves waited on
          * the disk): the bots already in are kept serviced meanwhile. */
-        if (bot_fighter_open_beside(&f[i], all, i, bot->server, loopback ? source : NULL, name,
-                                    &prog, &q, NULL, &e)) {
-            bot_swarm_advice(name, i, n, e.msg);
-            status = 1;
+        Err e;
+        if (bot_fighter_open_beside(&s->f[i], s->all, i, bot->server, loopback ? source : NULL,
+                                    name, prog, q, NULL, &e)) {
+            bot_swarm_advice(name, i, s->n, e.msg);
             for (int k = 0; k < i; k++)
-                bot_fighter_close(&f[k]);
-            goto done;
+                bot_fighter_close(&s->f[k]);
+            return 1;
         }
     }
-    double t0 = cl_now_s(), stop_at = t0 + (double)seconds, login_s = t0 - ready_t0;
-    /* A match lasts at most its rounds: give the last ones that long. */
-    int rounds = q.rounds_to_win ? q.rounds_to_win : RULES_ROUNDS_TO_WIN;
-    int round_s = q.round_seconds ? q.round_seconds : RULES_ROUND_TICKS / RULES_TICK_HZ;
-    double give_up = stop_at + (2 * rounds - 1) * (round_s + 2.0) + 10.0;
-    for (int i = 0; i < n; i++)
-        if (bot_fighter_queue(&f[i], &e)) {
-            fprintf(stderr, "fight-bot swarm: %s: %s\n", f[i].name, e.msg);
-            status = 1;
+    return 0;
+}
+
+/* Bot i's turn at now: it plays, records its match's end, queues again
+ * until stop_at, leaves the queue when nobody is left to pair with. */
+static void bot_swarm_turn(BotSwarm *s, int i, double now, double stop_at)
+{
+    BotFighter *f = &s->f[i];
+    if (f->phase == BOT_IDLE && now >= stop_at) {
+        /* Done, but kept alive (ENet's pings) until every bot is. */
+        cl_poll(&f->net, 0, NULL);
+        return;
+    }
+    /* Past the time, a bot still waiting a second later has nobody left to
+     * pair with (pairing is at once): it leaves the queue. */
+    if (now >= stop_at + 1.0 && f->phase == BOT_QUEUED && !f->request &&
+        cl_match(&f->net)->phase == CL_MATCH_QUEUED) {
+        cl_forget(&f->net, cl_leave(&f->net, NULL));
+        f->phase = BOT_IDLE;
+        s->active--;
+        return;
+    }
+    long before = f->matches;
+    int r = bot_fighter_step(f);
+    if (f->matches > before && f->start.side == 0)
+        s->started++; /* each match counted once, by its fighter 0 */
+    if (r < 0) {
+        fprintf(stderr, "fight-bot swarm: %s: %s\n", f->name, f->error);
+        s->dropped += f->start.side == 0 && f->matches > 0;
+        s->active--;
+        s->status = 1;
+        return;
+    }
+    if (r != 1)
+        return;
+    if (f->start.side == 0 && s->ends < s->cap_ends) {
+        s->late[s->ends] = f->end.worst_late_us;
+        s->ids[s->ends] = (int64_t)f->end.match_id;
+        s->hashes[s->ends] = f->end.final_hash;
+        s->ends++;
+        if (f->end.result.outcome == PROTO_OUTCOME_FINISHED && f->end.stored)
+            s->finished++;
+        else
+            s->dropped++;
+    }
+    Err e;
+    if (now >= stop_at) {
+        s->active--;
+    } else if (bot_fighter_queue(f, &e)) {
+        fprintf(stderr, "fight-bot swarm: %s: %s\n", f->name, e.msg);
+        f->phase = BOT_FAILED;
+        s->active--;
+        s->status = 1;
+    }
+}
+
+/* Every bot queues, and plays until stop_at; the matches still on then are
+ * played out, until give_up at the latest. */
+static void bot_swarm_play(BotSwarm *s, double stop_at, double give_up)
+{
+    Err e;
+    for (int i = 0; i < s->n; i++)
+        if (bot_fighter_queue(&s->f[i], &e)) {
+            fprintf(stderr, "fight-bot swarm: %s: %s\n", s->f[i].name, e.msg);
+            s->status = 1;
         }
-    long started = 0, finished = 0, dropped = 0, ends = 0;
-    int active = n;
+    s->active = s->n;
     double next_all = cl_now_s();
-    while (active > 0 && cl_now_s() < give_up) {
+    while (s->active > 0 && cl_now_s() < give_up) {
         double now = cl_now_s();
         int wait = next_all > now ? (int)((next_all - now) * 1000.0) + 1 : 0;
-        bot_fighters_wait(all, n, wait, ready);
+        bot_fighters_wait(s->all, s->n, wait, s->ready);
         now = cl_now_s();
         int every = now >= next_all;
         if (every)
             next_all = now + 1.0 / RULES_TICK_HZ;
-        for (int i = 0; i < n; i++) {
-            if (f[i].phase == BOT_FAILED || (!ready[i] && !every))
-                continue;
-            if (f[i].phase == BOT_IDLE && now >= stop_at) {
-                /* Done, but kept alive (ENet's pings) until every bot is. */
-                cl_poll(&f[i].net, 0, NULL);
-                continue;
-            }
-            /* Past the time, a bot still waiting a second later has nobody
-             * left to pair with (pairing is at once): it leaves the queue. */
-            if (now >= stop_at + 1.0 && f[i].phase == BOT_QUEUED && !f[i].request &&
-                cl_match(&f[i].net)->phase == CL_MATCH_QUEUED) {
-                cl_forget(&f[i].net, cl_leave(&f[i].net, NULL));
-                f[i].phase = BOT_IDLE;
-                active--;
-                continue;
-            }
-            long before = f[i].matches;
-            int r = bot_fighter_step(&f[i]);
-            if (f[i].matches > before && f[i].start.side == 0)
-                started++; /* each match counted once, by its fighter 0 */
-            if (r < 0) {
-                fprintf(stderr, "fight-bot swarm: %s: %s\n", f[i].name, f[i].error);
-                dropped += f[i].start.side == 0 && f[i].matches > 0;
-                active--;
-                status = 1;
-                continue;
-            }
-            if (r != 1)
-                continue;
-            if (f[i].start.side == 0 && ends < cap_ends) {
-                late[ends] = f[i].end.worst_late_us;
-                ids[ends] = (int64_t)f[i].end.match_id;
-                hashes[ends] = f[i].end.final_hash;
-                ends++;
-                if (f[i].end.result.outcome == PROTO_OUTCOME_FINISHED && f[i].end.stored)
-                    finished++;
-                else
-                    dropped++;
-            }
-            if (now < stop_at) {
-                if (bot_fighter_queue(&f[i], &e)) {
-                    fprintf(stderr, "fight-bot swarm: %s: %s\n", f[i].name, e.msg);
-                    f[i].phase = BOT_FAILED;
-                    active--;
-                    status = 1;
-                }
-            } else {
-                active--;
-            }
-        }
+        for (int i = 0; i < s->n; i++)
+            if (s->f[i].phase != BOT_FAILED && (s->ready[i] || every))
+                bot_swarm_turn(s, i, now, stop_at);
     }
     /* Bots still fighting when the time ran out, or still waiting. */
-    long unended = started - (long)ends;
+    long unended = s->started - s->ends;
     if (unended > 0) {
-        dropped += unended;
-        status = 1;
+        s->dropped += unended;
+        s->status = 1;
     }
-    /* Every finished match's replay, fetched and re-simulated. */
+}
+
+/* Every finished match's replay fetched and re-simulated, and the summary. */
+static void bot_swarm_report(BotSwarm *s, const Bot *bot, const char *script, long seconds,
+                             double login_s)
+{
     long verified = 0, mismatched = 0;
-    for (long k = 0; k < ends; k++) {
+    for (long k = 0; k < s->ends; k++) {
         static BotChecked c;
-        if (bot_check_match(&f[0].net, &bot->rig, ids[k], hashes[k], &c) == 0) {
+        if (bot_check_match(&s->f[0].net, &bot->rig, s->ids[k], s->hashes[k], &c) == 0) {
             verified++;
         } else {
             mismatched++;
-            fprintf(stderr, "fight-bot swarm: match %lld: %s\n", (long long)ids[k], c.why);
+            fprintf(stderr, "fight-bot swarm: match %lld: %s\n", (long long)s->ids[k], c.why);
         }
     }
-    if (mismatched || dropped)
-        status = 1;
-    qsort(late, (size_t)ends, sizeof *late, bot_cmp_u32);
-    uint32_t worst = ends ? late[ends - 1] : 0;
-    uint32_t p99 = ends ? late[(size_t)((double)(ends - 1) * 0.99 + 0.5)] : 0;
-    printf("swarm: %d bots, %ld s, %s (logging them in took %.1f s)\n", n, seconds,
+    if (mismatched || s->dropped)
+        s->status = 1;
+    long ends = s->ends;
+    qsort(s->late, (size_t)ends, sizeof *s->late, bot_cmp_u32);
+    uint32_t worst = ends ? s->late[ends - 1] : 0;
+    uint32_t p99 = ends ? s->late[(size_t)((double)(ends - 1) * 0.99 + 0.5)] : 0;
+    printf("swarm: %d bots, %ld s, %s (logging them in took %.1f s)\n", s->n, seconds,
            bot_script_label(script), login_s);
-    printf("matches: %ld started, %ld finished, %ld dropped\n", started, finished, dropped);
+    printf("matches: %ld started, %ld finished, %ld dropped\n", s->started, s->finished,
+           s->dropped);
     printf("replays: %ld verified, %ld mismatched\n", verified, mismatched);
     printf("tick lateness the match ends reported: worst %u us, p99 %u us\n", worst, p99);
-    for (int i = 0; i < n; i++)
-        bot_fighter_close(&f[i]);
-done:
-    mem_free(f);
-    mem_free(all);
-    mem_free(ready);
-    mem_free(late);
-    mem_free(ids);
-    mem_free(hashes);
-    return status;
 }
 
-const BotCommand bot_cmd_swarm = {
+static int bot_run_swarm(void *ctx, Cli *cli)
+{
+    Bot *bot = ctx;
+    static ScriptProgram prog;
+    const char *script[2] = {NULL, NULL};
+    ProtoQueue q;
+    if (bot_match_args(cli, 1, &prog, script, 1, 10, &q)) /* short matches, unless asked */
+        return 2;
+    if (!cli_given(cli, "--bots"))
+        return cli_fail(cli, "--bots N, please");
+    long nbots = (long)cli_int(cli, "--bots"), seconds = (long)cli_int(cli, "--seconds");
+    q.mode = PROTO_QUEUE_PLAYER;
+    if (nbots % 2)
+        return cli_fail(cli, "--bots %ld: an even number, two to a match", nbots);
+    BotSwarm s;
+    if (bot_swarm_alloc(&s, (int)nbots, seconds))
+        return 1;
+    double ready_t0 = cl_now_s();
+    if (bot_swarm_open(&s, bot, &prog, &q)) {
+        bot_swarm_free(&s);
+        return 1;
+    }
+    double t0 = cl_now_s(), stop_at = t0 + (double)seconds;
+    /* A match lasts at most its rounds: give the last ones that long. */
+    int rounds = q.rounds_to_win ? q.rounds_to_win : RULES_ROUNDS_TO_WIN;
+    int round_s = q.round_seconds ? q.round_seconds : RULES_ROUND_TICKS / RULES_TICK_HZ;
+    bot_swarm_play(&s, stop_at, stop_at + (2 * rounds - 1) * (round_s + 2.0) + 10.0);
+    bot_swarm_report(&s, bot, script[0], seconds, t0 - ready_t0);
+    for (int i = 0; i < s.n; i++)
+        bot_fighter_close(&s.f[i]);
+    bot_swarm_free(&s);
+    return s.status;
+}
+
+static const CliOption bot_swarm_options[] = {
+    {"--bots", CLI_INT, "N", "how many (an even number)", NULL, 2, 1000, NULL, 0, 0, NULL},
+    {"--script", CLI_PATH, "FILE", "the bot script every bot runs", NULL, 0, 0, NULL, 0, 0, NULL},
+    {"--seconds", CLI_INT, "S", "how long bots queue again", "30", 1, 86400, NULL, 0, 0, NULL},
+    BOT_RULES_OPTIONS,
+    CLI_END,
+};
+
+const CliCommand bot_cmd_swarm = {
     "swarm", "many bots fighting each other at once: the server's load test",
-    "usage: fight-bot swarm --bots N --script FILE [--seconds S] [--rounds N]\n"
-    "                       [--round-seconds S]\n\n"
+    "--bots N --script FILE [--seconds S] [--rounds N]\n"
+    " [--round-seconds S]",
     "N bots (an even number), players NAME-1 .. NAME-N (NAME from --as), all\n"
     "running FILE (or a stock script's name), connect from this one process and\n"
     "queue against each other, N/2 matches at a time; each bot queues again when\n"
@@ -723,7 +719,8 @@ const BotCommand bot_cmd_swarm = {
     "are: the first run of a swarm of more than 60 needs fightd started with\n"
     "--limit register_global_per_min=1000 (later runs only log in), and more than\n"
     "128 bots need --limit peers=N. A bot that cannot start says which limit\n"
-    "stopped it.\n\n"
+    "stopped it.\n",
+    bot_swarm_options,
     "Exit status 0 when no match was dropped and every replay verified; 1\n"
     "otherwise; 2 for bad usage.\n",
     bot_run_swarm};
