@@ -1,11 +1,11 @@
-/* cl_match: the match session of a connection (see cl_match.h): what
- * cl_poll files into it, the clock, and the inputs. */
+/* cl_match: the match session's state machine (see cl_match.h): what a
+ * message does to it, its clock, and its inputs. No socket and no clock of
+ * its own: cl_net gives it both. */
 #define _POSIX_C_SOURCE 200809L
 #include "net/cl_match.h"
 
-#include "net/cl_net.h"
+#include "net/cl_check.h"
 #include "io/replay_text.h"
-#include "io/rig_file.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -18,14 +18,7 @@
  * arrival otherwise sets the clock. */
 #define CL_CLOCK_DRIFT 0.01
 
-double cl_now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
-static int cl_match_busy(const ClMatch *m, Err *e)
+int clm_busy(const ClMatch *m, Err *e)
 {
     if (m->phase == CL_MATCH_QUEUED)
         return err_set(e, ERR_STATE, "already asked for a match: wait for it, or leave");
@@ -35,104 +28,61 @@ static int cl_match_busy(const ClMatch *m, Err *e)
     return ERR_OK;
 }
 
-/* Sends req for the session and waits for the match in QUEUED. */
-static uint32_t cl_match_ask(ClNet *c, ProtoMsg *req, Err *e)
+void clm_asked(ClMatch *m, const ProtoMsg *req, uint32_t id, double now)
 {
-    if (cl_match_busy(&c->match, e))
-        return 0;
-    uint32_t id = cl_request(c, req, e);
-    if (!id)
-        return 0;
     /* The match before is forgotten: its snapshots are not this one's. */
-    ClMatch *m = &c->match;
     memset(m, 0, sizeof *m);
     m->phase = CL_MATCH_QUEUED;
     m->request_id = id;
-    m->asked_at = cl_now_s();
+    m->asked_at = now;
     if (req->type == PROTO_QUEUE)
         m->asked = req->u.queue;
     else
         m->watch_id = (int64_t)req->u.watch.id;
-    return id;
 }
 
-uint32_t cl_queue(ClNet *c, const ProtoQueue *q, Err *e)
+void clm_left(ClMatch *m)
 {
-    ProtoMsg *req = &c->scratch;
-    memset(req, 0, sizeof *req);
-    req->type = PROTO_QUEUE;
-    req->u.queue = *q;
-    return cl_match_ask(c, req, e);
-}
-
-uint32_t cl_watch(ClNet *c, int64_t match_id, Err *e)
-{
-    ProtoMsg *req = &c->scratch;
-    memset(req, 0, sizeof *req);
-    req->type = PROTO_WATCH;
-    req->u.watch.id = (uint64_t)match_id;
-    return cl_match_ask(c, req, e);
-}
-
-uint32_t cl_leave(ClNet *c, Err *e)
-{
-    ProtoMsg *req = &c->scratch;
-    memset(req, 0, sizeof *req);
-    req->type = PROTO_LEAVE;
-    uint32_t id = cl_request(c, req, e);
-    if (!id)
-        return 0;
-    ClMatch *m = &c->match;
     /* A queue or a watch ends here; a fight ends with the match_end of the
      * forfeit (and a match made just before the leave arrived comes in, and
      * ends, the same way). */
     if (m->phase == CL_MATCH_QUEUED || (m->phase == CL_MATCH_LIVE && m->side > 1))
         m->phase = CL_MATCH_NONE;
-    return id;
 }
 
-const ClMatch *cl_match(const ClNet *c)
+void clm_done(ClMatch *m)
 {
-    return &c->match;
-}
-
-void cl_match_done(ClNet *c)
-{
-    ClMatch *m = &c->match;
     if (m->phase == CL_MATCH_OVER || m->phase == CL_MATCH_QUEUED || m->phase == CL_MATCH_FAILED) {
         m->phase = CL_MATCH_NONE;
         m->request_id = 0; /* what comes for it now, nothing asked for */
     }
 }
 
-const ClSnapshot *cl_match_snapshot(const ClNet *c, int age)
+const ClSnapshot *clm_snapshot(const ClMatch *m, int age)
 {
-    const ClMatch *m = &c->match;
     if (age < 0 || age >= m->snap_count)
         return NULL;
     return &m->snap[(m->snap_head - age + CL_SNAPSHOTS) % CL_SNAPSHOTS];
 }
 
-const MatchState *cl_match_state(const ClNet *c)
+const MatchState *clm_state(const ClMatch *m)
 {
-    const ClSnapshot *s = cl_match_snapshot(c, 0);
-    return s ? &s->state : &c->match.initial;
+    const ClSnapshot *s = clm_snapshot(m, 0);
+    return s ? &s->state : &m->initial;
 }
 
-double cl_match_server_tick(const ClNet *c)
+double clm_server_tick(const ClMatch *m, double now, double ping_ms)
 {
-    const ClMatch *m = &c->match;
     if (m->phase != CL_MATCH_LIVE && m->phase != CL_MATCH_OVER)
         return 0.0;
     /* The earliest arrivals are the least delayed: t0 is tick 0 as seen
      * through the fastest path; half the ping brings it to the server's now. */
-    return (cl_now_s() - m->t0) * RULES_TICK_HZ + cl_ping_ms(c) * 0.5e-3 * RULES_TICK_HZ;
+    return (now - m->t0) * RULES_TICK_HZ + ping_ms * 0.5e-3 * RULES_TICK_HZ;
 }
 
-uint32_t cl_match_next_tick(const ClNet *c)
+uint32_t clm_next_tick(const ClMatch *m, double now, double ping_ms)
 {
-    const ClMatch *m = &c->match;
-    double t = floor(cl_match_server_tick(c)) + m->start.input_delay;
+    double t = floor(clm_server_tick(m, now, ping_ms)) + m->start.input_delay;
     /* No input is due past the rules' last tick, whatever the clock says. */
     double last = m->phase == CL_MATCH_LIVE || m->phase == CL_MATCH_OVER
                       ? (double)cl_check_max_ticks(&m->start.options)
@@ -142,9 +92,8 @@ uint32_t cl_match_next_tick(const ClNet *c)
     return t > 0.0 ? (uint32_t)t : 0u;
 }
 
-int cl_match_input(ClNet *c, uint32_t tick, uint8_t bits, Err *e)
+int clm_input(ClMatch *m, uint32_t tick, uint8_t bits, ProtoMsg *out, Err *e)
 {
-    ClMatch *m = &c->match;
     if (m->phase != CL_MATCH_LIVE || m->side > 1)
         return err_set(e, ERR_STATE, "not fighting a match");
     if (tick < m->input_next)
@@ -158,30 +107,22 @@ int cl_match_input(ClNet *c, uint32_t tick, uint8_t bits, Err *e)
         m->input[t % CL_INPUT_RING] = held;
     m->input[tick % CL_INPUT_RING] = (uint8_t)(bits & INPUT_ALL);
     m->input_next = tick + 1;
-    ProtoMsg *msg = &c->scratch;
-    memset(msg, 0, sizeof *msg);
-    msg->type = PROTO_INPUT;
-    msg->u.input.match_id = m->start.match_id;
-    msg->u.input.tick = tick;
-    msg->u.input.count =
+    memset(out, 0, sizeof *out);
+    out->type = PROTO_INPUT;
+    out->u.input.match_id = m->start.match_id;
+    out->u.input.tick = tick;
+    out->u.input.count =
         (uint8_t)(m->input_next < PROTO_INPUT_HISTORY ? m->input_next : PROTO_INPUT_HISTORY);
-    for (unsigned k = 0; k < msg->u.input.count; k++)
-        msg->u.input.input[k] = m->input[(tick - k) % CL_INPUT_RING];
-    size_t len;
-    int rc = proto_encode(msg, c->buf, sizeof c->buf, &len, e);
-    if (!rc)
-        rc = cl_send_raw(c, c->buf, len, PROTO_CHANNEL_TICK, e);
-    if (!rc)
-        m->inputs_sent++;
-    return rc;
+    for (unsigned k = 0; k < out->u.input.count; k++)
+        out->u.input.input[k] = m->input[(tick - k) % CL_INPUT_RING];
+    return ERR_OK;
 }
 
-double cl_match_loss(const ClNet *c)
+double clm_loss(const ClMatch *m)
 {
-    const ClMatch *m = &c->match;
     if (m->snap_count == 0)
         return 0.0;
-    uint32_t newest = cl_match_snapshot(c, 0)->tick;
+    uint32_t newest = clm_snapshot(m, 0)->tick;
     uint32_t first = m->first_tick;
     int window = newest - first + 1 < CL_LOSS_WINDOW ? (int)(newest - first + 1) : CL_LOSS_WINDOW;
     int got = 0;
@@ -190,17 +131,7 @@ double cl_match_loss(const ClNet *c)
     return window > 0 ? 1.0 - (double)got / window : 0.0;
 }
 
-/* ---- what cl_poll files ---- */
-
-const Rig *cl_match_rig(ClNet *c, Err *e)
-{
-    if (!c->rig_loaded) {
-        if (rig_load_builtin(&c->rig, e))
-            return NULL;
-        c->rig_loaded = 1;
-    }
-    return &c->rig;
-}
+/* ---- what arrives ---- */
 
 /* The session gives up on the match: the server broke its rules. */
 static void cl_match_fail(ClMatch *m, const char *fmt, ...)
@@ -219,26 +150,26 @@ static void cl_match_fail(ClMatch *m, const char *fmt, ...)
     m->bad++;
 }
 
-/* Builds the match's setup from match_start, as the server did. */
-static int cl_match_setup(ClNet *c, Err *e)
+/* Builds the match's setup from match_start on rig, as the server did. */
+static int cl_match_setup(ClMatch *m, const Rig *rig, Err *e)
 {
-    ClMatch *m = &c->match;
     const ProtoMatchStart *s = &m->start;
-    if (!cl_match_rig(c, e))
-        return ERR_INTERNAL;
-    if (s->sim_version != RULES_SIM_VERSION || s->rig_digest != rig_digest(&c->rig))
+    if (!rig)
+        return err_set(e, ERR_INTERNAL, "match %llu: the built-in rig did not load",
+                       (unsigned long long)s->match_id);
+    if (s->sim_version != RULES_SIM_VERSION || s->rig_digest != rig_digest(rig))
         return err_set(e, ERR_VERSION,
                        "the server plays simulation version %u with rig digest %016llx, this "
                        "client version %d with %016llx: update one of them",
                        s->sim_version, (unsigned long long)s->rig_digest, RULES_SIM_VERSION,
-                       (unsigned long long)rig_digest(&c->rig));
-    static Loadout lo[MATCH_FIGHTERS]; /* a ClNet is one thread's; this is a scratch */
+                       (unsigned long long)rig_digest(rig));
+    Loadout lo[MATCH_FIGHTERS]; /* about 1 KB */
     for (int f = 0; f < MATCH_FIGHTERS; f++) {
         lo[f].count = s->loadout_count[f];
         for (int i = 0; i < lo[f].count; i++)
             lo[f].attack[i] = s->loadout[f][i];
     }
-    int rc = match_setup(&m->setup, &c->rig, lo, &s->options, e);
+    int rc = match_setup(&m->setup, rig, lo, &s->options, e);
     if (rc)
         return err_prefix(e, "match %llu", (unsigned long long)s->match_id);
     if (m->setup.digest != s->setup_digest)
@@ -250,9 +181,8 @@ static int cl_match_setup(ClNet *c, Err *e)
     return ERR_OK;
 }
 
-static void cl_match_begin(ClNet *c, const ProtoMatchStart *s, double now)
+static ClMatchEvent cl_match_begin(ClMatch *m, const ProtoMatchStart *s, const Rig *rig, double now)
 {
-    ClMatch *m = &c->match;
     /* Only a session that asked: queued, or just out of the queue (a match
      * made as the leave went is still this session's). */
     if (m->phase != CL_MATCH_QUEUED && !(m->phase == CL_MATCH_NONE && m->request_id)) {
@@ -260,13 +190,13 @@ static void cl_match_begin(ClNet *c, const ProtoMatchStart *s, double now)
         snprintf(m->bad_msg, sizeof m->bad_msg,
                  "a match_start of match %llu that nothing asked for: dropped",
                  (unsigned long long)s->match_id);
-        return;
+        return CLM_BAD;
     }
     Err e;
     if (cl_check_start(s, m->watch_id, &m->asked, &e)) {
         m->start = *s;
         cl_match_fail(m, "match_start: %s", e.msg);
-        return;
+        return CLM_FAILED;
     }
     uint32_t request = m->request_id;
     ProtoQueue asked = m->asked;
@@ -287,40 +217,40 @@ static void cl_match_begin(ClNet *c, const ProtoMatchStart *s, double now)
      * server runs late: a quarter more), and the margin. */
     double rest = (double)(s->lead_ticks + cl_check_max_ticks(&s->options) - s->tick);
     m->give_up_at = now + 1.25 * rest / RULES_TICK_HZ + CL_MATCH_MARGIN_S;
-    if (cl_match_setup(c, &e)) {
+    if (cl_match_setup(m, rig, &e)) {
         m->setup_ok = 0;
         snprintf(m->bad_msg, sizeof m->bad_msg, "%s", e.msg);
     } else {
         m->setup_ok = 1;
     }
+    return CLM_STARTED;
 }
 
-static void cl_match_snapshot_in(ClNet *c, const ProtoSnapshot *s, double now)
+static ClMatchEvent cl_match_snapshot_in(ClMatch *m, const ProtoSnapshot *s, double now)
 {
-    ClMatch *m = &c->match;
     if (m->phase != CL_MATCH_LIVE || s->match_id != m->start.match_id)
-        return; /* a match left, or a datagram of the one before */
+        return CLM_NONE; /* a match left, or a datagram of the one before */
     uint32_t most = cl_check_max_ticks(&m->start.options);
     if (s->tick > most) {
         cl_match_fail(m, "match %llu: a snapshot of tick %u, past the %u ticks its rules allow",
                       (unsigned long long)s->match_id, s->tick, most);
-        return;
+        return CLM_FAILED;
     }
-    const ClSnapshot *newest = cl_match_snapshot(c, 0);
+    const ClSnapshot *newest = clm_snapshot(m, 0);
     if (newest && s->tick <= newest->tick) {
         m->stale++;
-        return;
+        return CLM_STALE;
     }
     ClSnapshot *slot = &m->snap[(m->snap_head + 1) % CL_SNAPSHOTS];
     Err e;
     if (!m->setup_ok) {
         m->bad++;
-        return;
+        return CLM_BAD;
     }
     if (match_deserialize(&m->setup, s->state, PROTO_STATE_BYTES, &slot->state, &e)) {
         m->bad++;
         snprintf(m->bad_msg, sizeof m->bad_msg, "snapshot of tick %u: %s", s->tick, e.msg);
-        return;
+        return CLM_BAD;
     }
     uint64_t hash = match_hash(&slot->state);
     if (hash != s->hash || slot->state.tick != s->tick) {
@@ -329,7 +259,7 @@ static void cl_match_snapshot_in(ClNet *c, const ProtoSnapshot *s, double now)
                  "snapshot of tick %u: its state is of tick %u and hashes to %016llx, not the "
                  "%016llx it carries",
                  s->tick, slot->state.tick, (unsigned long long)hash, (unsigned long long)s->hash);
-        return;
+        return CLM_BAD;
     }
     slot->tick = s->tick;
     slot->hash = s->hash;
@@ -357,51 +287,52 @@ static void cl_match_snapshot_in(ClNet *c, const ProtoSnapshot *s, double now)
     double drifted = m->t0 + (now - m->clock_at) * CL_CLOCK_DRIFT;
     m->t0 = t0 < drifted ? t0 : drifted;
     m->clock_at = now;
+    return CLM_SNAPSHOT;
 }
 
-void cl_match_file(ClNet *c, const ProtoMsg *msg, double now)
+/* An error about the match, kept (its text escaped) and counted. */
+static void cl_match_error(ClMatch *m, const ProtoError *err)
 {
-    ClMatch *m = &c->match;
+    m->last_error = *err;
+    cl_check_text(m->last_error.text, sizeof m->last_error.text);
+    m->errors++;
+}
+
+ClMatchEvent clm_file(ClMatch *m, const ProtoMsg *msg, const Rig *rig, double now)
+{
     switch (msg->type) {
-    case PROTO_MATCH_START: cl_match_begin(c, &msg->u.start, now); break;
-    case PROTO_SNAPSHOT: cl_match_snapshot_in(c, &msg->u.snapshot, now); break;
+    case PROTO_MATCH_START: return cl_match_begin(m, &msg->u.start, rig, now);
+    case PROTO_SNAPSHOT: return cl_match_snapshot_in(m, &msg->u.snapshot, now);
     case PROTO_MATCH_END:
         if (m->phase != CL_MATCH_LIVE || msg->u.end.match_id != m->start.match_id)
-            break;
+            return CLM_NONE;
         if (msg->u.end.ticks > cl_check_max_ticks(&m->start.options)) {
             cl_match_fail(m, "match %llu: a match_end after %u ticks, past the %u its rules allow",
                           (unsigned long long)m->start.match_id, msg->u.end.ticks,
                           cl_check_max_ticks(&m->start.options));
-            break;
+            return CLM_FAILED;
         }
         m->end = msg->u.end;
         cl_check_text(m->end.text, sizeof m->end.text);
         m->phase = CL_MATCH_OVER;
-        break;
-    case PROTO_ERROR:
-        m->last_error = msg->u.error;
-        cl_check_text(m->last_error.text, sizeof m->last_error.text);
-        m->errors++;
-        break;
-    default: break;
+        return CLM_ENDED;
+    case PROTO_ERROR: cl_match_error(m, &msg->u.error); return CLM_ERROR;
+    default: return CLM_NONE;
     }
 }
 
-void cl_match_reply(ClNet *c, const ProtoMsg *msg)
+ClMatchEvent clm_reply(ClMatch *m, const ProtoMsg *msg)
 {
-    ClMatch *m = &c->match;
     if (msg->type != PROTO_ERROR)
-        return;
-    m->last_error = msg->u.error;
-    cl_check_text(m->last_error.text, sizeof m->last_error.text);
-    m->errors++;
+        return CLM_NONE;
+    cl_match_error(m, &msg->u.error);
     if (m->phase == CL_MATCH_QUEUED)
         m->phase = CL_MATCH_NONE;
+    return CLM_ERROR;
 }
 
-void cl_match_expire(ClNet *c, double now)
+ClMatchEvent clm_expire(ClMatch *m, double now)
 {
-    ClMatch *m = &c->match;
     /* A server bot's match and a watch start at once; a player may wait as
      * long as it takes for another. */
     int at_once = m->watch_id > 0 || m->asked.mode == PROTO_QUEUE_BOT;
@@ -412,13 +343,17 @@ void cl_match_expire(ClNet *c, double now)
         else
             cl_match_fail(m, "no match_start within %.0f s of the queue against bot \"%s\"",
                           CL_MATCH_START_S, m->asked.bot);
-    } else if (m->phase == CL_MATCH_LIVE && now > m->give_up_at) {
+        return CLM_FAILED;
+    }
+    if (m->phase == CL_MATCH_LIVE && now > m->give_up_at) {
         cl_match_fail(m,
                       "match %llu outlived its rules (%u ticks at most): no match_end %.0f s "
                       "after its match_start; given up",
                       (unsigned long long)m->start.match_id, cl_check_max_ticks(&m->start.options),
                       now - m->started);
+        return CLM_FAILED;
     }
+    return CLM_NONE;
 }
 
 void cl_match_info_result(const ProtoMatchInfo *m, char *out, size_t cap)

@@ -1,9 +1,14 @@
 /* cl_match: a connection's match session, for fight-bot, the game client and
  * the tests.
  *
- * One per ClNet (c->match), filled by cl_poll as messages arrive; nothing
- * here blocks or allocates, so a 60 fps render loop calls cl_poll(c, 0) and
- * then reads the session each frame:
+ * A state machine with no socket and no clock of its own (the clm_
+ * functions below): it takes events (a decoded message, a reply, the time)
+ * and says what happened (ClMatchEvent) or fills in what to send (an input).
+ * cl_net owns one per ClNet (c->match) and drives it: cl_poll files what
+ * arrives, and the session's calls (cl_queue, cl_match_input, ...; see
+ * cl_net.h) give it the clock and send what it asks. Nothing here blocks or
+ * allocates, so a 60 fps render loop calls cl_poll(c, 0) and then reads the
+ * session each frame:
  *
  *   phase      NONE --cl_queue / cl_watch--> QUEUED --match_start--> LIVE
  *              --match_end--> OVER --cl_match_done--> NONE. A refused queue
@@ -54,6 +59,7 @@
 #include "base/err.h"
 #include "sim/match.h"
 #include "net/proto.h"
+#include "sim/rig.h"
 
 #include <stdint.h>
 
@@ -111,61 +117,63 @@ typedef struct ClMatch {
     long errors;
 } ClMatch;
 
-struct ClNet;
+/* What a message, a reply or the clock did to the session. */
+typedef enum ClMatchEvent {
+    CLM_NONE = 0,     /* nothing of this session's, or nothing changed */
+    CLM_STARTED = 1,  /* match_start taken: LIVE (setup_ok says whether it set up) */
+    CLM_SNAPSHOT = 2, /* a snapshot taken: the newest */
+    CLM_STALE = 3,    /* a snapshot older than the newest: dropped */
+    CLM_BAD = 4,      /* dropped: it failed the check (bad_msg) */
+    CLM_ENDED = 5,    /* match_end: OVER */
+    CLM_FAILED = 6,   /* given up: FAILED (bad_msg) */
+    CLM_ERROR = 7     /* an error about the match (last_error) */
+} ClMatchEvent;
 
-/* Monotonic seconds: the clock of arrival times. */
-double cl_now_s(void);
+/* ---- the state machine: no socket, no clock; cl_net drives it ----
+ *
+ * Times (now) are the driver's monotonic seconds (cl_now_s), ping_ms its
+ * round-trip time. The driver sends what clm_input fills in and counts it in
+ * inputs_sent once sent. */
 
-/* Asks for a match (q as the protocol's queue message) or to watch one:
- * returns the request's handle (cl_reply takes its ok), 0 with e set when
- * the session is not NONE or OVER (one match at a time) or the request
- * cannot go. */
-uint32_t cl_queue(struct ClNet *c, const ProtoQueue *q, Err *e);
-uint32_t cl_watch(struct ClNet *c, int64_t match_id, Err *e);
-/* Leaves the queue, stops watching (the session goes back to NONE) or
- * concedes the match (match_end follows). A handle, or 0 with e. */
-uint32_t cl_leave(struct ClNet *c, Err *e);
-
-/* The session, to read. */
-const ClMatch *cl_match(const struct ClNet *c);
+/* ERR_STATE when a match is asked for or on (one at a time), else 0. */
+int clm_busy(const ClMatch *m, Err *e);
+/* req (PROTO_QUEUE or PROTO_WATCH) went as request id at now: the match
+ * before is forgotten and the session waits in QUEUED. */
+void clm_asked(ClMatch *m, const ProtoMsg *req, uint32_t id, double now);
+/* A leave went: a queue or a watch ends here; a fight ends with the
+ * match_end of the forfeit. */
+void clm_left(ClMatch *m);
 /* OVER, FAILED (or a refused QUEUED) back to NONE, to queue again. */
-void cl_match_done(struct ClNet *c);
+void clm_done(ClMatch *m);
+
+/* A match message (match_start, snapshot, match_end, or an error about the
+ * match) that arrived at now. rig is the built-in rig a match_start's setup
+ * is built on (NULL: it could not be loaded, and the setup fails). */
+ClMatchEvent clm_file(ClMatch *m, const ProtoMsg *msg, const Rig *rig, double now);
+/* The reply to the session's own request (an error refuses a queue). */
+ClMatchEvent clm_reply(ClMatch *m, const ProtoMsg *msg);
+/* The deadlines (see "Trust"), at now. */
+ClMatchEvent clm_expire(ClMatch *m, double now);
 
 /* The age-th newest snapshot (0 the newest), or NULL. */
-const ClSnapshot *cl_match_snapshot(const struct ClNet *c, int age);
+const ClSnapshot *clm_snapshot(const ClMatch *m, int age);
 /* The newest state: the newest snapshot's, else the match's initial state. */
-const MatchState *cl_match_state(const struct ClNet *c);
-
-/* The tick the server is at now, as a real number (negative in the lead-in). */
-double cl_match_server_tick(const struct ClNet *c);
-/* The tick an input made now is for: the server's tick now plus the input
- * delay (0 in the lead-in). Every tick from input_next up to it is due an
- * input; a caller that gives one a tick calls cl_match_input for each. */
-uint32_t cl_match_next_tick(const struct ClNet *c);
-/* Records bits (PROTO_IN_* / INPUT_*) as the input of tick and sends the
- * last PROTO_INPUT_HISTORY ticks. tick must be at least input_next (ticks in
- * between hold the last bits) and at most input_next + CL_INPUT_RING / 2.
- * ERR_STATE when not fighting a live match. */
-int cl_match_input(struct ClNet *c, uint32_t tick, uint8_t bits, Err *e);
-
+const MatchState *clm_state(const ClMatch *m);
+/* The tick the server is at now (negative in the lead-in), and the tick an
+ * input made now is for (see cl_match_next_tick). */
+double clm_server_tick(const ClMatch *m, double now, double ping_ms);
+uint32_t clm_next_tick(const ClMatch *m, double now, double ping_ms);
+/* Records bits as the input of tick and fills *out with the PROTO_INPUT to
+ * send (the last PROTO_INPUT_HISTORY ticks). As cl_match_input. */
+int clm_input(ClMatch *m, uint32_t tick, uint8_t bits, ProtoMsg *out, Err *e);
 /* Of the last CL_LOSS_WINDOW ticks up to the newest snapshot, the share whose
  * snapshot never came (0 .. 1). */
-double cl_match_loss(const struct ClNet *c);
+double clm_loss(const ClMatch *m);
 
 /* A match list's entry (cl_match_list) in words, as fight-bot matches and
  * fight's lists print it: its result ("live (2 watching)", "alice wins 2-1
  * (finished)") and when it started ("2026-12-24T19:50:19Z", UTC). */
 void cl_match_info_result(const ProtoMatchInfo *m, char *out, size_t cap);
 void cl_match_info_when(const ProtoMatchInfo *m, char *out, size_t cap);
-
-/* cl_net.c's hooks: a match message arrived (match_start, snapshot,
- * match_end, or an error about the match), a reply to the session's own
- * request, and the deadlines checked at the end of each poll. Not for
- * callers. */
-void cl_match_file(struct ClNet *c, const ProtoMsg *m, double now);
-void cl_match_reply(struct ClNet *c, const ProtoMsg *m);
-void cl_match_expire(struct ClNet *c, double now);
-/* The built-in rig (loaded on first use), or NULL with e set. */
-const Rig *cl_match_rig(struct ClNet *c, Err *e);
 
 #endif

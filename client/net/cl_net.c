@@ -5,6 +5,7 @@
 #include "net/cl_net.h"
 
 #include "base/text.h"
+#include "io/rig_file.h"
 
 #include <sodium.h>
 #include <stdio.h>
@@ -41,6 +42,25 @@ int cl_parse_server(const char *server, char *host, size_t host_size, uint16_t *
 }
 
 /* Milliseconds left until deadline (ENet time wraps; differences do not). */
+double cl_now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* The built-in rig (loaded on first use): the match setups' and the attack
+ * checks'. NULL with e set when it does not load. */
+static const Rig *cl_rig(ClNet *c, Err *e)
+{
+    if (!c->rig_loaded) {
+        if (rig_load_builtin(&c->rig, e))
+            return NULL;
+        c->rig_loaded = 1;
+    }
+    return &c->rig;
+}
+
 static enet_uint32 cl_left(enet_uint32 deadline)
 {
     enet_uint32 now = enet_time_get();
@@ -300,7 +320,7 @@ static void cl_deliver(ClNet *c, ENetPacket *pk, double now)
         if (q && q->state == CL_REQ_SENT) {
             if (q->id == c->match.request_id &&
                 proto_decode(pk->data, pk->dataLength, m, NULL) == 0)
-                cl_match_reply(c, m);
+                clm_reply(&c->match, m);
             q->state = CL_REQ_DONE;
             q->packet = pk;
             return;
@@ -309,7 +329,8 @@ static void cl_deliver(ClNet *c, ENetPacket *pk, double now)
     if (m->request_id == 0 && (cl_is_push(m->type) || m->type == PROTO_ERROR)) {
         if (proto_decode(pk->data, pk->dataLength, m, NULL) == 0) {
             if (cl_is_push(m->type) || m->u.error.request_type == PROTO_INPUT) {
-                cl_match_file(c, m, now);
+                const Rig *rig = m->type == PROTO_MATCH_START ? cl_rig(c, NULL) : NULL;
+                clm_file(&c->match, m, rig, now);
                 enet_packet_destroy(pk);
                 return;
             }
@@ -442,7 +463,7 @@ int cl_poll(ClNet *c, int timeout_ms, Err *e)
             break;
     }
     cl_expire(c);
-    cl_match_expire(c, cl_now_s());
+    clm_expire(&c->match, cl_now_s());
     if (c->connected)
         enet_host_flush(c->host);
     else
@@ -497,7 +518,7 @@ int cl_reply(ClNet *c, uint32_t id, int expect, ProtoMsg *reply, Err *e)
         return err_set(e, ERR_INVALID, "%s answered %s with %s, not %s", c->server,
                        proto_type_name(type), proto_type_name(m->type), proto_type_name(expect));
     const Rig *rig = NULL;
-    if (m->type == PROTO_ATTACK && !(rig = cl_match_rig(c, e)))
+    if (m->type == PROTO_ATTACK && !(rig = cl_rig(c, e)))
         return ERR_INTERNAL;
     return cl_check_reply(&ask, m, rig, c->server, e);
 }
@@ -1069,6 +1090,98 @@ int cl_loadout_get(ClNet *c, int64_t ids[PROTO_LOADOUT_MAX], int *n, Err *e)
 }
 
 /* ---- matches and replays ---- */
+
+/* ---- the match session: cl_match's machine on this connection's clock and
+ * socket ---- */
+
+/* Sends req for the session and waits for the match in QUEUED. */
+static uint32_t cl_match_ask(ClNet *c, ProtoMsg *req, Err *e)
+{
+    if (clm_busy(&c->match, e))
+        return 0;
+    uint32_t id = cl_request(c, req, e);
+    if (id)
+        clm_asked(&c->match, req, id, cl_now_s());
+    return id;
+}
+
+uint32_t cl_queue(ClNet *c, const ProtoQueue *q, Err *e)
+{
+    ProtoMsg *req = &c->scratch;
+    memset(req, 0, sizeof *req);
+    req->type = PROTO_QUEUE;
+    req->u.queue = *q;
+    return cl_match_ask(c, req, e);
+}
+
+uint32_t cl_watch(ClNet *c, int64_t match_id, Err *e)
+{
+    ProtoMsg *req = &c->scratch;
+    memset(req, 0, sizeof *req);
+    req->type = PROTO_WATCH;
+    req->u.watch.id = (uint64_t)match_id;
+    return cl_match_ask(c, req, e);
+}
+
+uint32_t cl_leave(ClNet *c, Err *e)
+{
+    ProtoMsg *req = &c->scratch;
+    memset(req, 0, sizeof *req);
+    req->type = PROTO_LEAVE;
+    uint32_t id = cl_request(c, req, e);
+    if (id)
+        clm_left(&c->match);
+    return id;
+}
+
+const ClMatch *cl_match(const ClNet *c)
+{
+    return &c->match;
+}
+
+void cl_match_done(ClNet *c)
+{
+    clm_done(&c->match);
+}
+
+const ClSnapshot *cl_match_snapshot(const ClNet *c, int age)
+{
+    return clm_snapshot(&c->match, age);
+}
+
+const MatchState *cl_match_state(const ClNet *c)
+{
+    return clm_state(&c->match);
+}
+
+double cl_match_server_tick(const ClNet *c)
+{
+    return clm_server_tick(&c->match, cl_now_s(), cl_ping_ms(c));
+}
+
+uint32_t cl_match_next_tick(const ClNet *c)
+{
+    return clm_next_tick(&c->match, cl_now_s(), cl_ping_ms(c));
+}
+
+int cl_match_input(ClNet *c, uint32_t tick, uint8_t bits, Err *e)
+{
+    ProtoMsg *msg = &c->scratch;
+    int rc = clm_input(&c->match, tick, bits, msg, e);
+    size_t len;
+    if (!rc)
+        rc = proto_encode(msg, c->buf, sizeof c->buf, &len, e);
+    if (!rc)
+        rc = cl_send_raw(c, c->buf, len, PROTO_CHANNEL_TICK, e);
+    if (!rc)
+        c->match.inputs_sent++;
+    return rc;
+}
+
+double cl_match_loss(const ClNet *c)
+{
+    return clm_loss(&c->match);
+}
 
 int cl_match_list(ClNet *c, int which, int64_t before, int limit, ProtoMatchListOk *out, Err *e)
 {

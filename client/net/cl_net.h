@@ -320,6 +320,48 @@ int cl_match_list(ClNet *c, int which, int64_t before, int limit, ProtoMatchList
  * cl_attack_list_each). */
 long cl_match_list_each(ClNet *c, int which, long limit,
                         int (*fn)(const ProtoMatchInfo *m, void *ctx), void *ctx, Err *e);
+/* ---- the match session (cl_match.h), driven with this connection's clock
+ * and socket ---- */
+
+/* Monotonic seconds: the clock of arrival times. */
+double cl_now_s(void);
+
+/* Asks for a match (q as the protocol's queue message) or to watch one:
+ * returns the request's handle (cl_reply takes its ok), 0 with e set when
+ * the session is not NONE or OVER (one match at a time) or the request
+ * cannot go. */
+uint32_t cl_queue(ClNet *c, const ProtoQueue *q, Err *e);
+uint32_t cl_watch(ClNet *c, int64_t match_id, Err *e);
+/* Leaves the queue, stops watching (the session goes back to NONE) or
+ * concedes the match (match_end follows). A handle, or 0 with e. */
+uint32_t cl_leave(ClNet *c, Err *e);
+
+/* The session, to read. */
+const ClMatch *cl_match(const ClNet *c);
+/* OVER, FAILED (or a refused QUEUED) back to NONE, to queue again. */
+void cl_match_done(ClNet *c);
+
+/* The age-th newest snapshot (0 the newest), or NULL. */
+const ClSnapshot *cl_match_snapshot(const ClNet *c, int age);
+/* The newest state: the newest snapshot's, else the match's initial state. */
+const MatchState *cl_match_state(const ClNet *c);
+
+/* The tick the server is at now, as a real number (negative in the lead-in). */
+double cl_match_server_tick(const ClNet *c);
+/* The tick an input made now is for: the server's tick now plus the input
+ * delay (0 in the lead-in). Every tick from input_next up to it is due an
+ * input; a caller that gives one a tick calls cl_match_input for each. */
+uint32_t cl_match_next_tick(const ClNet *c);
+/* Records bits (PROTO_IN_* / INPUT_*) as the input of tick and sends the
+ * last PROTO_INPUT_HISTORY ticks. tick must be at least input_next (ticks in
+ * between hold the last bits) and at most input_next + CL_INPUT_RING / 2.
+ * ERR_STATE when not fighting a live match. */
+int cl_match_input(ClNet *c, uint32_t tick, uint8_t bits, Err *e);
+
+/* Of the last CL_LOSS_WINDOW ticks up to the newest snapshot, the share whose
+ * snapshot never came (0 .. 1). */
+double cl_match_loss(const ClNet *c);
+
 /* A stored match's whole replay blob into out[0..cap) (REPLAY_MAX_BYTES
  * always suffices), asking for CL_REPLAY_WINDOW chunks at a time; *len its
  * size. ERR_LIMIT when cap is too small; ERR_INVALID for a chunk that is
