@@ -32,6 +32,10 @@
 #define FIGHT_VERSION "0"
 #endif
 
+static void sv_send_on(SvPeer *p, int channel, const uint8_t *bytes, size_t len);
+static void sv_vrefuse(Sv *sv, SvPeer *p, uint8_t request_type, uint32_t request_id, uint8_t code,
+                       const char *fmt, va_list ap);
+
 /* The codec's numbers for the seal's (common/ knows no libsodium). */
 _Static_assert(PROTO_SEALED == SEAL_TYPE, "the envelope's type");
 _Static_assert(PROTO_KX_BYTES == SEAL_KX_BYTES, "a session key half");
@@ -40,7 +44,7 @@ _Static_assert(PROTO_CIPHER_AES256_GCM == SEAL_AES256_GCM, "a cipher");
 _Static_assert(PROTO_CIPHER_NONE == SEAL_NONE, "a cipher");
 _Static_assert(PROTO_CIPHERS_KNOWN == SEAL_CIPHERS_KNOWN, "the ciphers");
 
-double sv_now(void)
+static double sv_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -240,7 +244,7 @@ static void sv_send_bytes(SvPeer *p, const uint8_t *bytes, size_t len)
     sv_send_on(p, PROTO_CHANNEL_RELIABLE, bytes, len);
 }
 
-void sv_send_on(SvPeer *p, int channel, const uint8_t *bytes, size_t len)
+static void sv_send_on(SvPeer *p, int channel, const uint8_t *bytes, size_t len)
 {
     if (!p->peer || p->peer->state != ENET_PEER_STATE_CONNECTED)
         return;
@@ -249,7 +253,8 @@ void sv_send_on(SvPeer *p, int channel, const uint8_t *bytes, size_t len)
         enet_packet_destroy(pk);
 }
 
-SvPeer *sv_peer_of(Sv *sv, int slot, uint32_t serial)
+/* The peer in slot with serial, or NULL when that connection is gone. */
+static SvPeer *sv_peer_of(Sv *sv, int slot, uint32_t serial)
 {
     if (slot < 0 || slot >= sv->npeers)
         return NULL;
@@ -257,7 +262,8 @@ SvPeer *sv_peer_of(Sv *sv, int slot, uint32_t serial)
     return p->peer && p->serial == serial ? p : NULL;
 }
 
-void sv_send(Sv *sv, SvPeer *p, ProtoMsg *m)
+/* Sends m (its request id as set) reliably to p. */
+static void sv_send(Sv *sv, SvPeer *p, ProtoMsg *m)
 {
     size_t len = 0;
     Err e;
@@ -268,8 +274,10 @@ void sv_send(Sv *sv, SvPeer *p, ProtoMsg *m)
     sv_send_bytes(p, sv->buf, len);
 }
 
-void sv_vrefuse(Sv *sv, SvPeer *p, uint8_t request_type, uint32_t request_id, uint8_t code,
-                const char *fmt, va_list ap)
+/* Sends p an error about a message of type request_type (request_id as
+ * given, 0 for none) and logs it. */
+static void sv_vrefuse(Sv *sv, SvPeer *p, uint8_t request_type, uint32_t request_id, uint8_t code,
+                       const char *fmt, va_list ap)
 {
     ProtoMsg *m = &sv->out;
     memset(m, 0, sizeof *m);
@@ -281,15 +289,6 @@ void sv_vrefuse(Sv *sv, SvPeer *p, uint8_t request_type, uint32_t request_id, ui
     sv_log(sv, p->addr, "%s #%u: %s: %s", proto_type_name(request_type), request_id,
            proto_code_name(code), m->u.error.text);
     sv_send(sv, p, m);
-}
-
-void sv_refuse(Sv *sv, SvPeer *p, uint8_t request_type, uint32_t request_id, uint8_t code,
-               const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    sv_vrefuse(sv, p, request_type, request_id, code, fmt, ap);
-    va_end(ap);
 }
 
 /* An error reply to the request in sv->in, logged. */
@@ -309,12 +308,14 @@ static void sv_error(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
     va_end(ap);
 }
 
-int sv_job(Sv *sv, const SvPeer *p, int kind, const void *body, size_t len, const void *more,
-           size_t more_len)
+/* Puts a job for the storage thread (body, then more, as one record): 0, or
+ * ERR_LIMIT when its queue is full (the code alone: the caller answers busy
+ * or tries again). p may be NULL (a job about no connection). */
+static int sv_job(Sv *sv, const SvPeer *p, int kind, const void *body, size_t len, const void *more,
+                  size_t more_len)
 {
     /* One record: the job, then body and more (a match's record and its
      * replay) copied together. */
-    static uint8_t joined[SV_QUEUE_RECORD_MAX];
     SvJob job;
     memset(&job, 0, sizeof job);
     job.kind = (uint8_t)kind;
@@ -329,12 +330,79 @@ int sv_job(Sv *sv, const SvPeer *p, int kind, const void *body, size_t len, cons
         job.ciphers = (uint8_t)sv->ciphers;
     }
     if (!more_len)
-        return sv_queue_try_put(&sv->jobs, &job, sizeof job, body, len);
-    if (len + more_len > sizeof joined)
-        return -1;
-    memcpy(joined, body, len);
-    memcpy(joined + len, more, more_len);
-    return sv_queue_try_put(&sv->jobs, &job, sizeof job, joined, len + more_len);
+        return sv_queue_try_put(&sv->jobs, &job, sizeof job, body, len) ? ERR_LIMIT : ERR_OK;
+    if (len + more_len > SV_QUEUE_RECORD_MAX)
+        return ERR_LIMIT;
+    memcpy(sv->job_buf, body, len);
+    memcpy(sv->job_buf + len, more, more_len);
+    return sv_queue_try_put(&sv->jobs, &job, sizeof job, sv->job_buf, len + more_len) ? ERR_LIMIT
+                                                                                     : ERR_OK;
+}
+
+/* ---- what sv_match reaches of the server (SvMatchImports) ---- */
+
+static SvMatchConn sv_conn(const Sv *sv, const SvPeer *p)
+{
+    SvMatchConn c = {(int)(p - sv->peer), p->serial, p->player};
+    return c;
+}
+
+static void sv_im_send(void *ctx, int slot, uint32_t serial, ProtoMsg *m)
+{
+    Sv *sv = ctx;
+    SvPeer *p = sv_peer_of(sv, slot, serial);
+    if (p)
+        sv_send(sv, p, m);
+}
+
+static void sv_im_send_bytes(void *ctx, int slot, uint32_t serial, int channel,
+                             const uint8_t *bytes, size_t len)
+{
+    SvPeer *p = sv_peer_of(ctx, slot, serial);
+    if (p)
+        sv_send_on(p, channel, bytes, len);
+}
+
+static void sv_im_refuse(void *ctx, int slot, uint32_t serial, uint8_t request_type,
+                         uint32_t request_id, uint8_t code, const char *fmt, va_list ap)
+{
+    Sv *sv = ctx;
+    SvPeer *p = sv_peer_of(sv, slot, serial);
+    if (p)
+        sv_vrefuse(sv, p, request_type, request_id, code, fmt, ap);
+}
+
+static int sv_im_store(void *ctx, const DbMatch *rec, const uint8_t *replay, size_t len)
+{
+    return sv_job(ctx, NULL, SV_JOB_MATCH, rec, sizeof *rec, replay, len);
+}
+
+/* As sv_log: a line about a connection is charged to its address. */
+static void sv_im_log(void *ctx, int slot, uint32_t serial, const char *fmt, va_list ap)
+{
+    Sv *sv = ctx;
+    SvPeer *p = slot >= 0 ? sv_peer_of(sv, slot, serial) : NULL;
+    SvAddr *a = p ? sv_addr_get(&sv->addrs, p->ip, sv_now()) : NULL;
+    sv_logv(sv, a, p ? p->addr : NULL, fmt, ap);
+}
+
+static double sv_im_now(void *ctx)
+{
+    (void)ctx;
+    return sv_now();
+}
+
+static int64_t sv_im_wall(void *ctx)
+{
+    (void)ctx;
+    return (int64_t)time(NULL);
+}
+
+/* c's connection is going: its match, queue or audience hears of it. */
+static void sv_match_leaves(Sv *sv, const SvPeer *p)
+{
+    SvMatchConn c = sv_conn(sv, p);
+    sv_match_gone(&sv->matches, &c);
 }
 
 /* Asks ENet to close p after what is queued has gone (no-op once dropped). */
@@ -442,7 +510,7 @@ static void sv_slot_clear(SvPeer *p)
  * queue, its ENet peer reset, the slot free on return. */
 static void sv_drop_now(Sv *sv, SvPeer *p)
 {
-    sv_match_gone(sv, p);
+    sv_match_leaves(sv, p);
     enet_peer_disconnect_now(p->peer, 0);
     sv_slot_clear(p);
 }
@@ -488,7 +556,7 @@ static void sv_drop(Sv *sv, SvPeer *p, uint8_t code, const char *fmt, ...)
         sv_drop_now(sv, p);
         return;
     }
-    sv_match_gone(sv, p);
+    sv_match_leaves(sv, p);
     ProtoMsg m;
     memset(&m, 0, sizeof m);
     m.type = PROTO_ERROR;
@@ -571,7 +639,8 @@ static void sv_on_packet(Sv *sv, SvPeer *p, const ENetPacket *pk, int channel)
             sv_malformed(sv, p, PROTO_E_MALFORMED, &e);
             return;
         }
-        sv_match_input(sv, p, &sv->in.u.input);
+        SvMatchConn c = sv_conn(sv, p);
+        sv_match_input(&sv->matches, &c, &sv->in.u.input);
         return;
     }
     sv->requests++;
@@ -638,7 +707,7 @@ static void sv_on_disconnect(Sv *sv, ENetPeer *peer)
     sv_peer_counts(p, ignored, sizeof ignored);
     sv_log(sv, p->addr, "disconnected%s%s%s%s", p->player ? " (\"" : "", p->player ? p->name : "",
            p->player ? "\")" : "", ignored);
-    sv_match_gone(sv, p);
+    sv_match_leaves(sv, p);
     sv_slot_clear(p);
 }
 
@@ -961,7 +1030,7 @@ static void sv_on_result(Sv *sv, const SvResult *r, const uint8_t *body, size_t 
         SvStored stored;
         if (len == sizeof stored) {
             memcpy(&stored, body, sizeof stored);
-            sv_match_stored(sv, &stored);
+            sv_match_stored(&sv->matches, &stored);
         }
         return;
     }
@@ -976,6 +1045,7 @@ static void sv_on_result(Sv *sv, const SvResult *r, const uint8_t *body, size_t 
     }
     if (!p || p->peer->state != ENET_PEER_STATE_CONNECTED)
         return; /* gone (or closing) before its answer */
+    SvMatchConn c = sv_conn(sv, p);
     switch (r->kind) {
     case SV_RESULT_REPLY: sv_send_bytes(p, body, len); break;
     case SV_RESULT_LOGIN:
@@ -985,14 +1055,14 @@ static void sv_on_result(Sv *sv, const SvResult *r, const uint8_t *body, size_t 
         break;
     case SV_RESULT_QUEUE:
         if (len == sizeof(SvTicket)) {
-            static SvTicket ticket;
+            SvTicket ticket; /* about 1 KB */
             memcpy(&ticket, body, sizeof ticket);
-            sv_match_queue(sv, p, r->player, r->name, r->request_id, &ticket);
+            sv_match_queue(&sv->matches, &c, r->player, r->name, r->request_id, &ticket);
         }
         break;
     case SV_RESULT_PASS:
         if (proto_decode(body, len, &sv->in, NULL) == 0)
-            sv_match_request(sv, p, &sv->in, r->stored_match);
+            sv_match_request(&sv->matches, &c, &sv->in, r->stored_match);
         break;
     default: break;
     }
@@ -1048,7 +1118,7 @@ static void sv_ticks(Sv *sv)
             sv_log(sv, NULL, "tick %llu began %.1f ms late (a tick is %.1f ms)",
                    (unsigned long long)sv->ticks, late * 1e3, period * 1e3);
         }
-        sv_match_tick(sv, late);
+        sv_match_tick(&sv->matches, late);
         sv->ticks++;
         sv->next_tick += period;
         now = sv_now();
@@ -1142,15 +1212,17 @@ static void ENET_CALLBACK sv_enet_no_memory(void)
 
 static void sv_free(Sv *sv)
 {
-    sv_match_free(sv);
+    sv_match_free(&sv->matches);
     sv_store_free(&sv->store);
     sv_queue_free(&sv->jobs);
     sv_queue_free(&sv->results);
     mem_free(sv->result_buf);
+    mem_free(sv->job_buf);
     if (sv->peer)
         sodium_memzero(sv->peer, (size_t)sv->npeers * sizeof *sv->peer); /* the session keys */
     mem_free(sv->peer);
     sv->result_buf = NULL;
+    sv->job_buf = NULL;
     sv->peer = NULL;
     if (sv->timer_fd >= 0)
         close(sv->timer_fd);
@@ -1222,7 +1294,8 @@ int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
     sv->npeers = sv->limits.peers;
     sv->peer = mem_calloc((size_t)sv->npeers, sizeof *sv->peer);
     sv->result_buf = mem_alloc(SV_QUEUE_RECORD_MAX);
-    if (!sv->peer || !sv->result_buf) {
+    sv->job_buf = mem_alloc(SV_QUEUE_RECORD_MAX);
+    if (!sv->peer || !sv->result_buf || !sv->job_buf) {
         sv_free(sv);
         return err_set(e, ERR_NOMEM, "out of memory");
     }
@@ -1239,7 +1312,17 @@ int sv_init(Sv *sv, const SvConfig *cfg, Err *e)
                       "%d match%s left live by a server that stopped abruptly: stored as "
                       "unfinished",
                       closed, closed == 1 ? "" : "es");
-    if ((rc = sv_match_init(sv, sv->npeers, sv->db, e)) ||
+    const SvMatchImports im = {.ctx = sv,
+                               .send = sv_im_send,
+                               .send_bytes = sv_im_send_bytes,
+                               .refuse = sv_im_refuse,
+                               .store = sv_im_store,
+                               .log = sv_im_log,
+                               .now = sv_im_now,
+                               .wall = sv_im_wall};
+    int64_t next_match = 0;
+    if ((rc = db_match_next_id(sv->db, &next_match, e)) ||
+        (rc = sv_match_init(&sv->matches, sv->npeers, &im, sv->limits.forfeit_ms, next_match, e)) ||
         (rc = sv_queue_init(&sv->jobs, SV_JOBS_BYTES, 0, e)) ||
         (rc = sv_queue_init(&sv->results, SV_RESULTS_BYTES, 1, e)) ||
         (rc = sv_store_init(&sv->store, sv->db, sv->cfg.db_path, &sv->limits, sv->npeers, &sv->jobs,
@@ -1316,11 +1399,11 @@ void sv_shutdown(Sv *sv)
     /* The matches end unfinished and are stored; the storage thread answers
      * every job it holds, then stops; what it answered goes out. */
     sv->stopping = 1;
-    sv_match_stop(sv);
+    sv_match_stop(&sv->matches);
     double give_up = sv_now() + 30.0;
     while (sv_job(sv, NULL, SV_JOB_STOP, NULL, 0, NULL, 0) != 0 && sv_now() < give_up) {
         sv_frame(sv, 5, NULL);
-        sv_match_stop(sv); /* records that did not fit the queue yet */
+        sv_match_stop(&sv->matches); /* records that did not fit the queue yet */
     }
     while (sv->stopping != 2 && sv_now() < give_up)
         sv_frame(sv, 5, NULL);

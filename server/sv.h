@@ -89,10 +89,9 @@
 #define SV_MAX_PEERS 128 /* the default of the peers limit: connections and handshakes */
 #define SV_EVENTS_PER_FRAME 256
 #define SV_RESULTS_PER_FRAME 1024 /* storage answers handed on in one frame */
-#define SV_BATCH_S 0.002 /* while matches run, the socket is served at most this often */
-#define SV_TICK_HZ RULES_TICK_HZ
-#define SV_CATCH_UP_TICKS 8 /* late ticks run back to back in one frame, at most */
-#define SV_RT_PRIORITY 10   /* SCHED_FIFO priority of the network thread, when allowed */
+#define SV_BATCH_S 0.002          /* while matches run, the socket is served at most this often */
+#define SV_CATCH_UP_TICKS 8       /* late ticks run back to back in one frame, at most */
+#define SV_RT_PRIORITY 10         /* SCHED_FIFO priority of the network thread, when allowed */
 #define SV_NICE_PRIORITY (-10)
 #define SV_DEFAULT_RATE 100 /* requests per second per connection */
 #define SV_BURST_SECONDS 2  /* a full bucket holds this many seconds of requests */
@@ -149,12 +148,6 @@ typedef struct SvPeer {
     int malformed;
     int auth_pending; /* registers and logins the storage thread has not answered yet */
     size_t queued;    /* bytes handed to ENet for this connection and not yet acknowledged */
-    /* Matches (sv_match.c). */
-    int match;             /* 1 + the index of the match fought or watched; 0: none */
-    int side;              /* 0, 1: its fighter; PROTO_SIDE_SPECTATOR: watching */
-    int waiting;           /* in the queue for a match */
-    SvBucket input_errors; /* errors about its inputs, at most SV_INPUT_ERRORS_PER_S a second */
-    long input_errors_lost;
 } SvPeer;
 
 typedef struct Sv {
@@ -169,6 +162,7 @@ typedef struct Sv {
     SvQueue jobs, results;
     SvStore store;
     uint8_t *result_buf; /* SV_QUEUE_RECORD_MAX */
+    uint8_t *job_buf;    /* SV_QUEUE_RECORD_MAX: a job's body and more, joined (sv_job) */
     SvMatches matches;
     ProtoMsg in, out;
     uint8_t buf[PROTO_MAX_MESSAGE];
@@ -225,29 +219,5 @@ void sv_log_always(Sv *sv, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)))
 #endif
     ;
-
-/* For sv_match.c: sends m (its request id as set) reliably to p; sends p an
- * error about a message of type request_type (request_id as given, 0 for
- * none) and logs it. sv_send_on sends encoded bytes on channel (the tick
- * channel unreliably), sealed when p's session is, without the queue_kb
- * check of replies (a snapshot). */
-void sv_send(Sv *sv, SvPeer *p, ProtoMsg *m);
-void sv_send_on(SvPeer *p, int channel, const uint8_t *bytes, size_t len);
-void sv_refuse(Sv *sv, SvPeer *p, uint8_t request_type, uint32_t request_id, uint8_t code,
-               const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 6, 7)))
-#endif
-    ;
-void sv_vrefuse(Sv *sv, SvPeer *p, uint8_t request_type, uint32_t request_id, uint8_t code,
-                const char *fmt, va_list ap);
-/* Puts a job for the storage thread (body, then more, as one record): 0, or
- * -1 when its queue is full. p may be NULL (a job about no connection). */
-int sv_job(Sv *sv, const SvPeer *p, int kind, const void *body, size_t len, const void *more,
-           size_t more_len);
-/* The peer in slot with serial, or NULL when that connection is gone. */
-SvPeer *sv_peer_of(Sv *sv, int slot, uint32_t serial);
-/* Monotonic seconds. */
-double sv_now(void);
 
 #endif

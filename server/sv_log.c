@@ -42,10 +42,9 @@ static void sv_log_write(SvLog *log, const char *peer, const char *text)
 static void *sv_log_writer(void *arg)
 {
     SvLog *log = arg;
-    static char line[SV_LOG_ESCAPED_MAX + 96];
     size_t len;
-    while ((len = sv_queue_take(&log->queue, line, sizeof line)) > 0) {
-        fwrite(line, 1, len, log->out);
+    while ((len = sv_queue_take(&log->queue, log->taken, sizeof log->taken)) > 0) {
+        fwrite(log->taken, 1, len, log->out);
         /* The lines waiting go out together; a pause flushes them. */
         if (sv_queue_count(&log->queue) == 0)
             fflush(log->out);

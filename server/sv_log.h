@@ -45,6 +45,7 @@ typedef struct SvLog {
     char text[SV_LOG_TEXT_MAX];
     char escaped[SV_LOG_ESCAPED_MAX];
     char line[SV_LOG_ESCAPED_MAX + 96]; /* a whole line, time and peer included */
+    char taken[SV_LOG_ESCAPED_MAX + 96]; /* the writer thread's: a line off the queue */
     int writing;                        /* the writer thread runs */
     SvQueue queue;                      /* lines for it */
     pthread_t writer;

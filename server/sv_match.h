@@ -43,11 +43,21 @@
  * Memory: every match slot and its Replay (about 85 KB) are allocated once,
  * one per connection slot (a match has at least one connection), at
  * sv_match_init; nothing is allocated per tick.
+ *
+ * The server, as sv_match sees it: an import table (SvMatchImports, as
+ * Quake III's game module sees its engine through gameImport_t) of the few
+ * things it needs: send to a connection (a message, an error, a snapshot's
+ * bytes), store a match's record, log, the time. sv.c fills it in; a unit test fills it with fakes
+ * and drives the matches without a socket (tests/unit/test_sv_match.c). A connection is an
+ * SvMatchConn (its slot, the serial that tells it from the slot's next
+ * connection, its player); what sv_match keeps about one (its match, side,
+ * queue place and input-error budget) is its SvSeat here.
  */
 #ifndef FIGHT_SV_MATCH_H
 #define FIGHT_SV_MATCH_H
 
 #include "base/err.h"
+#include "server/db/db.h"
 #include "sim/match.h"
 #include "net/proto.h"
 #include "sim/replay.h"
@@ -55,8 +65,11 @@
 #include "server/sv_admit.h"
 #include "server/sv_store.h"
 
+#include <stdarg.h>
+#include <stddef.h>
 #include <stdint.h>
 
+#define SV_TICK_HZ RULES_TICK_HZ /* the matches step this often: the simulation's tick */
 #define SV_INPUT_DELAY_TICKS 3   /* 50 ms */
 #define SV_LEAD_TICKS 30         /* match_start to tick 0: 0.5 s */
 #define SV_INPUT_AHEAD_TICKS 120 /* an input may be for at most this many ticks ahead - 1 */
@@ -124,53 +137,97 @@ typedef struct SvWaiting {
     int uses_private;
 } SvWaiting;
 
+/* A connection: its slot (0 .. capacity - 1), the serial of the connection
+ * in it, and its player (0: not logged in). */
+typedef struct SvMatchConn {
+    int slot;
+    uint32_t serial;
+    int64_t player;
+} SvMatchConn;
+
+/* All sv_match reaches of the server. A connection that has gone (slot and
+ * serial no longer one) is sent nothing. */
+typedef struct SvMatchImports {
+    void *ctx; /* passed back to each */
+    /* m (its request id as set) reliably to the connection. */
+    void (*send)(void *ctx, int slot, uint32_t serial, ProtoMsg *m);
+    /* Encoded bytes on channel (PROTO_CHANNEL_TICK unreliably), without the
+     * cap on waiting replies: a snapshot. */
+    void (*send_bytes)(void *ctx, int slot, uint32_t serial, int channel, const uint8_t *bytes,
+                       size_t len);
+    /* An error about a message of type request_type (request_id as given, 0
+     * for none) to the connection, and logged. */
+    void (*refuse)(void *ctx, int slot, uint32_t serial, uint8_t request_type, uint32_t request_id,
+                   uint8_t code, const char *fmt, va_list ap);
+    /* A match's row and its replay blob, to be stored: 0, or ERR_LIMIT when
+     * the storage cannot take it yet (it is offered again on later ticks). */
+    int (*store)(void *ctx, const DbMatch *rec, const uint8_t *replay, size_t len);
+    /* A log line about the connection (slot -1: about none). */
+    void (*log)(void *ctx, int slot, uint32_t serial, const char *fmt, va_list ap);
+    double (*now)(void *ctx);   /* monotonic seconds */
+    int64_t (*wall)(void *ctx); /* seconds since 1970 UTC: the records' times */
+} SvMatchImports;
+
+/* What sv_match keeps about a connection (by slot). */
+typedef struct SvSeat {
+    uint32_t serial; /* the connection it is about; another in the slot starts afresh */
+    int64_t player;
+    int match;             /* 1 + the index of the match fought or watched; 0: none */
+    int side;              /* 0, 1: its fighter; PROTO_SIDE_SPECTATOR: watching */
+    int waiting;           /* in the queue for a match */
+    SvBucket input_errors; /* errors about its inputs, at most SV_INPUT_ERRORS_PER_S a second */
+    long input_errors_lost;
+} SvSeat;
+
 typedef struct SvMatches {
-    int capacity; /* match slots: one per connection slot */
+    SvMatchImports im;
+    int forfeit_ms; /* a fighter silent this long forfeits */
+    int capacity;   /* match slots: one per connection slot */
     SvMatch *match;
     Replay *replays; /* one per match slot */
     int nwaiting;
     SvWaiting *waiting;
-    Rig rig; /* the built-in rig, loaded once */
+    SvSeat *seat; /* capacity: one per connection slot */
+    Rig rig;      /* the built-in rig, loaded once */
     int nbots;
     ScriptProgram *bot; /* the stock scripts, compiled */
     Loadout stock;
     int64_t next_id;
     uint8_t *blob; /* REPLAY_MAX_BYTES: a record's replay */
     uint8_t *snap; /* PROTO_MAX_MESSAGE: a snapshot's bytes */
+    ProtoMsg out;  /* what is being sent */
     long started, finished, forfeits, unfinished, not_stored;
     int live; /* matches in their lead-in or running, as of the last tick */
 } SvMatches;
 
-struct Sv;
-struct SvPeer;
-
-/* Allocates capacity match slots, compiles the stock bots, and takes the
- * next match id from db. */
-int sv_match_init(struct Sv *sv, int capacity, Db *db, Err *e);
-void sv_match_free(struct Sv *sv);
+/* Allocates capacity match slots (one per connection slot), compiles the
+ * stock bots; im is copied; match ids start at next_id. */
+int sv_match_init(SvMatches *ms, int capacity, const SvMatchImports *im, int forfeit_ms,
+                  int64_t next_id, Err *e);
+void sv_match_free(SvMatches *ms);
 
 /* One tick of every match; late is how late this tick began, seconds. */
-void sv_match_tick(struct Sv *sv, double late);
+void sv_match_tick(SvMatches *ms, double late);
 
-/* An input message of p's (decoded). */
-void sv_match_input(struct Sv *sv, struct SvPeer *p, const ProtoInput *in);
-/* A queue request of p's, checked by the storage thread: answers it (ok or
+/* An input message of c's (decoded). */
+void sv_match_input(SvMatches *ms, const SvMatchConn *c, const ProtoInput *in);
+/* A queue request of c's, checked by the storage thread: answers it (ok or
  * an error) and pairs, waits, or begins a bot match. */
-void sv_match_queue(struct Sv *sv, struct SvPeer *p, int64_t player, const char *name,
+void sv_match_queue(SvMatches *ms, const SvMatchConn *c, int64_t player, const char *name,
                     uint32_t request_id, const SvTicket *t);
 /* watch, leave and the live list, checked for a login: answers them
- * (stored_match: a watch's id is a stored match p's player may fetch, which
+ * (stored_match: a watch's id is a stored match c's player may fetch, which
  * its not_found then says). */
-void sv_match_request(struct Sv *sv, struct SvPeer *p, const ProtoMsg *req, int stored_match);
-/* p's connection is going: out of the queue and the audience; a fighter
+void sv_match_request(SvMatches *ms, const SvMatchConn *c, const ProtoMsg *req, int stored_match);
+/* c's connection is going: out of the queue and the audience; a fighter
  * forfeits. */
-void sv_match_gone(struct Sv *sv, struct SvPeer *p);
+void sv_match_gone(SvMatches *ms, const SvMatchConn *c);
 /* The storage thread stored (or not) a match's record. */
-void sv_match_stored(struct Sv *sv, const SvStored *s);
+void sv_match_stored(SvMatches *ms, const SvStored *s);
 /* The server stops: every match not over ends unfinished and is recorded.
  * Returns how many wait for their records to be stored. */
-int sv_match_stop(struct Sv *sv);
+int sv_match_stop(SvMatches *ms);
 /* Matches with a record still to be stored (phase STORING). */
-int sv_match_storing(const struct Sv *sv);
+int sv_match_storing(const SvMatches *ms);
 
 #endif

@@ -82,6 +82,8 @@ fight_test(test_sv_log unit/test_sv_log.c LIBS fight_server)
 fight_test(test_db_name unit/test_db_name.c LIBS fight_db)
 fight_test(test_sv_admit unit/test_sv_admit.c LIBS fight_server)
 fight_test(test_sv_queue unit/test_sv_queue.c LIBS fight_server)
+# sv_match through a fake import table: no socket, no storage thread.
+fight_test(test_sv_match unit/test_sv_match.c LIBS fight_server)
 fight_test(test_impair unit/test_impair.c LIBS fight_client)
 # The client's match session, driven with no network (cl_match.h).
 fight_test(test_cl_match unit/test_cl_match.c LIBS fight_client)
