@@ -172,6 +172,42 @@ add_test(NAME sim_symbols_selftest
             -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_check/symbols.cmake)
 set_tests_properties(sim_symbols_selftest PROPERTIES WILL_FAIL TRUE)
 
+# No two files of the project use each other, as the linker sees them
+# (deps/cycles.cmake): every object of every target, read with nm. The list
+# of objects is written once every folder has made its targets. The
+# self-test's fixture is two files that do use each other: it must fail.
+add_library(fight_deps_fixture OBJECT deps/fixture/ping.c deps/fixture/pong.c)
+function(fight_deps_objects)
+    set(dirs ${CMAKE_SOURCE_DIR})
+    set(lines "")
+    while(dirs)
+        list(POP_FRONT dirs dir)
+        get_property(subs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+        list(APPEND dirs ${subs})
+        get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+        foreach(t ${targets})
+            get_target_property(type ${t} TYPE)
+            if(t STREQUAL "fight_deps_fixture" OR NOT type MATCHES
+                                                   "^(EXECUTABLE|STATIC_LIBRARY|SHARED_LIBRARY|MODULE_LIBRARY|OBJECT_LIBRARY)$")
+                continue()
+            endif()
+            string(APPEND lines "${t}|$<JOIN:$<TARGET_OBJECTS:${t}>,$<COMMA>>\n")
+        endforeach()
+    endwhile()
+    file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/deps/objects.txt CONTENT "${lines}")
+    file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/deps/fixture.txt
+         CONTENT "fight_deps_fixture|$<JOIN:$<TARGET_OBJECTS:fight_deps_fixture>,$<COMMA>>\n")
+endfunction()
+cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL fight_deps_objects)
+add_test(NAME deps_no_cycles
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DOBJECTS=${CMAKE_BINARY_DIR}/deps/objects.txt
+            -DBUILD_ROOT=${CMAKE_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/deps/cycles.cmake)
+add_test(NAME deps_no_cycles_selftest
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DOBJECTS=${CMAKE_BINARY_DIR}/deps/fixture.txt
+            -DBUILD_ROOT=${CMAKE_BINARY_DIR} -DKNOWN=0 -P ${CMAKE_CURRENT_SOURCE_DIR}/deps/cycles.cmake)
+set_tests_properties(deps_no_cycles_selftest PROPERTIES PASS_REGULAR_EXPRESSION
+    "circle of 2 files: tests/deps/fixture/ping.c <-> tests/deps/fixture/pong.c")
+
 # The game client's logic without GL (client/editor/'s fight_editor_core,
 # with client/render/'s fight_camera): the cameras, picking, IK, undo, the
 # editor's swing sampling and chains.
