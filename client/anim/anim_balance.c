@@ -13,6 +13,7 @@
  */
 #include "anim/anim.h"
 
+#include "base/mem.h"
 #include "io/attack.h"
 #include "sim/hash.h"
 #include "sim/rules.h"
@@ -200,6 +201,72 @@ static int balance_load_stock(const Rig *rig, int argc, char **argv, BalanceStoc
     return n;
 }
 
+/* anim_run_balance's search and report, in stock[BALANCE_STOCK_MAX] and b. */
+static int anim_balance_report(const Rig *rig, int nfiles, char **files, uint64_t samples,
+                               uint64_t seed, BalanceStock *stock, Balance *b)
+{
+    int nstock = balance_load_stock(rig, nfiles, files, stock);
+    if (nstock < 0)
+        return 1;
+    memset(b, 0, sizeof *b);
+    b->rig = rig;
+    b->rng.s = hash_mix(seed) | 1u;
+    balance_search(b, (long)samples);
+    /* The stock attacks are legal attacks too. */
+    for (int i = 0; i < nstock; i++)
+        balance_record(b, &stock[i].attack);
+    printf("fight-anim balance: %llu legal attacks sampled (seed %llu), %ld land on a dummy "
+           "standing %.1f m away\n",
+           (unsigned long long)samples, (unsigned long long)seed, b->landed,
+           (double)RULES_STANDARD_DISTANCE_M);
+    printf("frontier: ticks from the button to the hit, and the most damage an attack landing "
+           "that soon deals\n");
+    printf("ticks damage\n");
+    /* A row where the frontier rises: landing in t ticks deals more than
+     * anything landing sooner. */
+    int run = 0, quick = 0, frontier[BALANCE_MAX_TICKS + 1] = {0};
+    for (int t = 1; t <= BALANCE_MAX_TICKS; t++) {
+        if (b->at[t].damage > run) {
+            run = b->at[t].damage;
+            printf("%5d %6d\n", t, run);
+        }
+        frontier[t] = run;
+        if (t <= BALANCE_QUICK_TICKS)
+            quick = run;
+    }
+    printf("best_damage %d\n", b->best.damage);
+    printf("quick_ticks %d\n", BALANCE_QUICK_TICKS);
+    printf("best_quick_damage %d\n", quick);
+    printf("quick_share %.3f (at most 0.5)\n",
+           b->best.damage ? (double)quick / (double)b->best.damage : 0.0);
+    if (nstock == 0)
+        return fflush(stdout) == 0 ? 0 : 1;
+    printf("stock: attack, ticks to hit, damage, the frontier there, reach m, range m, width m, "
+           "total ticks, best at\n");
+    for (int i = 0; i < nstock; i++) {
+        const BalanceStock *s = &stock[i];
+        char best[128] = "";
+        for (int m = 0; m < MEASURES; m++) {
+            int wins = nstock > 1;
+            for (int j = 0; j < nstock; j++)
+                if (j != i && !balance_beats(s, &stock[j], m))
+                    wins = 0;
+            if (wins) {
+                size_t used = strlen(best);
+                snprintf(best + used, sizeof best - used, "%s%s", used ? ", " : "",
+                         balance_measure_names[m]);
+            }
+        }
+        printf("stock \"%s\" %d %d %d %.3f %.3f %.3f %d best at: %s\n", s->attack.name,
+               s->time_to_hit, s->stats.damage,
+               s->time_to_hit > 0 && s->time_to_hit <= BALANCE_MAX_TICKS ? frontier[s->time_to_hit]
+                                                                         : 0,
+               (double)s->stats.reach_m, (double)s->range_m, (double)s->width_m, s->total_ticks,
+               best[0] ? best : "nothing");
+    }
+    return fflush(stdout) == 0 ? 0 : 1;
+}
+
 static int anim_run_balance(int argc, char **argv)
 {
     uint64_t samples = 20000, seed = 1;
@@ -232,68 +299,17 @@ static int anim_run_balance(int argc, char **argv)
         fprintf(stderr, "fight-anim balance: %s\n", e.msg);
         return 1;
     }
-    static BalanceStock stock[BALANCE_STOCK_MAX];
-    int nstock = balance_load_stock(&rig, nfiles, files, stock);
-    if (nstock < 0)
-        return 1;
-    static Balance b;
-    memset(&b, 0, sizeof b);
-    b.rig = &rig;
-    b.rng.s = hash_mix(seed) | 1u;
-    balance_search(&b, (long)samples);
-    /* The stock attacks are legal attacks too. */
-    for (int i = 0; i < nstock; i++)
-        balance_record(&b, &stock[i].attack);
-    printf("fight-anim balance: %llu legal attacks sampled (seed %llu), %ld land on a dummy "
-           "standing %.1f m away\n",
-           (unsigned long long)samples, (unsigned long long)seed, b.landed,
-           (double)RULES_STANDARD_DISTANCE_M);
-    printf("frontier: ticks from the button to the hit, and the most damage an attack landing "
-           "that soon deals\n");
-    printf("ticks damage\n");
-    /* A row where the frontier rises: landing in t ticks deals more than
-     * anything landing sooner. */
-    int run = 0, quick = 0, frontier[BALANCE_MAX_TICKS + 1] = {0};
-    for (int t = 1; t <= BALANCE_MAX_TICKS; t++) {
-        if (b.at[t].damage > run) {
-            run = b.at[t].damage;
-            printf("%5d %6d\n", t, run);
-        }
-        frontier[t] = run;
-        if (t <= BALANCE_QUICK_TICKS)
-            quick = run;
-    }
-    printf("best_damage %d\n", b.best.damage);
-    printf("quick_ticks %d\n", BALANCE_QUICK_TICKS);
-    printf("best_quick_damage %d\n", quick);
-    printf("quick_share %.3f (at most 0.5)\n",
-           b.best.damage ? (double)quick / (double)b.best.damage : 0.0);
-    if (nstock == 0)
-        return fflush(stdout) == 0 ? 0 : 1;
-    printf("stock: attack, ticks to hit, damage, the frontier there, reach m, range m, width m, "
-           "total ticks, best at\n");
-    for (int i = 0; i < nstock; i++) {
-        const BalanceStock *s = &stock[i];
-        char best[128] = "";
-        for (int m = 0; m < MEASURES; m++) {
-            int wins = nstock > 1;
-            for (int j = 0; j < nstock; j++)
-                if (j != i && !balance_beats(s, &stock[j], m))
-                    wins = 0;
-            if (wins) {
-                size_t used = strlen(best);
-                snprintf(best + used, sizeof best - used, "%s%s", used ? ", " : "",
-                         balance_measure_names[m]);
-            }
-        }
-        printf("stock \"%s\" %d %d %d %.3f %.3f %.3f %d best at: %s\n", s->attack.name,
-               s->time_to_hit, s->stats.damage,
-               s->time_to_hit > 0 && s->time_to_hit <= BALANCE_MAX_TICKS ? frontier[s->time_to_hit]
-                                                                         : 0,
-               (double)s->stats.reach_m, (double)s->range_m, (double)s->width_m, s->total_ticks,
-               best[0] ? best : "nothing");
-    }
-    return fflush(stdout) == 0 ? 0 : 1;
+    /* Too large for a stack: the frontier's attacks, and the stock ones. */
+    BalanceStock *stock = mem_calloc(BALANCE_STOCK_MAX, sizeof *stock);
+    Balance *b = mem_alloc(sizeof *b);
+    int status = 1;
+    if (!stock || !b)
+        fprintf(stderr, "fight-anim balance: out of memory\n");
+    else
+        status = anim_balance_report(&rig, nfiles, files, samples, seed, stock, b);
+    mem_free(stock);
+    mem_free(b);
+    return status;
 }
 
 const AnimCommand anim_cmd_balance = {

@@ -119,7 +119,9 @@ static int golden_write(const Golden *g, const char *path, int matches, int forc
     for (int i = 1; i <= matches; i++) {
         GoldenMatch m;
         golden_describe(i, &m);
-        if (golden_play(g, &m, "fight-anim golden", NULL)) {
+        Err pe;
+        if (golden_play(g, &m, NULL, &pe)) {
+            fprintf(stderr, "fight-anim golden: %s\n", pe.msg);
             fclose(out);
             remove(tmp);
             return 1;
@@ -185,17 +187,23 @@ static int anim_run_golden(int argc, char **argv)
         fprintf(stderr, "fight-anim golden: --force goes with --write\n");
         return 2;
     }
-    static Golden g;
-    if (golden_load(&g, dir, fixture))
-        return 1;
-    if (fixture) {
+    Golden *g = mem_calloc(1, sizeof *g); /* the compiled bots: too large for a stack */
+    int status = 1;
+    if (!g) {
+        fprintf(stderr, "fight-anim golden: out of memory\n");
+    } else if (golden_load(g, dir, fixture)) {
+        status = 1;
+    } else if (fixture) {
         printf("fight-anim golden: wrote the fixture %s (rig, attacks, bots; data digest "
                "%016llx)\n",
-               fixture, (unsigned long long)g.data_digest);
-        return 0;
+               fixture, (unsigned long long)g->data_digest);
+        status = 0;
+    } else {
+        status = write ? golden_write(g, file, (int)matches, force)
+                       : golden_check(g, file, "fight-anim golden");
     }
-    return write ? golden_write(&g, file, (int)matches, force)
-                 : golden_check(&g, file, "fight-anim golden");
+    mem_free(g);
+    return status;
 }
 
 const AnimCommand anim_cmd_golden = {
@@ -234,6 +242,48 @@ static int golden_write_blob(const char *path, const uint8_t *blob, size_t len)
         return -1;
     }
     return 0;
+}
+
+/* anim_run_match's match: played into replay (blob: the encoded one, when
+ * out names a file to write it to). */
+static int anim_match_play(Golden *g, Replay *replay, uint8_t *blob, const char *dir,
+                           const GoldenMatch *mp, const char *out)
+{
+    if (!g || !replay || (out && !blob)) {
+        fprintf(stderr, "fight-anim match: out of memory\n");
+        return 1;
+    }
+    GoldenMatch m = *mp;
+    if (golden_load(g, dir, NULL))
+        return 1;
+    Err pe;
+    if (golden_play(g, &m, replay, &pe)) {
+        fprintf(stderr, "fight-anim match: %s\n", pe.msg);
+        return 1;
+    }
+    char line[GOLDEN_LINE_MAX];
+    golden_format_line(&m, line, sizeof line);
+    fputs(line, stdout);
+    for (int r = 0; r < replay->round_count; r++) {
+        const MatchRound *mr = &replay->round[r];
+        printf("round %d: %s by %s at tick %u, health %d - %d\n", r + 1,
+               mr->winner < 0 ? "a draw" : golden_bot_names[m.bot[mr->winner]],
+               match_end_name(mr->reason), (unsigned)mr->tick, mr->health[0], mr->health[1]);
+    }
+    printf("winner: %s\n",
+           replay->winner < 0 ? "none (a draw)" : golden_bot_names[m.bot[replay->winner]]);
+    if (out) {
+        size_t len = 0;
+        Err e;
+        if (replay_encode(replay, blob, REPLAY_MAX_BYTES, &len, &e)) {
+            fprintf(stderr, "fight-anim match: %s\n", e.msg);
+            return 1;
+        }
+        if (golden_write_blob(out, blob, len))
+            return 1;
+        printf("wrote %s (%zu bytes)\n", out, len);
+    }
+    return fflush(stdout) == 0 ? 0 : 1;
 }
 
 static int anim_run_match(int argc, char **argv)
@@ -288,34 +338,15 @@ static int anim_run_match(int argc, char **argv)
         fprintf(stderr, "fight-anim match: --bots A,B is missing (see --help)\n");
         return 2;
     }
-    static Golden g;
-    static Replay replay;
-    if (golden_load(&g, dir, NULL) || golden_play(&g, &m, "fight-anim match", &replay))
-        return 1;
-    char line[GOLDEN_LINE_MAX];
-    golden_format_line(&m, line, sizeof line);
-    fputs(line, stdout);
-    for (int r = 0; r < replay.round_count; r++) {
-        const MatchRound *mr = &replay.round[r];
-        printf("round %d: %s by %s at tick %u, health %d - %d\n", r + 1,
-               mr->winner < 0 ? "a draw" : golden_bot_names[m.bot[mr->winner]],
-               match_end_name(mr->reason), (unsigned)mr->tick, mr->health[0], mr->health[1]);
-    }
-    printf("winner: %s\n",
-           replay.winner < 0 ? "none (a draw)" : golden_bot_names[m.bot[replay.winner]]);
-    if (out) {
-        static uint8_t blob[REPLAY_MAX_BYTES];
-        size_t len = 0;
-        Err e;
-        if (replay_encode(&replay, blob, sizeof blob, &len, &e)) {
-            fprintf(stderr, "fight-anim match: %s\n", e.msg);
-            return 1;
-        }
-        if (golden_write_blob(out, blob, len))
-            return 1;
-        printf("wrote %s (%zu bytes)\n", out, len);
-    }
-    return fflush(stdout) == 0 ? 0 : 1;
+    /* The compiled bots, the replay and its blob: too large for a stack. */
+    Golden *g = mem_calloc(1, sizeof *g);
+    Replay *replay = mem_alloc(sizeof *replay);
+    uint8_t *blob = out ? mem_alloc(REPLAY_MAX_BYTES) : NULL;
+    int status = anim_match_play(g, replay, blob, dir, &m, out);
+    mem_free(g);
+    mem_free(replay);
+    mem_free(blob);
+    return status;
 }
 
 const AnimCommand anim_cmd_match = {

@@ -101,8 +101,8 @@ static int bench_skin_build(Skin *s, int n, Mat4 *pal, DQuat *dq, Err *e)
 static int bench_skinning(ClApp *app, const BenchArgs *a, Err *e)
 {
     Skin s;
-    static _Alignas(64) Mat4 pal[SKIN_MAX_JOINTS];
-    static _Alignas(64) DQuat dq[SKIN_MAX_JOINTS];
+    _Alignas(64) Mat4 pal[SKIN_MAX_JOINTS]; /* 4 KB */
+    _Alignas(64) DQuat dq[SKIN_MAX_JOINTS];
     int rc = bench_skin_build(&s, a->vertices, pal, dq, e);
     RSkinMesh gpu;
     memset(&gpu, 0, sizeof gpu);

@@ -66,10 +66,13 @@ long cl_online_list(ClNet *c, int which, FILE *out, Err *e)
 
 int cl_online_newest_live(ClNet *c, int64_t *id, Err *e)
 {
-    static ProtoMatchListOk page;
     *id = 0;
-    int rc = cl_match_list(c, PROTO_MATCHES_LIVE, 0, 1, &page, e);
-    if (!rc && page.count > 0)
-        *id = (int64_t)page.entry[0].match_id;
+    ProtoMatchListOk *page = mem_alloc(sizeof *page); /* a page of 32: not for a stack */
+    if (!page)
+        return err_set(e, ERR_NOMEM, "out of memory for a page of matches");
+    int rc = cl_match_list(c, PROTO_MATCHES_LIVE, 0, 1, page, e);
+    if (!rc && page->count > 0)
+        *id = (int64_t)page->entry[0].match_id;
+    mem_free(page);
     return rc;
 }

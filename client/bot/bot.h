@@ -24,6 +24,7 @@ typedef struct Bot {
     const char *name;   /* the player to act as */
     ClNet net;
     Rig rig;
+    struct BotWork *work; /* bot_work: made on first use, kept to the end */
 } Bot;
 
 typedef struct BotCommand {
@@ -63,6 +64,7 @@ typedef struct BotFighter {
     ProtoMatchEnd end;     /* of the last match */
     long matches;          /* matches it began */
     char error[ERR_MSG_MAX + 128];
+    int error_code; /* BOT_FAILED: the err.h code of error */
 } BotFighter;
 
 /* Connects (from source, NULL: any address), logs in as name (registering
@@ -82,11 +84,24 @@ void bot_fighter_close(BotFighter *f);
 int bot_fighter_queue(BotFighter *f, Err *e);
 /* Drives f without waiting: polls its connection, follows the match, gives
  * the script's inputs. 1 when a match ended just now (f->end), 0 otherwise,
- * -1 when f failed (f->error). */
+ * or a negative err.h code when f failed (f->error says why; every step after
+ * returns it again). */
 int bot_fighter_step(BotFighter *f);
 /* Waits until one of the fighters' connections has something to read, or
  * timeout_ms; ready[i] (may be NULL) says which. */
 void bot_fighters_wait(BotFighter *const *f, int n, int timeout_ms, int *ready);
+
+/* What a command works in: its scripts, fighters and a replay, too large
+ * for a stack. The Bot's (one command runs at a time, on one thread); made
+ * zeroed on the first bot_work and kept until the program ends. */
+typedef struct BotWork {
+    ScriptProgram prog[2];          /* play and swarm: [0]; duel: both */
+    BotFighter fighter[2];          /* play: [0]; duel: both */
+    uint8_t blob[REPLAY_MAX_BYTES]; /* replay: the blob fetched */
+    Replay replay;                  /* replay, verify: the blob decoded */
+} BotWork;
+/* ERR_NOMEM (said on stderr as command cmd's) when it cannot be made. */
+int bot_work(Bot *bot, const char *cmd, BotWork **out);
 
 /* A stored match checked: its replay fetched on c, decoded, re-simulated
  * (replay_verify) and compared with the final hash its match_end gave; the

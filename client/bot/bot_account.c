@@ -284,7 +284,7 @@ static int bot_run_get(Bot *bot, int argc, char **argv)
         return 2;
     if (bot_login(bot, 0, NULL))
         return 1;
-    static ProtoAttackInfo info;
+    ProtoAttackInfo info; /* about 300 bytes */
     Err e;
     if (cl_attack_get(&bot->net, id, &info, &e))
         return bot_fail("get", &e);

@@ -4,6 +4,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "bot/bot.h"
 
+#include "base/mem.h"
 #include "sim/botmatch.h"
 #include "io/script_file.h"
 #include "io/stock.h"
@@ -82,7 +83,7 @@ static int bot_ensure_loadout(BotFighter *f, int *gave, Err *e)
     if (rc || n > 0)
         return rc;
     Rig rig;
-    static Loadout stock;
+    Loadout stock; /* about 1 KB */
     if ((rc = rig_load_builtin(&rig, e)) || (rc = stock_loadout(&rig, &stock, e)))
         return rc;
     for (int i = 0; i < stock.count; i++) {
@@ -169,20 +170,23 @@ int bot_fighter_queue(BotFighter *f, Err *e)
     return ERR_OK;
 }
 
-static int bot_fighter_fail(BotFighter *f, const char *what, const char *why)
+/* f gives up: code (negative) returned, f->error says why. */
+static int bot_fighter_fail(BotFighter *f, int code, const char *what, const char *why)
 {
     f->phase = BOT_FAILED;
+    f->error_code = code;
     snprintf(f->error, sizeof f->error, "%s%s%s", what, what[0] ? ": " : "", why);
-    return -1;
+    return code;
 }
 
 int bot_fighter_step(BotFighter *f)
 {
     if (f->phase == BOT_FAILED)
-        return -1;
+        return f->error_code;
     Err e;
     if (cl_poll(&f->net, 0, &e) < 0)
-        return bot_fighter_fail(f, f->phase == BOT_FIGHTING ? "during the match" : "", e.msg);
+        return bot_fighter_fail(f, e.code, f->phase == BOT_FIGHTING ? "during the match" : "",
+                                e.msg);
     const ClMatch *m = cl_match(&f->net);
     if (f->phase == BOT_QUEUED) {
         if (f->request) {
@@ -190,19 +194,20 @@ int bot_fighter_step(BotFighter *f)
             if (rc != CL_PENDING)
                 f->request = 0;
             if (rc && rc != CL_PENDING)
-                return bot_fighter_fail(f, "queue", e.msg);
+                return bot_fighter_fail(f, rc, "queue", e.msg);
         }
         if (m->phase == CL_MATCH_NONE && m->last_error.code)
-            return bot_fighter_fail(f, "queue", m->last_error.text);
+            return bot_fighter_fail(f, proto_code_to_err(m->last_error.code), "queue",
+                                    m->last_error.text);
         if (m->phase == CL_MATCH_FAILED)
-            return bot_fighter_fail(f, "queue", m->bad_msg);
+            return bot_fighter_fail(f, ERR_INVALID, "queue", m->bad_msg);
         if (m->phase == CL_MATCH_LIVE || m->phase == CL_MATCH_OVER) {
             f->start = m->start;
             f->matches++;
             script_bot_init(&f->bot, f->prog, botmatch_seed(m->start.options.seed, m->side));
             f->phase = BOT_FIGHTING;
             if (!m->setup_ok)
-                return bot_fighter_fail(f, "match start", m->bad_msg);
+                return bot_fighter_fail(f, ERR_VERSION, "match start", m->bad_msg);
         }
     }
     if (f->phase != BOT_FIGHTING)
@@ -213,8 +218,9 @@ int bot_fighter_step(BotFighter *f)
         for (uint32_t due = cl_match_next_tick(&f->net); m->input_next <= due;) {
             uint8_t bits =
                 script_bot_tick(f->prog, &f->bot, &m->setup, cl_match_state(&f->net), m->side);
-            if (cl_match_input(&f->net, m->input_next, bits, &e))
-                return bot_fighter_fail(f, "input", e.msg);
+            int rc = cl_match_input(&f->net, m->input_next, bits, &e);
+            if (rc)
+                return bot_fighter_fail(f, rc, "input", e.msg);
         }
         return 0;
     }
@@ -225,8 +231,8 @@ int bot_fighter_step(BotFighter *f)
         return 1;
     }
     if (m->phase == CL_MATCH_FAILED)
-        return bot_fighter_fail(f, "match", m->bad_msg);
-    return bot_fighter_fail(f, "match", "the session left the match without its end");
+        return bot_fighter_fail(f, ERR_INVALID, "match", m->bad_msg);
+    return bot_fighter_fail(f, ERR_STATE, "match", "the session left the match without its end");
 }
 
 void bot_fighters_wait(BotFighter *const *f, int n, int timeout_ms, int *ready)
@@ -254,25 +260,29 @@ void bot_fighters_wait(BotFighter *const *f, int n, int timeout_ms, int *ready)
 
 /* ---- checking a stored match ---- */
 
-int bot_check_match(ClNet *c, const Rig *rig, int64_t match_id, uint64_t want_hash, BotChecked *out)
+/* What a check works in: too large for a stack (a few hundred KB). */
+typedef struct BotCheckScratch {
+    uint8_t blob[REPLAY_MAX_BYTES];
+    Replay replay;
+    MatchSetup setup;
+} BotCheckScratch;
+
+static int bot_check_in(ClNet *c, const Rig *rig, int64_t match_id, uint64_t want_hash,
+                        BotChecked *out, BotCheckScratch *w)
 {
-    static uint8_t blob[REPLAY_MAX_BYTES];
-    static Replay replay;
-    static MatchSetup setup;
-    memset(out, 0, sizeof *out);
-    out->winner = -1;
+    Replay *const r = &w->replay;
     Err e;
     size_t len = 0;
-    int rc = cl_replay_fetch(c, match_id, blob, sizeof blob, &len, &e);
+    int rc = cl_replay_fetch(c, match_id, w->blob, sizeof w->blob, &len, &e);
     if (!rc)
-        rc = replay_decode(blob, len, &replay, &e);
+        rc = replay_decode(w->blob, len, r, &e);
     ReplayCheck check;
     if (!rc)
-        rc = replay_verify(&replay, rig, &check, &e);
-    if (!rc && replay.final_hash != want_hash)
+        rc = replay_verify(r, rig, &check, &e);
+    if (!rc && r->final_hash != want_hash)
         rc = err_set(&e, ERR_MISMATCH,
                      "the replay's final hash is %016llx, the match's end said %016llx",
-                     (unsigned long long)replay.final_hash, (unsigned long long)want_hash);
+                     (unsigned long long)r->final_hash, (unsigned long long)want_hash);
     out->bytes = len;
     out->rc = rc;
     if (rc) {
@@ -281,17 +291,17 @@ int bot_check_match(ClNet *c, const Rig *rig, int64_t match_id, uint64_t want_ha
     }
     /* The last state's counts: the inputs stepped again. */
     MatchState st;
-    if ((rc = replay_setup(&replay, rig, &setup, &e))) {
+    if ((rc = replay_setup(r, rig, &w->setup, &e))) {
         out->rc = rc;
         snprintf(out->why, sizeof out->why, "%s", e.msg);
         return rc;
     }
-    match_start(&setup, &st);
-    for (uint32_t t = 0; t < replay.ticks; t++)
-        match_step(&setup, &st, replay.input[t], NULL);
-    out->ticks = replay.ticks;
-    out->final_hash = replay.final_hash;
-    out->winner = replay.winner;
+    match_start(&w->setup, &st);
+    for (uint32_t t = 0; t < r->ticks; t++)
+        match_step(&w->setup, &st, r->input[t], NULL);
+    out->ticks = r->ticks;
+    out->final_hash = r->final_hash;
+    out->winner = r->winner;
     for (int f = 0; f < MATCH_FIGHTERS; f++) {
         out->rounds_won[f] = st.fighter[f].rounds_won;
         out->hits[f] = st.fighter[f].hits;
@@ -299,5 +309,31 @@ int bot_check_match(ClNet *c, const Rig *rig, int64_t match_id, uint64_t want_ha
         out->clashes[f] = st.fighter[f].clashes;
         out->damage[f] = st.fighter[f].damage;
     }
+    return ERR_OK;
+}
+
+int bot_check_match(ClNet *c, const Rig *rig, int64_t match_id, uint64_t want_hash, BotChecked *out)
+{
+    memset(out, 0, sizeof *out);
+    out->winner = -1;
+    BotCheckScratch *w = mem_alloc(sizeof *w);
+    if (!w) {
+        out->rc = ERR_NOMEM;
+        snprintf(out->why, sizeof out->why, "out of memory for a replay check");
+        return ERR_NOMEM;
+    }
+    int rc = bot_check_in(c, rig, match_id, want_hash, out, w);
+    mem_free(w);
+    return rc;
+}
+
+int bot_work(Bot *bot, const char *cmd, BotWork **out)
+{
+    if (!bot->work && !(bot->work = mem_calloc(1, sizeof *bot->work))) {
+        fprintf(stderr, "fight-bot %s: out of memory for its %zu bytes of work\n", cmd,
+                sizeof *bot->work);
+        return ERR_NOMEM;
+    }
+    *out = bot->work;
     return ERR_OK;
 }

@@ -147,8 +147,11 @@ static int bot_run_play(Bot *bot, int argc, char **argv)
     memset(&a, 0, sizeof a);
     a.vs = "bot:counter";
     a.matches = 1;
-    static ScriptProgram prog;
-    if (bot_parse_args("play", argc, argv, BOT_ARG_VS | BOT_ARG_MATCHES, 1, &a, &prog))
+    BotWork *w;
+    if (bot_work(bot, "play", &w))
+        return 1;
+    ScriptProgram *prog = &w->prog[0];
+    if (bot_parse_args("play", argc, argv, BOT_ARG_VS | BOT_ARG_MATCHES, 1, &a, prog))
         return 2;
     const char *vs = a.vs;
     long matches = a.matches;
@@ -174,9 +177,9 @@ static int bot_run_play(Bot *bot, int argc, char **argv)
         return 2;
     }
     Err e;
-    static BotFighter f;
+    BotFighter *f = &w->fighter[0];
     int gave = 0;
-    if (bot_fighter_open(&f, bot->server, NULL, bot->name, &prog, &q, &gave, &e)) {
+    if (bot_fighter_open(f, bot->server, NULL, bot->name, prog, &q, &gave, &e)) {
         fprintf(stderr, "fight-bot play: %s\n", e.msg);
         return 1;
     }
@@ -184,26 +187,26 @@ static int bot_run_play(Bot *bot, int argc, char **argv)
         fprintf(stderr, "fight-bot: \"%s\" had no loadout: it fights with the stock attacks\n",
                 bot->name);
     int status = 0;
-    BotFighter *one = &f;
+    BotFighter *one = f;
     for (long n = 0; n < matches; n++) {
-        if (bot_fighter_queue(&f, &e)) {
+        if (bot_fighter_queue(f, &e)) {
             fprintf(stderr, "fight-bot play: %s\n", e.msg);
             status = 1;
             break;
         }
         int r = 0;
-        while ((r = bot_fighter_step(&f)) == 0)
+        while ((r = bot_fighter_step(f)) == 0)
             bot_fighters_wait(&one, 1, BOT_SLICE_MS, NULL);
         if (r < 0) {
-            fprintf(stderr, "fight-bot play: %s\n", f.error);
+            fprintf(stderr, "fight-bot play: %s\n", f->error);
             status = 1;
             break;
         }
-        bot_print_end(&f.start, &f.end);
-        if (f.end.result.outcome != PROTO_OUTCOME_FINISHED || !f.end.stored)
+        bot_print_end(&f->start, &f->end);
+        if (f->end.result.outcome != PROTO_OUTCOME_FINISHED || !f->end.stored)
             status = 1;
     }
-    bot_fighter_close(&f);
+    bot_fighter_close(f);
     return status;
 }
 
@@ -369,7 +372,10 @@ static int bot_run_duel(Bot *bot, int argc, char **argv)
     BotArgs a;
     memset(&a, 0, sizeof a);
     a.matches = 1;
-    static ScriptProgram prog[2];
+    BotWork *w;
+    if (bot_work(bot, "duel", &w))
+        return 1;
+    ScriptProgram *prog = w->prog;
     if (bot_parse_args("duel", argc, argv, BOT_ARG_MATCHES | BOT_ARG_REPORT, 2, &a, prog))
         return 2;
     const char *const *script = a.script, *report = a.report;
@@ -389,7 +395,7 @@ static int bot_run_duel(Bot *bot, int argc, char **argv)
         label[1] = blabel;
     }
     const char *players[2] = {names[0], names[1]};
-    static BotFighter f[2];
+    BotFighter *f = w->fighter;
     BotFighter *const first[1] = {&f[0]};
     for (int s = 0; s < 2; s++)
         if (bot_fighter_open_beside(&f[s], first, s, bot->server, NULL, names[s], &prog[s], &q,
@@ -532,8 +538,11 @@ static int bot_run_swarm(Bot *bot, int argc, char **argv)
     a.seconds = 30;
     a.q.rounds_to_win = 1;
     a.q.round_seconds = 10;
-    static ScriptProgram prog;
-    if (bot_parse_args("swarm", argc, argv, BOT_ARG_BOTS | BOT_ARG_SECONDS, 1, &a, &prog))
+    BotWork *w;
+    if (bot_work(bot, "swarm", &w))
+        return 1;
+    ScriptProgram *prog = &w->prog[0];
+    if (bot_parse_args("swarm", argc, argv, BOT_ARG_BOTS | BOT_ARG_SECONDS, 1, &a, prog))
         return 2;
     if (a.bots == 0) {
         fprintf(stderr, "fight-bot swarm: --bots N, please (see fight-bot swarm --help)\n");
@@ -579,7 +588,7 @@ static int bot_run_swarm(Bot *bot, int argc, char **argv)
          * sanitized bots beside a build, 2 s for one whose saves waited on
          * the disk): the bots already in are kept serviced meanwhile. */
         if (bot_fighter_open_beside(&f[i], all, i, bot->server, loopback ? source : NULL, name,
-                                    &prog, &q, NULL, &e)) {
+                                    prog, &q, NULL, &e)) {
             bot_swarm_advice(name, i, n, e.msg);
             status = 1;
             for (int k = 0; k < i; k++)
@@ -669,7 +678,7 @@ static int bot_run_swarm(Bot *bot, int argc, char **argv)
     /* Every finished match's replay, fetched and re-simulated. */
     long verified = 0, mismatched = 0;
     for (long k = 0; k < ends; k++) {
-        static BotChecked c;
+        BotChecked c; /* about 600 bytes */
         if (bot_check_match(&f[0].net, &bot->rig, ids[k], hashes[k], &c) == 0) {
             verified++;
         } else {

@@ -39,16 +39,19 @@ static int bot_run_replay(Bot *bot, int argc, char **argv)
         return 2;
     if (bot_login(bot, 0, NULL))
         return 1;
-    static uint8_t blob[REPLAY_MAX_BYTES];
-    static Replay r;
-    size_t len = 0;
+    BotWork *w;
+    if (bot_work(bot, "replay", &w))
+        return 1;
     Err e;
-    if (cl_replay_fetch(&bot->net, id, blob, sizeof blob, &len, &e)) {
+    uint8_t *blob = w->blob;
+    Replay *r = &w->replay;
+    size_t len = 0;
+    if (cl_replay_fetch(&bot->net, id, blob, sizeof w->blob, &len, &e)) {
         fprintf(stderr, "fight-bot replay: %s\n", e.msg);
         return 1;
     }
     /* Checked before it is written: a file of this command always decodes. */
-    if (replay_decode(blob, len, &r, &e)) {
+    if (replay_decode(blob, len, r, &e)) {
         fprintf(stderr, "fight-bot replay: match %lld's replay from %s does not decode: %s\n",
                 (long long)id, bot->server, e.msg);
         return 1;
@@ -62,7 +65,7 @@ static int bot_run_replay(Bot *bot, int argc, char **argv)
         return 1;
     }
     printf("match %lld: %zu bytes written to %s (%u ticks, final hash %016llx)\n", (long long)id,
-           len, out, r.ticks, (unsigned long long)r.final_hash);
+           len, out, r->ticks, (unsigned long long)r->final_hash);
     return 0;
 }
 
@@ -91,16 +94,21 @@ static int bot_run_verify(Bot *bot, int argc, char **argv)
         fprintf(stderr, "fight-bot verify: %s\n", e.msg);
         return 1;
     }
-    static Replay r;
-    int rc = replay_decode((const uint8_t *)blob, len, &r, &e);
+    BotWork *w;
+    if (bot_work(bot, "verify", &w)) {
+        mem_free(blob);
+        return 1;
+    }
+    Replay *r = &w->replay;
+    int rc = replay_decode((const uint8_t *)blob, len, r, &e);
     mem_free(blob);
     if (rc) {
         fprintf(stderr, "fight-bot verify: %s: %s\n", argv[0], e.msg);
         return 1;
     }
     ReplayCheck check;
-    rc = replay_verify(&r, &bot->rig, &check, &e);
-    replay_print(stdout, argv[0], &r, &check, rc, e.msg, NULL);
+    rc = replay_verify(r, &bot->rig, &check, &e);
+    replay_print(stdout, argv[0], r, &check, rc, e.msg, NULL);
     return rc ? 1 : 0;
 }
 

@@ -28,7 +28,7 @@ static int cl_cred_escape(char *out, size_t size, size_t *used, const char *s)
                     (*p >= '0' && *p <= '9') || *p == '.' || *p == '-';
         size_t need = plain ? 1 : 3;
         if (*used + need >= size)
-            return -1;
+            return ERR_LIMIT;
         if (plain) {
             out[(*used)++] = (char)*p;
         } else {
@@ -75,11 +75,11 @@ static int cl_hex_bytes(const char **p, uint8_t *out, size_t n)
     for (size_t i = 0; i < n; i++) {
         int hi = cl_hex_value((*p)[2 * i]), lo = hi < 0 ? -1 : cl_hex_value((*p)[2 * i + 1]);
         if (hi < 0 || lo < 0)
-            return -1;
+            return ERR_INVALID;
         out[i] = (uint8_t)(hi << 4 | lo);
     }
     *p += 2 * n;
-    return **p == '\n' ? 0 : -1;
+    return **p == '\n' ? ERR_OK : ERR_INVALID;
 }
 
 static void cl_hex_put(char *out, const uint8_t *b, size_t n)
@@ -182,18 +182,18 @@ static void cl_cred_sync_dir(const char *path)
 static int cl_cred_seed_key(const char *name, uint8_t seed[CL_CRED_SEED_BYTES], ClKey *key)
 {
     if (sodium_init() < 0)
-        return -1;
+        return ERR_INTERNAL;
     randombytes_buf(seed, CL_CRED_SEED_BYTES);
     snprintf(key->name, sizeof key->name, "%s", name);
     crypto_sign_seed_keypair(key->public_key, key->secret, seed);
-    return 0;
+    return ERR_OK;
 }
 
 int cl_cred_new(const char *name, ClKey *key)
 {
     memset(key, 0, sizeof *key);
     uint8_t seed[CL_CRED_SEED_BYTES];
-    int rc = strlen(name) > PROTO_MAX_NAME ? -1 : cl_cred_seed_key(name, seed, key);
+    int rc = strlen(name) > PROTO_MAX_NAME ? ERR_LIMIT : cl_cred_seed_key(name, seed, key);
     sodium_memzero(seed, sizeof seed);
     return rc;
 }

@@ -55,8 +55,9 @@ int cl_cred_load(const char *name, ClKey *key, char *path, size_t size, Err *e);
  * in place durably before returning. Never replaces an existing file. */
 int cl_cred_create(const char *name, ClKey *key, char *path, size_t size, int *made, Err *e);
 
-/* A new random key for name in memory only (tests, benchmarks); 0, or -1
- * when name is too long or libsodium cannot start. */
+/* A new random key for name in memory only (tests, benchmarks); 0, or
+ * ERR_LIMIT when name is too long, ERR_INTERNAL when libsodium cannot start
+ * (the code alone: no message). */
 int cl_cred_new(const char *name, ClKey *key);
 
 /* Removes a key file made moments ago for a registration the server refused

@@ -16,9 +16,7 @@ const char *const golden_bot_names[GOLDEN_BOTS] = {"aggressive", "defensive", "c
 const char *const golden_attack_files[GOLDEN_ATTACKS] = {"overhead_cleave", "horizontal_slash",
                                                          "thrust", "rising_cut", "mocap_jab"};
 
-/* Plays one match (recorded into replay when not NULL); 0, or -1 with a
- * message when its description is bad. */
-int golden_play(const Golden *g, GoldenMatch *m, const char *where, Replay *replay)
+int golden_play(const Golden *g, GoldenMatch *m, Replay *replay, Err *e)
 {
     Loadout lo[2];
     memset(lo, 0, sizeof lo);
@@ -27,17 +25,20 @@ int golden_play(const Golden *g, GoldenMatch *m, const char *where, Replay *repl
             lo[f].attack[lo[f].count++] = g->attack[*p - '1'];
     }
     MatchOptions o = {m->rounds, m->round_ticks, 0, m->seed};
-    static MatchSetup setup;
-    Err e;
-    if (match_setup(&setup, &g->rig, lo, &o, &e)) {
-        fprintf(stderr, "%s: %s\n", where, e.msg);
-        return -1;
+    MatchSetup *setup = mem_alloc(sizeof *setup); /* tens of KB: not for a stack */
+    if (!setup)
+        return err_set(e, ERR_NOMEM, "out of memory for a match setup");
+    int rc = match_setup(setup, &g->rig, lo, &o, e);
+    if (rc) {
+        mem_free(setup);
+        return rc;
     }
     const ScriptProgram *bots[2] = {&g->bot[m->bot[0]], &g->bot[m->bot[1]]};
     MatchState st;
-    m->ticks = botmatch_play(&setup, bots, &st, replay, NULL);
+    m->ticks = botmatch_play(setup, bots, &st, replay, NULL);
     m->hash = match_hash(&st);
-    return 0;
+    mem_free(setup);
+    return ERR_OK;
 }
 
 /* The i-th match of a written file (from 1): every pair of bots in turn, the
@@ -207,7 +208,9 @@ int golden_check(const Golden *g, const char *path, const char *who)
                 break;
             }
             got = want;
-            if (golden_play(g, &got, where, NULL)) {
+            Err pe;
+            if (golden_play(g, &got, NULL, &pe)) {
+                fprintf(stderr, "%s: %s\n", where, pe.msg);
                 status = 1;
                 break;
             }
@@ -285,11 +288,11 @@ int golden_fixture_write(const Golden *g, const char *const text[GOLDEN_BOTS],
     return ok ? ERR_OK : err_set(e, ERR_IO, "cannot write %s", path);
 }
 
-/* The next n bytes of the fixture into out; -1 when it is cut short. */
+/* The next n bytes of the fixture into out; ERR_INVALID when it is cut short. */
 static int golden_take(const char **at, const char *end, void *out, size_t n)
 {
     if ((size_t)(end - *at) < n)
-        return -1;
+        return ERR_INVALID;
     memcpy(out, *at, n);
     *at += n;
     return 0;

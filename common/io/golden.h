@@ -63,9 +63,9 @@ typedef struct GoldenMatch {
     uint64_t hash;
 } GoldenMatch;
 
-/* Plays one match (recorded into replay when not NULL); 0, or -1 with a
- * message on stderr naming where when its description is bad. */
-int golden_play(const Golden *g, GoldenMatch *m, const char *where, Replay *replay);
+/* Plays one match (recorded into replay when not NULL): 0, or an error (a
+ * description whose loadouts do not set up, no memory) in e. */
+int golden_play(const Golden *g, GoldenMatch *m, Replay *replay, Err *e);
 /* The i-th match of a written file (from 1): every pair of bots in turn, the
  * loadouts, rounds and time limits drawn from the seed. */
 void golden_describe(int i, GoldenMatch *m);
