@@ -191,29 +191,40 @@ static int sv_cmd_replay(const char *path, int64_t id)
     Db *db;
     Err e;
     DbOptions opt = {1, 0};
-    static SvReplays t;
-    memset(&t, 0, sizeof t);
-    if (rig_load_builtin(&t.rig, &e) || db_open(&db, path, &opt, &e)) {
-        fprintf(stderr, "fightd replay: %s\n", e.msg);
+    SvReplays *t = mem_calloc(1, sizeof *t); /* a whole Replay: not for a stack */
+    if (!t) {
+        fprintf(stderr, "fightd replay: out of memory\n");
         return 1;
     }
-    int rc = db_match_each(db, id, sv_replay_row, &t, &e);
+    if (rig_load_builtin(&t->rig, &e) || db_open(&db, path, &opt, &e)) {
+        fprintf(stderr, "fightd replay: %s\n", e.msg);
+        mem_free(t);
+        return 1;
+    }
+    int rc = db_match_each(db, id, sv_replay_row, t, &e);
     db_close(db);
     if (rc) {
         fprintf(stderr, "fightd replay: %s\n", e.msg);
+        mem_free(t);
         return 1;
     }
     if (id == 0)
         printf("fightd replay: %ld matches: %ld verified, %ld mismatched, %ld corrupt, %ld "
                "recorded under other rules (not re-simulated)\n",
-               t.verified + t.mismatched + t.corrupt + t.other_rules, t.verified, t.mismatched,
-               t.corrupt, t.other_rules);
-    return t.mismatched || t.corrupt ? 1 : 0;
+               t->verified + t->mismatched + t->corrupt + t->other_rules, t->verified,
+               t->mismatched, t->corrupt, t->other_rules);
+    int status = t->mismatched || t->corrupt ? 1 : 0;
+    mem_free(t);
+    return status;
 }
 
 static int sv_serve(const SvConfig *cfg)
 {
-    static Sv sv; /* large (queues, buffers): not on the stack */
+    Sv *sv = mem_calloc(1, sizeof *sv); /* large (queues, buffers): not on the stack */
+    if (!sv) {
+        fprintf(stderr, "fightd: out of memory\n");
+        return 1;
+    }
     /* Before the listening line: a script that reads it and sends SIGTERM at
      * once must get a clean stop. A full disk or a file-size limit fails the
      * write (and the reply says so); it does not kill the server. */
@@ -226,25 +237,27 @@ static int sv_serve(const SvConfig *cfg)
     signal(SIGPIPE, SIG_IGN);
     signal(SIGXFSZ, SIG_IGN);
     Err e;
-    if (sv_init(&sv, cfg, &e)) {
+    if (sv_init(sv, cfg, &e)) {
         fprintf(stderr, "fightd: %s\n", e.msg);
+        mem_free(sv);
         return 1;
     }
-    printf("listening on %s\n", sv.addr);
+    printf("listening on %s\n", sv->addr);
     fflush(stdout);
     int status = 0;
     /* A frame's transaction is committed before sv_frame returns, so stopping
      * between frames never leaves one half done. */
     while (!sv_stop_signal) {
-        if (sv_frame(&sv, 50, &e)) {
-            sv_log(&sv, NULL, "%s", e.msg);
+        if (sv_frame(sv, 50, &e)) {
+            sv_log(sv, NULL, "%s", e.msg);
             status = 1;
             break;
         }
     }
     if (sv_stop_signal)
-        sv_log_always(&sv, "signal %d: shutting down", (int)sv_stop_signal);
-    sv_shutdown(&sv);
+        sv_log_always(sv, "signal %d: shutting down", (int)sv_stop_signal);
+    sv_shutdown(sv);
+    mem_free(sv);
     return status;
 }
 
