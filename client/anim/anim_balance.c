@@ -13,6 +13,7 @@
  */
 #include "anim/anim.h"
 
+#include "base/mem.h"
 #include "io/attack.h"
 #include "sim/hash.h"
 #include "sim/rules.h"
@@ -200,42 +201,23 @@ static int balance_load_stock(const Rig *rig, int argc, char **argv, BalanceStoc
     return n;
 }
 
-static int anim_run_balance(void *ctx, Cli *cli)
+/* anim_run_balance's search and report, in stock[BALANCE_STOCK_MAX] and b. */
+static int anim_balance_report(const Rig *rig, int nfiles, char **files, uint64_t samples,
+                               uint64_t seed, BalanceStock *stock, Balance *b)
 {
-    (void)ctx;
-    uint64_t samples = 20000, seed = 1;
-    /* Whole numbers up to UINT64_MAX, wider than a CLI_INT: read here. */
-    if (cli_given(cli, "--samples") &&
-        anim_parse_uint(cli_string(cli, "--samples"), "--samples", 10000000u, &samples))
-        return 2;
-    if (cli_given(cli, "--seed") &&
-        anim_parse_uint(cli_string(cli, "--seed"), "--seed", UINT64_MAX, &seed))
-        return 2;
-    char **files = cli->pos;
-    int nfiles = cli->npos;
-    if (nfiles > BALANCE_STOCK_MAX)
-        return cli_fail(cli, "at most %d attack files", BALANCE_STOCK_MAX);
-    Rig rig;
-    Err e;
-    if (rig_load_builtin(&rig, &e)) {
-        fprintf(stderr, "fight-anim balance: %s\n", e.msg);
-        return 1;
-    }
-    static BalanceStock stock[BALANCE_STOCK_MAX];
-    int nstock = balance_load_stock(&rig, nfiles, files, stock);
+    int nstock = balance_load_stock(rig, nfiles, files, stock);
     if (nstock < 0)
         return 1;
-    static Balance b;
-    memset(&b, 0, sizeof b);
-    b.rig = &rig;
-    b.rng.s = hash_mix(seed) | 1u;
-    balance_search(&b, (long)samples);
+    memset(b, 0, sizeof *b);
+    b->rig = rig;
+    b->rng.s = hash_mix(seed) | 1u;
+    balance_search(b, (long)samples);
     /* The stock attacks are legal attacks too. */
     for (int i = 0; i < nstock; i++)
-        balance_record(&b, &stock[i].attack);
+        balance_record(b, &stock[i].attack);
     printf("fight-anim balance: %llu legal attacks sampled (seed %llu), %ld land on a dummy "
            "standing %.1f m away\n",
-           (unsigned long long)samples, (unsigned long long)seed, b.landed,
+           (unsigned long long)samples, (unsigned long long)seed, b->landed,
            (double)RULES_STANDARD_DISTANCE_M);
     printf("frontier: ticks from the button to the hit, and the most damage an attack landing "
            "that soon deals\n");
@@ -244,19 +226,19 @@ static int anim_run_balance(void *ctx, Cli *cli)
      * anything landing sooner. */
     int run = 0, quick = 0, frontier[BALANCE_MAX_TICKS + 1] = {0};
     for (int t = 1; t <= BALANCE_MAX_TICKS; t++) {
-        if (b.at[t].damage > run) {
-            run = b.at[t].damage;
+        if (b->at[t].damage > run) {
+            run = b->at[t].damage;
             printf("%5d %6d\n", t, run);
         }
         frontier[t] = run;
         if (t <= BALANCE_QUICK_TICKS)
             quick = run;
     }
-    printf("best_damage %d\n", b.best.damage);
+    printf("best_damage %d\n", b->best.damage);
     printf("quick_ticks %d\n", BALANCE_QUICK_TICKS);
     printf("best_quick_damage %d\n", quick);
     printf("quick_share %.3f (at most 0.5)\n",
-           b.best.damage ? (double)quick / (double)b.best.damage : 0.0);
+           b->best.damage ? (double)quick / (double)b->best.damage : 0.0);
     if (nstock == 0)
         return fflush(stdout) == 0 ? 0 : 1;
     printf("stock: attack, ticks to hit, damage, the frontier there, reach m, range m, width m, "
@@ -283,6 +265,40 @@ static int anim_run_balance(void *ctx, Cli *cli)
                best[0] ? best : "nothing");
     }
     return fflush(stdout) == 0 ? 0 : 1;
+}
+
+static int anim_run_balance(void *ctx, Cli *cli)
+{
+    (void)ctx;
+    uint64_t samples = 20000, seed = 1;
+    /* Whole numbers up to UINT64_MAX, wider than a CLI_INT: read here. */
+    if (cli_given(cli, "--samples") &&
+        anim_parse_uint(cli_string(cli, "--samples"), "--samples", 10000000u, &samples))
+        return 2;
+    if (cli_given(cli, "--seed") &&
+        anim_parse_uint(cli_string(cli, "--seed"), "--seed", UINT64_MAX, &seed))
+        return 2;
+    char **files = cli->pos;
+    int nfiles = cli->npos;
+    if (nfiles > BALANCE_STOCK_MAX)
+        return cli_fail(cli, "at most %d attack files", BALANCE_STOCK_MAX);
+    Rig rig;
+    Err e;
+    if (rig_load_builtin(&rig, &e)) {
+        fprintf(stderr, "fight-anim balance: %s\n", e.msg);
+        return 1;
+    }
+    /* Too large for a stack: the frontier's attacks, and the stock ones. */
+    BalanceStock *stock = mem_calloc(BALANCE_STOCK_MAX, sizeof *stock);
+    Balance *b = mem_alloc(sizeof *b);
+    int status = 1;
+    if (!stock || !b)
+        fprintf(stderr, "fight-anim balance: out of memory\n");
+    else
+        status = anim_balance_report(&rig, nfiles, files, samples, seed, stock, b);
+    mem_free(stock);
+    mem_free(b);
+    return status;
 }
 
 static const CliOption anim_balance_options[] = {

@@ -77,10 +77,13 @@ static void bot_print_end(const ProtoMatchStart *s, const ProtoMatchEnd *end)
 static int bot_run_play(void *ctx, Cli *cli)
 {
     Bot *bot = ctx;
-    static ScriptProgram prog;
+    BotWork *w;
+    if (bot_work(bot, "play", &w))
+        return 1;
+    ScriptProgram *prog = &w->prog[0];
     const char *script[2] = {NULL, NULL};
     ProtoQueue q;
-    if (bot_match_args(cli, 1, &prog, script, 0, 0, &q))
+    if (bot_match_args(cli, 1, prog, script, 0, 0, &q))
         return 2;
     const char *vs = cli_string(cli, "--vs");
     long matches = (long)cli_int(cli, "--matches");
@@ -99,9 +102,9 @@ static int bot_run_play(void *ctx, Cli *cli)
         return cli_fail(cli, "--vs takes bot:NAME (a stock script) or player, not \"%s\"", vs);
     }
     Err e;
-    static BotFighter f;
+    BotFighter *f = &w->fighter[0];
     int gave = 0;
-    if (bot_fighter_open(&f, bot->server, NULL, bot->name, &prog, &q, &gave, &e)) {
+    if (bot_fighter_open(f, bot->server, NULL, bot->name, prog, &q, &gave, &e)) {
         fprintf(stderr, "fight-bot play: %s\n", e.msg);
         return 1;
     }
@@ -109,26 +112,26 @@ static int bot_run_play(void *ctx, Cli *cli)
         fprintf(stderr, "fight-bot: \"%s\" had no loadout: it fights with the stock attacks\n",
                 bot->name);
     int status = 0;
-    BotFighter *one = &f;
+    BotFighter *one = f;
     for (long n = 0; n < matches; n++) {
-        if (bot_fighter_queue(&f, &e)) {
+        if (bot_fighter_queue(f, &e)) {
             fprintf(stderr, "fight-bot play: %s\n", e.msg);
             status = 1;
             break;
         }
         int r = 0;
-        while ((r = bot_fighter_step(&f)) == 0)
+        while ((r = bot_fighter_step(f)) == 0)
             bot_fighters_wait(&one, 1, BOT_SLICE_MS, NULL);
         if (r < 0) {
-            fprintf(stderr, "fight-bot play: %s\n", f.error);
+            fprintf(stderr, "fight-bot play: %s\n", f->error);
             status = 1;
             break;
         }
-        bot_print_end(&f.start, &f.end);
-        if (f.end.result.outcome != PROTO_OUTCOME_FINISHED || !f.end.stored)
+        bot_print_end(&f->start, &f->end);
+        if (f->end.result.outcome != PROTO_OUTCOME_FINISHED || !f->end.stored)
             status = 1;
     }
-    bot_fighter_close(&f);
+    bot_fighter_close(f);
     return status;
 }
 
@@ -299,7 +302,10 @@ static void bot_duel_print(const char *const label[2], const BotDuelMatch *m, in
 static int bot_run_duel(void *ctx, Cli *cli)
 {
     Bot *bot = ctx;
-    static ScriptProgram prog[2];
+    BotWork *w;
+    if (bot_work(bot, "duel", &w))
+        return 1;
+    ScriptProgram *prog = w->prog;
     const char *script[2] = {NULL, NULL};
     ProtoQueue q;
     if (bot_match_args(cli, 2, prog, script, 0, 0, &q))
@@ -320,7 +326,7 @@ static int bot_run_duel(void *ctx, Cli *cli)
         label[1] = blabel;
     }
     const char *players[2] = {names[0], names[1]};
-    static BotFighter f[2];
+    BotFighter *f = w->fighter;
     BotFighter *const first[1] = {&f[0]};
     for (int s = 0; s < 2; s++)
         if (bot_fighter_open_beside(&f[s], first, s, bot->server, NULL, names[s], &prog[s], &q,
@@ -631,7 +637,7 @@ static void bot_swarm_report(BotSwarm *s, const Bot *bot, const char *script, lo
 {
     long verified = 0, mismatched = 0;
     for (long k = 0; k < s->ends; k++) {
-        static BotChecked c;
+        BotChecked c; /* about 600 bytes */
         if (bot_check_match(&s->f[0].net, &bot->rig, s->ids[k], s->hashes[k], &c) == 0) {
             verified++;
         } else {
@@ -656,10 +662,13 @@ static void bot_swarm_report(BotSwarm *s, const Bot *bot, const char *script, lo
 static int bot_run_swarm(void *ctx, Cli *cli)
 {
     Bot *bot = ctx;
-    static ScriptProgram prog;
+    BotWork *w;
+    if (bot_work(bot, "swarm", &w))
+        return 1;
+    ScriptProgram *prog = &w->prog[0];
     const char *script[2] = {NULL, NULL};
     ProtoQueue q;
-    if (bot_match_args(cli, 1, &prog, script, 1, 10, &q)) /* short matches, unless asked */
+    if (bot_match_args(cli, 1, prog, script, 1, 10, &q)) /* short matches, unless asked */
         return 2;
     if (!cli_given(cli, "--bots"))
         return cli_fail(cli, "--bots N, please");
@@ -671,7 +680,7 @@ static int bot_run_swarm(void *ctx, Cli *cli)
     if (bot_swarm_alloc(&s, (int)nbots, seconds))
         return 1;
     double ready_t0 = cl_now_s();
-    if (bot_swarm_open(&s, bot, &prog, &q)) {
+    if (bot_swarm_open(&s, bot, prog, &q)) {
         bot_swarm_free(&s);
         return 1;
     }
