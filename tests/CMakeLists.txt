@@ -108,11 +108,15 @@ fight_integration_test(test_accounts integration/match_util.c)
 fight_integration_test(test_seal_net)
 fight_integration_test(test_spoof integration/match_util.c)
 fight_integration_test(test_bot_batch)
-# The README's ```sh sessions, run and compared (the convention is at the top
-# of test_readme.c and in the README's "Tests").
-fight_integration_test(test_readme)
-add_dependencies(test_readme fight-anim)
-target_compile_definitions(test_readme PRIVATE FIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The README and docs/*.md against the repository and the programs: their
+# ```sh sessions run and compared, their recipes parsed, every link, anchor and
+# repository path resolved, docs/architecture.md's targets against CMake's,
+# docs/testing.md against ctest's list (the conventions are at the top of
+# test_docs.c and in docs/testing.md).
+fight_integration_test(test_docs)
+add_dependencies(test_docs fight-anim)
+target_compile_definitions(test_docs PRIVATE FIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    FIGHT_BUILD_DIR="${CMAKE_BINARY_DIR}" FIGHT_CTEST="${CMAKE_CTEST_COMMAND}")
 fight_integration_test(test_flood integration/flood.c)
 fight_integration_test(test_server_files)
 target_link_libraries(test_server_files PRIVATE fight_server) # SQLite, to make foreign files

@@ -77,13 +77,9 @@ static void test_command_line(void **state)
     assert_non_null(strstr(out, "--limit NAME=N"));
     assert_non_null(strstr(out, "--normal-priority"));
     assert_non_null(strstr(out, "replay MATCH_ID | --all"));
-    /* The README's table of limits is the one fightd has: same names, same
-     * defaults, none missing. */
-    static char readme[1 << 17];
-    FILE *f = fopen(FIGHT_DATA_DIR "/../README.md", "rb");
-    assert_non_null(f);
-    readme[fread(readme, 1, sizeof readme - 1, f)] = '\0';
-    fclose(f);
+    /* The docs' table of limits (docs/server.md) is the one fightd has: same
+     * names, same defaults, none missing. */
+    char *readme = test_docs_text();
     const char *line = strstr(out, "Limits (");
     assert_non_null(line);
     int limits = 0;
@@ -94,9 +90,10 @@ static void test_command_line(void **state)
             continue;
         snprintf(row, sizeof row, "| `%s` | %d |", name, def);
         if (!strstr(readme, row))
-            fail_msg("README.md has no row \"%s\" for fightd's limit %s", row, name);
+            fail_msg("the docs have no row \"%s\" for fightd's limit %s", row, name);
         limits++;
     }
+    mem_free(readme);
     assert_true(limits >= 13);
 }
 

@@ -62,7 +62,7 @@ static double constant(const char *name, size_t len)
     for (size_t i = 0; i < sizeof constants / sizeof constants[0]; i++)
         if (strlen(constants[i].name) == len && strncmp(constants[i].name, name, len) == 0)
             return constants[i].value;
-    fail_msg("the README names %.*s, which the test does not know", (int)len, name);
+    fail_msg("the docs name %.*s, which the test does not know", (int)len, name);
     return 0;
 }
 
@@ -71,7 +71,7 @@ static double constant(const char *name, size_t len)
 static void test_rules_table(void **state)
 {
     (void)state;
-    char *text = test_file_text(ROOT "/README.md", NULL);
+    char *text = test_docs_text();
     const char *table = strstr(text, "| rule | constant | value |");
     assert_non_null(table);
     int rows = 0, named = 0;
@@ -100,7 +100,7 @@ static void test_rules_table(void **state)
             assert_true(k < nv);
             double want = constant(p + 1, (size_t)(end - p - 1));
             if (fabs(values[k] - want) > 1e-6 * fabs(want))
-                fail_msg("README: %.*s is %g in the table, %g in rules.h", (int)(end - p - 1),
+                fail_msg("docs: %.*s is %g in the table, %g in rules.h", (int)(end - p - 1),
                          p + 1, values[k], want);
             k++;
             named++;
@@ -121,7 +121,7 @@ typedef struct Row {
 static void test_frame_data(void **state)
 {
     (void)state;
-    char *text = test_file_text(ROOT "/README.md", NULL);
+    char *text = test_docs_text();
     static const Row rows[] = {
         {"| Overhead Cleave |", "overhead_cleave.json"},
         {"| Horizontal Slash |", "horizontal_slash.json"},
@@ -171,20 +171,20 @@ static void check_block(const char *text, const char *command, const char *run)
     snprintf(needle, sizeof needle, "$ %s\n", command);
     const char *at = strstr(text, needle);
     if (!at)
-        fail_msg("the README has no \"$ %s\"", command);
+        fail_msg("the docs have no \"$ %s\"", command);
     at += strlen(needle);
     static char out[65536], err[65536];
     char cmd[1024];
     snprintf(cmd, sizeof cmd, "cd '%s' && %s", ROOT, run);
     assert_int_equal(test_run(cmd, NULL, out, sizeof out, err, sizeof err), 0);
     if (strncmp(at, out, strlen(out)) != 0)
-        fail_msg("the README shows for %s:\n%.600s\nthe program prints:\n%s", command, at, out);
+        fail_msg("the docs show for %s:\n%.600s\nthe program prints:\n%s", command, at, out);
 }
 
 static void test_example_outputs(void **state)
 {
     (void)state;
-    char *text = test_file_text(ROOT "/README.md", NULL);
+    char *text = test_docs_text();
     check_block(text, "build/bin/fight-anim attack data/attacks/overhead_cleave.json",
                 ANIM " attack data/attacks/overhead_cleave.json");
     check_block(text,

@@ -5,6 +5,7 @@
 #include "sim/replay.h"
 #include "io/script_file.h"
 
+#include <glob.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -58,6 +59,26 @@ char *test_file_text(const char *path, size_t *len)
     if (len)
         *len = (size_t)n;
     return text;
+}
+
+char *test_docs_text(void)
+{
+    glob_t g;
+    if (glob(FIGHT_DATA_DIR "/../docs/*.md", 0, NULL, &g) != 0)
+        fail_msg("no page in %s", FIGHT_DATA_DIR "/../docs/");
+    size_t len = 0;
+    char *all = test_file_text(FIGHT_DATA_DIR "/../README.md", &len);
+    for (size_t i = 0; i < g.gl_pathc; i++) {
+        size_t n = 0;
+        char *page = test_file_text(g.gl_pathv[i], &n);
+        all = mem_realloc(all, len + n + 2);
+        all[len++] = '\n';
+        memcpy(all + len, page, n + 1);
+        len += n;
+        mem_free(page);
+    }
+    globfree(&g);
+    return all;
 }
 
 void test_stock_loadout(const Rig *rig, Loadout *lo, int rotate)

@@ -64,6 +64,9 @@ const char *test_tmp_path(char *buf, size_t size, const char *name);
 /* A whole file, zero-terminated (its length in *len unless NULL), mem_alloc'd
  * (mem_free it), or fails the test. */
 char *test_file_text(const char *path, size_t *len);
+/* The README and every page of docs/ (sorted), each whole, one after the
+ * other: where a test looks for what the docs say, wherever it sits. */
+char *test_docs_text(void);
 /* Writes text to path or fails the test. */
 void test_write_file(const char *path, const char *text);
 /* A file's permission bits (fails the test if it does not exist), whether it
