@@ -1,4 +1,4 @@
-# fight-bench: benchmarks with side-by-side peers (see README "Benchmarks").
+# fight-bench: benchmarks with side-by-side peers (see docs/benchmarks.md).
 pkg_check_modules(BENCH_CGLM REQUIRED IMPORTED_TARGET cglm)
 pkg_check_modules(BENCH_ASSIMP REQUIRED IMPORTED_TARGET assimp)
 add_executable(fight-bench bench_main.c bench.c bench_slerp.c bench_skin.c bench_bvh.c bench_server.c

@@ -1,7 +1,7 @@
 # libFuzzer harnesses (FIGHT_FUZZ=ON, clang). Each one is also a ctest that runs
 # it for FIGHT_FUZZ_SECONDS on a fresh corpus: its seed folders copied in, and
 # its SEEDER program (if any) run first to write more seeds. A short run in CI;
-# the longer run is in the README ("Fuzzing").
+# the longer run is in docs/testing.md ("Fuzzing").
 set(FIGHT_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz harness runs under ctest")
 
 # fight_fuzz(NAME SOURCE [SEEDS dir...] [LIBS lib...] [SEEDER target])

@@ -11,7 +11,7 @@
  * (root, or a user allowed SCHED_FIFO): the sanitizer build's server, swarm
  * and savers are each several times slower, and on a machine shared with
  * other work an unprivileged sanitized server cannot be sure of its ticks;
- * there the bound is reported and everything else asserted (README,
+ * there the bound is reported and everything else asserted (docs/testing.md,
  * "Tests").
  *
  * A tick is allowed to be late by what the machine itself stalled, and no

@@ -7,7 +7,7 @@
  * practice case is a match of two bots seen from the player's eyes after 60
  * frames. Each goes through the real program into build/tests/tmp and is
  * compared with tests/render/golden/NAME.png. The committed replay must be
- * what `fight-anim match` makes (the command is in the README's "Tests").
+ * what `fight-anim match` makes (the command is in docs/animation.md, "fight-anim").
  *
  * Mesa's llvmpipe draws the same picture for the same input on every run, so
  * the tolerance only covers the two builds' float results differing in the

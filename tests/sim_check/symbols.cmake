@@ -61,7 +61,7 @@ endforeach()
 list(LENGTH undefined n_undefined)
 if(bad OR ifuncs)
     message(FATAL_ERROR
-        "the simulation calls what it must not (README, \"Determinism\"):\n"
+        "the simulation calls what it must not (docs/architecture.md, \"The rules each part keeps\"):\n"
         "  not allowed: ${bad}\n  ifuncs (CPU dispatch): ${ifuncs}")
 endif()
 message(STATUS "fight_sim: ${n_undefined} undefined symbols, all its own or allowed")

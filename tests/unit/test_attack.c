@@ -260,7 +260,7 @@ static const Pinned STOCK[] = {
     {"thrust.json", 17, 15, 17, 6, 12, 1.4168f, 14.907f, "upper_arm"},
     {"rising_cut.json", 9, 18, 20, 4, 5, 1.3424f, 22.410f, "torso"},
     /* From the CMU boxing take: a punch holds the blade across the fist, so it
-     * falls short of the opponent (README, "Motion capture"). */
+     * falls short of the opponent (docs/animation.md, "Motion capture (BVH)"). */
     {"mocap_jab.json", 18, 12, 15, 0, -1, 0.9971f, 6.799f, "none"},
 };
 

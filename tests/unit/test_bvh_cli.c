@@ -17,7 +17,7 @@
 #define TEST_BVH(name) FIGHT_TEST_DATA_DIR "/bvh/" name
 #define OUT_MAX (64 * 1024)
 
-/* The stock attack's recipe; the README gives the same command. */
+/* The stock attack's recipe; docs/animation.md gives the same command. */
 #define JAB_COMMAND                                                                                \
     ANIM " import-bvh " CMU(                                                                       \
         "Boxing_Toes.bvh") " --joints RightShoulder,RightElbow,RightWrist"                         \

@@ -195,7 +195,7 @@ static void test_frames_and_scaling(void **state)
     match_step(&s, &st, in, NULL);
     FmFrame fr;
     fm_frame_of(&s, &st.fighter[0], 0, &fr);
-    /* The cleave: startup 24 from rest, active 15, recovery 17 (README). */
+    /* The cleave: startup 24 from rest, active 15, recovery 17 (docs/combat.md). */
     assert_int_equal(fr.state, FIGHTER_STARTUP);
     assert_int_equal(fr.frames, 24);
     assert_int_equal(fr.frame, 2); /* the press tick's clock ran: frame 2 of 24 next */

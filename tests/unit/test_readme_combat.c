@@ -1,4 +1,4 @@
-/* test_readme_combat: what the README and the docs say about combat is what the
+/* test_readme_combat: what the docs (README.md and docs/) say about combat is what the
  * programs do. The rules table against rules.h, the stock attacks' frame
  * data against attack_stats, the example outputs of fight-anim attack,
  * balance and golden against the real programs, and docs/bots.md holding
