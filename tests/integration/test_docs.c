@@ -12,9 +12,14 @@
  * - Every repository path written in the text, in backquotes or bare
  *   (`client/render/win.c`, docs/replay.md), exists; a path with a glob or a
  *   placeholder in capitals (`tests/render/golden/NAME.png`) must match
- *   something.
+ *   something; a source file named alone (`fm_local.c`) must be one.
+ * - A page over 150 lines opens with a table of contents, and any page's
+ *   table is its ## and ### headings.
  * - docs/architecture.md's table of targets is the one the CMakeLists.txt
- *   files define: every target, its folder and the project targets it links.
+ *   files define: every target, its folder, its kind and the project targets
+ *   it links; and its table of headers holds for every #include of the
+ *   source folders (GL only in client/render and client/ui, SQLite only in
+ *   server/db, ...).
  * - docs/testing.md names every test ctest has in this build.
  * A page is read whole, whatever its size; one that cannot be (missing,
  * unreadable, a NUL byte in it) fails the test with its name and why.
@@ -480,6 +485,34 @@ static int path_candidate(const char *p, size_t len, char *out, size_t size)
     return 0;
 }
 
+/* A source file's name alone (`fm_local.c`, `harness.h`), copied into out. */
+static int source_name(const char *p, size_t len, char *out, size_t size)
+{
+    if (len == 0 || len >= size || memchr(p, '/', len) || memchr(p, '*', len) ||
+        memchr(p, '{', len))
+        return 0;
+    memcpy(out, p, len);
+    out[len] = '\0';
+    const char *dot = strrchr(out, '.');
+    return dot && dot > out &&
+           (strcmp(dot, ".c") == 0 || strcmp(dot, ".h") == 0 || strcmp(dot, ".cpp") == 0);
+}
+
+/* Whether a file of that name is anywhere under root's source folders, or
+ * is a system header (a library's: `sqlite3.h`, `imgui.h`). */
+static int source_exists(const char *root, const char *name)
+{
+    char pattern[1400];
+    snprintf(pattern, sizeof pattern,
+             "{%s/{common,client,server,seal,tests}{,/*,/*/*,/*/*/*},/usr/include{,/*}}/%s", root,
+             name);
+    glob_t g;
+    int found = glob(pattern, GLOB_BRACE, NULL, &g) == 0;
+    if (found)
+        globfree(&g);
+    return found;
+}
+
 /* Every repository path of page d outside fenced blocks: in backquotes (the
  * whole span) or bare in the prose. */
 static int doc_check_paths(const char *root, const Doc *d, int *paths)
@@ -506,6 +539,13 @@ static int doc_check_paths(const char *root, const Doc *d, int *paths)
                     if (!path_exists(root, path)) {
                         printf("%s:%d: `%s` names no file of the repository\n", d->name, i + 1,
                                path);
+                        bad++;
+                    }
+                } else if (plain && source_name(p + 1, len, path, sizeof path)) {
+                    (*paths)++;
+                    if (!source_exists(root, path)) {
+                        printf("%s:%d: `%s` is no source file of the repository\n", d->name,
+                               i + 1, path);
                         bad++;
                     }
                 }
@@ -1273,7 +1313,7 @@ static void test_the_checks_fail(void **state)
              "[ok](docs/b.md) [ok](docs/b.md#the-b) [ok](#two-words-1) [ok](common/sim)\\n"
              "[bad](docs/c.md) [bad](docs/b.md#nothing) [bad](#two-words-2) [bad](../x)\\n"
              "`common/sim/a.c` `common/sim/*.c` `common/sim/NAME.c` ok, and `common/sim/b.c` "
-             "not, nor common/x/y.h.\\n```\\n`common/in/a/block.c`\\n```\\n' > '%s/README.md' && "
+             "not, nor common/x/y.h; `a.c` is, `cl_win.c` not.\\n```\\n`common/in/a/block.c`\\n```\\n' > '%s/README.md' && "
              "printf '# The B\\n\\n[ok](../README.md#top) [bad](../README.md#bottom)\\n' "
              "> '%s/docs/b.md' && printf 'a\\0b' > '%s/docs/nul.md'",
              root, root, root, root, root, root, root);
@@ -1286,8 +1326,8 @@ static void test_the_checks_fail(void **state)
     assert_int_equal(doc_check_links(root, d, 2, &d[0], &links), 4);
     assert_int_equal(links, 8);
     assert_int_equal(doc_check_links(root, d, 2, &d[1], &links), 1);
-    assert_int_equal(doc_check_paths(root, &d[0], &paths), 2);
-    assert_int_equal(paths, 5);
+    assert_int_equal(doc_check_paths(root, &d[0], &paths), 3);
+    assert_int_equal(paths, 7);
     /* Tables of contents: short pages need none; one must be the headings. */
     assert_int_equal(doc_check_toc(&d[0]), 0);
     snprintf(cmd, sizeof cmd,
