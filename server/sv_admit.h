@@ -40,7 +40,7 @@ typedef struct SvLimits {
 #define SV_LOG_ADDR_BURST_S 10
 #define SV_LOG_GLOBAL_BURST_S 5
 
-/* The defaults (the README's fightd table). */
+/* The defaults (docs/server.md's table of limits). */
 void sv_limits_default(SvLimits *l);
 /* Applies one "NAME=VALUE" (a whole number in the limit's range). ERR_NOTFOUND
  * for an unknown name, ERR_RANGE for a bad value; the message names both. */

@@ -1,6 +1,6 @@
 /* r_target: an offscreen framebuffer to render into, its pixels read back,
  * and PNG files (stb_image_write): how `fight render`, the golden-image tests
- * and the README's pictures get their images without a window on screen.
+ * and the docs' pictures get their images without a window on screen.
  *
  * The target is multisampled like the window (R_TARGET_SAMPLES, or fewer if
  * the driver has fewer) and resolved into a plain RGBA8 framebuffer on read.

@@ -19,7 +19,7 @@
  * same inputs: the same bits on every machine and build (sim_fp.h, fmath.h),
  * which the golden hashes (tests/data/sim_golden.txt) pin.
  *
- * The rules, each a constant of rules.h ("How combat works" in the README):
+ * The rules, each a constant of rules.h ("How combat works" in docs/combat.md):
  *
  *   Line    Fighter 0 stands at z = +distance/2 facing -Z, fighter 1 at
  *           -distance/2 turned to face +Z; both start each round

@@ -3,12 +3,12 @@
  * The combat simulation (match.h) and an attack's stats (attack_stats.h, the
  * same combat against a standing dummy) follow the rules below; the joints'
  * lengths, limits, top speeds and accelerations, the hurt capsules and the
- * rest and guard poses are the rig's (data/rig/arm.json). The README's "How
- * combat works" explains each rule with the tools' real output.
+ * rest and guard poses are the rig's (data/rig/arm.json). docs/combat.md ("How
+ * combat works") explains each rule with the tools' real output.
  *
  * Changing a value here changes the simulation: bump RULES_SIM_VERSION, so
  * that replays recorded under the old rules say so by name, and regenerate
- * the golden hashes (README, "Golden hashes").
+ * the golden hashes (docs/combat.md, "Determinism and golden hashes").
  */
 #ifndef FIGHT_RULES_H
 #define FIGHT_RULES_H
