@@ -277,8 +277,8 @@ static int doc_check_toc(const Doc *d)
     if (from < 0 || to < from) {
         if (d->count <= 150)
             return 0;
-        printf("%s: %d lines and no table of contents (<!-- toc --> ... <!-- /toc -->)\n",
-               d->name, d->count);
+        printf("%s: %d lines and no table of contents (<!-- toc --> ... <!-- /toc -->)\n", d->name,
+               d->count);
         return 1;
     }
     char **toc = mem_calloc((size_t)d->count + 1, sizeof *toc);
@@ -544,8 +544,8 @@ static int doc_check_paths(const char *root, const Doc *d, int *paths)
                 } else if (plain && source_name(p + 1, len, path, sizeof path)) {
                     (*paths)++;
                     if (!source_exists(root, path)) {
-                        printf("%s:%d: `%s` is no source file of the repository\n", d->name,
-                               i + 1, path);
+                        printf("%s:%d: `%s` is no source file of the repository\n", d->name, i + 1,
+                               path);
                         bad++;
                     }
                 }
@@ -640,7 +640,9 @@ static void cmake_read(Targets *ts, const char *path)
             snprintf(t->name, sizeof t->name, "%s", name);
             snprintf(t->folder, sizeof t->folder, "%s", folder);
             snprintf(t->kind, sizeof t->kind, "%s",
-                     a ? "executable" : strcmp(next, "INTERFACE") == 0 ? "interface" : "library");
+                     a                                ? "executable"
+                     : strcmp(next, "INTERFACE") == 0 ? "interface"
+                                                      : "library");
         }
     for (const char *p = strstr(text, "target_link_libraries("); p;
          p = strstr(p + 1, "target_link_libraries(")) {
@@ -1029,8 +1031,7 @@ static void run_session(Doc *d, int first, int end)
     char server[64] = "127.0.0.1:9";
     for (int i = first; i < end;) {
         if (strncmp(d->line[i], "$ ", 2) != 0) {
-            printf("%s:%d: output with no command before it: \"%s\"\n", d->name, i + 1,
-                   d->line[i]);
+            printf("%s:%d: output with no command before it: \"%s\"\n", d->name, i + 1, d->line[i]);
             failures++;
             i++;
             continue;
@@ -1126,9 +1127,8 @@ static void check_recipe(const Doc *d, int first, int end, Targets *ts)
     for (const char *p = strstr(text, "build/bin/"); p; p = strstr(p + 1, "build/bin/")) {
         char name[64];
         size_t n = 0;
-        for (const char *q = p + 10; (isalnum((unsigned char)*q) || *q == '-' || *q == '_') &&
-                                     n + 1 < sizeof name;
-             q++)
+        for (const char *q = p + 10;
+             (isalnum((unsigned char)*q) || *q == '-' || *q == '_') && n + 1 < sizeof name; q++)
             name[n++] = *q;
         name[n] = '\0';
         Target *t = targets_find(ts, name);
@@ -1144,7 +1144,8 @@ static void check_recipe(const Doc *d, int first, int end, Targets *ts)
 static void doc_blocks(Doc *d, Targets *ts, int *sessions, int *commands, int *recipes)
 {
     char base[300];
-    snprintf(base, sizeof base, "docs-%s", strchr(d->name, '/') ? strchr(d->name, '/') + 1 : d->name);
+    snprintf(base, sizeof base, "docs-%s",
+             strchr(d->name, '/') ? strchr(d->name, '/') + 1 : d->name);
     test_tmp_path(workdir, sizeof workdir, base);
     snprintf(script, sizeof script, "%s.sh", workdir);
     snprintf(outfile, sizeof outfile, "%s.out", workdir);
@@ -1313,7 +1314,8 @@ static void test_the_checks_fail(void **state)
              "[ok](docs/b.md) [ok](docs/b.md#the-b) [ok](#two-words-1) [ok](common/sim)\\n"
              "[bad](docs/c.md) [bad](docs/b.md#nothing) [bad](#two-words-2) [bad](../x)\\n"
              "`common/sim/a.c` `common/sim/*.c` `common/sim/NAME.c` ok, and `common/sim/b.c` "
-             "not, nor common/x/y.h; `a.c` is, `cl_win.c` not.\\n```\\n`common/in/a/block.c`\\n```\\n' > '%s/README.md' && "
+             "not, nor common/x/y.h; `a.c` is, `cl_win.c` "
+             "not.\\n```\\n`common/in/a/block.c`\\n```\\n' > '%s/README.md' && "
              "printf '# The B\\n\\n[ok](../README.md#top) [bad](../README.md#bottom)\\n' "
              "> '%s/docs/b.md' && printf 'a\\0b' > '%s/docs/nul.md'",
              root, root, root, root, root, root, root);
@@ -1354,14 +1356,16 @@ static void test_the_checks_fail(void **state)
     assert_int_equal(doc_load(&e, root, "docs/none.md", why, sizeof why), -1);
     assert_non_null(strstr(why, "docs/none.md: cannot open it"));
     /* The architecture table: a target missing, one that is none, wrong links. */
-    snprintf(cmd, sizeof cmd,
-             "printf 'add_library(fight_a STATIC a.c)\\nadd_library(fight_b STATIC b.c)\\n"
-             "target_link_libraries(fight_b PUBLIC fight_a m) # add_library(fight_c)\\n' "
-             "> '%s/common/sim/CMakeLists.txt' && "
-             "printf '| target | folder | kind | links | what |\\n| --- | --- | --- | --- | --- |\\n"
-             "| `fight_b` | common/sim | library | | b |\\n| `fight_z` | common/sim | library | | z |\\n' "
-             "> '%s/docs/architecture.md'",
-             root, root);
+    snprintf(
+        cmd, sizeof cmd,
+        "printf 'add_library(fight_a STATIC a.c)\\nadd_library(fight_b STATIC b.c)\\n"
+        "target_link_libraries(fight_b PUBLIC fight_a m) # add_library(fight_c)\\n' "
+        "> '%s/common/sim/CMakeLists.txt' && "
+        "printf '| target | folder | kind | links | what |\\n| --- | --- | --- | --- | --- |\\n"
+        "| `fight_b` | common/sim | library | | b |\\n| `fight_z` | common/sim | library | | z "
+        "|\\n' "
+        "> '%s/docs/architecture.md'",
+        root, root);
     assert_int_equal(system(cmd), 0);
     static Targets ts;
     cmake_targets(root, &ts);
@@ -1372,14 +1376,15 @@ static void test_the_checks_fail(void **state)
     doc_free(&a);
     /* The include rules: GL in common/ and SQLite in client/ found, the
      * allowed ones not. */
-    snprintf(cmd, sizeof cmd,
-             "mkdir -p '%s/client/render' '%s/client/net' && "
-             "printf '#include <sqlite3.h>\\n  #include \"base/err.h\"\\n' > '%s/client/net/n.c' && "
-             "printf '#include <epoxy/gl.h>\\n' > '%s/client/render/r.c' && "
-             "printf '#include <epoxy/gl.h>\\n#include <GLFW/glfw3.h>\\n' > '%s/common/sim/s.h' && "
-             "printf '| header | only under |\\n| --- | --- |\\n| `epoxy/gl.h` | client/render |\\n"
-             "| `sqlite3.h` | server/db |\\n' > '%s/docs/rules.md'",
-             root, root, root, root, root, root);
+    snprintf(
+        cmd, sizeof cmd,
+        "mkdir -p '%s/client/render' '%s/client/net' && "
+        "printf '#include <sqlite3.h>\\n  #include \"base/err.h\"\\n' > '%s/client/net/n.c' && "
+        "printf '#include <epoxy/gl.h>\\n' > '%s/client/render/r.c' && "
+        "printf '#include <epoxy/gl.h>\\n#include <GLFW/glfw3.h>\\n' > '%s/common/sim/s.h' && "
+        "printf '| header | only under |\\n| --- | --- |\\n| `epoxy/gl.h` | client/render |\\n"
+        "| `sqlite3.h` | server/db |\\n' > '%s/docs/rules.md'",
+        root, root, root, root, root, root);
     assert_int_equal(system(cmd), 0);
     static IncludeCheck ic;
     Doc rules;
