@@ -17,9 +17,10 @@
  *   table is its ## and ### headings.
  * - docs/architecture.md's table of targets is the one the CMakeLists.txt
  *   files define: every target, its folder, its kind and the project targets
- *   it links; and its table of headers holds for every #include of the
- *   source folders (GL only in client/render and client/ui, SQLite only in
- *   server/db, ...).
+ *   it links; its drawing of the parts has every target on one row and
+ *   every link pointing down; and its table of headers holds for every
+ *   #include of the source folders (GL only in client/render and client/ui,
+ *   SQLite only in server/db, ...).
  * - docs/testing.md names every test ctest has in this build.
  * A page is read whole, whatever its size; one that cannot be (missing,
  * unreadable, a NUL byte in it) fails the test with its name and why.
@@ -825,6 +826,65 @@ static int architecture_check(const Doc *d, Targets *ts)
     return bad;
 }
 
+/* docs/architecture.md's drawing of the parts (the first fenced block after
+ * "## The parts"): rows numbered from the bottom, each target on one row,
+ * every link pointing to a lower row. */
+static int layers_check(const Doc *d, Targets *ts)
+{
+    int at = doc_line_starting(d, "## The parts");
+    while (at >= 0 && at < d->count && fence_indent(d->line[at]) < 0)
+        at++;
+    if (at < 0 || at >= d->count) {
+        printf("%s: no drawing of the parts (a fenced block after \"## The parts\")\n", d->name);
+        return 1;
+    }
+    int *row = mem_calloc((size_t)ts->count + 1, sizeof *row), bad = 0, current = 0;
+    for (int i = at + 1; i < d->count && fence_indent(d->line[i]) < 0; i++) {
+        char line[1024];
+        snprintf(line, sizeof line, "%s", d->line[i]);
+        char *save = NULL;
+        for (char *w = strtok_r(line, " \t,()", &save); w; w = strtok_r(NULL, " \t,()", &save)) {
+            if (w == line + strspn(line, " ") && isdigit((unsigned char)*w)) {
+                current = atoi(w);
+                continue;
+            }
+            if (strncmp(w, "fight", 5) != 0 || strchr(w, '/') || strchr(w, ':'))
+                continue;
+            Target *t = targets_find(ts, w);
+            if (!t) {
+                printf("%s:%d: the drawing names `%s`, no target of the CMakeLists.txt files\n",
+                       d->name, i + 1, w);
+                bad++;
+            } else if (row[t - ts->t]) {
+                printf("%s:%d: the drawing has `%s` twice\n", d->name, i + 1, w);
+                bad++;
+            } else if (current <= 0) {
+                printf("%s:%d: `%s` is on no numbered row\n", d->name, i + 1, w);
+                bad++;
+            } else {
+                row[t - ts->t] = current;
+            }
+        }
+    }
+    for (int i = 0; i < ts->count; i++) {
+        if (!row[i]) {
+            printf("%s: the drawing of the parts has no `%s`\n", d->name, ts->t[i].name);
+            bad++;
+            continue;
+        }
+        for (int k = 0; k < ts->t[i].nlinks; k++) {
+            Target *dep = targets_find(ts, ts->t[i].links[k]);
+            if (row[dep - ts->t] && row[dep - ts->t] >= row[i]) {
+                printf("%s: `%s` (row %d) links `%s` (row %d): a row links only rows below it\n",
+                       d->name, ts->t[i].name, row[i], dep->name, row[dep - ts->t]);
+                bad++;
+            }
+        }
+    }
+    mem_free(row);
+    return bad;
+}
+
 /* ---- which header may be included where ---- */
 
 typedef struct IncludeRule {
@@ -1251,7 +1311,7 @@ static void test_architecture(void **state)
     char why[1400];
     if (doc_load(&d, FIGHT_SOURCE_DIR, "docs/architecture.md", why, sizeof why))
         fail_msg("%s", why);
-    int bad = architecture_check(&d, &ts);
+    int bad = architecture_check(&d, &ts) + layers_check(&d, &ts);
     static IncludeCheck ic;
     if (include_rules(&d, &ic))
         fail_msg("docs/architecture.md has no table \"| header | only under |\"");
@@ -1373,6 +1433,15 @@ static void test_the_checks_fail(void **state)
     Doc a;
     assert_int_equal(doc_load(&a, root, "docs/architecture.md", why, sizeof why), 0);
     assert_int_equal(architecture_check(&a, &ts), 3);
+    doc_free(&a);
+    /* The drawing: a name that is no target, a link pointing up. */
+    snprintf(cmd, sizeof cmd,
+             "printf '## The parts\\n\\n```\\n 2  fight_a  fight_q (x)\\n 1  fight_b\\n```\\n' "
+             "> '%s/docs/parts.md'",
+             root);
+    assert_int_equal(system(cmd), 0);
+    assert_int_equal(doc_load(&a, root, "docs/parts.md", why, sizeof why), 0);
+    assert_int_equal(layers_check(&a, &ts), 2);
     doc_free(&a);
     /* The include rules: GL in common/ and SQLite in client/ found, the
      * allowed ones not. */
