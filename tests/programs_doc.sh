@@ -25,17 +25,14 @@ echo "This file is made from the programs: \`sh tests/programs_doc.sh build/bin 
 echo "docs/programs.md\`; the test \`test_programs_doc\` fails when it and the"
 echo "programs differ."
 echo
-echo "## Contents"
-echo
+echo "<!-- toc -->"
 for p in $PROGRAMS; do
-    line="- [$p](#$p)"
-    sep=": "
+    echo "- [$p](#$p)"
     for c in $(commands "$p"); do
-        line="$line$sep[$c](#$(anchor "$p $c"))"
-        sep=", "
+        echo "  - [$p $c](#$(anchor "$p $c"))"
     done
-    echo "$line"
 done
+echo "<!-- /toc -->"
 for p in $PROGRAMS; do
     echo
     echo "## $p"
