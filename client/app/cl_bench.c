@@ -36,7 +36,7 @@
 #include "app/cl_app.h"
 #include "app/cl_online.h"
 #include "app/cl_room.h"
-#include "editor/ed_edit.h"
+#include "editor/ed_frame.h"
 #include "base/mem.h"
 
 #define GLFW_INCLUDE_NONE

@@ -2,6 +2,7 @@
  * cl_room.h). */
 #include "app/cl_room.h"
 
+#include "editor/ed_frame.h"
 #include "fight/fm_practice.h"
 #include "base/mem.h"
 #include "render/r_target.h"

@@ -4,12 +4,16 @@
  * sampled swing (recomputed when the document changes), the server and the
  * chain. The editor's files:
  *
+ *   ed_frame.c   the frame (ed_frame.h): the view, the panels, the scene
+ *   ed_view.c    the 3D view (ed_view.h): the mouse and keys there (picking,
+ *                dragging a bone, the IK handle, the camera), and the scene
+ *                it draws
+ *   ed_panels.c  the ImGui panels (ed_panels.h)
  *   ed_edit.c    the document and every action on it (the keys, the panels
- *                and the tests all act through the ed_* calls below), the
- *                frame
- *   ed_view.c    the 3D view: the mouse and keys there (picking, dragging a
- *                bone, the IK handle, the camera), and the scene it draws
- *   ed_panels.c  the ImGui panels
+ *                and the tests all act through the ed_* calls below)
+ *
+ * They call one way, frame -> view, panels -> edit, never back, so no two
+ * of them depend on each other.
  *   ed_server.c, ed_chain.c, ed_ik.c, ed_pick.c, ed_undo.c, ed_swing.c: see
  *                their headers
  *
@@ -144,11 +148,6 @@ typedef struct Ed {
 int ed_init(Ed *ed, const Rig *rig, const EdArgs *args, Err *e);
 void ed_shutdown(Ed *ed);
 
-/* One frame: reads the window's events, runs the UI and the view, advances
- * play by dt seconds, and draws into the bound framebuffer, which is the
- * window's size in pixels (the window's own, which the caller then swaps, or
- * an offscreen one for a screenshot). */
-void ed_frame(Ed *ed, Win *win, R *r, float dt);
 /* 1 when the user has asked to quit (and answered the unsaved-changes
  * question, if any). */
 int ed_done(const Ed *ed);
@@ -243,14 +242,10 @@ int ed_fight_loadout(const Ed *ed, Loadout *out);
 
 /* Brings the derived state (stats, swings) up to date with the document. */
 void ed_update(Ed *ed);
-
-/* ed_view.c */
-void ed_view_input(Ed *ed, const WinEvent *events, int count, int ui_mouse, int ui_keys);
-void ed_view_scene(Ed *ed);
-void ed_view_labels(Ed *ed);
+/* Both cameras back where they start. */
 void ed_camera_reset(Ed *ed);
-
-/* ed_panels.c */
-void ed_panels(Ed *ed, Win *win);
+/* Takes what the server's calls that do not wait have come back with (a
+ * save makes the document that attack) and says it on the message line. */
+void ed_server_results(Ed *ed);
 
 #endif

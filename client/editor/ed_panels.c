@@ -3,12 +3,13 @@
  * left, the message bar, the guide and the questions (see ed_edit.h). Every
  * change goes through an ed_* action, so the panels, the keys and the tests
  * act alike. Widget labels are what the UI test clicks (ui_rect). */
-#include "editor/ed_edit.h"
+#include "editor/ed_panels.h"
 
 #include "assets/assets.h"
 #include "fight/fm_practice.h"
 #include "mocap/retarget.h"
 #include "base/text.h"
+#include "ui/theme.h"
 #include "ui/ui.h"
 
 #include <stdio.h>
@@ -50,9 +51,9 @@ static void ed_panel_bones(Ed *ed)
     for (int b = 0; b < ARM_BONES; b++) {
         const RigBone *rb = &ed->rig->bone[b];
         if (b == ed->bone)
-            ui_text_color(1.0f, 0.85f, 0.35f, "%s", pose_bone_name(b));
+            ui_text_color(THEME_RGB(THEME_BONE_SELECTED), "%s", pose_bone_name(b));
         else
-            ui_text_color(0.7f, 0.7f, 0.7f, "%s", pose_bone_name(b));
+            ui_text_color(THEME_RGB(THEME_DIM), "%s", pose_bone_name(b));
         for (int a = 0; a < 3; a++) {
             char label[64];
             static const char axis[3] = {'X', 'Y', 'Z'};
@@ -76,11 +77,11 @@ static void ed_panel_bones(Ed *ed)
                 char tag[64];
                 snprintf(tag, sizeof tag, "limit##%s.%c", pose_bone_name(b), "xyz"[a]);
                 ui_same_line();
-                ui_tag(tag, 1.0f, 0.5f, 0.3f);
+                ui_tag(tag, THEME_RGB(THEME_LIMIT));
             }
         }
     }
-    ui_text_color(0.6f, 0.6f, 0.6f, "Ctrl+click a slider to type an angle");
+    ui_text_color(THEME_RGB(THEME_HINT), "Ctrl+click a slider to type an angle");
 }
 
 static void ed_panel_keys(Ed *ed)
@@ -252,8 +253,8 @@ static void ed_stat_delta(const char *what, int now, int then)
     if (now == then)
         ui_text("  %s %d", what, now);
     else
-        ui_text_color(now < then ? 0.5f : 1.0f, now < then ? 1.0f : 0.6f, 0.5f, "  %s %d (%+d)",
-                      what, now, now - then);
+        ui_text_color(THEME_RGB(now < then ? THEME_GOOD : THEME_WORSE), "  %s %d (%+d)", what, now,
+                      now - then);
 }
 
 static void ed_panel_stats(Ed *ed)
@@ -270,12 +271,12 @@ static void ed_panel_stats(Ed *ed)
     ui_text("peak tip  %.1f m/s", (double)st->peak_tip_speed_mps);
     if (st->contact_zone >= 0) {
         ui_text("damage    %d", st->damage);
-        ui_text_color(1.0f, 0.55f, 0.45f, "lands on the %s, tick %d of %d, at %.1f m/s",
+        ui_text_color(THEME_RGB(THEME_CONTACT), "lands on the %s, tick %d of %d, at %.1f m/s",
                       rig_hurt_name(st->contact_zone), st->contact_tick + 1, st->active_ticks,
                       (double)st->contact_speed_mps);
     } else {
         ui_text("damage    0");
-        ui_text_color(0.7f, 0.7f, 0.7f, "misses the dummy at %.1f m",
+        ui_text_color(THEME_RGB(THEME_DIM), "misses the dummy at %.1f m",
                       (double)RULES_STANDARD_DISTANCE_M);
     }
     /* Speeds from the second sample on: the first has none (nothing before it). */
@@ -292,7 +293,7 @@ static void ed_panel_stats(Ed *ed)
                         : -1.0f;
     ui_plot("##tipspeed", speed, n, vmax * 1.1f + 0.01f, 0.0f, 70.0f,
             ed->show == ED_SHOW_PREVIEW ? ed->blend : -1.0f, contact, overlay);
-    ui_text_color(0.65f, 0.65f, 0.65f, "with %s the peak would be %.1f m/s",
+    ui_text_color(THEME_RGB(THEME_NOTE), "with %s the peak would be %.1f m/s",
                   ed->doc.attack.interp == INTERP_SLERP ? "NLERP" : "SLERP",
                   (double)ed->other.peak_speed_mps);
     ui_separator();
@@ -317,7 +318,7 @@ static void ed_panel_server(Ed *ed)
     EdServer *sv = &ed->server;
     Err e;
     if (sv->online)
-        ui_text_color(0.5f, 1.0f, 0.5f, "%s", sv->status);
+        ui_text_color(THEME_RGB(THEME_GOOD), "%s", sv->status);
     else
         ui_text_wrapped("%s", sv->status);
     if (!sv->online) {
@@ -335,19 +336,19 @@ static void ed_panel_server(Ed *ed)
     char doing[160];
     int busy = ed_server_doing(sv, doing, sizeof doing) != NULL;
     if (busy)
-        ui_text_color(1.0f, 0.85f, 0.4f, "%s", doing);
+        ui_text_color(THEME_RGB(THEME_BUSY), "%s", doing);
     for (int i = 0; i < sv->list_count; i++) {
         if (i == 0 && sv->mine_count)
-            ui_text_color(0.8f, 0.8f, 0.8f, "yours:");
+            ui_text_color(THEME_RGB(THEME_LIST_HEAD), "yours:");
         if (i == sv->mine_count)
-            ui_text_color(0.8f, 0.8f, 0.8f, "shared by others:");
+            ui_text_color(THEME_RGB(THEME_LIST_HEAD), "shared by others:");
         char row[128];
         ed_server_row_label(sv, i, row, sizeof row);
         if (ui_selectable(row, ed->list_pick == i))
             ed->list_pick = i;
     }
     if (sv->list_count == 0)
-        ui_text_color(0.7f, 0.7f, 0.7f, "no attacks on the server yet");
+        ui_text_color(THEME_RGB(THEME_DIM), "no attacks on the server yet");
     int pick = ed->list_pick >= 0 && ed->list_pick < sv->list_count ? ed->list_pick : -1;
     ui_begin_disabled(busy);
     ui_begin_disabled(pick < 0);
@@ -466,7 +467,7 @@ static void ed_panel_matches_list(Ed *ed)
             ed->matches_pick = i;
     }
     if (ed->matches.count == 0)
-        ui_text_color(0.7f, 0.7f, 0.7f, "%s",
+        ui_text_color(THEME_RGB(THEME_DIM), "%s",
                       ed->matches_which == PROTO_MATCHES_LIVE   ? "no live match now"
                       : ed->matches_which == PROTO_MATCHES_MINE ? "no stored match of yours yet"
                                                                 : "no stored match yet");
@@ -507,7 +508,7 @@ static void ed_panel_chain(Ed *ed)
 {
     EdChain *c = &ed->chain;
     Err e;
-    ui_text_color(0.7f, 0.7f, 0.7f, "each link from the end pose of the one before");
+    ui_text_color(THEME_RGB(THEME_DIM), "each link from the end pose of the one before");
     for (int i = 0; i < c->count; i++) {
         const EdChainLink *l = &c->link[i];
         int gain = ed_chain_gain_ticks(c, i);
@@ -516,10 +517,10 @@ static void ed_panel_chain(Ed *ed)
         if (i == 0)
             ui_text("   out in %d ticks, from rest", l->stats.startup_ticks);
         else if (gain > 0)
-            ui_text_color(0.5f, 1.0f, 0.5f, "   out in %d ticks, %d sooner than fresh",
+            ui_text_color(THEME_RGB(THEME_GOOD), "   out in %d ticks, %d sooner than fresh",
                           l->stats.startup_ticks, gain);
         else if (gain < 0)
-            ui_text_color(1.0f, 0.6f, 0.5f, "   out in %d ticks, %d later than fresh",
+            ui_text_color(THEME_RGB(THEME_WORSE), "   out in %d ticks, %d later than fresh",
                           l->stats.startup_ticks, -gain);
         else
             ui_text("   out in %d ticks, as fresh", l->stats.startup_ticks);
@@ -562,7 +563,7 @@ static void ed_panel_message(Ed *ed, float w, float h)
     if (ui_begin("##message", (w - mw) * 0.5f, h - 2.2f * ui_line_height(), mw,
                  2.0f * ui_line_height(), UI_WIN_FIXED | UI_WIN_NO_TITLE | UI_WIN_TRANSPARENT)) {
         if (ed->message_error)
-            ui_text_color(1.0f, 0.45f, 0.4f, "%s", ed->message);
+            ui_text_color(THEME_RGB(THEME_ERROR), "%s", ed->message);
         else
             ui_text_wrapped("%s", ed->message);
     }

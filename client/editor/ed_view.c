@@ -2,10 +2,11 @@
  * the blade tip's IK handle, the camera) and the scene it draws (see
  * ed_edit.h for the bindings, the README's "The attack editor" for the
  * player's view of them). */
-#include "editor/ed_edit.h"
+#include "editor/ed_view.h"
 
 #include "editor/ed_scene.h"
 #include "editor/ed_pick.h"
+#include "ui/theme.h"
 #include "ui/ui.h"
 
 #define GLFW_INCLUDE_NONE
@@ -361,11 +362,11 @@ void ed_view_scene(Ed *ed)
     }
 }
 
-static void ed_label_at(const Ed *ed, Vec3 p, float r, float g, float b, const char *text)
+static void ed_label_at(const Ed *ed, Vec3 p, ThemeId color, const char *text)
 {
     float x, y;
     if (cam_project(&ed->cam[ed->cam_kind], p, ed->view_w, ed->view_h, &x, &y) == 0)
-        ui_label(x + 8.0f, y - 8.0f, r, g, b, text);
+        ui_label(x + 8.0f, y - 8.0f, THEME_RGB(color), text);
 }
 
 void ed_view_labels(Ed *ed)
@@ -378,25 +379,25 @@ void ed_view_labels(Ed *ed)
         pose_to_rot(&ed->doc.attack.end, &end);
         rig_world(ed->rig, NULL, &start, world);
         rig_blade(ed->rig, world, &base, &tip);
-        ed_label_at(ed, tip, 0.5f, 0.7f, 1.0f, "start");
+        ed_label_at(ed, tip, THEME_LABEL_START, "start");
         rig_world(ed->rig, NULL, &end, world);
         rig_blade(ed->rig, world, &base, &tip);
-        ed_label_at(ed, tip, 1.0f, 0.65f, 0.3f, "end");
+        ed_label_at(ed, tip, THEME_LABEL_END, "end");
     }
     if (ed->opponent && ed->swing.contact_index >= 0) {
         char text[64];
         snprintf(text, sizeof text, "hits the %s", rig_hurt_name(ed->swing.contact_zone));
-        ed_label_at(ed, ed->swing.sample[ed->swing.contact_index].tip, 1.0f, 0.4f, 0.35f, text);
+        ed_label_at(ed, ed->swing.sample[ed->swing.contact_index].tip, THEME_LABEL_HIT, text);
     }
     if (ed->drag == ED_DRAG_TIP && ed->ik_error_m > 0.01f) {
         char text[64];
         snprintf(text, sizeof text, "out of reach by %.0f cm", (double)ed->ik_error_m * 100.0);
-        ed_label_at(ed, ed->ik_target, 1.0f, 0.4f, 0.35f, text);
+        ed_label_at(ed, ed->ik_target, THEME_LABEL_HIT, text);
     }
     if (ed->show == ED_SHOW_POSE && ed->drag == ED_DRAG_NONE) {
         rig_world(ed->rig, NULL, &ed->shown, world);
         Vec3 mid = vec3_lerp(mat4_get_translation(&world[ed->bone]),
                              rig_bone_end(ed->rig, world, ed->bone), 0.5f);
-        ed_label_at(ed, mid, 1.0f, 0.9f, 0.5f, pose_bone_name(ed->bone));
+        ed_label_at(ed, mid, THEME_LABEL_BONE, pose_bone_name(ed->bone));
     }
 }

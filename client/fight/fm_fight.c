@@ -4,6 +4,7 @@
 #include "fight/fm_fight.h"
 
 #include "base/file.h"
+#include "fight/fm_hud.h"
 #include "base/mem.h"
 #include "ui/ui.h"
 
@@ -36,11 +37,6 @@ void fm_say(Fm *fm, int error, const char *fmt, ...)
     va_end(ap);
     fm->message_error = error;
     fm->message_age_s = 0.0f;
-}
-
-int fm_me(const Fm *fm)
-{
-    return fm->src->me >= 0 ? fm->src->me : 0;
 }
 
 const Cam *fm_camera(const Fm *fm)
@@ -145,6 +141,20 @@ int fm_save_replay(Fm *fm, const char *path, Err *e)
     if (!rc)
         fm_say(fm, 0, "saved the replay to %s (%zu bytes): fight replay %s", path, len, path);
     return rc;
+}
+
+/* What the HUD's buttons asked for this frame. */
+static void fm_hud_wants(Fm *fm, FmHudWants want)
+{
+    Err e;
+    if (want.resume)
+        fm_menu(fm, 0);
+    if (want.rematch && fm_rematch(fm, &e))
+        fm_say(fm, 1, "%s", e.msg);
+    if (want.save_replay && fm_save_replay(fm, fm->save_path, &e))
+        fm_say(fm, 1, "%s", e.msg);
+    if (want.exit != FM_STAY)
+        fm->exit = want.exit;
 }
 
 /* ---- Input ---- */
@@ -497,10 +507,7 @@ static void fm_title(Fm *fm, Win *win)
     else
         snprintf(title, sizeof title, "Fight - %s against %.60s%s", fm->src->ops->kind,
                  fm->src->name[1 - fm_me(fm)], fm->menu_open ? " (paused)" : "");
-    if (strcmp(title, fm->title) != 0) {
-        memcpy(fm->title, title, sizeof title);
-        win_set_title(win, title);
-    }
+    win_set_title_kept(win, fm->title, sizeof fm->title, title);
 }
 
 void fm_frame(Fm *fm, Win *win, R *r, float dt)
@@ -540,7 +547,7 @@ void fm_frame(Fm *fm, Win *win, R *r, float dt)
     fm_build_scene(fm);
     r_draw(r, &fm->scene, &fm->cam, win->fb_width, win->fb_height);
     if (!fm->desc.no_hud)
-        fm_hud(fm, win);
+        fm_hud_wants(fm, fm_hud(fm, win));
     ui_frame_end();
     fm->message_age_s += dt;
     fm_title(fm, win);

@@ -6,11 +6,13 @@
  *               source's ticks to the screen), the cameras, the scene (both
  *               fighters, the hitbox overlay), the log of events, the pause
  *               menu, the end of a match (rematch, save the replay)
- *   fm_hud.c    the HUD: health, the round's clock and the rounds won, the
+ *   fm_hud.c    the HUD (fm_hud.h): health, the round's clock and the rounds won, the
  *               attack and frame in progress, the chain indicator and its
  *               damage scaling, ping and loss, the frame data panel
  *               (training), the replay's transport and hash check, the
- *               banners and the end screen
+ *               banners and the end screen; what its buttons ask for it
+ *               returns to the room (FmHudWants), which does it: the room
+ *               calls the HUD, never the other way
  *
  * The camera sits at the player's eyes (fighter `me`, or fighter 0 of a
  * replay): the player's own arm and blade swing through the view from the
@@ -144,12 +146,13 @@ void fm_say(Fm *fm, int error, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
-/* The fighter the HUD speaks of as "you": the player's, or 0 for a replay. */
-int fm_me(const Fm *fm);
+/* The fighter the HUD speaks of as "you": the player's, or 0 for a replay.
+ * Inline: the HUD asks it and links nothing of the room's. */
+static inline int fm_me(const Fm *fm)
+{
+    return fm->src->me >= 0 ? fm->src->me : 0;
+}
 /* The camera of this frame. */
 const Cam *fm_camera(const Fm *fm);
-
-/* fm_hud.c */
-void fm_hud(Fm *fm, Win *win);
 
 #endif

@@ -1,9 +1,11 @@
-/* fm_hud: the fight room's HUD and panels (see fm_fight.h). Everything here
- * reads the state the room shows this frame (fm->show) and acts through the
- * fm_* and rp_* calls, so the buttons, the keys and the tests act alike.
- * Widget labels are what the UI tests click (ui_rect). */
-#include "fight/fm_fight.h"
+/* fm_hud: the fight room's HUD and panels (see fm_hud.h). Everything here
+ * reads the state the room shows this frame (fm->show); what its buttons ask
+ * of the room it returns (FmHudWants) for fm_fight to do, so the buttons,
+ * the keys and the tests act alike. Widget labels are what the UI tests click
+ * (ui_rect). */
+#include "fight/fm_hud.h"
 
+#include "ui/theme.h"
 #include "ui/ui.h"
 
 #include <stdio.h>
@@ -15,11 +17,6 @@
 #define FM_FRAMES_W 370.0f
 #define FM_WIDE_W 1000.0f /* narrower windows leave out the corner and the chain panel */
 
-static const float fm_phase_rgb[3][3] = {
-    {0.95f, 0.75f, 0.25f}, /* startup */
-    {0.95f, 0.30f, 0.25f}, /* active */
-    {0.35f, 0.55f, 0.95f}  /* recovery */
-};
 
 /* "you", "the bot" from a side's name. */
 static const char *fm_name(const Fm *fm, int f)
@@ -55,9 +52,8 @@ static void fm_hud_health(Fm *fm, int f, float x, float y, float width, int righ
         float frac = s->options.health > 0 ? (float)fi->health / (float)s->options.health : 0.0f;
         char text[32];
         snprintf(text, sizeof text, "%d / %d", fi->health, s->options.health);
-        float red = frac < 0.5f ? 0.9f : 0.9f - (frac - 0.5f) * 1.2f;
-        float green = frac > 0.5f ? 0.8f : 0.2f + frac * 1.2f;
-        ui_bar(frac, -1.0f, 18.0f, red, green, 0.2f, text);
+        ThemeColor c = theme_health(frac);
+        ui_bar(frac, -1.0f, 18.0f, c.r, c.g, c.b, text);
     }
     ui_end();
 }
@@ -78,7 +74,7 @@ static void fm_hud_clock(Fm *fm, float cx, float y)
         } else {
             snprintf(clock, sizeof clock, "--"); /* between rounds, and over */
         }
-        ui_text_big(2.0f, 1.0f, 1.0f, 1.0f, clock);
+        ui_text_big(2.0f, THEME_RGB(THEME_CLOCK), clock);
         ui_text("round %d", st->round + 1);
     }
     ui_end();
@@ -124,13 +120,16 @@ static void fm_hud_attack(Fm *fm, float x, float y, float w)
                                : (fi->state == FIGHTER_RECOVERY ? len[0] + len[1] : 0.0f);
             float total = len[0] + len[1] + len[2];
             float mark = total > 0.0f ? (before + (float)fi->state_tick) / total : -1.0f;
-            ui_segments(len, fm_phase_rgb, 3, 0.0f, 10.0f, mark);
+            const float rgb[3][3] = {{THEME_RGB(THEME_PHASE_STARTUP)},
+                                     {THEME_RGB(THEME_PHASE_ACTIVE)},
+                                     {THEME_RGB(THEME_PHASE_RECOVERY)}};
+            ui_segments(len, rgb, 3, 0.0f, 10.0f, mark);
             ui_text("chain: link %d of %d, %d%% damage", fi->chain + 1, RULES_CHAIN_MAX,
                     fm_chain_damage_pct(fi->chain));
         } else {
             ui_heading("no attack");
             ui_text("%s", line);
-            ui_text_color(0.7f, 0.7f, 0.7f, "chain: none");
+            ui_text_color(THEME_RGB(THEME_DIM), "chain: none");
         }
     }
     ui_end();
@@ -149,40 +148,36 @@ static void fm_hud_chain(Fm *fm, float x, float y, float w)
             char keys[64];
             fm_keys_describe(&fm->keys, FM_ACT_ATTACK1 + slot, keys, sizeof keys);
             if (o->kind == FM_CHAIN_EMPTY) {
-                ui_text_color(0.45f, 0.45f, 0.45f, "%d  (empty slot)", slot + 1);
+                ui_text_color(THEME_RGB(THEME_EMPTY), "%d  (empty slot)", slot + 1);
                 continue;
             }
             const char *name = s->attack[me][slot].attack.name;
             char what[96];
-            float r = 0.6f, g = 0.6f, b = 0.6f;
+            ThemeId color = THEME_HINT;
             switch (o->kind) {
             case FM_CHAIN_FRESH:
                 snprintf(what, sizeof what, "starts: out in %d", o->startup_ticks);
-                r = g = b = 0.92f;
+                color = THEME_CHAIN_FRESH;
                 break;
             case FM_CHAIN_NOW:
                 snprintf(what, sizeof what, "CHAINS NOW: link %d, out in %d, %d%%", o->link + 1,
                          o->startup_ticks, o->damage_pct);
-                r = b = 0.45f;
-                g = 1.0f;
+                color = THEME_CHAIN_NOW;
                 break;
             case FM_CHAIN_QUEUED:
                 snprintf(what, sizeof what, "queued: link %d, out in %d, %d%%", o->link + 1,
                          o->startup_ticks, o->damage_pct);
-                r = 1.0f;
-                g = 0.85f;
-                b = 0.3f;
+                color = THEME_CHAIN_QUEUED;
                 break;
             case FM_CHAIN_SOON:
                 snprintf(what, sizeof what, "chains in %d ticks", o->in_ticks);
-                r = g = 0.8f;
-                b = 0.5f;
+                color = THEME_CHAIN_SOON;
                 break;
             default: snprintf(what, sizeof what, "not now"); break;
             }
-            ui_text_color(r, g, b, "%d  %s: %s", slot + 1, name, what);
+            ui_text_color(THEME_RGB(color), "%d  %s: %s", slot + 1, name, what);
             ui_same_line();
-            ui_text_color(0.55f, 0.55f, 0.55f, "(%s)", keys);
+            ui_text_color(THEME_RGB(THEME_KEYS), "(%s)", keys);
         }
     }
     ui_end();
@@ -200,7 +195,7 @@ static void fm_hud_corner(Fm *fm)
         if (link.online)
             ui_text("ping %.0f ms  loss %.1f%%", (double)link.ping_ms, (double)link.loss_pct);
         else
-            ui_text_color(0.7f, 0.7f, 0.7f, "offline");
+            ui_text_color(THEME_RGB(THEME_DIM), "offline");
         if (fm->replay)
             ui_text("replay: %s", fm->replay->name);
         else if (fm->src->match_id[0])
@@ -212,11 +207,11 @@ static void fm_hud_corner(Fm *fm)
         fm_keys_describe(&fm->keys, FM_ACT_FRAMES, fr, sizeof fr);
         fm_keys_describe(&fm->keys, FM_ACT_CAMERA, cam, sizeof cam);
         fm_keys_describe(&fm->keys, FM_ACT_MENU, menu, sizeof menu);
-        ui_text_color(0.65f, 0.65f, 0.65f, "%s menu  %s hitboxes%s", menu, hit,
+        ui_text_color(THEME_RGB(THEME_NOTE), "%s menu  %s hitboxes%s", menu, hit,
                       fm->hitboxes ? " (on)" : "");
-        ui_text_color(0.65f, 0.65f, 0.65f, "%s frame data  %s camera", fr, cam);
+        ui_text_color(THEME_RGB(THEME_NOTE), "%s frame data  %s camera", fr, cam);
         if (fm->latency.count)
-            ui_text_color(0.65f, 0.65f, 0.65f, "press to screen %.0f ms", fm->latency.last_ms);
+            ui_text_color(THEME_RGB(THEME_NOTE), "press to screen %.0f ms", fm->latency.last_ms);
     }
     ui_end();
 }
@@ -256,13 +251,15 @@ static void fm_hud_frames(Fm *fm, float w, float h, float bottom)
                             rig_hurt_name(ev->zone), (unsigned)fm->last_hit.tick, ev->damage,
                             (double)ev->speed_mps, ev->chain + 1, fm_chain_damage_pct(ev->chain));
         } else {
-            ui_text_color(0.7f, 0.7f, 0.7f, "no hit yet");
+            ui_text_color(THEME_RGB(THEME_DIM), "no hit yet");
         }
         ui_separator();
         for (int i = fm->log_count - 1; i >= 0; i--) {
             const FmLogLine *l = &fm->log[i];
-            float c = l->fighter == fm_left(fm) ? 1.0f : 0.75f;
-            ui_text_color(c, c, l->fighter < 0 ? 0.6f : c, "%5u %s", (unsigned)l->tick, l->text);
+            ThemeId c = l->fighter == fm_left(fm) ? THEME_LOG_MINE
+                        : l->fighter < 0             ? THEME_LOG_MATCH
+                                                     : THEME_LOG_OTHER;
+            ui_text_color(THEME_RGB(c), "%5u %s", (unsigned)l->tick, l->text);
         }
     }
     ui_end();
@@ -275,7 +272,7 @@ static void fm_banner(float w, float h, const char *text, const char *small)
     if (ui_begin("##banner", w * 0.5f - 200.0f, h * 0.30f, 400.0f, 0.0f,
                  UI_WIN_FIXED | UI_WIN_NO_TITLE | UI_WIN_TRANSPARENT | UI_WIN_NO_INPUT |
                      UI_WIN_AUTOSIZE)) {
-        ui_text_big(2.4f, 1.0f, 0.85f, 0.4f, text);
+        ui_text_big(2.4f, THEME_RGB(THEME_BANNER), text);
         if (small)
             ui_text("%s", small);
     }
@@ -313,7 +310,7 @@ static void fm_hud_banners(Fm *fm, float w, float h)
 
 /* ---- Saving a practice match's replay ---- */
 
-static void fm_save_row(Fm *fm, const char *tag)
+static void fm_save_row(Fm *fm, const char *tag, FmHudWants *want)
 {
     char field[40], button[40];
     snprintf(field, sizeof field, "##replay_path%s", tag);
@@ -321,11 +318,8 @@ static void fm_save_row(Fm *fm, const char *tag)
     ui_next_width(230.0f);
     ui_input_text(field, fm->save_path, sizeof fm->save_path);
     ui_same_line();
-    if (ui_button(button)) {
-        Err e;
-        if (fm_save_replay(fm, fm->save_path, &e))
-            fm_say(fm, 1, "%s", e.msg);
-    }
+    if (ui_button(button))
+        want->save_replay = 1;
 }
 
 /* A spectator has no rematch to ask for: the players choose. */
@@ -334,23 +328,23 @@ static int fm_can_rematch(const Fm *fm)
     return fm->src->ops->rematch && !(fm->net && fm->net->desc.watch > 0);
 }
 
-static void fm_leave_buttons(Fm *fm, const char *tag)
+static void fm_leave_buttons(const Fm *fm, const char *tag, FmHudWants *want)
 {
     char label[48];
     if (fm->desc.from_editor) {
         snprintf(label, sizeof label, "Back to the editor%s", tag);
         if (ui_button(label))
-            fm->exit = FM_BACK;
+            want->exit = FM_BACK;
     } else {
         snprintf(label, sizeof label, "Quit%s", tag);
         if (ui_button(label))
-            fm->exit = FM_QUIT;
+            want->exit = FM_QUIT;
     }
 }
 
 /* ---- The menu (practice: paused) ---- */
 
-static void fm_hud_menu(Fm *fm, float w, float h)
+static void fm_hud_menu(Fm *fm, float w, float h, FmHudWants *want)
 {
     float mw = 460.0f;
     if (ui_begin("Menu##menu", (w - mw) * 0.5f, h * 0.40f, mw, 0.0f,
@@ -363,21 +357,18 @@ static void fm_hud_menu(Fm *fm, float w, float h)
             ui_text("The match goes on while this is open (%s closes it); %s.", menu,
                     fm->src->me < 0 ? "leaving stops watching" : "leaving concedes");
         if (ui_button("Resume##menu"))
-            fm_menu(fm, 0);
+            want->resume = 1;
         if (fm_can_rematch(fm)) {
             ui_same_line();
-            if (ui_button("Rematch##menu")) {
-                Err e;
-                if (fm_rematch(fm, &e))
-                    fm_say(fm, 1, "%s", e.msg);
-            }
+            if (ui_button("Rematch##menu"))
+                want->rematch = 1;
         }
         ui_same_line();
-        fm_leave_buttons(fm, "##menu");
+        fm_leave_buttons(fm, "##menu", want);
         if (fm->local) {
             ui_separator();
             ui_text("The replay so far:");
-            fm_save_row(fm, "##menu");
+            fm_save_row(fm, "##menu", want);
         }
         ui_separator();
         ui_heading("Keys");
@@ -386,7 +377,7 @@ static void fm_hud_menu(Fm *fm, float w, float h)
             fm_keys_describe(&fm->keys, a, keys, sizeof keys);
             ui_text("%-11s %s", fm_action_name(a), keys);
         }
-        ui_text_color(0.65f, 0.65f, 0.65f, "%s",
+        ui_text_color(THEME_RGB(THEME_NOTE), "%s",
                       fm->keys.path[0] ? fm->keys.path
                                        : "the defaults (keys.conf in the config folder "
                                          "changes them: README, \"Keys\")");
@@ -396,7 +387,7 @@ static void fm_hud_menu(Fm *fm, float w, float h)
 
 /* ---- The end of a match ---- */
 
-static void fm_hud_end(Fm *fm, float w, float h)
+static void fm_hud_end(Fm *fm, float w, float h, FmHudWants *want)
 {
     const MatchState *st = &fm->show.state;
     int me = fm_me(fm);
@@ -414,7 +405,7 @@ static void fm_hud_end(Fm *fm, float w, float h)
             snprintf(head, sizeof head, "You win, %d - %d", mine, theirs);
         else
             snprintf(head, sizeof head, "%s wins, %d - %d", fm_name(fm, st->winner), theirs, mine);
-        ui_text_big(1.8f, 1.0f, 0.85f, 0.4f, head);
+        ui_text_big(1.8f, THEME_RGB(THEME_BANNER), head);
         for (int r = 0; r < st->round_count; r++) {
             const MatchRound *mr = &st->rounds[r];
             ui_text("round %d: %s by %s at tick %u, health %d - %d", r + 1,
@@ -427,19 +418,16 @@ static void fm_hud_end(Fm *fm, float w, float h)
             ui_text("match id %s%s", fm->src->match_id,
                     fm->net && fm->net->end.stored ? " (stored: replay mode lists it)" : "");
         else
-            ui_text_color(0.7f, 0.7f, 0.7f, "a local match: no match id, nothing stored");
+            ui_text_color(THEME_RGB(THEME_DIM), "a local match: no match id, nothing stored");
         ui_text("final hash %016llx", (unsigned long long)match_hash(st));
         if (fm_can_rematch(fm)) {
-            if (ui_button("Rematch##end")) {
-                Err e;
-                if (fm_rematch(fm, &e))
-                    fm_say(fm, 1, "%s", e.msg);
-            }
+            if (ui_button("Rematch##end"))
+                want->rematch = 1;
             ui_same_line();
         }
-        fm_leave_buttons(fm, "##end");
+        fm_leave_buttons(fm, "##end", want);
         if (fm->local)
-            fm_save_row(fm, "##end");
+            fm_save_row(fm, "##end", want);
     }
     ui_end();
 }
@@ -484,18 +472,18 @@ static void fm_hud_replay(Fm *fm, float w, float h)
             rp_seek(rp, (double)(int)(pos + 0.5f));
         }
         if (rp->check == RP_VERIFIED)
-            ui_text_color(0.45f, 1.0f, 0.45f, "%s", rp->check_msg);
+            ui_text_color(THEME_RGB(THEME_VERIFIED), "%s", rp->check_msg);
         else
-            ui_text_color(1.0f, 0.45f, 0.4f, "%s", rp->check_msg);
+            ui_text_color(THEME_RGB(THEME_ERROR), "%s", rp->check_msg);
         uint32_t at = 0;
         int agrees = 0;
         if (rp_checkpoint_before(rp, t, &at, &agrees) >= 0)
-            ui_text_color(agrees ? 0.75f : 1.0f, agrees ? 0.75f : 0.45f, agrees ? 0.75f : 0.4f,
+            ui_text_color(THEME_RGB(agrees ? THEME_HASH : THEME_ERROR),
                           "hash here %016llx; the checkpoint at tick %u %s",
                           (unsigned long long)match_hash(&rp->cur), (unsigned)at,
                           agrees ? "agrees" : "differs");
         else
-            ui_text_color(0.75f, 0.75f, 0.75f, "hash here %016llx",
+            ui_text_color(THEME_RGB(THEME_HASH), "hash here %016llx",
                           (unsigned long long)match_hash(&rp->cur));
     }
     ui_end();
@@ -511,7 +499,7 @@ static void fm_hud_status(Fm *fm, float w, float h)
     if (ui_begin("##status", (w - mw) * 0.5f, h * 0.16f, mw, 0.0f,
                  UI_WIN_FIXED | UI_WIN_NO_TITLE | UI_WIN_NO_INPUT | UI_WIN_AUTOSIZE)) {
         if (src->status_error)
-            ui_text_color(1.0f, 0.45f, 0.4f, "%s", src->status);
+            ui_text_color(THEME_RGB(THEME_ERROR), "%s", src->status);
         else
             ui_text_wrapped("%s", src->status);
     }
@@ -527,15 +515,17 @@ static void fm_hud_message(Fm *fm, float w, float y)
                  UI_WIN_FIXED | UI_WIN_NO_TITLE | UI_WIN_TRANSPARENT | UI_WIN_NO_INPUT |
                      UI_WIN_AUTOSIZE)) {
         if (fm->message_error)
-            ui_text_color(1.0f, 0.45f, 0.4f, "%s", fm->message);
+            ui_text_color(THEME_RGB(THEME_ERROR), "%s", fm->message);
         else
             ui_text_wrapped("%s", fm->message);
     }
     ui_end();
 }
 
-void fm_hud(Fm *fm, Win *win)
+FmHudWants fm_hud(Fm *fm, Win *win)
 {
+    FmHudWants want;
+    memset(&want, 0, sizeof want);
     float w = (float)win->width, h = (float)win->height;
     int left = fm_left(fm), wide = w >= FM_WIDE_W;
     float cx = w * 0.5f, hw = cx - 65.0f - FM_MARGIN;
@@ -564,7 +554,8 @@ void fm_hud(Fm *fm, Win *win)
     if (fm->replay)
         fm_hud_replay(fm, w, h);
     if (fm->menu_open)
-        fm_hud_menu(fm, w, h);
+        fm_hud_menu(fm, w, h, &want);
     else if (fm->show.state.phase == MATCH_OVER && (fm->src->me >= 0 || fm->net))
-        fm_hud_end(fm, w, h); /* a player's, or a spectator's of a server match */
+        fm_hud_end(fm, w, h, &want); /* a player's, or a spectator's of a server match */
+    return want;
 }

@@ -261,6 +261,14 @@ void win_set_title(Win *w, const char *title)
     glfwSetWindowTitle(w->glfw, title);
 }
 
+void win_set_title_kept(Win *w, char *kept, size_t cap, const char *title)
+{
+    if (strcmp(title, kept) == 0)
+        return;
+    snprintf(kept, cap, "%s", title);
+    win_set_title(w, title);
+}
+
 void win_push(Win *w, const WinEvent *ev)
 {
     if (ev->type == WIN_EV_MOVE) {

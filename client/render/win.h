@@ -23,6 +23,7 @@
 
 #include "base/err.h"
 
+#include <stddef.h>
 #include <stdint.h>
 
 #define WIN_MAX_EVENTS 512
@@ -84,6 +85,9 @@ void win_swap(Win *w);
 int win_should_close(const Win *w);
 void win_set_should_close(Win *w, int close);
 void win_set_title(Win *w, const char *title);
+/* Sets the title only when it differs from kept (the one last set this way,
+ * a buffer of cap bytes), and keeps it: a room's title made every frame. */
+void win_set_title_kept(Win *w, char *kept, size_t cap, const char *title);
 
 /* The one entry of input (see above). When the queue is full the event is
  * dropped and counted; the cursor and button state are kept either way. */

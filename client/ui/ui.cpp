@@ -3,6 +3,8 @@
 // and turns ImGui's booleans into the UI_CHANGED / UI_DONE flags.
 #include "ui/ui.h"
 
+#include "ui/theme.h"
+
 #include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
@@ -56,6 +58,18 @@ void ui_keepv(const char *fmt, va_list ap)
     UiLine *l = &ui.line[t][ui.line_count[t]++];
     std::snprintf(l->panel, sizeof l->panel, "%s", ui.panel);
     std::vsnprintf(l->text, sizeof l->text, fmt, ap);
+}
+
+// A theme colour as ImGui takes it, and packed as IM_COL32 packs it (the
+// style's alpha left out).
+ImVec4 ui_color(ThemeId id)
+{
+    return ImVec4(theme[id].r, theme[id].g, theme[id].b, theme[id].a);
+}
+
+ImU32 ui_u32(ThemeId id)
+{
+    return ImGui::ColorConvertFloat4ToU32(ui_color(id));
 }
 
 void ui_keep(const char *fmt, ...)
@@ -133,7 +147,7 @@ int ui_init(Win *win, const char *font_path, Err *e)
         pixels = 1.0f;
     io.Fonts->AddFontFromFileTTF(font_path, UI_FONT_PX * scale);
     io.FontGlobalScale = 1.0f / pixels;
-    ImGui::StyleColorsDark();
+    ImGui::StyleColorsDark(); // under the theme (theme.h): ImGui's own dark colours
     ImGuiStyle &style = ImGui::GetStyle();
     style.WindowRounding = 4.0f;
     style.FrameRounding = 3.0f;
@@ -269,7 +283,7 @@ int ui_begin(const char *title, float x, float y, float w, float h, int flags)
     if (flags & UI_WIN_NO_TITLE)
         f |= ImGuiWindowFlags_NoTitleBar;
     if (flags & UI_WIN_TRANSPARENT)
-        ImGui::SetNextWindowBgAlpha(0.55f);
+        ImGui::SetNextWindowBgAlpha(theme[THEME_PANEL_SEE_THROUGH].a);
     if (flags & UI_WIN_NO_INPUT)
         f |= ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoFocusOnAppearing |
              ImGuiWindowFlags_NoBringToFrontOnFocus;
@@ -340,7 +354,7 @@ void ui_text_wrapped(const char *fmt, ...)
 
 void ui_heading(const char *text)
 {
-    ImGui::TextColored(ImVec4(1.0f, 0.80f, 0.40f, 1.0f), "%s", text);
+    ImGui::TextColored(ui_color(THEME_HEADING), "%s", text);
     ui_keep("%s", text);
 }
 
@@ -470,18 +484,18 @@ void ui_plot(const char *label, const float *values, int count, float vmax, floa
     float x0 = a.x + pad, x1 = b.x - pad;
     if (mark >= 0.0f && mark <= 1.0f) {
         float x = x0 + (x1 - x0) * mark;
-        dl->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), IM_COL32(255, 210, 60, 255), 1.5f);
+        dl->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), ui_u32(THEME_PLOT_MARK), 1.5f);
     }
     if (contact >= 0.0f && contact <= 1.0f) {
         float x = x0 + (x1 - x0) * contact;
-        dl->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), IM_COL32(240, 60, 50, 255), 2.0f);
+        dl->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), ui_u32(THEME_PLOT_CONTACT), 2.0f);
     }
 }
 
 void ui_label(float x, float y, float r, float g, float b, const char *text)
 {
     ImDrawList *dl = ImGui::GetBackgroundDrawList();
-    ImU32 shadow = IM_COL32(0, 0, 0, 200);
+    ImU32 shadow = ui_u32(THEME_LABEL_SHADOW);
     ImU32 c = ImGui::GetColorU32(ImVec4(r, g, b, 1.0f));
     dl->AddText(ImVec2(x + 1.0f, y + 1.0f), shadow, text);
     dl->AddText(ImVec2(x, y), c, text);
@@ -524,7 +538,7 @@ void ui_segments(const float *length, const float (*rgb)[3], int count, float w,
     if (marker >= 0.0f && marker <= 1.0f) {
         float mx = at.x + w * marker;
         dl->AddLine(ImVec2(mx, at.y - 2.0f), ImVec2(mx, at.y + h + 2.0f),
-                    IM_COL32(255, 255, 255, 255), 2.0f);
+                    ui_u32(THEME_SEGMENT_MARKER), 2.0f);
     }
     ImGui::Dummy(ImVec2(w, h));
 }

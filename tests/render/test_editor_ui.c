@@ -31,7 +31,7 @@
 #include "test_util.h"
 
 #include "app/cl_app.h"
-#include "editor/ed_edit.h"
+#include "editor/ed_frame.h"
 #include "editor/ed_ik.h"
 #include "editor/ed_pick.h"
 #include "fake_server.h"
