@@ -151,12 +151,12 @@ int cl_room_replay_blob(ClRoom *room, const uint8_t *blob, size_t len, const cha
 static void cl_room_editor_fight(ClRoom *room)
 {
     Ed *ed = room->ed;
-    ed->fight_request = 0;
+    ed->fight.request = 0;
     ClPractice p;
     memset(&p, 0, sizeof p);
     ed_fight_loadout(ed, &p.loadout);
     char bot[FM_BOT_NAME_MAX];
-    p.bot = fm_bot_name(ed->fight_bot, bot);
+    p.bot = fm_bot_name(ed->fight.bot, bot);
     p.fight = room->editor_fight;
     Err e;
     if (cl_room_practice(room, &p, &e)) {
@@ -189,14 +189,14 @@ static int cl_room_server_loadout(ClRoom *room, ProtoLoadout *out, const char **
         *what = "your chain";
         return ERR_OK;
     }
-    if (ed->chain.count == 0 && ed->server_id > 0 && !ed_dirty(ed)) {
+    if (ed->chain.count == 0 && ed->work.server_id > 0 && !ed_dirty(ed)) {
         out->count = 1;
-        out->attack_id[0] = (uint64_t)ed->server_id;
+        out->attack_id[0] = (uint64_t)ed->work.server_id;
         *what = "the attack being edited";
         return ERR_OK;
     }
     int gave = 0;
-    int rc = fm_net_ensure_loadout(&ed->server.net, &room->app->rig, &gave, e);
+    int rc = fm_net_ensure_loadout(&ed->online.server.net, &room->app->rig, &gave, e);
     *what = gave ? "the stock loadout (saved as yours on the server)"
                  : (ed->chain.count ? "your loadout on the server (the chain has attacks not "
                                       "saved there)"
@@ -207,17 +207,17 @@ static int cl_room_server_loadout(ClRoom *room, ProtoLoadout *out, const char **
 static void cl_room_editor_server_fight(ClRoom *room)
 {
     Ed *ed = room->ed;
-    ed->fight_request = 0;
-    if (!ed->server.online) {
-        ed_say(ed, 1, "fight a server bot: %s", ed->server.status);
+    ed->fight.request = 0;
+    if (!ed->online.server.online) {
+        ed_say(ed, 1, "fight a server bot: %s", ed->online.server.status);
         return;
     }
     FmNetDesc d;
     memset(&d, 0, sizeof d);
-    d.net = &ed->server.net;
+    d.net = &ed->online.server.net;
     d.queue.mode = PROTO_QUEUE_BOT;
     char bot[FM_BOT_NAME_MAX];
-    snprintf(d.queue.bot, sizeof d.queue.bot, "%s", fm_bot_name(ed->fight_bot, bot));
+    snprintf(d.queue.bot, sizeof d.queue.bot, "%s", fm_bot_name(ed->fight.bot, bot));
     const char *what = "";
     Err e;
     int rc = cl_room_server_loadout(room, &d.queue.loadout, &what, &e);
@@ -226,7 +226,7 @@ static void cl_room_editor_server_fight(ClRoom *room)
     if (rc) {
         ed_say(ed, 1, "fight a server bot: %s", e.msg);
         if (e.code == ERR_IO)
-            ed_server_poll(&ed->server);
+            ed_server_poll(&ed->online.server);
         return;
     }
     if (!room->fm->message[0])
@@ -238,15 +238,15 @@ static void cl_room_editor_server_fight(ClRoom *room)
 static void cl_room_editor_match(ClRoom *room)
 {
     Ed *ed = room->ed;
-    int watch = ed->fight_request == ED_FIGHT_WATCH;
-    int64_t id = ed->fight_match;
-    ed->fight_request = 0;
+    int watch = ed->fight.request == ED_FIGHT_WATCH;
+    int64_t id = ed->fight.match;
+    ed->fight.request = 0;
     Err e;
     int rc;
     if (watch) {
         FmNetDesc d;
         memset(&d, 0, sizeof d);
-        d.net = &ed->server.net;
+        d.net = &ed->online.server.net;
         d.watch = id;
         rc = cl_room_net(room, &d, &room->editor_fight, &e);
     } else {
@@ -255,7 +255,7 @@ static void cl_room_editor_match(ClRoom *room)
         char name[64];
         snprintf(name, sizeof name, "match %lld", (long long)id);
         rc = !blob ? err_set(&e, ERR_NOMEM, "out of memory for the replay")
-                   : ed_server_replay(&ed->server, id, blob, &len, &e);
+                   : ed_server_replay(&ed->online.server, id, blob, &len, &e);
         if (!rc)
             rc = cl_room_replay_blob(room, blob, len, name, &room->editor_fight, &e);
         mem_free(blob);
@@ -263,10 +263,10 @@ static void cl_room_editor_match(ClRoom *room)
     if (rc) {
         ed_say(ed, 1, "%s match %lld: %s", watch ? "watching" : "replaying", (long long)id, e.msg);
         if (e.code == ERR_IO)
-            ed_server_poll(&ed->server);
+            ed_server_poll(&ed->online.server);
         return;
     }
-    ed->matches_open = 0;
+    ed->online.matches_open = 0;
 }
 
 void cl_room_frame(ClRoom *room, float dt)
@@ -285,7 +285,7 @@ void cl_room_frame(ClRoom *room, float dt)
         if (!room->ed)
             room->quit = 1;
         else
-            room->ed->title[0] = '\0'; /* the editor's title again */
+            room->ed->panel.title[0] = '\0'; /* the editor's title again */
         /* FM_QUIT with the editor behind: the window's close request stays for
          * the editor, which asks about unsaved changes. */
         return;
@@ -297,12 +297,12 @@ void cl_room_frame(ClRoom *room, float dt)
     ed_frame(room->ed, &app->win, app->r, dt);
     if (ed_done(room->ed))
         room->quit = 1;
-    else if (room->ed->fight_request == ED_FIGHT_SERVER)
+    else if (room->ed->fight.request == ED_FIGHT_SERVER)
         cl_room_editor_server_fight(room);
-    else if (room->ed->fight_request == ED_FIGHT_WATCH ||
-             room->ed->fight_request == ED_FIGHT_REPLAY)
+    else if (room->ed->fight.request == ED_FIGHT_WATCH ||
+             room->ed->fight.request == ED_FIGHT_REPLAY)
         cl_room_editor_match(room);
-    else if (room->ed->fight_request)
+    else if (room->ed->fight.request)
         cl_room_editor_fight(room);
 }
 

@@ -63,32 +63,49 @@ typedef enum EdDrag {
 
 typedef enum EdOpen { ED_OPEN_NONE = 0, ED_OPEN_FILE, ED_OPEN_STOCK, ED_OPEN_SERVER } EdOpen;
 
-typedef struct Ed {
-    const Rig *rig;
+/* The attack being edited: the document (the attack, the pose on the arm,
+ * the key it is for), its undo history, where it was last saved, and what
+ * is derived from it (ed_update when it changes). */
+typedef struct EdWork {
     EdDoc doc;
     EdUndo undo;
-    Attack saved;                  /* the attack as the file or server last had it */
-    char path[PATH_MAX_LEN];       /* the file it is saved to, "" when none yet */
-    char path_field[PATH_MAX_LEN]; /* the File panel's path */
-    char name_field[ATTACK_NAME_MAX + 1];
-    int64_t server_id; /* the player's server attack this is, or 0 */
-    int shared;        /* save to the server shared with everyone */
-    int stock;         /* the stock attack chosen in the File panel */
+    Attack saved;            /* the attack as the file or server last had it */
+    char path[PATH_MAX_LEN]; /* the file it is saved to, "" when none yet */
+    int64_t server_id;       /* the player's server attack this is, or 0 */
+    int shared;              /* save to the server shared with everyone */
+    EdDoc derived_for;
+    int derived_valid;
+    AttackStats stats, as_start, as_end;
+    EdSwing swing, other;
+} EdWork;
 
-    int bone; /* ARM_*: the selected bone */
+/* The preview: the swing between the keys, scrubbed or played, and the arm
+ * as this frame draws it. */
+typedef struct EdPlay {
     EdShow show;
     float blend;
     int playing, loop, slow;
     float play_s; /* seconds into the move being played */
     EdPhase phase;
     int phase_tick, phase_ticks;
+    ArmRot shown; /* the arm as drawn this frame */
+} EdPlay;
 
+/* The 3D view: what the scene shows and from where. */
+typedef struct EdView {
     RMode mode;
     int ghosts, trail, opponent, compare;
     int inbetweens;
     CamKind cam_kind;
     Cam cam[CAM_KINDS];
+    RScene scene;
+    float w, h; /* the window, window units (for picking) */
+} EdView;
 
+/* The selected bone, what is under the cursor and the drag in progress. */
+typedef struct EdSelection {
+    int bone;  /* ARM_*: the selected bone */
+    int hover; /* EdPickWhat under the cursor */
     EdDrag drag;
     int drag_button;
     double cursor_x, cursor_y; /* the cursor as the events so far put it */
@@ -97,25 +114,14 @@ typedef struct Ed {
     EdDoc drag_before;
     Vec3 ik_target, ik_plane_point;
     float ik_error_m;
-    int hover; /* EdPickWhat under the cursor */
+} EdSelection;
 
-    /* Derived from doc (ed_update when it changes). */
-    EdDoc derived_for;
-    int derived_valid;
-    AttackStats stats, as_start, as_end;
-    EdSwing swing, other;
-    ArmRot shown; /* the arm as drawn this frame */
-
+/* The server panel: the connection and its list of attacks, and the Matches
+ * window (F7, online): the server's live matches to watch, the player's and
+ * everyone's stored ones to replay. */
+typedef struct EdOnline {
     EdServer server;
-    EdChain chain;
     int list_pick; /* the server list's selected row, or -1 */
-
-    int fight_bot;       /* the stock bot the Fight button plays against */
-    int fight_request;   /* ED_FIGHT_*: a Fight button was pressed; the program opens the match */
-    int64_t fight_match; /* ED_FIGHT_WATCH, ED_FIGHT_REPLAY: the match */
-
-    /* The Matches window (F7, online): the server's live matches to watch,
-     * the player's and everyone's stored ones to replay. */
     int matches_open;
     int matches_which;        /* PROTO_MATCHES_*: the list shown */
     ProtoMatchListOk matches; /* the page shown, as last fetched */
@@ -124,21 +130,45 @@ typedef struct Ed {
      * (0: from the newest); Older and Newer walk it. */
     int matches_page;
     int64_t matches_before[ED_MATCH_PAGES];
+} EdOnline;
 
-    EdConfig cfg;
+/* A fight the editor asks the program to open after the frame. */
+typedef struct EdFightAsk {
+    int bot;       /* the stock bot the Fight button plays against */
+    int request;   /* ED_FIGHT_*: a Fight button was pressed; the program opens the match */
+    int64_t match; /* ED_FIGHT_WATCH, ED_FIGHT_REPLAY: the match */
+} EdFightAsk;
+
+/* What the panels hold between frames: the fields being typed, the
+ * questions and the guide, the message line, the window's title. */
+typedef struct EdPanelState {
+    char path_field[PATH_MAX_LEN]; /* the File panel's path */
+    char name_field[ATTACK_NAME_MAX + 1];
+    int stock; /* the stock attack chosen in the File panel */
     int guide_open;
     int quit_dialog;
     int quit;
     EdOpen pending; /* an open that would drop unsaved changes waits for a yes */
     int64_t pending_id;
-
     char message[ED_MESSAGE_MAX];
     int message_error;
     float message_age_s;
-
-    RScene scene;
-    float view_w, view_h; /* the window, window units (for picking) */
     char title[WIN_TITLE_MAX + 160];
+} EdPanelState;
+
+/* The editor: its parts, each owning its own state. Outside the editor's
+ * files, the calls below read and change them (tests included). */
+typedef struct Ed {
+    const Rig *rig;
+    EdWork work;
+    EdPlay play;
+    EdView view;
+    EdSelection sel;
+    EdOnline online;
+    EdChain chain;
+    EdFightAsk fight;
+    EdPanelState panel;
+    EdConfig cfg;
 } Ed;
 
 /* Opens the editor on args->file (or the stock Overhead Cleave), and connects
@@ -239,6 +269,74 @@ void ed_matches_open_pick(Ed *ed);
 
 /* That loadout; returns how many attacks it has. */
 int ed_fight_loadout(const Ed *ed, Loadout *out);
+
+/* ---- What the editor holds: each part read through a call (the program
+ * and the tests alike), never by its fields ---- */
+
+/* The attack being edited (EdWork): the attack, the working pose on the arm
+ * and the key it is for, the undo history, the live stats, the file it is
+ * saved to ("" none yet), the server attack it is (0 none). */
+const Rig *ed_rig(const Ed *ed);
+const Attack *ed_attack(const Ed *ed);
+const ArmPose *ed_attack_pose(const Ed *ed);
+EdKey ed_attack_key(const Ed *ed);
+const EdUndo *ed_attack_history(const Ed *ed);
+const AttackStats *ed_attack_stats(const Ed *ed);
+const char *ed_attack_path(const Ed *ed);
+int64_t ed_attack_server_id(const Ed *ed);
+
+/* The preview (EdPlay): pose or swing shown, the blend, play, loop and slow,
+ * the seconds into the move played, its phase, the arm as drawn. */
+EdShow ed_play_showing(const Ed *ed);
+float ed_play_blend(const Ed *ed);
+int ed_play_running(const Ed *ed);
+int ed_play_looping(const Ed *ed);
+int ed_play_slow(const Ed *ed);
+float ed_play_time_s(const Ed *ed);
+EdPhase ed_play_phase(const Ed *ed);
+const ArmRot *ed_play_shown(const Ed *ed);
+
+/* The view (EdView): the camera in use, the window's size in window units. */
+const Cam *ed_view_camera(const Ed *ed);
+float ed_view_width(const Ed *ed);
+float ed_view_height(const Ed *ed);
+
+/* The selection (EdSelection): the selected bone (ARM_*), what the cursor
+ * is over (EdPickWhat, -1 when the UI has it), the drag in progress. */
+int ed_selected_bone(const Ed *ed);
+int ed_selection_hover(const Ed *ed);
+EdDrag ed_selection_drag(const Ed *ed);
+
+/* The server panel (EdOnline): its connection (ed_server.h's calls read it
+ * and act on it), the list's selected row (-1 none), and the Matches
+ * window: open or not, the list shown (PROTO_MATCHES_*), its page as
+ * fetched, which page it is (0 the newest), the selected row. */
+EdServer *ed_server(Ed *ed);
+int ed_server_pick(const Ed *ed);
+int ed_matches_is_open(const Ed *ed);
+int ed_matches_showing(const Ed *ed);
+const ProtoMatchListOk *ed_matches_shown(const Ed *ed);
+int ed_matches_page_at(const Ed *ed);
+int ed_matches_picked(const Ed *ed);
+
+/* The chain (the loadout being built). */
+const EdChain *ed_chain(const Ed *ed);
+/* The stock bot the Fight buttons play against (fm_bot_name's index). */
+void ed_fight_choose_bot(Ed *ed, int bot);
+
+/* The panels (EdPanelState): the message line and whether it is an error,
+ * the guide shown or not (ed_guide_show changes it for this run only;
+ * ed_guide_dismiss remembers it), the unsaved-changes question on quitting,
+ * an open waiting for a yes (ED_OPEN_NONE: none), the File panel's path,
+ * the window's title as last set. */
+const char *ed_message(const Ed *ed);
+int ed_message_is_error(const Ed *ed);
+int ed_guide_is_open(const Ed *ed);
+void ed_guide_show(Ed *ed, int open);
+int ed_quit_asking(const Ed *ed);
+EdOpen ed_open_waiting(const Ed *ed);
+const char *ed_path_field(const Ed *ed);
+const char *ed_window_title(const Ed *ed);
 
 /* Brings the derived state (stats, swings) up to date with the document. */
 void ed_update(Ed *ed);

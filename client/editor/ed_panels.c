@@ -39,18 +39,18 @@ static void ed_panel_bones(Ed *ed)
     for (int b = 0; b < ARM_BONES; b++) {
         if (b)
             ui_same_line();
-        if (ui_radio(radio[b], ed->bone == b))
+        if (ui_radio(radio[b], ed->sel.bone == b))
             ed_select_bone(ed, b);
     }
     /* In the preview the sliders show the arm as shown; touching one grabs it. */
-    ArmPose shown = ed->doc.pose;
-    if (ed->show == ED_SHOW_PREVIEW) {
-        retarget_pose_from_rot(ed->rig, &ed->shown, &shown);
+    ArmPose shown = ed->work.doc.pose;
+    if (ed->play.show == ED_SHOW_PREVIEW) {
+        retarget_pose_from_rot(ed->rig, &ed->play.shown, &shown);
         pose_clamp(ed->rig, &shown, NULL);
     }
     for (int b = 0; b < ARM_BONES; b++) {
         const RigBone *rb = &ed->rig->bone[b];
-        if (b == ed->bone)
+        if (b == ed->sel.bone)
             ui_text_color(THEME_RGB(THEME_BONE_SELECTED), "%s", pose_bone_name(b));
         else
             ui_text_color(THEME_RGB(THEME_DIM), "%s", pose_bone_name(b));
@@ -71,7 +71,7 @@ static void ed_panel_bones(Ed *ed)
                 if (f & UI_CHANGED)
                     ed_set_angle(ed, b, a, v, 0);
                 if (f & UI_DONE)
-                    ed_set_angle(ed, b, a, ed_pose_angle(&ed->doc.pose, b, a), 1);
+                    ed_set_angle(ed, b, a, ed_pose_angle(&ed->work.doc.pose, b, a), 1);
             }
             if (held) {
                 char tag[64];
@@ -100,80 +100,80 @@ static void ed_panel_keys(Ed *ed)
     if (ui_small_button("Pose from end"))
         ed_take_key(ed, ED_KEY_END);
     ui_tooltip("Shift+E: the end key back onto the arm");
-    const ArmPose *key = ed->doc.key == ED_KEY_START ? &ed->doc.attack.start : &ed->doc.attack.end;
-    int same = memcmp(key, &ed->doc.pose, sizeof *key) == 0;
-    ui_text("The arm: %s%s", ed->doc.key == ED_KEY_START ? "the start key" : "the end key",
+    const ArmPose *key = ed->work.doc.key == ED_KEY_START ? &ed->work.doc.attack.start : &ed->work.doc.attack.end;
+    int same = memcmp(key, &ed->work.doc.pose, sizeof *key) == 0;
+    ui_text("The arm: %s%s", ed->work.doc.key == ED_KEY_START ? "the start key" : "the end key",
             same ? "" : ", changed (not set yet)");
     ui_text("Interpolation (N):");
     ui_same_line();
-    if (ui_radio("SLERP##interp", ed->doc.attack.interp == INTERP_SLERP))
+    if (ui_radio("SLERP##interp", ed->work.doc.attack.interp == INTERP_SLERP))
         ed_set_interp(ed, INTERP_SLERP);
     ui_same_line();
-    if (ui_radio("NLERP##interp", ed->doc.attack.interp == INTERP_NLERP))
+    if (ui_radio("NLERP##interp", ed->work.doc.attack.interp == INTERP_NLERP))
         ed_set_interp(ed, INTERP_NLERP);
 }
 
 static void ed_panel_swing(Ed *ed)
 {
-    float s = ed->blend;
+    float s = ed->play.blend;
     ui_next_width(170.0f);
     if (ui_slider("Blend##blend", &s, 0.0f, 1.0f, "%.2f") & UI_CHANGED)
         ed_set_blend(ed, s);
     ui_tooltip("0 the start key, 1 the end key; Left and Right step it");
     ui_same_line();
-    if (ui_button(ed->playing ? "Pause (Space)##play" : "Play (Space)##play")) {
-        if (ed->playing)
-            ed->playing = 0;
+    if (ui_button(ed->play.playing ? "Pause (Space)##play" : "Play (Space)##play")) {
+        if (ed->play.playing)
+            ed->play.playing = 0;
         else
             ed_play(ed, 1);
     }
     ui_same_line();
-    ui_checkbox("Loop (L)##loop", &ed->loop);
+    ui_checkbox("Loop (L)##loop", &ed->play.loop);
     ui_same_line();
-    ui_checkbox("Slow##slow", &ed->slow);
+    ui_checkbox("Slow##slow", &ed->play.slow);
     ui_tooltip("a quarter of game speed");
     ui_same_line();
-    if (ed->show == ED_SHOW_PREVIEW && (ed->playing || ed->play_s > 0.0f)) {
+    if (ed->play.show == ED_SHOW_PREVIEW && (ed->play.playing || ed->play.play_s > 0.0f)) {
         static const char *const phase[] = {"startup", "active", "recovery", "done"};
-        ui_text("%s %d/%d%s", phase[ed->phase], ed->phase_tick, ed->phase_ticks,
-                ed->slow ? " (x1/4)" : "");
+        ui_text("%s %d/%d%s", phase[ed->play.phase], ed->play.phase_tick, ed->play.phase_ticks,
+                ed->play.slow ? " (x1/4)" : "");
     } else {
-        ui_text("%s", ed->show == ED_SHOW_POSE ? "the pose (P)" : "the swing (P)");
+        ui_text("%s", ed->play.show == ED_SHOW_POSE ? "the pose (P)" : "the swing (P)");
     }
 }
 
 static void ed_panel_view(Ed *ed)
 {
-    int mode = (int)ed->mode;
+    int mode = (int)ed->view.mode;
     ui_next_width(190.0f);
     if (ui_combo("(M)##mode", &mode, ed_mode_items, R_MODES))
-        ed->mode = (RMode)mode;
+        ed->view.mode = (RMode)mode;
     ui_same_line();
-    if (ui_radio("Orbit##cam", ed->cam_kind == CAM_ORBIT))
-        ed->cam_kind = CAM_ORBIT;
+    if (ui_radio("Orbit##cam", ed->view.cam_kind == CAM_ORBIT))
+        ed->view.cam_kind = CAM_ORBIT;
     ui_same_line();
-    if (ui_radio("First person (C)##cam", ed->cam_kind == CAM_FIRST_PERSON))
-        ed->cam_kind = CAM_FIRST_PERSON;
-    ui_checkbox("Ghosts (G)##ghosts", &ed->ghosts);
+    if (ui_radio("First person (C)##cam", ed->view.cam_kind == CAM_FIRST_PERSON))
+        ed->view.cam_kind = CAM_FIRST_PERSON;
+    ui_checkbox("Ghosts (G)##ghosts", &ed->view.ghosts);
     ui_same_line();
-    ui_checkbox("Trail (T)##trail", &ed->trail);
+    ui_checkbox("Trail (T)##trail", &ed->view.trail);
     ui_same_line();
-    ui_checkbox("Dummy (O)##dummy", &ed->opponent);
+    ui_checkbox("Dummy (O)##dummy", &ed->view.opponent);
     ui_same_line();
-    ui_checkbox("SLERP/NLERP (V)##compare", &ed->compare);
+    ui_checkbox("SLERP/NLERP (V)##compare", &ed->view.compare);
     ui_tooltip("marks where the tip is at each in-between under SLERP (yellow) and NLERP (cyan)");
     ui_same_line();
-    ui_begin_disabled(!ed_undo_can_undo(&ed->undo));
+    ui_begin_disabled(!ed_undo_can_undo(&ed->work.undo));
     if (ui_button("Undo##undo"))
         ed_undo(ed);
     ui_end_disabled();
-    ui_tooltip(ed_undo_can_undo(&ed->undo) ? ed_undo_next_undo(&ed->undo) : "nothing to undo");
+    ui_tooltip(ed_undo_can_undo(&ed->work.undo) ? ed_undo_next_undo(&ed->work.undo) : "nothing to undo");
     ui_same_line();
-    ui_begin_disabled(!ed_undo_can_redo(&ed->undo));
+    ui_begin_disabled(!ed_undo_can_redo(&ed->work.undo));
     if (ui_button("Redo##redo"))
         ed_redo(ed);
     ui_end_disabled();
-    ui_tooltip(ed_undo_can_redo(&ed->undo) ? ed_undo_next_redo(&ed->undo) : "nothing to redo");
+    ui_tooltip(ed_undo_can_redo(&ed->work.undo) ? ed_undo_next_redo(&ed->work.undo) : "nothing to redo");
     ui_tooltip("Ctrl+Z undoes, Ctrl+Shift+Z redoes");
 }
 
@@ -183,21 +183,21 @@ static void ed_open_pending(Ed *ed)
 {
     Err e;
     int rc = ERR_OK;
-    if (ed->pending == ED_OPEN_FILE)
-        rc = ed_open_file(ed, ed->path_field, &e);
-    else if (ed->pending == ED_OPEN_STOCK)
-        ed_open_stock(ed, ed->stock);
-    else if (ed->pending == ED_OPEN_SERVER)
-        rc = ed_server_load(ed, ed->pending_id, &e);
+    if (ed->panel.pending == ED_OPEN_FILE)
+        rc = ed_open_file(ed, ed->panel.path_field, &e);
+    else if (ed->panel.pending == ED_OPEN_STOCK)
+        ed_open_stock(ed, ed->panel.stock);
+    else if (ed->panel.pending == ED_OPEN_SERVER)
+        rc = ed_server_load(ed, ed->panel.pending_id, &e);
     ed_say_err(ed, rc, &e);
-    ed->pending = ED_OPEN_NONE;
+    ed->panel.pending = ED_OPEN_NONE;
 }
 
 /* Opens now, or asks first when that would drop unsaved changes. */
 static void ed_ask_open(Ed *ed, EdOpen what, int64_t id)
 {
-    ed->pending = what;
-    ed->pending_id = id;
+    ed->panel.pending = what;
+    ed->panel.pending_id = id;
     if (!ed_dirty(ed))
         ed_open_pending(ed);
 }
@@ -206,31 +206,31 @@ static void ed_panel_file(Ed *ed)
 {
     ui_heading(ed_dirty(ed) ? "Attack (unsaved changes)" : "Attack");
     ui_next_width(-60.0f);
-    int f = ui_input_text("Name##name", ed->name_field, sizeof ed->name_field);
+    int f = ui_input_text("Name##name", ed->panel.name_field, sizeof ed->panel.name_field);
     if (f & UI_DONE) {
         Err e;
-        if (text_check_name(ed->name_field, ATTACK_NAME_MAX, "attack name", &e)) {
+        if (text_check_name(ed->panel.name_field, ATTACK_NAME_MAX, "attack name", &e)) {
             ed_say(ed, 1, "%s", e.msg);
-            snprintf(ed->name_field, sizeof ed->name_field, "%s", ed->doc.attack.name);
-        } else if (strcmp(ed->name_field, ed->doc.attack.name) != 0) {
-            snprintf(ed->doc.attack.name, sizeof ed->doc.attack.name, "%s", ed->name_field);
+            snprintf(ed->panel.name_field, sizeof ed->panel.name_field, "%s", ed->work.doc.attack.name);
+        } else if (strcmp(ed->panel.name_field, ed->work.doc.attack.name) != 0) {
+            snprintf(ed->work.doc.attack.name, sizeof ed->work.doc.attack.name, "%s", ed->panel.name_field);
             ed_commit(ed, "rename");
         }
     }
     ui_next_width(-60.0f);
-    ui_input_text("File##path", ed->path_field, sizeof ed->path_field);
+    ui_input_text("File##path", ed->panel.path_field, sizeof ed->panel.path_field);
     if (ui_button("Open##file"))
         ed_ask_open(ed, ED_OPEN_FILE, 0);
     ui_tooltip("import: read the fight-attack/1 JSON file named above");
     ui_same_line();
     if (ui_button("Save##file")) {
         Err e;
-        ed_say_err(ed, ed_save_file(ed, ed->path_field, &e), &e);
+        ed_say_err(ed, ed_save_file(ed, ed->panel.path_field, &e), &e);
     }
     ui_tooltip("export: write the attack to the file named above (Ctrl+S)");
     ui_same_line();
-    ui_text("%s", ed->path[0] ? ed->path : "(no file yet)");
-    int stock = ed->stock, n = asset_stock_count();
+    ui_text("%s", ed->work.path[0] ? ed->work.path : "(no file yet)");
+    int stock = ed->panel.stock, n = asset_stock_count();
     const char *items[16];
     char names[16][48];
     for (int i = 0; i < n && i < 16; i++) {
@@ -240,7 +240,7 @@ static void ed_panel_file(Ed *ed)
     }
     ui_next_width(170.0f);
     if (ui_combo("##stock", &stock, items, n < 16 ? n : 16))
-        ed->stock = stock;
+        ed->panel.stock = stock;
     ui_same_line();
     if (ui_button("Load stock##stock"))
         ed_ask_open(ed, ED_OPEN_STOCK, 0);
@@ -259,10 +259,10 @@ static void ed_stat_delta(const char *what, int now, int then)
 
 static void ed_panel_stats(Ed *ed)
 {
-    const AttackStats *st = &ed->stats;
-    ui_heading(ed->doc.attack.name);
+    const AttackStats *st = &ed->work.stats;
+    ui_heading(ed->work.doc.attack.name);
     ui_same_line();
-    ui_text("(%s)", ed->doc.attack.interp == INTERP_SLERP ? "SLERP" : "NLERP");
+    ui_text("(%s)", ed->work.doc.attack.interp == INTERP_SLERP ? "SLERP" : "NLERP");
     double ms = 1000.0 / RULES_TICK_HZ;
     ui_text("startup   %2d ticks  %4.0f ms", st->startup_ticks, st->startup_ticks * ms);
     ui_text("active    %2d ticks  %4.0f ms", st->active_ticks, st->active_ticks * ms);
@@ -281,41 +281,41 @@ static void ed_panel_stats(Ed *ed)
     }
     /* Speeds from the second sample on: the first has none (nothing before it). */
     float speed[ED_SWING_MAX_SAMPLES];
-    int n = ed->swing.count - 1;
+    int n = ed->work.swing.count - 1;
     for (int k = 0; k < n; k++)
-        speed[k] = ed->swing.sample[k + 1].speed_mps;
-    float vmax = ed->swing.peak_speed_mps > ed->other.peak_speed_mps ? ed->swing.peak_speed_mps
-                                                                     : ed->other.peak_speed_mps;
+        speed[k] = ed->work.swing.sample[k + 1].speed_mps;
+    float vmax = ed->work.swing.peak_speed_mps > ed->work.other.peak_speed_mps ? ed->work.swing.peak_speed_mps
+                                                                     : ed->work.other.peak_speed_mps;
     char overlay[64];
-    snprintf(overlay, sizeof overlay, "tip speed, peak %.1f m/s", (double)ed->swing.peak_speed_mps);
-    float contact = ed->swing.contact_index >= 1 && n > 1
-                        ? (float)(ed->swing.contact_index - 1) / (float)(n - 1)
+    snprintf(overlay, sizeof overlay, "tip speed, peak %.1f m/s", (double)ed->work.swing.peak_speed_mps);
+    float contact = ed->work.swing.contact_index >= 1 && n > 1
+                        ? (float)(ed->work.swing.contact_index - 1) / (float)(n - 1)
                         : -1.0f;
     ui_plot("##tipspeed", speed, n, vmax * 1.1f + 0.01f, 0.0f, 70.0f,
-            ed->show == ED_SHOW_PREVIEW ? ed->blend : -1.0f, contact, overlay);
+            ed->play.show == ED_SHOW_PREVIEW ? ed->play.blend : -1.0f, contact, overlay);
     ui_text_color(THEME_RGB(THEME_NOTE), "with %s the peak would be %.1f m/s",
-                  ed->doc.attack.interp == INTERP_SLERP ? "NLERP" : "SLERP",
-                  (double)ed->other.peak_speed_mps);
+                  ed->work.doc.attack.interp == INTERP_SLERP ? "NLERP" : "SLERP",
+                  (double)ed->work.other.peak_speed_mps);
     ui_separator();
     ui_text("With the arm's pose as the start key:");
-    ed_stat_delta("startup", ed->as_start.startup_ticks, st->startup_ticks);
+    ed_stat_delta("startup", ed->work.as_start.startup_ticks, st->startup_ticks);
     ui_same_line();
-    ed_stat_delta("active", ed->as_start.active_ticks, st->active_ticks);
+    ed_stat_delta("active", ed->work.as_start.active_ticks, st->active_ticks);
     ui_same_line();
-    ed_stat_delta("damage", ed->as_start.damage, st->damage);
+    ed_stat_delta("damage", ed->work.as_start.damage, st->damage);
     ui_text("With it as the end key:");
-    ed_stat_delta("startup", ed->as_end.startup_ticks, st->startup_ticks);
+    ed_stat_delta("startup", ed->work.as_end.startup_ticks, st->startup_ticks);
     ui_same_line();
-    ed_stat_delta("active", ed->as_end.active_ticks, st->active_ticks);
+    ed_stat_delta("active", ed->work.as_end.active_ticks, st->active_ticks);
     ui_same_line();
-    ed_stat_delta("damage", ed->as_end.damage, st->damage);
+    ed_stat_delta("damage", ed->work.as_end.damage, st->damage);
 }
 
 /* ---- The server and the chain (right) ---- */
 
 static void ed_panel_server(Ed *ed)
 {
-    EdServer *sv = &ed->server;
+    EdServer *sv = &ed->online.server;
     Err e;
     if (sv->online)
         ui_text_color(THEME_RGB(THEME_GOOD), "%s", sv->status);
@@ -344,12 +344,12 @@ static void ed_panel_server(Ed *ed)
             ui_text_color(THEME_RGB(THEME_LIST_HEAD), "shared by others:");
         char row[128];
         ed_server_row_label(sv, i, row, sizeof row);
-        if (ui_selectable(row, ed->list_pick == i))
-            ed->list_pick = i;
+        if (ui_selectable(row, ed->online.list_pick == i))
+            ed->online.list_pick = i;
     }
     if (sv->list_count == 0)
         ui_text_color(THEME_RGB(THEME_DIM), "no attacks on the server yet");
-    int pick = ed->list_pick >= 0 && ed->list_pick < sv->list_count ? ed->list_pick : -1;
+    int pick = ed->online.list_pick >= 0 && ed->online.list_pick < sv->list_count ? ed->online.list_pick : -1;
     ui_begin_disabled(busy);
     ui_begin_disabled(pick < 0);
     if (ui_button("Load##server") && pick >= 0)
@@ -358,7 +358,7 @@ static void ed_panel_server(Ed *ed)
     ui_begin_disabled(pick >= sv->mine_count);
     if (ui_button("Delete##server") && pick >= 0) {
         ed_say_err(ed, ed_server_remove(ed, (int64_t)sv->list[pick].attack_id, &e), &e);
-        ed->list_pick = -1;
+        ed->online.list_pick = -1;
     }
     ui_end_disabled();
     ui_same_line();
@@ -375,14 +375,14 @@ static void ed_panel_server(Ed *ed)
         ed_say_err(ed, ed_server_refresh(sv, &e), &e);
     if (ui_button("Save to server##server"))
         ed_say_err(ed, ed_server_save_doc(ed, 0, &e), &e);
-    if (ed->server_id)
+    if (ed->work.server_id)
         ui_tooltip("replaces your attack on the server; \"as new\" keeps it and adds another");
     ui_same_line();
-    ui_checkbox("Shared##server", &ed->shared);
+    ui_checkbox("Shared##server", &ed->work.shared);
     ui_tooltip("shared: every player can see it and use it; private: only you");
-    if (ed->server_id) {
+    if (ed->work.server_id) {
         ui_same_line();
-        ui_text("#%lld", (long long)ed->server_id);
+        ui_text("#%lld", (long long)ed->work.server_id);
         ui_same_line();
         if (ui_small_button("as new##server"))
             ed_say_err(ed, ed_server_save_doc(ed, 1, &e), &e);
@@ -407,8 +407,8 @@ static void ed_panel_fight(Ed *ed)
                                  "is empty)");
     ui_same_line();
     ui_next_width(-1.0f);
-    ui_combo("##fight_bot", &ed->fight_bot, items, n < 16 ? n : 16);
-    if (ed->server.online) {
+    ui_combo("##fight_bot", &ed->fight.bot, items, n < 16 ? n : 16);
+    if (ed->online.server.online) {
         if (ui_button("Fight a server bot (F6)##fight"))
             ed_fight_server(ed);
         ui_tooltip("a real match on the server against this bot: refereed and stored there");
@@ -429,7 +429,7 @@ static void ed_panel_matches_list(Ed *ed)
     for (int i = 0; i < 3; i++) {
         if (i)
             ui_same_line();
-        if (ui_radio(lists[i], ed->matches_which == i) && ed_matches_list(ed, i, &e))
+        if (ui_radio(lists[i], ed->online.matches_which == i) && ed_matches_list(ed, i, &e))
             ed_say(ed, 1, "matches: %s", e.msg);
     }
     ui_same_line();
@@ -437,10 +437,10 @@ static void ed_panel_matches_list(Ed *ed)
         ed_say(ed, 1, "matches: %s", e.msg);
     ui_tooltip("fetch this page again");
     /* Paging, newest first: the rows shown, Newer and Older. */
-    int first = ed->matches_page * PROTO_MATCH_LIST_MAX + 1;
-    if (ed->matches.count > 0) {
+    int first = ed->online.matches_page * PROTO_MATCH_LIST_MAX + 1;
+    if (ed->online.matches.count > 0) {
         ui_same_line();
-        ui_text("%d-%d%s", first, first + ed->matches.count - 1,
+        ui_text("%d-%d%s", first, first + ed->online.matches.count - 1,
                 ed_matches_can_page(ed, 1) ? " of more" : "");
     }
     static const char *const pages[] = {"< Newer##matches", "Older >##matches"};
@@ -455,27 +455,27 @@ static void ed_panel_matches_list(Ed *ed)
     ui_separator();
     /* The rows scroll; the buttons and the note below them stay in view. */
     ui_begin_child("##matchrows", 0.0f, -5.5f * ui_line_height());
-    for (int i = 0; i < ed->matches.count; i++) {
-        const ProtoMatchInfo *m = &ed->matches.entry[i];
+    for (int i = 0; i < ed->online.matches.count; i++) {
+        const ProtoMatchInfo *m = &ed->online.matches.entry[i];
         char what[200], when[32], row[320];
         cl_match_info_result(m, what, sizeof what);
         cl_match_info_when(m, when, sizeof when);
         snprintf(row, sizeof row, "#%llu  %s vs %s  %s  %.1f s  %s###mrow%d",
                  (unsigned long long)m->match_id, m->name[0], m->name[1], what,
                  (double)m->ticks / RULES_TICK_HZ, when, i);
-        if (ui_selectable(row, ed->matches_pick == i))
-            ed->matches_pick = i;
+        if (ui_selectable(row, ed->online.matches_pick == i))
+            ed->online.matches_pick = i;
     }
-    if (ed->matches.count == 0)
+    if (ed->online.matches.count == 0)
         ui_text_color(THEME_RGB(THEME_DIM), "%s",
-                      ed->matches_which == PROTO_MATCHES_LIVE   ? "no live match now"
-                      : ed->matches_which == PROTO_MATCHES_MINE ? "no stored match of yours yet"
+                      ed->online.matches_which == PROTO_MATCHES_LIVE   ? "no live match now"
+                      : ed->online.matches_which == PROTO_MATCHES_MINE ? "no stored match of yours yet"
                                                                 : "no stored match yet");
     ui_end_child();
     ui_separator();
-    int pick = ed->matches_pick >= 0 && ed->matches_pick < ed->matches.count ? ed->matches_pick
+    int pick = ed->online.matches_pick >= 0 && ed->online.matches_pick < ed->online.matches.count ? ed->online.matches_pick
                                                                               : -1;
-    int live = pick >= 0 && ed->matches.entry[pick].live;
+    int live = pick >= 0 && ed->online.matches.entry[pick].live;
     ui_begin_disabled(pick < 0 || !live);
     if (ui_button("Watch##matches"))
         ed_matches_open_pick(ed);
@@ -487,7 +487,7 @@ static void ed_panel_matches_list(Ed *ed)
     ui_end_disabled();
     ui_same_line();
     if (ui_button("Close##matches"))
-        ed->matches_open = 0;
+        ed->online.matches_open = 0;
     ui_text_wrapped("Watching shows both fighters from the server's snapshots to the match's end; "
                     "a replay is fetched and re-simulated here (its hash checked), with pause, "
                     "scrub, step and speed.");
@@ -538,10 +538,10 @@ static void ed_panel_chain(Ed *ed)
         ui_text("whole chain: %d ticks (%.2f s)", c->total_ticks,
                 (double)c->total_ticks / RULES_TICK_HZ);
     if (ui_button("Add this attack##chain")) {
-        int64_t id = ed_dirty(ed) ? 0 : ed->server_id;
-        ed_say_err(ed, ed_chain_add(ed->rig, c, &ed->doc.attack, id, &e), &e);
+        int64_t id = ed_dirty(ed) ? 0 : ed->work.server_id;
+        ed_say_err(ed, ed_chain_add(ed->rig, c, &ed->work.doc.attack, id, &e), &e);
     }
-    if (ed->server.online) {
+    if (ed->online.server.online) {
         ui_same_line();
         if (ui_button("Save loadout##chain"))
             ed_say_err(ed, ed_chain_save(ed, &e), &e);
@@ -555,17 +555,17 @@ static void ed_panel_chain(Ed *ed)
 
 static void ed_panel_message(Ed *ed, float w, float h)
 {
-    if (!ed->message[0] || ed->message_age_s > (ed->message_error ? 15.0f : 6.0f))
+    if (!ed->panel.message[0] || ed->panel.message_age_s > (ed->panel.message_error ? 15.0f : 6.0f))
         return;
     float mw = w - 2.0f * (ED_PANEL_W + 2.0f * ED_MARGIN);
     if (mw < 240.0f)
         mw = 240.0f;
     if (ui_begin("##message", (w - mw) * 0.5f, h - 2.2f * ui_line_height(), mw,
                  2.0f * ui_line_height(), UI_WIN_FIXED | UI_WIN_NO_TITLE | UI_WIN_TRANSPARENT)) {
-        if (ed->message_error)
-            ui_text_color(THEME_RGB(THEME_ERROR), "%s", ed->message);
+        if (ed->panel.message_error)
+            ui_text_color(THEME_RGB(THEME_ERROR), "%s", ed->panel.message);
         else
-            ui_text_wrapped("%s", ed->message);
+            ui_text_wrapped("%s", ed->panel.message);
     }
     ui_end();
 }
@@ -609,34 +609,34 @@ static void ed_panel_question(Ed *ed, float w, float h)
 {
     float qw = 420.0f, qh = 130.0f;
     Err e;
-    if (ed->quit_dialog) {
+    if (ed->panel.quit_dialog) {
         if (ui_begin("Unsaved changes##quit", (w - qw) * 0.5f, (h - qh) * 0.5f, qw, qh,
                      UI_WIN_FIXED)) {
-            ui_text_wrapped("\"%s\" has changes that are not saved.", ed->doc.attack.name);
+            ui_text_wrapped("\"%s\" has changes that are not saved.", ed->work.doc.attack.name);
             if (ui_button("Save and quit##quit")) {
-                if (ed_save_file(ed, ed->path[0] ? ed->path : ed->path_field, &e))
+                if (ed_save_file(ed, ed->work.path[0] ? ed->work.path : ed->panel.path_field, &e))
                     ed_say(ed, 1, "%s", e.msg);
                 else
-                    ed->quit = 1;
+                    ed->panel.quit = 1;
             }
             ui_same_line();
             if (ui_button("Quit without saving##quit"))
-                ed->quit = 1;
+                ed->panel.quit = 1;
             ui_same_line();
             if (ui_button("Cancel##quit"))
-                ed->quit_dialog = 0;
+                ed->panel.quit_dialog = 0;
         }
         ui_end();
-    } else if (ed->pending != ED_OPEN_NONE) {
+    } else if (ed->panel.pending != ED_OPEN_NONE) {
         if (ui_begin("Unsaved changes##open", (w - qw) * 0.5f, (h - qh) * 0.5f, qw, qh,
                      UI_WIN_FIXED)) {
             ui_text_wrapped("Opening another attack drops the unsaved changes to \"%s\".",
-                            ed->doc.attack.name);
+                            ed->work.doc.attack.name);
             if (ui_button("Drop them and open##open"))
                 ed_open_pending(ed);
             ui_same_line();
             if (ui_button("Cancel##open"))
-                ed->pending = ED_OPEN_NONE;
+                ed->panel.pending = ED_OPEN_NONE;
         }
         ui_end();
     }
@@ -659,7 +659,7 @@ void ed_panels(Ed *ed, Win *win)
     if (ui_begin("Stats##panel", w - pw - m, m, pw, right_h - m, UI_WIN_FIXED))
         ed_panel_stats(ed);
     ui_end();
-    if (ui_begin(ed->server.online ? "Server##panel" : "Server (offline)##panel", w - pw - m,
+    if (ui_begin(ed->online.server.online ? "Server##panel" : "Server (offline)##panel", w - pw - m,
                  right_h + m, pw, h - right_h - 2.0f * m, UI_WIN_FIXED)) {
         if (ui_collapsing("Attacks##server", 1))
             ed_panel_server(ed);
@@ -679,8 +679,8 @@ void ed_panels(Ed *ed, Win *win)
     ui_end();
     ed_panel_message(ed, w, h - bar_h - m);
     ed_panel_question(ed, w, h);
-    if (ed->matches_open)
+    if (ed->online.matches_open)
         ed_panel_matches(ed, w, h);
-    if (ed->guide_open)
+    if (ed->panel.guide_open)
         ed_panel_guide(ed, w, h);
 }

@@ -285,6 +285,36 @@ int ed_server_loadout_set(EdServer *s, const int64_t *ids, int n, Err *e)
     return rc ? rc : ed_server_done(s, cl_loadout_set(&s->net, ids, n, e), e);
 }
 
+int ed_server_online(const EdServer *s)
+{
+    return s->online;
+}
+
+const char *ed_server_status(const EdServer *s)
+{
+    return s->status;
+}
+
+EdCall ed_server_call(const EdServer *s)
+{
+    return (EdCall)s->call;
+}
+
+int ed_server_is_mine(const EdServer *s, const ProtoListEntry *le)
+{
+    return le >= s->list && le - s->list < s->mine_count;
+}
+
+int ed_server_mine_count(const EdServer *s)
+{
+    return s->mine_count;
+}
+
+void ed_server_set_timeout(EdServer *s, int timeout_ms)
+{
+    s->net.timeout_ms = timeout_ms;
+}
+
 const ProtoListEntry *ed_server_find(const EdServer *s, int64_t id)
 {
     for (int i = 0; i < s->list_count; i++)

@@ -115,6 +115,17 @@ int ed_server_loadout_set(EdServer *s, const int64_t *ids, int n, Err *e);
 int ed_server_matches(EdServer *s, int which, int64_t before, ProtoMatchListOk *out, Err *e);
 int ed_server_replay(EdServer *s, int64_t match_id, uint8_t *out, size_t *len, Err *e);
 
+/* What the server panel shows, for the editor and the tests: online or not,
+ * the status line, the call in flight (ED_CALL_NONE: none), whether a list
+ * entry is one of the player's own (list[0 .. mine_count)), how many are. */
+int ed_server_online(const EdServer *s);
+const char *ed_server_status(const EdServer *s);
+EdCall ed_server_call(const EdServer *s);
+int ed_server_is_mine(const EdServer *s, const ProtoListEntry *le);
+int ed_server_mine_count(const EdServer *s);
+/* Every reply's deadline from now on (the blocking calls'). */
+void ed_server_set_timeout(EdServer *s, int timeout_ms);
+
 /* The list entry of attack id, or NULL. */
 const ProtoListEntry *ed_server_find(const EdServer *s, int64_t id);
 /* The Server panel's label for list row i: "#ID NAME (shared)" or

@@ -510,9 +510,9 @@ static void ed_frame_only(void)
 static void editor_server_idle(void)
 {
     double end = now_s() + 60.0;
-    while (t.ed->server.call) {
+    while (ed_server_call(ed_server(t.ed))) {
         if (now_s() > end)
-            fail_msg("the editor's server call %d is still in flight", t.ed->server.call);
+            fail_msg("the editor's server call %d is still in flight", ed_server_call(ed_server(t.ed)));
         frame();
     }
 }
@@ -527,8 +527,8 @@ static void open_editor(const char *name)
     if (ed_init(t.ed, &t.rig, &args, &e))
         fail_msg("%s", e.msg);
     ed_guide_dismiss(t.ed);
-    if (!t.ed->server.online)
-        fail_msg("the editor is not online: %s", t.ed->server.status);
+    if (!ed_server_online(ed_server(t.ed)))
+        fail_msg("the editor is not online: %s", ed_server_status(ed_server(t.ed)));
     cl_room_init(&t.room, &t.app, t.ed);
     drive_init(&t.app.win, ed_frame_only);
     drive_frames(2);
@@ -546,8 +546,8 @@ static void close_editor(void)
 /* The Matches window's row of match id, or -1. */
 static int matches_row(int64_t id)
 {
-    for (int i = 0; i < t.ed->matches.count; i++)
-        if ((int64_t)t.ed->matches.entry[i].match_id == id)
+    for (int i = 0; i < ed_matches_shown(t.ed)->count; i++)
+        if ((int64_t)ed_matches_shown(t.ed)->entry[i].match_id == id)
             return i;
     return -1;
 }
@@ -557,7 +557,7 @@ static void click_row(int row)
     char label[32];
     snprintf(label, sizeof label, "###mrow%d", row);
     drive_click_widget(label);
-    assert_int_equal(t.ed->matches_pick, row);
+    assert_int_equal(ed_matches_picked(t.ed), row);
 }
 
 static void test_matches_window(void **state)
@@ -587,13 +587,13 @@ static void test_matches_window(void **state)
      * the live list; its row of the duel, Watch. */
     open_editor("alice");
     drive_key(GLFW_KEY_F7, 0);
-    assert_true(t.ed->matches_open);
-    assert_int_equal(t.ed->matches_which, PROTO_MATCHES_LIVE);
+    assert_true(ed_matches_is_open(t.ed));
+    assert_int_equal(ed_matches_showing(t.ed), PROTO_MATCHES_LIVE);
     int row = matches_row(id);
     if (row < 0)
         fail_msg("live match %lld is not in the list (%d rows)", (long long)id,
-                 t.ed->matches.count);
-    assert_true(t.ed->matches.entry[row].live);
+                 ed_matches_shown(t.ed)->count);
+    assert_true(ed_matches_shown(t.ed)->entry[row].live);
     click_row(row);
     drive_click_widget("Watch##matches");
     Fm *fm = t.room.fm;
@@ -601,7 +601,7 @@ static void test_matches_window(void **state)
     assert_non_null(fm->net);
     FmNet *m = fm->net;
     assert_true(m->desc.watch == id);
-    assert_false(t.ed->matches_open);
+    assert_false(ed_matches_is_open(t.ed));
     until_live(m);
     assert_int_equal(m->src.me, -1);
     assert_string_equal(m->src.name[0], "duelist");
@@ -639,12 +639,12 @@ static void test_matches_window(void **state)
     /* Recent: the match just watched, stored; Replay plays it in replay
      * mode, checked against its hash. */
     drive_key(GLFW_KEY_F7, 0);
-    assert_true(t.ed->matches_open);
+    assert_true(ed_matches_is_open(t.ed));
     drive_click_widget("Recent##matches");
-    assert_int_equal(t.ed->matches_which, PROTO_MATCHES_RECENT);
+    assert_int_equal(ed_matches_showing(t.ed), PROTO_MATCHES_RECENT);
     row = matches_row(id);
     assert_true(row >= 0);
-    assert_false(t.ed->matches.entry[row].live);
+    assert_false(ed_matches_shown(t.ed)->entry[row].live);
     click_row(row);
     drive_click_widget("Replay##matches");
     fm = t.room.fm;
@@ -663,16 +663,16 @@ static void test_matches_window(void **state)
     /* Mine: alice's stored matches, hers every one. */
     drive_key(GLFW_KEY_F7, 0);
     drive_click_widget("Mine##matches");
-    assert_int_equal(t.ed->matches_which, PROTO_MATCHES_MINE);
-    assert_true(t.ed->matches.count >= 2);
-    for (int i = 0; i < t.ed->matches.count; i++) {
-        const ProtoMatchInfo *mi = &t.ed->matches.entry[i];
+    assert_int_equal(ed_matches_showing(t.ed), PROTO_MATCHES_MINE);
+    assert_true(ed_matches_shown(t.ed)->count >= 2);
+    for (int i = 0; i < ed_matches_shown(t.ed)->count; i++) {
+        const ProtoMatchInfo *mi = &ed_matches_shown(t.ed)->entry[i];
         assert_false(mi->live);
         assert_true(strcmp(mi->name[0], "alice") == 0 || strcmp(mi->name[1], "alice") == 0);
     }
     assert_int_equal(matches_row(id), -1);
     drive_click_widget("Close##matches");
-    assert_false(t.ed->matches_open);
+    assert_false(ed_matches_is_open(t.ed));
 
     t.other = NULL;
     cl_online_free(duel);
@@ -752,10 +752,10 @@ static long count_lines(const char *s)
 /* The ids of the Matches window's page, each below the one before. */
 static void page_ids(uint64_t *ids, int *n)
 {
-    *n = t.ed->matches.count;
+    *n = ed_matches_shown(t.ed)->count;
     for (int i = 0; i < *n; i++) {
-        ids[i] = t.ed->matches.entry[i].match_id;
-        assert_false(t.ed->matches.entry[i].live);
+        ids[i] = ed_matches_shown(t.ed)->entry[i].match_id;
+        assert_false(ed_matches_shown(t.ed)->entry[i].live);
         if (i)
             assert_true(ids[i] < ids[i - 1]);
     }
@@ -767,8 +767,8 @@ static int walk_older(uint64_t *ids, int cap)
 {
     int n = 0;
     for (;;) {
-        int page = t.ed->matches_page, k;
-        assert_true(n + t.ed->matches.count <= cap);
+        int page = ed_matches_page_at(t.ed), k;
+        assert_true(n + ed_matches_shown(t.ed)->count <= cap);
         page_ids(ids + n, &k);
         assert_true(k >= 1 && k <= PROTO_MATCH_LIST_MAX);
         if (n)
@@ -777,13 +777,13 @@ static int walk_older(uint64_t *ids, int cap)
         if (!ed_matches_can_page(t.ed, 1)) {
             /* The last page: Older is greyed and does nothing. */
             drive_click_widget("Older >##matches");
-            assert_int_equal(t.ed->matches_page, page);
+            assert_int_equal(ed_matches_page_at(t.ed), page);
             return n;
         }
         assert_int_equal(k, PROTO_MATCH_LIST_MAX);
         drive_click_widget("Older >##matches");
-        assert_int_equal(t.ed->matches_page, page + 1);
-        assert_int_equal(t.ed->matches_pick, -1);
+        assert_int_equal(ed_matches_page_at(t.ed), page + 1);
+        assert_int_equal(ed_matches_picked(t.ed), -1);
     }
 }
 
@@ -820,12 +820,12 @@ static void test_matches_pages(void **state)
     open_editor("alice");
     drive_key(GLFW_KEY_F7, 0);
     drive_click_widget("Recent##matches");
-    assert_int_equal(t.ed->matches_which, PROTO_MATCHES_RECENT);
-    assert_int_equal(t.ed->matches.count, PROTO_MATCH_LIST_MAX);
+    assert_int_equal(ed_matches_showing(t.ed), PROTO_MATCHES_RECENT);
+    assert_int_equal(ed_matches_shown(t.ed)->count, PROTO_MATCH_LIST_MAX);
     assert_true(ed_matches_can_page(t.ed, 1));
     assert_false(ed_matches_can_page(t.ed, -1));
     drive_click_widget("< Newer##matches"); /* greyed on the newest page */
-    assert_int_equal(t.ed->matches_page, 0);
+    assert_int_equal(ed_matches_page_at(t.ed), 0);
     /* The rows scroll in their region, the buttons below them stay in
      * sight. */
     float bx, by, bw, bh, vx, vy, vw, vh;
@@ -840,10 +840,10 @@ static void test_matches_pages(void **state)
     static uint64_t ids[4096];
     int listed = walk_older(ids, 4096);
     assert_int_equal(listed, stored);
-    int last_page = t.ed->matches_page;
+    int last_page = ed_matches_page_at(t.ed);
     assert_true(last_page >= 1);
     /* A row of the last page replays. */
-    click_row(t.ed->matches.count - 1);
+    click_row(ed_matches_shown(t.ed)->count - 1);
     drive_click_widget("Replay##matches");
     Fm *fm = t.room.fm;
     assert_non_null(fm);
@@ -855,14 +855,14 @@ static void test_matches_pages(void **state)
     /* Reopened, the window starts from the newest again; Older then Newer
      * back to each page shows the same ids. */
     drive_key(GLFW_KEY_F7, 0);
-    assert_true(t.ed->matches_open);
-    assert_int_equal(t.ed->matches_page, 0);
+    assert_true(ed_matches_is_open(t.ed));
+    assert_int_equal(ed_matches_page_at(t.ed), 0);
     static uint64_t again[4096];
     assert_int_equal(walk_older(again, 4096), listed);
     assert_memory_equal(again, ids, (size_t)listed * sizeof ids[0]);
     for (int page = last_page - 1; page >= 0; page--) {
         drive_click_widget("< Newer##matches");
-        assert_int_equal(t.ed->matches_page, page);
+        assert_int_equal(ed_matches_page_at(t.ed), page);
         int k;
         page_ids(again, &k);
         assert_int_equal(k, PROTO_MATCH_LIST_MAX);
@@ -880,12 +880,12 @@ static void test_from_the_editor(void **state)
     open_editor("editor");
     drive_click_widget("Save to server##server");
     editor_server_idle();
-    if (!(t.ed->server_id > 0))
-        fail_msg("not saved to the server: %s", t.ed->message);
+    if (!(ed_attack_server_id(t.ed) > 0))
+        fail_msg("not saved to the server: %s", ed_message(t.ed));
     drive_click_widget("Add this attack##chain");
-    if (t.ed->chain.count != 1)
-        fail_msg("the chain has %d attacks: %s", t.ed->chain.count, t.ed->message);
-    assert_true(t.ed->chain.link[0].server_id == t.ed->server_id);
+    if (ed_chain(t.ed)->count != 1)
+        fail_msg("the chain has %d attacks: %s", ed_chain(t.ed)->count, ed_message(t.ed));
+    assert_true(ed_chain(t.ed)->link[0].server_id == ed_attack_server_id(t.ed));
 
     drive_click_widget("Fight a server bot (F6)##fight");
     Fm *fm = t.room.fm;
@@ -894,7 +894,7 @@ static void test_from_the_editor(void **state)
     FmNet *m = fm->net;
     assert_int_equal(m->desc.queue.mode, PROTO_QUEUE_BOT);
     assert_int_equal(m->desc.queue.loadout.count, 1);
-    assert_true((int64_t)m->desc.queue.loadout.attack_id[0] == t.ed->server_id);
+    assert_true((int64_t)m->desc.queue.loadout.attack_id[0] == ed_attack_server_id(t.ed));
     assert_non_null(strstr(fm->message, "your chain"));
     until_live(m);
     assert_int_equal(m->setup.loadout_count[m->src.me], 1);
@@ -907,7 +907,7 @@ static void test_from_the_editor(void **state)
     drive_key(GLFW_KEY_ESCAPE, 0);
     drive_click_widget("Back to the editor##menu");
     assert_null(t.room.fm);
-    assert_true(t.ed->server.online);
+    assert_true(ed_server_online(ed_server(t.ed)));
 
     /* Again; the server dies during the match. */
     drive_key(GLFW_KEY_F6, 0);
@@ -932,8 +932,8 @@ static void test_from_the_editor(void **state)
     drive_click_widget("Back to the editor##menu");
     assert_null(t.room.fm);
     drive_frames(2);
-    assert_false(t.ed->server.online);
-    assert_non_null(strstr(t.ed->server.status, "offline"));
+    assert_false(ed_server_online(ed_server(t.ed)));
+    assert_non_null(strstr(ed_server_status(ed_server(t.ed)), "offline"));
 }
 
 int main(int argc, char **argv)

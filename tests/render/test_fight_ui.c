@@ -336,10 +336,10 @@ static void test_from_the_editor(void **state)
     Err e;
     if (ed_init(t.ed, &t.app.rig, &args, &e))
         fail_msg("%s", e.msg);
-    t.ed->guide_open = 0;
+    ed_guide_show(t.ed, 0);
     cl_room_init(&t.room, &t.app, t.ed);
     drive_frames(2);
-    Attack before = t.ed->doc.attack;
+    Attack before = *ed_attack(t.ed);
 
     /* The loadout is empty: the attack being edited alone. */
     drive_click_widget("Fight a bot (F5)##fight");
@@ -357,13 +357,13 @@ static void test_from_the_editor(void **state)
     assert_null(t.room.fm);
     assert_false(cl_room_done(&t.room));
     drive_frames(2);
-    assert_memory_equal(&t.ed->doc.attack, &before, sizeof before);
+    assert_memory_equal(ed_attack(t.ed), &before, sizeof before);
 
     /* With a chain of two and another bot, by F5. */
     drive_click_widget("Add this attack##chain");
     drive_click_widget("Add this attack##chain");
-    assert_int_equal(t.ed->chain.count, 2);
-    t.ed->fight_bot = 0; /* the first stock bot: aggressive */
+    assert_int_equal(ed_chain(t.ed)->count, 2);
+    ed_fight_choose_bot(t.ed, 0); /* the first stock bot: aggressive */
     drive_key(GLFW_KEY_F5, 0);
     fm = t.room.fm;
     assert_non_null(fm);
