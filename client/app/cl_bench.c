@@ -340,15 +340,11 @@ static int bench_run(const ClRun *run, int argc, char **argv)
     EdArgs ea = {NULL, NULL, "bench"};
     int rc = ed ? ed_init(ed, &app.rig, &ea, &e) : err_set(&e, ERR_NOMEM, "out of memory");
     if (!rc) {
-        ed->panel.guide_open = 0;
+        ed_guide_show(ed, 0);
         ed_play(ed, 1);
         const char *no = getenv("FIGHT_BENCH_NO");
-        if (no && strstr(no, "ghosts"))
-            ed->view.ghosts = 0;
-        if (no && strstr(no, "trail"))
-            ed->view.trail = 0;
-        if (no && strstr(no, "dummy"))
-            ed->view.opponent = 0;
+        ed_view_extras(ed, !(no && strstr(no, "ghosts")), !(no && strstr(no, "trail")),
+                       !(no && strstr(no, "dummy")));
         win_poll(&app.win);
         ed_frame(ed, &app.win, app.r, 1.0f / 60.0f);
         win_swap(&app.win);

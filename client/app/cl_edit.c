@@ -84,10 +84,11 @@ int cl_edit_session(const ClRun *run, ClApp *app, const EdArgs *args, const char
         mem_free(ed);
         return 1;
     }
-    if (!ed->online.server.online)
-        fprintf(stderr, "%s: %s\n", say ? say : "fight", ed->online.server.status);
+    const EdServer *sv = ed_server(ed);
+    if (!ed_server_online(sv))
+        fprintf(stderr, "%s: %s\n", say ? say : "fight", ed_server_status(sv));
     else if (say)
-        fprintf(stderr, "%s: %s\n", say, ed->online.server.status);
+        fprintf(stderr, "%s: %s\n", say, ed_server_status(sv));
     ClRoom room;
     cl_room_init(&room, app, ed);
     int rc = 0;
@@ -102,7 +103,7 @@ int cl_edit_session(const ClRun *run, ClApp *app, const EdArgs *args, const char
     int dirty = ed_dirty(ed);
     if (!shot && *run->stop && dirty)
         fprintf(stderr, "fight: stopped by a signal; the unsaved changes to \"%s\" are lost\n",
-                ed->work.doc.attack.name);
+                ed_attack(ed)->name);
     ed_shutdown(ed);
     mem_free(ed);
     return rc ? 1 : 0;

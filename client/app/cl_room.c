@@ -151,12 +151,11 @@ int cl_room_replay_blob(ClRoom *room, const uint8_t *blob, size_t len, const cha
 static void cl_room_editor_fight(ClRoom *room)
 {
     Ed *ed = room->ed;
-    ed->fight.request = 0;
     ClPractice p;
     memset(&p, 0, sizeof p);
     ed_fight_loadout(ed, &p.loadout);
     char bot[FM_BOT_NAME_MAX];
-    p.bot = fm_bot_name(ed->fight.bot, bot);
+    p.bot = fm_bot_name(ed_fight_bot(ed), bot);
     p.fight = room->editor_fight;
     Err e;
     if (cl_room_practice(room, &p, &e)) {
@@ -165,9 +164,9 @@ static void cl_room_editor_fight(ClRoom *room)
     }
     if (!room->fm->message[0])
         fm_say(room->fm, 0, "%s against bot: %s",
-               ed->chain.count ? "your loadout"
-                               : "the attack being edited alone (the loadout is "
-                                 "empty)",
+               ed_chain(ed)->count ? "your loadout"
+                                   : "the attack being edited alone (the loadout is "
+                                     "empty)",
                bot);
 }
 
@@ -178,46 +177,47 @@ static void cl_room_editor_fight(ClRoom *room)
 static int cl_room_server_loadout(ClRoom *room, ProtoLoadout *out, const char **what, Err *e)
 {
     Ed *ed = room->ed;
+    const EdChain *chain = ed_chain(ed);
     memset(out, 0, sizeof *out);
-    int all = ed->chain.count > 0;
-    for (int i = 0; i < ed->chain.count; i++)
-        all &= ed->chain.link[i].server_id > 0;
+    int all = chain->count > 0;
+    for (int i = 0; i < chain->count; i++)
+        all &= chain->link[i].server_id > 0;
     if (all) {
-        out->count = (uint8_t)ed->chain.count;
-        for (int i = 0; i < ed->chain.count; i++)
-            out->attack_id[i] = (uint64_t)ed->chain.link[i].server_id;
+        out->count = (uint8_t)chain->count;
+        for (int i = 0; i < chain->count; i++)
+            out->attack_id[i] = (uint64_t)chain->link[i].server_id;
         *what = "your chain";
         return ERR_OK;
     }
-    if (ed->chain.count == 0 && ed->work.server_id > 0 && !ed_dirty(ed)) {
+    if (chain->count == 0 && ed_attack_server_id(ed) > 0 && !ed_dirty(ed)) {
         out->count = 1;
-        out->attack_id[0] = (uint64_t)ed->work.server_id;
+        out->attack_id[0] = (uint64_t)ed_attack_server_id(ed);
         *what = "the attack being edited";
         return ERR_OK;
     }
     int gave = 0;
-    int rc = fm_net_ensure_loadout(&ed->online.server.net, &room->app->rig, &gave, e);
+    int rc = fm_net_ensure_loadout(ed_server_net(ed_server(ed)), &room->app->rig, &gave, e);
     *what = gave ? "the stock loadout (saved as yours on the server)"
-                 : (ed->chain.count ? "your loadout on the server (the chain has attacks not "
-                                      "saved there)"
-                                    : "your loadout on the server");
+                 : (chain->count ? "your loadout on the server (the chain has attacks not "
+                                   "saved there)"
+                                 : "your loadout on the server");
     return rc;
 }
 
 static void cl_room_editor_server_fight(ClRoom *room)
 {
     Ed *ed = room->ed;
-    ed->fight.request = 0;
-    if (!ed->online.server.online) {
-        ed_say(ed, 1, "fight a server bot: %s", ed->online.server.status);
+    EdServer *sv = ed_server(ed);
+    if (!ed_server_online(sv)) {
+        ed_say(ed, 1, "fight a server bot: %s", ed_server_status(sv));
         return;
     }
     FmNetDesc d;
     memset(&d, 0, sizeof d);
-    d.net = &ed->online.server.net;
+    d.net = ed_server_net(sv);
     d.queue.mode = PROTO_QUEUE_BOT;
     char bot[FM_BOT_NAME_MAX];
-    snprintf(d.queue.bot, sizeof d.queue.bot, "%s", fm_bot_name(ed->fight.bot, bot));
+    snprintf(d.queue.bot, sizeof d.queue.bot, "%s", fm_bot_name(ed_fight_bot(ed), bot));
     const char *what = "";
     Err e;
     int rc = cl_room_server_loadout(room, &d.queue.loadout, &what, &e);
@@ -226,7 +226,7 @@ static void cl_room_editor_server_fight(ClRoom *room)
     if (rc) {
         ed_say(ed, 1, "fight a server bot: %s", e.msg);
         if (e.code == ERR_IO)
-            ed_server_poll(&ed->online.server);
+            ed_server_poll(sv);
         return;
     }
     if (!room->fm->message[0])
@@ -235,18 +235,16 @@ static void cl_room_editor_server_fight(ClRoom *room)
 
 /* The Matches window's Watch and Replay: a live match spectated on the
  * editor's connection, or a stored one fetched and opened in replay mode. */
-static void cl_room_editor_match(ClRoom *room)
+static void cl_room_editor_match(ClRoom *room, int watch, int64_t id)
 {
     Ed *ed = room->ed;
-    int watch = ed->fight.request == ED_FIGHT_WATCH;
-    int64_t id = ed->fight.match;
-    ed->fight.request = 0;
+    EdServer *sv = ed_server(ed);
     Err e;
     int rc;
     if (watch) {
         FmNetDesc d;
         memset(&d, 0, sizeof d);
-        d.net = &ed->online.server.net;
+        d.net = ed_server_net(sv);
         d.watch = id;
         rc = cl_room_net(room, &d, &room->editor_fight, &e);
     } else {
@@ -255,7 +253,7 @@ static void cl_room_editor_match(ClRoom *room)
         char name[64];
         snprintf(name, sizeof name, "match %lld", (long long)id);
         rc = !blob ? err_set(&e, ERR_NOMEM, "out of memory for the replay")
-                   : ed_server_replay(&ed->online.server, id, blob, &len, &e);
+                   : ed_server_replay(sv, id, blob, &len, &e);
         if (!rc)
             rc = cl_room_replay_blob(room, blob, len, name, &room->editor_fight, &e);
         mem_free(blob);
@@ -263,10 +261,10 @@ static void cl_room_editor_match(ClRoom *room)
     if (rc) {
         ed_say(ed, 1, "%s match %lld: %s", watch ? "watching" : "replaying", (long long)id, e.msg);
         if (e.code == ERR_IO)
-            ed_server_poll(&ed->online.server);
+            ed_server_poll(sv);
         return;
     }
-    ed->online.matches_open = 0;
+    ed_matches_close(ed);
 }
 
 void cl_room_frame(ClRoom *room, float dt)
@@ -285,7 +283,7 @@ void cl_room_frame(ClRoom *room, float dt)
         if (!room->ed)
             room->quit = 1;
         else
-            room->ed->panel.title[0] = '\0'; /* the editor's title again */
+            ed_title_forget(room->ed); /* the editor's title again */
         /* FM_QUIT with the editor behind: the window's close request stays for
          * the editor, which asks about unsaved changes. */
         return;
@@ -295,14 +293,17 @@ void cl_room_frame(ClRoom *room, float dt)
         return;
     }
     ed_frame(room->ed, &app->win, app->r, dt);
-    if (ed_done(room->ed))
+    if (ed_done(room->ed)) {
         room->quit = 1;
-    else if (room->ed->fight.request == ED_FIGHT_SERVER)
+        return;
+    }
+    int64_t match = 0;
+    int ask = ed_fight_take(room->ed, &match);
+    if (ask == ED_FIGHT_SERVER)
         cl_room_editor_server_fight(room);
-    else if (room->ed->fight.request == ED_FIGHT_WATCH ||
-             room->ed->fight.request == ED_FIGHT_REPLAY)
-        cl_room_editor_match(room);
-    else if (room->ed->fight.request)
+    else if (ask == ED_FIGHT_WATCH || ask == ED_FIGHT_REPLAY)
+        cl_room_editor_match(room, ask == ED_FIGHT_WATCH, match);
+    else if (ask)
         cl_room_editor_fight(room);
 }
 

@@ -148,8 +148,8 @@ void ed_update(Ed *ed)
     with.end = ed->work.doc.pose;
     attack_stats(ed->rig, &with, NULL, &ed->work.as_end);
     ed_swing_sample(ed->rig, a, a->interp, &ed->work.stats, &ed->work.swing);
-    ed_swing_sample(ed->rig, a, a->interp == INTERP_SLERP ? INTERP_NLERP : INTERP_SLERP, &ed->work.stats,
-                    &ed->work.other);
+    ed_swing_sample(ed->rig, a, a->interp == INTERP_SLERP ? INTERP_NLERP : INTERP_SLERP,
+                    &ed->work.stats, &ed->work.other);
     ed->work.derived_for = ed->work.doc;
     ed->work.derived_valid = 1;
 }
@@ -205,8 +205,9 @@ void ed_set_angle(Ed *ed, int bone, int axis, float deg, int commit)
     if (bone < 0 || bone >= ARM_BONES || axis < 0 || axis > 2)
         return;
     ed_grab_shown(ed);
-    float *v = axis == 0 ? &ed->work.doc.pose.deg[bone].x
-                         : (axis == 1 ? &ed->work.doc.pose.deg[bone].y : &ed->work.doc.pose.deg[bone].z);
+    float *v = axis == 0
+                   ? &ed->work.doc.pose.deg[bone].x
+                   : (axis == 1 ? &ed->work.doc.pose.deg[bone].y : &ed->work.doc.pose.deg[bone].z);
     const RigBone *rb = &ed->rig->bone[bone];
     float lo = rb->min_deg[axis], hi = rb->max_deg[axis];
     if (!(deg >= lo))
@@ -232,8 +233,8 @@ void ed_set_key(Ed *ed, EdKey key)
     ed_commit(ed, key == ED_KEY_START ? "set the start key" : "set the end key");
     ed_update(ed);
     ed_say(ed, 0, "%s key set: startup %d, active %d, recovery %d ticks, damage %d",
-           key == ED_KEY_START ? "start" : "end", ed->work.stats.startup_ticks, ed->work.stats.active_ticks,
-           ed->work.stats.recovery_ticks, ed->work.stats.damage);
+           key == ED_KEY_START ? "start" : "end", ed->work.stats.startup_ticks,
+           ed->work.stats.active_ticks, ed->work.stats.recovery_ticks, ed->work.stats.damage);
 }
 
 void ed_take_key(Ed *ed, EdKey key)
@@ -280,7 +281,8 @@ static void ed_history(Ed *ed, int forward)
     char what[ED_UNDO_WHAT_MAX];
     snprintf(what, sizeof what, "%s",
              forward ? ed_undo_next_redo(&ed->work.undo) : ed_undo_next_undo(&ed->work.undo));
-    if (forward ? ed_undo_redo(&ed->work.undo, &ed->work.doc) : ed_undo_undo(&ed->work.undo, &ed->work.doc)) {
+    if (forward ? ed_undo_redo(&ed->work.undo, &ed->work.doc)
+                : ed_undo_undo(&ed->work.undo, &ed->work.doc)) {
         ed->play.show = ED_SHOW_POSE;
         ed->play.playing = 0;
         snprintf(ed->panel.name_field, sizeof ed->panel.name_field, "%s", ed->work.doc.attack.name);
@@ -370,7 +372,8 @@ int ed_server_save_doc(Ed *ed, int as_new, Err *e)
     int rc = attack_check(ed->rig, &ed->work.doc.attack, e);
     if (rc)
         return err_prefix(e, "not sent");
-    return ed_server_save(&ed->online.server, as_new ? 0 : ed->work.server_id, ed->work.shared, &ed->work.doc.attack, e);
+    return ed_server_save(&ed->online.server, as_new ? 0 : ed->work.server_id, ed->work.shared,
+                          &ed->work.doc.attack, e);
 }
 
 /* A save's result: the document is that attack on the server now (a
@@ -451,7 +454,8 @@ int ed_chain_save(Ed *ed, Err *e)
     int64_t ids[ED_CHAIN_MAX];
     for (int i = 0; i < ed->chain.count; i++) {
         const EdChainLink *l = &ed->chain.link[i];
-        const ProtoListEntry *le = l->server_id ? ed_server_find(&ed->online.server, l->server_id) : NULL;
+        const ProtoListEntry *le =
+            l->server_id ? ed_server_find(&ed->online.server, l->server_id) : NULL;
         if (!le || !ed_server_is_mine(&ed->online.server, le))
             return err_set(e, ERR_STATE,
                            "link %d \"%s\" is not one of your attacks on the server: save it first",
@@ -509,7 +513,8 @@ int ed_matches_can_page(const Ed *ed, int step)
 {
     if (step < 0)
         return ed->online.matches_page > 0;
-    return step > 0 && ed->online.matches.next_before > 0 && ed->online.matches_page + 1 < ED_MATCH_PAGES;
+    return step > 0 && ed->online.matches.next_before > 0 &&
+           ed->online.matches_page + 1 < ED_MATCH_PAGES;
 }
 
 int ed_matches_page(Ed *ed, int step, Err *e)
@@ -517,13 +522,15 @@ int ed_matches_page(Ed *ed, int step, Err *e)
     if (step && !ed_matches_can_page(ed, step))
         return 0;
     if (step > 0)
-        ed->online.matches_before[ed->online.matches_page + 1] = (int64_t)ed->online.matches.next_before;
+        ed->online.matches_before[ed->online.matches_page + 1] =
+            (int64_t)ed->online.matches.next_before;
     ed->online.matches_page += step;
     ed->online.matches_pick = -1;
     ed->online.matches.count = 0;
     ed->online.matches.next_before = 0;
     return ed_server_matches(&ed->online.server, ed->online.matches_which,
-                             ed->online.matches_before[ed->online.matches_page], &ed->online.matches, e);
+                             ed->online.matches_before[ed->online.matches_page],
+                             &ed->online.matches, e);
 }
 
 void ed_matches_toggle(Ed *ed)
@@ -575,48 +582,227 @@ void ed_guide_dismiss(Ed *ed)
 
 /* ---- What the editor holds (see ed_edit.h) ---- */
 
-const Rig *ed_rig(const Ed *ed) { return ed->rig; }
-const Attack *ed_attack(const Ed *ed) { return &ed->work.doc.attack; }
-const ArmPose *ed_attack_pose(const Ed *ed) { return &ed->work.doc.pose; }
-EdKey ed_attack_key(const Ed *ed) { return ed->work.doc.key; }
-const EdUndo *ed_attack_history(const Ed *ed) { return &ed->work.undo; }
-const AttackStats *ed_attack_stats(const Ed *ed) { return &ed->work.stats; }
-const char *ed_attack_path(const Ed *ed) { return ed->work.path; }
-int64_t ed_attack_server_id(const Ed *ed) { return ed->work.server_id; }
+const Rig *ed_rig(const Ed *ed)
+{
+    return ed->rig;
+}
 
-EdShow ed_play_showing(const Ed *ed) { return ed->play.show; }
-float ed_play_blend(const Ed *ed) { return ed->play.blend; }
-int ed_play_running(const Ed *ed) { return ed->play.playing; }
-int ed_play_looping(const Ed *ed) { return ed->play.loop; }
-int ed_play_slow(const Ed *ed) { return ed->play.slow; }
-float ed_play_time_s(const Ed *ed) { return ed->play.play_s; }
-EdPhase ed_play_phase(const Ed *ed) { return ed->play.phase; }
-const ArmRot *ed_play_shown(const Ed *ed) { return &ed->play.shown; }
+const Attack *ed_attack(const Ed *ed)
+{
+    return &ed->work.doc.attack;
+}
 
-const Cam *ed_view_camera(const Ed *ed) { return &ed->view.cam[ed->view.cam_kind]; }
-float ed_view_width(const Ed *ed) { return ed->view.w; }
-float ed_view_height(const Ed *ed) { return ed->view.h; }
+const ArmPose *ed_attack_pose(const Ed *ed)
+{
+    return &ed->work.doc.pose;
+}
 
-int ed_selected_bone(const Ed *ed) { return ed->sel.bone; }
-int ed_selection_hover(const Ed *ed) { return ed->sel.hover; }
-EdDrag ed_selection_drag(const Ed *ed) { return ed->sel.drag; }
+EdKey ed_attack_key(const Ed *ed)
+{
+    return ed->work.doc.key;
+}
 
-EdServer *ed_server(Ed *ed) { return &ed->online.server; }
-int ed_server_pick(const Ed *ed) { return ed->online.list_pick; }
-int ed_matches_is_open(const Ed *ed) { return ed->online.matches_open; }
-int ed_matches_showing(const Ed *ed) { return ed->online.matches_which; }
-const ProtoMatchListOk *ed_matches_shown(const Ed *ed) { return &ed->online.matches; }
-int ed_matches_page_at(const Ed *ed) { return ed->online.matches_page; }
-int ed_matches_picked(const Ed *ed) { return ed->online.matches_pick; }
+const EdUndo *ed_attack_history(const Ed *ed)
+{
+    return &ed->work.undo;
+}
 
-const EdChain *ed_chain(const Ed *ed) { return &ed->chain; }
-void ed_fight_choose_bot(Ed *ed, int bot) { ed->fight.bot = bot; }
+const AttackStats *ed_attack_stats(const Ed *ed)
+{
+    return &ed->work.stats;
+}
 
-const char *ed_message(const Ed *ed) { return ed->panel.message; }
-int ed_message_is_error(const Ed *ed) { return ed->panel.message_error; }
-int ed_guide_is_open(const Ed *ed) { return ed->panel.guide_open; }
-void ed_guide_show(Ed *ed, int open) { ed->panel.guide_open = open; }
-int ed_quit_asking(const Ed *ed) { return ed->panel.quit_dialog; }
-EdOpen ed_open_waiting(const Ed *ed) { return ed->panel.pending; }
-const char *ed_path_field(const Ed *ed) { return ed->panel.path_field; }
-const char *ed_window_title(const Ed *ed) { return ed->panel.title; }
+const char *ed_attack_path(const Ed *ed)
+{
+    return ed->work.path;
+}
+
+int64_t ed_attack_server_id(const Ed *ed)
+{
+    return ed->work.server_id;
+}
+
+EdShow ed_play_showing(const Ed *ed)
+{
+    return ed->play.show;
+}
+
+float ed_play_blend(const Ed *ed)
+{
+    return ed->play.blend;
+}
+
+int ed_play_running(const Ed *ed)
+{
+    return ed->play.playing;
+}
+
+int ed_play_looping(const Ed *ed)
+{
+    return ed->play.loop;
+}
+
+int ed_play_slow(const Ed *ed)
+{
+    return ed->play.slow;
+}
+
+float ed_play_time_s(const Ed *ed)
+{
+    return ed->play.play_s;
+}
+
+EdPhase ed_play_phase(const Ed *ed)
+{
+    return ed->play.phase;
+}
+
+const ArmRot *ed_play_shown(const Ed *ed)
+{
+    return &ed->play.shown;
+}
+
+const Cam *ed_view_camera(const Ed *ed)
+{
+    return &ed->view.cam[ed->view.cam_kind];
+}
+
+float ed_view_width(const Ed *ed)
+{
+    return ed->view.w;
+}
+
+float ed_view_height(const Ed *ed)
+{
+    return ed->view.h;
+}
+
+int ed_selected_bone(const Ed *ed)
+{
+    return ed->sel.bone;
+}
+
+int ed_selection_hover(const Ed *ed)
+{
+    return ed->sel.hover;
+}
+
+EdDrag ed_selection_drag(const Ed *ed)
+{
+    return ed->sel.drag;
+}
+
+EdServer *ed_server(Ed *ed)
+{
+    return &ed->online.server;
+}
+
+int ed_server_pick(const Ed *ed)
+{
+    return ed->online.list_pick;
+}
+
+int ed_matches_is_open(const Ed *ed)
+{
+    return ed->online.matches_open;
+}
+
+int ed_matches_showing(const Ed *ed)
+{
+    return ed->online.matches_which;
+}
+
+const ProtoMatchListOk *ed_matches_shown(const Ed *ed)
+{
+    return &ed->online.matches;
+}
+
+int ed_matches_page_at(const Ed *ed)
+{
+    return ed->online.matches_page;
+}
+
+int ed_matches_picked(const Ed *ed)
+{
+    return ed->online.matches_pick;
+}
+
+const EdChain *ed_chain(const Ed *ed)
+{
+    return &ed->chain;
+}
+
+int ed_fight_bot(const Ed *ed)
+{
+    return ed->fight.bot;
+}
+
+void ed_fight_choose_bot(Ed *ed, int bot)
+{
+    ed->fight.bot = bot;
+}
+
+int ed_fight_take(Ed *ed, int64_t *match)
+{
+    int ask = ed->fight.request;
+    *match = ed->fight.match;
+    ed->fight.request = ED_FIGHT_NONE;
+    return ask;
+}
+
+void ed_matches_close(Ed *ed)
+{
+    ed->online.matches_open = 0;
+}
+
+void ed_view_extras(Ed *ed, int ghosts, int trail, int opponent)
+{
+    ed->view.ghosts = ghosts;
+    ed->view.trail = trail;
+    ed->view.opponent = opponent;
+}
+
+void ed_title_forget(Ed *ed)
+{
+    ed->panel.title[0] = '\0';
+}
+
+const char *ed_message(const Ed *ed)
+{
+    return ed->panel.message;
+}
+
+int ed_message_is_error(const Ed *ed)
+{
+    return ed->panel.message_error;
+}
+
+int ed_guide_is_open(const Ed *ed)
+{
+    return ed->panel.guide_open;
+}
+
+void ed_guide_show(Ed *ed, int open)
+{
+    ed->panel.guide_open = open;
+}
+
+int ed_quit_asking(const Ed *ed)
+{
+    return ed->panel.quit_dialog;
+}
+
+EdOpen ed_open_waiting(const Ed *ed)
+{
+    return ed->panel.pending;
+}
+
+const char *ed_path_field(const Ed *ed)
+{
+    return ed->panel.path_field;
+}
+
+const char *ed_window_title(const Ed *ed)
+{
+    return ed->panel.title;
+}

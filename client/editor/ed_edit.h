@@ -322,7 +322,17 @@ int ed_matches_picked(const Ed *ed);
 /* The chain (the loadout being built). */
 const EdChain *ed_chain(const Ed *ed);
 /* The stock bot the Fight buttons play against (fm_bot_name's index). */
+int ed_fight_bot(const Ed *ed);
 void ed_fight_choose_bot(Ed *ed, int bot);
+/* The fight asked for this frame (ED_FIGHT_*, ED_FIGHT_NONE: none), taken:
+ * the program opens it. *match: the match to watch or replay. */
+int ed_fight_take(Ed *ed, int64_t *match);
+/* The Matches window closes (the match it opened is on screen). */
+void ed_matches_close(Ed *ed);
+/* The view's extras: the key ghosts, the tip's trail, the dummy. */
+void ed_view_extras(Ed *ed, int ghosts, int trail, int opponent);
+/* The window's title is set again on the next frame (another room had it). */
+void ed_title_forget(Ed *ed);
 
 /* The panels (EdPanelState): the message line and whether it is an error,
  * the guide shown or not (ed_guide_show changes it for this run only;

@@ -38,8 +38,10 @@ static void ed_pose_shown(Ed *ed)
     if (ed->play.playing || ed->play.play_s > 0.0f) {
         float s = 0.0f;
         float t = ed->play.play_s;
-        ed->play.phase = ed_swing_move_at(ed->rig, &ed->work.doc.attack, NULL, &ed->work.stats, t, &ed->play.shown, &s);
-        int ticks[3] = {ed->work.stats.startup_ticks, ed->work.stats.active_ticks, ed->work.stats.recovery_ticks};
+        ed->play.phase = ed_swing_move_at(ed->rig, &ed->work.doc.attack, NULL, &ed->work.stats, t,
+                                          &ed->play.shown, &s);
+        int ticks[3] = {ed->work.stats.startup_ticks, ed->work.stats.active_ticks,
+                        ed->work.stats.recovery_ticks};
         float before = 0.0f;
         for (int p = 0; p < (int)ed->play.phase && p < 3; p++)
             before += (float)ticks[p] / (float)RULES_TICK_HZ;

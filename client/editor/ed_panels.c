@@ -100,7 +100,8 @@ static void ed_panel_keys(Ed *ed)
     if (ui_small_button("Pose from end"))
         ed_take_key(ed, ED_KEY_END);
     ui_tooltip("Shift+E: the end key back onto the arm");
-    const ArmPose *key = ed->work.doc.key == ED_KEY_START ? &ed->work.doc.attack.start : &ed->work.doc.attack.end;
+    const ArmPose *key =
+        ed->work.doc.key == ED_KEY_START ? &ed->work.doc.attack.start : &ed->work.doc.attack.end;
     int same = memcmp(key, &ed->work.doc.pose, sizeof *key) == 0;
     ui_text("The arm: %s%s", ed->work.doc.key == ED_KEY_START ? "the start key" : "the end key",
             same ? "" : ", changed (not set yet)");
@@ -167,13 +168,15 @@ static void ed_panel_view(Ed *ed)
     if (ui_button("Undo##undo"))
         ed_undo(ed);
     ui_end_disabled();
-    ui_tooltip(ed_undo_can_undo(&ed->work.undo) ? ed_undo_next_undo(&ed->work.undo) : "nothing to undo");
+    ui_tooltip(ed_undo_can_undo(&ed->work.undo) ? ed_undo_next_undo(&ed->work.undo)
+                                                : "nothing to undo");
     ui_same_line();
     ui_begin_disabled(!ed_undo_can_redo(&ed->work.undo));
     if (ui_button("Redo##redo"))
         ed_redo(ed);
     ui_end_disabled();
-    ui_tooltip(ed_undo_can_redo(&ed->work.undo) ? ed_undo_next_redo(&ed->work.undo) : "nothing to redo");
+    ui_tooltip(ed_undo_can_redo(&ed->work.undo) ? ed_undo_next_redo(&ed->work.undo)
+                                                : "nothing to redo");
     ui_tooltip("Ctrl+Z undoes, Ctrl+Shift+Z redoes");
 }
 
@@ -211,9 +214,11 @@ static void ed_panel_file(Ed *ed)
         Err e;
         if (text_check_name(ed->panel.name_field, ATTACK_NAME_MAX, "attack name", &e)) {
             ed_say(ed, 1, "%s", e.msg);
-            snprintf(ed->panel.name_field, sizeof ed->panel.name_field, "%s", ed->work.doc.attack.name);
+            snprintf(ed->panel.name_field, sizeof ed->panel.name_field, "%s",
+                     ed->work.doc.attack.name);
         } else if (strcmp(ed->panel.name_field, ed->work.doc.attack.name) != 0) {
-            snprintf(ed->work.doc.attack.name, sizeof ed->work.doc.attack.name, "%s", ed->panel.name_field);
+            snprintf(ed->work.doc.attack.name, sizeof ed->work.doc.attack.name, "%s",
+                     ed->panel.name_field);
             ed_commit(ed, "rename");
         }
     }
@@ -284,10 +289,12 @@ static void ed_panel_stats(Ed *ed)
     int n = ed->work.swing.count - 1;
     for (int k = 0; k < n; k++)
         speed[k] = ed->work.swing.sample[k + 1].speed_mps;
-    float vmax = ed->work.swing.peak_speed_mps > ed->work.other.peak_speed_mps ? ed->work.swing.peak_speed_mps
-                                                                     : ed->work.other.peak_speed_mps;
+    float vmax = ed->work.swing.peak_speed_mps > ed->work.other.peak_speed_mps
+                     ? ed->work.swing.peak_speed_mps
+                     : ed->work.other.peak_speed_mps;
     char overlay[64];
-    snprintf(overlay, sizeof overlay, "tip speed, peak %.1f m/s", (double)ed->work.swing.peak_speed_mps);
+    snprintf(overlay, sizeof overlay, "tip speed, peak %.1f m/s",
+             (double)ed->work.swing.peak_speed_mps);
     float contact = ed->work.swing.contact_index >= 1 && n > 1
                         ? (float)(ed->work.swing.contact_index - 1) / (float)(n - 1)
                         : -1.0f;
@@ -349,7 +356,9 @@ static void ed_panel_server(Ed *ed)
     }
     if (sv->list_count == 0)
         ui_text_color(THEME_RGB(THEME_DIM), "no attacks on the server yet");
-    int pick = ed->online.list_pick >= 0 && ed->online.list_pick < sv->list_count ? ed->online.list_pick : -1;
+    int pick = ed->online.list_pick >= 0 && ed->online.list_pick < sv->list_count
+                   ? ed->online.list_pick
+                   : -1;
     ui_begin_disabled(busy);
     ui_begin_disabled(pick < 0);
     if (ui_button("Load##server") && pick >= 0)
@@ -468,13 +477,15 @@ static void ed_panel_matches_list(Ed *ed)
     }
     if (ed->online.matches.count == 0)
         ui_text_color(THEME_RGB(THEME_DIM), "%s",
-                      ed->online.matches_which == PROTO_MATCHES_LIVE   ? "no live match now"
-                      : ed->online.matches_which == PROTO_MATCHES_MINE ? "no stored match of yours yet"
-                                                                : "no stored match yet");
+                      ed->online.matches_which == PROTO_MATCHES_LIVE ? "no live match now"
+                      : ed->online.matches_which == PROTO_MATCHES_MINE
+                          ? "no stored match of yours yet"
+                          : "no stored match yet");
     ui_end_child();
     ui_separator();
-    int pick = ed->online.matches_pick >= 0 && ed->online.matches_pick < ed->online.matches.count ? ed->online.matches_pick
-                                                                              : -1;
+    int pick = ed->online.matches_pick >= 0 && ed->online.matches_pick < ed->online.matches.count
+                   ? ed->online.matches_pick
+                   : -1;
     int live = pick >= 0 && ed->online.matches.entry[pick].live;
     ui_begin_disabled(pick < 0 || !live);
     if (ui_button("Watch##matches"))

@@ -7,6 +7,7 @@
 void ed_server_init(EdServer *s, const char *address, const char *name)
 {
     memset(s, 0, sizeof *s);
+    s->call_timeout_ms = ED_SERVER_CALL_TIMEOUT_MS;
     snprintf(s->address, sizeof s->address, "%s", address ? address : "");
     snprintf(s->name, sizeof s->name, "%s", name ? name : "");
     if (s->address[0])
@@ -71,7 +72,7 @@ static int ed_server_ready(EdServer *s, Err *e)
 /* Sends s->msg as the call's request. */
 static int ed_server_send(EdServer *s, Err *e)
 {
-    s->net.timeout_ms = ED_SERVER_CALL_TIMEOUT_MS; /* taken by the request when it is asked */
+    s->net.timeout_ms = s->call_timeout_ms; /* taken by the request when it is asked */
     s->request = cl_request(&s->net, &s->msg, e);
     s->net.timeout_ms = ED_SERVER_TIMEOUT_MS;
     return s->request ? ERR_OK : (e->code ? e->code : ERR_IO);
@@ -310,9 +311,25 @@ int ed_server_mine_count(const EdServer *s)
     return s->mine_count;
 }
 
+const ProtoListEntry *ed_server_row(const EdServer *s, int i)
+{
+    return i >= 0 && i < s->list_count ? &s->list[i] : NULL;
+}
+
+int ed_server_row_of(const EdServer *s, const ProtoListEntry *le)
+{
+    return (int)(le - s->list);
+}
+
+ClNet *ed_server_net(EdServer *s)
+{
+    return &s->net;
+}
+
 void ed_server_set_timeout(EdServer *s, int timeout_ms)
 {
     s->net.timeout_ms = timeout_ms;
+    s->call_timeout_ms = timeout_ms;
 }
 
 const ProtoListEntry *ed_server_find(const EdServer *s, int64_t id)

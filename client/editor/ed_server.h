@@ -65,6 +65,7 @@ typedef struct EdServer {
     int list_count;
     ProtoListEntry list[ED_SERVER_LIST_MAX]; /* mine first (by id), then shared by others */
     int mine_count;                          /* list[0 .. mine_count) are the player's */
+    int call_timeout_ms;                     /* a call's deadline: ED_SERVER_CALL_TIMEOUT_MS */
     /* The call in flight (call 0: none). */
     int call;
     uint32_t request;  /* its request's handle */
@@ -123,7 +124,15 @@ const char *ed_server_status(const EdServer *s);
 EdCall ed_server_call(const EdServer *s);
 int ed_server_is_mine(const EdServer *s, const ProtoListEntry *le);
 int ed_server_mine_count(const EdServer *s);
-/* Every reply's deadline from now on (the blocking calls'). */
+/* List row i (mine first, then shared by others), or NULL; the row of an
+ * entry of the list. */
+const ProtoListEntry *ed_server_row(const EdServer *s, int i);
+int ed_server_row_of(const EdServer *s, const ProtoListEntry *le);
+/* The connection (a match the editor opens goes on it). */
+ClNet *ed_server_net(EdServer *s);
+/* The deadline of the calls that do not wait from now on, and of the
+ * blocking calls' replies until the next such call (a test on a busy
+ * machine gives a held call longer). */
 void ed_server_set_timeout(EdServer *s, int timeout_ms);
 
 /* The list entry of attack id, or NULL. */

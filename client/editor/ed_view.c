@@ -50,7 +50,8 @@ static EdPickWhat ed_pick_at(const Ed *ed, double x, double y)
 {
     Mat4 world[RIG_NODES];
     ed_shown_world(ed, world);
-    CamRay ray = cam_ray_at(&ed->view.cam[ed->view.cam_kind], (float)x, (float)y, ed->view.w, ed->view.h);
+    CamRay ray =
+        cam_ray_at(&ed->view.cam[ed->view.cam_kind], (float)x, (float)y, ed->view.w, ed->view.h);
     return ed_pick(ed->rig, world, &ray, NULL);
 }
 
@@ -71,7 +72,8 @@ static void ed_view_key(Ed *ed, int key, int mods)
             ed_redo(ed);
         else if (key == GLFW_KEY_Z)
             ed_undo(ed);
-        else if (key == GLFW_KEY_S && ed_save_file(ed, ed->work.path[0] ? ed->work.path : ed->panel.path_field, &e))
+        else if (key == GLFW_KEY_S &&
+                 ed_save_file(ed, ed->work.path[0] ? ed->work.path : ed->panel.path_field, &e))
             ed_say(ed, 1, "%s", e.msg);
         return;
     }
@@ -111,8 +113,12 @@ static void ed_view_key(Ed *ed, int key, int mods)
         ed->play.show = ed->play.show == ED_SHOW_POSE ? ED_SHOW_PREVIEW : ED_SHOW_POSE;
         ed->play.playing = 0;
         break;
-    case GLFW_KEY_M: ed->view.mode = (RMode)((ed->view.mode + (shift ? R_MODES - 1 : 1)) % R_MODES); break;
-    case GLFW_KEY_C: ed->view.cam_kind = ed->view.cam_kind == CAM_ORBIT ? CAM_FIRST_PERSON : CAM_ORBIT; break;
+    case GLFW_KEY_M:
+        ed->view.mode = (RMode)((ed->view.mode + (shift ? R_MODES - 1 : 1)) % R_MODES);
+        break;
+    case GLFW_KEY_C:
+        ed->view.cam_kind = ed->view.cam_kind == CAM_ORBIT ? CAM_FIRST_PERSON : CAM_ORBIT;
+        break;
     case GLFW_KEY_G: ed->view.ghosts = !ed->view.ghosts; break;
     case GLFW_KEY_T: ed->view.trail = !ed->view.trail; break;
     case GLFW_KEY_O: ed->view.opponent = !ed->view.opponent; break;
@@ -130,7 +136,8 @@ static void ed_view_key(Ed *ed, int key, int mods)
     case GLFW_KEY_F1:
     case GLFW_KEY_H: ed->panel.guide_open = !ed->panel.guide_open; break;
     case GLFW_KEY_ESCAPE:
-        if (ed->sel.drag == ED_DRAG_XY || ed->sel.drag == ED_DRAG_Z || ed->sel.drag == ED_DRAG_TIP) {
+        if (ed->sel.drag == ED_DRAG_XY || ed->sel.drag == ED_DRAG_Z ||
+            ed->sel.drag == ED_DRAG_TIP) {
             ed->work.doc = ed->sel.drag_before;
             ed->sel.drag = ED_DRAG_NONE;
             ed_say(ed, 0, "drag cancelled");
@@ -172,8 +179,9 @@ static void ed_view_press(Ed *ed, int button, int mods)
         /* A joint the rig gives no Z (the elbow): say so, rather than a drag
          * that silently does nothing. */
         const RigBone *rb = &ed->rig->bone[ed->sel.bone];
-        ed_say(ed, 0, "%s does not turn about Z (the rig allows %g to %g): a left drag turns X "
-                      "and Y",
+        ed_say(ed, 0,
+               "%s does not turn about Z (the rig allows %g to %g): a left drag turns X "
+               "and Y",
                pose_bone_name(ed->sel.bone), (double)rb->min_deg[2], (double)rb->max_deg[2]);
         return;
     }
@@ -210,8 +218,8 @@ static void ed_view_move(Ed *ed)
     case ED_DRAG_TIP: {
         Vec3 f, r, u;
         cam_basis(ed_cam(ed), &f, &r, &u);
-        CamRay ray = cam_ray_at(ed_cam(ed), (float)ed->sel.cursor_x, (float)ed->sel.cursor_y, ed->view.w,
-                                ed->view.h);
+        CamRay ray = cam_ray_at(ed_cam(ed), (float)ed->sel.cursor_x, (float)ed->sel.cursor_y,
+                                ed->view.w, ed->view.h);
         float t = ed_pick_ray_plane(&ray, ed->sel.ik_plane_point, f);
         if (t >= 0.0f)
             ed_move_tip(ed, vec3_add(ray.origin, vec3_scale(ray.dir, t)));
@@ -281,8 +289,8 @@ void ed_view_input(Ed *ed, const WinEvent *events, int count, int ui_mouse, int 
         }
     }
     ed->sel.hover = ed->sel.drag == ED_DRAG_NONE && !ui_mouse
-                    ? (int)ed_pick_at(ed, ed->sel.cursor_x, ed->sel.cursor_y)
-                    : -1;
+                        ? (int)ed_pick_at(ed, ed->sel.cursor_x, ed->sel.cursor_y)
+                        : -1;
 }
 
 /* ---- The scene ---- */
@@ -299,7 +307,8 @@ static void ed_limit_arcs(Ed *ed)
             continue;
         float c[4];
         memcpy(c, ed_axis_color[axis], sizeof c);
-        int hot = (ed->sel.drag == ED_DRAG_XY && axis < 2) || (ed->sel.drag == ED_DRAG_Z && axis == 2);
+        int hot =
+            (ed->sel.drag == ED_DRAG_XY && axis < 2) || (ed->sel.drag == ED_DRAG_Z && axis == 2);
         if (ed->sel.drag != ED_DRAG_NONE && !hot)
             c[3] = 0.3f;
         Vec3 prev = vec3_make(0, 0, 0);
@@ -353,8 +362,10 @@ void ed_view_scene(Ed *ed)
     if (ed->play.show == ED_SHOW_POSE)
         ed_limit_arcs(ed);
     Vec3 tip = ed_shown_tip(ed);
-    int hot = ed->sel.drag == ED_DRAG_TIP || (ed->sel.drag == ED_DRAG_NONE && ed->sel.hover == ED_PICK_TIP);
-    r_scene_marker(&ed->view.scene, tip, hot ? 0.034f : 0.026f, hot ? ed_handle_hot : ed_handle_color);
+    int hot = ed->sel.drag == ED_DRAG_TIP ||
+              (ed->sel.drag == ED_DRAG_NONE && ed->sel.hover == ED_PICK_TIP);
+    r_scene_marker(&ed->view.scene, tip, hot ? 0.034f : 0.026f,
+                   hot ? ed_handle_hot : ed_handle_color);
     if (ed->sel.drag == ED_DRAG_TIP) {
         const float *c = ed->sel.ik_error_m > 0.01f ? ed_reach_far : ed_reach_ok;
         r_scene_line(&ed->view.scene, tip, ed->sel.ik_target, c);
@@ -387,7 +398,8 @@ void ed_view_labels(Ed *ed)
     if (ed->view.opponent && ed->work.swing.contact_index >= 0) {
         char text[64];
         snprintf(text, sizeof text, "hits the %s", rig_hurt_name(ed->work.swing.contact_zone));
-        ed_label_at(ed, ed->work.swing.sample[ed->work.swing.contact_index].tip, THEME_LABEL_HIT, text);
+        ed_label_at(ed, ed->work.swing.sample[ed->work.swing.contact_index].tip, THEME_LABEL_HIT,
+                    text);
     }
     if (ed->sel.drag == ED_DRAG_TIP && ed->sel.ik_error_m > 0.01f) {
         char text[64];

@@ -17,7 +17,6 @@
 #define FM_FRAMES_W 370.0f
 #define FM_WIDE_W 1000.0f /* narrower windows leave out the corner and the chain panel */
 
-
 /* "you", "the bot" from a side's name. */
 static const char *fm_name(const Fm *fm, int f)
 {
@@ -257,8 +256,8 @@ static void fm_hud_frames(Fm *fm, float w, float h, float bottom)
         for (int i = fm->log_count - 1; i >= 0; i--) {
             const FmLogLine *l = &fm->log[i];
             ThemeId c = l->fighter == fm_left(fm) ? THEME_LOG_MINE
-                        : l->fighter < 0             ? THEME_LOG_MATCH
-                                                     : THEME_LOG_OTHER;
+                        : l->fighter < 0          ? THEME_LOG_MATCH
+                                                  : THEME_LOG_OTHER;
             ui_text_color(THEME_RGB(c), "%5u %s", (unsigned)l->tick, l->text);
         }
     }

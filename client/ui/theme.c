@@ -1,9 +1,11 @@
 /* theme: the colour table (see theme.h). */
 #include "ui/theme.h"
 
+/* clang-format off */
 #define GRAY(v) {v, v, v, 1.0f}
 #define RGB(r, g, b) {r, g, b, 1.0f}
 #define U8(r, g, b, a) {(r) / 255.0f, (g) / 255.0f, (b) / 255.0f, (a) / 255.0f}
+/* clang-format on */
 
 const ThemeColor theme[THEME_COUNT] = {
     [THEME_HEADING] = RGB(1.0f, 0.80f, 0.40f),

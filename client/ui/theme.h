@@ -50,10 +50,10 @@ typedef enum ThemeId {
     THEME_VERIFIED,       /* the replay's hashes agree */
     THEME_HASH,           /* a hash that agrees with its checkpoint, or has none */
     /* The UI's own widgets (ui.cpp). */
-    THEME_PLOT_MARK,      /* the plot's mark (the blend shown) */
-    THEME_PLOT_CONTACT,   /* the plot's contact line */
-    THEME_LABEL_SHADOW,   /* under a label over the view (alpha 200/255) */
-    THEME_SEGMENT_MARKER, /* the marker over a segmented bar */
+    THEME_PLOT_MARK,         /* the plot's mark (the blend shown) */
+    THEME_PLOT_CONTACT,      /* the plot's contact line */
+    THEME_LABEL_SHADOW,      /* under a label over the view (alpha 200/255) */
+    THEME_SEGMENT_MARKER,    /* the marker over a segmented bar */
     THEME_PANEL_SEE_THROUGH, /* a see-through panel's background: its alpha only */
     THEME_COUNT
 } ThemeId;

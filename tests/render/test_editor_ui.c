@@ -81,8 +81,8 @@ static void wait_server(void)
     double until = fake_now() + WAIT_SERVER_S;
     while (ed_server_call(ed_server(t.ed))) {
         if (fake_now() > until)
-            fail_msg("the server call %d is still in flight after %.0f s", ed_server_call(ed_server(t.ed)),
-                     WAIT_SERVER_S);
+            fail_msg("the server call %d is still in flight after %.0f s",
+                     ed_server_call(ed_server(t.ed)), WAIT_SERVER_S);
         struct timespec ts = {0, 2 * 1000 * 1000};
         nanosleep(&ts, NULL);
         frame();
@@ -390,8 +390,8 @@ static void test_author_an_attack(void **state)
     pose_to_rot(&ed_attack(ed)->start, &from);
     pose_to_rot(&ed_attack(ed)->end, &to);
     SwingProfile profile;
-    swing_profile(ed_rig(ed), &from, &to, ed_attack(ed)->interp, SWING_STRIKE, RULES_ACTIVE_MIN_TICKS,
-                  RULES_ACTIVE_MAX_TICKS, &profile);
+    swing_profile(ed_rig(ed), &from, &to, ed_attack(ed)->interp, SWING_STRIKE,
+                  RULES_ACTIVE_MIN_TICKS, RULES_ACTIVE_MAX_TICKS, &profile);
     const int sub = RULES_SWING_SUBSTEPS, half = active / 2;
     double s_mid = swing_s(&profile, half * sub);
     double tick = swing_s(&profile, (half + 1) * sub) - swing_s(&profile, (half - 1) * sub);
@@ -561,7 +561,8 @@ static void test_pick_turn_and_limits(void **state)
     assert_int_equal(ed_selected_bone(ed), ARM_LOWER);
     assert_memory_equal(ed_attack_pose(ed), &before, sizeof before);
     assert_string_equal(ed_undo_next_undo(ed_attack_history(ed)), undo_before);
-    assert_non_null(strstr(ed_message(ed), "lower_arm does not turn about Z (the rig allows 0 to 0)"));
+    assert_non_null(
+        strstr(ed_message(ed), "lower_arm does not turn about Z (the rig allows 0 to 0)"));
     close_editor();
 }
 
@@ -746,7 +747,7 @@ static void click_server_row(int64_t id)
     const ProtoListEntry *le = ed_server_find(sv, id);
     if (!le)
         fail_msg("attack %lld is not in the editor's server list", (long long)id);
-    int i = (int)(le - sv->list);
+    int i = ed_server_row_of(sv, le);
     char row[128];
     ed_server_row_label(sv, i, row, sizeof row);
     drive_click_widget(row);
@@ -757,8 +758,8 @@ static int mine_named(const char *name)
 {
     const EdServer *sv = ed_server(t.ed);
     int n = 0;
-    for (int i = 0; i < sv->mine_count; i++)
-        n += strcmp(sv->list[i].name, name) == 0;
+    for (int i = 0; i < ed_server_mine_count(sv); i++)
+        n += strcmp(ed_server_row(sv, i)->name, name) == 0;
     return n;
 }
 
@@ -852,8 +853,9 @@ static void test_server_load_delete_refuse(void **state)
     drive_click_widget("Delete##server");
     wait_server();
     if (ed_message_is_error(ed))
-        fail_msg("not deleted: %s (online %d, pick %d of %d mine)", ed_message(ed), ed_server_online(ed_server(ed)),
-                 ed_server_pick(ed), ed_server_mine_count(ed_server(ed)));
+        fail_msg("not deleted: %s (online %d, pick %d of %d mine)", ed_message(ed),
+                 ed_server_online(ed_server(ed)), ed_server_pick(ed),
+                 ed_server_mine_count(ed_server(ed)));
     snprintf(verdict, sizeof verdict, "server: deleted #%lld", (long long)mine);
     assert_string_equal(ed_message(ed), verdict);
     assert_null(ed_server_find(ed_server(ed), mine));

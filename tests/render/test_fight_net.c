@@ -512,7 +512,8 @@ static void editor_server_idle(void)
     double end = now_s() + 60.0;
     while (ed_server_call(ed_server(t.ed))) {
         if (now_s() > end)
-            fail_msg("the editor's server call %d is still in flight", ed_server_call(ed_server(t.ed)));
+            fail_msg("the editor's server call %d is still in flight",
+                     ed_server_call(ed_server(t.ed)));
         frame();
     }
 }
