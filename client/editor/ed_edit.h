@@ -1,8 +1,8 @@
 /* ed_edit: the attack editor, the column's demo made into a tool. One Ed holds
- * the document (the attack, the pose on the arm, the key it is for), its
- * undo history, what the view shows, the drag in progress, the stats and the
- * sampled swing (recomputed when the document changes), the server and the
- * chain. The editor's files:
+ * its parts: the attack being edited with its undo and its stats (EdWork),
+ * the preview (EdPlay), the view (EdView), the selection and the drag
+ * (EdSelection), the server panel (EdOnline), the chain, the fight asked for,
+ * the panels' own state and the settings. The editor's files:
  *
  *   ed_frame.c   the frame (ed_frame.h): the view, the panels, the scene
  *   ed_view.c    the 3D view (ed_view.h): the mouse and keys there (picking,
@@ -11,11 +11,11 @@
  *   ed_panels.c  the ImGui panels (ed_panels.h)
  *   ed_edit.c    the document and every action on it (the keys, the panels
  *                and the tests all act through the ed_* calls below)
- *
- * They call one way, frame -> view, panels -> edit, never back, so no two
- * of them depend on each other.
  *   ed_server.c, ed_chain.c, ed_ik.c, ed_pick.c, ed_undo.c, ed_swing.c: see
  *                their headers
+ *
+ * They call one way, frame -> view and panels -> edit, never back, so no two
+ * of them depend on each other.
  *
  * How an attack is made: the arm holds a working pose. Turning its bones
  * (dragging, typing angles, dragging the blade tip) changes the pose; S sets
