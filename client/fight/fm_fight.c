@@ -554,3 +554,85 @@ void fm_frame(Fm *fm, Win *win, R *r, float dt)
     if (win_should_close(win))
         fm->exit = FM_QUIT;
 }
+
+/* ---- What the room holds (see fm_fight.h) ---- */
+
+const FmSource *fm_room_source(const Fm *fm)
+{
+    return fm->src;
+}
+
+FmLocal *fm_room_local(const Fm *fm)
+{
+    return fm->local;
+}
+
+FmNet *fm_room_net(const Fm *fm)
+{
+    return fm->net;
+}
+
+RpReplay *fm_room_replay(const Fm *fm)
+{
+    return fm->replay;
+}
+
+const FmPresent *fm_room_shown(const Fm *fm)
+{
+    return &fm->show;
+}
+
+const char *fm_room_message(const Fm *fm)
+{
+    return fm->message;
+}
+
+int fm_room_menu_open(const Fm *fm)
+{
+    return fm->menu_open;
+}
+
+const FmInput *fm_room_input(const Fm *fm)
+{
+    return &fm->input;
+}
+
+const FmDesc *fm_room_desc(const Fm *fm)
+{
+    return &fm->desc;
+}
+
+const FmKeys *fm_room_keys(const Fm *fm)
+{
+    return &fm->keys;
+}
+
+const FmLatency *fm_room_latency(const Fm *fm)
+{
+    return &fm->latency;
+}
+
+int fm_room_hitboxes(const Fm *fm)
+{
+    return fm->hitboxes;
+}
+
+int fm_room_frames_panel(const Fm *fm)
+{
+    return fm->frames_panel;
+}
+
+int fm_room_camera_view(const Fm *fm)
+{
+    return fm->camera;
+}
+
+const RScene *fm_room_scene(const Fm *fm)
+{
+    return &fm->scene;
+}
+
+const FmEvent *fm_room_last_hit(const Fm *fm)
+{
+    return &fm->last_hit;
+}

@@ -152,6 +152,27 @@ static inline int fm_me(const Fm *fm)
 {
     return fm->src->me >= 0 ? fm->src->me : 0;
 }
+/* What the room holds, read through calls (the tests alike): the source
+ * and which kind it is, what this frame shows, the message line, the menu,
+ * the input, the bindings, the latency, the overlays, the camera chosen
+ * (FmCamera), the scene, the last hit. */
+const FmSource *fm_room_source(const Fm *fm);
+FmLocal *fm_room_local(const Fm *fm);
+FmNet *fm_room_net(const Fm *fm);
+RpReplay *fm_room_replay(const Fm *fm);
+const FmPresent *fm_room_shown(const Fm *fm);
+const char *fm_room_message(const Fm *fm);
+int fm_room_menu_open(const Fm *fm);
+const FmInput *fm_room_input(const Fm *fm);
+const FmDesc *fm_room_desc(const Fm *fm);
+const FmKeys *fm_room_keys(const Fm *fm);
+const FmLatency *fm_room_latency(const Fm *fm);
+int fm_room_hitboxes(const Fm *fm);
+int fm_room_frames_panel(const Fm *fm);
+int fm_room_camera_view(const Fm *fm);
+const RScene *fm_room_scene(const Fm *fm);
+const FmEvent *fm_room_last_hit(const Fm *fm);
+
 /* The camera of this frame. */
 const Cam *fm_camera(const Fm *fm);
 

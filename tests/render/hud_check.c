@@ -61,15 +61,15 @@ static void hud_frame_words(const MatchSetup *s, const Fighter *fi, int f, char 
 
 static void hud_health(const Fm *fm, int f, HudSeen *seen)
 {
-    const MatchSetup *s = fm->src->setup;
-    const Fighter *fi = &fm->show.state.fighter[f];
+    const MatchSetup *s = fm_room_source(fm)->setup;
+    const Fighter *fi = &fm_room_shown(fm)->state.fighter[f];
     char panel[32], want[64];
     snprintf(panel, sizeof panel, "##health%d", f);
     const char *head = ui_drawn(panel, 0);
     if (!head)
         fail_msg("%s was not drawn", panel);
-    if (!strstr(head, fm->src->name[f]))
-        fail_msg("%s: \"%s\" does not name \"%s\"", panel, head, fm->src->name[f]);
+    if (!strstr(head, fm_room_source(fm)->name[f]))
+        fail_msg("%s: \"%s\" does not name \"%s\"", panel, head, fm_room_source(fm)->name[f]);
     int pips = s->options.rounds_to_win < 3 ? s->options.rounds_to_win : 3;
     int won = fi->rounds_won < pips ? fi->rounds_won : pips;
     seen->rounds_won[f] = hud_count(head, "(*)");
@@ -82,11 +82,11 @@ static void hud_health(const Fm *fm, int f, HudSeen *seen)
 
 static void hud_clock(const Fm *fm, HudSeen *seen)
 {
-    const MatchState *st = &fm->show.state;
+    const MatchState *st = &fm_room_shown(fm)->state;
     char want[32];
     seen->clock = -1;
     if (st->phase == MATCH_FIGHT) {
-        int left = fm->src->setup->options.round_ticks - (int)st->phase_tick;
+        int left = fm_room_source(fm)->setup->options.round_ticks - (int)st->phase_tick;
         seen->clock = left <= 0 ? 0 : (left + RULES_TICK_HZ - 1) / RULES_TICK_HZ;
         snprintf(want, sizeof want, "%d", seen->clock);
     } else {
@@ -101,9 +101,9 @@ static void hud_clock(const Fm *fm, HudSeen *seen)
 static void hud_attack(const Fm *fm, HudSeen *seen)
 {
     const char *panel = "Attack##hud";
-    const MatchSetup *s = fm->src->setup;
+    const MatchSetup *s = fm_room_source(fm)->setup;
     int me = fm_me(fm);
-    const Fighter *fi = &fm->show.fighter[me].fighter;
+    const Fighter *fi = &fm_room_shown(fm)->fighter[me].fighter;
     FmFrame fr;
     fm_frame_of(s, fi, me, &fr);
     char want[96];
@@ -129,7 +129,7 @@ static void hud_attack(const Fm *fm, HudSeen *seen)
 static void hud_corner(const Fm *fm, HudSeen *seen)
 {
     FmLink link;
-    fm->src->ops->link(fm->src, &link);
+    fm_room_source(fm)->ops->link(fm_room_source(fm), &link);
     char want[64];
     seen->online = link.online;
     if (link.online)
@@ -147,12 +147,13 @@ static void hud_corner(const Fm *fm, HudSeen *seen)
 static void hud_frames(const Fm *fm, HudSeen *seen)
 {
     const char *panel = "Frame data##frames";
-    const MatchState *st = &fm->show.state;
+    const MatchState *st = &fm_room_shown(fm)->state;
     seen->frames_open = ui_drawn(panel, 0) != NULL;
     seen->hit_kind = 0;
-    if (seen->frames_open != (fm->frames_panel != 0))
+    if (seen->frames_open != (fm_room_frames_panel(fm) != 0))
         fail_msg("the frame data panel is %s, but the room has it %s",
-                 seen->frames_open ? "drawn" : "not drawn", fm->frames_panel ? "open" : "closed");
+                 seen->frames_open ? "drawn" : "not drawn",
+                 fm_room_frames_panel(fm) ? "open" : "closed");
     if (!seen->frames_open)
         return;
     char want[256];
@@ -160,25 +161,28 @@ static void hud_frames(const Fm *fm, HudSeen *seen)
              (double)match_distance_mm(st) * 0.001);
     hud_expect(panel, 0, want);
     for (int f = 0; f < MATCH_FIGHTERS; f++) {
-        int at = hud_index(panel, fm->src->name[f]);
+        int at = hud_index(panel, fm_room_source(fm)->name[f]);
         if (at < 0)
-            fail_msg("%s has no heading \"%s\"", panel, fm->src->name[f]);
-        hud_frame_words(fm->src->setup, &fm->show.fighter[f].fighter, f, want, sizeof want);
+            fail_msg("%s has no heading \"%s\"", panel, fm_room_source(fm)->name[f]);
+        hud_frame_words(fm_room_source(fm)->setup, &fm_room_shown(fm)->fighter[f].fighter, f, want,
+                        sizeof want);
         hud_expect(panel, at + 1, want);
     }
     int at = hud_index(panel, "last hit");
-    const MatchEvent *ev = &fm->last_hit.ev;
+    const MatchEvent *ev = &fm_room_last_hit(fm)->ev;
     if (!ev->kind) {
         if (at >= 0 || hud_index(panel, "no hit yet") < 0)
             fail_msg("%s: no hit yet, and it does not say so", panel);
         return;
     }
     if (at < 0)
-        fail_msg("%s: a hit at tick %u, and no \"last hit\"", panel, (unsigned)fm->last_hit.tick);
+        fail_msg("%s: a hit at tick %u, and no \"last hit\"", panel,
+                 (unsigned)fm_room_last_hit(fm)->tick);
     snprintf(want, sizeof want, "%s %s the %s at tick %u: %d damage at %.1f m/s (link %d, %d%%)",
-             fm->src->name[ev->fighter], ev->kind == MATCH_EV_HIT ? "hit" : "was guarded on",
-             rig_hurt_name(ev->zone), (unsigned)fm->last_hit.tick, ev->damage,
-             (double)ev->speed_mps, ev->chain + 1, 100 - ev->chain * RULES_CHAIN_DAMAGE_STEP_PCT);
+             fm_room_source(fm)->name[ev->fighter],
+             ev->kind == MATCH_EV_HIT ? "hit" : "was guarded on", rig_hurt_name(ev->zone),
+             (unsigned)fm_room_last_hit(fm)->tick, ev->damage, (double)ev->speed_mps, ev->chain + 1,
+             100 - ev->chain * RULES_CHAIN_DAMAGE_STEP_PCT);
     hud_expect(panel, at + 1, want);
     const char *words = strstr(ui_drawn(panel, at + 1), " at tick ");
     if (!words || sscanf(words, " at tick %u: %d damage", &seen->hit_tick, &seen->hit_damage) != 2)
@@ -207,7 +211,8 @@ void hud_tally(HudTally *ty, const Fm *fm, HudSeen *seen)
     }
     ty->clock_last = seen->clock;
     ty->round_last = seen->round;
-    if (fm->show.state.phase != MATCH_OVER && seen->rounds_won[0] + seen->rounds_won[1] > 0)
+    if (fm_room_shown(fm)->state.phase != MATCH_OVER &&
+        seen->rounds_won[0] + seen->rounds_won[1] > 0)
         ty->pips_in_play++;
     if (seen->chain_link >= 2 &&
         seen->chain_pct == 100 - (seen->chain_link - 1) * RULES_CHAIN_DAMAGE_STEP_PCT)

@@ -184,8 +184,8 @@ static FmNet *open_match(ClNet *c, const char *bot, int seconds, int training)
     if (cl_room_net(&t.room, &d, &fd, &e))
         fail_msg("%s", e.msg);
     assert_non_null(t.room.fm);
-    assert_non_null(t.room.fm->net);
-    return t.room.fm->net;
+    assert_non_null(fm_room_net(t.room.fm));
+    return fm_room_net(t.room.fm);
 }
 
 /* Frames until the match has started (fails after 5 s). */
@@ -266,7 +266,7 @@ static void test_whole_match_impaired(void **state)
     double end = now_s() + 40.0;
     while (m->state == FM_NET_LIVE) {
         assert_true(now_s() < end);
-        const MatchState *st = &fm->show.state;
+        const MatchState *st = &fm_room_shown(fm)->state;
         const Fighter *mine = &st->fighter[me], *bot = &st->fighter[1 - me];
         int free_to_act = mine->state == FIGHTER_IDLE || mine->state == FIGHTER_GUARD;
         /* Close in; guard the bot's swings; swing into every opening (the
@@ -297,7 +297,7 @@ static void test_whole_match_impaired(void **state)
             newest[h] = m->last.fighter[me];
             seen[h] = 1;
         }
-        attacks = fm->show.state.fighter[me].attacks;
+        attacks = fm_room_shown(fm)->state.fighter[me].attacks;
     }
     assert_int_equal(m->state, FM_NET_OVER);
     const ProtoMatchEnd *pe = &m->end;
@@ -324,10 +324,10 @@ static void test_whole_match_impaired(void **state)
     assert_int_equal(ty.frames_open, frames);
     /* The client shows the server's result. */
     drive_frames(2);
-    assert_int_equal(fm->show.state.phase, MATCH_OVER);
-    assert_int_equal(fm->show.state.winner, pe->result.winner);
+    assert_int_equal(fm_room_shown(fm)->state.phase, MATCH_OVER);
+    assert_int_equal(fm_room_shown(fm)->state.winner, pe->result.winner);
     for (int f = 0; f < MATCH_FIGHTERS; f++)
-        assert_int_equal(fm->show.state.fighter[f].rounds_won, pe->result.rounds_won[f]);
+        assert_int_equal(fm_room_shown(fm)->state.fighter[f].rounds_won, pe->result.rounds_won[f]);
     /* ... and so does the HUD: no clock, the winner's round filled. */
     hud_check(fm, &hud);
     assert_int_equal(hud.clock, -1);
@@ -400,7 +400,7 @@ static void test_whole_match_impaired(void **state)
     drive_frames(30);
     /* Quitting concedes: the server stores a forfeit for the bot. */
     drive_key(GLFW_KEY_ESCAPE, 0);
-    assert_true(fm->menu_open);
+    assert_true(fm_room_menu_open(fm));
     drive_click_widget("Quit##menu");
     assert_true(cl_room_done(&t.room));
     ClNet *a = cl_online_connect(t.h.server, "alice", &e);
@@ -459,7 +459,7 @@ static void test_replay_from_server(void **state)
     Err e;
     if (cl_room_replay_blob(&t.room, blob, len, "match", &d, &e))
         fail_msg("%s", e.msg);
-    RpReplay *rp = t.room.fm->replay;
+    RpReplay *rp = fm_room_replay(t.room.fm);
     assert_non_null(rp);
     assert_int_equal(rp->check, RP_VERIFIED);
     assert_int_equal(rp->ticks, ticks);
@@ -599,8 +599,8 @@ static void test_matches_window(void **state)
     drive_click_widget("Watch##matches");
     Fm *fm = t.room.fm;
     assert_non_null(fm);
-    assert_non_null(fm->net);
-    FmNet *m = fm->net;
+    assert_non_null(fm_room_net(fm));
+    FmNet *m = fm_room_net(fm);
     assert_true(m->desc.watch == id);
     assert_false(ed_matches_is_open(t.ed));
     until_live(m);
@@ -608,14 +608,14 @@ static void test_matches_window(void **state)
     assert_string_equal(m->src.name[0], "duelist");
     assert_string_equal(m->src.name[1], "bot:aggressive");
     /* Both fighters come from the server's snapshots, to the end. */
-    uint32_t shown_first = fm->show.state.tick, shown_last = shown_first;
+    uint32_t shown_first = fm_room_shown(fm)->state.tick, shown_last = shown_first;
     int went_back = 0;
     end = now_s() + 15.0;
     while (m->state == FM_NET_LIVE) {
         assert_true(now_s() < end);
         frame();
-        went_back += fm->show.state.tick + 1 < shown_last;
-        shown_last = fm->show.state.tick;
+        went_back += fm_room_shown(fm)->state.tick + 1 < shown_last;
+        shown_last = fm_room_shown(fm)->state.tick;
     }
     assert_int_equal(m->state, FM_NET_OVER);
     assert_int_equal(went_back, 0);
@@ -650,7 +650,7 @@ static void test_matches_window(void **state)
     drive_click_widget("Replay##matches");
     fm = t.room.fm;
     assert_non_null(fm);
-    RpReplay *rp = fm->replay;
+    RpReplay *rp = fm_room_replay(fm);
     assert_non_null(rp);
     assert_int_equal(rp->check, RP_VERIFIED);
     assert_int_equal(rp->ticks, ticks);
@@ -848,8 +848,8 @@ static void test_matches_pages(void **state)
     drive_click_widget("Replay##matches");
     Fm *fm = t.room.fm;
     assert_non_null(fm);
-    assert_non_null(fm->replay);
-    assert_int_equal(fm->replay->check, RP_VERIFIED);
+    assert_non_null(fm_room_replay(fm));
+    assert_int_equal(fm_room_replay(fm)->check, RP_VERIFIED);
     drive_key(GLFW_KEY_ESCAPE, 0);
     drive_click_widget("Back to the editor##menu");
     assert_null(t.room.fm);
@@ -891,12 +891,12 @@ static void test_from_the_editor(void **state)
     drive_click_widget("Fight a server bot (F6)##fight");
     Fm *fm = t.room.fm;
     assert_non_null(fm);
-    assert_non_null(fm->net);
-    FmNet *m = fm->net;
+    assert_non_null(fm_room_net(fm));
+    FmNet *m = fm_room_net(fm);
     assert_int_equal(m->desc.queue.mode, PROTO_QUEUE_BOT);
     assert_int_equal(m->desc.queue.loadout.count, 1);
     assert_true((int64_t)m->desc.queue.loadout.attack_id[0] == ed_attack_server_id(t.ed));
-    assert_non_null(strstr(fm->message, "your chain"));
+    assert_non_null(strstr(fm_room_message(fm), "your chain"));
     until_live(m);
     assert_int_equal(m->setup.loadout_count[m->src.me], 1);
     drive_frames(60);
@@ -914,7 +914,7 @@ static void test_from_the_editor(void **state)
     drive_key(GLFW_KEY_F6, 0);
     fm = t.room.fm;
     assert_non_null(fm);
-    m = fm->net;
+    m = fm_room_net(fm);
     assert_non_null(m);
     until_live(m);
     drive_frames(20);

@@ -129,7 +129,7 @@ static void open_practice(const char *bot, MatchOptions o)
     if (cl_room_practice(&t.room, &p, &e))
         fail_msg("%s", e.msg);
     assert_non_null(t.room.fm);
-    assert_non_null(t.room.fm->local);
+    assert_non_null(fm_room_local(t.room.fm));
 }
 
 /* ---- A whole match ---- */
@@ -141,7 +141,7 @@ static void test_a_whole_match(void **state)
     MatchOptions o = {2, 10 * RULES_TICK_HZ, 0, 11};
     open_practice("aggressive", o);
     Fm *fm = t.room.fm;
-    FmLocal *m = fm->local;
+    FmLocal *m = fm_room_local(fm);
     const MatchSetup *setup = &m->setup;
     static uint8_t sent[MATCH_MAX_TICKS];
     static int health_at[MATCH_MAX_TICKS + 1][MATCH_FIGHTERS];
@@ -161,7 +161,7 @@ static void test_a_whole_match(void **state)
             press(GLFW_KEY_F, 0);
         }
         /* The player sees what the room shows. */
-        const MatchState *st = &fm->show.state;
+        const MatchState *st = &fm_room_shown(fm)->state;
         const Fighter *me = &st->fighter[0], *bot = &st->fighter[1];
         FmChainOption opt[MATCH_LOADOUT_MAX];
         fm_chain_options(setup, st, 0, opt);
@@ -288,7 +288,7 @@ static void test_a_whole_match(void **state)
     assert_true(rp->result.hash == match_hash(&m->st));
     rp_close(rp);
     mem_free(rp);
-    assert_non_null(strstr(fm->message, "saved the replay"));
+    assert_non_null(strstr(fm_room_message(fm), "saved the replay"));
 
     /* Rematch: from the start, another seed. */
     drive_click_widget("Rematch##end");
@@ -298,26 +298,26 @@ static void test_a_whole_match(void **state)
     /* Esc pauses: the clock stops, and goes on with Resume. */
     drive_frames(10);
     drive_key(GLFW_KEY_ESCAPE, 0);
-    assert_true(fm->menu_open);
+    assert_true(fm_room_menu_open(fm));
     uint32_t at = m->st.tick;
     drive_frames(20);
     assert_int_equal(m->st.tick, at);
     drive_click_widget("Resume##menu");
-    assert_false(fm->menu_open);
+    assert_false(fm_room_menu_open(fm));
     drive_frames(5);
     assert_true(m->st.tick > at);
     /* The window loses the keyboard while W is held: nothing stays held, and
      * the match waits in its menu. */
     press(GLFW_KEY_W, 1);
     drive_frames(1);
-    assert_true(fm_input_byte(&fm->input) & INPUT_FORWARD);
+    assert_true(fm_input_byte(fm_room_input(fm)) & INPUT_FORWARD);
     drive_push((WinEvent){.type = WIN_EV_FOCUS, .action = 0});
     drive_frames(1);
-    assert_int_equal(fm_input_byte(&fm->input), 0);
-    assert_true(fm->menu_open);
+    assert_int_equal(fm_input_byte(fm_room_input(fm)), 0);
+    assert_true(fm_room_menu_open(fm));
     drive_push((WinEvent){.type = WIN_EV_FOCUS, .action = 1});
     drive_click_widget("Resume##menu");
-    assert_false(fm->menu_open);
+    assert_false(fm_room_menu_open(fm));
     /* Quit from the menu ends the room (there is no editor behind it). */
     drive_key(GLFW_KEY_ESCAPE, 0);
     drive_click_widget("Quit##menu");
@@ -345,13 +345,13 @@ static void test_from_the_editor(void **state)
     drive_click_widget("Fight a bot (F5)##fight");
     Fm *fm = t.room.fm;
     assert_non_null(fm);
-    assert_true(fm->desc.from_editor);
-    assert_int_equal(fm->local->setup.loadout_count[0], 1);
-    assert_string_equal(fm->local->setup.attack[0][0].attack.name, before.name);
-    assert_non_null(strstr(fm->message, "the attack being edited alone"));
-    assert_string_equal(fm->src->name[1], "bot: counter");
+    assert_true(fm_room_desc(fm)->from_editor);
+    assert_int_equal(fm_room_local(fm)->setup.loadout_count[0], 1);
+    assert_string_equal(fm_room_local(fm)->setup.attack[0][0].attack.name, before.name);
+    assert_non_null(strstr(fm_room_message(fm), "the attack being edited alone"));
+    assert_string_equal(fm_room_source(fm)->name[1], "bot: counter");
     drive_frames(30);
-    assert_true(fm->local->st.tick >= 30);
+    assert_true(fm_room_local(fm)->st.tick >= 30);
     drive_key(GLFW_KEY_ESCAPE, 0);
     drive_click_widget("Back to the editor##menu");
     assert_null(t.room.fm);
@@ -367,8 +367,8 @@ static void test_from_the_editor(void **state)
     drive_key(GLFW_KEY_F5, 0);
     fm = t.room.fm;
     assert_non_null(fm);
-    assert_int_equal(fm->local->setup.loadout_count[0], 2);
-    assert_string_equal(fm->src->name[1], "bot: aggressive");
+    assert_int_equal(fm_room_local(fm)->setup.loadout_count[0], 2);
+    assert_string_equal(fm_room_source(fm)->name[1], "bot: aggressive");
     drive_key(GLFW_KEY_ESCAPE, 0);
     drive_click_widget("Back to the editor##menu");
     assert_null(t.room.fm);
@@ -386,9 +386,10 @@ static void test_the_key_file(void **state)
     MatchOptions o = {1, 20 * RULES_TICK_HZ, 0, 2};
     open_practice("defensive", o);
     Fm *fm = t.room.fm;
-    FmLocal *m = fm->local;
-    assert_int_equal(fm->keys.error_count, 1);
-    assert_non_null(strstr(fm->message, "keys.conf:2: guard: \"nothing\" is not a key name"));
+    FmLocal *m = fm_room_local(fm);
+    assert_int_equal(fm_room_keys(fm)->error_count, 1);
+    assert_non_null(
+        strstr(fm_room_message(fm), "keys.conf:2: guard: \"nothing\" is not a key name"));
     drive_frames(3);
     /* J was slot 1's: now nothing. */
     press(GLFW_KEY_J, 1);
@@ -397,14 +398,14 @@ static void test_the_key_file(void **state)
     assert_int_equal(m->st.fighter[0].attacks, 0);
     /* Q is. The room's probe times it: the tick of the frame that read it
      * is drawn one frame later (the room draws one tick behind). */
-    assert_int_equal(fm->latency.count, 0);
+    assert_int_equal(fm_room_latency(fm)->count, 0);
     press(GLFW_KEY_Q, 1);
     press(GLFW_KEY_Q, 0);
     drive_frames(2);
     assert_int_equal(m->st.fighter[0].attacks, 1);
     assert_int_equal(m->st.fighter[0].slot, 0);
-    assert_int_equal(fm->latency.count, 1);
-    assert_float_near(fm->latency.last_ms, 1000.0 / 60.0, 0.01);
+    assert_int_equal(fm_room_latency(fm)->count, 1);
+    assert_float_near(fm_room_latency(fm)->last_ms, 1000.0 / 60.0, 0.01);
     /* The guard kept its default, Space. */
     while (m->st.fighter[0].state != FIGHTER_IDLE)
         drive_frames(1);
@@ -438,7 +439,7 @@ static void test_replay_mode(void **state)
     if (cl_room_replay(&t.room, REPLAY, &d, &e))
         fail_msg("%s", e.msg);
     Fm *fm = t.room.fm;
-    RpReplay *rp = fm->replay;
+    RpReplay *rp = fm_room_replay(fm);
     assert_non_null(rp);
     assert_int_equal(rp->check, RP_VERIFIED);
     assert_int_equal(rp->ticks, ticks);
@@ -497,17 +498,17 @@ static void test_replay_mode(void **state)
     expect_tick(rp, 0);
     /* H: the overlay's lines and the blade's swept area; C: the cameras. */
     rp_seek(rp, 216.0);
-    assert_false(fm->hitboxes);
+    assert_false(fm_room_hitboxes(fm));
     drive_key(GLFW_KEY_H, 0);
-    assert_true(fm->hitboxes);
-    assert_true(fm->scene.line_count > 0);
-    assert_true(fm->scene.quad_count > 0);    /* fighter 0's rising cut is active at 216 */
+    assert_true(fm_room_hitboxes(fm));
+    assert_true(fm_room_scene(fm)->line_count > 0);
+    assert_true(fm_room_scene(fm)->quad_count > 0); /* fighter 0's rising cut is active at 216 */
     assert_true(fm_camera(fm)->eye.z > 0.0f); /* fighter 0's eyes, at +z */
     drive_key(GLFW_KEY_C, 0);
-    assert_int_equal(fm->camera, FM_CAM_OTHER);
+    assert_int_equal(fm_room_camera_view(fm), FM_CAM_OTHER);
     assert_true(fm_camera(fm)->eye.z < 0.0f);
     drive_key(GLFW_KEY_C, 0);
-    assert_int_equal(fm->camera, FM_CAM_SIDE);
+    assert_int_equal(fm_room_camera_view(fm), FM_CAM_SIDE);
     expect_tick(rp, 216);
     drive_key(GLFW_KEY_ESCAPE, 0);
     drive_click_widget("Quit##menu");
@@ -534,8 +535,9 @@ static void test_replay_mode(void **state)
     cl_room_init(&t.room, &t.app, NULL);
     if (cl_room_replay(&t.room, path, &d, &e))
         fail_msg("%s", e.msg);
-    assert_int_equal(t.room.fm->replay->check, RP_DIVERGED);
-    assert_non_null(strstr(t.room.fm->replay->check_msg, "the checkpoint at tick 300 differs"));
+    assert_int_equal(fm_room_replay(t.room.fm)->check, RP_DIVERGED);
+    assert_non_null(
+        strstr(fm_room_replay(t.room.fm)->check_msg, "the checkpoint at tick 300 differs"));
     drive_frames(2);
     cl_room_close(&t.room);
 }
