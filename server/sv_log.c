@@ -42,10 +42,9 @@ static void sv_log_write(SvLog *log, const char *peer, const char *text)
 static void *sv_log_writer(void *arg)
 {
     SvLog *log = arg;
-    static char line[SV_LOG_ESCAPED_MAX + 96];
     size_t len;
-    while ((len = sv_queue_take(&log->queue, line, sizeof line)) > 0) {
-        fwrite(line, 1, len, log->out);
+    while ((len = sv_queue_take(&log->queue, log->taken, sizeof log->taken)) > 0) {
+        fwrite(log->taken, 1, len, log->out);
         /* The lines waiting go out together; a pause flushes them. */
         if (sv_queue_count(&log->queue) == 0)
             fflush(log->out);
@@ -79,22 +78,25 @@ void sv_log_stop_writer(SvLog *log)
 
 int sv_log_line(SvLog *log, SvAddr *addr, const char *peer, const char *text, double now)
 {
-    /* The address's token is only spent when the global bucket lets the line out. */
+    /* A rate of 0 meters nothing. The address's token is only spent when the
+     * global bucket lets the line out. */
+    SvAddr *metered = log->rate > 0.0 ? addr : NULL;
     double addr_cap = log->rate * SV_LOG_ADDR_BURST_S;
-    if (addr && sv_bucket_wait(&addr->log, log->rate, addr_cap, now) > 0.0) {
-        addr->log_lost++;
+    if (metered && sv_bucket_wait(&metered->log, log->rate, addr_cap, now) > 0.0) {
+        metered->log_lost++;
         log->lost++;
         return 0;
     }
-    if (!sv_bucket_take(&log->global, log->global_rate, log->global_rate * SV_LOG_GLOBAL_BURST_S,
+    if (log->global_rate > 0.0 &&
+        !sv_bucket_take(&log->global, log->global_rate, log->global_rate * SV_LOG_GLOBAL_BURST_S,
                         now)) {
         if (addr)
             addr->log_lost++;
         log->lost++;
         return 0;
     }
-    if (addr)
-        sv_bucket_take(&addr->log, log->rate, addr_cap, now);
+    if (metered)
+        sv_bucket_take(&metered->log, log->rate, addr_cap, now);
     sv_log_write(log, peer, text);
     return 1;
 }

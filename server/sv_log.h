@@ -8,7 +8,8 @@
  *
  * Volume: a line is written only if the bucket it is charged to (its peer's
  * address, see sv_admit) and the global bucket both hold a token; otherwise it
- * is counted as suppressed. Notices (start, stop, signals) are never
+ * is counted as suppressed; a rate of 0 (fightd --limit log_per_s=0,
+ * log_global_per_s=0) meters nothing. Notices (start, stop, signals) are never
  * suppressed. The caller writes the summary of what was suppressed
  * (sv_log_notice) from the counts kept here.
  *
@@ -45,6 +46,7 @@ typedef struct SvLog {
     char text[SV_LOG_TEXT_MAX];
     char escaped[SV_LOG_ESCAPED_MAX];
     char line[SV_LOG_ESCAPED_MAX + 96]; /* a whole line, time and peer included */
+    char taken[SV_LOG_ESCAPED_MAX + 96]; /* the writer thread's: a line off the queue */
     int writing;                        /* the writer thread runs */
     SvQueue queue;                      /* lines for it */
     pthread_t writer;

@@ -76,13 +76,20 @@ if(NOT FIGHT_SANITIZE)
     set_tests_properties(sim_golden_aarch64 PROPERTIES FIXTURES_REQUIRED golden_fixture)
 endif()
 fight_test(test_proto unit/test_proto.c unit/proto_samples.c)
+fight_test(test_proto_bytes unit/test_proto_bytes.c unit/proto_samples.c)
+target_compile_definitions(test_proto_bytes PRIVATE
+                           FIGHT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 fight_test(test_seal unit/test_seal.c LIBS fight_seal)
 fight_test(test_db unit/test_db.c LIBS fight_server)
 fight_test(test_sv_log unit/test_sv_log.c LIBS fight_server)
 fight_test(test_db_name unit/test_db_name.c LIBS fight_db)
 fight_test(test_sv_admit unit/test_sv_admit.c LIBS fight_server)
 fight_test(test_sv_queue unit/test_sv_queue.c LIBS fight_server)
+# sv_match through a fake import table: no socket, no storage thread.
+fight_test(test_sv_match unit/test_sv_match.c LIBS fight_server)
 fight_test(test_impair unit/test_impair.c LIBS fight_client)
+# The client's match session, driven with no network (cl_match.h).
+fight_test(test_cl_match unit/test_cl_match.c LIBS fight_client)
 
 # Integration tests: the real fightd (harness.c starts it on a free port) and
 # the real client library.
@@ -115,6 +122,7 @@ add_dependencies(test_readme fight-anim)
 target_compile_definitions(test_readme PRIVATE FIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 fight_integration_test(test_flood integration/flood.c)
 fight_integration_test(test_server_files)
+fight_integration_test(test_log_meter)
 target_link_libraries(test_server_files PRIVATE fight_server) # SQLite, to make foreign files
 # Matches: whole matches, forfeits, loss, spectators, replays (match_util.c
 # drives the clients); the store directly, to plant a large replay.
@@ -139,6 +147,12 @@ endif()
 # into the tests only.
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 fight_test(test_num unit/test_num.c)
+fight_test(test_cli unit/test_cli.c)
+# docs/programs.md against every built program's --help (tests/programs_doc.sh
+# writes it).
+fight_test(test_programs_doc unit/test_programs_doc.c)
+add_dependencies(test_programs_doc fightd fight-bot fight-anim)
+target_compile_definitions(test_programs_doc PRIVATE FIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 fight_test(test_bvh unit/test_bvh.c LIBS fight_quat_batch PkgConfig::ASSIMP)
 fight_test(test_retarget unit/test_retarget.c)
 fight_test(test_bvh_cli unit/test_bvh_cli.c)
@@ -168,6 +182,42 @@ add_test(NAME sim_symbols_selftest
             -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_check/symbols.cmake)
 set_tests_properties(sim_symbols_selftest PROPERTIES WILL_FAIL TRUE)
 
+# No two files of the project use each other, as the linker sees them
+# (deps/cycles.cmake): every object of every target, read with nm. The list
+# of objects is written once every folder has made its targets. The
+# self-test's fixture is two files that do use each other: it must fail.
+add_library(fight_deps_fixture OBJECT deps/fixture/ping.c deps/fixture/pong.c)
+function(fight_deps_objects)
+    set(dirs ${CMAKE_SOURCE_DIR})
+    set(lines "")
+    while(dirs)
+        list(POP_FRONT dirs dir)
+        get_property(subs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+        list(APPEND dirs ${subs})
+        get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+        foreach(t ${targets})
+            get_target_property(type ${t} TYPE)
+            if(t STREQUAL "fight_deps_fixture" OR NOT type MATCHES
+                                                   "^(EXECUTABLE|STATIC_LIBRARY|SHARED_LIBRARY|MODULE_LIBRARY|OBJECT_LIBRARY)$")
+                continue()
+            endif()
+            string(APPEND lines "${t}|$<JOIN:$<TARGET_OBJECTS:${t}>,$<COMMA>>\n")
+        endforeach()
+    endwhile()
+    file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/deps/objects.txt CONTENT "${lines}")
+    file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/deps/fixture.txt
+         CONTENT "fight_deps_fixture|$<JOIN:$<TARGET_OBJECTS:fight_deps_fixture>,$<COMMA>>\n")
+endfunction()
+cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL fight_deps_objects)
+add_test(NAME deps_no_cycles
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DOBJECTS=${CMAKE_BINARY_DIR}/deps/objects.txt
+            -DBUILD_ROOT=${CMAKE_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/deps/cycles.cmake)
+add_test(NAME deps_no_cycles_selftest
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DOBJECTS=${CMAKE_BINARY_DIR}/deps/fixture.txt
+            -DBUILD_ROOT=${CMAKE_BINARY_DIR} -DKNOWN=0 -P ${CMAKE_CURRENT_SOURCE_DIR}/deps/cycles.cmake)
+set_tests_properties(deps_no_cycles_selftest PROPERTIES PASS_REGULAR_EXPRESSION
+    "circle of 2 files: tests/deps/fixture/ping.c <-> tests/deps/fixture/pong.c")
+
 # The game client's logic without GL (client/editor/'s fight_editor_core,
 # with client/render/'s fight_camera): the cameras, picking, IK, undo, the
 # editor's swing sampling and chains.
@@ -181,7 +231,8 @@ endif()
 # client/replay/): the key bindings, the rules the HUD reads, the practice and
 # replay sources, and the prediction against a simulated server.
 if(TARGET fight_replay)
-    foreach(t test_fm_keys test_fm_rules test_fm_local test_fm_predict test_rp_replay)
+    foreach(t test_fm_keys test_fm_rules test_fm_local test_fm_practice test_fm_predict
+              test_rp_replay)
         fight_test(${t} unit/${t}.c LIBS fight_replay)
     endforeach()
 endif()
@@ -223,6 +274,10 @@ if(TARGET fight)
     fight_render_test(test_play integration/harness.c)
     target_include_directories(test_play PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
     add_dependencies(test_play fightd)
+endif()
+
+if(TARGET fight)
+    add_dependencies(test_programs_doc fight) # fight-bench: tests/bench/CMakeLists.txt
 endif()
 
 if(FIGHT_FUZZ)

@@ -13,6 +13,7 @@
  */
 #include "anim/anim.h"
 
+#include "base/mem.h"
 #include "io/attack.h"
 #include "sim/hash.h"
 #include "sim/rules.h"
@@ -200,53 +201,23 @@ static int balance_load_stock(const Rig *rig, int argc, char **argv, BalanceStoc
     return n;
 }
 
-static int anim_run_balance(int argc, char **argv)
+/* anim_run_balance's search and report, in stock[BALANCE_STOCK_MAX] and b. */
+static int anim_balance_report(const Rig *rig, int nfiles, char **files, uint64_t samples,
+                               uint64_t seed, BalanceStock *stock, Balance *b)
 {
-    uint64_t samples = 20000, seed = 1;
-    char *files[BALANCE_STOCK_MAX];
-    int nfiles = 0;
-    for (int i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--samples") == 0 || strcmp(argv[i], "--seed") == 0) {
-            int is_samples = argv[i][2] == 's' && argv[i][3] == 'a';
-            if (i + 1 >= argc) {
-                fprintf(stderr, "fight-anim balance: %s needs a number\n", argv[i]);
-                return 2;
-            }
-            if (anim_parse_uint(argv[i + 1], argv[i], is_samples ? 10000000u : UINT64_MAX,
-                                is_samples ? &samples : &seed))
-                return 2;
-            i++;
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            fprintf(stderr, "fight-anim balance: unknown option \"%s\"\n", argv[i]);
-            return 2;
-        } else if (nfiles < BALANCE_STOCK_MAX) {
-            files[nfiles++] = argv[i];
-        } else {
-            fprintf(stderr, "fight-anim balance: at most %d attack files\n", BALANCE_STOCK_MAX);
-            return 2;
-        }
-    }
-    Rig rig;
-    Err e;
-    if (rig_load_builtin(&rig, &e)) {
-        fprintf(stderr, "fight-anim balance: %s\n", e.msg);
-        return 1;
-    }
-    static BalanceStock stock[BALANCE_STOCK_MAX];
-    int nstock = balance_load_stock(&rig, nfiles, files, stock);
+    int nstock = balance_load_stock(rig, nfiles, files, stock);
     if (nstock < 0)
         return 1;
-    static Balance b;
-    memset(&b, 0, sizeof b);
-    b.rig = &rig;
-    b.rng.s = hash_mix(seed) | 1u;
-    balance_search(&b, (long)samples);
+    memset(b, 0, sizeof *b);
+    b->rig = rig;
+    b->rng.s = hash_mix(seed) | 1u;
+    balance_search(b, (long)samples);
     /* The stock attacks are legal attacks too. */
     for (int i = 0; i < nstock; i++)
-        balance_record(&b, &stock[i].attack);
+        balance_record(b, &stock[i].attack);
     printf("fight-anim balance: %llu legal attacks sampled (seed %llu), %ld land on a dummy "
            "standing %.1f m away\n",
-           (unsigned long long)samples, (unsigned long long)seed, b.landed,
+           (unsigned long long)samples, (unsigned long long)seed, b->landed,
            (double)RULES_STANDARD_DISTANCE_M);
     printf("frontier: ticks from the button to the hit, and the most damage an attack landing "
            "that soon deals\n");
@@ -255,19 +226,19 @@ static int anim_run_balance(int argc, char **argv)
      * anything landing sooner. */
     int run = 0, quick = 0, frontier[BALANCE_MAX_TICKS + 1] = {0};
     for (int t = 1; t <= BALANCE_MAX_TICKS; t++) {
-        if (b.at[t].damage > run) {
-            run = b.at[t].damage;
+        if (b->at[t].damage > run) {
+            run = b->at[t].damage;
             printf("%5d %6d\n", t, run);
         }
         frontier[t] = run;
         if (t <= BALANCE_QUICK_TICKS)
             quick = run;
     }
-    printf("best_damage %d\n", b.best.damage);
+    printf("best_damage %d\n", b->best.damage);
     printf("quick_ticks %d\n", BALANCE_QUICK_TICKS);
     printf("best_quick_damage %d\n", quick);
     printf("quick_share %.3f (at most 0.5)\n",
-           b.best.damage ? (double)quick / (double)b.best.damage : 0.0);
+           b->best.damage ? (double)quick / (double)b->best.damage : 0.0);
     if (nstock == 0)
         return fflush(stdout) == 0 ? 0 : 1;
     printf("stock: attack, ticks to hit, damage, the frontier there, reach m, range m, width m, "
@@ -296,9 +267,51 @@ static int anim_run_balance(int argc, char **argv)
     return fflush(stdout) == 0 ? 0 : 1;
 }
 
-const AnimCommand anim_cmd_balance = {
+static int anim_run_balance(void *ctx, Cli *cli)
+{
+    (void)ctx;
+    uint64_t samples = 20000, seed = 1;
+    /* Whole numbers up to UINT64_MAX, wider than a CLI_INT: read here. */
+    if (cli_given(cli, "--samples") &&
+        anim_parse_uint(cli_string(cli, "--samples"), "--samples", 10000000u, &samples))
+        return 2;
+    if (cli_given(cli, "--seed") &&
+        anim_parse_uint(cli_string(cli, "--seed"), "--seed", UINT64_MAX, &seed))
+        return 2;
+    char **files = cli->pos;
+    int nfiles = cli->npos;
+    if (nfiles > BALANCE_STOCK_MAX)
+        return cli_fail(cli, "at most %d attack files", BALANCE_STOCK_MAX);
+    Rig rig;
+    Err e;
+    if (rig_load_builtin(&rig, &e)) {
+        fprintf(stderr, "fight-anim balance: %s\n", e.msg);
+        return 1;
+    }
+    /* Too large for a stack: the frontier's attacks, and the stock ones. */
+    BalanceStock *stock = mem_calloc(BALANCE_STOCK_MAX, sizeof *stock);
+    Balance *b = mem_alloc(sizeof *b);
+    int status = 1;
+    if (!stock || !b)
+        fprintf(stderr, "fight-anim balance: out of memory\n");
+    else
+        status = anim_balance_report(&rig, nfiles, files, samples, seed, stock, b);
+    mem_free(stock);
+    mem_free(b);
+    return status;
+}
+
+static const CliOption anim_balance_options[] = {
+    {"--samples", CLI_STRING, "N", "legal attacks to play (0 .. 10000000)", "20000", 0, 0, NULL,
+     0, 0, NULL},
+    {"--seed", CLI_STRING, "S", "the seed of the samples (a whole number)", "1", 0, 0, NULL, 0, 0,
+     NULL},
+    CLI_END,
+};
+
+const CliCommand anim_cmd_balance = {
     "balance", "the speed-versus-damage frontier of legal attacks, and the stock ones on it",
-    "usage: fight-anim balance [--samples N] [--seed S] [ATTACK.json...]\n\n"
+    "[--samples N] [--seed S] [ATTACK.json...]",
     "Plays N legal attacks (default 20000; seeded by S, default 1) against a dummy\n"
     "standing at the standard distance, with the combat code, and prints the\n"
     "frontier: for each number of ticks from the button to the hit, the most\n"
@@ -310,4 +323,4 @@ const AnimCommand anim_cmd_balance = {
     "travels), total ticks (startup + active + recovery), and what it is the\n"
     "best of the given attacks at: damage, quickest to hit, longest range,\n"
     "widest, shortest commitment.\n",
-    anim_run_balance};
+    anim_balance_options, NULL, anim_run_balance};
