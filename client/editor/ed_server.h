@@ -65,6 +65,7 @@ typedef struct EdServer {
     int list_count;
     ProtoListEntry list[ED_SERVER_LIST_MAX]; /* mine first (by id), then shared by others */
     int mine_count;                          /* list[0 .. mine_count) are the player's */
+    int call_timeout_ms;                     /* a call's deadline: ED_SERVER_CALL_TIMEOUT_MS */
     /* The call in flight (call 0: none). */
     int call;
     uint32_t request;  /* its request's handle */
@@ -114,6 +115,25 @@ int ed_server_loadout_set(EdServer *s, const int64_t *ids, int n, Err *e);
  * REPLAY_MAX_BYTES) (fight mode's replay mode plays it). */
 int ed_server_matches(EdServer *s, int which, int64_t before, ProtoMatchListOk *out, Err *e);
 int ed_server_replay(EdServer *s, int64_t match_id, uint8_t *out, size_t *len, Err *e);
+
+/* What the server panel shows, for the editor and the tests: online or not,
+ * the status line, the call in flight (ED_CALL_NONE: none), whether a list
+ * entry is one of the player's own (list[0 .. mine_count)), how many are. */
+int ed_server_online(const EdServer *s);
+const char *ed_server_status(const EdServer *s);
+EdCall ed_server_call(const EdServer *s);
+int ed_server_is_mine(const EdServer *s, const ProtoListEntry *le);
+int ed_server_mine_count(const EdServer *s);
+/* List row i (mine first, then shared by others), or NULL; the row of an
+ * entry of the list. */
+const ProtoListEntry *ed_server_row(const EdServer *s, int i);
+int ed_server_row_of(const EdServer *s, const ProtoListEntry *le);
+/* The connection (a match the editor opens goes on it). */
+ClNet *ed_server_net(EdServer *s);
+/* The deadline of the calls that do not wait from now on, and of the
+ * blocking calls' replies until the next such call (a test on a busy
+ * machine gives a held call longer). */
+void ed_server_set_timeout(EdServer *s, int timeout_ms);
 
 /* The list entry of attack id, or NULL. */
 const ProtoListEntry *ed_server_find(const EdServer *s, int64_t id);

@@ -14,14 +14,10 @@
 # [-DKNOWN=0: tolerate nothing, for the self-test]
 cmake_minimum_required(VERSION 3.25)
 
-# Circles other rooms of issue 15 cut: tolerated until their branches merge.
-# Each entry is "who|what cuts it|file,file,...": a component whose files all
-# lie in one entry's is told and passes. Delete an entry when its cut lands.
-set(known
-    # editor (issue 15.2): the editor's actions call its views and the frame, never back.
-    "editor|15.2, ed_edit <-> ed_panels <-> ed_view|client/editor/ed_edit.c,client/editor/ed_panels.c,client/editor/ed_view.c"
-    # editor (issue 15.2): the HUD returns what it wants done instead of calling fm_fight.
-    "editor|15.2, fm_fight <-> fm_hud|client/fight/fm_fight.c,client/fight/fm_hud.c")
+# Circles tolerated while a branch cuts them: none (issue 15 cut the six it
+# found). An entry "who|what cuts it|file,file,..." lets a component whose
+# files all lie in its list pass, told; delete it when the cut lands.
+set(known "")
 if(DEFINED KNOWN AND NOT KNOWN)
     set(known "")
 endif()
