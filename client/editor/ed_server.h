@@ -29,10 +29,13 @@
 
 #include "net/cl_net.h"
 
-#define ED_SERVER_TIMEOUT_MS 1500
+/* A connection's handshake and login and a blocking reply: the library's
+ * connect deadline. 1.5 s was too short for a loaded machine (the sanitizer
+ * build of the UI tests beside a compile left the editor offline). */
+#define ED_SERVER_TIMEOUT_MS CL_CONNECT_TIMEOUT_MS
 /* The calls that do not wait cost the window nothing while they are out, so
  * they may wait as long as the library's own requests: a busy server (or a
- * busy machine) answers a save in more than 1.5 s. */
+ * busy machine) answers a save in more than ED_SERVER_TIMEOUT_MS. */
 #define ED_SERVER_CALL_TIMEOUT_MS CL_REQUEST_TIMEOUT_MS
 #define ED_SERVER_LIST_MAX 512
 

@@ -790,7 +790,7 @@ static void test_server_load_delete_refuse(void **state)
 
     Ed *ed = open_posing(t.h.server);
     assert_true(ed_server_online(ed_server(ed)));
-    /* The verdicts are under test here, not the editor's 1.5 s deadline
+    /* The verdicts are under test here, not the editor's 3 s deadline
      * (test_author_an_attack loses the server): a loaded machine gets time. */
     ed_server_set_timeout(ed_server(ed), 30000);
     drive_click_widget("Refresh##server");
