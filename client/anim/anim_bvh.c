@@ -359,6 +359,6 @@ const CliCommand anim_cmd_import_bvh = {
     "Each bone of ours points where the mocap bone points and keeps the mocap\n"
     "joint's twist, in the fighter's frame: the mocap body's heading at F1 faces\n"
     "-Z, and a left arm is mirrored onto the right. Angles outside the rig's\n"
-    "limits are clamped, with one warning each on stderr. See the README,\n"
+    "limits are clamped, with one warning each on stderr. See docs/animation.md,\n"
     "\"Motion capture (BVH)\", for the method.\n",
     anim_run_import_bvh};

@@ -97,7 +97,7 @@ static int golden_write(const Golden *g, const char *path, int matches, int forc
                 "fight-anim golden: %s already holds golden hashes for simulation version %d; "
                 "results never change within a version: bump RULES_SIM_VERSION "
                 "(common/sim/rules.h) for a change to the rules, or pass --force "
-                "(README, \"Golden hashes\")\n",
+                "(docs/combat.md, \"Determinism and golden hashes\")\n",
                 path, old);
         return 1;
     }
@@ -111,7 +111,7 @@ static int golden_write(const Golden *g, const char *path, int matches, int forc
     fprintf(out, "# Golden hashes of the combat simulation: one seeded bot match a line and the\n"
                  "# hash of its last state. Checked by the sim_golden test (fight-anim golden\n"
                  "# FILE) in the gcc and the clang sanitizer builds; written only by fight-anim\n"
-                 "# golden --write FILE (README, \"Golden hashes\"). Loadouts are stock attacks:\n"
+                 "# golden --write FILE (docs/combat.md). Loadouts are stock attacks:\n"
                  "# 1 overhead_cleave, 2 horizontal_slash, 3 thrust, 4 rising_cut, 5 mocap_jab.\n");
     fprintf(out, "format %s\nsim_version %d\nrig_digest %016llx\ndata_digest %016llx\n",
             GOLDEN_FORMAT, RULES_SIM_VERSION, (unsigned long long)rig_digest(&g->rig),

@@ -275,7 +275,7 @@ const CliCommand cl_cmd_fight = {
     "runs, seen through your fighter's eyes. The keys (default: left mouse, J or 1\n"
     "for slot 1; right mouse, K or 2 for slot 2; L or 3; ; or 4; Space or left\n"
     "Shift to guard; W and S to step) are in keys.conf in the config folder\n"
-    "(README, \"Keys\"). Esc pauses: rematch, save the replay, quit.\n\n"
+    "(docs/fighting.md, \"Keys\"). Esc pauses: rematch, save the replay, quit.\n\n"
     "With --server HOST:PORT it plays on that fightd instead: against its bot\n"
     "--bot NAME (a stock name), refereed and stored there, your fighter predicted;\n"
     "--rounds and --round-time apply, and your loadout there (the stock attacks\n"

@@ -64,7 +64,7 @@ int ed_config_save(EdConfig *c, Err *e)
     FILE *f = fopen(tmp, "w");
     if (!f)
         return err_set(e, ERR_IO, "cannot write %s: %s", tmp, strerror(errno));
-    int ok = fprintf(f, "# fight's settings (README: \"The editor\")\nguide_dismissed %d\n",
+    int ok = fprintf(f, "# fight's settings (docs/editor.md)\nguide_dismissed %d\n",
                      c->guide_dismissed) > 0;
     for (int i = 0; ok && i < c->other_count; i++)
         ok = fprintf(f, "%s\n", c->other[i]) > 0;

@@ -379,7 +379,7 @@ static void fm_hud_menu(Fm *fm, float w, float h, FmHudWants *want)
         ui_text_color(THEME_RGB(THEME_NOTE), "%s",
                       fm->keys.path[0] ? fm->keys.path
                                        : "the defaults (keys.conf in the config folder "
-                                         "changes them: README, \"Keys\")");
+                                         "changes them: docs/fighting.md, \"Keys\")");
     }
     ui_end();
 }

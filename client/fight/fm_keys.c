@@ -273,7 +273,7 @@ int fm_keys_parse(FmKeys *k, const char *text, size_t len, const char *source)
             if (!code) {
                 fm_keys_error(k,
                               "%s:%d: %s: \"%.40s\" is not a key name (a-z, 0-9, space, "
-                              "left_shift, mouse_left, ...: README, \"Keys\")",
+                              "left_shift, mouse_left, ...: docs/fighting.md, \"Keys\")",
                               source, lineno, word[0], word[i]);
                 ok = 0;
                 break;

@@ -172,7 +172,7 @@ int golden_check(const Golden *g, const char *path, const char *who)
                 fprintf(stderr,
                         "%s: the golden hashes are for simulation version %d, this build is "
                         "version %d: write them again with fight-anim golden --write %s "
-                        "(README, \"Golden hashes\")\n",
+                        "(docs/combat.md, \"Determinism and golden hashes\")\n",
                         where, version, RULES_SIM_VERSION, path);
                 status = 1;
                 break;
