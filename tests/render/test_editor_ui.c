@@ -87,6 +87,11 @@ static void wait_server(void)
         nanosleep(&ts, NULL);
         frame();
     }
+    /* The call can end inside a frame after its panels were drawn (the reply
+     * came late in the frame): one more frame puts what it brought on screen
+     * before the test looks for a widget there (a loaded machine found the
+     * list's new row missing). */
+    frame();
 }
 
 /* Where p is on screen; fails if it is behind the camera or under a panel
